@@ -1,0 +1,66 @@
+cmake_minimum_required(VERSION 3.25)
+project(shadelab LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+# Every dependency comes from Debian 12 packages (tools/setup.sh installs them).
+find_package(Vulkan REQUIRED COMPONENTS glslangValidator)
+find_package(glm CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(OpenEXR 3 CONFIG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+
+# --- Shaders: compiled at build time, embedded as C arrays (no .spv is committed or loaded) ---
+set(SHADER_DIR ${CMAKE_SOURCE_DIR}/shaders)
+set(SHADER_HEADERS ${SHADER_DIR}/shared.h ${SHADER_DIR}/phong.glsl)  # included by the stages below
+set(SHADER_OUT ${CMAKE_BINARY_DIR}/shaders)
+file(MAKE_DIRECTORY ${SHADER_OUT})
+set(EMBEDDED_SHADERS)
+foreach(stage gbuffer.vert gbuffer.frag lighting.comp)
+  string(REPLACE "." "_" name ${stage})
+  add_custom_command(
+    OUTPUT ${SHADER_OUT}/${name}.h
+    COMMAND ${Vulkan_GLSLANG_VALIDATOR_EXECUTABLE} -V --target-env vulkan1.3 -I${SHADER_DIR}
+            --vn shader_${name} -o ${SHADER_OUT}/${name}.h ${SHADER_DIR}/${stage}
+    DEPENDS ${SHADER_DIR}/${stage} ${SHADER_HEADERS}
+    COMMENT "glslangValidator ${stage}"
+    VERBATIM)
+  list(APPEND EMBEDDED_SHADERS ${SHADER_OUT}/${name}.h)
+endforeach()
+
+# --- The embedded default scene: assets/default_scene.json as a string literal ---
+set(DEFAULT_SCENE ${CMAKE_SOURCE_DIR}/assets/default_scene.json)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${DEFAULT_SCENE})
+file(READ ${DEFAULT_SCENE} DEFAULT_SCENE_TEXT)
+file(CONFIGURE OUTPUT ${CMAKE_BINARY_DIR}/generated/default_scene_text.cpp
+     CONTENT "// Generated from assets/default_scene.json by CMake.\nnamespace scene { extern const char* const default_scene_text; const char* const default_scene_text = R\"shadelab_scene(@DEFAULT_SCENE_TEXT@)shadelab_scene\"; }\n"
+     @ONLY)
+
+# --- The renderer as a library: the app and the tests link it ---
+file(GLOB CORE_SOURCES CONFIGURE_DEPENDS
+     src/gpu/*.cpp src/scene/*.cpp src/model/*.cpp src/render/*.cpp src/io/*.cpp)
+add_library(shadelab_core STATIC ${CORE_SOURCES} ${EMBEDDED_SHADERS} ${CMAKE_BINARY_DIR}/generated/default_scene_text.cpp)
+target_include_directories(shadelab_core PUBLIC src shaders PRIVATE ${SHADER_OUT})
+target_link_libraries(shadelab_core PUBLIC Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json OpenEXR::OpenEXR
+                      PRIVATE PkgConfig::STB)
+# {VK_STRUCTURE_TYPE_...} zero-fills the rest of a Vulkan struct on purpose.
+set(SHADELAB_WARNINGS -Wall -Wextra -Wno-missing-field-initializers)
+target_compile_options(shadelab_core PRIVATE ${SHADELAB_WARNINGS})
+
+file(GLOB APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
+add_executable(shadelab ${APP_SOURCES})
+target_link_libraries(shadelab PRIVATE shadelab_core)
+target_compile_options(shadelab PRIVATE ${SHADELAB_WARNINGS})
+
+# --- Tests: headless on lavapipe, validation layers on ---
+option(SHADELAB_TESTS "Build the tests" ON)
+if(SHADELAB_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

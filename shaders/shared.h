@@ -1,0 +1,66 @@
+// Struct layouts and constants shared by GLSL and C++: each is defined once, here.
+// Included by the shaders (GLSL 4.60) and by src/render (C++20, through GLM).
+#ifndef SHADELAB_SHARED_H
+#define SHADELAB_SHARED_H
+
+#ifdef __cplusplus
+#include <cstdint>
+#include <glm/glm.hpp>
+namespace shared {
+using vec4 = glm::vec4;
+using uvec4 = glm::uvec4;
+using mat4 = glm::mat4;
+#endif
+
+#define SPECULAR_PHONG 0
+#define SPECULAR_BLINN_PHONG 1
+
+#define ATTENUATION_NONE 0
+#define ATTENUATION_INVERSE_SQUARE 1
+#define ATTENUATION_POLYNOMIAL 2
+
+#define LIGHT_POINT 0
+#define LIGHT_DIRECTIONAL 1
+
+// A point light closer than this to the shaded point is treated as this far away, so that
+// 1/r^2 stays finite (<= 1e8) when a light sits on a surface. The CPU model uses the same value.
+#define MIN_LIGHT_DISTANCE 1e-4
+
+// Workgroup edge of the all-lights lighting pass.
+#define LIGHTING_GROUP_SIZE 8
+
+// Per-frame constants, one uniform buffer (std140: only vec4-sized members, no padding rules to trip on).
+struct FrameParams {
+    mat4 view_proj;         // world -> clip (Vulkan clip space: y down, depth 0..1)
+    vec4 camera_position;   // xyz
+    vec4 ambient;           // rgb = L_indirect
+    vec4 weights;           // x = alpha, y = beta, z = gamma
+    vec4 attenuation;       // x = kc, y = kl, z = kq (polynomial model)
+    vec4 fog_color;         // rgb
+    vec4 fog_range;         // x = start, y = end
+    vec4 background;        // rgb
+    uvec4 modes;            // x = SPECULAR_*, y = ATTENUATION_*, z = fog enabled (0/1), w = light count
+    uvec4 extent;           // x = width, y = height
+};
+
+// One light as two RGBA32F texels of a uniform texel buffer (lavapipe reads texel buffers faster
+// than indexed SSBO loads, which it scalarises).
+struct GpuLight {
+    vec4 position_type;  // xyz = position (point) or unit direction towards the light (directional); w = LIGHT_*
+    vec4 color_range;    // rgb = L_i (colour x intensity); w = range, 0 = unlimited
+};
+
+// Material of one draw in the G-buffer pass (push constant).
+struct GpuMaterial {
+    vec4 albedo;              // rgb = rho
+    vec4 specular_shininess;  // rgb = rho_s, w = m
+};
+
+#ifdef __cplusplus
+static_assert(sizeof(FrameParams) == 64 + 8 * 16 + 16, "FrameParams layout must match std140");
+static_assert(sizeof(GpuLight) == 32, "GpuLight is two RGBA32F texels");
+static_assert(sizeof(GpuMaterial) == 32, "GpuMaterial push constant");
+}  // namespace shared
+#endif
+
+#endif

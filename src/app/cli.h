@@ -1,0 +1,35 @@
+// Command-line flags: a small parser that names the flag in every error.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace app {
+
+struct CliError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+// Flags of the form --name VALUE or --name (switches). Unknown flags are errors.
+class Flags {
+public:
+    // `with_value` and `switches` list the flags the command accepts, without the dashes.
+    Flags(const std::vector<std::string>& args, const std::vector<std::string>& with_value,
+          const std::vector<std::string>& switches);
+
+    bool has(const std::string& name) const { return values_.count(name) > 0; }
+    std::optional<std::string> text(const std::string& name) const;
+    // Integer in [lo, hi]; none when the flag is absent.
+    std::optional<long long> integer(const std::string& name, long long lo, long long hi) const;
+    std::optional<double> number(const std::string& name, double lo, double hi) const;
+    // "WxH", each in [1, max_edge].
+    std::optional<std::pair<int, int>> size(const std::string& name, int max_edge) const;
+
+private:
+    std::map<std::string, std::string> values_;
+};
+
+}  // namespace app

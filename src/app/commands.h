@@ -1,0 +1,12 @@
+// The shadelab subcommands; each is a thin layer over render/ and io/.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace app {
+
+int run_render(const std::vector<std::string>& args);
+extern const char* const render_help;
+
+}  // namespace app

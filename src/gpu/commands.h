@@ -1,0 +1,63 @@
+// Command recording and submission, image barriers (synchronization2) and timestamp queries.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <vulkan/vulkan.h>
+
+namespace gpu {
+
+struct Context;
+
+// One primary command buffer, reused: begin() resets it, submit_and_wait() blocks on a fence.
+// shadelab renders offline, one frame at a time, so there is nothing to overlap.
+struct CommandRunner {
+    const Context* ctx = nullptr;
+    VkCommandPool pool = VK_NULL_HANDLE;
+    VkCommandBuffer cmd = VK_NULL_HANDLE;
+    VkFence fence = VK_NULL_HANDLE;
+
+    explicit CommandRunner(const Context& ctx);
+    CommandRunner(const CommandRunner&) = delete;
+    CommandRunner& operator=(const CommandRunner&) = delete;
+    ~CommandRunner();
+
+    VkCommandBuffer begin();
+    void submit_and_wait();
+};
+
+// One image memory barrier. Stages and accesses are named by the caller: precise, never ALL_COMMANDS.
+struct ImageTransition {
+    VkImage image;
+    VkImageAspectFlags aspect = VK_IMAGE_ASPECT_COLOR_BIT;
+    VkPipelineStageFlags2 src_stage, dst_stage;
+    VkAccessFlags2 src_access, dst_access;
+    VkImageLayout old_layout, new_layout;
+};
+void transition_images(VkCommandBuffer cmd, const std::vector<ImageTransition>& transitions);
+
+// A buffer barrier covering the whole buffer.
+void buffer_barrier(VkCommandBuffer cmd, VkBuffer buffer, VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access,
+                    VkPipelineStageFlags2 dst_stage, VkAccessFlags2 dst_access);
+
+// Timestamp slots written around the passes of one frame.
+struct TimestampQueries {
+    VkDevice device = VK_NULL_HANDLE;
+    VkQueryPool pool = VK_NULL_HANDLE;
+    uint32_t capacity = 0;
+    double period_ns = 1.0;
+    uint64_t valid_mask = ~0ull;  // timestampValidBits may be fewer than 64
+
+    TimestampQueries(const Context& ctx, uint32_t capacity);
+    TimestampQueries(const TimestampQueries&) = delete;
+    TimestampQueries& operator=(const TimestampQueries&) = delete;
+    ~TimestampQueries();
+
+    void reset(VkCommandBuffer cmd);
+    void write(VkCommandBuffer cmd, VkPipelineStageFlags2 stage, uint32_t slot);
+    // Milliseconds of slots 0..count-1 after slot 0; waits for the results.
+    std::vector<double> read_ms(uint32_t count) const;
+};
+
+}  // namespace gpu

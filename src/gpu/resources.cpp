@@ -1,0 +1,128 @@
+#include "gpu/resources.h"
+
+#include <optional>
+#include <string>
+
+#include "gpu/context.h"
+#include "gpu/vk_check.h"
+
+namespace gpu {
+namespace {
+
+std::optional<uint32_t> find_memory_type(const Context& ctx, uint32_t type_bits, VkMemoryPropertyFlags wanted) {
+    const auto& mem = ctx.memory_properties;
+    for (uint32_t i = 0; i < mem.memoryTypeCount; ++i)
+        if ((type_bits & (1u << i)) && (mem.memoryTypes[i].propertyFlags & wanted) == wanted) return i;
+    return std::nullopt;
+}
+
+VkDeviceMemory allocate(const Context& ctx, const VkMemoryRequirements& req, std::optional<uint32_t> type) {
+    if (!type) throw VulkanError("device " + ctx.device_name() + " has no suitable memory type");
+    VkMemoryAllocateInfo info{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    info.allocationSize = req.size;
+    info.memoryTypeIndex = *type;
+    VkDeviceMemory memory = VK_NULL_HANDLE;
+    VK_CHECK(vkAllocateMemory(ctx.device, &info, nullptr, &memory));
+    return memory;
+}
+
+VkImageAspectFlags aspect_of(VkFormat format) {
+    switch (format) {
+        case VK_FORMAT_D32_SFLOAT:
+        case VK_FORMAT_D16_UNORM: return VK_IMAGE_ASPECT_DEPTH_BIT;
+        default: return VK_IMAGE_ASPECT_COLOR_BIT;
+    }
+}
+
+}  // namespace
+
+Buffer::~Buffer() {
+    if (buffer) vkDestroyBuffer(device, buffer, nullptr);
+    if (memory) vkFreeMemory(device, memory, nullptr);  // unmaps implicitly
+}
+
+Buffer create_host_buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage) {
+    Buffer b;
+    b.device = ctx.device;
+    b.size = size;
+    VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+    info.size = size;
+    info.usage = usage;
+    info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+    VK_CHECK(vkCreateBuffer(ctx.device, &info, nullptr, &b.buffer));
+    VkMemoryRequirements req;
+    vkGetBufferMemoryRequirements(ctx.device, b.buffer, &req);
+    // Prefer memory that is both device-local and mappable (lavapipe's only kind, a GPU's BAR):
+    // the lighting pass reads the light buffer for every pixel.
+    const VkMemoryPropertyFlags host = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+    auto type = find_memory_type(ctx, req.memoryTypeBits, host | VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+    b.memory = allocate(ctx, req, type ? type : find_memory_type(ctx, req.memoryTypeBits, host));
+    VK_CHECK(vkBindBufferMemory(ctx.device, b.buffer, b.memory, 0));
+    VK_CHECK(vkMapMemory(ctx.device, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped));
+    return b;
+}
+
+BufferView::~BufferView() {
+    if (view) vkDestroyBufferView(device, view, nullptr);
+}
+
+BufferView create_texel_view(const Context& ctx, const Buffer& buffer, VkFormat format) {
+    BufferView v;
+    v.device = ctx.device;
+    VkBufferViewCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
+    info.buffer = buffer.buffer;
+    info.format = format;
+    info.range = VK_WHOLE_SIZE;
+    VK_CHECK(vkCreateBufferView(ctx.device, &info, nullptr, &v.view));
+    return v;
+}
+
+Image::~Image() {
+    if (view) vkDestroyImageView(device, view, nullptr);
+    if (image) vkDestroyImage(device, image, nullptr);
+    if (memory) vkFreeMemory(device, memory, nullptr);
+}
+
+Image create_image(const Context& ctx, VkExtent2D extent, VkFormat format, VkImageUsageFlags usage) {
+    VkImageFormatProperties limits;
+    VkResult supported = vkGetPhysicalDeviceImageFormatProperties(
+        ctx.physical_device, format, VK_IMAGE_TYPE_2D, VK_IMAGE_TILING_OPTIMAL, usage, 0, &limits);
+    if (supported == VK_ERROR_FORMAT_NOT_SUPPORTED)
+        throw VulkanError("device " + ctx.device_name() + " does not support image format " +
+                          std::to_string(format) + " with usage " + std::to_string(usage));
+    VK_CHECK(supported);
+    if (extent.width > limits.maxExtent.width || extent.height > limits.maxExtent.height)
+        throw VulkanError("image size " + std::to_string(extent.width) + "x" + std::to_string(extent.height) +
+                          " exceeds the device limit " + std::to_string(limits.maxExtent.width) + "x" +
+                          std::to_string(limits.maxExtent.height));
+
+    Image img;
+    img.device = ctx.device;
+    img.format = format;
+    img.extent = extent;
+    VkImageCreateInfo info{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
+    info.imageType = VK_IMAGE_TYPE_2D;
+    info.format = format;
+    info.extent = {extent.width, extent.height, 1};
+    info.mipLevels = 1;
+    info.arrayLayers = 1;
+    info.samples = VK_SAMPLE_COUNT_1_BIT;
+    info.tiling = VK_IMAGE_TILING_OPTIMAL;
+    info.usage = usage;
+    info.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+    VK_CHECK(vkCreateImage(ctx.device, &info, nullptr, &img.image));
+    VkMemoryRequirements req;
+    vkGetImageMemoryRequirements(ctx.device, img.image, &req);
+    img.memory = allocate(ctx, req, find_memory_type(ctx, req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT));
+    VK_CHECK(vkBindImageMemory(ctx.device, img.image, img.memory, 0));
+
+    VkImageViewCreateInfo view{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+    view.image = img.image;
+    view.viewType = VK_IMAGE_VIEW_TYPE_2D;
+    view.format = format;
+    view.subresourceRange = {aspect_of(format), 0, 1, 0, 1};
+    VK_CHECK(vkCreateImageView(ctx.device, &view, nullptr, &img.view));
+    return img;
+}
+
+}  // namespace gpu

@@ -1,0 +1,14 @@
+// SPIR-V compiled from shaders/ at build time and embedded in the binary, so shadelab runs
+// from any directory. One accessor per shader.
+#pragma once
+
+#include <cstdint>
+#include <span>
+
+namespace gpu::shaders {
+
+std::span<const uint32_t> gbuffer_vert();
+std::span<const uint32_t> gbuffer_frag();
+std::span<const uint32_t> lighting_comp();
+
+}  // namespace gpu::shaders

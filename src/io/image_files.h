@@ -1,0 +1,49 @@
+// Image outputs of `shadelab render`: float EXR (color.exr, aov.exr) and the sRGB PNG preview.
+#pragma once
+
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace io {
+
+// Every failure here (bad arguments, unreadable or unwritable file) is an IoError whose
+// message names the path, so callers can print it as the one-line error.
+struct IoError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+// One planar float channel of width*height values, row-major, top row first.
+struct ExrChannel {
+    std::string name;
+    std::vector<float> values;
+};
+
+// Writes a scanline OpenEXR file with FLOAT channels, ZIP compression. Throws IoError naming the path.
+// Channel names must be non-empty and unique. The file is written under a temporary name and
+// renamed into place, so a failed write never leaves a partial file at `path`.
+void write_exr(const std::string& path, int width, int height, const std::vector<ExrChannel>& channels);
+
+// Reads every channel of an EXR file as float (for tests and the benchmark). Throws IoError.
+// Channels come back in the file's order (OpenEXR sorts them by name); HALF and UINT are converted.
+struct ExrImage {
+    int width = 0, height = 0;
+    std::vector<ExrChannel> channels;
+    // nullptr when there is no channel of that name.
+    const ExrChannel* find(std::string_view name) const;
+};
+ExrImage read_exr(const std::string& path);
+
+// Tone-mapped preview: value*exposure, clamp to [0,1], sRGB encode (exact piecewise sRGB OETF), 8-bit RGB PNG.
+// `rgba` is interleaved RGBA float, width*height*4; alpha is ignored (the PNG is opaque).
+// NaN or Inf inputs are written as magenta (255,0,255) so they are visible, never silently black.
+// `exposure` must be finite and > 0. Written under a temporary name and renamed, like write_exr.
+void write_png_preview(const std::string& path, int width, int height, std::span<const float> rgba, double exposure);
+
+// The sRGB encode used above, exposed for tests: linear [0,1] -> encoded [0,1].
+// Inputs outside [0,1] are clamped; NaN stays NaN.
+double srgb_encode(double linear);
+
+}  // namespace io

@@ -1,0 +1,111 @@
+#include "io/reports.h"
+
+#include <fstream>
+
+#include "io/image_files.h"
+#include "render/gbuffer_pass.h"
+#include "scene/camera.h"
+
+namespace io {
+namespace {
+
+nlohmann::json vec(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
+
+nlohmann::json mat(const glm::dmat4& m) {
+    nlohmann::json rows = nlohmann::json::array();  // row-major, as people read matrices
+    for (int r = 0; r < 4; ++r) rows.push_back({m[0][r], m[1][r], m[2][r], m[3][r]});
+    return rows;
+}
+
+const char* attenuation_name(scene::AttenuationModel m) {
+    switch (m) {
+        case scene::AttenuationModel::none: return "none";
+        case scene::AttenuationModel::inverse_square: return "inverse-square";
+        case scene::AttenuationModel::polynomial: return "polynomial";
+    }
+    return "none";
+}
+
+}  // namespace
+
+nlohmann::json scene_report(const scene::Scene& s) {
+    nlohmann::json j;
+    j["source"] = s.source;
+    j["camera"] = {{"position", vec(s.camera.position)},
+                   {"target", vec(s.camera.target)},
+                   {"up", vec(s.camera.up)},
+                   {"fov_y", s.camera.fov_y_deg},
+                   {"near", s.camera.near_plane},
+                   {"far", s.camera.far_plane},
+                   {"size", {s.width, s.height}},
+                   {"view_matrix", mat(scene::view_matrix(s.camera))},
+                   {"projection_matrix", mat(scene::projection_matrix(s.camera, s.width, s.height))}};
+    j["shading"] = {{"specular", s.shading.specular == scene::SpecularModel::phong ? "phong" : "blinn-phong"},
+                    {"alpha", s.shading.alpha},
+                    {"beta", s.shading.beta},
+                    {"gamma", s.shading.gamma},
+                    {"ambient", vec(s.shading.ambient)}};
+    j["attenuation"] = {{"model", attenuation_name(s.attenuation.model)},
+                        {"kc", s.attenuation.kc},
+                        {"kl", s.attenuation.kl},
+                        {"kq", s.attenuation.kq}};
+    j["fog"] = {{"enabled", s.fog.enabled}, {"start", s.fog.start}, {"end", s.fog.end}, {"color", vec(s.fog.color)}};
+    j["background"] = vec(s.background);
+    nlohmann::json objects = nlohmann::json::array();
+    for (const scene::Object& o : s.objects) {
+        nlohmann::json obj = {{"name", o.name},
+                              {"type", o.kind == scene::MeshKind::sphere ? "sphere" : "plane"},
+                              {"tessellation", o.tessellation},
+                              {"translation", vec(o.translation)},
+                              {"rotation", vec(o.rotation_deg)},
+                              {"scale", vec(o.scale)},
+                              {"material", {{"albedo", vec(o.material.albedo)},
+                                            {"specular", vec(o.material.specular)},
+                                            {"shininess", o.material.shininess}}}};
+        if (o.kind == scene::MeshKind::sphere) obj["radius"] = o.radius;
+        else obj["size"] = o.size;
+        objects.push_back(obj);
+    }
+    j["objects"] = objects;
+    nlohmann::json lights = nlohmann::json::array();
+    for (const scene::PointLight& l : s.point_lights)
+        lights.push_back({{"type", "point"},
+                          {"position", vec(l.position)},
+                          {"color", vec(l.color)},
+                          {"range", l.range ? nlohmann::json(*l.range) : nlohmann::json(nullptr)}});
+    for (const scene::DirectionalLight& l : s.directional_lights)
+        lights.push_back({{"type", "directional"}, {"direction", vec(l.direction)}, {"color", vec(l.color)}});
+    j["lights"] = lights;
+    return j;
+}
+
+nlohmann::json timings_report(const render::Frame& frame, const RunInfo& run) {
+    nlohmann::json passes = nlohmann::json::object(), detail = nlohmann::json::array();
+    for (const render::PassTime& p : frame.passes) {
+        passes[p.name] = p.median_ms;
+        detail.push_back({{"name", p.name}, {"median_ms", p.median_ms}, {"min_ms", p.min_ms}, {"max_ms", p.max_ms}});
+    }
+    nlohmann::json j = {{"device", run.device},
+                        {"driver", run.driver},
+                        {"method", render::method_name(frame.method)},
+                        {"width", frame.width},
+                        {"height", frame.height},
+                        {"lights", frame.light_count},
+                        {"frames", frame.frames},
+                        {"passes_ms", passes},
+                        {"total_ms", frame.total.median_ms},
+                        {"passes", detail},
+                        {"gbuffer_bytes_per_pixel", render::gbuffer_bytes_per_pixel}};
+    if (run.validated)
+        j["validation"] = {{"errors", run.validation_errors}, {"warnings", run.validation_warnings}};
+    return j;
+}
+
+void write_json(const std::string& path, const nlohmann::json& json) {
+    std::ofstream out(path);
+    out << json.dump(2) << '\n';
+    out.close();
+    if (!out) throw IoError(path + ": cannot write");
+}
+
+}  // namespace io

@@ -1,0 +1,27 @@
+// JSON reports of a render: scene.json (every parameter used) and timings.json (per-pass GPU times).
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "render/renderer.h"
+#include "scene/scene.h"
+
+namespace io {
+
+// `scene` as rendered: generators expanded, so every light is listed with L_i after intensity.
+nlohmann::json scene_report(const scene::Scene& scene);
+
+struct RunInfo {
+    std::string device, driver;
+    int validation_errors = 0, validation_warnings = 0;
+    bool validated = false;
+};
+
+nlohmann::json timings_report(const render::Frame& frame, const RunInfo& run);
+
+// Writes `json` indented; throws IoError naming the path on failure.
+void write_json(const std::string& path, const nlohmann::json& json);
+
+}  // namespace io

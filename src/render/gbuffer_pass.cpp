@@ -1,0 +1,153 @@
+#include "render/gbuffer_pass.h"
+
+#include <cstring>
+
+#include "gpu/commands.h"
+#include "gpu/context.h"
+#include "gpu/shader_library.h"
+#include "scene/meshes.h"
+
+namespace render {
+namespace {
+
+struct Vertex {
+    float position[3];
+    float normal[3];
+};
+
+constexpr VkImageUsageFlags gbuffer_color_usage =
+    VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+
+}  // namespace
+
+GBuffer create_gbuffer(const gpu::Context& ctx, VkExtent2D extent) {
+    GBuffer g;
+    g.position = gpu::create_image(ctx, extent, gbuffer_position_format, gbuffer_color_usage);
+    g.normal = gpu::create_image(ctx, extent, gbuffer_normal_format, gbuffer_color_usage);
+    g.albedo = gpu::create_image(ctx, extent, gbuffer_albedo_format, gbuffer_color_usage);
+    g.specular = gpu::create_image(ctx, extent, gbuffer_specular_format, gbuffer_color_usage);
+    g.depth = gpu::create_image(ctx, extent, gbuffer_depth_format, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT);
+    return g;
+}
+
+SceneGeometry upload_geometry(const gpu::Context& ctx, const scene::Scene& scene) {
+    std::vector<Vertex> vertices;
+    std::vector<uint32_t> indices;
+    SceneGeometry geometry;
+    for (const scene::Object& object : scene.objects) {
+        const scene::Mesh mesh = scene::world_mesh(object);
+        const auto base = uint32_t(vertices.size());
+        for (size_t i = 0; i < mesh.positions.size(); ++i) {
+            const glm::vec3 p(mesh.positions[i]), n(mesh.normals[i]);
+            vertices.push_back({{p.x, p.y, p.z}, {n.x, n.y, n.z}});
+        }
+        SceneGeometry::Draw draw{uint32_t(indices.size()), uint32_t(mesh.indices.size()), {}};
+        for (uint32_t index : mesh.indices) indices.push_back(base + index);
+        const scene::Material& m = object.material;
+        draw.material.albedo = glm::vec4(glm::vec3(m.albedo), 1.0f);
+        draw.material.specular_shininess = glm::vec4(glm::vec3(m.specular), float(m.shininess));
+        geometry.draws.push_back(draw);
+    }
+    // Vulkan forbids zero-sized buffers; an empty scene still gets one (unused) element.
+    geometry.vertices = gpu::create_host_buffer(ctx, std::max<size_t>(1, vertices.size()) * sizeof(Vertex),
+                                                VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+    geometry.indices = gpu::create_host_buffer(ctx, std::max<size_t>(1, indices.size()) * sizeof(uint32_t),
+                                               VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+    std::memcpy(geometry.vertices.mapped, vertices.data(), vertices.size() * sizeof(Vertex));
+    std::memcpy(geometry.indices.mapped, indices.data(), indices.size() * sizeof(uint32_t));
+    return geometry;
+}
+
+GBufferPass::GBufferPass(const gpu::Context& ctx) : ctx_(ctx) {
+    gpu::PipelineInterface iface;
+    iface.bindings = {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT, nullptr}};
+    iface.push_constant_size = sizeof(shared::GpuMaterial);
+    iface.push_constant_stages = VK_SHADER_STAGE_FRAGMENT_BIT;
+
+    gpu::GraphicsPipelineDesc desc;
+    desc.vertex_spirv = gpu::shaders::gbuffer_vert();
+    desc.fragment_spirv = gpu::shaders::gbuffer_frag();
+    desc.attributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
+                       {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)}};
+    desc.vertex_stride = sizeof(Vertex);
+    desc.color_formats = {gbuffer_position_format, gbuffer_normal_format, gbuffer_albedo_format, gbuffer_specular_format};
+    desc.depth_format = gbuffer_depth_format;
+    pipeline_ = gpu::create_graphics_pipeline(ctx, desc, iface);
+}
+
+void GBufferPass::record(VkCommandBuffer cmd, const GBuffer& g, const SceneGeometry& geometry,
+                         const gpu::Buffer& frame_params) {
+    // The previous frame read these images (lighting pass, readback copies): wait for those reads,
+    // then discard the old contents.
+    std::vector<gpu::ImageTransition> to_attachment;
+    for (const gpu::Image* image : g.color_images())
+        to_attachment.push_back({image->image, VK_IMAGE_ASPECT_COLOR_BIT,
+                                 VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_COPY_BIT,
+                                 VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_NONE,
+                                 VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                                 VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL});
+    const VkPipelineStageFlags2 depth_stages =
+        VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
+    to_attachment.push_back({g.depth.image, VK_IMAGE_ASPECT_DEPTH_BIT, depth_stages, depth_stages,
+                             VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                             VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                             VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL});
+    gpu::transition_images(cmd, to_attachment);
+
+    std::vector<VkRenderingAttachmentInfo> colors;
+    for (const gpu::Image* image : g.color_images()) {
+        VkRenderingAttachmentInfo a{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+        a.imageView = image->view;
+        a.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+        a.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;  // zero everywhere: coverage 0 marks the background
+        a.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+        colors.push_back(a);
+    }
+    VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    depth.imageView = g.depth.view;
+    depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+    depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    depth.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    depth.clearValue.depthStencil = {1.0f, 0};
+
+    const VkExtent2D extent = g.position.extent;
+    VkRenderingInfo rendering{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    rendering.renderArea = {{0, 0}, extent};
+    rendering.layerCount = 1;
+    rendering.colorAttachmentCount = uint32_t(colors.size());
+    rendering.pColorAttachments = colors.data();
+    rendering.pDepthAttachment = &depth;
+    vkCmdBeginRendering(cmd, &rendering);
+
+    VkViewport viewport{0.0f, 0.0f, float(extent.width), float(extent.height), 0.0f, 1.0f};
+    VkRect2D scissor{{0, 0}, extent};
+    vkCmdSetViewport(cmd, 0, 1, &viewport);
+    vkCmdSetScissor(cmd, 0, 1, &scissor);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_.pipeline);
+    VkDescriptorBufferInfo frame_info{frame_params.buffer, 0, VK_WHOLE_SIZE};
+    VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    write.dstBinding = 0;
+    write.descriptorCount = 1;
+    write.descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+    write.pBufferInfo = &frame_info;
+    gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_, {write});
+    VkDeviceSize offset = 0;
+    vkCmdBindVertexBuffers(cmd, 0, 1, &geometry.vertices.buffer, &offset);
+    vkCmdBindIndexBuffer(cmd, geometry.indices.buffer, 0, VK_INDEX_TYPE_UINT32);
+    for (const SceneGeometry::Draw& draw : geometry.draws) {
+        vkCmdPushConstants(cmd, pipeline_.layout, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(draw.material), &draw.material);
+        vkCmdDrawIndexed(cmd, draw.index_count, 1, draw.first_index, 0, 0);
+    }
+    vkCmdEndRendering(cmd);
+
+    std::vector<gpu::ImageTransition> to_general;
+    for (const gpu::Image* image : g.color_images())
+        to_general.push_back({image->image, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                              VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_COPY_BIT,
+                              VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+                              VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_TRANSFER_READ_BIT,
+                              VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL});
+    gpu::transition_images(cmd, to_general);
+}
+
+}  // namespace render

@@ -1,0 +1,87 @@
+#include "render/lighting_pass.h"
+
+#include <cstring>
+#include <vector>
+
+#include "gpu/commands.h"
+#include "gpu/context.h"
+#include "gpu/shader_library.h"
+#include "shared.h"
+
+namespace render {
+
+LightBuffer upload_lights(const gpu::Context& ctx, const scene::Scene& scene) {
+    std::vector<shared::GpuLight> lights;
+    for (const scene::PointLight& l : scene.point_lights)
+        lights.push_back({glm::vec4(glm::vec3(l.position), float(LIGHT_POINT)),
+                          glm::vec4(glm::vec3(l.color), float(l.range.value_or(0.0)))});
+    for (const scene::DirectionalLight& l : scene.directional_lights)
+        lights.push_back({glm::vec4(glm::vec3(-glm::normalize(l.direction)), float(LIGHT_DIRECTIONAL)),
+                          glm::vec4(glm::vec3(l.color), 0.0f)});
+    LightBuffer out;
+    out.count = uint32_t(lights.size());
+    // One spare element: Vulkan forbids empty buffers, and the shader never reads past `count`.
+    out.buffer = gpu::create_host_buffer(ctx, (lights.size() + 1) * sizeof(shared::GpuLight),
+                                         VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT);
+    std::memcpy(out.buffer.mapped, lights.data(), lights.size() * sizeof(shared::GpuLight));
+    out.view = gpu::create_texel_view(ctx, out.buffer, VK_FORMAT_R32G32B32A32_SFLOAT);
+    return out;
+}
+
+gpu::Image create_lighting_output(const gpu::Context& ctx, VkExtent2D extent) {
+    return gpu::create_image(ctx, extent, lighting_output_format,
+                             VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
+}
+
+LightingPass::LightingPass(const gpu::Context& ctx) : ctx_(ctx) {
+    gpu::PipelineInterface iface;
+    const VkShaderStageFlags cs = VK_SHADER_STAGE_COMPUTE_BIT;
+    iface.bindings = {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, cs, nullptr},
+                      {1, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, cs, nullptr},
+                      {2, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, cs, nullptr},
+                      {3, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, cs, nullptr},
+                      {4, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, cs, nullptr},
+                      {5, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1, cs, nullptr},
+                      {6, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, cs, nullptr}};
+    pipeline_ = gpu::create_compute_pipeline(ctx, gpu::shaders::lighting_comp(), iface);
+}
+
+void LightingPass::record(VkCommandBuffer cmd, const GBuffer& g, const LightBuffer& lights,
+                          const gpu::Buffer& frame_params, const gpu::Image& output) {
+    // The previous frame's readback copied `output`: wait for it before overwriting.
+    gpu::transition_images(cmd, {{output.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
+                                  VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_NONE,
+                                  VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                                  VK_IMAGE_LAYOUT_GENERAL}});
+
+    VkDescriptorBufferInfo frame_info{frame_params.buffer, 0, VK_WHOLE_SIZE};
+    const gpu::Image* inputs[] = {&g.position, &g.normal, &g.albedo, &g.specular};
+    VkDescriptorImageInfo images[5];
+    for (int i = 0; i < 4; ++i) images[i] = {VK_NULL_HANDLE, inputs[i]->view, VK_IMAGE_LAYOUT_GENERAL};
+    images[4] = {VK_NULL_HANDLE, output.view, VK_IMAGE_LAYOUT_GENERAL};
+
+    std::vector<VkWriteDescriptorSet> writes;
+    const auto write = [&](uint32_t binding, VkDescriptorType type) -> VkWriteDescriptorSet& {
+        VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+        w.dstBinding = binding;
+        w.descriptorCount = 1;
+        w.descriptorType = type;
+        return writes.emplace_back(w);
+    };
+    write(0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER).pBufferInfo = &frame_info;
+    for (uint32_t i = 0; i < 4; ++i) write(1 + i, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE).pImageInfo = &images[i];
+    write(5, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER).pTexelBufferView = &lights.view.view;
+    write(6, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE).pImageInfo = &images[4];
+
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_.pipeline);
+    gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_, writes);
+    const VkExtent2D e = output.extent;
+    vkCmdDispatch(cmd, (e.width + LIGHTING_GROUP_SIZE - 1) / LIGHTING_GROUP_SIZE,
+                  (e.height + LIGHTING_GROUP_SIZE - 1) / LIGHTING_GROUP_SIZE, 1);
+
+    gpu::transition_images(cmd, {{output.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                                  VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                                  VK_ACCESS_2_TRANSFER_READ_BIT, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_GENERAL}});
+}
+
+}  // namespace render

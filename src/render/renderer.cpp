@@ -1,0 +1,180 @@
+#include "render/renderer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <stdexcept>
+
+#include "gpu/commands.h"
+#include "gpu/context.h"
+#include "render/gbuffer_pass.h"
+#include "render/lighting_pass.h"
+#include "scene/camera.h"
+#include "scene/lights.h"
+#include "shared.h"
+
+namespace render {
+namespace {
+
+shared::FrameParams make_frame_params(const scene::Scene& s, uint32_t light_count) {
+    shared::FrameParams f{};
+    f.view_proj = glm::mat4(scene::projection_matrix(s.camera, s.width, s.height) * scene::view_matrix(s.camera));
+    f.camera_position = glm::vec4(glm::vec3(s.camera.position), 1.0f);
+    f.ambient = glm::vec4(glm::vec3(s.shading.ambient), 0.0f);
+    f.weights = glm::vec4(float(s.shading.alpha), float(s.shading.beta), float(s.shading.gamma), 0.0f);
+    f.attenuation = glm::vec4(float(s.attenuation.kc), float(s.attenuation.kl), float(s.attenuation.kq), 0.0f);
+    f.fog_color = glm::vec4(glm::vec3(s.fog.color), 0.0f);
+    f.fog_range = glm::vec4(float(s.fog.start), float(s.fog.end), 0.0f, 0.0f);
+    f.background = glm::vec4(glm::vec3(s.background), 0.0f);
+    const uint32_t specular = s.shading.specular == scene::SpecularModel::phong ? SPECULAR_PHONG : SPECULAR_BLINN_PHONG;
+    uint32_t attenuation = ATTENUATION_NONE;
+    if (s.attenuation.model == scene::AttenuationModel::inverse_square) attenuation = ATTENUATION_INVERSE_SQUARE;
+    if (s.attenuation.model == scene::AttenuationModel::polynomial) attenuation = ATTENUATION_POLYNOMIAL;
+    f.modes = glm::uvec4(specular, attenuation, s.fog.enabled ? 1u : 0u, light_count);
+    f.extent = glm::uvec4(uint32_t(s.width), uint32_t(s.height), 0u, 0u);
+    return f;
+}
+
+PassTime summarise(std::string name, std::vector<double> ms) {
+    std::sort(ms.begin(), ms.end());
+    const size_t n = ms.size();
+    const double median = n % 2 ? ms[n / 2] : 0.5 * (ms[n / 2 - 1] + ms[n / 2]);
+    return {std::move(name), median, ms.front(), ms.back()};
+}
+
+// Host buffer to copy one image into, tightly packed.
+struct Readback {
+    const gpu::Image* image;
+    gpu::Buffer buffer;
+    size_t texel_bytes;
+};
+
+void record_readback(VkCommandBuffer cmd, const Readback& r) {
+    VkBufferImageCopy region{};
+    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    region.imageExtent = {r.image->extent.width, r.image->extent.height, 1};
+    vkCmdCopyImageToBuffer(cmd, r.image->image, VK_IMAGE_LAYOUT_GENERAL, r.buffer.buffer, 1, &region);
+    gpu::buffer_barrier(cmd, r.buffer.buffer, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                        VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+}
+
+std::vector<glm::vec4> decode_float4(const Readback& r) {
+    std::vector<glm::vec4> out(r.buffer.size / sizeof(glm::vec4));
+    std::memcpy(out.data(), r.buffer.mapped, out.size() * sizeof(glm::vec4));
+    return out;
+}
+
+std::vector<glm::vec4> decode_unorm8(const Readback& r) {
+    const auto* bytes = static_cast<const uint8_t*>(r.buffer.mapped);
+    std::vector<glm::vec4> out(r.buffer.size / 4);
+    for (size_t i = 0; i < out.size(); ++i)
+        out[i] = glm::vec4(bytes[4 * i], bytes[4 * i + 1], bytes[4 * i + 2], bytes[4 * i + 3]) / 255.0f;
+    return out;
+}
+
+}  // namespace
+
+struct Renderer::Passes {
+    GBufferPass gbuffer;
+    LightingPass lighting;
+};
+
+std::optional<Method> parse_method(std::string_view name) {
+    if (name == "deferred") return Method::deferred;
+    if (name == "reference") return Method::reference;
+    return std::nullopt;
+}
+
+std::string method_name(Method method) { return method == Method::deferred ? "deferred" : "reference"; }
+
+std::string method_names() { return "deferred|reference"; }
+
+Renderer::Renderer(const gpu::Context& ctx)
+    : ctx_(ctx), passes_(std::make_unique<Passes>(Passes{GBufferPass(ctx), LightingPass(ctx)})) {}
+
+Renderer::~Renderer() = default;
+
+Frame Renderer::render(const scene::Scene& input, Method method, int frames) {
+    if (frames < 1) throw std::invalid_argument("frames must be >= 1");
+    scene::Scene s = input;
+    scene::expand_light_generators(s);
+
+    const VkExtent2D extent{uint32_t(s.width), uint32_t(s.height)};
+    const GBuffer gbuffer = create_gbuffer(ctx_, extent);
+    const gpu::Image output = create_lighting_output(ctx_, extent);
+    const SceneGeometry geometry = upload_geometry(ctx_, s);
+    const LightBuffer lights = upload_lights(ctx_, s);
+    gpu::Buffer frame_params = gpu::create_host_buffer(ctx_, sizeof(shared::FrameParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+    const shared::FrameParams params = make_frame_params(s, lights.count);
+    std::memcpy(frame_params.mapped, &params, sizeof(params));
+
+    const size_t pixels = size_t(extent.width) * extent.height;
+    const auto readback_of = [&](const gpu::Image& image, size_t texel_bytes) {
+        return Readback{&image, gpu::create_host_buffer(ctx_, pixels * texel_bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT),
+                        texel_bytes};
+    };
+    Readback readbacks[] = {readback_of(gbuffer.position, 16), readback_of(gbuffer.normal, 16),
+                            readback_of(gbuffer.albedo, 4), readback_of(gbuffer.specular, 4), readback_of(output, 16)};
+
+    const bool gpu_lighting = method == Method::deferred;
+    gpu::CommandRunner runner(ctx_);
+    gpu::TimestampQueries timestamps(ctx_, 4);
+    std::vector<double> gbuffer_ms, lighting_ms, total_ms;
+    // Pipelines compile at their first use (lavapipe: at the first dispatch): a warm-up frame keeps
+    // that out of the medians when more than one frame is asked for.
+    const int warmup = frames > 1 ? 1 : 0;
+    for (int f = 0; f < warmup + frames; ++f) {
+        VkCommandBuffer cmd = runner.begin();
+        timestamps.reset(cmd);
+        timestamps.write(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, 0);
+        passes_->gbuffer.record(cmd, gbuffer, geometry, frame_params);
+        timestamps.write(cmd, VK_PIPELINE_STAGE_2_ALL_GRAPHICS_BIT, 1);
+        if (gpu_lighting) {
+            timestamps.write(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, 2);
+            passes_->lighting.record(cmd, gbuffer, lights, frame_params, output);
+            timestamps.write(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, 3);
+        }
+        const bool last = f == warmup + frames - 1;
+        if (last)
+            for (const Readback& r : readbacks)
+                if (gpu_lighting || r.image != &output) record_readback(cmd, r);
+        runner.submit_and_wait();
+        if (f < warmup) continue;
+        const std::vector<double> t = timestamps.read_ms(gpu_lighting ? 4 : 2);
+        gbuffer_ms.push_back(t[1] - t[0]);
+        if (gpu_lighting) lighting_ms.push_back(t[3] - t[2]);
+        total_ms.push_back(t.back());
+    }
+
+    Frame frame;
+    frame.method = method;
+    frame.width = s.width;
+    frame.height = s.height;
+    frame.light_count = int(lights.count);
+    frame.frames = frames;
+    frame.gbuffer = {s.width, s.height, decode_float4(readbacks[0]), decode_float4(readbacks[1]),
+                     decode_unorm8(readbacks[2]), decode_unorm8(readbacks[3])};
+    frame.passes.push_back(summarise("gbuffer", gbuffer_ms));
+    if (gpu_lighting) {
+        frame.passes.push_back(summarise("lighting", lighting_ms));
+        frame.color.resize(pixels * 4);
+        std::memcpy(frame.color.data(), readbacks[4].buffer.mapped, pixels * 16);
+        frame.total = summarise("total", total_ms);
+    } else {
+        // The CPU model runs once: its wall time is reported as the "reference" pass.
+        const auto start = std::chrono::steady_clock::now();
+        const std::vector<glm::dvec4> shaded = shade_reference(frame.gbuffer, s);
+        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        frame.color.resize(pixels * 4);
+        for (size_t i = 0; i < pixels; ++i)
+            for (int c = 0; c < 4; ++c) frame.color[4 * i + c] = float(shaded[i][c]);
+        frame.passes.push_back({"reference", ms, ms, ms});
+        frame.total = summarise("total", total_ms);
+        frame.total.median_ms += ms;
+        frame.total.min_ms += ms;
+        frame.total.max_ms += ms;
+    }
+    return frame;
+}
+
+}  // namespace render

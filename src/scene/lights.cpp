@@ -1,0 +1,66 @@
+#include "scene/lights.h"
+
+#include <algorithm>
+#include <cstdint>
+
+#include "scene/meshes.h"
+
+namespace scene {
+namespace {
+
+struct SplitMix64 {
+    std::uint64_t state;
+    std::uint64_t next() {
+        std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+        return z ^ (z >> 31);
+    }
+    double uniform(double lo, double hi) { return lo + (hi - lo) * double(next() >> 11) * 0x1.0p-53; }
+    glm::dvec3 uniform(glm::dvec3 lo, glm::dvec3 hi) {
+        const double x = uniform(lo.x, hi.x), y = uniform(lo.y, hi.y), z = uniform(lo.z, hi.z);
+        return {x, y, z};
+    }
+};
+
+}  // namespace
+
+std::vector<PointLight> generate_lights(const LightGenerator& g) {
+    SplitMix64 rng{g.seed};
+    std::vector<PointLight> lights(std::size_t(std::max(g.count, 0)));
+    for (PointLight& light : lights) {
+        light.position = rng.uniform(g.bounds_min, g.bounds_max);
+        const glm::dvec3 color = rng.uniform(g.color_min, g.color_max);
+        light.color = color * rng.uniform(g.intensity_min, g.intensity_max);
+    }
+    return lights;
+}
+
+void expand_light_generators(Scene& scene) {
+    for (const LightGenerator& g : scene.light_generators) {
+        auto lights = generate_lights(g);
+        scene.point_lights.insert(scene.point_lights.end(), lights.begin(), lights.end());
+    }
+    scene.light_generators.clear();
+}
+
+void replace_lights(Scene& scene, int count) {
+    LightGenerator g;
+    g.count = count;
+    if (!scene.objects.empty()) {
+        glm::dvec3 lo(1e300), hi(-1e300);
+        for (const Object& object : scene.objects)
+            for (const glm::dvec3& p : world_mesh(object).positions) {
+                lo = glm::min(lo, p);
+                hi = glm::max(hi, p);
+            }
+        // Lights hover over the geometry: from slightly above its lowest point to a margin above its top.
+        const double margin = 0.1 * std::max(glm::length(hi - lo), 1e-3);
+        g.bounds_min = glm::dvec3(lo.x, lo.y + margin, lo.z);
+        g.bounds_max = glm::dvec3(hi.x, hi.y + margin, hi.z);
+    }
+    scene.point_lights.clear();
+    scene.light_generators = {g};
+}
+
+}  // namespace scene

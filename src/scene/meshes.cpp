@@ -1,0 +1,73 @@
+#include "scene/meshes.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+namespace scene {
+
+Mesh make_uv_sphere(int segments) {
+    segments = std::max(segments, 3);
+    const int rings = std::max(segments / 2, 2);
+    Mesh mesh;
+    // A seam column (j == segments) duplicates j == 0 so that every quad has its own corners.
+    for (int i = 0; i <= rings; ++i) {
+        const double phi = std::numbers::pi * i / rings;
+        for (int j = 0; j <= segments; ++j) {
+            const double theta = 2.0 * std::numbers::pi * j / segments;
+            const glm::dvec3 p(std::sin(phi) * std::cos(theta), std::cos(phi), -std::sin(phi) * std::sin(theta));
+            mesh.positions.push_back(p);
+            mesh.normals.push_back(p);
+        }
+    }
+    const auto at = [&](int i, int j) { return std::uint32_t(i * (segments + 1) + j); };
+    for (int i = 0; i < rings; ++i) {
+        for (int j = 0; j < segments; ++j) {
+            // Counter-clockwise seen from outside; the pole rows have one triangle per quad.
+            if (i != 0) mesh.indices.insert(mesh.indices.end(), {at(i, j), at(i + 1, j), at(i, j + 1)});
+            if (i != rings - 1) mesh.indices.insert(mesh.indices.end(), {at(i, j + 1), at(i + 1, j), at(i + 1, j + 1)});
+        }
+    }
+    return mesh;
+}
+
+Mesh make_plane_grid(int quads) {
+    quads = std::max(quads, 1);
+    Mesh mesh;
+    for (int i = 0; i <= quads; ++i) {
+        for (int j = 0; j <= quads; ++j) {
+            mesh.positions.emplace_back(double(j) / quads - 0.5, 0.0, double(i) / quads - 0.5);
+            mesh.normals.emplace_back(0.0, 1.0, 0.0);
+        }
+    }
+    const auto at = [&](int i, int j) { return std::uint32_t(i * (quads + 1) + j); };
+    for (int i = 0; i < quads; ++i) {
+        for (int j = 0; j < quads; ++j) {
+            mesh.indices.insert(mesh.indices.end(), {at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+            mesh.indices.insert(mesh.indices.end(), {at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+        }
+    }
+    return mesh;
+}
+
+glm::dmat4 object_to_world(const Object& object) {
+    const double extent = object.kind == MeshKind::sphere ? object.radius : object.size;
+    glm::dmat4 m = glm::translate(glm::dmat4(1.0), object.translation);
+    m = glm::rotate(m, glm::radians(object.rotation_deg.z), glm::dvec3(0, 0, 1));
+    m = glm::rotate(m, glm::radians(object.rotation_deg.y), glm::dvec3(0, 1, 0));
+    m = glm::rotate(m, glm::radians(object.rotation_deg.x), glm::dvec3(1, 0, 0));
+    return glm::scale(m, object.scale * extent);
+}
+
+Mesh world_mesh(const Object& object) {
+    Mesh mesh = object.kind == MeshKind::sphere ? make_uv_sphere(object.tessellation) : make_plane_grid(object.tessellation);
+    const glm::dmat4 to_world = object_to_world(object);
+    const glm::dmat3 normal_matrix = glm::transpose(glm::inverse(glm::dmat3(to_world)));
+    for (auto& p : mesh.positions) p = glm::dvec3(to_world * glm::dvec4(p, 1.0));
+    for (auto& n : mesh.normals) n = glm::normalize(normal_matrix * n);
+    return mesh;
+}
+
+}  // namespace scene

@@ -1,0 +1,106 @@
+// The scene as plain data: what the renderer draws and the model shades.
+// Everything here is CPU-side and double precision; the GPU passes convert to float on upload.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace scene {
+
+enum class SpecularModel { phong, blinn_phong };
+enum class AttenuationModel { none, inverse_square, polynomial };
+
+// Weights of the lecture's model. Defaults are its physically motivated form.
+struct Shading {
+    SpecularModel specular = SpecularModel::phong;
+    double alpha = 0.31830988618379067;  // 1/pi
+    double beta = 0.31830988618379067;   // 1/pi
+    double gamma = 1.0;
+    glm::dvec3 ambient{0.0};  // L_indirect
+};
+
+struct Attenuation {
+    AttenuationModel model = AttenuationModel::inverse_square;
+    double kc = 1.0, kl = 0.0, kq = 1.0;  // used by the polynomial model only
+};
+
+struct Fog {
+    bool enabled = false;
+    double start = 10.0, end = 100.0;  // distances from the camera, start <= end
+    glm::dvec3 color{0.5};
+};
+
+struct Material {
+    glm::dvec3 albedo{0.8};    // rho
+    glm::dvec3 specular{1.0};  // rho_s (white reflector by default)
+    double shininess = 32.0;   // m >= 0
+};
+
+enum class MeshKind { sphere, plane };
+
+// A procedural surface. The sphere is the unit sphere scaled by `radius`; the plane is the
+// square [-size/2, size/2]^2 in the xz plane, normal +y. The transform places either in the world.
+struct Object {
+    std::string name;
+    MeshKind kind = MeshKind::sphere;
+    double radius = 1.0;   // sphere
+    double size = 10.0;    // plane edge length
+    int tessellation = 32; // sphere: segments around (rings = tessellation/2); plane: quads per edge
+    glm::dvec3 translation{0.0};
+    glm::dvec3 rotation_deg{0.0};  // XYZ Euler angles, applied X then Y then Z
+    glm::dvec3 scale{1.0};
+    Material material;
+};
+
+struct PointLight {
+    glm::dvec3 position{0.0};
+    glm::dvec3 color{1.0};  // L_i, colour already multiplied by intensity
+    std::optional<double> range;  // beyond it the light contributes nothing; none = infinite
+};
+
+struct DirectionalLight {
+    glm::dvec3 direction{0.0, -1.0, 0.0};  // direction the light travels (unit length)
+    glm::dvec3 color{1.0};
+};
+
+// Generates `count` point lights uniformly in the box [bounds_min, bounds_max], colours uniform in
+// [color_min, color_max] (per channel), intensities uniform in [intensity_min, intensity_max].
+struct LightGenerator {
+    int count = 0;
+    std::uint64_t seed = 1;
+    glm::dvec3 bounds_min{-5.0, 0.5, -5.0};
+    glm::dvec3 bounds_max{5.0, 3.0, 5.0};
+    glm::dvec3 color_min{0.2};
+    glm::dvec3 color_max{1.0};
+    double intensity_min = 1.0;
+    double intensity_max = 1.0;
+};
+
+struct Camera {
+    glm::dvec3 position{0.0, 3.0, 8.0};
+    glm::dvec3 target{0.0};
+    glm::dvec3 up{0.0, 1.0, 0.0};
+    double fov_y_deg = 45.0;
+    double near_plane = 0.1;
+    double far_plane = 100.0;
+};
+
+struct Scene {
+    std::string source;  // file the scene came from ("<default>" for the embedded one)
+    int width = 640, height = 360;
+    glm::dvec3 background{0.0};
+    Camera camera;
+    Shading shading;
+    Attenuation attenuation;
+    Fog fog;
+    std::vector<Object> objects;
+    std::vector<PointLight> point_lights;            // explicit lights from the file
+    std::vector<DirectionalLight> directional_lights;
+    std::vector<LightGenerator> light_generators;    // expanded by scene::expand_lights
+};
+
+}  // namespace scene

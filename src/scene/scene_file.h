@@ -1,0 +1,24 @@
+// Scene files: JSON text -> scene::Scene, validated. The format is described in docs/scene-format.md.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "scene/scene.h"
+
+namespace scene {
+
+// Bad scene input. what() is one line: "FILE: FIELD: problem" (or "FILE: line L, column C: problem"
+// for JSON syntax errors), ready to print as it is.
+struct SceneError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+// Parses scene JSON text. `source` names the file in every error message and becomes Scene::source.
+Scene parse_scene_json(std::string_view text, const std::string& source);
+
+// Reads and parses a file; a missing/unreadable file is a SceneError too.
+Scene load_scene_file(const std::string& path);
+
+}  // namespace scene

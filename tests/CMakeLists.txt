@@ -1,0 +1,22 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(shadelab_tests ${TEST_SOURCES})
+target_link_libraries(shadelab_tests PRIVATE shadelab_core GTest::gtest_main PkgConfig::STB)
+target_compile_options(shadelab_tests PRIVATE ${SHADELAB_WARNINGS})
+target_compile_definitions(shadelab_tests PRIVATE SHADELAB_TEST_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/scenes")
+
+# Every GPU test runs on lavapipe with the validation layer (and synchronization validation,
+# enabled by the context) on; the tests fail on any validation error.
+set(LAVAPIPE_ENV
+    VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.x86_64.json
+    VK_INSTANCE_LAYERS=VK_LAYER_KHRONOS_validation)
+gtest_discover_tests(shadelab_tests PROPERTIES ENVIRONMENT "${LAVAPIPE_ENV}" DISCOVERY_TIMEOUT 60)
+
+# The command line, as a user runs it: bad input fails with one line and leaves no output folder.
+add_test(NAME cli_bad_input
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:shadelab> ${CMAKE_CURRENT_SOURCE_DIR}/scenes)
+add_test(NAME cli_render_default
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_render.sh $<TARGET_FILE:shadelab>)
+set_tests_properties(cli_bad_input cli_render_default PROPERTIES ENVIRONMENT "${LAVAPIPE_ENV}")
