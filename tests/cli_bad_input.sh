@@ -1,0 +1,140 @@
+#!/usr/bin/env bash
+# Bad input to `shadelab render` (design.md, "Conventions"): each case must exit non-zero without
+# a crash, print exactly one line on stderr naming the file and the field (or the flag), and leave
+# no output folder behind, complete or .partial.
+#
+# usage: cli_bad_input.sh SHADELAB SCENES_DIR
+set -u
+
+if [ $# -ne 2 ]; then
+    echo "usage: $0 SHADELAB SCENES_DIR" >&2
+    exit 2
+fi
+shadelab=$1
+scenes=$2
+
+work=$(mktemp -d "${TMPDIR:-/tmp}/shadelab_cli_bad_input.XXXXXX") || exit 2
+trap 'rm -rf "$work"' EXIT
+
+passed=0
+failed=0
+case_no=0
+
+# expect_failure NAME OUT NEEDLE... -- COMMAND...
+# Runs COMMAND and checks the failure contract: exit status in 1..127, stderr exactly one line,
+# that line contains every NEEDLE, and OUT.partial does not exist afterwards, nor OUT unless it
+# existed before the run.
+expect_failure() {
+    local name=$1 out=$2
+    shift 2
+    local needles=()
+    while [ $# -gt 0 ] && [ "$1" != "--" ]; do
+        needles+=("$1")
+        shift
+    done
+    shift # the "--"
+
+    local out_existed=0
+    [ -e "$out" ] && out_existed=1
+
+    local err="$work/stderr.txt"
+    timeout -k 10 120 "$@" >/dev/null 2>"$err" </dev/null
+    local rc=$?
+
+    local lines=()
+    mapfile -t lines <"$err"
+    local reasons=()
+    if [ $rc -eq 0 ]; then
+        reasons+=("exit status 0, expected non-zero")
+    elif [ $rc -eq 124 ]; then
+        reasons+=("timed out")
+    elif [ $rc -ge 128 ]; then
+        reasons+=("crashed (exit status $rc)")
+    fi
+    if [ ${#lines[@]} -ne 1 ] || [ -z "${lines[0]}" ]; then
+        reasons+=("stderr has ${#lines[@]} lines, expected exactly one: $(paste -sd'|' "$err")")
+    else
+        local needle
+        for needle in "${needles[@]}"; do
+            [[ "${lines[0]}" == *"$needle"* ]] || reasons+=("stderr does not name '$needle': ${lines[0]}")
+        done
+    fi
+    [ -e "$out.partial" ] && reasons+=("$out.partial was left behind")
+    [ $out_existed -eq 0 ] && [ -e "$out" ] && reasons+=("$out was created")
+
+    if [ ${#reasons[@]} -eq 0 ]; then
+        echo "ok - $name"
+        passed=$((passed + 1))
+    else
+        local joined
+        joined=$(printf '%s; ' "${reasons[@]}")
+        echo "not ok - $name: ${joined%; }"
+        failed=$((failed + 1))
+    fi
+}
+
+# bad NAME NEEDLE... -- RENDER_ARGS...
+# `shadelab render RENDER_ARGS --out $work/outN`, a fresh N per case, checked by expect_failure.
+bad() {
+    local name=$1
+    shift
+    local needles=()
+    while [ $# -gt 0 ] && [ "$1" != "--" ]; do
+        needles+=("$1")
+        shift
+    done
+    shift
+    case_no=$((case_no + 1))
+    local out="$work/out$case_no"
+    expect_failure "$name" "$out" "${needles[@]}" -- "$shadelab" render "$@" --out "$out"
+}
+
+# Scene files: the line names the file and the field.
+bad "missing scene file" bad_does_not_exist.json -- --scene "$scenes/bad_does_not_exist.json"
+mkdir "$work/bad_dir_scene.json"
+bad "unreadable scene (a directory)" bad_dir_scene.json -- --scene "$work/bad_dir_scene.json"
+bad "malformed JSON" bad_malformed.json "line 2" -- --scene "$scenes/bad_malformed.json"
+bad "unknown top-level key" bad_unknown_key.json shinyness -- --scene "$scenes/bad_unknown_key.json"
+bad "unknown nested key" bad_unknown_nested_key.json "objects[0].material.shinyness" -- \
+    --scene "$scenes/bad_unknown_nested_key.json"
+bad "wrong type (string for image.width)" bad_wrong_type.json image.width -- \
+    --scene "$scenes/bad_wrong_type.json"
+bad "negative shininess" bad_negative_shininess.json "objects[1].material.shininess" -- \
+    --scene "$scenes/bad_negative_shininess.json"
+bad "fog end < start" bad_fog_end_before_start.json fog.end -- \
+    --scene "$scenes/bad_fog_end_before_start.json"
+bad "zero-size image (image.width 0)" bad_zero_width.json image.width -- \
+    --scene "$scenes/bad_zero_width.json"
+bad "number 1e999 (inf)" bad_inf_number.json "lights[0].intensity" -- --scene "$scenes/bad_inf_number.json"
+
+# Flags: the line names the flag.
+bad "--size 0x10" --size -- --size 0x10
+bad "--frames 0" --frames -- --frames 0
+bad "--frames abc" --frames -- --frames abc
+bad "--method bogus" --method -- --method bogus
+bad "unknown flag --bogus" --bogus -- --bogus
+bad "--lights -1" --lights -- --lights -1
+
+# The machine: no driver at all, or no device of that name.
+case_no=$((case_no + 1))
+expect_failure "no Vulkan device" "$work/out$case_no" Vulkan -- \
+    env -u VK_INSTANCE_LAYERS VK_DRIVER_FILES=/nonexistent/icd.json \
+    "$shadelab" render --size 16x16 --out "$work/out$case_no"
+bad "--device no-such-gpu" no-such-gpu -- --size 16x16 --device no-such-gpu
+
+# An --out folder holding a file shadelab did not write is refused, and the file kept.
+keep="$work/keep_out"
+mkdir "$keep"
+echo "not shadelab's" >"$keep/keep.txt"
+expect_failure "--out is a non-empty folder shadelab did not write" "$keep" "$keep" keep.txt -- \
+    "$shadelab" render --size 16x16 --out "$keep"
+if [ "$(cat "$keep/keep.txt" 2>/dev/null)" = "not shadelab's" ] && [ "$(ls -A "$keep")" = keep.txt ]; then
+    echo "ok - --out folder still holds only keep.txt, intact"
+    passed=$((passed + 1))
+else
+    echo "not ok - --out folder still holds only keep.txt, intact: it holds: $(ls -A "$keep" 2>&1 | paste -sd' ')"
+    failed=$((failed + 1))
+fi
+
+echo "$passed passed, $failed failed"
+[ $failed -eq 0 ]

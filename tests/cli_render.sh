@@ -1,0 +1,135 @@
+#!/usr/bin/env bash
+# `shadelab render` on the embedded default scene, small and fast, against the output contract
+# (design.md, "Output contract of `shadelab render`"): the five files, timings.json and scene.json
+# keys, replacing an earlier --out, and the reference method.
+#
+# usage: cli_render.sh SHADELAB
+set -u
+
+if [ $# -ne 1 ]; then
+    echo "usage: $0 SHADELAB" >&2
+    exit 2
+fi
+shadelab=$1
+
+work=$(mktemp -d "${TMPDIR:-/tmp}/shadelab_cli_render.XXXXXX") || exit 2
+trap 'rm -rf "$work"' EXIT
+out="$work/out"
+log="$work/log.txt"
+all_files="color.exr aov.exr color.png scene.json timings.json"
+
+passed=0
+failed=0
+
+# check NAME COMMAND...: ok when COMMAND succeeds; otherwise the reason is its last output line.
+check() {
+    local name=$1
+    shift
+    local output
+    if output=$("$@" 2>&1); then
+        echo "ok - $name"
+        passed=$((passed + 1))
+    else
+        echo "not ok - $name: $(printf '%s\n' "$output" | tail -n 1)"
+        failed=$((failed + 1))
+    fi
+}
+
+# render ARGS...: shadelab render ARGS, output in $log; fails with the log's last line.
+render() {
+    timeout -k 10 300 "$shadelab" render "$@" >"$log" 2>&1 </dev/null
+    local rc=$?
+    [ $rc -eq 0 ] && return 0
+    echo "exit status $rc: $(tail -n 1 "$log")"
+    return 1
+}
+
+# json FILE EXPR: succeeds when the Python expression EXPR is true, with d the parsed FILE;
+# num(x) is "x is a number (not a bool)".
+json() {
+    python3 - "$1" "$2" <<'EOF'
+import json, sys
+path, expr = sys.argv[1], sys.argv[2]
+def num(x):
+    return isinstance(x, (int, float)) and not isinstance(x, bool)
+def vec3(x):
+    return isinstance(x, list) and len(x) == 3 and all(num(c) for c in x)
+try:
+    with open(path) as f:
+        d = json.load(f)
+    ok = eval(f"({expr})")
+except Exception as e:
+    sys.exit(f"{path}: {type(e).__name__}: {e}")
+if not ok:
+    sys.exit(f"{path}: false: {expr}")
+EOF
+}
+
+# files_written DIR FILE...: each FILE is in DIR and non-empty, and no DIR.partial is left.
+files_written() {
+    local dir=$1 f missing=()
+    shift
+    for f in "$@"; do
+        [ -s "$dir/$f" ] || missing+=("$f")
+    done
+    if [ ${#missing[@]} -ne 0 ]; then
+        echo "missing or empty in $dir: ${missing[*]}"
+        return 1
+    fi
+    if [ -e "$dir.partial" ]; then
+        echo "$dir.partial was left behind"
+        return 1
+    fi
+}
+
+check "render default scene (--size 160x90 --validate --frames 2)" \
+    render --size 160x90 --validate --frames 2 --out "$out"
+check "five output files, non-empty, no .partial left" files_written "$out" $all_files
+
+t="$out/timings.json"
+check "timings.json parses" json "$t" 'isinstance(d, dict)'
+check "timings: device and driver" json "$t" \
+    'all(isinstance(d[k], str) and d[k] for k in ("device", "driver"))'
+check "timings: method is deferred" json "$t" 'd["method"] == "deferred"'
+check "timings: width 160, height 90" json "$t" 'd["width"] == 160 and d["height"] == 90'
+check "timings: lights > 0" json "$t" 'num(d["lights"]) and d["lights"] > 0'
+check "timings: passes_ms.gbuffer and .lighting > 0" json "$t" \
+    'all(num(d["passes_ms"][p]) and d["passes_ms"][p] > 0 for p in ("gbuffer", "lighting"))'
+check "timings: total_ms > 0" json "$t" 'num(d["total_ms"]) and d["total_ms"] > 0'
+check "timings: validation.errors == 0" json "$t" 'd["validation"]["errors"] == 0'
+
+s="$out/scene.json"
+check "scene.json parses" json "$s" 'isinstance(d, dict)'
+check "scene: camera.position" json "$s" 'vec3(d["camera"]["position"])'
+check "scene: shading.specular" json "$s" 'd["shading"]["specular"] in ("phong", "blinn-phong")'
+check "scene: attenuation.model" json "$s" \
+    'd["attenuation"]["model"] in ("none", "inverse-square", "polynomial")'
+check "scene: fog.enabled" json "$s" 'isinstance(d["fog"]["enabled"], bool)'
+check "scene: background" json "$s" 'vec3(d["background"])'
+check "scene: lights, each with type and color" json "$s" \
+    'isinstance(d["lights"], list) and len(d["lights"]) > 0 and
+     all(l["type"] in ("point", "directional") and vec3(l["color"]) for l in d["lights"])'
+check "scene: point lights with position and range (number or null)" json "$s" \
+    'all(vec3(l["position"]) and (l["range"] is None or num(l["range"]))
+         for l in d["lights"] if l["type"] == "point")'
+check "scene: directional lights with direction" json "$s" \
+    'all(vec3(l["direction"]) for l in d["lights"] if l["type"] == "directional")'
+
+# Rendering again into the same --out replaces it: a different size shows the new files are there.
+check "re-render into the same --out (--size 80x45)" render --size 80x45 --out "$out"
+check "re-render: five files, no .partial left" files_written "$out" $all_files
+check "re-render: timings.json is the new one (width 80)" json "$out/timings.json" \
+    'd["width"] == 80 and d["height"] == 45'
+check "re-render: nothing left beside --out" \
+    bash -c '[ "$(ls -A "$1" | grep -vx -e out -e log.txt)" = "" ] || { ls -A "$1"; exit 1; }' _ "$work"
+
+ref="$work/ref"
+check "render --method reference" render --size 160x90 --validate --method reference --out "$ref"
+# aov.exr is promised for deferred methods only, so it is not asked of the reference here.
+check "reference: color, scene and timings files, no .partial left" \
+    files_written "$ref" color.exr color.png scene.json timings.json
+check "reference: timings method is reference" json "$ref/timings.json" 'd["method"] == "reference"'
+check "reference: validation.errors == 0" json "$ref/timings.json" 'd["validation"]["errors"] == 0'
+
+echo "$passed passed, $failed failed"
+[ $failed -eq 0 ]

@@ -1,0 +1,66 @@
+#include "gpu_test_support.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "scene/lights.h"
+
+namespace test_support {
+
+Gpu& gpu() {
+    static Gpu instance = [] {
+        Gpu g;
+        g.ctx = gpu::create_context({"", true});
+        g.renderer = std::make_unique<render::Renderer>(*g.ctx);
+        return g;
+    }();
+    return instance;
+}
+
+Comparison compare_with_model(const render::Frame& frame, const scene::Scene& input) {
+    scene::Scene s = input;
+    scene::expand_light_generators(s);
+    const std::vector<glm::dvec4> reference = render::shade_reference(frame.gbuffer, s);
+    Comparison c;
+    for (size_t i = 0; i < reference.size(); ++i) {
+        c.covered_pixels += reference[i].a > 0 ? 1 : 0;
+        if (frame.color[4 * i + 3] != float(reference[i].a)) ++c.coverage_mismatches;
+        for (int ch = 0; ch < 3; ++ch) {
+            const double gpu_value = frame.color[4 * i + ch];
+            if (!std::isfinite(gpu_value)) {
+                ++c.non_finite;
+                continue;
+            }
+            c.peak = std::max(c.peak, reference[i][ch]);
+            c.max_abs_error = std::max(c.max_abs_error, std::abs(gpu_value - reference[i][ch]));
+        }
+    }
+    c.max_relative_error = c.peak > 0 ? c.max_abs_error / c.peak : c.max_abs_error;
+    return c;
+}
+
+scene::Scene small_scene(int width, int height) {
+    scene::Scene s;
+    s.source = "<test>";
+    s.width = width;
+    s.height = height;
+    s.camera.position = {0.0, 3.0, 5.0};
+    s.camera.target = {0.0, 0.5, 0.0};
+    s.shading.ambient = {0.1, 0.1, 0.1};
+    scene::Object plane;
+    plane.kind = scene::MeshKind::plane;
+    plane.size = 8.0;
+    plane.tessellation = 4;
+    plane.material = {{0.6, 0.6, 0.6}, {0.5, 0.5, 0.5}, 8.0};
+    scene::Object sphere;
+    sphere.kind = scene::MeshKind::sphere;
+    sphere.radius = 1.0;
+    sphere.tessellation = 24;
+    sphere.translation = {0.0, 1.0, 0.0};
+    sphere.material = {{0.8, 0.3, 0.2}, {1.0, 1.0, 1.0}, 64.0};
+    s.objects = {plane, sphere};
+    s.point_lights.push_back({{2.0, 3.0, 2.0}, {4.0, 4.0, 4.0}, std::nullopt});
+    return s;
+}
+
+}  // namespace test_support

@@ -1,0 +1,45 @@
+// Shared by the GPU tests: one validated lavapipe context per test process, and the per-pixel
+// comparison of a GPU frame with the CPU double-precision model on the same G-buffer.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "gpu/context.h"
+#include "render/renderer.h"
+#include "scene/scene.h"
+
+namespace test_support {
+
+// The validated context (VK_LAYER_KHRONOS_validation + synchronization validation) and a renderer.
+struct Gpu {
+    std::unique_ptr<gpu::Context> ctx;
+    std::unique_ptr<render::Renderer> renderer;
+};
+Gpu& gpu();
+
+// Base of every GPU test: fails the test on any Vulkan validation error seen in this process.
+class GpuTest : public ::testing::Test {
+protected:
+    void TearDown() override {
+        EXPECT_EQ(gpu().ctx->validation->errors, 0) << "Vulkan validation errors (counted over this process)";
+    }
+};
+
+// Error of a frame's RGB against the model, relative to the peak of the reference image.
+struct Comparison {
+    double max_abs_error = 0;       // max over pixels and channels, absolute
+    double peak = 0;                // max reference RGB value
+    int coverage_mismatches = 0;    // pixels whose A differs
+    double max_relative_error = 0;  // max_abs_error / peak
+    int non_finite = 0;             // NaN/Inf channels in the GPU image
+    int covered_pixels = 0;
+};
+Comparison compare_with_model(const render::Frame& frame, const scene::Scene& scene);
+
+// A small scene that exercises every term: a sphere on a plane, camera looking down at both.
+scene::Scene small_scene(int width = 96, int height = 64);
+
+}  // namespace test_support

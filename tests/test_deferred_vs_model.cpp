@@ -1,0 +1,171 @@
+// The deferred path (G-buffer + compute lighting) against the CPU double model, per pixel, on the
+// same G-buffer: this isolates the float precision of the lighting pass.
+//
+// Tolerance, relative to the image peak: 2^-16 + m_max * 2^-22.
+// The directions l, r, v and h carry float rounding of about 1e-7 absolute, and s^m turns an
+// absolute error e in s into a relative error of about m * e in the highlight (on lavapipe pow is
+// exp2(m log2 s), whose log2 adds to e). So the bound must grow with the largest shininess m_max;
+// the 2^-16 floor covers the sums over lights and the attenuation. Measured on lavapipe:
+// 1.6e-5 at m = 64 (bound 3.1e-5) and 3.5e-4 at m = 2000 (bound 4.9e-4); scenes with m <= 64
+// stay 3x inside design.md's 1e-4.
+#include <algorithm>
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "gpu_test_support.h"
+
+namespace {
+
+class DeferredVsModel : public test_support::GpuTest {};
+
+double tolerance(const scene::Scene& scene) {
+    double m_max = 0.0;
+    for (const scene::Object& o : scene.objects) m_max = std::max(m_max, o.material.shininess);
+    return std::ldexp(1.0, -16) + m_max * std::ldexp(1.0, -22);
+}
+
+using test_support::compare_with_model;
+using test_support::gpu;
+using test_support::small_scene;
+
+void expect_matches_model(const scene::Scene& scene) {
+    auto& g = gpu();
+    const render::Frame frame = g.renderer->render(scene, render::Method::deferred);
+    const test_support::Comparison c = compare_with_model(frame, scene);
+    ::testing::Test::RecordProperty("max_relative_error", std::to_string(c.max_relative_error));
+    std::printf("max abs error %.3g, peak %.4g, relative %.3g, covered %d px\n", c.max_abs_error, c.peak,
+                c.max_relative_error, c.covered_pixels);
+    EXPECT_EQ(c.non_finite, 0);
+    EXPECT_EQ(c.coverage_mismatches, 0);
+    EXPECT_GT(c.covered_pixels, 0);
+    EXPECT_GT(c.peak, 0.0);
+    EXPECT_LE(c.max_relative_error, tolerance(scene));
+}
+
+scene::LightGenerator generator(int count) {
+    scene::LightGenerator g;
+    g.count = count;
+    g.seed = 42;
+    g.bounds_min = {-4.0, 0.2, -4.0};
+    g.bounds_max = {4.0, 3.0, 4.0};
+    g.intensity_min = 0.2;
+    g.intensity_max = 1.0;
+    return g;
+}
+
+TEST_F(DeferredVsModel, InverseSquarePhong) { expect_matches_model(small_scene()); }
+
+TEST_F(DeferredVsModel, NoAttenuationBlinnPhong) {
+    scene::Scene s = small_scene();
+    s.attenuation.model = scene::AttenuationModel::none;
+    s.shading.specular = scene::SpecularModel::blinn_phong;
+    s.point_lights[0].color = {0.3, 0.3, 0.3};
+    expect_matches_model(s);
+}
+
+TEST_F(DeferredVsModel, PolynomialAttenuation) {
+    scene::Scene s = small_scene();
+    s.attenuation = {scene::AttenuationModel::polynomial, 1.0, 0.35, 0.44};
+    expect_matches_model(s);
+}
+
+TEST_F(DeferredVsModel, FogOnAndBackgroundIsFogColour) {
+    scene::Scene s = small_scene();
+    s.fog = {true, 4.0, 9.0, {0.3, 0.35, 0.4}};
+    expect_matches_model(s);
+    s.fog.end = s.fog.start;  // the hard step
+    expect_matches_model(s);
+}
+
+TEST_F(DeferredVsModel, DirectionalAndPointLights) {
+    scene::Scene s = small_scene();
+    s.directional_lights.push_back({glm::normalize(glm::dvec3(-0.3, -1.0, -0.5)), {0.8, 0.7, 0.6}});
+    s.directional_lights.push_back({{0.0, 1.0, 0.0}, {5.0, 5.0, 5.0}});  // from below: lights nothing seen
+    expect_matches_model(s);
+}
+
+TEST_F(DeferredVsModel, SixteenLights) {
+    scene::Scene s = small_scene();
+    s.light_generators = {generator(16)};
+    expect_matches_model(s);
+}
+
+TEST_F(DeferredVsModel, ThousandLightsBothSpecularForms) {
+    scene::Scene s = small_scene(64, 48);
+    s.light_generators = {generator(1000)};
+    expect_matches_model(s);
+    s.shading.specular = scene::SpecularModel::blinn_phong;
+    expect_matches_model(s);
+}
+
+TEST_F(DeferredVsModel, ShininessZeroAndVeryHigh) {
+    scene::Scene s = small_scene();
+    s.objects[1].material.shininess = 0.0;
+    expect_matches_model(s);
+    s.objects[1].material.shininess = 2000.0;
+    expect_matches_model(s);
+}
+
+TEST_F(DeferredVsModel, LightsWithRange) {
+    scene::Scene s = small_scene();
+    s.light_generators = {generator(64)};
+    for (auto& l : s.point_lights) l.range = 2.0;
+    s.point_lights.push_back({{-1.0, 1.5, 1.0}, {2.0, 1.0, 0.5}, 1.5});
+    expect_matches_model(s);
+}
+
+TEST_F(DeferredVsModel, LightTouchingTheFloorStaysFinite) {
+    // r -> 0: the light sits 1e-6 above the floor, where 1/r^2 is capped at MIN_LIGHT_DISTANCE.
+    scene::Scene s = small_scene();
+    s.point_lights = {{{0.7, 1e-6, 1.6}, {1.0, 1.0, 1.0}, std::nullopt}};
+    expect_matches_model(s);
+}
+
+TEST_F(DeferredVsModel, EmptySceneIsAllBackground) {
+    scene::Scene s = small_scene(17, 9);
+    s.objects.clear();
+    s.background = {0.25, 0.5, 0.75};
+    auto& g = gpu();
+    const render::Frame frame = g.renderer->render(s, render::Method::deferred);
+    for (size_t i = 0; i < frame.color.size(); i += 4) {
+        ASSERT_EQ(frame.color[i], 0.25f);
+        ASSERT_EQ(frame.color[i + 1], 0.5f);
+        ASSERT_EQ(frame.color[i + 2], 0.75f);
+        ASSERT_EQ(frame.color[i + 3], 0.0f);
+    }
+}
+
+TEST_F(DeferredVsModel, OddSizesAndOnePixel) {
+    expect_matches_model(small_scene(37, 23));
+    scene::Scene one = small_scene(1, 1);
+    one.camera.target = {0.0, 1.0, 0.0};  // the single pixel sees the sphere
+    expect_matches_model(one);
+}
+
+TEST_F(DeferredVsModel, ReferenceMethodUsesTheSameGBuffer) {
+    const scene::Scene s = small_scene();
+    auto& g = gpu();
+    const render::Frame deferred = g.renderer->render(s, render::Method::deferred);
+    const render::Frame reference = g.renderer->render(s, render::Method::reference);
+    ASSERT_EQ(deferred.gbuffer.position.size(), reference.gbuffer.position.size());
+    EXPECT_EQ(deferred.gbuffer.position, reference.gbuffer.position);  // rasterisation is deterministic
+    const test_support::Comparison c = compare_with_model(reference, s);
+    EXPECT_LE(c.max_relative_error, 1e-7);  // only the float conversion of the output
+    ASSERT_EQ(reference.passes.back().name, "reference");
+}
+
+TEST_F(DeferredVsModel, TimingsArePositiveAndMedianOfFrames) {
+    auto& g = gpu();
+    const render::Frame f = g.renderer->render(small_scene(), render::Method::deferred, 3);
+    ASSERT_EQ(f.passes.size(), 2u);
+    for (const auto& p : f.passes) {
+        EXPECT_GT(p.median_ms, 0.0) << p.name;
+        EXPECT_LE(p.min_ms, p.median_ms);
+        EXPECT_LE(p.median_ms, p.max_ms);
+    }
+    EXPECT_GE(f.total.median_ms, f.passes[0].median_ms);
+    EXPECT_EQ(f.frames, 3);
+}
+
+}  // namespace
