@@ -102,10 +102,10 @@ std::unique_ptr<Context> create_context(const ContextOptions& options) {
     VkDebugUtilsMessengerCreateInfoEXT messenger_info{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
     messenger_info.messageSeverity =
         VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
-    // Performance hints are left out: the one the layer gives here (copy from GENERAL layout) is
-    // by design, since storage images live in GENERAL.
-    messenger_info.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT |
-                                 VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT;
+    // Validation messages only. Left out: performance hints (the one the layer gives here, a copy
+    // from GENERAL layout, is by design: storage images live in GENERAL) and the loader's general
+    // messages (a failure there also comes back as a VkResult, which names the call).
+    messenger_info.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT;
     messenger_info.pfnUserCallback = on_validation_message;
     messenger_info.pUserData = ctx->validation.get();
 
