@@ -1,10 +1,13 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
-// Lighting pass, all lights per pixel: reads the G-buffer, evaluates the model for every light.
+#extension GL_KHR_shader_subgroup_arithmetic : require
+// Lighting pass: reads the G-buffer and evaluates the model (phong.glsl) per pixel, over every
+// light (deferred-naive) or over the tile's list from the culling pass (deferred, SPEC_TILED).
 #include "shared.h"
 #include "phong.glsl"
 
-layout(local_size_x = LIGHTING_GROUP_SIZE, local_size_y = LIGHTING_GROUP_SIZE) in;
+layout(local_size_x = TILE_SIZE, local_size_y = TILE_SIZE) in;
+layout(constant_id = SPEC_TILED) const bool spec_tiled = false;
 
 layout(set = 0, binding = 0) uniform FrameBlock { FrameParams frame; };
 layout(set = 0, binding = 1, rgba32f) uniform readonly image2D g_position;
@@ -13,17 +16,15 @@ layout(set = 0, binding = 3, rgba8) uniform readonly image2D g_albedo;
 layout(set = 0, binding = 4, rgba8) uniform readonly image2D g_specular;
 layout(set = 0, binding = 5) uniform samplerBuffer lights;  // GpuLight, two texels each
 layout(set = 0, binding = 6, rgba32f) uniform writeonly image2D out_color;
+layout(set = 0, binding = 7, std430) readonly buffer TileCounts { uint tile_count[]; };
+layout(set = 0, binding = 8, std430) readonly buffer TileLights { uint tile_light[]; };
+layout(set = 0, binding = 9, std430) writeonly buffer Stats { TileStats tile_stats[]; };
 
-void main() {
-    ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
-    if (pixel.x >= int(frame.extent.x) || pixel.y >= int(frame.extent.y)) return;
+shared uint group_evaluated, group_reached;
 
+vec3 shade_pixel(ivec2 pixel, uint tile, inout uint evaluated, inout uint reached) {
     vec4 position = imageLoad(g_position, pixel);
-    if (position.w == 0.0) {
-        vec3 empty = frame.modes.z != 0u ? frame.fog_color.rgb : frame.background.rgb;
-        imageStore(out_color, pixel, vec4(empty, 0.0));
-        return;
-    }
+    if (position.w == 0.0) return frame.modes.z != 0u ? frame.fog_color.rgb : frame.background.rgb;
     vec4 normal_m = imageLoad(g_normal, pixel);
     Surface s;
     s.position = position.xyz;
@@ -35,7 +36,37 @@ void main() {
     float d;
     vec3 v = view_direction(s, frame, d);
     vec3 radiance = shade_ambient(s, frame);
-    for (uint i = 0u; i < frame.modes.w; ++i)
-        radiance += shade_light(s, v, texelFetch(lights, int(2u * i)), texelFetch(lights, int(2u * i + 1u)), frame);
-    imageStore(out_color, pixel, vec4(apply_fog(radiance, d, frame), 1.0));
+    uint listed = spec_tiled ? tile_count[tile] : 0u;
+    if (spec_tiled && listed <= TILE_LIGHT_CAPACITY) {
+        for (uint k = 0u; k < listed; ++k) {
+            uint i = tile_light[tile * TILE_LIGHT_CAPACITY + k];
+            radiance += shade_light(s, v, texelFetch(lights, int(2u * i)), texelFetch(lights, int(2u * i + 1u)), frame, reached);
+        }
+        evaluated += listed;
+    } else {  // all lights: the naive method, or a tile whose list overflowed (exact either way)
+        for (uint i = 0u; i < frame.modes.w; ++i)
+            radiance += shade_light(s, v, texelFetch(lights, int(2u * i)), texelFetch(lights, int(2u * i + 1u)), frame, reached);
+        evaluated += frame.modes.w;
+    }
+    return apply_fog(radiance, d, frame);
+}
+
+void main() {
+    uint t = gl_LocalInvocationIndex;
+    uint tile = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
+    if (t == 0u) { group_evaluated = 0u; group_reached = 0u; }
+    barrier();
+
+    uint evaluated = 0u, reached = 0u;
+    ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
+    if (pixel.x < int(frame.extent.x) && pixel.y < int(frame.extent.y)) {
+        bool covered = imageLoad(g_position, pixel).w != 0.0;
+        imageStore(out_color, pixel, vec4(shade_pixel(pixel, tile, evaluated, reached), covered ? 1.0 : 0.0));
+    }
+
+    // Counts per tile: summed in the subgroup, then once per subgroup in shared memory.
+    uint e = subgroupAdd(evaluated), r = subgroupAdd(reached);
+    if (subgroupElect()) { atomicAdd(group_evaluated, e); atomicAdd(group_reached, r); }
+    barrier();
+    if (t == 0u) tile_stats[tile].counts = uvec4(group_evaluated, group_reached, 0u, 0u);
 }

@@ -1,6 +1,21 @@
 // The lecture's Phong illumination model, once, for every shader that shades (design.md "The model").
 // Include after shared.h. Every edge case is guarded so that no NaN or Inf can leave a pass.
 
+// Specialisation (shared.h): the defaults are the unspecialised, decide-at-run-time pipeline.
+layout(constant_id = SPEC_SPECULAR_MODEL) const uint spec_specular_model = SPECULAR_RUNTIME;
+layout(constant_id = SPEC_ATTENUATION) const uint spec_attenuation = ATTENUATION_RUNTIME;
+layout(constant_id = SPEC_FOG) const bool spec_fog = true;
+layout(constant_id = SPEC_SPECULAR_TERM) const bool spec_specular_term = true;
+layout(constant_id = SPEC_AMBIENT) const bool spec_ambient = true;
+layout(constant_id = SPEC_DIRECTIONAL) const bool spec_directional = true;
+
+uint specular_model(FrameParams frame) {
+    return spec_specular_model == SPECULAR_RUNTIME ? frame.modes.x : spec_specular_model;
+}
+uint attenuation_model(FrameParams frame) {
+    return spec_attenuation == ATTENUATION_RUNTIME ? frame.modes.y : spec_attenuation;
+}
+
 struct Surface {
     vec3 position;
     vec3 normal;    // unit length, or zero where the G-buffer holds no usable normal
@@ -17,8 +32,9 @@ float phong_power(float x, float m) {
 
 float distance_attenuation(float r, FrameParams frame) {
     r = max(r, float(MIN_LIGHT_DISTANCE));
-    if (frame.modes.y == ATTENUATION_INVERSE_SQUARE) return 1.0 / (r * r);
-    if (frame.modes.y == ATTENUATION_POLYNOMIAL) {
+    uint model = attenuation_model(frame);
+    if (model == ATTENUATION_INVERSE_SQUARE) return 1.0 / (r * r);
+    if (model == ATTENUATION_POLYNOMIAL) {
         vec3 k = frame.attenuation.xyz;
         return 1.0 / (k.x + k.y * r + k.z * r * r);
     }
@@ -37,8 +53,10 @@ float range_window(float r, float range) {
 vec3 shade_direct(Surface s, vec3 v, vec3 l, vec3 radiance, FrameParams frame) {
     float n_dot_l = dot(s.normal, l);
     if (n_dot_l <= 0.0) return vec3(0.0);  // also the zero normal: no direct light
+    vec3 diffuse = frame.weights.y * s.albedo;
+    if (!spec_specular_term) return radiance * n_dot_l * diffuse;
     float cos_spec;
-    if (frame.modes.x == SPECULAR_PHONG) {
+    if (specular_model(frame) == SPECULAR_PHONG) {
         vec3 r = 2.0 * n_dot_l * s.normal - l;
         cos_spec = max(dot(r, v), 0.0);
     } else {
@@ -46,22 +64,29 @@ vec3 shade_direct(Surface s, vec3 v, vec3 l, vec3 radiance, FrameParams frame) {
         float h2 = dot(h, h);
         cos_spec = h2 > 0.0 ? max(dot(s.normal, h) * inversesqrt(h2), 0.0) : 0.0;
     }
-    vec3 brdf = frame.weights.y * s.albedo + frame.weights.z * s.specular * phong_power(cos_spec, s.shininess);
+    vec3 brdf = diffuse + frame.weights.z * s.specular * phong_power(cos_spec, s.shininess);
     return radiance * n_dot_l * brdf;
 }
 
-// One light of the texel-buffer layout (GpuLight).
-vec3 shade_light(Surface s, vec3 v, vec4 position_type, vec4 color_range, FrameParams frame) {
-    if (uint(position_type.w) == LIGHT_DIRECTIONAL) return shade_direct(s, v, position_type.xyz, color_range.rgb, frame);
+// One light of the texel-buffer layout (GpuLight). `reached` counts the lights whose range
+// covers the point (for the culling-efficiency statistics).
+vec3 shade_light(Surface s, vec3 v, vec4 position_type, vec4 color_range, FrameParams frame, inout uint reached) {
+    if (spec_directional && uint(position_type.w) == LIGHT_DIRECTIONAL) {
+        reached += 1u;
+        return shade_direct(s, v, position_type.xyz, color_range.rgb, frame);
+    }
     vec3 to_light = position_type.xyz - s.position;
     float r = length(to_light);
+    reached += (color_range.w <= 0.0 || r < color_range.w) ? 1u : 0u;
     // A light exactly on the point lights it head-on (l = n), at distance MIN_LIGHT_DISTANCE.
     vec3 l = r > 0.0 ? to_light / r : s.normal;
     float att = distance_attenuation(r, frame) * range_window(r, color_range.w);
     return shade_direct(s, v, l, att * color_range.rgb, frame);
 }
 
-vec3 shade_ambient(Surface s, FrameParams frame) { return frame.weights.x * s.albedo * frame.ambient.rgb; }
+vec3 shade_ambient(Surface s, FrameParams frame) {
+    return spec_ambient ? frame.weights.x * s.albedo * frame.ambient.rgb : vec3(0.0);
+}
 
 // Unit vector towards the camera; where the camera sits on the point, the normal stands in for it.
 vec3 view_direction(Surface s, FrameParams frame, out float d) {
@@ -72,7 +97,7 @@ vec3 view_direction(Surface s, FrameParams frame, out float d) {
 
 // Linear fog; d_end == d_start is a hard step (f = 1 before d_start, 0 from it on).
 vec3 apply_fog(vec3 radiance, float d, FrameParams frame) {
-    if (frame.modes.z == 0u) return radiance;
+    if (!spec_fog || frame.modes.z == 0u) return radiance;
     float d_start = frame.fog_range.x, d_end = frame.fog_range.y;
     float f = d_end == d_start ? (d < d_start ? 1.0 : 0.0) : clamp((d_end - d) / (d_end - d_start), 0.0, 1.0);
     return f * radiance + (1.0 - f) * frame.fog_color.rgb;
@@ -82,4 +107,13 @@ vec3 apply_fog(vec3 radiance, float d, FrameParams frame) {
 vec3 usable_normal(vec3 n) {
     float n2 = dot(n, n);
     return n2 > 0.0 ? n * inversesqrt(n2) : vec3(0.0);
+}
+
+// Does a light's sphere of influence touch the box [lo, hi]? Directional and unlimited lights
+// reach everything. Conservative by construction: it never rejects a light that reaches a point
+// in the box.
+bool light_reaches_box(vec4 position_type, vec4 color_range, vec3 lo, vec3 hi) {
+    if (uint(position_type.w) == LIGHT_DIRECTIONAL || color_range.w <= 0.0) return true;
+    vec3 outside = max(max(lo - position_type.xyz, position_type.xyz - hi), vec3(0.0));
+    return dot(outside, outside) < color_range.w * color_range.w;
 }

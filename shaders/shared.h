@@ -26,8 +26,28 @@ using mat4 = glm::mat4;
 // 1/r^2 stays finite (<= 1e8) when a light sits on a surface. The CPU model uses the same value.
 #define MIN_LIGHT_DISTANCE 1e-4
 
-// Workgroup edge of the all-lights lighting pass.
-#define LIGHTING_GROUP_SIZE 8
+// Screen tiles of the culling pass; the lighting pass uses the same workgroups, tiled or not.
+#define TILE_SIZE 16
+#define TILE_THREADS (TILE_SIZE * TILE_SIZE)
+// Light indices one tile's list holds. A tile reached by more lights is shaded by the exact
+// all-lights loop instead (and counted): no light is ever dropped.
+#define TILE_LIGHT_CAPACITY 1024
+// Lights the culling pass tests per round: one bit each in shared memory, 32 per thread.
+#define CULL_CHUNK (32 * TILE_THREADS)
+
+// Specialisation constants (ids): what a scene does not use is compiled out of the lighting pass.
+// Each *_RUNTIME value keeps the choice at run time, read from FrameParams (the unspecialised
+// pipeline, kept to measure what specialisation buys).
+#define SPEC_SPECULAR_MODEL 0   // SPECULAR_PHONG | SPECULAR_BLINN_PHONG | SPECULAR_RUNTIME
+#define SPEC_ATTENUATION 1      // ATTENUATION_* | ATTENUATION_RUNTIME
+#define SPEC_FOG 2              // 0 = compiled out, 1 = at run time
+#define SPEC_SPECULAR_TERM 3    // 0 = gamma or every rho_s is zero: compiled out, 1 = evaluated
+#define SPEC_AMBIENT 4          // 0 = alpha or L_indirect is zero: compiled out, 1 = evaluated
+#define SPEC_DIRECTIONAL 5      // 0 = no parallel lights: the light-type test is compiled out
+#define SPEC_TILED 6            // 0 = every pixel loops over all lights, 1 = over its tile's list
+#define SPEC_COUNT 7
+#define SPECULAR_RUNTIME 2
+#define ATTENUATION_RUNTIME 3
 
 // Per-frame constants, one uniform buffer (std140: only vec4-sized members, no padding rules to trip on).
 struct FrameParams {
@@ -56,7 +76,14 @@ struct GpuMaterial {
     vec4 specular_shininess;  // rgb = rho_s, w = m
 };
 
+// Per-workgroup counters of the lighting pass: light–pixel evaluations and, of those, pairs
+// where the pixel lies within the light's range.
+struct TileStats {
+    uvec4 counts;  // x = evaluated, y = in range
+};
+
 #ifdef __cplusplus
+static_assert(sizeof(TileStats) == 16, "TileStats");
 static_assert(sizeof(FrameParams) == 64 + 8 * 16 + 16, "FrameParams layout must match std140");
 static_assert(sizeof(GpuLight) == 32, "GpuLight is two RGBA32F texels");
 static_assert(sizeof(GpuMaterial) == 32, "GpuMaterial push constant");

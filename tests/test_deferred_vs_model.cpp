@@ -29,18 +29,20 @@ using test_support::compare_with_model;
 using test_support::gpu;
 using test_support::small_scene;
 
+// Both GPU lighting methods, tiled and all-lights, against the model.
 void expect_matches_model(const scene::Scene& scene) {
-    auto& g = gpu();
-    const render::Frame frame = g.renderer->render(scene, render::Method::deferred);
-    const test_support::Comparison c = compare_with_model(frame, scene);
-    ::testing::Test::RecordProperty("max_relative_error", std::to_string(c.max_relative_error));
-    std::printf("max abs error %.3g, peak %.4g, relative %.3g, covered %d px\n", c.max_abs_error, c.peak,
-                c.max_relative_error, c.covered_pixels);
-    EXPECT_EQ(c.non_finite, 0);
-    EXPECT_EQ(c.coverage_mismatches, 0);
-    EXPECT_GT(c.covered_pixels, 0);
-    EXPECT_GT(c.peak, 0.0);
-    EXPECT_LE(c.max_relative_error, tolerance(scene));
+    for (render::Method method : {render::Method::deferred, render::Method::deferred_naive}) {
+        SCOPED_TRACE(render::method_name(method));
+        const render::Frame frame = gpu().renderer->render(scene, {method});
+        const test_support::Comparison c = compare_with_model(frame, scene);
+        std::printf("%s: max abs error %.3g, peak %.4g, relative %.3g, covered %d px\n",
+                    render::method_name(method).c_str(), c.max_abs_error, c.peak, c.max_relative_error, c.covered_pixels);
+        EXPECT_EQ(c.non_finite, 0);
+        EXPECT_EQ(c.coverage_mismatches, 0);
+        EXPECT_GT(c.covered_pixels, 0);
+        EXPECT_GT(c.peak, 0.0);
+        EXPECT_LE(c.max_relative_error, tolerance(scene));
+    }
 }
 
 scene::LightGenerator generator(int count) {
@@ -127,7 +129,7 @@ TEST_F(DeferredVsModel, EmptySceneIsAllBackground) {
     s.objects.clear();
     s.background = {0.25, 0.5, 0.75};
     auto& g = gpu();
-    const render::Frame frame = g.renderer->render(s, render::Method::deferred);
+    const render::Frame frame = g.renderer->render(s, {render::Method::deferred});
     for (size_t i = 0; i < frame.color.size(); i += 4) {
         ASSERT_EQ(frame.color[i], 0.25f);
         ASSERT_EQ(frame.color[i + 1], 0.5f);
@@ -146,8 +148,8 @@ TEST_F(DeferredVsModel, OddSizesAndOnePixel) {
 TEST_F(DeferredVsModel, ReferenceMethodUsesTheSameGBuffer) {
     const scene::Scene s = small_scene();
     auto& g = gpu();
-    const render::Frame deferred = g.renderer->render(s, render::Method::deferred);
-    const render::Frame reference = g.renderer->render(s, render::Method::reference);
+    const render::Frame deferred = g.renderer->render(s, {render::Method::deferred});
+    const render::Frame reference = g.renderer->render(s, {render::Method::reference});
     ASSERT_EQ(deferred.gbuffer.position.size(), reference.gbuffer.position.size());
     EXPECT_EQ(deferred.gbuffer.position, reference.gbuffer.position);  // rasterisation is deterministic
     const test_support::Comparison c = compare_with_model(reference, s);
@@ -157,8 +159,8 @@ TEST_F(DeferredVsModel, ReferenceMethodUsesTheSameGBuffer) {
 
 TEST_F(DeferredVsModel, TimingsArePositiveAndMedianOfFrames) {
     auto& g = gpu();
-    const render::Frame f = g.renderer->render(small_scene(), render::Method::deferred, 3);
-    ASSERT_EQ(f.passes.size(), 2u);
+    const render::Frame f = g.renderer->render(small_scene(), {render::Method::deferred, 3});
+    ASSERT_EQ(f.passes.size(), 3u);  // gbuffer, culling, lighting
     for (const auto& p : f.passes) {
         EXPECT_GT(p.median_ms, 0.0) << p.name;
         EXPECT_LE(p.min_ms, p.median_ms);

@@ -20,10 +20,14 @@ const char* const render_help =
     "usage: shadelab render [flags]\n"
     "\n"
     "  --scene FILE     scene JSON (docs/scene-format.md); default: the embedded default scene\n"
-    "  --method M       deferred (G-buffer + compute lighting) | reference (CPU double model\n"
-    "                   on the same G-buffer); default: deferred\n"
+    "  --method M       deferred (G-buffer, tiled light culling, compute lighting) |\n"
+    "                   deferred-naive (every light at every pixel) | reference (the CPU\n"
+    "                   double-precision model on the same G-buffer); default: deferred\n"
     "  --size WxH       image size, overrides the scene's\n"
     "  --lights N       replace the scene's point lights by N generated over its bounds\n"
+    "  --cutoff E       accuracy target in radiance units: lights without a range stop where\n"
+    "                   att(r) max(L_i) <= E (overrides the scene's attenuation.cutoff)\n"
+    "  --no-specialise  keep every lighting feature decided at run time (for measuring)\n"
     "  --frames N       render N timed frames (after one warm-up frame when N > 1) and report\n"
     "                   median pass times; default 1\n"
     "  --exposure E     multiplier before tone mapping color.png; default 1\n"
@@ -72,7 +76,8 @@ int run_render(const std::vector<std::string>& args) {
         std::fputs(render_help, stdout);
         return 0;
     }
-    const Flags flags(args, {"scene", "method", "size", "lights", "frames", "exposure", "device", "out"}, {"validate"});
+    const Flags flags(args, {"scene", "method", "size", "lights", "cutoff", "frames", "exposure", "device", "out"},
+                      {"validate", "no-specialise"});
     const render::Method method = [&] {
         const std::string name = flags.text("method").value_or("deferred");
         auto m = render::parse_method(name);
@@ -83,11 +88,15 @@ int run_render(const std::vector<std::string>& args) {
     const double exposure = flags.number("exposure", 1e-6, 1e6).value_or(1.0);
     const auto size = flags.size("size", 16384);
     const auto light_count = flags.integer("lights", 0, 1000000);
+    const auto cutoff = flags.number("cutoff", 0.0, 1e30);
 
     scene::Scene scene = flags.has("scene") ? scene::load_scene_file(*flags.text("scene")) : scene::default_scene();
     if (size) std::tie(scene.width, scene.height) = *size;
     if (light_count) scene::replace_lights(scene, int(*light_count));
-    scene::expand_light_generators(scene);
+    if (cutoff) scene.attenuation.cutoff = *cutoff;
+    const int below_cutoff = scene::prepare_lights(scene);  // so that scene.json lists what is rendered
+    if (below_cutoff > 0)
+        std::fprintf(stderr, "shadelab render: %d lights never exceed the cutoff and are left out\n", below_cutoff);
 
     // Claim the output folder before the (possibly long) render, so a bad --out fails fast.
     io::OutputDir out(flags.text("out").value_or("out"), output_names);
@@ -99,7 +108,8 @@ int run_render(const std::vector<std::string>& args) {
                  render::method_name(method).c_str(), ctx->device_name().c_str());
 
     render::Renderer renderer(*ctx);
-    const render::Frame frame = renderer.render(scene, method, frames);
+    render::Frame frame = renderer.render(scene, {method, frames, !flags.has("no-specialise")});
+    frame.lights_below_cutoff = below_cutoff;
 
     const auto bad = std::count_if(frame.color.begin(), frame.color.end(), [](float v) { return !std::isfinite(v); });
     if (bad > 0) throw std::runtime_error(std::to_string(bad) + " NaN/Inf values in the rendered image; nothing written");

@@ -5,6 +5,7 @@
 #include "io/image_files.h"
 #include "render/gbuffer_pass.h"
 #include "scene/camera.h"
+#include "shared.h"
 
 namespace io {
 namespace {
@@ -48,7 +49,8 @@ nlohmann::json scene_report(const scene::Scene& s) {
     j["attenuation"] = {{"model", attenuation_name(s.attenuation.model)},
                         {"kc", s.attenuation.kc},
                         {"kl", s.attenuation.kl},
-                        {"kq", s.attenuation.kq}};
+                        {"kq", s.attenuation.kq},
+                        {"cutoff", s.attenuation.cutoff}};
     j["fog"] = {{"enabled", s.fog.enabled}, {"start", s.fog.start}, {"end", s.fog.end}, {"color", vec(s.fog.color)}};
     j["background"] = vec(s.background);
     nlohmann::json objects = nlohmann::json::array();
@@ -96,6 +98,21 @@ nlohmann::json timings_report(const render::Frame& frame, const RunInfo& run) {
                         {"total_ms", frame.total.median_ms},
                         {"passes", detail},
                         {"gbuffer_bytes_per_pixel", render::gbuffer_bytes_per_pixel}};
+    j["lights_below_cutoff"] = frame.lights_below_cutoff;
+    j["specialised"] = frame.specialised;
+    if (frame.method != render::Method::reference) {
+        const render::LightingStats& st = frame.stats;
+        j["light_pixel_evaluations"] = st.evaluated;
+        j["light_pixel_pairs_in_range"] = st.in_range;
+        j["culling_efficiency"] = st.evaluated ? double(st.in_range) / double(st.evaluated) : 1.0;
+        j["tiles"] = {{"size", TILE_SIZE},
+                      {"count", st.tiles},
+                      {"covered", st.covered_tiles},
+                      {"mean_lights", st.mean_lights_per_tile},
+                      {"max_lights", st.max_lights_per_tile},
+                      {"capacity", TILE_LIGHT_CAPACITY},
+                      {"overflow", st.overflow_tiles}};
+    }
     if (run.validated)
         j["validation"] = {{"errors", run.validation_errors}, {"warnings", run.validation_warnings}};
     return j;

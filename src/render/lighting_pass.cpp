@@ -6,7 +6,7 @@
 #include "gpu/commands.h"
 #include "gpu/context.h"
 #include "gpu/shader_library.h"
-#include "shared.h"
+#include "render/culling_pass.h"
 
 namespace render {
 
@@ -33,7 +33,33 @@ gpu::Image create_lighting_output(const gpu::Context& ctx, VkExtent2D extent) {
                              VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
 }
 
-LightingPass::LightingPass(const gpu::Context& ctx) : ctx_(ctx) {
+Specialisation lighting_specialisation(const scene::Scene& s, bool tiled, bool specialise) {
+    Specialisation spec{};
+    spec[SPEC_TILED] = tiled;
+    if (!specialise) {
+        spec[SPEC_SPECULAR_MODEL] = SPECULAR_RUNTIME;
+        spec[SPEC_ATTENUATION] = ATTENUATION_RUNTIME;
+        spec[SPEC_FOG] = spec[SPEC_SPECULAR_TERM] = spec[SPEC_AMBIENT] = spec[SPEC_DIRECTIONAL] = 1;
+        return spec;
+    }
+    spec[SPEC_SPECULAR_MODEL] = s.shading.specular == scene::SpecularModel::phong ? SPECULAR_PHONG : SPECULAR_BLINN_PHONG;
+    switch (s.attenuation.model) {
+        case scene::AttenuationModel::none: spec[SPEC_ATTENUATION] = ATTENUATION_NONE; break;
+        case scene::AttenuationModel::inverse_square: spec[SPEC_ATTENUATION] = ATTENUATION_INVERSE_SQUARE; break;
+        case scene::AttenuationModel::polynomial: spec[SPEC_ATTENUATION] = ATTENUATION_POLYNOMIAL; break;
+    }
+    spec[SPEC_FOG] = s.fog.enabled;
+    bool any_specular = false;
+    for (const scene::Object& o : s.objects) any_specular |= glm::any(glm::greaterThan(o.material.specular, glm::dvec3(0.0)));
+    spec[SPEC_SPECULAR_TERM] = s.shading.gamma > 0.0 && any_specular;
+    spec[SPEC_AMBIENT] = s.shading.alpha > 0.0 && glm::any(glm::greaterThan(s.shading.ambient, glm::dvec3(0.0)));
+    spec[SPEC_DIRECTIONAL] = !s.directional_lights.empty();
+    return spec;
+}
+
+const gpu::Pipeline& LightingPass::pipeline(const Specialisation& spec) {
+    auto it = pipelines_.find(spec);
+    if (it != pipelines_.end()) return it->second;
     gpu::PipelineInterface iface;
     const VkShaderStageFlags cs = VK_SHADER_STAGE_COMPUTE_BIT;
     iface.bindings = {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, cs, nullptr},
@@ -42,23 +68,35 @@ LightingPass::LightingPass(const gpu::Context& ctx) : ctx_(ctx) {
                       {3, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, cs, nullptr},
                       {4, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, cs, nullptr},
                       {5, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1, cs, nullptr},
-                      {6, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, cs, nullptr}};
-    pipeline_ = gpu::create_compute_pipeline(ctx, gpu::shaders::lighting_comp(), iface);
+                      {6, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, cs, nullptr},
+                      {7, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, nullptr},
+                      {8, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, nullptr},
+                      {9, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, nullptr}};
+    return pipelines_.emplace(spec, gpu::create_compute_pipeline(ctx_, gpu::shaders::lighting_comp(), iface, spec))
+        .first->second;
 }
 
-void LightingPass::record(VkCommandBuffer cmd, const GBuffer& g, const LightBuffer& lights,
-                          const gpu::Buffer& frame_params, const gpu::Image& output) {
+void LightingPass::record(VkCommandBuffer cmd, const Specialisation& spec, const GBuffer& g, const LightBuffer& lights,
+                          const gpu::Buffer& frame_params, const TileLists& lists, const gpu::Buffer& stats,
+                          const gpu::Image& output) {
     // The previous frame's readback copied `output`: wait for it before overwriting.
     gpu::transition_images(cmd, {{output.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
                                   VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_NONE,
                                   VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
                                   VK_IMAGE_LAYOUT_GENERAL}});
 
+    // The previous frame wrote the statistics too (and the host read them after its fence).
+    gpu::buffer_barrier(cmd, stats.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+
     VkDescriptorBufferInfo frame_info{frame_params.buffer, 0, VK_WHOLE_SIZE};
     const gpu::Image* inputs[] = {&g.position, &g.normal, &g.albedo, &g.specular};
     VkDescriptorImageInfo images[5];
     for (int i = 0; i < 4; ++i) images[i] = {VK_NULL_HANDLE, inputs[i]->view, VK_IMAGE_LAYOUT_GENERAL};
     images[4] = {VK_NULL_HANDLE, output.view, VK_IMAGE_LAYOUT_GENERAL};
+    VkDescriptorBufferInfo buffers[3] = {{lists.counts.buffer, 0, VK_WHOLE_SIZE},
+                                         {lists.indices.buffer, 0, VK_WHOLE_SIZE},
+                                         {stats.buffer, 0, VK_WHOLE_SIZE}};
 
     std::vector<VkWriteDescriptorSet> writes;
     const auto write = [&](uint32_t binding, VkDescriptorType type) -> VkWriteDescriptorSet& {
@@ -72,16 +110,19 @@ void LightingPass::record(VkCommandBuffer cmd, const GBuffer& g, const LightBuff
     for (uint32_t i = 0; i < 4; ++i) write(1 + i, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE).pImageInfo = &images[i];
     write(5, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER).pTexelBufferView = &lights.view.view;
     write(6, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE).pImageInfo = &images[4];
+    for (uint32_t i = 0; i < 3; ++i) write(7 + i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER).pBufferInfo = &buffers[i];
 
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_.pipeline);
-    gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_, writes);
-    const VkExtent2D e = output.extent;
-    vkCmdDispatch(cmd, (e.width + LIGHTING_GROUP_SIZE - 1) / LIGHTING_GROUP_SIZE,
-                  (e.height + LIGHTING_GROUP_SIZE - 1) / LIGHTING_GROUP_SIZE, 1);
+    const gpu::Pipeline& p = pipeline(spec);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
+    gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p, writes);
+    const VkExtent2D tiles = tile_grid(output.extent);
+    vkCmdDispatch(cmd, tiles.width, tiles.height, 1);
 
     gpu::transition_images(cmd, {{output.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                                   VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                                   VK_ACCESS_2_TRANSFER_READ_BIT, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_GENERAL}});
+    gpu::buffer_barrier(cmd, stats.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                        VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
 }
 
 }  // namespace render

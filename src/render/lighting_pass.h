@@ -1,5 +1,9 @@
-// Lighting pass (compute): reads the G-buffer and evaluates shaders/phong.glsl for every light.
+// Lighting pass (compute): reads the G-buffer and evaluates shaders/phong.glsl per pixel, over
+// every light (deferred-naive) or over its tile's list from the culling pass (deferred).
 #pragma once
+
+#include <array>
+#include <map>
 
 #include <vulkan/vulkan.h>
 
@@ -7,8 +11,11 @@
 #include "gpu/resources.h"
 #include "render/gbuffer_pass.h"
 #include "scene/scene.h"
+#include "shared.h"
 
 namespace render {
+
+struct TileLists;
 
 inline constexpr VkFormat lighting_output_format = VK_FORMAT_R32G32B32A32_SFLOAT;
 
@@ -23,17 +30,24 @@ LightBuffer upload_lights(const gpu::Context& ctx, const scene::Scene& scene);
 
 gpu::Image create_lighting_output(const gpu::Context& ctx, VkExtent2D extent);
 
+// Values of the specialisation constants (shared.h SPEC_*). `specialise` = false keeps every
+// feature decided at run time: the baseline against which specialisation is measured.
+using Specialisation = std::array<uint32_t, SPEC_COUNT>;
+Specialisation lighting_specialisation(const scene::Scene& scene, bool tiled, bool specialise);
+
 class LightingPass {
 public:
-    explicit LightingPass(const gpu::Context& ctx);
-    // Expects the G-buffer written and in GENERAL layout; leaves `output` in GENERAL, written,
-    // ready for a copy.
-    void record(VkCommandBuffer cmd, const GBuffer& gbuffer, const LightBuffer& lights, const gpu::Buffer& frame_params,
+    explicit LightingPass(const gpu::Context& ctx) : ctx_(ctx) {}
+    // Expects the G-buffer (and, tiled, the lists) written; leaves `output` in GENERAL, written,
+    // ready for a copy, and `stats` (TileStats per tile) written for the host.
+    void record(VkCommandBuffer cmd, const Specialisation& spec, const GBuffer& gbuffer, const LightBuffer& lights,
+                const gpu::Buffer& frame_params, const TileLists& lists, const gpu::Buffer& stats,
                 const gpu::Image& output);
 
 private:
+    const gpu::Pipeline& pipeline(const Specialisation& spec);
     const gpu::Context& ctx_;
-    gpu::Pipeline pipeline_;
+    std::map<Specialisation, gpu::Pipeline> pipelines_;  // one per feature set, built on first use
 };
 
 }  // namespace render

@@ -7,6 +7,7 @@
 
 #include "gpu/commands.h"
 #include "gpu/context.h"
+#include "render/culling_pass.h"
 #include "render/gbuffer_pass.h"
 #include "render/lighting_pass.h"
 #include "scene/camera.h"
@@ -72,41 +73,93 @@ std::vector<glm::vec4> decode_unorm8(const Readback& r) {
     return out;
 }
 
+// Tiles holding at least one surface pixel.
+std::vector<bool> covered_tiles(const GBufferContents& g, VkExtent2D tiles) {
+    std::vector<bool> covered(size_t(tiles.width) * tiles.height, false);
+    for (int y = 0; y < g.height; ++y)
+        for (int x = 0; x < g.width; ++x)
+            if (g.position[size_t(y) * g.width + x].w != 0.0f) covered[(y / TILE_SIZE) * tiles.width + x / TILE_SIZE] = true;
+    return covered;
+}
+
+LightingStats read_stats(const gpu::Buffer& stats, const std::vector<bool>& covered, const TileLists* lists) {
+    LightingStats out;
+    const size_t tile_count = covered.size();
+    out.tiles = int(tile_count);
+    const auto* per_tile = static_cast<const shared::TileStats*>(stats.mapped);
+    const auto* listed = lists ? static_cast<const uint32_t*>(lists->counts.mapped) : nullptr;
+    double listed_sum = 0;
+    for (size_t t = 0; t < tile_count; ++t) {
+        out.evaluated += per_tile[t].counts.x;
+        out.in_range += per_tile[t].counts.y;
+        if (!covered[t]) continue;
+        ++out.covered_tiles;
+        if (!listed) continue;
+        if (listed[t] > TILE_LIGHT_CAPACITY) {
+            ++out.overflow_tiles;
+        } else {
+            out.max_lights_per_tile = std::max(out.max_lights_per_tile, int(listed[t]));
+            listed_sum += listed[t];
+        }
+    }
+    const int counted = out.covered_tiles - out.overflow_tiles;
+    out.mean_lights_per_tile = counted > 0 ? listed_sum / counted : 0.0;
+    return out;
+}
+
 }  // namespace
 
 struct Renderer::Passes {
     GBufferPass gbuffer;
+    CullingPass culling;
     LightingPass lighting;
 };
 
 std::optional<Method> parse_method(std::string_view name) {
     if (name == "deferred") return Method::deferred;
+    if (name == "deferred-naive") return Method::deferred_naive;
     if (name == "reference") return Method::reference;
     return std::nullopt;
 }
 
-std::string method_name(Method method) { return method == Method::deferred ? "deferred" : "reference"; }
+std::string method_name(Method method) {
+    switch (method) {
+        case Method::deferred: return "deferred";
+        case Method::deferred_naive: return "deferred-naive";
+        case Method::reference: return "reference";
+    }
+    return "?";
+}
 
-std::string method_names() { return "deferred|reference"; }
+std::string method_names() { return "deferred|deferred-naive|reference"; }
 
 Renderer::Renderer(const gpu::Context& ctx)
-    : ctx_(ctx), passes_(std::make_unique<Passes>(Passes{GBufferPass(ctx), LightingPass(ctx)})) {}
+    : ctx_(ctx), passes_(std::make_unique<Passes>(Passes{GBufferPass(ctx), CullingPass(ctx), LightingPass(ctx)})) {}
 
 Renderer::~Renderer() = default;
 
-Frame Renderer::render(const scene::Scene& input, Method method, int frames) {
-    if (frames < 1) throw std::invalid_argument("frames must be >= 1");
+Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) {
+    if (options.frames < 1) throw std::invalid_argument("frames must be >= 1");
     scene::Scene s = input;
-    scene::expand_light_generators(s);
+    const int below_cutoff = scene::prepare_lights(s);
 
+    const Method method = options.method;
+    const bool gpu_lighting = method != Method::reference;
+    const bool tiled = method == Method::deferred;
     const VkExtent2D extent{uint32_t(s.width), uint32_t(s.height)};
     const GBuffer gbuffer = create_gbuffer(ctx_, extent);
     const gpu::Image output = create_lighting_output(ctx_, extent);
     const SceneGeometry geometry = upload_geometry(ctx_, s);
     const LightBuffer lights = upload_lights(ctx_, s);
+    const TileLists lists = create_tile_lists(ctx_, extent, tiled);
+    const VkExtent2D tiles = tile_grid(extent);
+    const size_t tile_count = size_t(tiles.width) * tiles.height;
+    const gpu::Buffer stats = gpu::create_host_buffer(ctx_, tile_count * sizeof(shared::TileStats),
+                                                      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
     gpu::Buffer frame_params = gpu::create_host_buffer(ctx_, sizeof(shared::FrameParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
     const shared::FrameParams params = make_frame_params(s, lights.count);
     std::memcpy(frame_params.mapped, &params, sizeof(params));
+    const Specialisation spec = lighting_specialisation(s, tiled, options.specialise);
 
     const size_t pixels = size_t(extent.width) * extent.height;
     const auto readback_of = [&](const gpu::Image& image, size_t texel_bytes) {
@@ -116,33 +169,41 @@ Frame Renderer::render(const scene::Scene& input, Method method, int frames) {
     Readback readbacks[] = {readback_of(gbuffer.position, 16), readback_of(gbuffer.normal, 16),
                             readback_of(gbuffer.albedo, 4), readback_of(gbuffer.specular, 4), readback_of(output, 16)};
 
-    const bool gpu_lighting = method == Method::deferred;
+    // The passes that run, in order; each gets a pair of timestamp slots.
+    std::vector<std::string> pass_names = {"gbuffer"};
+    if (tiled) pass_names.push_back("culling");
+    if (gpu_lighting) pass_names.push_back("lighting");
     gpu::CommandRunner runner(ctx_);
-    gpu::TimestampQueries timestamps(ctx_, 4);
-    std::vector<double> gbuffer_ms, lighting_ms, total_ms;
+    gpu::TimestampQueries timestamps(ctx_, uint32_t(2 * pass_names.size()));
+    std::vector<std::vector<double>> pass_ms(pass_names.size());
+    std::vector<double> total_ms;
     // Pipelines compile at their first use (lavapipe: at the first dispatch): a warm-up frame keeps
     // that out of the medians when more than one frame is asked for.
-    const int warmup = frames > 1 ? 1 : 0;
-    for (int f = 0; f < warmup + frames; ++f) {
+    const int warmup = options.frames > 1 ? 1 : 0;
+    for (int f = 0; f < warmup + options.frames; ++f) {
         VkCommandBuffer cmd = runner.begin();
         timestamps.reset(cmd);
-        timestamps.write(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, 0);
-        passes_->gbuffer.record(cmd, gbuffer, geometry, frame_params);
-        timestamps.write(cmd, VK_PIPELINE_STAGE_2_ALL_GRAPHICS_BIT, 1);
-        if (gpu_lighting) {
-            timestamps.write(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, 2);
-            passes_->lighting.record(cmd, gbuffer, lights, frame_params, output);
-            timestamps.write(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, 3);
-        }
-        const bool last = f == warmup + frames - 1;
-        if (last)
+        uint32_t slot = 0;
+        const auto timed = [&](VkPipelineStageFlags2 end_stage, auto&& record) {
+            timestamps.write(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, slot++);
+            record();
+            timestamps.write(cmd, end_stage, slot++);
+        };
+        timed(VK_PIPELINE_STAGE_2_ALL_GRAPHICS_BIT, [&] { passes_->gbuffer.record(cmd, gbuffer, geometry, frame_params); });
+        if (tiled)
+            timed(VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                  [&] { passes_->culling.record(cmd, gbuffer, lights, frame_params, lists); });
+        if (gpu_lighting)
+            timed(VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, [&] {
+                passes_->lighting.record(cmd, spec, gbuffer, lights, frame_params, lists, stats, output);
+            });
+        if (f == warmup + options.frames - 1)
             for (const Readback& r : readbacks)
                 if (gpu_lighting || r.image != &output) record_readback(cmd, r);
         runner.submit_and_wait();
         if (f < warmup) continue;
-        const std::vector<double> t = timestamps.read_ms(gpu_lighting ? 4 : 2);
-        gbuffer_ms.push_back(t[1] - t[0]);
-        if (gpu_lighting) lighting_ms.push_back(t[3] - t[2]);
+        const std::vector<double> t = timestamps.read_ms(slot);
+        for (size_t p = 0; p < pass_names.size(); ++p) pass_ms[p].push_back(t[2 * p + 1] - t[2 * p]);
         total_ms.push_back(t.back());
     }
 
@@ -151,25 +212,25 @@ Frame Renderer::render(const scene::Scene& input, Method method, int frames) {
     frame.width = s.width;
     frame.height = s.height;
     frame.light_count = int(lights.count);
-    frame.frames = frames;
+    frame.lights_below_cutoff = below_cutoff;
+    frame.frames = options.frames;
+    frame.specialised = options.specialise;
     frame.gbuffer = {s.width, s.height, decode_float4(readbacks[0]), decode_float4(readbacks[1]),
                      decode_unorm8(readbacks[2]), decode_unorm8(readbacks[3])};
-    frame.passes.push_back(summarise("gbuffer", gbuffer_ms));
+    for (size_t p = 0; p < pass_names.size(); ++p) frame.passes.push_back(summarise(pass_names[p], pass_ms[p]));
+    frame.total = summarise("total", total_ms);
+    frame.color.resize(pixels * 4);
     if (gpu_lighting) {
-        frame.passes.push_back(summarise("lighting", lighting_ms));
-        frame.color.resize(pixels * 4);
         std::memcpy(frame.color.data(), readbacks[4].buffer.mapped, pixels * 16);
-        frame.total = summarise("total", total_ms);
+        frame.stats = read_stats(stats, covered_tiles(frame.gbuffer, tiles), tiled ? &lists : nullptr);
     } else {
         // The CPU model runs once: its wall time is reported as the "reference" pass.
         const auto start = std::chrono::steady_clock::now();
         const std::vector<glm::dvec4> shaded = shade_reference(frame.gbuffer, s);
         const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-        frame.color.resize(pixels * 4);
         for (size_t i = 0; i < pixels; ++i)
             for (int c = 0; c < 4; ++c) frame.color[4 * i + c] = float(shaded[i][c]);
         frame.passes.push_back({"reference", ms, ms, ms});
-        frame.total = summarise("total", total_ms);
         frame.total.median_ms += ms;
         frame.total.min_ms += ms;
         frame.total.max_ms += ms;

@@ -1,6 +1,7 @@
 // Runs one shading method on one scene and hands back a Frame: images and per-pass timings.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -18,13 +19,14 @@ struct Context;
 namespace render {
 
 enum class Method {
-    deferred,   // G-buffer + compute lighting over all lights
-    reference,  // G-buffer on the GPU, lighting by the CPU double-precision model
+    deferred,        // G-buffer, tiled light culling, compute lighting over each tile's list
+    deferred_naive,  // G-buffer, compute lighting over every light at every pixel
+    reference,       // G-buffer on the GPU, lighting by the CPU double-precision model
 };
 
 std::optional<Method> parse_method(std::string_view name);
 std::string method_name(Method method);
-std::string method_names();  // "deferred|reference", for --help and errors
+std::string method_names();  // "deferred|deferred-naive|reference", for --help and errors
 
 // The G-buffer as the lighting pass read it, decoded to float (RGBA per pixel, row-major, top row first).
 struct GBufferContents {
@@ -40,11 +42,30 @@ struct PassTime {
     double median_ms = 0, min_ms = 0, max_ms = 0;
 };
 
+// What the lighting pass did, from its counters and the culling pass's lists.
+struct LightingStats {
+    std::uint64_t evaluated = 0;  // light–pixel evaluations
+    std::uint64_t in_range = 0;   // of those, pairs where the pixel lies within the light's range
+    int tiles = 0, covered_tiles = 0;  // covered: holding at least one surface pixel
+    double mean_lights_per_tile = 0;   // over covered tiles (tiled method)
+    int max_lights_per_tile = 0;       // over tiles whose list held them all
+    int overflow_tiles = 0;            // tiles reached by more lights than a list holds: shaded with all
+};
+
+struct RenderOptions {
+    Method method = Method::deferred;
+    int frames = 1;            // timed frames (a warm-up frame runs first when frames > 1)
+    bool specialise = true;    // compile unused features out of the lighting pass
+};
+
 struct Frame {
     Method method = Method::deferred;
     int width = 0, height = 0;
-    int light_count = 0;
+    int light_count = 0;           // lights uploaded (after the cutoff removed the negligible ones)
+    int lights_below_cutoff = 0;   // lights removed: below the cutoff everywhere
     int frames = 0;                // timed frames (a warm-up frame runs first when frames > 1)
+    bool specialised = true;
+    LightingStats stats;           // GPU lighting methods only
     std::vector<float> color;      // RGBA linear radiance after fog; A = coverage
     GBufferContents gbuffer;
     std::vector<PassTime> passes;  // in execution order
@@ -58,8 +79,9 @@ public:
     Renderer(const Renderer&) = delete;
     Renderer& operator=(const Renderer&) = delete;
 
-    // `scene` may still hold light generators: they are expanded into a copy.
-    Frame render(const scene::Scene& scene, Method method, int frames = 1);
+    // `scene` may still hold light generators and lights without ranges: a copy is prepared
+    // (scene::prepare_lights) before upload.
+    Frame render(const scene::Scene& scene, const RenderOptions& options);
 
 private:
     struct Passes;
@@ -68,7 +90,8 @@ private:
 };
 
 // The CPU model applied to every pixel of a G-buffer, in double precision: RGBA per pixel
-// (A = coverage). `scene` must have its generators expanded. Uses every hardware thread.
+// (A = coverage). Lights are taken as they are (generators must be expanded; ranges are honoured
+// where set). Uses every hardware thread.
 std::vector<glm::dvec4> shade_reference(const GBufferContents& gbuffer, const scene::Scene& scene);
 
 }  // namespace render

@@ -1,6 +1,7 @@
 #include "scene/lights.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 #include "scene/meshes.h"
@@ -42,6 +43,40 @@ void expand_light_generators(Scene& scene) {
         scene.point_lights.insert(scene.point_lights.end(), lights.begin(), lights.end());
     }
     scene.light_generators.clear();
+}
+
+std::optional<double> cutoff_range(const Attenuation& att, double max_color, double epsilon) {
+    if (epsilon <= 0.0) return std::nullopt;  // exact: no light is ever cut
+    if (max_color <= 0.0) return 0.0;
+    const double ratio = max_color / epsilon;  // the range solves 1/att(R) = ratio
+    switch (att.model) {
+        case AttenuationModel::none: return std::nullopt;
+        case AttenuationModel::inverse_square: return std::sqrt(ratio);
+        case AttenuationModel::polynomial: {
+            const double c = att.kc - ratio;  // kq R^2 + kl R + c = 0
+            if (c >= 0.0) return 0.0;         // att(0) * max_color <= epsilon already
+            if (att.kq > 0.0) return (-att.kl + std::sqrt(att.kl * att.kl - 4.0 * att.kq * c)) / (2.0 * att.kq);
+            if (att.kl > 0.0) return -c / att.kl;
+            return std::nullopt;  // constant attenuation above epsilon: reaches everywhere
+        }
+    }
+    return std::nullopt;
+}
+
+int assign_light_ranges(Scene& scene) {
+    const auto before = scene.point_lights.size();
+    for (PointLight& light : scene.point_lights) {
+        if (light.range) continue;
+        const double peak = std::max({light.color.r, light.color.g, light.color.b});
+        light.range = cutoff_range(scene.attenuation, peak, scene.attenuation.cutoff);
+    }
+    std::erase_if(scene.point_lights, [](const PointLight& l) { return l.range && *l.range <= 0.0; });
+    return int(before - scene.point_lights.size());
+}
+
+int prepare_lights(Scene& scene) {
+    expand_light_generators(scene);
+    return assign_light_ranges(scene);
 }
 
 void replace_lights(Scene& scene, int count) {

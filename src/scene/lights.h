@@ -1,6 +1,7 @@
 // Light generators: many point lights from a seed, identical on every machine.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "scene/scene.h"
@@ -13,6 +14,19 @@ std::vector<PointLight> generate_lights(const LightGenerator& generator);
 
 // Appends every generator's lights to scene.point_lights and clears the generators.
 void expand_light_generators(Scene& scene);
+
+// The range a point light of peak colour `max_color` gets from the accuracy target `epsilon`: the
+// smallest r with att(r) * max_color <= epsilon. None = unlimited (epsilon 0, attenuation none or
+// constant polynomial); 0 = the light never exceeds epsilon anywhere.
+std::optional<double> cutoff_range(const Attenuation& att, double max_color, double epsilon);
+
+// Gives every point light without a range its cutoff_range (scene.attenuation.cutoff) and removes
+// the lights whose range is 0. Returns how many were removed.
+int assign_light_ranges(Scene& scene);
+
+// What the renderer needs before upload: generators expanded, ranges assigned.
+// Returns the number of lights removed as below the cutoff everywhere.
+int prepare_lights(Scene& scene);
 
 // Replaces the scene's point lights and generators by one generator of `count` lights over the
 // bounds of its objects (the --lights flag). Directional lights stay.

@@ -26,6 +26,10 @@ struct Shading {
 struct Attenuation {
     AttenuationModel model = AttenuationModel::inverse_square;
     double kc = 1.0, kl = 0.0, kq = 1.0;  // used by the polynomial model only
+    // Accuracy target epsilon in radiance units: a point light without an explicit range gets the
+    // smallest range beyond which att(r) * max(L_i) <= cutoff (scene::assign_light_ranges).
+    // 0 = exact: every light reaches everywhere.
+    double cutoff = 0.0;
 };
 
 struct Fog {

@@ -413,7 +413,7 @@ Shading read_shading(const Field& field) {
 }
 
 Attenuation read_attenuation(const Field& field) {
-    const Members o(field, {"model", "kc", "kl", "kq"});
+    const Members o(field, {"model", "kc", "kl", "kq", "cutoff"});
     Attenuation a;
     if (auto f = o.find("model"))
         a.model = f->choice<AttenuationModel>({{"none", AttenuationModel::none},
@@ -422,6 +422,7 @@ Attenuation read_attenuation(const Field& field) {
     if (auto f = o.find("kc")) a.kc = f->number(at_least(0.0));
     if (auto f = o.find("kl")) a.kl = f->number(at_least(0.0));
     if (auto f = o.find("kq")) a.kq = f->number(at_least(0.0));
+    if (auto f = o.find("cutoff")) a.cutoff = f->number(at_least(0.0));
     // kc > 0 keeps 1/(kc + kl r + kq r^2) finite at r = 0 (and implies kc + kl + kq > 0).
     if (a.model == AttenuationModel::polynomial && !(a.kc > 0.0))
         field.fail_at("kc", "must be > 0 for the polynomial model, so attenuation stays finite at r = 0 (got " +
