@@ -1,13 +1,14 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_arithmetic : require
+#extension GL_KHR_shader_subgroup_basic : require
 // Culling pass: per 16x16 tile, the world-space box of the surface points it covers, and the
 // list of lights whose range touches that box, in ascending light order (so that with every range
 // unlimited the tiled sum runs in the same order as the all-lights loop).
 #include "shared.h"
 #include "phong.glsl"
 
-layout(local_size_x = TILE_SIZE, local_size_y = TILE_SIZE) in;
+layout(local_size_x = TILE_SIZE / 2, local_size_y = TILE_SIZE / 2) in;
 
 layout(set = 0, binding = 0) uniform FrameBlock { FrameParams frame; };
 layout(set = 0, binding = 1, rgba32f) uniform readonly image2D g_position;
@@ -16,7 +17,7 @@ layout(set = 0, binding = 3, std430) writeonly buffer TileCounts { uint tile_cou
 layout(set = 0, binding = 4, std430) writeonly buffer TileLights { uint tile_light[]; };  // TILE_LIGHT_CAPACITY per tile
 
 shared uint box_lo[3], box_hi[3];   // order-preserving encodings of floats, for atomicMin/Max
-shared uint subgroup_total[TILE_THREADS];
+shared uint subgroup_total[CULL_THREADS];
 shared uint listed;
 
 // Maps floats to uints with the same order, so that integer atomics find float extremes.
@@ -37,24 +38,34 @@ void main() {
     }
     barrier();
 
-    ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
-    if (pixel.x < int(frame.extent.x) && pixel.y < int(frame.extent.y)) {
+    // The box of the tile's surface points: reduced in each subgroup, then one atomic per subgroup
+    // (lavapipe runs shared-memory atomics one lane at a time).
+    vec3 lo = vec3(3.0e38), hi = vec3(-3.0e38);
+    for (int k = 0; k < 4; ++k) {
+        ivec2 pixel = 2 * ivec2(gl_GlobalInvocationID.xy) + ivec2(k & 1, k >> 1);
+        if (pixel.x >= int(frame.extent.x) || pixel.y >= int(frame.extent.y)) continue;
         vec4 p = imageLoad(g_position, pixel);
         if (p.w != 0.0) {
-            for (int c = 0; c < 3; ++c) {
-                atomicMin(box_lo[c], ordered_bits(p[c]));
-                atomicMax(box_hi[c], ordered_bits(p[c]));
-            }
+            lo = min(lo, p.xyz);
+            hi = max(hi, p.xyz);
+        }
+    }
+    lo = subgroupMin(lo);
+    hi = subgroupMax(hi);
+    if (subgroupElect()) {
+        for (int c = 0; c < 3; ++c) {
+            atomicMin(box_lo[c], ordered_bits(lo[c]));
+            atomicMax(box_hi[c], ordered_bits(hi[c]));
         }
     }
     barrier();
 
-    if (box_lo[0] > box_hi[0]) {  // no surface in this tile: nothing to shade
+    if (box_lo[0] > box_hi[0]) {  // no surface in this tile (the sentinel survived): nothing to shade
         if (t == 0u) tile_count[tile] = 0u;
         return;
     }
-    vec3 lo = vec3(from_ordered_bits(box_lo[0]), from_ordered_bits(box_lo[1]), from_ordered_bits(box_lo[2]));
-    vec3 hi = vec3(from_ordered_bits(box_hi[0]), from_ordered_bits(box_hi[1]), from_ordered_bits(box_hi[2]));
+    lo = vec3(from_ordered_bits(box_lo[0]), from_ordered_bits(box_lo[1]), from_ordered_bits(box_lo[2]));
+    hi = vec3(from_ordered_bits(box_hi[0]), from_ordered_bits(box_hi[1]), from_ordered_bits(box_hi[2]));
 
     uint light_count = frame.modes.w;
     for (uint chunk = 0u; chunk < light_count; chunk += CULL_CHUNK) {
@@ -76,7 +87,7 @@ void main() {
         for (uint bits = hits; bits != 0u; bits &= bits - 1u, ++slot)
             if (slot < TILE_LIGHT_CAPACITY) tile_light[tile * TILE_LIGHT_CAPACITY + slot] = first + uint(findLSB(bits));
         barrier();  // every thread has read `listed` and subgroup_total
-        if (t == TILE_THREADS - 1u) {
+        if (t == CULL_THREADS - 1u) {
             uint total = 0u;
             for (uint k = 0u; k < gl_NumSubgroups; ++k) total += subgroup_total[k];
             listed += total;

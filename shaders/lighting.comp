@@ -18,12 +18,9 @@ layout(set = 0, binding = 5) uniform samplerBuffer lights;  // GpuLight, two tex
 layout(set = 0, binding = 6, rgba32f) uniform writeonly image2D out_color;
 layout(set = 0, binding = 7, std430) readonly buffer TileCounts { uint tile_count[]; };
 layout(set = 0, binding = 8, std430) readonly buffer TileLights { uint tile_light[]; };
-layout(set = 0, binding = 9, std430) writeonly buffer Stats { TileStats tile_stats[]; };
+layout(set = 0, binding = 9, std430) buffer Stats { TileStats tile_stats[]; };  // zeroed before the pass
 
-shared uint group_evaluated, group_reached;
-
-vec3 shade_pixel(ivec2 pixel, uint tile, inout uint evaluated, inout uint reached) {
-    vec4 position = imageLoad(g_position, pixel);
+vec3 shade_pixel(vec4 position, ivec2 pixel, uint tile, inout uint evaluated, inout uint reached) {
     if (position.w == 0.0) return frame.modes.z != 0u ? frame.fog_color.rgb : frame.background.rgb;
     vec4 normal_m = imageLoad(g_normal, pixel);
     Surface s;
@@ -52,21 +49,18 @@ vec3 shade_pixel(ivec2 pixel, uint tile, inout uint evaluated, inout uint reache
 }
 
 void main() {
-    uint t = gl_LocalInvocationIndex;
     uint tile = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
-    if (t == 0u) { group_evaluated = 0u; group_reached = 0u; }
-    barrier();
-
     uint evaluated = 0u, reached = 0u;
     ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
     if (pixel.x < int(frame.extent.x) && pixel.y < int(frame.extent.y)) {
-        bool covered = imageLoad(g_position, pixel).w != 0.0;
-        imageStore(out_color, pixel, vec4(shade_pixel(pixel, tile, evaluated, reached), covered ? 1.0 : 0.0));
+        vec4 position = imageLoad(g_position, pixel);
+        imageStore(out_color, pixel, vec4(shade_pixel(position, pixel, tile, evaluated, reached), position.w));
     }
-
-    // Counts per tile: summed in the subgroup, then once per subgroup in shared memory.
+    // Counts per tile: summed in the subgroup, then one atomic per subgroup (no barrier, which
+    // lavapipe would pay for at every invocation).
     uint e = subgroupAdd(evaluated), r = subgroupAdd(reached);
-    if (subgroupElect()) { atomicAdd(group_evaluated, e); atomicAdd(group_reached, r); }
-    barrier();
-    if (t == 0u) tile_stats[tile].counts = uvec4(group_evaluated, group_reached, 0u, 0u);
+    if (subgroupElect()) {
+        atomicAdd(tile_stats[tile].counts.x, e);
+        atomicAdd(tile_stats[tile].counts.y, r);
+    }
 }

@@ -77,7 +77,11 @@ vec3 shade_light(Surface s, vec3 v, vec4 position_type, vec4 color_range, FrameP
     }
     vec3 to_light = position_type.xyz - s.position;
     float r = length(to_light);
-    reached += (color_range.w <= 0.0 || r < color_range.w) ? 1u : 0u;
+    bool in_range = color_range.w <= 0.0 || r < color_range.w;
+    reached += in_range ? 1u : 0u;
+    // Beyond its range the window is 0: skip the rest (tile lists are conservative, so this is
+    // the common case at the edges of a light's sphere).
+    if (!in_range) return vec3(0.0);
     // A light exactly on the point lights it head-on (l = n), at distance MIN_LIGHT_DISTANCE.
     vec3 l = r > 0.0 ? to_light / r : s.normal;
     float att = distance_attenuation(r, frame) * range_window(r, color_range.w);

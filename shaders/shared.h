@@ -32,8 +32,11 @@ using mat4 = glm::mat4;
 // Light indices one tile's list holds. A tile reached by more lights is shaded by the exact
 // all-lights loop instead (and counted): no light is ever dropped.
 #define TILE_LIGHT_CAPACITY 1024
-// Lights the culling pass tests per round: one bit each in shared memory, 32 per thread.
-#define CULL_CHUNK (32 * TILE_THREADS)
+// The culling pass runs 64 threads per tile, each reading a 2x2 pixel block: on lavapipe every
+// invocation costs at each barrier, and 64 threads keep all of them busy testing lights.
+#define CULL_THREADS 64
+// Lights the culling pass tests per round: 32 consecutive lights per thread, one bit each.
+#define CULL_CHUNK (32 * CULL_THREADS)
 
 // Specialisation constants (ids): what a scene does not use is compiled out of the lighting pass.
 // Each *_RUNTIME value keeps the choice at run time, read from FrameParams (the unspecialised

@@ -19,7 +19,7 @@ Gpu& gpu() {
 
 Comparison compare_with_model(const render::Frame& frame, const scene::Scene& input) {
     scene::Scene s = input;
-    scene::expand_light_generators(s);
+    scene::prepare_lights(s);  // the lights exactly as the renderer uploads them, ranges included
     const std::vector<glm::dvec4> reference = render::shade_reference(frame.gbuffer, s);
     Comparison c;
     for (size_t i = 0; i < reference.size(); ++i) {

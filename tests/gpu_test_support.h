@@ -28,7 +28,8 @@ protected:
     }
 };
 
-// Error of a frame's RGB against the model, relative to the peak of the reference image.
+// Error of a frame's RGB against the model (with the same lights and ranges the renderer used),
+// relative to the peak of the reference image.
 struct Comparison {
     double max_abs_error = 0;       // max over pixels and channels, absolute
     double peak = 0;                // max reference RGB value

@@ -102,6 +102,7 @@ nlohmann::json timings_report(const render::Frame& frame, const RunInfo& run) {
     j["specialised"] = frame.specialised;
     if (frame.method != render::Method::reference) {
         const render::LightingStats& st = frame.stats;
+        j["covered_pixels"] = st.covered_pixels;
         j["light_pixel_evaluations"] = st.evaluated;
         j["light_pixel_pairs_in_range"] = st.in_range;
         j["culling_efficiency"] = st.evaluated ? double(st.in_range) / double(st.evaluated) : 1.0;

@@ -85,9 +85,13 @@ void LightingPass::record(VkCommandBuffer cmd, const Specialisation& spec, const
                                   VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
                                   VK_IMAGE_LAYOUT_GENERAL}});
 
-    // The previous frame wrote the statistics too (and the host read them after its fence).
+    // The counters accumulate with atomics: zero them after the previous frame's pass.
     gpu::buffer_barrier(cmd, stats.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+                        VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+    vkCmdFillBuffer(cmd, stats.buffer, 0, VK_WHOLE_SIZE, 0);
+    gpu::buffer_barrier(cmd, stats.buffer, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                        VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
 
     VkDescriptorBufferInfo frame_info{frame_params.buffer, 0, VK_WHOLE_SIZE};
     const gpu::Image* inputs[] = {&g.position, &g.normal, &g.albedo, &g.specular};

@@ -73,16 +73,16 @@ std::vector<glm::vec4> decode_unorm8(const Readback& r) {
     return out;
 }
 
-// Tiles holding at least one surface pixel.
-std::vector<bool> covered_tiles(const GBufferContents& g, VkExtent2D tiles) {
-    std::vector<bool> covered(size_t(tiles.width) * tiles.height, false);
+// Surface pixels per tile.
+std::vector<uint32_t> covered_pixels_per_tile(const GBufferContents& g, VkExtent2D tiles) {
+    std::vector<uint32_t> covered(size_t(tiles.width) * tiles.height, 0);
     for (int y = 0; y < g.height; ++y)
         for (int x = 0; x < g.width; ++x)
-            if (g.position[size_t(y) * g.width + x].w != 0.0f) covered[(y / TILE_SIZE) * tiles.width + x / TILE_SIZE] = true;
+            if (g.position[size_t(y) * g.width + x].w != 0.0f) ++covered[(y / TILE_SIZE) * tiles.width + x / TILE_SIZE];
     return covered;
 }
 
-LightingStats read_stats(const gpu::Buffer& stats, const std::vector<bool>& covered, const TileLists* lists) {
+LightingStats read_stats(const gpu::Buffer& stats, const std::vector<uint32_t>& covered, const TileLists* lists) {
     LightingStats out;
     const size_t tile_count = covered.size();
     out.tiles = int(tile_count);
@@ -92,7 +92,8 @@ LightingStats read_stats(const gpu::Buffer& stats, const std::vector<bool>& cove
     for (size_t t = 0; t < tile_count; ++t) {
         out.evaluated += per_tile[t].counts.x;
         out.in_range += per_tile[t].counts.y;
-        if (!covered[t]) continue;
+        if (covered[t] == 0) continue;
+        out.covered_pixels += covered[t];
         ++out.covered_tiles;
         if (!listed) continue;
         if (listed[t] > TILE_LIGHT_CAPACITY) {
@@ -155,7 +156,8 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
     const VkExtent2D tiles = tile_grid(extent);
     const size_t tile_count = size_t(tiles.width) * tiles.height;
     const gpu::Buffer stats = gpu::create_host_buffer(ctx_, tile_count * sizeof(shared::TileStats),
-                                                      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+                                                      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT |
+                                                          VK_BUFFER_USAGE_TRANSFER_DST_BIT);
     gpu::Buffer frame_params = gpu::create_host_buffer(ctx_, sizeof(shared::FrameParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
     const shared::FrameParams params = make_frame_params(s, lights.count);
     std::memcpy(frame_params.mapped, &params, sizeof(params));
@@ -222,7 +224,7 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
     frame.color.resize(pixels * 4);
     if (gpu_lighting) {
         std::memcpy(frame.color.data(), readbacks[4].buffer.mapped, pixels * 16);
-        frame.stats = read_stats(stats, covered_tiles(frame.gbuffer, tiles), tiled ? &lists : nullptr);
+        frame.stats = read_stats(stats, covered_pixels_per_tile(frame.gbuffer, tiles), tiled ? &lists : nullptr);
     } else {
         // The CPU model runs once: its wall time is reported as the "reference" pass.
         const auto start = std::chrono::steady_clock::now();

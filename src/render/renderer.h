@@ -46,6 +46,7 @@ struct PassTime {
 struct LightingStats {
     std::uint64_t evaluated = 0;  // light–pixel evaluations
     std::uint64_t in_range = 0;   // of those, pairs where the pixel lies within the light's range
+    std::uint64_t covered_pixels = 0;  // pixels with a surface
     int tiles = 0, covered_tiles = 0;  // covered: holding at least one surface pixel
     double mean_lights_per_tile = 0;   // over covered tiles (tiled method)
     int max_lights_per_tile = 0;       // over tiles whose list held them all

@@ -1,0 +1,191 @@
+// Tiled light culling: exact where it must be, within its stated bound where ranges cut lights.
+#include <algorithm>
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "gpu_test_support.h"
+#include "model/phong.h"
+#include "scene/lights.h"
+#include "shared.h"
+
+namespace {
+
+using test_support::compare_with_model;
+using test_support::gpu;
+using test_support::small_scene;
+
+class Culling : public test_support::GpuTest {};
+
+scene::LightGenerator lights_over_floor(int count, std::uint64_t seed = 5) {
+    scene::LightGenerator g;
+    g.count = count;
+    g.seed = seed;
+    g.bounds_min = {-4.0, 0.1, -4.0};
+    g.bounds_max = {4.0, 2.5, 4.0};
+    g.intensity_min = 0.1;
+    g.intensity_max = 0.5;
+    return g;
+}
+
+render::Frame render_with(const scene::Scene& s, render::Method method) { return gpu().renderer->render(s, {method}); }
+
+double max_difference(const render::Frame& a, const render::Frame& b, double& peak) {
+    double diff = 0.0;
+    peak = 0.0;
+    for (size_t i = 0; i < a.color.size(); ++i) {
+        if (i % 4 == 3) continue;
+        peak = std::max(peak, double(b.color[i]));
+        diff = std::max(diff, std::abs(double(a.color[i]) - double(b.color[i])));
+    }
+    return diff;
+}
+
+TEST_F(Culling, ZeroCutoffTiledEqualsNaive) {
+    scene::Scene s = small_scene(80, 56);
+    s.light_generators = {lights_over_floor(300)};
+    s.attenuation.cutoff = 0.0;  // every range unlimited: every tile lists every light, in order
+    const render::Frame tiled = render_with(s, render::Method::deferred);
+    const render::Frame naive = render_with(s, render::Method::deferred_naive);
+    double peak = 0.0;
+    const double diff = max_difference(tiled, naive, peak);
+    std::printf("tiled vs naive: max difference %.3g of peak %.4g\n", diff, peak);
+    EXPECT_LE(diff, 1e-6 * peak);
+    EXPECT_EQ(tiled.stats.in_range, tiled.stats.evaluated);  // nothing to cull
+    EXPECT_EQ(tiled.stats.overflow_tiles, 0);
+}
+
+// The bound of docs/model.md: against the exact model (no ranges), the windowed light i changes a
+// pixel by at most b_i = max(L_i) att_i(r) (1 - w_i(r)) times the reflectance factor
+// (beta max rho + gamma max rho_s); b_i <= 1.09 eps inside the range and <= eps beyond it.
+void expect_within_cutoff_bound(int light_count, double cutoff, int width = 64, int height = 44) {
+    scene::Scene s = small_scene(width, height);
+    s.point_lights.clear();
+    s.light_generators = {lights_over_floor(light_count)};
+    s.attenuation.cutoff = cutoff;
+    const render::Frame tiled = render_with(s, render::Method::deferred);
+
+    scene::Scene exact = s;
+    exact.attenuation.cutoff = 0.0;
+    scene::expand_light_generators(exact);
+    scene::Scene windowed = s;
+    scene::prepare_lights(windowed);
+    const std::vector<glm::dvec4> reference = render::shade_reference(tiled.gbuffer, exact);
+
+    double max_rho = 0.0, max_rho_s = 0.0;
+    for (const auto& o : s.objects) {
+        max_rho = std::max({max_rho, o.material.albedo.r, o.material.albedo.g, o.material.albedo.b});
+        max_rho_s = std::max({max_rho_s, o.material.specular.r, o.material.specular.g, o.material.specular.b});
+    }
+    const double factor = s.shading.beta * max_rho + s.shading.gamma * max_rho_s;
+    double worst_ratio = 0.0, worst_error = 0.0;
+    ASSERT_EQ(windowed.point_lights.size(), exact.point_lights.size()) << "pick a cutoff that removes no light";
+    for (size_t i = 0; i < reference.size(); ++i) {
+        if (reference[i].a == 0.0) continue;
+        const glm::dvec3 p(tiled.gbuffer.position[i]);
+        double bound = 0.0;
+        for (const scene::PointLight& light : windowed.point_lights) {
+            const double r = glm::length(light.position - p);
+            const double peak_color = std::max({light.color.r, light.color.g, light.color.b});
+            const double w = model::range_window(r, light.range);
+            bound += peak_color * model::attenuation(s.attenuation, r) * (1.0 - w);
+        }
+        bound *= factor;
+        for (int c = 0; c < 3; ++c) {
+            const double error = std::abs(double(tiled.color[4 * i + c]) - reference[i][c]);
+            const double allowed = bound + 1e-4 * std::abs(reference[i][c]) + 1e-6;  // + float rounding
+            ASSERT_LE(error, allowed) << "pixel " << i;
+            worst_error = std::max(worst_error, error);
+            worst_ratio = std::max(worst_ratio, bound / (factor * cutoff));
+        }
+    }
+    std::printf("%d lights, cutoff %g: max error %.3g; largest bound %.1f x (factor x cutoff); "
+                "culling efficiency %.2f, %.1f lights per covered tile\n",
+                light_count, cutoff, worst_error, worst_ratio,
+                double(tiled.stats.in_range) / double(std::max<std::uint64_t>(tiled.stats.evaluated, 1)),
+                tiled.stats.mean_lights_per_tile);
+    std::printf("overflow tiles %d of %d covered\n", tiled.stats.overflow_tiles, tiled.stats.covered_tiles);
+    // Per light the bound is 1.09 eps: the sum over the scene's lights can never exceed that.
+    EXPECT_LE(worst_ratio, 1.09 * light_count);
+}
+
+TEST_F(Culling, OneLightWithinBound) { expect_within_cutoff_bound(1, 0.01); }
+TEST_F(Culling, HundredLightsWithinBound) { expect_within_cutoff_bound(100, 0.01); }
+TEST_F(Culling, TenThousandLightsWithinBound) { expect_within_cutoff_bound(10000, 2.0, 128, 96); }
+
+TEST_F(Culling, TileWithMoreLightsThanItsListIsExact) {
+    // Thousands of lights piled over one spot: those tiles overflow and are shaded with every light.
+    scene::Scene s = small_scene(48, 32);
+    scene::LightGenerator pile = lights_over_floor(3 * TILE_LIGHT_CAPACITY);
+    pile.bounds_min = {0.5, 0.05, 0.5};
+    pile.bounds_max = {0.7, 0.15, 0.7};
+    pile.intensity_min = pile.intensity_max = 0.002;
+    s.light_generators = {pile};
+    s.attenuation.cutoff = 1e-5;  // ranges of about 14: every tile near the pile is reached by all
+    const render::Frame tiled = render_with(s, render::Method::deferred);
+    EXPECT_GT(tiled.stats.overflow_tiles, 0);
+    const test_support::Comparison c = compare_with_model(tiled, s);
+    EXPECT_EQ(c.non_finite, 0);
+    EXPECT_LE(c.max_relative_error, 1e-4);
+}
+
+TEST_F(Culling, CameraInsideALightAndALightBehindTheCamera) {
+    scene::Scene s = small_scene();
+    s.attenuation.cutoff = 0.05;
+    s.point_lights = {{s.camera.position + glm::dvec3(0.1, 0.0, 0.0), {3.0, 3.0, 3.0}, std::nullopt},  // around the camera
+                      {s.camera.position + glm::dvec3(0.0, 0.5, 2.0), {2.0, 1.0, 0.5}, std::nullopt}};  // behind it
+    const render::Frame tiled = render_with(s, render::Method::deferred);
+    const test_support::Comparison c = compare_with_model(tiled, s);
+    EXPECT_EQ(c.non_finite, 0);
+    EXPECT_GT(c.peak, 0.0);
+    EXPECT_LE(c.max_relative_error, 1e-4);
+}
+
+TEST_F(Culling, LightExactlyOnASurfacePoint) {
+    // r = 0 exactly: the light is placed at a position read back from the G-buffer, so one pixel
+    // shades a light at zero distance (inverse-square, capped at MIN_LIGHT_DISTANCE: finite).
+    scene::Scene s = small_scene(32, 24);
+    const render::Frame first = render_with(s, render::Method::deferred);
+    const size_t centre = size_t(12) * 32 + 16;
+    ASSERT_EQ(first.gbuffer.position[centre].w, 1.0f);
+    const glm::dvec3 on_surface(first.gbuffer.position[centre]);
+    s.point_lights = {{on_surface, {1e-3, 1e-3, 1e-3}, std::nullopt}};
+    for (render::Method method : {render::Method::deferred, render::Method::deferred_naive}) {
+        const render::Frame frame = render_with(s, method);
+        const test_support::Comparison c = compare_with_model(frame, s);
+        EXPECT_EQ(c.non_finite, 0);
+        // The pixel at r = 0 is the peak: 1e-3 * 1e8 * (beta rho + gamma rho_s) on the sphere or floor.
+        EXPECT_GT(c.peak, 1e4);
+        EXPECT_LE(c.max_relative_error, 1e-4);
+    }
+}
+
+TEST_F(Culling, CutoffRangesFollowTheAttenuation) {
+    scene::Attenuation att;
+    att.model = scene::AttenuationModel::inverse_square;
+    EXPECT_DOUBLE_EQ(*scene::cutoff_range(att, 4.0, 0.01), 20.0);  // 4 / r^2 = 0.01
+    att = {scene::AttenuationModel::polynomial, 1.0, 0.0, 1.0, 0.0};
+    EXPECT_DOUBLE_EQ(*scene::cutoff_range(att, 5.0, 1.0), 2.0);  // 5 / (1 + r^2) = 1
+    att.kq = 0.0;
+    att.kl = 2.0;
+    EXPECT_DOUBLE_EQ(*scene::cutoff_range(att, 5.0, 1.0), 2.0);  // 5 / (1 + 2 r) = 1
+    att.kl = 0.0;
+    EXPECT_FALSE(scene::cutoff_range(att, 5.0, 1.0).has_value());  // constant above epsilon: unlimited
+    EXPECT_EQ(*scene::cutoff_range(att, 0.5, 1.0), 0.0);           // never above epsilon
+    att.model = scene::AttenuationModel::none;
+    EXPECT_FALSE(scene::cutoff_range(att, 5.0, 1.0).has_value());
+    att.model = scene::AttenuationModel::inverse_square;
+    EXPECT_FALSE(scene::cutoff_range(att, 5.0, 0.0).has_value());  // epsilon 0: exact
+}
+
+TEST_F(Culling, LightsNeverAboveTheCutoffAreRemovedAndCounted) {
+    scene::Scene s = small_scene();
+    s.attenuation = {scene::AttenuationModel::polynomial, 1.0, 0.0, 1.0, 0.5};
+    s.point_lights = {{{0.0, 2.0, 0.0}, {0.4, 0.4, 0.4}, std::nullopt},   // 0.4 / 1 < 0.5 everywhere
+                      {{1.0, 2.0, 0.0}, {2.0, 2.0, 2.0}, std::nullopt}};  // reaches sqrt(3)
+    const render::Frame frame = render_with(s, render::Method::deferred);
+    EXPECT_EQ(frame.lights_below_cutoff, 1);
+    EXPECT_EQ(frame.light_count, 1);
+}
+
+}  // namespace
