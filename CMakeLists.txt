@@ -44,7 +44,7 @@ file(CONFIGURE OUTPUT ${CMAKE_BINARY_DIR}/generated/default_scene_text.cpp
 
 # --- The renderer as a library: the app and the tests link it ---
 file(GLOB CORE_SOURCES CONFIGURE_DEPENDS
-     src/gpu/*.cpp src/scene/*.cpp src/model/*.cpp src/render/*.cpp src/io/*.cpp)
+     src/gpu/*.cpp src/scene/*.cpp src/model/*.cpp src/render/*.cpp src/io/*.cpp src/bench/*.cpp)
 add_library(shadelab_core STATIC ${CORE_SOURCES} ${EMBEDDED_SHADERS} ${CMAKE_BINARY_DIR}/generated/default_scene_text.cpp)
 target_include_directories(shadelab_core PUBLIC src shaders PRIVATE ${SHADER_OUT})
 target_link_libraries(shadelab_core PUBLIC Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json OpenEXR::OpenEXR
@@ -56,6 +56,8 @@ target_compile_options(shadelab_core PRIVATE ${SHADELAB_WARNINGS})
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
 add_executable(shadelab ${APP_SOURCES})
 target_link_libraries(shadelab PRIVATE shadelab_core)
+# Where `shadelab bench` finds tools/report.py and its virtual environment (tools/setup_report.sh).
+target_compile_definitions(shadelab PRIVATE SHADELAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_compile_options(shadelab PRIVATE ${SHADELAB_WARNINGS})
 
 # --- Tests: headless on lavapipe, validation layers on ---

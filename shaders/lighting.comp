@@ -12,8 +12,8 @@ layout(constant_id = SPEC_TILED) const bool spec_tiled = false;
 layout(set = 0, binding = 0) uniform FrameBlock { FrameParams frame; };
 layout(set = 0, binding = 1, rgba32f) uniform readonly image2D g_position;
 layout(set = 0, binding = 2, rgba32f) uniform readonly image2D g_normal;
-layout(set = 0, binding = 3, rgba8) uniform readonly image2D g_albedo;
-layout(set = 0, binding = 4, rgba8) uniform readonly image2D g_specular;
+layout(set = 0, binding = 3, rgba16) uniform readonly image2D g_albedo;
+layout(set = 0, binding = 4, rgba16) uniform readonly image2D g_specular;
 layout(set = 0, binding = 5) uniform samplerBuffer lights;  // GpuLight, two texels each
 layout(set = 0, binding = 6, rgba32f) uniform writeonly image2D out_color;
 layout(set = 0, binding = 7, std430) readonly buffer TileCounts { uint tile_count[]; };

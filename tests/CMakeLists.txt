@@ -19,4 +19,6 @@ add_test(NAME cli_bad_input
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:shadelab> ${CMAKE_CURRENT_SOURCE_DIR}/scenes)
 add_test(NAME cli_render_default
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_render.sh $<TARGET_FILE:shadelab>)
-set_tests_properties(cli_bad_input cli_render_default PROPERTIES ENVIRONMENT "${LAVAPIPE_ENV}")
+add_test(NAME cli_bench_quick
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bench.sh $<TARGET_FILE:shadelab>)
+set_tests_properties(cli_bad_input cli_render_default cli_bench_quick PROPERTIES ENVIRONMENT "${LAVAPIPE_ENV}")

@@ -159,7 +159,7 @@ TEST_F(DeferredVsModel, ReferenceMethodUsesTheSameGBuffer) {
 
 TEST_F(DeferredVsModel, TimingsArePositiveAndMedianOfFrames) {
     auto& g = gpu();
-    const render::Frame f = g.renderer->render(small_scene(), {render::Method::deferred, 3});
+    const render::Frame f = g.renderer->render(small_scene(), {render::Method::deferred, 3, true, 1});
     ASSERT_EQ(f.passes.size(), 3u);  // gbuffer, culling, lighting
     for (const auto& p : f.passes) {
         EXPECT_GT(p.median_ms, 0.0) << p.name;

@@ -9,7 +9,7 @@ packages=(
   glslang-tools                                              # glslangValidator, shaders compile at build time
   libglm-dev nlohmann-json3-dev libtinygltf-dev libstb-dev   # header libraries
   libopenexr-dev                                             # EXR output
-  libgtest-dev                                               # tests
+  libgtest-dev python3                                       # tests (python3 reads JSON in the CLI tests)
 )
 
 missing=()

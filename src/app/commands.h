@@ -9,4 +9,7 @@ namespace app {
 int run_render(const std::vector<std::string>& args);
 extern const char* const render_help;
 
+int run_bench(const std::vector<std::string>& args);
+extern const char* const bench_help;
+
 }  // namespace app

@@ -15,6 +15,8 @@ const char* const usage =
     "\n"
     "commands:\n"
     "  render   render one scene with one method into --out DIR (EXR, PNG, JSON)\n"
+    "  bench    the benchmark: sweep methods, light counts, tessellation and cutoffs; time\n"
+    "           every pass and measure the error against exact geometry (CSV, JSON, report)\n"
     "\n"
     "`shadelab <command> --help` lists a command's flags.\n";
 
@@ -29,6 +31,7 @@ int main(int argc, char** argv) {
     const std::vector<std::string> args(argv + 2, argv + argc);
     try {
         if (command == "render") return app::run_render(args);
+        if (command == "bench") return app::run_bench(args);
         std::fprintf(stderr, "shadelab: unknown command '%s'\n%s", command.c_str(), usage);
         return 2;
     } catch (const app::CliError& e) {

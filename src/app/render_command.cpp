@@ -108,7 +108,7 @@ int run_render(const std::vector<std::string>& args) {
                  render::method_name(method).c_str(), ctx->device_name().c_str());
 
     render::Renderer renderer(*ctx);
-    render::Frame frame = renderer.render(scene, {method, frames, !flags.has("no-specialise")});
+    render::Frame frame = renderer.render(scene, {method, frames, !flags.has("no-specialise"), frames > 1 ? 1 : 0});
     frame.lights_below_cutoff = below_cutoff;
 
     const auto bad = std::count_if(frame.color.begin(), frame.color.end(), [](float v) { return !std::isfinite(v); });

@@ -151,6 +151,36 @@ double srgb_encode(double linear) {
     return x <= 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1.0 / 2.4) - 0.055;
 }
 
+void write_png_rgb8(const std::string& path, int width, int height, std::span<const std::uint8_t> rgb) {
+    const std::size_t pixels = pixel_count("write_png_rgb8", path, width, height);
+    if (rgb.size() != pixels * 3)
+        throw IoError("write_png_rgb8 " + quoted(path) + ": " + std::to_string(rgb.size()) + " bytes, expected " +
+                      std::to_string(pixels * 3) + " (RGB)");
+    // Encode to memory so file errors are ours to detect and report, not stb's silent fwrite.
+    std::vector<char> encoded;
+    auto append = [](void* context, void* data, int size) {
+        auto* bytes = static_cast<std::vector<char>*>(context);
+        bytes->insert(bytes->end(), static_cast<char*>(data), static_cast<char*>(data) + size);
+    };
+    if (stbi_write_png_to_func(append, &encoded, width, height, 3, const_cast<std::uint8_t*>(rgb.data()), width * 3) == 0 || encoded.empty()) {
+        throw IoError("cannot encode PNG " + quoted(path));
+    }
+
+    const std::string temp = temp_path_for(path);
+    {
+        errno = 0;
+        std::ofstream file(temp, std::ios::binary | std::ios::trunc);
+        if (file) file.write(encoded.data(), static_cast<std::streamsize>(encoded.size()));
+        if (file) file.close();
+        if (!file) {
+            const int error = errno;  // streams do not report why; errno from open/write usually does
+            discard_temp(temp);
+            throw IoError("cannot write PNG " + quoted(path) + (error != 0 ? ": " + std::string(std::strerror(error)) : ""));
+        }
+    }
+    commit_temp(temp, path);
+}
+
 void write_png_preview(const std::string& path, int width, int height, std::span<const float> rgba, double exposure) {
     const std::size_t pixels = pixel_count("write_png_preview", path, width, height);
     if (rgba.size() != pixels * 4) {
@@ -176,29 +206,7 @@ void write_png_preview(const std::string& path, int width, int height, std::span
         for (int c = 0; c < 3; ++c) out[c] = to_byte(srgb_encode(static_cast<double>(in[c]) * exposure));
     }
 
-    // Encode to memory so file errors are ours to detect and report, not stb's silent fwrite.
-    std::vector<char> encoded;
-    auto append = [](void* context, void* data, int size) {
-        auto* bytes = static_cast<std::vector<char>*>(context);
-        bytes->insert(bytes->end(), static_cast<char*>(data), static_cast<char*>(data) + size);
-    };
-    if (stbi_write_png_to_func(append, &encoded, width, height, 3, rgb.data(), width * 3) == 0 || encoded.empty()) {
-        throw IoError("cannot encode PNG " + quoted(path));
-    }
-
-    const std::string temp = temp_path_for(path);
-    {
-        errno = 0;
-        std::ofstream file(temp, std::ios::binary | std::ios::trunc);
-        if (file) file.write(encoded.data(), static_cast<std::streamsize>(encoded.size()));
-        if (file) file.close();
-        if (!file) {
-            const int error = errno;  // streams do not report why; errno from open/write usually does
-            discard_temp(temp);
-            throw IoError("cannot write PNG " + quoted(path) + (error != 0 ? ": " + std::string(std::strerror(error)) : ""));
-        }
-    }
-    commit_temp(temp, path);
+    write_png_rgb8(path, width, height, rgb);
 }
 
 }  // namespace io

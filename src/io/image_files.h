@@ -42,6 +42,9 @@ ExrImage read_exr(const std::string& path);
 // `exposure` must be finite and > 0. Written under a temporary name and renamed, like write_exr.
 void write_png_preview(const std::string& path, int width, int height, std::span<const float> rgba, double exposure);
 
+// An 8-bit RGB PNG of `rgb` (width*height*3 bytes, top row first), written all or nothing.
+void write_png_rgb8(const std::string& path, int width, int height, std::span<const std::uint8_t> rgb);
+
 // The sRGB encode used above, exposed for tests: linear [0,1] -> encoded [0,1].
 // Inputs outside [0,1] are clamped; NaN stays NaN.
 double srgb_encode(double linear);

@@ -1,11 +1,13 @@
 // G-buffer pass: rasterises the scene's world-space triangles into what the lighting pass reads.
 //
-// Layout (44 bytes per pixel):
+// Layout (52 bytes per pixel):
 //   position  RGBA32F  xyz world position, w = coverage (1 surface, 0 background)        16 B
 //   normal    RGBA32F  xyz unit normal, w = shininess m                                  16 B
-//   albedo    RGBA8    rgb = rho (UNORM: 1/255 steps, the lighting reads what is stored)  4 B
-//   specular  RGBA8    rgb = rho_s                                                         4 B
+//   albedo    RGBA16   rgb = rho (UNORM)                                                  8 B
+//   specular  RGBA16   rgb = rho_s (UNORM)                                                8 B
 //   depth     D32F                                                                        4 B
+// Reflectances are 16-bit: with 8 bits the rounding of rho alone (up to 1/510) was the largest
+// error of the whole deferred path against exact geometry on flat surfaces (measured 1e-3 of peak).
 // Positions are 32-bit so that a scene far from the origin keeps its lighting (fp16 loses
 // about 8 units of position at 1e4).
 #pragma once
@@ -27,10 +29,10 @@ namespace render {
 
 inline constexpr VkFormat gbuffer_position_format = VK_FORMAT_R32G32B32A32_SFLOAT;
 inline constexpr VkFormat gbuffer_normal_format = VK_FORMAT_R32G32B32A32_SFLOAT;
-inline constexpr VkFormat gbuffer_albedo_format = VK_FORMAT_R8G8B8A8_UNORM;
-inline constexpr VkFormat gbuffer_specular_format = VK_FORMAT_R8G8B8A8_UNORM;
+inline constexpr VkFormat gbuffer_albedo_format = VK_FORMAT_R16G16B16A16_UNORM;
+inline constexpr VkFormat gbuffer_specular_format = VK_FORMAT_R16G16B16A16_UNORM;
 inline constexpr VkFormat gbuffer_depth_format = VK_FORMAT_D32_SFLOAT;
-inline constexpr int gbuffer_bytes_per_pixel = 16 + 16 + 4 + 4 + 4;
+inline constexpr int gbuffer_bytes_per_pixel = 16 + 16 + 8 + 8 + 4;
 
 struct GBuffer {
     gpu::Image position, normal, albedo, specular, depth;

@@ -65,11 +65,11 @@ std::vector<glm::vec4> decode_float4(const Readback& r) {
     return out;
 }
 
-std::vector<glm::vec4> decode_unorm8(const Readback& r) {
-    const auto* bytes = static_cast<const uint8_t*>(r.buffer.mapped);
-    std::vector<glm::vec4> out(r.buffer.size / 4);
+std::vector<glm::vec4> decode_unorm16(const Readback& r) {
+    const auto* texels = static_cast<const uint16_t*>(r.buffer.mapped);
+    std::vector<glm::vec4> out(r.buffer.size / 8);
     for (size_t i = 0; i < out.size(); ++i)
-        out[i] = glm::vec4(bytes[4 * i], bytes[4 * i + 1], bytes[4 * i + 2], bytes[4 * i + 3]) / 255.0f;
+        out[i] = glm::vec4(texels[4 * i], texels[4 * i + 1], texels[4 * i + 2], texels[4 * i + 3]) / 65535.0f;
     return out;
 }
 
@@ -169,7 +169,7 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
                         texel_bytes};
     };
     Readback readbacks[] = {readback_of(gbuffer.position, 16), readback_of(gbuffer.normal, 16),
-                            readback_of(gbuffer.albedo, 4), readback_of(gbuffer.specular, 4), readback_of(output, 16)};
+                            readback_of(gbuffer.albedo, 8), readback_of(gbuffer.specular, 8), readback_of(output, 16)};
 
     // The passes that run, in order; each gets a pair of timestamp slots.
     std::vector<std::string> pass_names = {"gbuffer"};
@@ -179,9 +179,7 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
     gpu::TimestampQueries timestamps(ctx_, uint32_t(2 * pass_names.size()));
     std::vector<std::vector<double>> pass_ms(pass_names.size());
     std::vector<double> total_ms;
-    // Pipelines compile at their first use (lavapipe: at the first dispatch): a warm-up frame keeps
-    // that out of the medians when more than one frame is asked for.
-    const int warmup = options.frames > 1 ? 1 : 0;
+    const int warmup = std::max(options.warmup, 0);
     for (int f = 0; f < warmup + options.frames; ++f) {
         VkCommandBuffer cmd = runner.begin();
         timestamps.reset(cmd);
@@ -218,7 +216,7 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
     frame.frames = options.frames;
     frame.specialised = options.specialise;
     frame.gbuffer = {s.width, s.height, decode_float4(readbacks[0]), decode_float4(readbacks[1]),
-                     decode_unorm8(readbacks[2]), decode_unorm8(readbacks[3])};
+                     decode_unorm16(readbacks[2]), decode_unorm16(readbacks[3])};
     for (size_t p = 0; p < pass_names.size(); ++p) frame.passes.push_back(summarise(pass_names[p], pass_ms[p]));
     frame.total = summarise("total", total_ms);
     frame.color.resize(pixels * 4);

@@ -55,8 +55,11 @@ struct LightingStats {
 
 struct RenderOptions {
     Method method = Method::deferred;
-    int frames = 1;            // timed frames (a warm-up frame runs first when frames > 1)
+    int frames = 1;            // timed frames
     bool specialise = true;    // compile unused features out of the lighting pass
+    // Untimed frames first: pipelines compile at their first use (lavapipe: at the first
+    // dispatch), which would otherwise land in the first frame's timings.
+    int warmup = 0;
 };
 
 struct Frame {
@@ -64,7 +67,7 @@ struct Frame {
     int width = 0, height = 0;
     int light_count = 0;           // lights uploaded (after the cutoff removed the negligible ones)
     int lights_below_cutoff = 0;   // lights removed: below the cutoff everywhere
-    int frames = 0;                // timed frames (a warm-up frame runs first when frames > 1)
+    int frames = 0;                // timed frames
     bool specialised = true;
     LightingStats stats;           // GPU lighting methods only
     std::vector<float> color;      // RGBA linear radiance after fog; A = coverage

@@ -1,0 +1,267 @@
+// shadelab bench: the offline benchmark of many lights, speed against accuracy.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+#include "app/cli.h"
+#include "app/commands.h"
+#include "bench/sweep.h"
+#include "gpu/context.h"
+#include "io/reports.h"
+
+namespace app {
+
+const char* const bench_help =
+    "usage: shadelab bench [flags]\n"
+    "       shadelab bench --compare A/results.json B/results.json\n"
+    "\n"
+    "Renders every configuration of a sweep, times each pass with GPU timestamps (median of\n"
+    "--frames after a warm-up) and measures its error against the ground truth: the CPU double\n"
+    "model on the exact analytic geometry, ray-cast at the pixel centres.\n"
+    "\n"
+    "  --scene FILE         scene JSON; default: the embedded default scene\n"
+    "  --methods LIST       comma-separated, from deferred,deferred-naive,reference;\n"
+    "                       default: deferred-naive,deferred\n"
+    "  --lights LIST        point-light counts; default 16,256,1024,4096\n"
+    "  --tessellation LIST  tessellation of every object; default 8,16,32,64\n"
+    "  --cutoff LIST        accuracy targets for the tiled method (deferred); default 0,0.001,0.01\n"
+    "  --size WxH           default 320x180 (the default sweep takes about a minute on 2 cores)\n"
+    "  --frames N           timed frames per configuration; default 3\n"
+    "  --device NAME        Vulkan device whose name contains NAME\n"
+    "  --out DIR            default: out/bench\n"
+    "  --quick              a seconds-long sweep (tests)\n"
+    "  --no-report          skip tools/report.py (FLIP, charts, report.html)\n"
+    "  --validate           validation layers on (timings then mean little); errors fail the run\n"
+    "\n"
+    "DIR receives results.csv, results.json, images/, and (with the Python part installed by\n"
+    "tools/setup_report.sh) charts/ and report.html. docs/bench-results.md lists the columns.\n";
+
+namespace {
+
+template <typename T>
+std::vector<T> parse_list(const std::string& flag, const std::string& text, T lo, T hi) {
+    std::vector<T> out;
+    std::stringstream items(text);
+    for (std::string item; std::getline(items, item, ',');) {
+        std::istringstream in(item);
+        T v{};
+        if (!(in >> v) || !in.eof() || !(v >= lo && v <= hi))
+            throw CliError("--" + flag + ": '" + item + "' is not a number in [" + std::to_string(lo) + ", " +
+                           std::to_string(hi) + "]");
+        out.push_back(v);
+    }
+    if (out.empty()) throw CliError("--" + flag + ": empty list");
+    return out;
+}
+
+std::string now_utc() {
+    const std::time_t t = std::time(nullptr);
+    char text[32];
+    std::strftime(text, sizeof(text), "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+    return text;
+}
+
+std::string cpu_name() {
+    std::ifstream in("/proc/cpuinfo");
+    for (std::string line; std::getline(in, line);)
+        if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+    return "unknown";
+}
+
+std::string run_text(const std::string& command) {
+    std::string out;
+    if (FILE* p = popen(command.c_str(), "r")) {
+        char buf[256];
+        while (fgets(buf, sizeof(buf), p)) out += buf;
+        pclose(p);
+    }
+    while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+    return out;
+}
+
+std::string format_duration(double seconds) {
+    const int s = int(std::lround(seconds));
+    char text[32];
+    if (s >= 60) std::snprintf(text, sizeof(text), "%dm%02ds", s / 60, s % 60);
+    else std::snprintf(text, sizeof(text), "%ds", s);
+    return text;
+}
+
+// One line per configuration on stderr; redrawn in place on a terminal.
+class ProgressBar {
+public:
+    ProgressBar() : tty_(isatty(fileno(stderr))), start_(std::chrono::steady_clock::now()) {}
+    void update(size_t done, size_t total, const std::string& label) {
+        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+        const std::string eta = done > 0 ? "ETA " + format_duration(elapsed / done * (total - done)) : "ETA ?";
+        const int width = 24, filled = int(width * done / std::max<size_t>(total, 1));
+        std::fprintf(stderr, "%s[%s%s] %zu/%zu %-34s %s%s", tty_ ? "\r" : "", std::string(filled, '#').c_str(),
+                     std::string(width - filled, '.').c_str(), done + 1, total, label.c_str(), eta.c_str(),
+                     tty_ ? "   " : "\n");
+        std::fflush(stderr);
+    }
+    void finish() {
+        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+        std::fprintf(stderr, "%sshadelab bench: %s\n", tty_ ? "\n" : "", ("done in " + format_duration(elapsed)).c_str());
+    }
+
+private:
+    bool tty_;
+    std::chrono::steady_clock::time_point start_;
+};
+
+nlohmann::json read_results(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw std::runtime_error(path + ": cannot read");
+    try {
+        nlohmann::json j = nlohmann::json::parse(in);
+        if (!j.contains("configurations") || !j["configurations"].is_array())
+            throw std::runtime_error("no configurations array");
+        return j;
+    } catch (const std::exception& e) {
+        throw std::runtime_error(path + ": not a shadelab bench results.json (" + e.what() + ")");
+    }
+}
+
+double median_of(const nlohmann::json& row, const char* key) {
+    const auto& v = row.value(key, nlohmann::json(nullptr));
+    return v.is_object() ? v.value("median", NAN) : NAN;
+}
+
+// B relative to A, per configuration present in both.
+int compare(const std::string& a_path, const std::string& b_path) {
+    const nlohmann::json a = read_results(a_path), b = read_results(b_path);
+    std::map<std::string, nlohmann::json> by_id;
+    for (const auto& row : a["configurations"]) by_id[row.value("id", "")] = row;
+    std::printf("%-36s %12s %12s %9s %12s %12s\n", "configuration", "A total ms", "B total ms", "B/A", "A rmse", "B rmse");
+    int matched = 0;
+    for (const auto& row : b["configurations"]) {
+        auto it = by_id.find(row.value("id", ""));
+        if (it == by_id.end()) continue;
+        ++matched;
+        const double ta = median_of(it->second, "total_ms"), tb = median_of(row, "total_ms");
+        std::printf("%-36s %12.3f %12.3f %8.3fx %12.3g %12.3g\n", row.value("id", "").c_str(), ta, tb, tb / ta,
+                    it->second.value("rmse", NAN), row.value("rmse", NAN));
+    }
+    std::printf("%d configurations in both (A: %s on %s; B: %s on %s)\n", matched,
+                a["machine"].value("commit", "?").c_str(), a["machine"].value("device", "?").c_str(),
+                b["machine"].value("commit", "?").c_str(), b["machine"].value("device", "?").c_str());
+    return matched > 0 ? 0 : 1;
+}
+
+void write_text(const std::string& path, const std::string& text) {
+    std::ofstream out(path);
+    out << text;
+    out.close();
+    if (!out) throw std::runtime_error(path + ": cannot write");
+}
+
+}  // namespace
+
+int run_bench(const std::vector<std::string>& args) {
+    if (std::find(args.begin(), args.end(), "--help") != args.end()) {
+        std::fputs(bench_help, stdout);
+        return 0;
+    }
+    if (!args.empty() && args[0] == "--compare") {
+        if (args.size() != 3) throw CliError("--compare takes two results.json files");
+        return compare(args[1], args[2]);
+    }
+    const Flags flags(args, {"scene", "methods", "lights", "tessellation", "cutoff", "size", "frames", "device", "out"},
+                      {"quick", "no-report", "validate"});
+    bench::SweepOptions o = bench::default_sweep(flags.has("quick"));
+    o.scene_file = flags.text("scene");
+    if (auto m = flags.text("methods")) {
+        o.methods.clear();
+        std::stringstream items(*m);
+        for (std::string item; std::getline(items, item, ',');) {
+            auto method = render::parse_method(item);
+            if (!method) throw CliError("--methods: '" + item + "' is not one of " + render::method_names());
+            o.methods.push_back(*method);
+        }
+    }
+    if (auto v = flags.text("lights")) o.lights = parse_list<int>("lights", *v, 0, 1000000);
+    if (auto v = flags.text("tessellation")) o.tessellation = parse_list<int>("tessellation", *v, 3, 4096);
+    if (auto v = flags.text("cutoff")) o.cutoffs = parse_list<double>("cutoff", *v, 0.0, 1e30);
+    if (auto size = flags.size("size", 16384)) std::tie(o.width, o.height) = *size;
+    o.frames = int(flags.integer("frames", 1, 1000).value_or(o.frames));
+    const std::string out = flags.text("out").value_or("out/bench");
+
+    auto ctx = gpu::create_context({flags.text("device").value_or(""), flags.has("validate")});
+    std::fprintf(stderr, "shadelab bench: %zu configurations at %dx%d on %s\n", bench::configurations(o).size(), o.width,
+                 o.height, ctx->device_name().c_str());
+    // Results land in a staging folder that replaces `out` only when the sweep completed.
+    const std::filesystem::path target = std::filesystem::absolute(out), staging = target.string() + ".partial";
+    std::filesystem::remove_all(staging);
+    std::filesystem::create_directories(staging);
+
+    ProgressBar bar;
+    nlohmann::json rows = bench::run_sweep(o, *ctx, staging.string(), [&](size_t k, size_t n, const bench::Configuration& c) {
+        bar.update(k, n, c.id());
+    });
+    bar.finish();
+    if (ctx->validation->errors > 0)
+        throw std::runtime_error(std::to_string(ctx->validation->errors.load()) + " Vulkan validation errors; results left in " +
+                                 staging.string());
+
+    nlohmann::json params = {{"scene", o.scene_file.value_or("<default scene>")},
+                             {"width", o.width},
+                             {"height", o.height},
+                             {"frames", o.frames},
+                             {"lights", o.lights},
+                             {"tessellation", o.tessellation},
+                             {"cutoff", o.cutoffs},
+                             {"quick", o.quick},
+                             {"exposure", o.exposure},
+                             {"error_target_flip", o.error_target_flip}};
+    nlohmann::json methods = nlohmann::json::array();
+    for (render::Method m : o.methods) methods.push_back(render::method_name(m));
+    params["methods"] = methods;
+    const std::string commit = run_text("git -C '" SHADELAB_SOURCE_DIR "' rev-parse --short HEAD 2>/dev/null");
+    nlohmann::json results = {{"shadelab_bench", 1},
+                              {"machine", {{"device", ctx->device_name()},
+                                           {"driver", ctx->driver_info},
+                                           {"cpu", cpu_name()},
+                                           {"commit", commit.empty() ? "unknown" : commit},
+                                           {"date", now_utc()}}},
+                              {"parameters", params},
+                              {"configurations", rows}};
+    io::write_json((staging / "results.json").string(), results);
+    std::string csv;
+    for (const std::string& c : bench::csv_columns()) csv += (csv.empty() ? "" : ",") + c;
+    csv += '\n';
+    for (const auto& row : rows) csv += bench::csv_row(row) + '\n';
+    write_text((staging / "results.csv").string(), csv);
+
+    if (std::filesystem::exists(target)) {
+        if (!std::filesystem::exists(target / "results.json"))
+            throw std::runtime_error(target.string() + ": exists and is not a bench output; results left in " +
+                                     staging.string());
+        std::filesystem::remove_all(target);
+    }
+    std::filesystem::rename(staging, target);
+
+    const std::string python = SHADELAB_SOURCE_DIR "/tools/.venv/bin/python";
+    const std::string report = SHADELAB_SOURCE_DIR "/tools/report.py";
+    if (flags.has("no-report")) {
+        std::fprintf(stderr, "shadelab bench: wrote %s/results.csv and results.json\n", out.c_str());
+    } else if (!std::filesystem::exists(python)) {
+        std::fprintf(stderr,
+                     "shadelab bench: wrote %s/results.csv and results.json; charts, FLIP and report.html need the "
+                     "Python part: bash tools/setup_report.sh, then %s %s %s\n",
+                     out.c_str(), python.c_str(), report.c_str(), target.c_str());
+    } else {
+        const int rc = std::system(("'" + python + "' '" + report + "' '" + target.string() + "'").c_str());
+        if (rc != 0) throw std::runtime_error("tools/report.py failed (exit " + std::to_string(rc) + ")");
+        std::fprintf(stderr, "shadelab bench: report at %s/report.html\n", out.c_str());
+    }
+    return 0;
+}
+
+}  // namespace app

@@ -1,0 +1,76 @@
+#include "bench/metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "io/image_files.h"
+
+namespace bench {
+namespace {
+
+std::uint8_t to_byte(double unit) { return std::uint8_t(std::lround(std::clamp(unit, 0.0, 1.0) * 255.0)); }
+
+}  // namespace
+
+ImageError compare_images(std::span<const float> rgba, const std::vector<glm::dvec4>& truth, double exposure) {
+    ImageError e;
+    for (const glm::dvec4& t : truth) e.peak = std::max({e.peak, t.r, t.g, t.b});
+    double sum_sq = 0, sum_sq_mapped = 0;
+    size_t counted = 0;
+    for (size_t i = 0; i < truth.size(); ++i) {
+        for (int c = 0; c < 3; ++c) {
+            const double v = rgba[4 * i + c];
+            if (!std::isfinite(v)) {
+                ++e.non_finite;
+                continue;
+            }
+            const double d = v - truth[i][c];
+            sum_sq += d * d;
+            e.max_abs = std::max(e.max_abs, std::abs(d));
+            const double m = io::srgb_encode(v * exposure) - io::srgb_encode(truth[i][c] * exposure);
+            sum_sq_mapped += m * m;
+            ++counted;
+        }
+    }
+    const double scale = e.peak > 0 ? 1.0 / e.peak : 1.0;
+    e.rmse = counted ? std::sqrt(sum_sq / counted) * scale : 0.0;
+    e.max_abs *= scale;
+    const double mse_mapped = counted ? sum_sq_mapped / counted : 0.0;
+    e.psnr_db = mse_mapped > 0 ? 10.0 * std::log10(1.0 / mse_mapped) : std::numeric_limits<double>::infinity();
+    return e;
+}
+
+std::vector<std::uint8_t> error_heat_map(std::span<const float> rgba, const std::vector<glm::dvec4>& truth, double peak) {
+    std::vector<std::uint8_t> out(truth.size() * 3);
+    const double scale = peak > 0 ? 1.0 / peak : 1.0;
+    for (size_t i = 0; i < truth.size(); ++i) {
+        double err = 0;
+        bool finite = true;
+        for (int c = 0; c < 3; ++c) {
+            const double v = rgba[4 * i + c];
+            finite &= std::isfinite(v);
+            if (finite) err = std::max(err, std::abs(v - truth[i][c]) * scale);
+        }
+        std::uint8_t* px = &out[3 * i];
+        if (!finite) {
+            px[0] = 255, px[1] = 0, px[2] = 255;
+            continue;
+        }
+        // Six decades, 1e-6 .. 1, onto a black-blue-red-yellow-white ramp.
+        const double x = std::clamp((std::log10(std::max(err, 1e-12)) + 6.0) / 6.0, 0.0, 1.0);
+        px[0] = to_byte(1.6 * x - 0.3);
+        px[1] = to_byte(2.0 * x - 1.0);
+        px[2] = to_byte(x < 0.35 ? 3.0 * x : (x > 0.75 ? 4.0 * (x - 0.75) : 1.05 - 3.0 * (x - 0.35)));
+    }
+    return out;
+}
+
+std::vector<std::uint8_t> tone_mapped(const std::vector<glm::dvec4>& linear, double exposure) {
+    std::vector<std::uint8_t> out(linear.size() * 3);
+    for (size_t i = 0; i < linear.size(); ++i)
+        for (int c = 0; c < 3; ++c) out[3 * i + c] = to_byte(io::srgb_encode(linear[i][c] * exposure));
+    return out;
+}
+
+}  // namespace bench

@@ -1,0 +1,207 @@
+#include "bench/sweep.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+#include "bench/metrics.h"
+#include "gpu/context.h"
+#include "io/image_files.h"
+#include "model/raycast.h"
+#include "scene/default_scene.h"
+#include "scene/lights.h"
+#include "scene/scene_file.h"
+
+namespace bench {
+namespace {
+
+std::string number_text(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+}
+
+nlohmann::json pass_json(const render::Frame& frame, const std::string& name) {
+    for (const render::PassTime& p : frame.passes)
+        if (p.name == name) return {{"median", p.median_ms}, {"min", p.min_ms}, {"max", p.max_ms}};
+    return nullptr;
+}
+
+// The scene of one configuration: its lights, tessellation and cutoff.
+scene::Scene configured_scene(const scene::Scene& base, int lights, int tessellation, double cutoff) {
+    scene::Scene s = base;
+    scene::replace_lights(s, lights);
+    for (scene::Object& o : s.objects) o.tessellation = tessellation;
+    s.attenuation.cutoff = cutoff;
+    return s;
+}
+
+// Max error of the GPU lighting against the CPU model on the frame's own G-buffer, relative to the
+// peak, on at most `samples` evenly strided pixels (the model over every light is costly).
+double gbuffer_error(const render::Frame& frame, const scene::Scene& scene, size_t samples) {
+    scene::Scene s = scene;
+    scene::prepare_lights(s);
+    const size_t pixels = frame.gbuffer.position.size();
+    const size_t stride = std::max<size_t>(1, pixels / samples);
+    render::GBufferContents sub{int((pixels + stride - 1) / stride), 1, {}, {}, {}, {}};
+    for (size_t i = 0; i < pixels; i += stride) {
+        sub.position.push_back(frame.gbuffer.position[i]);
+        sub.normal.push_back(frame.gbuffer.normal[i]);
+        sub.albedo.push_back(frame.gbuffer.albedo[i]);
+        sub.specular.push_back(frame.gbuffer.specular[i]);
+    }
+    sub.width = int(sub.position.size());
+    const std::vector<glm::dvec4> reference = render::shade_reference(sub, s);
+    double peak = 0, err = 0;
+    for (size_t k = 0; k < reference.size(); ++k) {
+        for (int c = 0; c < 3; ++c) {
+            peak = std::max(peak, reference[k][c]);
+            const double v = frame.color[4 * (k * stride) + c];
+            err = std::max(err, std::isfinite(v) ? std::abs(v - reference[k][c]) : INFINITY);
+        }
+    }
+    return peak > 0 ? err / peak : err;
+}
+
+}  // namespace
+
+SweepOptions default_sweep(bool quick) {
+    SweepOptions o;
+    o.methods = {render::Method::deferred_naive, render::Method::deferred};
+    o.quick = quick;
+    if (quick) {
+        o.lights = {16, 64};
+        o.tessellation = {6, 24};
+        o.cutoffs = {0.0, 0.01};
+        o.width = 96, o.height = 54;
+        o.frames = 1;
+    } else {
+        o.lights = {16, 256, 1024, 4096};
+        o.tessellation = {8, 16, 32, 64};
+        o.cutoffs = {0.0, 0.001, 0.01};
+    }
+    return o;
+}
+
+std::string Configuration::id() const {
+    return render::method_name(method) + "-l" + std::to_string(lights) + "-t" + std::to_string(tessellation) + "-c" +
+           number_text(cutoff);
+}
+
+std::vector<Configuration> configurations(const SweepOptions& o) {
+    std::vector<Configuration> out;
+    for (int lights : o.lights)  // light count outermost: one ground truth per count
+        for (int t : o.tessellation)
+            for (render::Method m : o.methods) {
+                if (m == render::Method::deferred) {
+                    for (double c : o.cutoffs) out.push_back({m, lights, t, c});
+                } else {
+                    out.push_back({m, lights, t, 0.0});
+                }
+            }
+    return out;
+}
+
+nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const std::string& out_dir,
+                         const Progress& progress) {
+    const scene::Scene base = o.scene_file ? scene::load_scene_file(*o.scene_file) : scene::default_scene();
+    scene::Scene sized = base;
+    sized.width = o.width;
+    sized.height = o.height;
+    const std::filesystem::path images = std::filesystem::path(out_dir) / "images";
+    std::filesystem::create_directories(images);
+
+    render::Renderer renderer(ctx);
+    const std::vector<Configuration> configs = configurations(o);
+    nlohmann::json rows = nlohmann::json::array();
+    std::map<int, std::vector<glm::dvec4>> truths;  // by light count
+    for (size_t k = 0; k < configs.size(); ++k) {
+        const Configuration& c = configs[k];
+        progress(k, configs.size(), c);
+        const scene::Scene s = configured_scene(sized, c.lights, c.tessellation, c.cutoff);
+
+        const std::string truth_image = "images/truth-l" + std::to_string(c.lights) + ".png";
+        if (!truths.count(c.lights)) {
+            // Exact geometry, every light, no cutoff: what every method approximates.
+            scene::Scene exact = s;
+            exact.attenuation.cutoff = 0.0;
+            scene::expand_light_generators(exact);
+            truths[c.lights] = model::shade_exact(exact, model::raycast_scene(exact));
+            io::write_png_rgb8(out_dir + "/" + truth_image, o.width, o.height, tone_mapped(truths[c.lights], o.exposure));
+        }
+        const std::vector<glm::dvec4>& truth = truths[c.lights];
+
+        const auto start = std::chrono::steady_clock::now();
+        const render::Frame frame = renderer.render(s, {c.method, o.frames, true, 1});
+        const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+
+        const ImageError e = compare_images(frame.color, truth, o.exposure);
+        const std::string image = "images/" + c.id() + ".png", error_map = "images/" + c.id() + "_error.png";
+        io::write_png_preview(out_dir + "/" + image, o.width, o.height, frame.color, o.exposure);
+        io::write_png_rgb8(out_dir + "/" + error_map, o.width, o.height, error_heat_map(frame.color, truth, e.peak));
+
+        const render::LightingStats& st = frame.stats;
+        const bool gpu_lighting = c.method != render::Method::reference;
+        nlohmann::json row = {
+            {"id", c.id()},
+            {"method", render::method_name(c.method)},
+            {"lights", c.lights},
+            {"tessellation", c.tessellation},
+            {"cutoff", c.cutoff},
+            {"gbuffer_precision", "fp32"},
+            {"width", o.width},
+            {"height", o.height},
+            {"gbuffer_ms", pass_json(frame, "gbuffer")},
+            {"culling_ms", pass_json(frame, "culling")},
+            {"lighting_ms", pass_json(frame, "lighting")},
+            {"forward_ms", pass_json(frame, "forward")},
+            {"total_ms", {{"median", frame.total.median_ms}, {"min", frame.total.min_ms}, {"max", frame.total.max_ms}}},
+            {"wall_ms", wall_ms},
+            {"rmse", e.rmse},
+            {"max_abs_error", e.max_abs},
+            {"psnr_db", std::isfinite(e.psnr_db) ? nlohmann::json(e.psnr_db) : nlohmann::json(nullptr)},
+            {"non_finite", e.non_finite},
+            {"gbuffer_max_error", gpu_lighting ? nlohmann::json(gbuffer_error(frame, s, 4096)) : nlohmann::json(nullptr)},
+            {"evaluations", st.evaluated},
+            {"in_range", st.in_range},
+            {"culling_efficiency", st.evaluated ? double(st.in_range) / double(st.evaluated) : 1.0},
+            {"mean_lights_per_tile", st.mean_lights_per_tile},
+            {"overflow_tiles", st.overflow_tiles},
+            {"lights_below_cutoff", frame.lights_below_cutoff},
+            {"image", image},
+            {"error_map", error_map},
+            {"truth_image", truth_image},
+            {"flip_mean", nullptr},
+            {"flip_p99", nullptr}};
+        rows.push_back(row);
+    }
+    return rows;
+}
+
+std::vector<std::string> csv_columns() {
+    return {"id", "method", "lights", "tessellation", "cutoff", "gbuffer_precision", "width", "height",
+            "gbuffer_ms", "culling_ms", "lighting_ms", "forward_ms", "total_ms", "total_ms_min", "total_ms_max",
+            "wall_ms", "rmse", "max_abs_error", "psnr_db", "non_finite", "gbuffer_max_error", "evaluations",
+            "in_range", "culling_efficiency", "mean_lights_per_tile", "overflow_tiles", "lights_below_cutoff",
+            "image", "error_map", "truth_image", "flip_mean", "flip_p99"};
+}
+
+std::string csv_row(const nlohmann::json& row) {
+    std::string line;
+    for (const std::string& col : csv_columns()) {
+        if (!line.empty()) line += ',';
+        nlohmann::json v;
+        if (col == "total_ms_min" || col == "total_ms_max") v = row["total_ms"][col == "total_ms_min" ? "min" : "max"];
+        else if (col.ends_with("_ms") && row.contains(col) && row[col].is_object()) v = row[col]["median"];
+        else v = row.value(col, nlohmann::json(nullptr));
+        if (v.is_null()) continue;  // empty cell
+        line += v.is_string() ? v.get<std::string>() : v.dump();
+    }
+    return line;
+}
+
+}  // namespace bench

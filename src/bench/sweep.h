@@ -1,0 +1,58 @@
+// The benchmark sweep: every configuration rendered, timed and compared with the ground truth.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "render/renderer.h"
+#include "scene/scene.h"
+
+namespace gpu {
+struct Context;
+}
+
+namespace bench {
+
+struct SweepOptions {
+    std::optional<std::string> scene_file;  // none: the embedded default scene
+    std::vector<render::Method> methods;
+    std::vector<int> lights;         // point lights generated over the scene's bounds
+    std::vector<int> tessellation;   // applied to every object
+    std::vector<double> cutoffs;     // swept for the tiled method only; the others run at cutoff 0
+    int width = 320, height = 180;
+    int frames = 3;
+    bool quick = false;
+    double exposure = 1.0;           // tone mapping of PNGs and PSNR
+    double error_target_flip = 0.05; // for the report's recommendation
+};
+
+// The default sweep (`shadelab bench` with no arguments), or the seconds-long one (--quick).
+SweepOptions default_sweep(bool quick);
+
+struct Configuration {
+    render::Method method;
+    int lights;
+    int tessellation;
+    double cutoff;
+    std::string id() const;  // e.g. "deferred-l256-t32-c0.01"
+};
+
+std::vector<Configuration> configurations(const SweepOptions& options);
+
+// Called before each configuration: index, total, the configuration.
+using Progress = std::function<void(size_t, size_t, const Configuration&)>;
+
+// Runs the sweep; images go to out_dir/images. Returns results.json's content
+// (docs/bench-results.md describes every field).
+nlohmann::json run_sweep(const SweepOptions& options, const gpu::Context& ctx, const std::string& out_dir,
+                         const Progress& progress);
+
+// The columns of results.csv, in order, and one row of them from a configuration's JSON.
+std::vector<std::string> csv_columns();
+std::string csv_row(const nlohmann::json& configuration);
+
+}  // namespace bench

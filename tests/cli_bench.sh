@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# shadelab bench --quick, as a user runs it: the files exist, the columns parse, every error is
+# finite, the deferred path matches the model on its G-buffer, and the error falls with tessellation.
+set -u
+shadelab=$1
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+if ! "$shadelab" bench --quick --no-report --validate --out "$work/bench" 2>"$work/stderr"; then
+  echo "not ok - bench --quick failed:"; cat "$work/stderr"; echo "0 passed, 1 failed"; exit 1
+fi
+python3 - "$work/bench" <<'PY'
+import csv, json, math, os, sys
+out = sys.argv[1]
+passed = failed = 0
+def check(name, ok, why=""):
+    global passed, failed
+    if ok: passed += 1; print("ok -", name)
+    else: failed += 1; print("not ok -", name, why)
+
+results = json.load(open(os.path.join(out, "results.json")))
+rows = list(csv.DictReader(open(os.path.join(out, "results.csv"))))
+configs = results["configurations"]
+check("results.json and results.csv have the same rows", len(rows) == len(configs) > 0, f"{len(rows)} vs {len(configs)}")
+for key in ("device", "driver", "cpu", "commit", "date"):
+    check(f"machine.{key} recorded", bool(results["machine"].get(key)))
+need = ["id", "method", "lights", "tessellation", "cutoff", "gbuffer_ms", "lighting_ms", "total_ms", "rmse",
+        "max_abs_error", "psnr_db", "non_finite", "gbuffer_max_error", "culling_efficiency", "image"]
+check("csv has the documented columns", all(c in rows[0] for c in need), str(set(need) - set(rows[0])))
+for r in rows:
+    for c in ("lights", "tessellation", "cutoff", "total_ms", "lighting_ms", "rmse", "max_abs_error"):
+        try: v = float(r[c])
+        except ValueError: v = float("nan")
+        if not math.isfinite(v): check(f"{r['id']} {c} is a finite number", False, repr(r[c])); break
+    else: check(f"{r['id']}: numbers parse and are finite", True)
+    check(f"{r['id']}: no NaN/Inf pixel", r["non_finite"] == "0", r["non_finite"])
+    check(f"{r['id']}: image written", os.path.getsize(os.path.join(out, r["image"])) > 0)
+for c in configs:
+    if c["method"].startswith("deferred"):
+        check(f"{c['id']}: lighting matches the model on its G-buffer (<= 1e-4 of peak)",
+              c["gbuffer_max_error"] <= 1e-4, str(c["gbuffer_max_error"]))
+# Discretisation: against exact geometry the error falls as the spheres get finer.
+by = {}
+for c in configs:
+    if c["cutoff"] == 0: by.setdefault((c["method"], c["lights"]), []).append((c["tessellation"], c["rmse"]))
+for (method, lights), pts in sorted(by.items()):
+    pts.sort()
+    check(f"{method} at {lights} lights: rmse falls with tessellation {pts}", all(b[1] < a[1] for a, b in zip(pts, pts[1:])))
+print(f"{passed} passed, {failed} failed")
+sys.exit(1 if failed else 0)
+PY
