@@ -22,7 +22,7 @@ set(SHADER_HEADERS ${SHADER_DIR}/shared.h ${SHADER_DIR}/phong.glsl)  # included 
 set(SHADER_OUT ${CMAKE_BINARY_DIR}/shaders)
 file(MAKE_DIRECTORY ${SHADER_OUT})
 set(EMBEDDED_SHADERS)
-foreach(stage gbuffer.vert gbuffer.frag cull.comp lighting.comp)
+foreach(stage gbuffer.vert gbuffer.frag cull.comp lighting.comp forward.vert forward.frag)
   string(REPLACE "." "_" name ${stage})
   add_custom_command(
     OUTPUT ${SHADER_OUT}/${name}.h

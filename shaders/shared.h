@@ -47,8 +47,12 @@ using mat4 = glm::mat4;
 #define SPEC_SPECULAR_TERM 3    // 0 = gamma or every rho_s is zero: compiled out, 1 = evaluated
 #define SPEC_AMBIENT 4          // 0 = alpha or L_indirect is zero: compiled out, 1 = evaluated
 #define SPEC_DIRECTIONAL 5      // 0 = no parallel lights: the light-type test is compiled out
-#define SPEC_TILED 6            // 0 = every pixel loops over all lights, 1 = over its tile's list
-#define SPEC_COUNT 7
+#define SPEC_TILED 6            // lighting pass: 0 = every pixel loops over all lights, 1 = over its tile's list
+#define SPEC_FORWARD_MODE 7     // forward pass: FORWARD_FLAT | FORWARD_GOURAUD | FORWARD_PHONG
+#define SPEC_COUNT 8
+#define FORWARD_FLAT 0          // per vertex, the provoking (first) vertex's colour over the triangle
+#define FORWARD_GOURAUD 1       // per vertex, colours interpolated
+#define FORWARD_PHONG 2         // positions and normals interpolated, per fragment
 #define SPECULAR_RUNTIME 2
 #define ATTENUATION_RUNTIME 3
 

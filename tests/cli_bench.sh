@@ -24,11 +24,12 @@ configs = results["configurations"]
 check("results.json and results.csv have the same rows", len(rows) == len(configs) > 0, f"{len(rows)} vs {len(configs)}")
 for key in ("device", "driver", "cpu", "commit", "date"):
     check(f"machine.{key} recorded", bool(results["machine"].get(key)))
-need = ["id", "method", "lights", "tessellation", "cutoff", "gbuffer_ms", "lighting_ms", "total_ms", "rmse",
+need = ["id", "method", "lights", "tessellation", "cutoff", "gbuffer_ms", "lighting_ms", "forward_ms", "total_ms", "rmse",
         "max_abs_error", "psnr_db", "non_finite", "gbuffer_max_error", "culling_efficiency", "image"]
 check("csv has the documented columns", all(c in rows[0] for c in need), str(set(need) - set(rows[0])))
 for r in rows:
-    for c in ("lights", "tessellation", "cutoff", "total_ms", "lighting_ms", "rmse", "max_abs_error"):
+    shading = "forward_ms" if r["method"] in ("flat", "gouraud", "forward-phong") else "lighting_ms"
+    for c in ("lights", "tessellation", "cutoff", "total_ms", shading, "rmse", "max_abs_error"):
         try: v = float(r[c])
         except ValueError: v = float("nan")
         if not math.isfinite(v): check(f"{r['id']} {c} is a finite number", False, repr(r[c])); break

@@ -22,7 +22,8 @@ const char* const render_help =
     "  --scene FILE     scene JSON (docs/scene-format.md); default: the embedded default scene\n"
     "  --method M       deferred (G-buffer, tiled light culling, compute lighting) |\n"
     "                   deferred-naive (every light at every pixel) | reference (the CPU\n"
-    "                   double-precision model on the same G-buffer); default: deferred\n"
+    "                   double-precision model on the same G-buffer) | flat | gouraud |\n"
+    "                   forward-phong (forward rendering, docs/methods.md); default: deferred\n"
     "  --size WxH       image size, overrides the scene's\n"
     "  --lights N       replace the scene's point lights by N generated over its bounds\n"
     "  --cutoff E       accuracy target in radiance units: lights without a range stop where\n"
@@ -36,8 +37,8 @@ const char* const render_help =
     "                   any validation error fails the run\n"
     "  --out DIR        output folder; default: out\n"
     "\n"
-    "DIR receives color.exr, aov.exr, color.png, scene.json and timings.json; it appears only\n"
-    "when the whole render succeeded.\n";
+    "DIR receives color.exr, aov.exr (deferred methods), color.png, scene.json and timings.json;\n"
+    "it appears only when the whole render succeeded.\n";
 
 namespace {
 
@@ -118,7 +119,7 @@ int run_render(const std::vector<std::string>& args) {
         throw std::runtime_error(std::to_string(run.validation_errors) + " Vulkan validation errors; nothing written");
 
     write_color_exr(out.file("color.exr"), frame);
-    write_aov_exr(out.file("aov.exr"), frame.gbuffer);
+    if (render::is_deferred(method)) write_aov_exr(out.file("aov.exr"), frame.gbuffer);
     io::write_png_preview(out.file("color.png"), frame.width, frame.height, frame.color, exposure);
     io::write_json(out.file("scene.json"), io::scene_report(scene));
     io::write_json(out.file("timings.json"), io::timings_report(frame, run));

@@ -71,7 +71,8 @@ double gbuffer_error(const render::Frame& frame, const scene::Scene& scene, size
 
 SweepOptions default_sweep(bool quick) {
     SweepOptions o;
-    o.methods = {render::Method::deferred_naive, render::Method::deferred};
+    o.methods = {render::Method::flat, render::Method::gouraud, render::Method::forward_phong,
+                 render::Method::deferred_naive, render::Method::deferred};
     o.quick = quick;
     if (quick) {
         o.lights = {16, 64};
@@ -145,7 +146,7 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
         io::write_png_rgb8(out_dir + "/" + error_map, o.width, o.height, error_heat_map(frame.color, truth, e.peak));
 
         const render::LightingStats& st = frame.stats;
-        const bool gpu_lighting = c.method != render::Method::reference;
+        const bool gpu_lighting = c.method == render::Method::deferred || c.method == render::Method::deferred_naive;
         nlohmann::json row = {
             {"id", c.id()},
             {"method", render::method_name(c.method)},

@@ -18,6 +18,13 @@ struct ShaderModule {
     ~ShaderModule() { vkDestroyShaderModule(device, module, nullptr); }
 };
 
+// Specialization constants with ids 0, 1, 2, ... in order, each a 32-bit value; `entries` backs `info`.
+VkSpecializationInfo specialization_info(std::span<const uint32_t> values, std::vector<VkSpecializationMapEntry>& entries) {
+    entries.clear();
+    for (uint32_t i = 0; i < values.size(); ++i) entries.push_back({i, uint32_t(i * sizeof(uint32_t)), sizeof(uint32_t)});
+    return {uint32_t(entries.size()), entries.data(), values.size_bytes(), values.data()};
+}
+
 void create_layouts(const Context& ctx, const PipelineInterface& iface, Pipeline& p) {
     p.device = ctx.device;
     VkDescriptorSetLayoutCreateInfo set_info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
@@ -50,10 +57,7 @@ Pipeline create_compute_pipeline(const Context& ctx, std::span<const uint32_t> s
     ShaderModule module(ctx.device, spirv);
 
     std::vector<VkSpecializationMapEntry> entries;
-    for (uint32_t i = 0; i < specialization.size(); ++i)
-        entries.push_back({i, uint32_t(i * sizeof(uint32_t)), sizeof(uint32_t)});
-    VkSpecializationInfo spec{uint32_t(entries.size()), entries.data(), specialization.size_bytes(),
-                              specialization.data()};
+    const VkSpecializationInfo spec = specialization_info(specialization, entries);
 
     VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
     info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
@@ -79,6 +83,9 @@ Pipeline create_graphics_pipeline(const Context& ctx, const GraphicsPipelineDesc
     stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
     stages[1].module = fs.module;
     stages[1].pName = "main";
+    std::vector<VkSpecializationMapEntry> entries;
+    const VkSpecializationInfo spec = specialization_info(desc.specialization, entries);
+    if (!entries.empty()) stages[0].pSpecializationInfo = stages[1].pSpecializationInfo = &spec;
 
     VkVertexInputBindingDescription binding{0, desc.vertex_stride, VK_VERTEX_INPUT_RATE_VERTEX};
     VkPipelineVertexInputStateCreateInfo vertex_input{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};

@@ -47,6 +47,7 @@ struct GraphicsPipelineDesc {
     uint32_t vertex_stride = 0;
     std::vector<VkFormat> color_formats;
     VkFormat depth_format = VK_FORMAT_UNDEFINED;
+    std::span<const uint32_t> specialization;  // ids 0, 1, 2, ..., for both stages
 };
 Pipeline create_graphics_pipeline(const Context& ctx, const GraphicsPipelineDesc& desc, const PipelineInterface& iface);
 

@@ -4,6 +4,8 @@
 #include "gbuffer_vert.h"
 #include "gbuffer_frag.h"
 #include "cull_comp.h"
+#include "forward_frag.h"
+#include "forward_vert.h"
 #include "lighting_comp.h"
 
 namespace gpu::shaders {
@@ -11,6 +13,8 @@ namespace gpu::shaders {
 std::span<const uint32_t> gbuffer_vert() { return shader_gbuffer_vert; }
 std::span<const uint32_t> gbuffer_frag() { return shader_gbuffer_frag; }
 std::span<const uint32_t> cull_comp() { return shader_cull_comp; }
+std::span<const uint32_t> forward_vert() { return shader_forward_vert; }
+std::span<const uint32_t> forward_frag() { return shader_forward_frag; }
 std::span<const uint32_t> lighting_comp() { return shader_lighting_comp; }
 
 }  // namespace gpu::shaders

@@ -10,6 +10,8 @@ namespace gpu::shaders {
 std::span<const uint32_t> gbuffer_vert();
 std::span<const uint32_t> gbuffer_frag();
 std::span<const uint32_t> cull_comp();
+std::span<const uint32_t> forward_vert();
+std::span<const uint32_t> forward_frag();
 std::span<const uint32_t> lighting_comp();
 
 }  // namespace gpu::shaders

@@ -1,5 +1,6 @@
 #include "io/reports.h"
 
+#include <algorithm>
 #include <fstream>
 
 #include "io/image_files.h"
@@ -55,8 +56,9 @@ nlohmann::json scene_report(const scene::Scene& s) {
     j["background"] = vec(s.background);
     nlohmann::json objects = nlohmann::json::array();
     for (const scene::Object& o : s.objects) {
+        const char* type = o.kind == scene::MeshKind::sphere ? "sphere" : o.kind == scene::MeshKind::plane ? "plane" : "triangles";
         nlohmann::json obj = {{"name", o.name},
-                              {"type", o.kind == scene::MeshKind::sphere ? "sphere" : "plane"},
+                              {"type", type},
                               {"tessellation", o.tessellation},
                               {"translation", vec(o.translation)},
                               {"rotation", vec(o.rotation_deg)},
@@ -65,7 +67,8 @@ nlohmann::json scene_report(const scene::Scene& s) {
                                             {"specular", vec(o.material.specular)},
                                             {"shininess", o.material.shininess}}}};
         if (o.kind == scene::MeshKind::sphere) obj["radius"] = o.radius;
-        else obj["size"] = o.size;
+        if (o.kind == scene::MeshKind::plane) obj["size"] = o.size;
+        if (o.mesh) obj["triangles"] = o.mesh->indices.size() / 3;
         objects.push_back(obj);
     }
     j["objects"] = objects;
@@ -100,7 +103,9 @@ nlohmann::json timings_report(const render::Frame& frame, const RunInfo& run) {
                         {"gbuffer_bytes_per_pixel", render::gbuffer_bytes_per_pixel}};
     j["lights_below_cutoff"] = frame.lights_below_cutoff;
     j["specialised"] = frame.specialised;
-    if (frame.method != render::Method::reference) {
+    const bool lighting_pass = std::any_of(frame.passes.begin(), frame.passes.end(),
+                                           [](const render::PassTime& p) { return p.name == "lighting"; });
+    if (lighting_pass) {  // the compute lighting's counters
         const render::LightingStats& st = frame.stats;
         j["covered_pixels"] = st.covered_pixels;
         j["light_pixel_evaluations"] = st.evaluated;

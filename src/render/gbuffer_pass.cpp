@@ -1,19 +1,12 @@
 #include "render/gbuffer_pass.h"
 
-#include <cstring>
 
 #include "gpu/commands.h"
 #include "gpu/context.h"
 #include "gpu/shader_library.h"
-#include "scene/meshes.h"
 
 namespace render {
 namespace {
-
-struct Vertex {
-    float position[3];
-    float normal[3];
-};
 
 constexpr VkImageUsageFlags gbuffer_color_usage =
     VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
@@ -30,34 +23,6 @@ GBuffer create_gbuffer(const gpu::Context& ctx, VkExtent2D extent) {
     return g;
 }
 
-SceneGeometry upload_geometry(const gpu::Context& ctx, const scene::Scene& scene) {
-    std::vector<Vertex> vertices;
-    std::vector<uint32_t> indices;
-    SceneGeometry geometry;
-    for (const scene::Object& object : scene.objects) {
-        const scene::Mesh mesh = scene::world_mesh(object);
-        const auto base = uint32_t(vertices.size());
-        for (size_t i = 0; i < mesh.positions.size(); ++i) {
-            const glm::vec3 p(mesh.positions[i]), n(mesh.normals[i]);
-            vertices.push_back({{p.x, p.y, p.z}, {n.x, n.y, n.z}});
-        }
-        SceneGeometry::Draw draw{uint32_t(indices.size()), uint32_t(mesh.indices.size()), {}};
-        for (uint32_t index : mesh.indices) indices.push_back(base + index);
-        const scene::Material& m = object.material;
-        draw.material.albedo = glm::vec4(glm::vec3(m.albedo), 1.0f);
-        draw.material.specular_shininess = glm::vec4(glm::vec3(m.specular), float(m.shininess));
-        geometry.draws.push_back(draw);
-    }
-    // Vulkan forbids zero-sized buffers; an empty scene still gets one (unused) element.
-    geometry.vertices = gpu::create_host_buffer(ctx, std::max<size_t>(1, vertices.size()) * sizeof(Vertex),
-                                                VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
-    geometry.indices = gpu::create_host_buffer(ctx, std::max<size_t>(1, indices.size()) * sizeof(uint32_t),
-                                               VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
-    std::memcpy(geometry.vertices.mapped, vertices.data(), vertices.size() * sizeof(Vertex));
-    std::memcpy(geometry.indices.mapped, indices.data(), indices.size() * sizeof(uint32_t));
-    return geometry;
-}
-
 GBufferPass::GBufferPass(const gpu::Context& ctx) : ctx_(ctx) {
     gpu::PipelineInterface iface;
     iface.bindings = {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT, nullptr}};
@@ -67,8 +32,7 @@ GBufferPass::GBufferPass(const gpu::Context& ctx) : ctx_(ctx) {
     gpu::GraphicsPipelineDesc desc;
     desc.vertex_spirv = gpu::shaders::gbuffer_vert();
     desc.fragment_spirv = gpu::shaders::gbuffer_frag();
-    desc.attributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
-                       {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)}};
+    desc.attributes = vertex_attributes();
     desc.vertex_stride = sizeof(Vertex);
     desc.color_formats = {gbuffer_position_format, gbuffer_normal_format, gbuffer_albedo_format, gbuffer_specular_format};
     desc.depth_format = gbuffer_depth_format;

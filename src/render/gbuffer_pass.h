@@ -18,8 +18,7 @@
 
 #include "gpu/pipelines.h"
 #include "gpu/resources.h"
-#include "scene/scene.h"
-#include "shared.h"
+#include "render/scene_geometry.h"
 
 namespace gpu {
 struct Context;
@@ -41,18 +40,6 @@ struct GBuffer {
 };
 
 GBuffer create_gbuffer(const gpu::Context& ctx, VkExtent2D extent);
-
-// The scene's triangles in world space (float), one draw per object with its material.
-struct SceneGeometry {
-    struct Draw {
-        uint32_t first_index, index_count;
-        shared::GpuMaterial material;
-    };
-    gpu::Buffer vertices, indices;
-    std::vector<Draw> draws;
-};
-
-SceneGeometry upload_geometry(const gpu::Context& ctx, const scene::Scene& scene);
 
 class GBufferPass {
 public:

@@ -33,9 +33,8 @@ gpu::Image create_lighting_output(const gpu::Context& ctx, VkExtent2D extent) {
                              VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
 }
 
-Specialisation lighting_specialisation(const scene::Scene& s, bool tiled, bool specialise) {
+Specialisation shading_specialisation(const scene::Scene& s, bool specialise) {
     Specialisation spec{};
-    spec[SPEC_TILED] = tiled;
     if (!specialise) {
         spec[SPEC_SPECULAR_MODEL] = SPECULAR_RUNTIME;
         spec[SPEC_ATTENUATION] = ATTENUATION_RUNTIME;

@@ -30,10 +30,11 @@ LightBuffer upload_lights(const gpu::Context& ctx, const scene::Scene& scene);
 
 gpu::Image create_lighting_output(const gpu::Context& ctx, VkExtent2D extent);
 
-// Values of the specialisation constants (shared.h SPEC_*). `specialise` = false keeps every
-// feature decided at run time: the baseline against which specialisation is measured.
+// Values of the specialisation constants (shared.h SPEC_*) for the model's features; the pass
+// sets its own (SPEC_TILED, SPEC_FORWARD_MODE). `specialise` = false keeps every feature decided
+// at run time: the baseline against which specialisation is measured.
 using Specialisation = std::array<uint32_t, SPEC_COUNT>;
-Specialisation lighting_specialisation(const scene::Scene& scene, bool tiled, bool specialise);
+Specialisation shading_specialisation(const scene::Scene& scene, bool specialise);
 
 class LightingPass {
 public:

@@ -8,6 +8,7 @@
 #include "gpu/commands.h"
 #include "gpu/context.h"
 #include "render/culling_pass.h"
+#include "render/forward_pass.h"
 #include "render/gbuffer_pass.h"
 #include "render/lighting_pass.h"
 #include "scene/camera.h"
@@ -114,28 +115,54 @@ struct Renderer::Passes {
     GBufferPass gbuffer;
     CullingPass culling;
     LightingPass lighting;
+    ForwardPass forward;
 };
 
+namespace {
+
+struct MethodInfo {
+    Method method;
+    const char* name;
+    bool gbuffer, culling, lighting;  // deferred passes
+    int forward_mode;                 // FORWARD_*, or -1: no forward pass
+};
+
+constexpr MethodInfo method_table[] = {
+    {Method::deferred, "deferred", true, true, true, -1},
+    {Method::deferred_naive, "deferred-naive", true, false, true, -1},
+    {Method::reference, "reference", true, false, false, -1},
+    {Method::flat, "flat", false, false, false, FORWARD_FLAT},
+    {Method::gouraud, "gouraud", false, false, false, FORWARD_GOURAUD},
+    {Method::forward_phong, "forward-phong", false, false, false, FORWARD_PHONG},
+};
+
+const MethodInfo& info(Method method) {
+    for (const MethodInfo& m : method_table)
+        if (m.method == method) return m;
+    throw std::invalid_argument("unknown method");
+}
+
+}  // namespace
+
 std::optional<Method> parse_method(std::string_view name) {
-    if (name == "deferred") return Method::deferred;
-    if (name == "deferred-naive") return Method::deferred_naive;
-    if (name == "reference") return Method::reference;
+    for (const MethodInfo& m : method_table)
+        if (name == m.name) return m.method;
     return std::nullopt;
 }
 
-std::string method_name(Method method) {
-    switch (method) {
-        case Method::deferred: return "deferred";
-        case Method::deferred_naive: return "deferred-naive";
-        case Method::reference: return "reference";
-    }
-    return "?";
+std::string method_name(Method method) { return info(method).name; }
+
+std::string method_names() {
+    std::string names;
+    for (const MethodInfo& m : method_table) names += std::string(names.empty() ? "" : "|") + m.name;
+    return names;
 }
 
-std::string method_names() { return "deferred|deferred-naive|reference"; }
+bool is_deferred(Method method) { return info(method).gbuffer; }
 
 Renderer::Renderer(const gpu::Context& ctx)
-    : ctx_(ctx), passes_(std::make_unique<Passes>(Passes{GBufferPass(ctx), CullingPass(ctx), LightingPass(ctx)})) {}
+    : ctx_(ctx),
+      passes_(std::make_unique<Passes>(Passes{GBufferPass(ctx), CullingPass(ctx), LightingPass(ctx), ForwardPass(ctx)})) {}
 
 Renderer::~Renderer() = default;
 
@@ -143,38 +170,54 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
     if (options.frames < 1) throw std::invalid_argument("frames must be >= 1");
     scene::Scene s = input;
     const int below_cutoff = scene::prepare_lights(s);
+    const MethodInfo& m = info(options.method);
 
-    const Method method = options.method;
-    const bool gpu_lighting = method != Method::reference;
-    const bool tiled = method == Method::deferred;
     const VkExtent2D extent{uint32_t(s.width), uint32_t(s.height)};
-    const GBuffer gbuffer = create_gbuffer(ctx_, extent);
-    const gpu::Image output = create_lighting_output(ctx_, extent);
-    const SceneGeometry geometry = upload_geometry(ctx_, s);
-    const LightBuffer lights = upload_lights(ctx_, s);
-    const TileLists lists = create_tile_lists(ctx_, extent, tiled);
+    const size_t pixels = size_t(extent.width) * extent.height;
     const VkExtent2D tiles = tile_grid(extent);
     const size_t tile_count = size_t(tiles.width) * tiles.height;
-    const gpu::Buffer stats = gpu::create_host_buffer(ctx_, tile_count * sizeof(shared::TileStats),
-                                                      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT |
-                                                          VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+    const SceneGeometry geometry = upload_geometry(ctx_, s);
+    const LightBuffer lights = upload_lights(ctx_, s);
     gpu::Buffer frame_params = gpu::create_host_buffer(ctx_, sizeof(shared::FrameParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
     const shared::FrameParams params = make_frame_params(s, lights.count);
     std::memcpy(frame_params.mapped, &params, sizeof(params));
-    const Specialisation spec = lighting_specialisation(s, tiled, options.specialise);
+    Specialisation spec = shading_specialisation(s, options.specialise);
+    spec[SPEC_TILED] = m.culling;
+    spec[SPEC_FORWARD_MODE] = m.forward_mode >= 0 ? uint32_t(m.forward_mode) : FORWARD_PHONG;
 
-    const size_t pixels = size_t(extent.width) * extent.height;
+    // Only what the method uses is created.
+    std::optional<GBuffer> gbuffer;
+    std::optional<gpu::Image> lit;
+    std::optional<TileLists> lists;
+    std::optional<gpu::Buffer> stats;
+    std::optional<ForwardTarget> forward;
+    if (m.gbuffer) gbuffer = create_gbuffer(ctx_, extent);
+    if (m.lighting) {
+        lit = create_lighting_output(ctx_, extent);
+        lists = create_tile_lists(ctx_, extent, m.culling);
+        stats = gpu::create_host_buffer(ctx_, tile_count * sizeof(shared::TileStats),
+                                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+    }
+    if (m.forward_mode >= 0) forward = create_forward_target(ctx_, extent);
+
     const auto readback_of = [&](const gpu::Image& image, size_t texel_bytes) {
         return Readback{&image, gpu::create_host_buffer(ctx_, pixels * texel_bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT),
                         texel_bytes};
     };
-    Readback readbacks[] = {readback_of(gbuffer.position, 16), readback_of(gbuffer.normal, 16),
-                            readback_of(gbuffer.albedo, 8), readback_of(gbuffer.specular, 8), readback_of(output, 16)};
+    std::vector<Readback> readbacks;  // G-buffer images (if any), then the colour image (if any)
+    if (gbuffer)
+        for (const gpu::Image* image : gbuffer->color_images())
+            readbacks.push_back(readback_of(*image, image->format == gbuffer_albedo_format ? 8 : 16));
+    if (lit) readbacks.push_back(readback_of(*lit, 16));
+    if (forward) readbacks.push_back(readback_of(forward->color, 16));
+    const glm::vec4 empty(glm::vec3(s.fog.enabled ? s.fog.color : s.background), 0.0f);
 
     // The passes that run, in order; each gets a pair of timestamp slots.
-    std::vector<std::string> pass_names = {"gbuffer"};
-    if (tiled) pass_names.push_back("culling");
-    if (gpu_lighting) pass_names.push_back("lighting");
+    std::vector<std::string> pass_names;
+    if (m.gbuffer) pass_names.push_back("gbuffer");
+    if (m.culling) pass_names.push_back("culling");
+    if (m.lighting) pass_names.push_back("lighting");
+    if (forward) pass_names.push_back("forward");
     gpu::CommandRunner runner(ctx_);
     gpu::TimestampQueries timestamps(ctx_, uint32_t(2 * pass_names.size()));
     std::vector<std::vector<double>> pass_ms(pass_names.size());
@@ -189,17 +232,21 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
             record();
             timestamps.write(cmd, end_stage, slot++);
         };
-        timed(VK_PIPELINE_STAGE_2_ALL_GRAPHICS_BIT, [&] { passes_->gbuffer.record(cmd, gbuffer, geometry, frame_params); });
-        if (tiled)
+        if (gbuffer)
+            timed(VK_PIPELINE_STAGE_2_ALL_GRAPHICS_BIT, [&] { passes_->gbuffer.record(cmd, *gbuffer, geometry, frame_params); });
+        if (m.culling)
             timed(VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                  [&] { passes_->culling.record(cmd, gbuffer, lights, frame_params, lists); });
-        if (gpu_lighting)
+                  [&] { passes_->culling.record(cmd, *gbuffer, lights, frame_params, *lists); });
+        if (m.lighting)
             timed(VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, [&] {
-                passes_->lighting.record(cmd, spec, gbuffer, lights, frame_params, lists, stats, output);
+                passes_->lighting.record(cmd, spec, *gbuffer, lights, frame_params, *lists, *stats, *lit);
+            });
+        if (forward)
+            timed(VK_PIPELINE_STAGE_2_ALL_GRAPHICS_BIT, [&] {
+                passes_->forward.record(cmd, spec, *forward, geometry, lights, frame_params, empty);
             });
         if (f == warmup + options.frames - 1)
-            for (const Readback& r : readbacks)
-                if (gpu_lighting || r.image != &output) record_readback(cmd, r);
+            for (const Readback& r : readbacks) record_readback(cmd, r);
         runner.submit_and_wait();
         if (f < warmup) continue;
         const std::vector<double> t = timestamps.read_ms(slot);
@@ -208,21 +255,27 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
     }
 
     Frame frame;
-    frame.method = method;
+    frame.method = options.method;
     frame.width = s.width;
     frame.height = s.height;
     frame.light_count = int(lights.count);
     frame.lights_below_cutoff = below_cutoff;
     frame.frames = options.frames;
     frame.specialised = options.specialise;
-    frame.gbuffer = {s.width, s.height, decode_float4(readbacks[0]), decode_float4(readbacks[1]),
-                     decode_unorm16(readbacks[2]), decode_unorm16(readbacks[3])};
+    frame.gbuffer.width = s.width;
+    frame.gbuffer.height = s.height;
+    if (gbuffer) {
+        frame.gbuffer.position = decode_float4(readbacks[0]);
+        frame.gbuffer.normal = decode_float4(readbacks[1]);
+        frame.gbuffer.albedo = decode_unorm16(readbacks[2]);
+        frame.gbuffer.specular = decode_unorm16(readbacks[3]);
+    }
     for (size_t p = 0; p < pass_names.size(); ++p) frame.passes.push_back(summarise(pass_names[p], pass_ms[p]));
     frame.total = summarise("total", total_ms);
     frame.color.resize(pixels * 4);
-    if (gpu_lighting) {
-        std::memcpy(frame.color.data(), readbacks[4].buffer.mapped, pixels * 16);
-        frame.stats = read_stats(stats, covered_pixels_per_tile(frame.gbuffer, tiles), tiled ? &lists : nullptr);
+    if (lit || forward) {
+        std::memcpy(frame.color.data(), readbacks.back().buffer.mapped, pixels * 16);
+        if (stats) frame.stats = read_stats(*stats, covered_pixels_per_tile(frame.gbuffer, tiles), m.culling ? &*lists : nullptr);
     } else {
         // The CPU model runs once: its wall time is reported as the "reference" pass.
         const auto start = std::chrono::steady_clock::now();

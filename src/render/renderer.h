@@ -22,11 +22,15 @@ enum class Method {
     deferred,        // G-buffer, tiled light culling, compute lighting over each tile's list
     deferred_naive,  // G-buffer, compute lighting over every light at every pixel
     reference,       // G-buffer on the GPU, lighting by the CPU double-precision model
+    flat,            // forward: the model per vertex, the first vertex's colour over each triangle
+    gouraud,         // forward: the model per vertex, colours interpolated
+    forward_phong,   // forward: normals interpolated, the model per fragment
 };
 
 std::optional<Method> parse_method(std::string_view name);
 std::string method_name(Method method);
-std::string method_names();  // "deferred|deferred-naive|reference", for --help and errors
+std::string method_names();  // "deferred|deferred-naive|...", for --help and errors
+bool is_deferred(Method method);  // has a G-buffer (and so a GBufferContents in its Frame)
 
 // The G-buffer as the lighting pass read it, decoded to float (RGBA per pixel, row-major, top row first).
 struct GBufferContents {
@@ -71,7 +75,7 @@ struct Frame {
     bool specialised = true;
     LightingStats stats;           // GPU lighting methods only
     std::vector<float> color;      // RGBA linear radiance after fog; A = coverage
-    GBufferContents gbuffer;
+    GBufferContents gbuffer;       // empty vectors for the forward methods
     std::vector<PassTime> passes;  // in execution order
     PassTime total;                // first pass start to last pass end
 };

@@ -53,7 +53,8 @@ Mesh make_plane_grid(int quads) {
 }
 
 glm::dmat4 object_to_world(const Object& object) {
-    const double extent = object.kind == MeshKind::sphere ? object.radius : object.size;
+    if (object.matrix) return *object.matrix;
+    const double extent = object.kind == MeshKind::sphere ? object.radius : object.kind == MeshKind::plane ? object.size : 1.0;
     glm::dmat4 m = glm::translate(glm::dmat4(1.0), object.translation);
     m = glm::rotate(m, glm::radians(object.rotation_deg.z), glm::dvec3(0, 0, 1));
     m = glm::rotate(m, glm::radians(object.rotation_deg.y), glm::dvec3(0, 1, 0));
@@ -62,7 +63,14 @@ glm::dmat4 object_to_world(const Object& object) {
 }
 
 Mesh world_mesh(const Object& object) {
-    Mesh mesh = object.kind == MeshKind::sphere ? make_uv_sphere(object.tessellation) : make_plane_grid(object.tessellation);
+    Mesh mesh;
+    switch (object.kind) {
+        case MeshKind::sphere: mesh = make_uv_sphere(object.tessellation); break;
+        case MeshKind::plane: mesh = make_plane_grid(object.tessellation); break;
+        case MeshKind::triangles:
+            if (object.mesh) mesh = {object.mesh->positions, object.mesh->normals, object.mesh->indices, object.mesh->uvs};
+            break;
+    }
     const glm::dmat4 to_world = object_to_world(object);
     const glm::dmat3 normal_matrix = glm::transpose(glm::inverse(glm::dmat3(to_world)));
     for (auto& p : mesh.positions) p = glm::dvec3(to_world * glm::dvec4(p, 1.0));

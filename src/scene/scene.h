@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -44,13 +45,32 @@ struct Material {
     double shininess = 32.0;   // m >= 0
 };
 
-enum class MeshKind { sphere, plane };
+enum class MeshKind { sphere, plane, triangles };
 
-// A procedural surface. The sphere is the unit sphere scaled by `radius`; the plane is the
-// square [-size/2, size/2]^2 in the xz plane, normal +y. The transform places either in the world.
+// A triangle mesh from a file (glTF), in object space. Normals are per vertex and unit length;
+// uvs are empty when the file has none.
+struct TriangleMesh {
+    std::vector<glm::dvec3> positions;
+    std::vector<glm::dvec3> normals;
+    std::vector<glm::dvec2> uvs;
+    std::vector<std::uint32_t> indices;  // three per triangle
+};
+
+// A reflectance texture, decoded to linear RGBA (sRGB decoded), top row first.
+struct Texture {
+    std::string name;
+    int width = 0, height = 0;
+    std::vector<float> rgba;
+};
+
+// A surface. The sphere is the unit sphere scaled by `radius`; the plane is the square
+// [-size/2, size/2]^2 in the xz plane, normal +y; `triangles` is `mesh`. The transform places it.
 struct Object {
     std::string name;
     MeshKind kind = MeshKind::sphere;
+    std::shared_ptr<const TriangleMesh> mesh;     // kind == triangles
+    std::optional<glm::dmat4> matrix;             // object-to-world; replaces translation/rotation/scale
+    int albedo_texture = -1;                      // index into Scene::textures: rho = albedo x texel
     double radius = 1.0;   // sphere
     double size = 10.0;    // plane edge length
     int tessellation = 32; // sphere: segments around (rings = tessellation/2); plane: quads per edge
@@ -104,7 +124,8 @@ struct Scene {
     std::vector<Object> objects;
     std::vector<PointLight> point_lights;            // explicit lights from the file
     std::vector<DirectionalLight> directional_lights;
-    std::vector<LightGenerator> light_generators;    // expanded by scene::expand_lights
+    std::vector<LightGenerator> light_generators;    // expanded by scene::expand_light_generators
+    std::vector<Texture> textures;
 };
 
 }  // namespace scene

@@ -1,0 +1,43 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// Forward pass, fragment stage: flat and Gouraud take the vertex stage's radiance; Phong shading
+// evaluates the model here with the interpolated position and (renormalised) normal. Fog is per
+// fragment for all three.
+#include "shared.h"
+#include "phong.glsl"
+
+layout(constant_id = SPEC_FORWARD_MODE) const uint spec_forward_mode = FORWARD_PHONG;
+
+layout(set = 0, binding = 0) uniform FrameBlock { FrameParams frame; };
+layout(set = 0, binding = 1) uniform samplerBuffer lights;
+layout(push_constant) uniform MaterialBlock { GpuMaterial material; };
+
+layout(location = 0) in vec3 in_position;
+layout(location = 1) in vec3 in_normal;
+layout(location = 2) flat in vec3 in_flat_radiance;
+layout(location = 3) in vec3 in_smooth_radiance;
+
+layout(location = 0) out vec4 out_color;  // rgb radiance after fog, a = coverage
+
+void main() {
+    Surface s;
+    s.position = in_position;
+    s.normal = usable_normal(in_normal);
+    s.albedo = material.albedo.rgb;
+    s.specular = material.specular_shininess.rgb;
+    s.shininess = material.specular_shininess.w;
+    float d;
+    vec3 v = view_direction(s, frame, d);
+    vec3 radiance;
+    if (spec_forward_mode == FORWARD_FLAT) {
+        radiance = in_flat_radiance;
+    } else if (spec_forward_mode == FORWARD_GOURAUD) {
+        radiance = in_smooth_radiance;
+    } else {
+        radiance = shade_ambient(s, frame);
+        uint reached = 0u;
+        for (uint i = 0u; i < frame.modes.w; ++i)
+            radiance += shade_light(s, v, texelFetch(lights, int(2u * i)), texelFetch(lights, int(2u * i + 1u)), frame, reached);
+    }
+    out_color = vec4(apply_fog(radiance, d, frame), 1.0);
+}

@@ -1,0 +1,43 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// Forward pass, vertex stage. Flat and Gouraud evaluate the model here, per vertex (before fog,
+// which is applied per fragment); Phong shading only passes position and normal on.
+#include "shared.h"
+#include "phong.glsl"
+
+layout(constant_id = SPEC_FORWARD_MODE) const uint spec_forward_mode = FORWARD_PHONG;
+
+layout(set = 0, binding = 0) uniform FrameBlock { FrameParams frame; };
+layout(set = 0, binding = 1) uniform samplerBuffer lights;  // GpuLight, two texels each
+layout(push_constant) uniform MaterialBlock { GpuMaterial material; };
+
+layout(location = 0) in vec3 in_position;
+layout(location = 1) in vec3 in_normal;
+
+layout(location = 0) out vec3 out_position;
+layout(location = 1) out vec3 out_normal;
+layout(location = 2) flat out vec3 out_flat_radiance;  // Vulkan's provoking vertex is the first
+layout(location = 3) out vec3 out_smooth_radiance;
+
+void main() {
+    out_position = in_position;
+    out_normal = in_normal;
+    vec3 radiance = vec3(0.0);
+    if (spec_forward_mode != FORWARD_PHONG) {
+        Surface s;
+        s.position = in_position;
+        s.normal = usable_normal(in_normal);
+        s.albedo = material.albedo.rgb;
+        s.specular = material.specular_shininess.rgb;
+        s.shininess = material.specular_shininess.w;
+        float d;
+        vec3 v = view_direction(s, frame, d);
+        radiance = shade_ambient(s, frame);
+        uint reached = 0u;  // statistics are the deferred passes' concern
+        for (uint i = 0u; i < frame.modes.w; ++i)
+            radiance += shade_light(s, v, texelFetch(lights, int(2u * i)), texelFetch(lights, int(2u * i + 1u)), frame, reached);
+    }
+    out_flat_radiance = radiance;
+    out_smooth_radiance = radiance;
+    gl_Position = frame.view_proj * vec4(in_position, 1.0);
+}

@@ -1,0 +1,105 @@
+#include "render/forward_pass.h"
+
+#include "gpu/commands.h"
+#include "gpu/context.h"
+#include "gpu/shader_library.h"
+
+namespace render {
+
+ForwardTarget create_forward_target(const gpu::Context& ctx, VkExtent2D extent) {
+    return {gpu::create_image(ctx, extent, forward_color_format,
+                              VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT),
+            gpu::create_image(ctx, extent, forward_depth_format, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT)};
+}
+
+const gpu::Pipeline& ForwardPass::pipeline(const Specialisation& spec) {
+    auto it = pipelines_.find(spec);
+    if (it != pipelines_.end()) return it->second;
+    gpu::PipelineInterface iface;
+    const VkShaderStageFlags stages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+    iface.bindings = {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, stages, nullptr},
+                      {1, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1, stages, nullptr}};
+    iface.push_constant_size = sizeof(shared::GpuMaterial);
+    iface.push_constant_stages = stages;
+    gpu::GraphicsPipelineDesc desc;
+    desc.vertex_spirv = gpu::shaders::forward_vert();
+    desc.fragment_spirv = gpu::shaders::forward_frag();
+    desc.attributes = vertex_attributes();
+    desc.vertex_stride = sizeof(Vertex);
+    desc.color_formats = {forward_color_format};
+    desc.depth_format = forward_depth_format;
+    desc.specialization = spec;
+    return pipelines_.emplace(spec, gpu::create_graphics_pipeline(ctx_, desc, iface)).first->second;
+}
+
+void ForwardPass::record(VkCommandBuffer cmd, const Specialisation& spec, const ForwardTarget& target,
+                         const SceneGeometry& geometry, const LightBuffer& lights, const gpu::Buffer& frame_params,
+                         const glm::vec4& clear) {
+    const VkPipelineStageFlags2 depth_stages =
+        VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
+    // The previous frame's readback copied the colour image: wait for it, then discard.
+    gpu::transition_images(
+        cmd, {{target.color.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
+               VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_NONE, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+               VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL},
+              {target.depth.image, VK_IMAGE_ASPECT_DEPTH_BIT, depth_stages, depth_stages,
+               VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+               VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+               VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL}});
+
+    VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    color.imageView = target.color.view;
+    color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    color.clearValue.color = {{clear.r, clear.g, clear.b, clear.a}};
+    VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    depth.imageView = target.depth.view;
+    depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+    depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    depth.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    depth.clearValue.depthStencil = {1.0f, 0};
+
+    const VkExtent2D extent = target.color.extent;
+    VkRenderingInfo rendering{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    rendering.renderArea = {{0, 0}, extent};
+    rendering.layerCount = 1;
+    rendering.colorAttachmentCount = 1;
+    rendering.pColorAttachments = &color;
+    rendering.pDepthAttachment = &depth;
+    vkCmdBeginRendering(cmd, &rendering);
+
+    const gpu::Pipeline& p = pipeline(spec);
+    VkViewport viewport{0.0f, 0.0f, float(extent.width), float(extent.height), 0.0f, 1.0f};
+    VkRect2D scissor{{0, 0}, extent};
+    vkCmdSetViewport(cmd, 0, 1, &viewport);
+    vkCmdSetScissor(cmd, 0, 1, &scissor);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.pipeline);
+    VkDescriptorBufferInfo frame_info{frame_params.buffer, 0, VK_WHOLE_SIZE};
+    std::vector<VkWriteDescriptorSet> writes(2, {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET});
+    writes[0].dstBinding = 0;
+    writes[0].descriptorCount = 1;
+    writes[0].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+    writes[0].pBufferInfo = &frame_info;
+    writes[1].dstBinding = 1;
+    writes[1].descriptorCount = 1;
+    writes[1].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+    writes[1].pTexelBufferView = &lights.view.view;
+    gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p, writes);
+    VkDeviceSize offset = 0;
+    vkCmdBindVertexBuffers(cmd, 0, 1, &geometry.vertices.buffer, &offset);
+    vkCmdBindIndexBuffer(cmd, geometry.indices.buffer, 0, VK_INDEX_TYPE_UINT32);
+    for (const SceneGeometry::Draw& draw : geometry.draws) {
+        vkCmdPushConstants(cmd, p.layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                           sizeof(draw.material), &draw.material);
+        vkCmdDrawIndexed(cmd, draw.index_count, 1, draw.first_index, 0, 0);
+    }
+    vkCmdEndRendering(cmd);
+
+    gpu::transition_images(cmd, {{target.color.image, VK_IMAGE_ASPECT_COLOR_BIT,
+                                  VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
+                                  VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+                                  VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL}});
+}
+
+}  // namespace render

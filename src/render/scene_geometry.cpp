@@ -1,0 +1,43 @@
+#include "render/scene_geometry.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include "scene/meshes.h"
+
+namespace render {
+
+std::vector<VkVertexInputAttributeDescription> vertex_attributes() {
+    return {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
+            {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)}};
+}
+
+SceneGeometry upload_geometry(const gpu::Context& ctx, const scene::Scene& scene) {
+    std::vector<Vertex> vertices;
+    std::vector<uint32_t> indices;
+    SceneGeometry geometry;
+    for (const scene::Object& object : scene.objects) {
+        const scene::Mesh mesh = scene::world_mesh(object);
+        const auto base = uint32_t(vertices.size());
+        for (size_t i = 0; i < mesh.positions.size(); ++i) {
+            const glm::vec3 p(mesh.positions[i]), n(mesh.normals[i]);
+            vertices.push_back({{p.x, p.y, p.z}, {n.x, n.y, n.z}});
+        }
+        SceneGeometry::Draw draw{uint32_t(indices.size()), uint32_t(mesh.indices.size()), {}};
+        for (uint32_t index : mesh.indices) indices.push_back(base + index);
+        const scene::Material& m = object.material;
+        draw.material.albedo = glm::vec4(glm::vec3(m.albedo), 1.0f);
+        draw.material.specular_shininess = glm::vec4(glm::vec3(m.specular), float(m.shininess));
+        geometry.draws.push_back(draw);
+    }
+    // Vulkan forbids zero-sized buffers; an empty scene still gets one (unused) element.
+    geometry.vertices = gpu::create_host_buffer(ctx, std::max<size_t>(1, vertices.size()) * sizeof(Vertex),
+                                                VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+    geometry.indices = gpu::create_host_buffer(ctx, std::max<size_t>(1, indices.size()) * sizeof(uint32_t),
+                                               VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+    std::memcpy(geometry.vertices.mapped, vertices.data(), vertices.size() * sizeof(Vertex));
+    std::memcpy(geometry.indices.mapped, indices.data(), indices.size() * sizeof(uint32_t));
+    return geometry;
+}
+
+}  // namespace render

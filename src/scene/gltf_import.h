@@ -1,0 +1,61 @@
+// glTF 2.0 import (.gltf with external or data-URI buffers, or .glb) through tinygltf: triangle
+// meshes with base-colour textures, KHR_lights_punctual lights and the first perspective camera,
+// as plain scene data for the Phong renderer.
+//
+// How glTF maps onto the Phong model:
+// - albedo rho = pbrMetallicRoughness.baseColorFactor.rgb, clamped to [0, 1]; baseColorTexture (sRGB)
+//   is decoded to linear RGBA and multiplies it. Metallic and the other PBR inputs are ignored.
+// - shininess m = shininess_from_roughness(roughnessFactor); material extras {"shininess": m} win.
+// - specular rho_s = (1, 1, 1) unless material extras give {"specular": [r, g, b]} (each in [0, 1]).
+// - A primitive without a material gets glTF's default material: white, roughness 1 (so m = 0).
+// - uvs are TEXCOORD_0 as glTF stores them: (0, 0) is the top-left corner of the image, which is
+//   Texture row 0 (textures are stored top row first).
+// - Lights: colour x intensity as given (glTF's candela / lux are taken as radiance units), range
+//   when given; point lights sit at the node's origin, directional lights travel along the node's
+//   -Z. Spot lights become point lights (cone ignored, with a warning).
+// - Camera: the first perspective camera in the node hierarchy (depth first, in scene order); it
+//   looks along the node's -Z with up +Y; yfov becomes fov_y_deg; an infinite zfar becomes 1000;
+//   aspectRatio is ignored (the render size decides).
+//
+// Repairs, each reported as one warning line "FILE: ELEMENT: what":
+// - modes 0-3 (points, lines) are skipped; strips (5) and fans (6) are triangulated, no warning.
+// - zero-area triangles (|cross| <= 1e-12 x longest edge^2, in object space) are dropped.
+// - missing normals are computed as area-weighted vertex normals (no warning: glTF allows it);
+//   zero-length or NaN/Inf normals are recomputed the same way (warning). A vertex whose face
+//   normals cancel takes the normal of its first triangle; a vertex no triangle uses gets +Y.
+// - a trailing index count that is not a whole triangle is ignored.
+// - skins and morph targets are ignored (the mesh is imported in its base pose).
+// Anything else that is wrong (unreadable/truncated files, indices or accessors out of range,
+// NaN/Inf positions, unsupported required extensions) throws SceneError.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "scene/scene.h"
+
+namespace scene {
+
+struct GltfImport {
+    std::vector<Object> objects;          // one per (node, triangle primitive), matrix = node's world matrix
+    std::vector<Texture> textures;        // referenced by Object::albedo_texture (indices into this vector)
+    std::vector<PointLight> point_lights; // KHR_lights_punctual point (and spot) lights
+    std::vector<DirectionalLight> directional_lights;
+    std::optional<Camera> camera;         // the first perspective camera found in the node hierarchy
+    std::vector<std::string> warnings;    // one line each: "FILE: ELEMENT: what was repaired or skipped"
+    glm::dvec3 bounds_min{0.0}, bounds_max{0.0};  // world-space bounds of all imported triangles (0 if none)
+};
+
+// Loads a .gltf or .glb file (recognised by its content, not its extension). Throws SceneError,
+// one line naming the file and the glTF element, for anything it cannot repair.
+GltfImport import_gltf(const std::string& path);
+
+// Phong shininess for a metallic-roughness roughness r: the Blinn-Phong exponent whose lobe matches
+// a GGX/Beckmann lobe of width alpha = r^2, m = 2 / alpha^2 - 2 (Walter et al. 2007), clamped to
+// [0, 10000]. r = 1 gives 0 (a uniform lobe), r = 0 gives 10000 (a mirror, within the clamp).
+double shininess_from_roughness(double roughness);
+
+}  // namespace scene

@@ -1,0 +1,1033 @@
+#!/usr/bin/env python3
+"""The Python part of `shadelab bench`: FLIP, charts and report.html for a bench output folder.
+
+usage: tools/.venv/bin/python tools/report.py DIR
+
+DIR is what `shadelab bench` wrote (results.json, results.csv, images/). This script
+  1. computes FLIP (LDR, default pixels per degree) of every configuration's image against its
+     ground truth, writes flip_mean / flip_p99 back into results.json and results.csv and the FLIP
+     map to images/<id>_flip.png;
+  2. draws charts/time_vs_error, charts/lighting_vs_lights and charts/error_vs_tessellation
+     (PNG and SVG);
+  3. writes report.html (relative links only) and prints, on stdout, one recommendation per light
+     count and the path of report.html.
+docs/bench-results.md describes every field. Warnings go to stderr; a missing or malformed
+results.json is a one-line error and exit status 1.
+"""
+
+from __future__ import annotations
+
+import csv
+import datetime as _dt
+import html
+import io
+import json
+import math
+import os
+import re
+import sys
+import urllib.parse
+from pathlib import Path
+
+PROG = "report"
+SCHEMA_VERSION = 1
+DEFAULT_TARGET = 0.05
+
+# results.csv's columns as shadelab writes them; used only when DIR has no results.csv to copy.
+CANONICAL_CSV = [
+    "id", "method", "lights", "tessellation", "cutoff", "gbuffer_precision", "width", "height",
+    "gbuffer_ms", "culling_ms", "lighting_ms", "forward_ms", "total_ms", "total_ms_min", "total_ms_max",
+    "wall_ms", "rmse", "max_abs_error", "psnr_db", "non_finite", "gbuffer_max_error", "evaluations",
+    "in_range", "culling_efficiency", "mean_lights_per_tile", "overflow_tiles", "lights_below_cutoff",
+    "image", "error_map", "truth_image", "flip_mean", "flip_p99",
+]
+FLIP_COLUMNS = ["flip_mean", "flip_p99"]
+PASSES = ["gbuffer_ms", "culling_ms", "lighting_ms", "forward_ms"]
+
+
+class ReportError(Exception):
+    """Fatal: reported as one line on stderr, exit status 1."""
+
+
+_warned: set[str] = set()
+
+
+def warn(message: str) -> None:
+    if message not in _warned:  # e.g. one missing truth image used by several examples
+        _warned.add(message)
+        print(f"{PROG}: warning: {message}", file=sys.stderr)
+
+
+# ----------------------------------------------------------------------------------------------
+# Field access that survives nulls, NaN, wrong types and absent keys.
+
+
+def num(value) -> float | None:
+    """A finite float, or None for null, NaN, inf, booleans, strings and everything else."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return None
+    v = float(value)
+    return v if math.isfinite(v) else None
+
+
+def median(cfg: dict, key: str) -> float | None:
+    """The median of a {"median", "min", "max"} field; a plain number is taken as the median."""
+    v = cfg.get(key)
+    if isinstance(v, dict):
+        return num(v.get("median"))
+    return num(v)
+
+
+def lighting_time(cfg: dict) -> float | None:
+    v = median(cfg, "lighting_ms")
+    return v if v is not None else median(cfg, "forward_ms")
+
+
+def text(value, default: str = "n/a") -> str:
+    if value is None:
+        return default
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float) and not math.isfinite(value):
+        return default
+    if isinstance(value, (list, tuple)):
+        return ", ".join(text(v, default) for v in value)
+    if isinstance(value, dict):
+        return json.dumps(value, sort_keys=True)
+    return str(value)
+
+
+def fmt(value, digits: int = 3) -> str:
+    """A number for people: 3 significant digits, no exponent for 1e-3 <= |v| < 1e5, 'n/a' if unknown."""
+    v = num(value)
+    if v is None:
+        return "n/a" if not isinstance(value, str) else value
+    if isinstance(value, int) and not isinstance(value, bool):
+        return str(value)
+    if v == 0:
+        return "0"
+    a = abs(v)
+    if 1e-3 <= a < 1e5:
+        decimals = max(0, digits - 1 - int(math.floor(math.log10(a))))
+        return f"{v:.{decimals}f}"
+    return f"{v:.{digits - 1}e}"
+
+
+def fmt_cutoff(value) -> str:
+    v = num(value)
+    return "n/a" if v is None else f"{v:g}"
+
+
+def safe_name(identifier: str) -> str:
+    return re.sub(r"[^A-Za-z0-9._-]", "_", identifier) or "configuration"
+
+
+# ----------------------------------------------------------------------------------------------
+# results.json
+
+
+def load_results(out_dir: Path) -> dict:
+    path = out_dir / "results.json"
+    if not path.is_file():
+        raise ReportError(f"{path}: missing (run `shadelab bench` first)")
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError) as e:
+        raise ReportError(f"{path}: cannot read ({e})") from None
+    except json.JSONDecodeError as e:
+        raise ReportError(f"{path}: malformed JSON ({e})") from None
+    if not isinstance(data, dict):
+        raise ReportError(f"{path}: malformed (the top level is not an object)")
+    version = data.get("shadelab_bench")
+    if version != SCHEMA_VERSION:
+        raise ReportError(f"{path}: malformed (shadelab_bench is {json.dumps(version)}, this report reads {SCHEMA_VERSION})")
+    configs = data.get("configurations")
+    if not isinstance(configs, list):
+        raise ReportError(f"{path}: malformed (no configurations array)")
+    if not configs:
+        raise ReportError(f"{path}: no configurations to report")
+    for k, cfg in enumerate(configs):
+        if not isinstance(cfg, dict):
+            raise ReportError(f"{path}: malformed (configurations[{k}] is not an object)")
+    for key in ("machine", "parameters"):
+        if data.get(key) is None:
+            data[key] = {}
+        elif not isinstance(data[key], dict):
+            raise ReportError(f"{path}: malformed ({key} is not an object)")
+    seen: dict[str, int] = {}
+    for k, cfg in enumerate(configs):
+        ident = cfg.get("id")
+        if not isinstance(ident, str) or not ident:
+            ident = f"configuration-{k}"
+            warn(f"configurations[{k}] has no id; calling it {ident}")
+        if ident in seen:
+            warn(f"configurations[{k}]: id {ident!r} also used by configurations[{seen[ident]}]")
+        seen.setdefault(ident, k)
+        cfg["_id"] = ident
+        cfg["_index"] = k
+    return data
+
+
+def finite_or_null(value):
+    """results.json stays strict JSON: NaN and infinities become null."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: finite_or_null(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [finite_or_null(v) for v in value]
+    return value
+
+
+def write_atomically(path: Path, content: str) -> None:
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(content, encoding="utf-8", newline="")
+    os.replace(tmp, path)
+
+
+def save_results(out_dir: Path, data: dict) -> None:
+    clean = dict(data)
+    clean["configurations"] = [{k: v for k, v in c.items() if not k.startswith("_")} for c in data["configurations"]]
+    write_atomically(out_dir / "results.json", json.dumps(finite_or_null(clean), indent=2, allow_nan=False) + "\n")
+
+
+# ----------------------------------------------------------------------------------------------
+# results.csv
+
+
+def csv_cell(value) -> str:
+    if value is None:
+        return ""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return repr(value) if math.isfinite(value) else ""
+    if isinstance(value, (dict, list)):
+        return json.dumps(value)
+    return str(value)
+
+
+def csv_value(cfg: dict, column: str) -> str:
+    """A column from the configuration's JSON, flattened as shadelab does: `gbuffer_ms` is the
+    median of gbuffer_ms, `total_ms_min` its min; also `key.sub` and `key_sub` in general."""
+    if column in cfg:
+        v = cfg[column]
+        return csv_cell(v.get("median") if isinstance(v, dict) else v)
+    for key, v in cfg.items():
+        if isinstance(v, dict) and column.startswith(key) and len(column) > len(key) + 1 and column[len(key)] in "._/":
+            sub = column[len(key) + 1:]
+            if sub in v:
+                return csv_cell(v[sub])
+    return ""
+
+
+def rewrite_csv(out_dir: Path, configs: list[dict]) -> None:
+    path = out_dir / "results.csv"
+    header: list[str] = []
+    old_rows: list[dict] = []
+    if path.is_file():
+        try:
+            with path.open(newline="", encoding="utf-8") as f:
+                reader = csv.reader(f)
+                header = next(reader, [])
+                old_rows = [dict(zip(header, row)) for row in reader if row]
+        except (OSError, UnicodeDecodeError, csv.Error) as e:
+            warn(f"{path}: cannot read ({e}); writing it from results.json")
+            header, old_rows = [], []
+    else:
+        warn(f"{path}: missing; writing it from results.json")
+    if not header:
+        keys = [k for c in configs for k in c if not k.startswith("_")]
+        derivable = {f"{k}_{sub}" for k in keys for sub in ("min", "max")}
+        header = [c for c in CANONICAL_CSV if c in keys or c in derivable or c in FLIP_COLUMNS]
+        header += [k for k in dict.fromkeys(keys) if k not in header and not isinstance(configs[0].get(k), dict)]
+    for column in FLIP_COLUMNS:
+        if column not in header:
+            header.append(column)
+
+    # The old cells are kept as shadelab wrote them; rows are matched by id, else by position.
+    by_id: dict[str, dict] = {}
+    if "id" in header:
+        for row in old_rows:
+            by_id.setdefault(row.get("id", ""), row)
+    positional = not by_id and len(old_rows) == len(configs)
+
+    out = io.StringIO()
+    writer = csv.writer(out, lineterminator="\n")
+    writer.writerow(header)
+    for k, cfg in enumerate(configs):
+        old = by_id.get(cfg.get("id")) if by_id else (old_rows[k] if positional else None)
+        row = []
+        for column in header:
+            if column in FLIP_COLUMNS or old is None or column not in old:
+                row.append(csv_value(cfg, column))
+            else:
+                row.append(old[column])
+        writer.writerow(row)
+    write_atomically(path, out.getvalue())
+
+
+# ----------------------------------------------------------------------------------------------
+# Images and FLIP
+
+
+def resolve(out_dir: Path, rel) -> Path | None:
+    if not isinstance(rel, str) or not rel:
+        return None
+    p = Path(rel)
+    return p if p.is_absolute() else out_dir / p
+
+
+def load_rgb(path: Path):
+    """HxWx3 float32 in [0, 1] (sRGB as stored), or None with a warning."""
+    import matplotlib.image as mpimg
+    import numpy as np
+
+    try:
+        a = np.asarray(mpimg.imread(str(path)), dtype=np.float32)
+    except Exception as e:  # missing, truncated, not an image
+        warn(f"{path}: cannot read image ({e.__class__.__name__}: {e})")
+        return None
+    if a.dtype.kind in "ui":
+        a = a / float(np.iinfo(a.dtype).max)
+    if a.ndim == 2:
+        a = np.repeat(a[:, :, None], 3, axis=2)
+    elif a.ndim == 3 and a.shape[2] in (1, 2):
+        a = np.repeat(a[:, :, :1], 3, axis=2)
+    elif a.ndim == 3 and a.shape[2] >= 3:
+        a = a[:, :, :3]
+    else:
+        warn(f"{path}: unexpected image shape {a.shape}")
+        return None
+    if a.size == 0:
+        warn(f"{path}: empty image")
+        return None
+    return np.ascontiguousarray(np.clip(np.nan_to_num(a), 0.0, 1.0), dtype=np.float32)
+
+
+def compute_flip(out_dir: Path, configs: list[dict]) -> dict:
+    """Sets flip_mean / flip_p99 on every configuration (None where it cannot be computed),
+    writes images/<id>_flip.png, and returns the FLIP parameters used (for the report)."""
+    import flip_evaluator
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    truths: dict[Path, object] = {}
+    used_params: dict = {}
+    written: set[str] = set()
+    (out_dir / "images").mkdir(exist_ok=True)
+    # A map left by an earlier run must not outlive the FLIP values it belonged to.
+    for cfg in configs:
+        stale = out_dir / "images" / f"{safe_name(cfg['_id'])}_flip.png"
+        if stale.is_file():
+            try:
+                stale.unlink()
+            except OSError:
+                pass
+    for cfg in configs:
+        cfg["flip_mean"], cfg["flip_p99"] = None, None
+        cfg["_flip_map"] = None
+        ident = cfg["_id"]
+        image_path = resolve(out_dir, cfg.get("image"))
+        truth_path = resolve(out_dir, cfg.get("truth_image"))
+        if image_path is None or truth_path is None:
+            warn(f"{ident}: no {'image' if image_path is None else 'truth_image'} path; FLIP skipped")
+            continue
+        if not image_path.is_file() or not truth_path.is_file():
+            missing = image_path if not image_path.is_file() else truth_path
+            warn(f"{ident}: {missing} missing; FLIP skipped")
+            continue
+        if truth_path not in truths:
+            truths[truth_path] = load_rgb(truth_path)
+        truth = truths[truth_path]
+        test = load_rgb(image_path)
+        if truth is None or test is None:
+            warn(f"{ident}: FLIP skipped")
+            continue
+        if truth.shape != test.shape:
+            warn(f"{ident}: image {test.shape[1]}x{test.shape[0]} and truth {truth.shape[1]}x{truth.shape[0]} "
+                 "differ in size; FLIP skipped")
+            continue
+        try:
+            error_map, mean, params = flip_evaluator.evaluate(truth, test, "LDR", applyMagma=False)
+        except Exception as e:
+            warn(f"{ident}: FLIP failed ({e.__class__.__name__}: {str(e).splitlines()[0] if str(e) else ''}); skipped")
+            continue
+        error_map = np.asarray(error_map, dtype=np.float64).reshape(test.shape[0], test.shape[1])
+        used_params = dict(params) if isinstance(params, dict) else used_params
+        mean_v, p99_v = num(float(mean)), num(float(np.percentile(error_map, 99)))
+        cfg["flip_mean"] = None if mean_v is None else float(f"{mean_v:.6g}")
+        cfg["flip_p99"] = None if p99_v is None else float(f"{p99_v:.6g}")
+        name = safe_name(ident)
+        while name in written:
+            name += "_"
+        written.add(name)
+        rel = f"images/{name}_flip.png"
+        try:
+            plt.imsave(out_dir / rel, error_map, cmap="magma", vmin=0.0, vmax=1.0)
+            cfg["_flip_map"] = rel
+        except OSError as e:
+            warn(f"{out_dir / rel}: cannot write ({e})")
+    return used_params
+
+
+# ----------------------------------------------------------------------------------------------
+# Selections shared by the charts, the table and the recommendations
+
+
+def method_order(data: dict, configs: list[dict]) -> list[str]:
+    listed = data["parameters"].get("methods")
+    order = [m for m in listed if isinstance(m, str)] if isinstance(listed, list) else []
+    for c in configs:
+        m = text(c.get("method"), "?")
+        if m not in order:
+            order.append(m)
+    return [m for m in order if any(text(c.get("method"), "?") == m for c in configs)]
+
+
+def method_of(cfg: dict) -> str:
+    return text(cfg.get("method"), "?")
+
+
+def sort_key(cfg: dict, methods: list[str]):
+    def n(v):
+        x = num(v)
+        return (x is None, x if x is not None else 0.0)
+
+    m = method_of(cfg)
+    return (n(cfg.get("lights")), methods.index(m) if m in methods else len(methods), n(cfg.get("tessellation")),
+            n(cfg.get("cutoff")), text(cfg.get("gbuffer_precision"), ""), cfg["_index"])
+
+
+def light_groups(configs: list[dict]) -> list:
+    values = {num(c.get("lights")) for c in configs}
+    return sorted(v for v in values if v is not None) + ([None] if None in values else [])
+
+
+def lights_label(lights) -> str:
+    if lights is None:
+        return "unknown light count"
+    n = int(lights) if float(lights).is_integer() else lights
+    return f"{n} light" + ("" if n == 1 else "s")
+
+
+def reference_precision(configs: list[dict]):
+    """fp32 where a method has it, else the precision most of its configurations use."""
+    values = [c.get("gbuffer_precision") for c in configs]
+    if "fp32" in values:
+        return "fp32"
+    return max(set(map(str, values)), key=lambda v: [str(x) for x in values].count(v)) if values else None
+
+
+def error_metric(configs: list[dict]) -> tuple[str, str]:
+    if any(num(c.get("flip_mean")) is not None for c in configs):
+        return "flip_mean", "FLIP mean error (LDR, default ppd)"
+    return "rmse", "RMSE, relative to the ground-truth peak"
+
+
+def pareto(points: list[tuple[float, float, dict]]) -> list[tuple[float, float, dict]]:
+    """The points no other point beats in both time and error (lower is better), by time."""
+    front = []
+    for t, e, c in points:
+        dominated = any(t2 <= t and e2 <= e and (t2 < t or e2 < e) for t2, e2, _ in points)
+        if not dominated:
+            front.append((t, e, c))
+    return sorted(front, key=lambda p: (p[0], p[1]))
+
+
+def describe(cfg: dict, configs: list[dict], with_method: bool = True) -> str:
+    """'deferred at tessellation 32, cutoff 0.01': the parameters that vary within its method."""
+    m = method_of(cfg)
+    same = [c for c in configs if method_of(c) == m]
+    parts = [f"tessellation {text(cfg.get('tessellation'))}"]
+    cutoffs = {num(c.get("cutoff")) for c in same}
+    if len(cutoffs) > 1 or (num(cfg.get("cutoff")) or 0) != 0:
+        parts.append(f"cutoff {fmt_cutoff(cfg.get('cutoff'))}")
+    if len({text(c.get("gbuffer_precision")) for c in same}) > 1:
+        parts.append(text(cfg.get("gbuffer_precision")))
+    return (f"{m} at " if with_method else "") + ", ".join(parts)
+
+
+def recommendations(data: dict, configs: list[dict]) -> list[str]:
+    target = num(data["parameters"].get("error_target_flip"))
+    if target is None:
+        warn(f"parameters.error_target_flip missing or not a number; using {DEFAULT_TARGET}")
+        target = DEFAULT_TARGET
+    lines = []
+    for lights in light_groups(configs):
+        group = [c for c in configs if num(c.get("lights")) == lights]
+        head = f"FLIP <= {target:g} at {lights_label(lights)}:"
+        with_flip = [c for c in group if num(c.get("flip_mean")) is not None]
+        if not with_flip:
+            lines.append(f"{head} no recommendation, no configuration has a FLIP value (images missing?)")
+            continue
+        qualifying = [c for c in with_flip if c["flip_mean"] <= target]
+        timed = [c for c in qualifying if median(c, "total_ms") is not None]
+        if not qualifying:
+            best = min(with_flip, key=lambda c: c["flip_mean"])
+            lines.append(f"{head} nothing qualifies; the lowest FLIP is {fmt(best['flip_mean'])} "
+                         f"({describe(best, configs)})")
+            continue
+        if not timed:
+            lines.append(f"{head} {len(qualifying)} configuration(s) qualify but none has a total_ms median")
+            continue
+        win = min(timed, key=lambda c: (median(c, "total_ms"), c["flip_mean"]))
+        win_ms = median(win, "total_ms")
+        line = f"{head} {describe(win, configs)} ({fmt(win_ms)} ms, FLIP {fmt(win['flip_mean'])})"
+        deferred_all = [c for c in group if method_of(c) == "deferred"]
+        deferred_ok = [c for c in timed if method_of(c) == "deferred"]
+        if method_of(win) == "deferred":
+            line += ", the cheapest qualifying deferred configuration"
+        elif deferred_ok:
+            ref = min(deferred_ok, key=lambda c: (median(c, "total_ms"), c["flip_mean"]))
+            ref_ms = median(ref, "total_ms")
+            if win_ms > 0:
+                ratio = ref_ms / win_ms
+                line += (f", {ratio:.1f}x faster than deferred at its cheapest qualifying configuration "
+                         f"({describe(ref, configs, with_method=False)}: {fmt(ref_ms)} ms, FLIP {fmt(ref['flip_mean'])})")
+        elif deferred_all:
+            line += "; no deferred configuration qualifies"
+        else:
+            line += "; no deferred configuration at this light count to compare with"
+        lines.append(line)
+    return lines
+
+
+# ----------------------------------------------------------------------------------------------
+# Charts
+
+
+def chart_style():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    plt.rcParams.update({
+        "figure.dpi": 100, "savefig.dpi": 150, "font.size": 9, "axes.titlesize": 10, "axes.labelsize": 9,
+        "legend.fontsize": 8, "axes.grid": True, "grid.alpha": 0.3, "svg.hashsalt": "shadelab",
+        "axes.spines.top": False, "axes.spines.right": False,
+    })
+    return plt
+
+
+MARKERS = ["o", "s", "^", "D", "v", "P", "X", "*", "<", ">"]
+LINESTYLES = ["-", "--", ":", "-."]
+
+
+def method_style(methods: list[str], m: str) -> dict:
+    import matplotlib
+
+    k = methods.index(m) if m in methods else len(methods)
+    return {"color": matplotlib.colormaps["tab10"](k % 10), "marker": MARKERS[k % len(MARKERS)]}
+
+
+def line_style(methods: list[str], m: str) -> dict:
+    """For line charts: hollow markers, larger for earlier methods, so series that coincide
+    (deferred-naive and deferred at cutoff 0 render the same image) both stay visible."""
+    st = method_style(methods, m)
+    k = methods.index(m) if m in methods else len(methods)
+    return {"color": st["color"], "marker": st["marker"], "markerfacecolor": "white",
+            "markersize": max(4.0, 9.0 - 1.5 * k), "markeredgewidth": 1.4, "lw": max(0.9, 2.2 - 0.4 * k)}
+
+
+def set_scale(ax, axis: str, values: list[float], base: int = 10, ticks: list[float] | None = None) -> None:
+    """Log scale when every value is positive and they span at least a decade (base 2: 8x)."""
+    import matplotlib.ticker as mticker
+
+    positive = [v for v in values if v is not None]
+    span = 8 if base == 2 else 10
+    log = bool(positive) and min(positive) > 0 and max(positive) / min(positive) >= span
+    target = ax.xaxis if axis == "x" else ax.yaxis
+    if log:
+        (ax.set_xscale if axis == "x" else ax.set_yscale)("log", base=base)
+        if base == 10 and not ticks:
+            # 1, 2, 5 steps with plain labels: easier to read than bare powers of ten
+            decades = math.log10(max(positive) / min(positive))
+            subs = (1.0, 2.0, 5.0) if decades < 4 else (1.0,)
+            target.set_major_locator(mticker.LogLocator(base=10, subs=subs))
+            target.set_major_formatter(mticker.FuncFormatter(lambda v, _: f"{v:g}"))
+            target.set_minor_formatter(mticker.NullFormatter())
+    elif positive and min(positive) >= 0 and not ticks:
+        # times and errors: a linear axis starts at zero, so a lone point does not look like a trend
+        if axis == "x":
+            ax.set_xlim(left=0)
+        else:
+            ax.set_ylim(bottom=0)
+    if ticks:
+        setter = ax.set_xticks if axis == "x" else ax.set_yticks
+        setter(sorted(set(ticks)))
+        target.set_major_formatter(mticker.FuncFormatter(lambda v, _: f"{v:g}"))
+        target.set_minor_locator(mticker.NullLocator())
+
+
+def panel_grid(plt, count: int, width: float = 4.6, height: float = 3.5):
+    cols = 2 if count == 4 else min(count, 3)
+    rows = math.ceil(count / cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(width * cols, height * rows + 0.9), squeeze=False,
+                             layout="constrained")
+    flat = list(axes.flat)
+    for ax in flat[count:]:
+        ax.set_visible(False)
+    return fig, flat[:count]
+
+
+def suptitle(fig, title: str) -> None:
+    """The figure title, wrapped to the figure's width (about 14 characters an inch at 10 pt)."""
+    import textwrap
+
+    width = max(30, int(fig.get_figwidth() * 14))
+    fig.suptitle("\n".join(textwrap.fill(part, width) for part in title.split("\n")))
+
+
+def no_data(ax, message: str) -> None:
+    ax.text(0.5, 0.5, message, ha="center", va="center", transform=ax.transAxes, wrap=True, color="0.4")
+    ax.set_xticks([])
+    ax.set_yticks([])
+
+
+def finish(plt, fig, out_dir: Path, name: str, legend_handles) -> list[str]:
+    if legend_handles:
+        handles, labels = zip(*legend_handles)
+        # As many columns as fit the figure's width (8 pt text: ~4.8 pt a character, ~45 pt of
+        # marker and padding an entry), then balanced over the rows that needs.
+        entry_pt = 45 + 4.8 * max(len(label) for label in labels)
+        fit = max(1, min(len(labels), int(fig.get_figwidth() * 72 / entry_pt)))
+        rows = math.ceil(len(labels) / fit)
+        fig.legend(handles, labels, loc="outside lower center", ncol=math.ceil(len(labels) / rows), frameon=False)
+    charts = out_dir / "charts"
+    charts.mkdir(exist_ok=True)
+    fig.savefig(charts / f"{name}.png")
+    fig.savefig(charts / f"{name}.svg", metadata={"Date": None})
+    plt.close(fig)
+    return [f"charts/{name}.png", f"charts/{name}.svg"]
+
+
+def collect_legend(axes) -> list:
+    seen: dict[str, object] = {}
+    for ax in axes:
+        for h, label in zip(*ax.get_legend_handles_labels()):
+            seen.setdefault(label, h)
+    return [(h, label) for label, h in seen.items()]
+
+
+def chart_time_vs_error(plt, out_dir: Path, data: dict, configs: list[dict], methods: list[str]) -> dict:
+    metric, metric_label = error_metric(configs)
+    target = num(data["parameters"].get("error_target_flip"))
+    target = DEFAULT_TARGET if target is None else target
+    groups = light_groups(configs)
+    fig, axes = panel_grid(plt, len(groups))
+    fronts = {}
+    skipped = 0
+    for ax, lights in zip(axes, groups):
+        group = [c for c in configs if num(c.get("lights")) == lights]
+        points = [(median(c, "total_ms"), num(c.get(metric)), c) for c in group]
+        skipped += sum(1 for t, e, _ in points if t is None or e is None)
+        points = [p for p in points if p[0] is not None and p[1] is not None]
+        ax.set_title(lights_label(lights))
+        if not points:
+            no_data(ax, f"no configuration has both total_ms and {metric}")
+            continue
+        for m in methods:
+            pts = [p for p in points if method_of(p[2]) == m]
+            if pts:
+                st = method_style(methods, m)
+                ax.scatter([p[0] for p in pts], [p[1] for p in pts], s=28, color=st["color"], marker=st["marker"],
+                           label=m, zorder=3, alpha=0.9)
+        front = pareto(points)
+        fronts[lights] = [c for _, _, c in front]
+        ax.plot([p[0] for p in front], [p[1] for p in front], color="black", lw=1, ls="--", zorder=2,
+                marker="o", markersize=10, markerfacecolor="none", markeredgewidth=1, label="Pareto front")
+        if metric == "flip_mean":
+            ax.axhline(target, color="tab:green", lw=1, ls=":", label=f"target FLIP {target:g}", zorder=1)
+        set_scale(ax, "x", [p[0] for p in points])
+        set_scale(ax, "y", [p[1] for p in points] + ([target] if metric == "flip_mean" else []))
+        ax.set_xlabel("total frame time, median (ms)")
+        ax.set_ylabel(metric_label)
+    suptitle(fig, "Frame time against image error (lower left is better)")
+    if skipped:
+        warn(f"time_vs_error: {skipped} configuration(s) without total_ms or {metric} left out")
+    files = finish(plt, fig, out_dir, "time_vs_error", collect_legend(axes))
+    return {"files": files, "metric": metric, "fronts": fronts, "skipped": skipped}
+
+
+def chart_lighting_vs_lights(plt, out_dir: Path, configs: list[dict], methods: list[str]) -> dict:
+    fig, axes = panel_grid(plt, 1, width=6.4, height=4.2)
+    ax = axes[0]
+    xs, ys, tess_used, precisions = [], [], set(), set()
+    for m in methods:
+        same = [c for c in configs if method_of(c) == m and lighting_time(c) is not None
+                and num(c.get("lights")) is not None]
+        if not same:
+            continue
+        prec = reference_precision(same)
+        same = [c for c in same if str(c.get("gbuffer_precision")) == str(prec)]
+        if prec not in (None, "None"):
+            precisions.add(text(prec))
+        cutoffs = sorted({num(c.get("cutoff")) for c in same}, key=lambda v: (v is None, v or 0.0))
+        st = line_style(methods, m)
+        for k, cut in enumerate(cutoffs):
+            series = {}
+            for c in same:
+                if num(c.get("cutoff")) != cut:
+                    continue
+                lights = num(c.get("lights"))
+                t = num(c.get("tessellation"))
+                best = series.get(lights)
+                if best is None or (t or -1) > (num(best.get("tessellation")) or -1):
+                    series[lights] = c  # the finest tessellation at each light count
+            pts = sorted((lights, lighting_time(c)) for lights, c in series.items())
+            tess_used.update(text(c.get("tessellation")) for c in series.values())
+            label = m if len(cutoffs) == 1 and not cut else f"{m}, cutoff {fmt_cutoff(cut)}"
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], ls=LINESTYLES[k % len(LINESTYLES)], label=label, **st)
+            xs += [p[0] for p in pts]
+            ys += [p[1] for p in pts]
+    if not xs:
+        no_data(ax, "no configuration has a lighting or forward pass time")
+    else:
+        set_scale(ax, "x", xs, base=2, ticks=xs)
+        set_scale(ax, "y", ys)
+        ax.set_xlabel("point lights")
+        ax.set_ylabel("lighting pass time, median (ms)\n(forward pass for forward methods)")
+    detail = f"tessellation {next(iter(tess_used))}" if len(tess_used) == 1 else "finest tessellation of each series"
+    prec_note = f"; {', '.join(sorted(precisions))} G-buffer" if precisions else ""
+    suptitle(fig, f"Lighting time against light count ({detail}{prec_note}; "
+             "one line per cutoff for methods run at several)")
+    files = finish(plt, fig, out_dir, "lighting_vs_lights", collect_legend(axes))
+    return {"files": files}
+
+
+def chart_error_vs_tessellation(plt, out_dir: Path, configs: list[dict], methods: list[str]) -> dict:
+    groups = light_groups(configs)
+    fig, axes = panel_grid(plt, len(groups))
+    cut_note = set()
+    for ax, lights in zip(axes, groups):
+        group = [c for c in configs if num(c.get("lights")) == lights]
+        ax.set_title(lights_label(lights))
+        xs, ys = [], []
+        for m in methods:
+            same = [c for c in group if method_of(c) == m and num(c.get("rmse")) is not None
+                    and num(c.get("tessellation")) is not None]
+            if not same:
+                continue
+            prec = reference_precision(same)
+            same = [c for c in same if str(c.get("gbuffer_precision")) == str(prec)]
+            cut = min((num(c.get("cutoff")) for c in same), key=lambda v: (v is None, v or 0.0))
+            cut_note.add(fmt_cutoff(cut))
+            same = [c for c in same if num(c.get("cutoff")) == cut]
+            pts = sorted((num(c.get("tessellation")), num(c.get("rmse"))) for c in same)
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], label=m, **line_style(methods, m))
+            xs += [p[0] for p in pts]
+            ys += [p[1] for p in pts]
+        if not xs:
+            no_data(ax, "no configuration has rmse and tessellation")
+            continue
+        set_scale(ax, "x", xs, base=2, ticks=xs)
+        set_scale(ax, "y", ys)
+        ax.set_xlabel("tessellation (sphere segments, plane quads per edge)")
+        ax.set_ylabel("RMSE, relative to the ground-truth peak")
+    cuts = ", ".join(sorted(cut_note)) or "n/a"
+    suptitle(fig, f"Image error against tessellation (each method at its lowest cutoff: {cuts}; "
+             "fp32 G-buffer where run)")
+    files = finish(plt, fig, out_dir, "error_vs_tessellation", collect_legend(axes))
+    return {"files": files}
+
+
+# ----------------------------------------------------------------------------------------------
+# report.html
+
+CSS = """
+body{font:14px/1.45 system-ui,-apple-system,"Segoe UI",sans-serif;margin:1.5em auto;max-width:1500px;padding:0 1em;color:#222}
+h1{margin-bottom:.2em}h2{margin-top:1.6em;border-bottom:1px solid #ddd}
+table{border-collapse:collapse;font-size:12.5px}
+td,th{border:1px solid #ddd;padding:3px 7px}td{white-space:nowrap}
+.scroll{overflow-x:auto;max-width:100%}th{background:#f4f4f4;position:sticky;top:0}
+table.kv th{text-align:left;position:static}
+table.results td.n{text-align:right;font-variant-numeric:tabular-nums}
+table.results th{cursor:pointer;user-select:none}
+table.results tr:nth-child(even){background:#fafafa}
+td.ok{background:#e3f5e1}td.na{color:#999}
+tr.group td{border-top:2px solid #999}
+figure{margin:1em 0}figcaption{color:#555;font-size:13px;max-width:1000px}
+img.chart{max-width:100%;border:1px solid #eee}
+.examples{display:flex;flex-wrap:wrap;gap:12px;align-items:flex-start}
+.examples figure{margin:0}
+.examples img{width:320px;image-rendering:pixelated;border:1px solid #ddd}
+.missing{width:320px;height:180px;display:flex;align-items:center;justify-content:center;background:#f4f4f4;color:#999;border:1px dashed #ccc}
+ul.rec li{margin:.3em 0}
+code{background:#f4f4f4;padding:0 3px}
+"""
+
+SORT_JS = """
+document.querySelectorAll('table.results th').forEach(function(th, col){
+  th.title = 'click to sort';
+  th.addEventListener('click', function(){
+    var tbody = th.closest('table').tBodies[0];
+    var rows = Array.from(tbody.rows);
+    var asc = th.dataset.dir !== 'asc';
+    th.closest('tr').querySelectorAll('th').forEach(function(h){ delete h.dataset.dir; });
+    th.dataset.dir = asc ? 'asc' : 'desc';
+    function key(r){ var c = r.cells[col]; var v = c.dataset.v;
+      if (v === undefined) return c.textContent; return v === '' ? null : parseFloat(v); }
+    rows.sort(function(a, b){
+      var x = key(a), y = key(b);
+      if (x === null) return y === null ? 0 : 1;
+      if (y === null) return -1;
+      var d = (typeof x === 'number' && typeof y === 'number') ? x - y : String(x).localeCompare(String(y));
+      return asc ? d : -d;
+    });
+    rows.forEach(function(r){ r.classList.remove('group'); tbody.appendChild(r); });
+  });
+});
+"""
+
+
+def esc(value) -> str:
+    return html.escape(text(value), quote=True)
+
+
+def href(out_dir: Path, path: Path | str) -> str:
+    p = Path(path)
+    if p.is_absolute():
+        try:
+            p = Path(os.path.relpath(p, out_dir))
+        except ValueError:
+            pass
+    return urllib.parse.quote(p.as_posix())
+
+
+def kv_table(d: dict) -> str:
+    if not d:
+        return "<p>n/a</p>"
+    rows = "".join(f"<tr><th>{esc(k)}</th><td>{esc(v)}</td></tr>" for k, v in d.items())
+    return f'<table class="kv">{rows}</table>'
+
+
+def img_or_missing(out_dir: Path, rel, caption: str) -> str:
+    path = resolve(out_dir, rel)
+    if path is None or not path.is_file():
+        if path is not None:
+            warn(f"{path}: missing; left out of report.html")
+        return f'<figure><div class="missing">missing</div><figcaption>{esc(caption)}</figcaption></figure>'
+    return (f'<figure><a href="{href(out_dir, path)}"><img src="{href(out_dir, path)}" alt="{esc(caption)}"></a>'
+            f"<figcaption>{esc(caption)}</figcaption></figure>")
+
+
+TABLE_COLUMNS = [
+    # header, value getter, numeric, formatter
+    ("method", lambda c: method_of(c), False),
+    ("lights", lambda c: c.get("lights"), True),
+    ("tessellation", lambda c: c.get("tessellation"), True),
+    ("cutoff", lambda c: c.get("cutoff"), True),
+    ("G-buffer", lambda c: c.get("gbuffer_precision"), False),
+    ("total ms", lambda c: median(c, "total_ms"), True),
+    ("G-buffer ms", lambda c: median(c, "gbuffer_ms"), True),
+    ("culling ms", lambda c: median(c, "culling_ms"), True),
+    ("lighting ms", lambda c: median(c, "lighting_ms"), True),
+    ("forward ms", lambda c: median(c, "forward_ms"), True),
+    ("wall ms", lambda c: num(c.get("wall_ms")), True),
+    ("RMSE", lambda c: c.get("rmse"), True),
+    ("max abs error", lambda c: c.get("max_abs_error"), True),
+    ("PSNR dB", lambda c: c.get("psnr_db"), True),
+    ("FLIP mean", lambda c: c.get("flip_mean"), True),
+    ("FLIP p99", lambda c: c.get("flip_p99"), True),
+    ("non-finite", lambda c: c.get("non_finite"), True),
+    ("G-buffer max error", lambda c: c.get("gbuffer_max_error"), True),
+    ("culling efficiency", lambda c: c.get("culling_efficiency"), True),
+    ("lights / tile", lambda c: c.get("mean_lights_per_tile"), True),
+    ("overflow tiles", lambda c: c.get("overflow_tiles"), True),
+]
+
+
+def results_table(configs: list[dict], methods: list[str], target: float, pareto_ids: set) -> str:
+    head = "".join(f"<th>{esc(h)}</th>" for h, _, _ in TABLE_COLUMNS)
+    body = []
+    previous: object = "start"
+    for c in sorted(configs, key=lambda c: sort_key(c, methods)):
+        cells = []
+        for header, get, numeric in TABLE_COLUMNS:
+            v = get(c)
+            if numeric:
+                x = num(v)
+                cls = "n" + (" na" if x is None else "")
+                if header == "FLIP mean" and x is not None and x <= target:
+                    cls += " ok"
+                shown = fmt(v) if header != "cutoff" else fmt_cutoff(v)
+                cells.append(f'<td class="{cls}" data-v="{"" if x is None else repr(x)}">{esc(shown)}</td>')
+            else:
+                label = text(v)
+                if header == "method" and c["_id"] in pareto_ids:
+                    label += " \u2605"
+                cells.append(f'<td title="{esc(c["_id"])}">{esc(label)}</td>' if header == "method"
+                             else f'<td class="{"na" if v is None else ""}">{esc(label)}</td>')
+        lights = num(c.get("lights"))
+        cls = ' class="group"' if lights != previous and previous != "start" else ""
+        previous = lights
+        body.append(f"<tr{cls}>{''.join(cells)}</tr>")
+    return (f'<div class="scroll"><table class="results"><thead><tr>{head}</tr></thead>'
+            f'<tbody>{"".join(body)}</tbody></table></div>')
+
+
+def example_for(configs: list[dict], method: str) -> dict | None:
+    """The hardest case run: most lights, finest tessellation, lowest cutoff, fp32."""
+    same = [c for c in configs if method_of(c) == method]
+    if not same:
+        return None
+
+    def key(c):
+        return (isinstance(c.get("image"), str), num(c.get("lights")) or -1, num(c.get("tessellation")) or -1,
+                -(num(c.get("cutoff")) or 0), c.get("gbuffer_precision") == "fp32", -c["_index"])
+
+    return max(same, key=key)
+
+
+def write_html(out_dir: Path, data: dict, configs: list[dict], methods: list[str], charts: dict, recs: list[str],
+               flip_params: dict) -> Path:
+    target = num(data["parameters"].get("error_target_flip"))
+    target = DEFAULT_TARGET if target is None else target
+    tve = charts.get("time_vs_error", {})
+    pareto_ids = {c["_id"] for front in tve.get("fronts", {}).values() for c in front}
+    metric = tve.get("metric", "flip_mean")
+    machine = data["machine"]
+    generated = _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+    ppd = num(flip_params.get("ppd")) if flip_params else None
+
+    def figure(name: str, caption: str) -> str:
+        files = charts.get(name, {}).get("files")
+        if not files:
+            return f"<p>The chart {esc(name)} could not be drawn (see the warnings of report.py).</p>"
+        png, svg = files
+        return (f'<figure><img class="chart" src="{href(out_dir, png)}" alt="{esc(name)}">'
+                f'<figcaption>{caption} <a href="{href(out_dir, svg)}">SVG</a></figcaption></figure>')
+
+    front_items = []
+    for lights, front in tve.get("fronts", {}).items():
+        items = ", ".join(f"{esc(method_of(c))} t{esc(c.get('tessellation'))}"
+                          f"{'' if (num(c.get('cutoff')) or 0) == 0 else ' c' + esc(fmt_cutoff(c.get('cutoff')))}"
+                          f" ({esc(fmt(median(c, 'total_ms')))} ms, {esc(fmt(c.get(metric)))})" for c in front)
+        front_items.append(f"<li>{esc(lights_label(lights))}: {items}</li>")
+    metric_name = "FLIP mean" if metric == "flip_mean" else "RMSE (FLIP unavailable)"
+
+    examples = []
+    for m in methods:
+        c = example_for(configs, m)
+        if c is None:
+            continue
+        precision = "" if c.get("gbuffer_precision") is None else f", {text(c.get('gbuffer_precision'))} G-buffer"
+        caption = (f"{m}: {lights_label(num(c.get('lights')))}, tessellation {text(c.get('tessellation'))}, "
+                   f"cutoff {fmt_cutoff(c.get('cutoff'))}{precision} — "
+                   f"RMSE {fmt(c.get('rmse'))}, FLIP {fmt(c.get('flip_mean'))}")
+        examples.append(
+            f"<h3>{esc(m)}</h3><p>{esc(caption)}</p><div class=\"examples\">"
+            + img_or_missing(out_dir, c.get("image"), "rendered image")
+            + img_or_missing(out_dir, c.get("truth_image"), "ground truth")
+            + img_or_missing(out_dir, c.get("error_map"), "|error| / peak, log 1e-6 (black) to 1 (white)")
+            + img_or_missing(out_dir, c.get("_flip_map"), "FLIP map, magma 0 (black) to 1 (yellow)")
+            + "</div>")
+
+    params = dict(data["parameters"])
+    page = f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8">
+<meta name="viewport" content="width=device-width, initial-scale=1">
+<title>shadelab bench: {esc(machine.get('device'))}</title>
+<style>{CSS}</style></head><body>
+<h1>shadelab bench</h1>
+<p>{len(configs)} configurations on {esc(machine.get('device'))}, commit {esc(machine.get('commit'))}, {esc(machine.get('date'))}.
+Report generated {generated} from <a href="results.json">results.json</a> (also <a href="results.csv">results.csv</a>).</p>
+<h2>Machine</h2>{kv_table(machine)}
+<h2>Parameters</h2>{kv_table(params)}
+<h2>Recommendation</h2>
+<p>Per light count, the cheapest configuration (by median total frame time) whose FLIP mean is at most
+parameters.error_target_flip = {target:g}.</p>
+<ul class="rec">{"".join(f"<li>{esc(r)}</li>" for r in recs)}</ul>
+<h2>Charts</h2>
+{figure("time_vs_error", f"Median total frame time against {esc(metric_name)}, one panel per light count. "
+        "Circled points joined by the dashed line are the Pareto front: no other configuration at that light count is "
+        "both faster and more accurate." + (" The dotted line is the FLIP target." if metric == "flip_mean" else ""))}
+<ul>{"".join(front_items)}</ul>
+{figure("lighting_vs_lights", "Median lighting pass time (the forward pass for forward methods) against light count. "
+        "Each method at its finest tessellation; methods run at several cutoffs have one line per cutoff. "
+        "For deferred, the culling pass is not included (see the table).")}
+{figure("error_vs_tessellation", "RMSE relative to the peak of the ground truth against tessellation, one panel per "
+        "light count; each method at its lowest cutoff, so the error is the geometry's (and the method's), not the cutoff's.")}
+<h2>All configurations</h2>
+<p>Sorted by light count, method, tessellation, cutoff; click a column header to sort by it.
+Times are medians of GPU timestamps in ms (wall ms: host time of the whole render); errors are relative to the peak of
+the ground truth; FLIP cells at or under the target are green; \u2605 marks the Pareto front of the first chart.
+n/a: not measured or not applicable.</p>
+{results_table(configs, methods, target, pareto_ids)}
+<h2>Examples</h2>
+<p>Per method, its hardest configuration: the most lights, the finest tessellation, the lowest cutoff.</p>
+{"".join(examples)}
+<h2>How FLIP is computed</h2>
+<p>NVIDIA's FLIP (package flip-evaluator), LDR mode, on the 8-bit sRGB PNGs: reference = the configuration's
+truth_image, test = its image; {f"{ppd:.2f} pixels per degree (the default)" if ppd else "the default pixels per degree"}.
+flip_mean is the mean of the per-pixel FLIP map, flip_p99 its 99th percentile; the maps are images/&lt;id&gt;_flip.png.
+See docs/bench-results.md.</p>
+<script>{SORT_JS}</script>
+</body></html>
+"""
+    path = out_dir / "report.html"
+    write_atomically(path, page)
+    return path
+
+
+# ----------------------------------------------------------------------------------------------
+
+
+def run(out_dir: Path) -> int:
+    if not out_dir.is_dir():
+        raise ReportError(f"{out_dir}: not a directory")
+    data = load_results(out_dir)
+    configs = data["configurations"]
+    try:
+        import flip_evaluator  # noqa: F401
+        import matplotlib  # noqa: F401
+        import numpy  # noqa: F401
+    except ImportError as e:
+        raise ReportError(f"{e.name or e}: not installed (bash tools/setup_report.sh, then run "
+                          "tools/.venv/bin/python tools/report.py)") from None
+
+    plt = chart_style()
+    flip_params = compute_flip(out_dir, configs)
+    try:
+        save_results(out_dir, data)
+        rewrite_csv(out_dir, configs)
+    except OSError as e:
+        raise ReportError(f"{out_dir}: cannot write results ({e})") from None
+
+    methods = method_order(data, configs)
+    charts = {}
+    for name, draw in (("time_vs_error", lambda: chart_time_vs_error(plt, out_dir, data, configs, methods)),
+                       ("lighting_vs_lights", lambda: chart_lighting_vs_lights(plt, out_dir, configs, methods)),
+                       ("error_vs_tessellation", lambda: chart_error_vs_tessellation(plt, out_dir, configs, methods))):
+        try:
+            charts[name] = draw()
+        except Exception as e:  # a chart must not cost the rest of the report
+            plt.close("all")
+            warn(f"chart {name} failed: {e.__class__.__name__}: {e}")
+
+    recs = recommendations(data, configs)
+    page = write_html(out_dir, data, configs, methods, charts, recs, flip_params)
+    for line in recs:
+        print(line)
+    print(f"report: {page.resolve()}")
+    return 0
+
+
+def main(argv: list[str]) -> int:
+    if len(argv) != 2 or argv[1] in ("-h", "--help"):
+        print("usage: report.py DIR   (DIR: the output folder of shadelab bench, holding results.json)",
+              file=sys.stderr if len(argv) != 2 else sys.stdout)
+        return 0 if len(argv) == 2 else 2
+    try:
+        return run(Path(argv[1]))
+    except ReportError as e:
+        print(f"{PROG}: error: {e}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
