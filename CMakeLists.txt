@@ -22,17 +22,30 @@ set(SHADER_HEADERS ${SHADER_DIR}/shared.h ${SHADER_DIR}/phong.glsl)  # included 
 set(SHADER_OUT ${CMAKE_BINARY_DIR}/shaders)
 file(MAKE_DIRECTORY ${SHADER_OUT})
 set(EMBEDDED_SHADERS)
-foreach(stage gbuffer.vert gbuffer.frag cull.comp lighting.comp forward.vert forward.frag)
-  string(REPLACE "." "_" name ${stage})
+# shader_<name>(<stage file> [defines...]): one embedded SPIR-V variant.
+function(shader name stage)
+  set(defines)
+  foreach(d ${ARGN})
+    list(APPEND defines -D${d})
+  endforeach()
   add_custom_command(
     OUTPUT ${SHADER_OUT}/${name}.h
-    COMMAND ${Vulkan_GLSLANG_VALIDATOR_EXECUTABLE} -V --target-env vulkan1.3 -I${SHADER_DIR}
+    COMMAND ${Vulkan_GLSLANG_VALIDATOR_EXECUTABLE} -V --target-env vulkan1.3 -I${SHADER_DIR} ${defines}
             --vn shader_${name} -o ${SHADER_OUT}/${name}.h ${SHADER_DIR}/${stage}
     DEPENDS ${SHADER_DIR}/${stage} ${SHADER_HEADERS}
-    COMMENT "glslangValidator ${stage}"
+    COMMENT "glslangValidator ${stage} ${defines}"
     VERBATIM)
-  list(APPEND EMBEDDED_SHADERS ${SHADER_OUT}/${name}.h)
-endforeach()
+  set(EMBEDDED_SHADERS ${EMBEDDED_SHADERS} ${SHADER_OUT}/${name}.h PARENT_SCOPE)
+endfunction()
+shader(gbuffer_vert gbuffer.vert)
+shader(gbuffer_frag gbuffer.frag)
+shader(forward_vert forward.vert)
+shader(forward_frag forward.frag)
+# Storage-image format qualifiers must match the G-buffer's formats: one variant per precision.
+shader(cull_comp cull.comp GBUFFER_GEOMETRY_FORMAT=rgba32f)
+shader(cull_fp16_comp cull.comp GBUFFER_GEOMETRY_FORMAT=rgba16f)
+shader(lighting_comp lighting.comp GBUFFER_GEOMETRY_FORMAT=rgba32f)
+shader(lighting_fp16_comp lighting.comp GBUFFER_GEOMETRY_FORMAT=rgba16f)
 
 # --- The embedded default scene: assets/default_scene.json as a string literal ---
 set(DEFAULT_SCENE ${CMAKE_SOURCE_DIR}/assets/default_scene.json)

@@ -8,10 +8,15 @@
 #include "shared.h"
 #include "phong.glsl"
 
+// rgba32f or rgba16f: the G-buffer precision this variant reads (CMakeLists.txt compiles both).
+#ifndef GBUFFER_GEOMETRY_FORMAT
+#error GBUFFER_GEOMETRY_FORMAT must be defined
+#endif
+
 layout(local_size_x = TILE_SIZE / 2, local_size_y = TILE_SIZE / 2) in;
 
 layout(set = 0, binding = 0) uniform FrameBlock { FrameParams frame; };
-layout(set = 0, binding = 1, rgba32f) uniform readonly image2D g_position;
+layout(set = 0, binding = 1, GBUFFER_GEOMETRY_FORMAT) uniform readonly image2D g_position;
 layout(set = 0, binding = 2) uniform samplerBuffer lights;  // GpuLight, two texels each
 layout(set = 0, binding = 3, std430) writeonly buffer TileCounts { uint tile_count[]; };  // > capacity: overflowed
 layout(set = 0, binding = 4, std430) writeonly buffer TileLights { uint tile_light[]; };  // TILE_LIGHT_CAPACITY per tile

@@ -6,12 +6,17 @@
 #include "shared.h"
 #include "phong.glsl"
 
+// rgba32f or rgba16f: the G-buffer precision this variant reads (CMakeLists.txt compiles both).
+#ifndef GBUFFER_GEOMETRY_FORMAT
+#error GBUFFER_GEOMETRY_FORMAT must be defined
+#endif
+
 layout(local_size_x = TILE_SIZE, local_size_y = TILE_SIZE) in;
 layout(constant_id = SPEC_TILED) const bool spec_tiled = false;
 
 layout(set = 0, binding = 0) uniform FrameBlock { FrameParams frame; };
-layout(set = 0, binding = 1, rgba32f) uniform readonly image2D g_position;
-layout(set = 0, binding = 2, rgba32f) uniform readonly image2D g_normal;
+layout(set = 0, binding = 1, GBUFFER_GEOMETRY_FORMAT) uniform readonly image2D g_position;
+layout(set = 0, binding = 2, GBUFFER_GEOMETRY_FORMAT) uniform readonly image2D g_normal;
 layout(set = 0, binding = 3, rgba16) uniform readonly image2D g_albedo;
 layout(set = 0, binding = 4, rgba16) uniform readonly image2D g_specular;
 layout(set = 0, binding = 5) uniform samplerBuffer lights;  // GpuLight, two texels each

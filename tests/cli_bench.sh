@@ -43,7 +43,7 @@ for c in configs:
 # Discretisation: against exact geometry the error falls as the spheres get finer.
 by = {}
 for c in configs:
-    if c["cutoff"] == 0: by.setdefault((c["method"], c["lights"]), []).append((c["tessellation"], c["rmse"]))
+    if c["cutoff"] == 0 and c["offset"] == 0 and c["gbuffer_precision"] in ("fp32", None): by.setdefault((c["method"], c["lights"]), []).append((c["tessellation"], c["rmse"]))
 for (method, lights), pts in sorted(by.items()):
     pts.sort()
     check(f"{method} at {lights} lights: rmse falls with tessellation {pts}", all(b[1] < a[1] for a, b in zip(pts, pts[1:])))

@@ -82,7 +82,7 @@ void expect_within_cutoff_bound(int light_count, double cutoff, int width = 64, 
     ASSERT_EQ(windowed.point_lights.size(), exact.point_lights.size()) << "pick a cutoff that removes no light";
     for (size_t i = 0; i < reference.size(); ++i) {
         if (reference[i].a == 0.0) continue;
-        const glm::dvec3 p(tiled.gbuffer.position[i]);
+        const glm::dvec3 p = tiled.gbuffer.world_position(i);
         double bound = 0.0;
         for (const scene::PointLight& light : windowed.point_lights) {
             const double r = glm::length(light.position - p);
@@ -148,7 +148,7 @@ TEST_F(Culling, LightExactlyOnASurfacePoint) {
     const render::Frame first = render_with(s, render::Method::deferred);
     const size_t centre = size_t(12) * 32 + 16;
     ASSERT_EQ(first.gbuffer.position[centre].w, 1.0f);
-    const glm::dvec3 on_surface(first.gbuffer.position[centre]);
+    const glm::dvec3 on_surface = first.gbuffer.world_position(centre);  // exact: origin + a float, in double
     s.point_lights = {{on_surface, {1e-3, 1e-3, 1e-3}, std::nullopt}};
     for (render::Method method : {render::Method::deferred, render::Method::deferred_naive}) {
         const render::Frame frame = render_with(s, method);

@@ -118,10 +118,35 @@ TEST_F(DeferredVsModel, LightsWithRange) {
 }
 
 TEST_F(DeferredVsModel, LightTouchingTheFloorStaysFinite) {
-    // r -> 0: the light sits 1e-6 above the floor, where 1/r^2 is capped at MIN_LIGHT_DISTANCE.
+    // r -> 0: the light sits 1e-6 above the floor. The GPU works camera-relative, where the camera
+    // is 3 units away, so float cannot place the light to better than 2.4e-7 (an ulp at 3): near
+    // the light 1/r^2 turns that into a large relative difference, and on the floor n.l = h / r
+    // carries the 24% error of the height h itself. So: finite everywhere, and within design.md's
+    // 1e-4 of the model wherever the light is more than 0.05 away (measured 5.1e-5).
     scene::Scene s = small_scene();
-    s.point_lights = {{{0.7, 1e-6, 1.6}, {1.0, 1.0, 1.0}, std::nullopt}};
-    expect_matches_model(s);
+    const glm::dvec3 light(0.7, 1e-6, 1.6);
+    s.point_lights = {{light, {1.0, 1.0, 1.0}, std::nullopt}};
+    for (render::Method method : {render::Method::deferred, render::Method::deferred_naive}) {
+        const render::Frame frame = gpu().renderer->render(s, {method});
+        const std::vector<glm::dvec4> reference = render::shade_reference(frame.gbuffer, s);
+        double peak = 0, err = 0;
+        int non_finite = 0, near_light = 0;
+        for (size_t i = 0; i < reference.size(); ++i) {
+            for (int c = 0; c < 4; ++c) non_finite += std::isfinite(frame.color[4 * i + c]) ? 0 : 1;
+            if (reference[i].a == 0.0) continue;
+            if (glm::length(frame.gbuffer.world_position(i) - light) < 0.05) {
+                ++near_light;
+                continue;
+            }
+            for (int c = 0; c < 3; ++c) {
+                peak = std::max(peak, reference[i][c]);
+                err = std::max(err, std::abs(frame.color[4 * i + c] - reference[i][c]));
+            }
+        }
+        EXPECT_EQ(non_finite, 0);
+        EXPECT_GT(near_light, 0);
+        EXPECT_LE(err / peak, 1e-4);
+    }
 }
 
 TEST_F(DeferredVsModel, EmptySceneIsAllBackground) {

@@ -63,10 +63,10 @@ struct FloatMesh {
     std::vector<glm::dvec3> positions, normals;
     std::vector<uint32_t> indices;
 };
-FloatMesh gpu_mesh(const scene::Object& object) {
+FloatMesh gpu_mesh(const scene::Object& object, glm::dvec3 origin) {
     const scene::Mesh m = scene::world_mesh(object);
     FloatMesh out{{}, {}, m.indices};
-    for (const auto& p : m.positions) out.positions.push_back(glm::dvec3(glm::vec3(p)));
+    for (const auto& p : m.positions) out.positions.push_back(origin + glm::dvec3(glm::vec3(p - origin)));
     for (const auto& n : m.normals) out.normals.push_back(glm::dvec3(glm::vec3(n)));
     return out;
 }
@@ -90,7 +90,7 @@ TEST_F(Forward, FlatAndGouraudEqualThePerVertexModel) {
     s.objects[0].tessellation = 8;
     s.objects[0].material.shininess = 16.0;
     scene::prepare_lights(s);
-    const FloatMesh mesh = gpu_mesh(s.objects[0]);
+    const FloatMesh mesh = gpu_mesh(s.objects[0], s.camera.position);
     const auto vertex_model = [&](uint32_t v) {
         const model::Surface surf{mesh.positions[v], mesh.normals[v], s.objects[0].material.albedo,
                                   s.objects[0].material.specular, s.objects[0].material.shininess};
@@ -104,7 +104,7 @@ TEST_F(Forward, FlatAndGouraudEqualThePerVertexModel) {
     int checked = 0;
     for (size_t i = 0; i < deferred.gbuffer.position.size(); ++i) {
         if (deferred.gbuffer.position[i].w == 0.0f) continue;
-        const glm::dvec3 p(deferred.gbuffer.position[i]);
+        const glm::dvec3 p = deferred.gbuffer.world_position(i);
         for (size_t t = 0; t < mesh.indices.size(); t += 3) {
             const uint32_t a = mesh.indices[t], b = mesh.indices[t + 1], c = mesh.indices[t + 2];
             const glm::dvec3 w = barycentric(p, mesh.positions[a], mesh.positions[b], mesh.positions[c]);

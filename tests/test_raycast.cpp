@@ -354,13 +354,13 @@ TEST_F(RaycastVsRaster, GBufferPositionsMatchTheExactSurfaces) {
         if (!raster) continue;
         ++both;
         // Which object the rasteriser drew: its albedo (the two materials differ by far more than
-        // the G-buffer's 8-bit quantisation, 1/510 at most).
+        // the G-buffer's 16-bit quantisation).
         const dvec3 albedo_gap = glm::abs(dvec3(frame.gbuffer.albedo[i]) - hits[i].surface.albedo);
         if (std::max({albedo_gap.x, albedo_gap.y, albedo_gap.z}) > 1.0 / 255.0) {
             ++object_mismatch;
             continue;
         }
-        const dvec3 p = dvec3(g);
+        const dvec3 p = frame.gbuffer.world_position(i);
         const double d = glm::length(p - hits[i].surface.position);
         if (hits[i].surface.albedo == ball->material.albedo) {
             ++sphere_pixels;

@@ -42,7 +42,6 @@ CANONICAL_CSV = [
     "image", "error_map", "truth_image", "flip_mean", "flip_p99",
 ]
 FLIP_COLUMNS = ["flip_mean", "flip_p99"]
-PASSES = ["gbuffer_ms", "culling_ms", "lighting_ms", "forward_ms"]
 
 
 class ReportError(Exception):
@@ -245,18 +244,23 @@ def rewrite_csv(out_dir: Path, configs: list[dict]) -> None:
         if column not in header:
             header.append(column)
 
-    # The old cells are kept as shadelab wrote them; rows are matched by id, else by position.
+    # The old cells are kept as shadelab wrote them. Rows are matched by position when the counts
+    # (and ids, if any) agree, else by an id that is unique on both sides; other rows come from JSON.
+    has_id = "id" in header
+    positional = len(old_rows) == len(configs) and (
+        not has_id or all(row.get("id") == cfg.get("id") for row, cfg in zip(old_rows, configs)))
     by_id: dict[str, dict] = {}
-    if "id" in header:
-        for row in old_rows:
-            by_id.setdefault(row.get("id", ""), row)
-    positional = not by_id and len(old_rows) == len(configs)
+    if has_id and not positional:
+        old_ids = [row.get("id") for row in old_rows]
+        new_ids = [cfg.get("id") for cfg in configs]
+        by_id = {row["id"]: row for row in old_rows
+                 if old_ids.count(row.get("id")) == 1 and new_ids.count(row.get("id")) == 1}
 
     out = io.StringIO()
     writer = csv.writer(out, lineterminator="\n")
     writer.writerow(header)
     for k, cfg in enumerate(configs):
-        old = by_id.get(cfg.get("id")) if by_id else (old_rows[k] if positional else None)
+        old = old_rows[k] if positional else by_id.get(cfg.get("id"))
         row = []
         for column in header:
             if column in FLIP_COLUMNS or old is None or column not in old:

@@ -29,6 +29,7 @@ const char* const render_help =
     "  --cutoff E       accuracy target in radiance units: lights without a range stop where\n"
     "                   att(r) max(L_i) <= E (overrides the scene's attenuation.cutoff)\n"
     "  --no-specialise  keep every lighting feature decided at run time (for measuring)\n"
+    "  --gbuffer P      fp32 | fp16: precision of G-buffer positions and normals; default fp32\n"
     "  --frames N       render N timed frames (after one warm-up frame when N > 1) and report\n"
     "                   median pass times; default 1\n"
     "  --exposure E     multiplier before tone mapping color.png; default 1\n"
@@ -63,7 +64,9 @@ void write_color_exr(const std::string& path, const render::Frame& f) {
 }
 
 void write_aov_exr(const std::string& path, const render::GBufferContents& g) {
-    auto channels = planar(g.position, {"P.X", "P.Y", "P.Z", "A"});
+    std::vector<glm::vec4> world(g.position.size());  // the contract's P is world space
+    for (size_t i = 0; i < world.size(); ++i) world[i] = glm::vec4(glm::vec3(g.world_position(i)), g.position[i].w);
+    auto channels = planar(world, {"P.X", "P.Y", "P.Z", "A"});
     for (auto&& c : planar(g.normal, {"N.X", "N.Y", "N.Z", "shininess"})) channels.push_back(std::move(c));
     for (auto&& c : planar(g.albedo, {"albedo.R", "albedo.G", "albedo.B"})) channels.push_back(std::move(c));
     for (auto&& c : planar(g.specular, {"specular.R", "specular.G", "specular.B"})) channels.push_back(std::move(c));
@@ -77,7 +80,7 @@ int run_render(const std::vector<std::string>& args) {
         std::fputs(render_help, stdout);
         return 0;
     }
-    const Flags flags(args, {"scene", "method", "size", "lights", "cutoff", "frames", "exposure", "device", "out"},
+    const Flags flags(args, {"scene", "method", "size", "lights", "cutoff", "frames", "exposure", "device", "gbuffer", "out"},
                       {"validate", "no-specialise"});
     const render::Method method = [&] {
         const std::string name = flags.text("method").value_or("deferred");
@@ -86,6 +89,8 @@ int run_render(const std::vector<std::string>& args) {
         return *m;
     }();
     const int frames = int(flags.integer("frames", 1, 10000).value_or(1));
+    const std::string precision = flags.text("gbuffer").value_or("fp32");
+    if (precision != "fp32" && precision != "fp16") throw CliError("--gbuffer: '" + precision + "' is not fp32 or fp16");
     const double exposure = flags.number("exposure", 1e-6, 1e6).value_or(1.0);
     const auto size = flags.size("size", 16384);
     const auto light_count = flags.integer("lights", 0, 1000000);
@@ -109,7 +114,7 @@ int run_render(const std::vector<std::string>& args) {
                  render::method_name(method).c_str(), ctx->device_name().c_str());
 
     render::Renderer renderer(*ctx);
-    render::Frame frame = renderer.render(scene, {method, frames, !flags.has("no-specialise"), frames > 1 ? 1 : 0});
+    render::Frame frame = renderer.render(scene, {method, frames, !flags.has("no-specialise"), frames > 1 ? 1 : 0, precision == "fp16"});
     frame.lights_below_cutoff = below_cutoff;
 
     const auto bad = std::count_if(frame.color.begin(), frame.color.end(), [](float v) { return !std::isfinite(v); });

@@ -31,12 +31,25 @@ nlohmann::json pass_json(const render::Frame& frame, const std::string& name) {
     return nullptr;
 }
 
-// The scene of one configuration: its lights, tessellation and cutoff.
-scene::Scene configured_scene(const scene::Scene& base, int lights, int tessellation, double cutoff) {
+// Moves everything by `d`: objects, explicit lights and the camera (generated lights follow the
+// objects' bounds in replace_lights).
+void translate(scene::Scene& s, glm::dvec3 d) {
+    for (scene::Object& o : s.objects) {
+        if (o.matrix) (*o.matrix)[3] += glm::dvec4(d, 0.0);
+        else o.translation += d;
+    }
+    for (scene::PointLight& l : s.point_lights) l.position += d;
+    s.camera.position += d;
+    s.camera.target += d;
+}
+
+// The scene of one configuration: its lights, tessellation, cutoff and placement.
+scene::Scene configured_scene(const scene::Scene& base, const Configuration& c) {
     scene::Scene s = base;
-    scene::replace_lights(s, lights);
-    for (scene::Object& o : s.objects) o.tessellation = tessellation;
-    s.attenuation.cutoff = cutoff;
+    translate(s, glm::dvec3(c.offset, 0.0, c.offset));
+    scene::replace_lights(s, c.lights);
+    for (scene::Object& o : s.objects) o.tessellation = c.tessellation;
+    s.attenuation.cutoff = c.cutoff;
     return s;
 }
 
@@ -47,7 +60,7 @@ double gbuffer_error(const render::Frame& frame, const scene::Scene& scene, size
     scene::prepare_lights(s);
     const size_t pixels = frame.gbuffer.position.size();
     const size_t stride = std::max<size_t>(1, pixels / samples);
-    render::GBufferContents sub{int((pixels + stride - 1) / stride), 1, {}, {}, {}, {}};
+    render::GBufferContents sub{int((pixels + stride - 1) / stride), 1, frame.gbuffer.origin, {}, {}, {}, {}};
     for (size_t i = 0; i < pixels; i += stride) {
         sub.position.push_back(frame.gbuffer.position[i]);
         sub.normal.push_back(frame.gbuffer.normal[i]);
@@ -89,8 +102,10 @@ SweepOptions default_sweep(bool quick) {
 }
 
 std::string Configuration::id() const {
-    return render::method_name(method) + "-l" + std::to_string(lights) + "-t" + std::to_string(tessellation) + "-c" +
-           number_text(cutoff);
+    std::string id = render::method_name(method) + "-l" + std::to_string(lights) + "-t" + std::to_string(tessellation) +
+                     "-c" + number_text(cutoff);
+    if (gbuffer_fp16 || offset != 0.0) id += std::string(gbuffer_fp16 ? "-fp16" : "-fp32") + "-o" + number_text(offset);
+    return id;
 }
 
 std::vector<Configuration> configurations(const SweepOptions& o) {
@@ -104,6 +119,15 @@ std::vector<Configuration> configurations(const SweepOptions& o) {
                     out.push_back({m, lights, t, 0.0});
                 }
             }
+    const bool tiled = std::find(o.methods.begin(), o.methods.end(), render::Method::deferred) != o.methods.end();
+    if (o.precision_study && tiled) {
+        const int lights = o.lights[std::min<size_t>(1, o.lights.size() - 1)];
+        const int t = o.tessellation[o.tessellation.size() / 2];
+        for (double offset : o.precision_offsets)
+            for (bool fp16 : {false, true})
+                if (fp16 || offset != 0.0)  // fp32 at the origin is in the main sweep already
+                    out.push_back({render::Method::deferred, lights, t, 0.0, fp16, offset});
+    }
     return out;
 }
 
@@ -119,25 +143,27 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
     render::Renderer renderer(ctx);
     const std::vector<Configuration> configs = configurations(o);
     nlohmann::json rows = nlohmann::json::array();
-    std::map<int, std::vector<glm::dvec4>> truths;  // by light count
+    std::map<std::pair<int, double>, std::vector<glm::dvec4>> truths;  // by light count and offset
     for (size_t k = 0; k < configs.size(); ++k) {
         const Configuration& c = configs[k];
         progress(k, configs.size(), c);
-        const scene::Scene s = configured_scene(sized, c.lights, c.tessellation, c.cutoff);
+        const scene::Scene s = configured_scene(sized, c);
 
-        const std::string truth_image = "images/truth-l" + std::to_string(c.lights) + ".png";
-        if (!truths.count(c.lights)) {
+        const auto truth_key = std::pair(c.lights, c.offset);
+        const std::string truth_image = "images/truth-l" + std::to_string(c.lights) +
+                                        (c.offset != 0.0 ? "-o" + number_text(c.offset) : "") + ".png";
+        if (!truths.count(truth_key)) {
             // Exact geometry, every light, no cutoff: what every method approximates.
             scene::Scene exact = s;
             exact.attenuation.cutoff = 0.0;
             scene::expand_light_generators(exact);
-            truths[c.lights] = model::shade_exact(exact, model::raycast_scene(exact));
-            io::write_png_rgb8(out_dir + "/" + truth_image, o.width, o.height, tone_mapped(truths[c.lights], o.exposure));
+            truths[truth_key] = model::shade_exact(exact, model::raycast_scene(exact));
+            io::write_png_rgb8(out_dir + "/" + truth_image, o.width, o.height, tone_mapped(truths[truth_key], o.exposure));
         }
-        const std::vector<glm::dvec4>& truth = truths[c.lights];
+        const std::vector<glm::dvec4>& truth = truths[truth_key];
 
         const auto start = std::chrono::steady_clock::now();
-        const render::Frame frame = renderer.render(s, {c.method, o.frames, true, 1});
+        const render::Frame frame = renderer.render(s, {c.method, o.frames, true, 1, c.gbuffer_fp16});
         const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
         const ImageError e = compare_images(frame.color, truth, o.exposure);
@@ -153,7 +179,10 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
             {"lights", c.lights},
             {"tessellation", c.tessellation},
             {"cutoff", c.cutoff},
-            {"gbuffer_precision", "fp32"},
+            {"gbuffer_precision", render::is_deferred(c.method) ? nlohmann::json(c.gbuffer_fp16 ? "fp16" : "fp32")
+                                                                : nlohmann::json(nullptr)},
+            {"offset", c.offset},
+            {"gbuffer_bytes_per_pixel", frame.gbuffer_bytes_per_pixel},
             {"width", o.width},
             {"height", o.height},
             {"gbuffer_ms", pass_json(frame, "gbuffer")},
@@ -169,7 +198,7 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
             {"gbuffer_max_error", gpu_lighting ? nlohmann::json(gbuffer_error(frame, s, 4096)) : nlohmann::json(nullptr)},
             {"evaluations", st.evaluated},
             {"in_range", st.in_range},
-            {"culling_efficiency", st.evaluated ? double(st.in_range) / double(st.evaluated) : 1.0},
+            {"culling_efficiency", st.evaluated ? nlohmann::json(double(st.in_range) / double(st.evaluated)) : nlohmann::json(nullptr)},
             {"mean_lights_per_tile", st.mean_lights_per_tile},
             {"overflow_tiles", st.overflow_tiles},
             {"lights_below_cutoff", frame.lights_below_cutoff},
@@ -184,7 +213,8 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
 }
 
 std::vector<std::string> csv_columns() {
-    return {"id", "method", "lights", "tessellation", "cutoff", "gbuffer_precision", "width", "height",
+    return {"id", "method", "lights", "tessellation", "cutoff", "gbuffer_precision", "offset", "gbuffer_bytes_per_pixel",
+            "width", "height",
             "gbuffer_ms", "culling_ms", "lighting_ms", "forward_ms", "total_ms", "total_ms_min", "total_ms_max",
             "wall_ms", "rmse", "max_abs_error", "psnr_db", "non_finite", "gbuffer_max_error", "evaluations",
             "in_range", "culling_efficiency", "mean_lights_per_tile", "overflow_tiles", "lights_below_cutoff",

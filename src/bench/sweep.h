@@ -23,6 +23,11 @@ struct SweepOptions {
     std::vector<int> lights;         // point lights generated over the scene's bounds
     std::vector<int> tessellation;   // applied to every object
     std::vector<double> cutoffs;     // swept for the tiled method only; the others run at cutoff 0
+    // The G-buffer precision study: the tiled method at the second light count (or the only one),
+    // the middle tessellation and cutoff 0, with positions and normals in fp32 and fp16, the scene
+    // at the origin and moved `precision_offsets` away along x and z.
+    bool precision_study = true;
+    std::vector<double> precision_offsets = {0.0, 1e4};
     int width = 320, height = 180;
     int frames = 3;
     bool quick = false;
@@ -38,7 +43,9 @@ struct Configuration {
     int lights;
     int tessellation;
     double cutoff;
-    std::string id() const;  // e.g. "deferred-l256-t32-c0.01"
+    bool gbuffer_fp16 = false;
+    double offset = 0.0;     // the whole scene moved by (offset, 0, offset)
+    std::string id() const;  // e.g. "deferred-l256-t32-c0.01", "deferred-l256-t32-c0-fp16-o10000"
 };
 
 std::vector<Configuration> configurations(const SweepOptions& options);

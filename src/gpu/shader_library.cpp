@@ -4,17 +4,21 @@
 #include "gbuffer_vert.h"
 #include "gbuffer_frag.h"
 #include "cull_comp.h"
+#include "cull_fp16_comp.h"
 #include "forward_frag.h"
 #include "forward_vert.h"
 #include "lighting_comp.h"
+#include "lighting_fp16_comp.h"
 
 namespace gpu::shaders {
 
 std::span<const uint32_t> gbuffer_vert() { return shader_gbuffer_vert; }
 std::span<const uint32_t> gbuffer_frag() { return shader_gbuffer_frag; }
 std::span<const uint32_t> cull_comp() { return shader_cull_comp; }
+std::span<const uint32_t> cull_fp16_comp() { return shader_cull_fp16_comp; }
 std::span<const uint32_t> forward_vert() { return shader_forward_vert; }
 std::span<const uint32_t> forward_frag() { return shader_forward_frag; }
 std::span<const uint32_t> lighting_comp() { return shader_lighting_comp; }
+std::span<const uint32_t> lighting_fp16_comp() { return shader_lighting_fp16_comp; }
 
 }  // namespace gpu::shaders

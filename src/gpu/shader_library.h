@@ -1,5 +1,5 @@
 // SPIR-V compiled from shaders/ at build time and embedded in the binary, so shadelab runs
-// from any directory. One accessor per shader.
+// from any directory. One accessor per shader variant (_fp16: reads a 16-bit G-buffer).
 #pragma once
 
 #include <cstdint>
@@ -10,8 +10,10 @@ namespace gpu::shaders {
 std::span<const uint32_t> gbuffer_vert();
 std::span<const uint32_t> gbuffer_frag();
 std::span<const uint32_t> cull_comp();
+std::span<const uint32_t> cull_fp16_comp();
 std::span<const uint32_t> forward_vert();
 std::span<const uint32_t> forward_frag();
 std::span<const uint32_t> lighting_comp();
+std::span<const uint32_t> lighting_fp16_comp();
 
 }  // namespace gpu::shaders

@@ -4,7 +4,6 @@
 #include <fstream>
 
 #include "io/image_files.h"
-#include "render/gbuffer_pass.h"
 #include "scene/camera.h"
 #include "shared.h"
 
@@ -100,7 +99,8 @@ nlohmann::json timings_report(const render::Frame& frame, const RunInfo& run) {
                         {"passes_ms", passes},
                         {"total_ms", frame.total.median_ms},
                         {"passes", detail},
-                        {"gbuffer_bytes_per_pixel", render::gbuffer_bytes_per_pixel}};
+                        {"gbuffer_bytes_per_pixel", frame.gbuffer_bytes_per_pixel},
+                        {"gbuffer_precision", frame.gbuffer_fp16 ? "fp16" : "fp32"}};
     j["lights_below_cutoff"] = frame.lights_below_cutoff;
     j["specialised"] = frame.specialised;
     const bool lighting_pass = std::any_of(frame.passes.begin(), frame.passes.end(),

@@ -29,7 +29,8 @@ CullingPass::CullingPass(const gpu::Context& ctx) : ctx_(ctx) {
                       {2, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1, cs, nullptr},
                       {3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, nullptr},
                       {4, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, nullptr}};
-    pipeline_ = gpu::create_compute_pipeline(ctx, gpu::shaders::cull_comp(), iface);
+    pipelines_[int(GBufferPrecision::fp32)] = gpu::create_compute_pipeline(ctx, gpu::shaders::cull_comp(), iface);
+    pipelines_[int(GBufferPrecision::fp16)] = gpu::create_compute_pipeline(ctx, gpu::shaders::cull_fp16_comp(), iface);
 }
 
 void CullingPass::record(VkCommandBuffer cmd, const GBuffer& g, const LightBuffer& lights,
@@ -56,8 +57,9 @@ void CullingPass::record(VkCommandBuffer cmd, const GBuffer& g, const LightBuffe
     writes[3].pBufferInfo = &counts;
     writes[4].pBufferInfo = &indices;
 
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_.pipeline);
-    gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_, writes);
+    const gpu::Pipeline& pipeline = pipelines_[int(g.precision)];
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.pipeline);
+    gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline, writes);
     vkCmdDispatch(cmd, lists.tiles.width, lists.tiles.height, 1);
 
     for (const gpu::Buffer* b : {&lists.counts, &lists.indices})

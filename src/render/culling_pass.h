@@ -31,7 +31,7 @@ public:
 
 private:
     const gpu::Context& ctx_;
-    gpu::Pipeline pipeline_;
+    gpu::Pipeline pipelines_[2];  // by GBufferPrecision
 };
 
 }  // namespace render

@@ -13,10 +13,20 @@ constexpr VkImageUsageFlags gbuffer_color_usage =
 
 }  // namespace
 
-GBuffer create_gbuffer(const gpu::Context& ctx, VkExtent2D extent) {
+VkFormat gbuffer_geometry_format(GBufferPrecision precision) {
+    return precision == GBufferPrecision::fp32 ? VK_FORMAT_R32G32B32A32_SFLOAT : VK_FORMAT_R16G16B16A16_SFLOAT;
+}
+
+int gbuffer_bytes_per_pixel(GBufferPrecision precision) {
+    const int geometry = precision == GBufferPrecision::fp32 ? 16 : 8;
+    return 2 * geometry + 8 + 8 + 4;  // position, normal, albedo, specular, depth
+}
+
+GBuffer create_gbuffer(const gpu::Context& ctx, VkExtent2D extent, GBufferPrecision precision) {
     GBuffer g;
-    g.position = gpu::create_image(ctx, extent, gbuffer_position_format, gbuffer_color_usage);
-    g.normal = gpu::create_image(ctx, extent, gbuffer_normal_format, gbuffer_color_usage);
+    g.precision = precision;
+    g.position = gpu::create_image(ctx, extent, gbuffer_geometry_format(precision), gbuffer_color_usage);
+    g.normal = gpu::create_image(ctx, extent, gbuffer_geometry_format(precision), gbuffer_color_usage);
     g.albedo = gpu::create_image(ctx, extent, gbuffer_albedo_format, gbuffer_color_usage);
     g.specular = gpu::create_image(ctx, extent, gbuffer_specular_format, gbuffer_color_usage);
     g.depth = gpu::create_image(ctx, extent, gbuffer_depth_format, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT);
@@ -34,9 +44,12 @@ GBufferPass::GBufferPass(const gpu::Context& ctx) : ctx_(ctx) {
     desc.fragment_spirv = gpu::shaders::gbuffer_frag();
     desc.attributes = vertex_attributes();
     desc.vertex_stride = sizeof(Vertex);
-    desc.color_formats = {gbuffer_position_format, gbuffer_normal_format, gbuffer_albedo_format, gbuffer_specular_format};
     desc.depth_format = gbuffer_depth_format;
-    pipeline_ = gpu::create_graphics_pipeline(ctx, desc, iface);
+    for (GBufferPrecision precision : {GBufferPrecision::fp32, GBufferPrecision::fp16}) {
+        const VkFormat geometry = gbuffer_geometry_format(precision);
+        desc.color_formats = {geometry, geometry, gbuffer_albedo_format, gbuffer_specular_format};
+        pipelines_[int(precision)] = gpu::create_graphics_pipeline(ctx, desc, iface);
+    }
 }
 
 void GBufferPass::record(VkCommandBuffer cmd, const GBuffer& g, const SceneGeometry& geometry,
@@ -87,19 +100,20 @@ void GBufferPass::record(VkCommandBuffer cmd, const GBuffer& g, const SceneGeome
     VkRect2D scissor{{0, 0}, extent};
     vkCmdSetViewport(cmd, 0, 1, &viewport);
     vkCmdSetScissor(cmd, 0, 1, &scissor);
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_.pipeline);
+    const gpu::Pipeline& pipeline = pipelines_[int(g.precision)];
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline.pipeline);
     VkDescriptorBufferInfo frame_info{frame_params.buffer, 0, VK_WHOLE_SIZE};
     VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
     write.dstBinding = 0;
     write.descriptorCount = 1;
     write.descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
     write.pBufferInfo = &frame_info;
-    gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_, {write});
+    gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline, {write});
     VkDeviceSize offset = 0;
     vkCmdBindVertexBuffers(cmd, 0, 1, &geometry.vertices.buffer, &offset);
     vkCmdBindIndexBuffer(cmd, geometry.indices.buffer, 0, VK_INDEX_TYPE_UINT32);
     for (const SceneGeometry::Draw& draw : geometry.draws) {
-        vkCmdPushConstants(cmd, pipeline_.layout, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(draw.material), &draw.material);
+        vkCmdPushConstants(cmd, pipeline.layout, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(draw.material), &draw.material);
         vkCmdDrawIndexed(cmd, draw.index_count, 1, draw.first_index, 0, 0);
     }
     vkCmdEndRendering(cmd);

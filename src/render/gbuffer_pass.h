@@ -1,15 +1,17 @@
 // G-buffer pass: rasterises the scene's world-space triangles into what the lighting pass reads.
 //
-// Layout (52 bytes per pixel):
+// Layout (52 bytes per pixel; 36 with GBufferPrecision::fp16):
 //   position  RGBA32F  xyz world position, w = coverage (1 surface, 0 background)        16 B
 //   normal    RGBA32F  xyz unit normal, w = shininess m                                  16 B
+//             (fp16: both RGBA16F, 8 B each; the benchmark measures what that costs)
 //   albedo    RGBA16   rgb = rho (UNORM)                                                  8 B
 //   specular  RGBA16   rgb = rho_s (UNORM)                                                8 B
 //   depth     D32F                                                                        4 B
 // Reflectances are 16-bit: with 8 bits the rounding of rho alone (up to 1/510) was the largest
 // error of the whole deferred path against exact geometry on flat surfaces (measured 1e-3 of peak).
-// Positions are 32-bit so that a scene far from the origin keeps its lighting (fp16 loses
-// about 8 units of position at 1e4).
+// Positions are 32-bit by default so that a scene far from the origin keeps its lighting: fp16
+// has 11 significant bits, so at 1e4 units a position is off by up to 8 units (lavapipe rounds
+// fp16 stores toward zero: a full ulp).
 #pragma once
 
 #include <vector>
@@ -26,20 +28,21 @@ struct Context;
 
 namespace render {
 
-inline constexpr VkFormat gbuffer_position_format = VK_FORMAT_R32G32B32A32_SFLOAT;
-inline constexpr VkFormat gbuffer_normal_format = VK_FORMAT_R32G32B32A32_SFLOAT;
+enum class GBufferPrecision { fp32, fp16 };  // of positions and normals
+VkFormat gbuffer_geometry_format(GBufferPrecision precision);
+int gbuffer_bytes_per_pixel(GBufferPrecision precision);
 inline constexpr VkFormat gbuffer_albedo_format = VK_FORMAT_R16G16B16A16_UNORM;
 inline constexpr VkFormat gbuffer_specular_format = VK_FORMAT_R16G16B16A16_UNORM;
 inline constexpr VkFormat gbuffer_depth_format = VK_FORMAT_D32_SFLOAT;
-inline constexpr int gbuffer_bytes_per_pixel = 16 + 16 + 8 + 8 + 4;
 
 struct GBuffer {
+    GBufferPrecision precision = GBufferPrecision::fp32;
     gpu::Image position, normal, albedo, specular, depth;
     // The colour images in binding order, for barriers and readback.
     std::vector<const gpu::Image*> color_images() const { return {&position, &normal, &albedo, &specular}; }
 };
 
-GBuffer create_gbuffer(const gpu::Context& ctx, VkExtent2D extent);
+GBuffer create_gbuffer(const gpu::Context& ctx, VkExtent2D extent, GBufferPrecision precision);
 
 class GBufferPass {
 public:
@@ -49,7 +52,7 @@ public:
 
 private:
     const gpu::Context& ctx_;
-    gpu::Pipeline pipeline_;
+    gpu::Pipeline pipelines_[2];  // by GBufferPrecision
 };
 
 }  // namespace render

@@ -10,10 +10,10 @@
 
 namespace render {
 
-LightBuffer upload_lights(const gpu::Context& ctx, const scene::Scene& scene) {
+LightBuffer upload_lights(const gpu::Context& ctx, const scene::Scene& scene, glm::dvec3 origin) {
     std::vector<shared::GpuLight> lights;
     for (const scene::PointLight& l : scene.point_lights)
-        lights.push_back({glm::vec4(glm::vec3(l.position), float(LIGHT_POINT)),
+        lights.push_back({glm::vec4(glm::vec3(l.position - origin), float(LIGHT_POINT)),
                           glm::vec4(glm::vec3(l.color), float(l.range.value_or(0.0)))});
     for (const scene::DirectionalLight& l : scene.directional_lights)
         lights.push_back({glm::vec4(glm::vec3(-glm::normalize(l.direction)), float(LIGHT_DIRECTIONAL)),
@@ -56,8 +56,9 @@ Specialisation shading_specialisation(const scene::Scene& s, bool specialise) {
     return spec;
 }
 
-const gpu::Pipeline& LightingPass::pipeline(const Specialisation& spec) {
-    auto it = pipelines_.find(spec);
+const gpu::Pipeline& LightingPass::pipeline(const Specialisation& spec, GBufferPrecision precision) {
+    const auto key = std::pair(spec, precision);
+    auto it = pipelines_.find(key);
     if (it != pipelines_.end()) return it->second;
     gpu::PipelineInterface iface;
     const VkShaderStageFlags cs = VK_SHADER_STAGE_COMPUTE_BIT;
@@ -71,8 +72,8 @@ const gpu::Pipeline& LightingPass::pipeline(const Specialisation& spec) {
                       {7, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, nullptr},
                       {8, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, nullptr},
                       {9, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, nullptr}};
-    return pipelines_.emplace(spec, gpu::create_compute_pipeline(ctx_, gpu::shaders::lighting_comp(), iface, spec))
-        .first->second;
+    const auto spirv = precision == GBufferPrecision::fp32 ? gpu::shaders::lighting_comp() : gpu::shaders::lighting_fp16_comp();
+    return pipelines_.emplace(key, gpu::create_compute_pipeline(ctx_, spirv, iface, spec)).first->second;
 }
 
 void LightingPass::record(VkCommandBuffer cmd, const Specialisation& spec, const GBuffer& g, const LightBuffer& lights,
@@ -115,7 +116,7 @@ void LightingPass::record(VkCommandBuffer cmd, const Specialisation& spec, const
     write(6, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE).pImageInfo = &images[4];
     for (uint32_t i = 0; i < 3; ++i) write(7 + i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER).pBufferInfo = &buffers[i];
 
-    const gpu::Pipeline& p = pipeline(spec);
+    const gpu::Pipeline& p = pipeline(spec, g.precision);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
     gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p, writes);
     const VkExtent2D tiles = tile_grid(output.extent);

@@ -26,7 +26,8 @@ struct LightBuffer {
     uint32_t count = 0;
 };
 
-LightBuffer upload_lights(const gpu::Context& ctx, const scene::Scene& scene);
+// Point lights relative to `origin` (the camera), like the geometry.
+LightBuffer upload_lights(const gpu::Context& ctx, const scene::Scene& scene, glm::dvec3 origin);
 
 gpu::Image create_lighting_output(const gpu::Context& ctx, VkExtent2D extent);
 
@@ -46,9 +47,10 @@ public:
                 const gpu::Image& output);
 
 private:
-    const gpu::Pipeline& pipeline(const Specialisation& spec);
+    const gpu::Pipeline& pipeline(const Specialisation& spec, GBufferPrecision precision);
     const gpu::Context& ctx_;
-    std::map<Specialisation, gpu::Pipeline> pipelines_;  // one per feature set, built on first use
+    // One per feature set and G-buffer precision, built on first use.
+    std::map<std::pair<Specialisation, GBufferPrecision>, gpu::Pipeline> pipelines_;
 };
 
 }  // namespace render

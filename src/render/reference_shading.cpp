@@ -17,7 +17,7 @@ std::vector<glm::dvec4> shade_reference(const GBufferContents& g, const scene::S
                     out[i] = glm::dvec4(model::empty_pixel(scene), 0.0);
                     continue;
                 }
-                const model::Surface s{glm::dvec3(g.position[i]), glm::dvec3(g.normal[i]), glm::dvec3(g.albedo[i]),
+                const model::Surface s{g.world_position(i), glm::dvec3(g.normal[i]), glm::dvec3(g.albedo[i]),
                                        glm::dvec3(g.specular[i]), double(g.normal[i].w)};
                 out[i] = glm::dvec4(model::shade(s, scene), 1.0);
             }

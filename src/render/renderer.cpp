@@ -5,6 +5,9 @@
 #include <cstring>
 #include <stdexcept>
 
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/packing.hpp>
+
 #include "gpu/commands.h"
 #include "gpu/context.h"
 #include "render/culling_pass.h"
@@ -18,10 +21,12 @@
 namespace render {
 namespace {
 
-shared::FrameParams make_frame_params(const scene::Scene& s, uint32_t light_count) {
+// Camera-relative: the GPU's origin is the camera, so `origin` goes into the matrix (in double).
+shared::FrameParams make_frame_params(const scene::Scene& s, uint32_t light_count, glm::dvec3 origin) {
     shared::FrameParams f{};
-    f.view_proj = glm::mat4(scene::projection_matrix(s.camera, s.width, s.height) * scene::view_matrix(s.camera));
-    f.camera_position = glm::vec4(glm::vec3(s.camera.position), 1.0f);
+    f.view_proj = glm::mat4(scene::projection_matrix(s.camera, s.width, s.height) * scene::view_matrix(s.camera) *
+                            glm::translate(glm::dmat4(1.0), origin));
+    f.camera_position = glm::vec4(glm::vec3(s.camera.position - origin), 1.0f);
     f.ambient = glm::vec4(glm::vec3(s.shading.ambient), 0.0f);
     f.weights = glm::vec4(float(s.shading.alpha), float(s.shading.beta), float(s.shading.gamma), 0.0f);
     f.attenuation = glm::vec4(float(s.attenuation.kc), float(s.attenuation.kl), float(s.attenuation.kq), 0.0f);
@@ -63,6 +68,14 @@ void record_readback(VkCommandBuffer cmd, const Readback& r) {
 std::vector<glm::vec4> decode_float4(const Readback& r) {
     std::vector<glm::vec4> out(r.buffer.size / sizeof(glm::vec4));
     std::memcpy(out.data(), r.buffer.mapped, out.size() * sizeof(glm::vec4));
+    return out;
+}
+
+std::vector<glm::vec4> decode_half4(const Readback& r) {
+    const auto* texels = static_cast<const uint32_t*>(r.buffer.mapped);  // two halves per word
+    std::vector<glm::vec4> out(r.buffer.size / 8);
+    for (size_t i = 0; i < out.size(); ++i)
+        out[i] = glm::vec4(glm::unpackHalf2x16(texels[2 * i]), glm::unpackHalf2x16(texels[2 * i + 1]));
     return out;
 }
 
@@ -176,10 +189,11 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
     const size_t pixels = size_t(extent.width) * extent.height;
     const VkExtent2D tiles = tile_grid(extent);
     const size_t tile_count = size_t(tiles.width) * tiles.height;
-    const SceneGeometry geometry = upload_geometry(ctx_, s);
-    const LightBuffer lights = upload_lights(ctx_, s);
+    const glm::dvec3 origin = s.camera.position;
+    const SceneGeometry geometry = upload_geometry(ctx_, s, origin);
+    const LightBuffer lights = upload_lights(ctx_, s, origin);
     gpu::Buffer frame_params = gpu::create_host_buffer(ctx_, sizeof(shared::FrameParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
-    const shared::FrameParams params = make_frame_params(s, lights.count);
+    const shared::FrameParams params = make_frame_params(s, lights.count, origin);
     std::memcpy(frame_params.mapped, &params, sizeof(params));
     Specialisation spec = shading_specialisation(s, options.specialise);
     spec[SPEC_TILED] = m.culling;
@@ -191,7 +205,8 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
     std::optional<TileLists> lists;
     std::optional<gpu::Buffer> stats;
     std::optional<ForwardTarget> forward;
-    if (m.gbuffer) gbuffer = create_gbuffer(ctx_, extent);
+    const GBufferPrecision precision = options.gbuffer_fp16 ? GBufferPrecision::fp16 : GBufferPrecision::fp32;
+    if (m.gbuffer) gbuffer = create_gbuffer(ctx_, extent, precision);
     if (m.lighting) {
         lit = create_lighting_output(ctx_, extent);
         lists = create_tile_lists(ctx_, extent, m.culling);
@@ -207,7 +222,7 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
     std::vector<Readback> readbacks;  // G-buffer images (if any), then the colour image (if any)
     if (gbuffer)
         for (const gpu::Image* image : gbuffer->color_images())
-            readbacks.push_back(readback_of(*image, image->format == gbuffer_albedo_format ? 8 : 16));
+            readbacks.push_back(readback_of(*image, image->format == VK_FORMAT_R32G32B32A32_SFLOAT ? 16 : 8));
     if (lit) readbacks.push_back(readback_of(*lit, 16));
     if (forward) readbacks.push_back(readback_of(forward->color, 16));
     const glm::vec4 empty(glm::vec3(s.fog.enabled ? s.fog.color : s.background), 0.0f);
@@ -262,11 +277,15 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
     frame.lights_below_cutoff = below_cutoff;
     frame.frames = options.frames;
     frame.specialised = options.specialise;
+    frame.gbuffer_fp16 = options.gbuffer_fp16;
     frame.gbuffer.width = s.width;
     frame.gbuffer.height = s.height;
+    frame.gbuffer.origin = origin;
     if (gbuffer) {
-        frame.gbuffer.position = decode_float4(readbacks[0]);
-        frame.gbuffer.normal = decode_float4(readbacks[1]);
+        const auto decode_geometry = precision == GBufferPrecision::fp32 ? decode_float4 : decode_half4;
+        frame.gbuffer.position = decode_geometry(readbacks[0]);
+        frame.gbuffer.normal = decode_geometry(readbacks[1]);
+        frame.gbuffer_bytes_per_pixel = gbuffer_bytes_per_pixel(precision);
         frame.gbuffer.albedo = decode_unorm16(readbacks[2]);
         frame.gbuffer.specular = decode_unorm16(readbacks[3]);
     }

@@ -33,12 +33,17 @@ std::string method_names();  // "deferred|deferred-naive|...", for --help and er
 bool is_deferred(Method method);  // has a G-buffer (and so a GBufferContents in its Frame)
 
 // The G-buffer as the lighting pass read it, decoded to float (RGBA per pixel, row-major, top row first).
+// Positions are relative to `origin`, the camera: the GPU works camera-relative so that float
+// keeps its precision where the camera looks, however far the scene is from the world origin.
 struct GBufferContents {
     int width = 0, height = 0;
-    std::vector<glm::vec4> position;  // xyz, w = coverage
+    glm::dvec3 origin{0.0};           // world position of the G-buffer's (0, 0, 0)
+    std::vector<glm::vec4> position;  // xyz relative to origin, w = coverage
     std::vector<glm::vec4> normal;    // xyz, w = shininess
     std::vector<glm::vec4> albedo;    // rgb
     std::vector<glm::vec4> specular;  // rgb
+
+    glm::dvec3 world_position(size_t pixel) const { return origin + glm::dvec3(position[pixel]); }
 };
 
 struct PassTime {
@@ -64,6 +69,7 @@ struct RenderOptions {
     // Untimed frames first: pipelines compile at their first use (lavapipe: at the first
     // dispatch), which would otherwise land in the first frame's timings.
     int warmup = 0;
+    bool gbuffer_fp16 = false;  // positions and normals in RGBA16F instead of RGBA32F
 };
 
 struct Frame {
@@ -73,6 +79,8 @@ struct Frame {
     int lights_below_cutoff = 0;   // lights removed: below the cutoff everywhere
     int frames = 0;                // timed frames
     bool specialised = true;
+    bool gbuffer_fp16 = false;
+    int gbuffer_bytes_per_pixel = 0;  // 0 for the forward methods
     LightingStats stats;           // GPU lighting methods only
     std::vector<float> color;      // RGBA linear radiance after fog; A = coverage
     GBufferContents gbuffer;       // empty vectors for the forward methods

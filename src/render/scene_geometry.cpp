@@ -12,7 +12,7 @@ std::vector<VkVertexInputAttributeDescription> vertex_attributes() {
             {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)}};
 }
 
-SceneGeometry upload_geometry(const gpu::Context& ctx, const scene::Scene& scene) {
+SceneGeometry upload_geometry(const gpu::Context& ctx, const scene::Scene& scene, glm::dvec3 origin) {
     std::vector<Vertex> vertices;
     std::vector<uint32_t> indices;
     SceneGeometry geometry;
@@ -20,7 +20,7 @@ SceneGeometry upload_geometry(const gpu::Context& ctx, const scene::Scene& scene
         const scene::Mesh mesh = scene::world_mesh(object);
         const auto base = uint32_t(vertices.size());
         for (size_t i = 0; i < mesh.positions.size(); ++i) {
-            const glm::vec3 p(mesh.positions[i]), n(mesh.normals[i]);
+            const glm::vec3 p(mesh.positions[i] - origin), n(mesh.normals[i]);
             vertices.push_back({{p.x, p.y, p.z}, {n.x, n.y, n.z}});
         }
         SceneGeometry::Draw draw{uint32_t(indices.size()), uint32_t(mesh.indices.size()), {}};

@@ -15,8 +15,8 @@ struct Context;
 
 namespace render {
 
-// Positions and normals are transformed to world space on the CPU in double precision and
-// rounded once to float.
+// Positions and normals are transformed to world space on the CPU in double precision, made
+// camera-relative, and rounded once to float.
 struct Vertex {
     float position[3];
     float normal[3];
@@ -34,6 +34,7 @@ struct SceneGeometry {
     std::vector<Draw> draws;
 };
 
-SceneGeometry upload_geometry(const gpu::Context& ctx, const scene::Scene& scene);
+// Vertices relative to `origin` (the camera), subtracted in double before the rounding to float.
+SceneGeometry upload_geometry(const gpu::Context& ctx, const scene::Scene& scene, glm::dvec3 origin);
 
 }  // namespace render
