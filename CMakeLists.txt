@@ -13,6 +13,7 @@ find_package(Vulkan REQUIRED COMPONENTS glslangValidator)
 find_package(glm CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(OpenEXR 3 CONFIG REQUIRED)
+find_package(TinyGLTF CONFIG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
@@ -46,6 +47,8 @@ shader(cull_comp cull.comp GBUFFER_GEOMETRY_FORMAT=rgba32f)
 shader(cull_fp16_comp cull.comp GBUFFER_GEOMETRY_FORMAT=rgba16f)
 shader(lighting_comp lighting.comp GBUFFER_GEOMETRY_FORMAT=rgba32f)
 shader(lighting_fp16_comp lighting.comp GBUFFER_GEOMETRY_FORMAT=rgba16f)
+shader(roofline_phong_comp roofline_phong.comp)
+shader(roofline_fma_comp roofline_fma.comp)
 
 # --- The embedded default scene: assets/default_scene.json as a string literal ---
 set(DEFAULT_SCENE ${CMAKE_SOURCE_DIR}/assets/default_scene.json)
@@ -61,7 +64,7 @@ file(GLOB CORE_SOURCES CONFIGURE_DEPENDS
 add_library(shadelab_core STATIC ${CORE_SOURCES} ${EMBEDDED_SHADERS} ${CMAKE_BINARY_DIR}/generated/default_scene_text.cpp)
 target_include_directories(shadelab_core PUBLIC src shaders PRIVATE ${SHADER_OUT})
 target_link_libraries(shadelab_core PUBLIC Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json OpenEXR::OpenEXR
-                      PRIVATE PkgConfig::STB)
+                      PRIVATE PkgConfig::STB TinyGLTF::TinyGLTF)
 # {VK_STRUCTURE_TYPE_...} zero-fills the rest of a Vulkan struct on purpose.
 set(SHADELAB_WARNINGS -Wall -Wextra -Wno-missing-field-initializers)
 target_compile_options(shadelab_core PRIVATE ${SHADELAB_WARNINGS})

@@ -11,9 +11,12 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
+#include "bench/roofline.h"
 #include "bench/sweep.h"
 #include "gpu/context.h"
 #include "io/reports.h"
+#include "scene/default_scene.h"
+#include "scene/scene_file.h"
 
 namespace app {
 
@@ -31,12 +34,17 @@ const char* const bench_help =
     "  --lights LIST        point-light counts; default 16,256,1024,4096\n"
     "  --tessellation LIST  tessellation of every object; default 8,16,32,64\n"
     "  --cutoff LIST        accuracy targets for the tiled method (deferred); default 0,0.001,0.01\n"
+    "  --density D          instead of --cutoff: per light count, the cutoff that leaves about D\n"
+    "                       lights in range of a surface point, for every method\n"
     "  --size WxH           default 320x180 (the default sweep takes about a minute on 2 cores)\n"
     "  --frames N           timed frames per configuration; default 3\n"
     "  --device NAME        Vulkan device whose name contains NAME\n"
     "  --out DIR            default: out/bench\n"
     "  --quick              a seconds-long sweep (tests)\n"
     "  --no-report          skip tools/report.py (FLIP, charts, report.html)\n"
+    "  --roofline           instead of the sweep: the compute ceilings of the lighting pass on this\n"
+    "                       device (the model with lights in registers, and an FMA loop) at --size\n"
+    "                       and the first --lights count; writes DIR/roofline.json\n"
     "  --validate           validation layers on (timings then mean little); errors fail the run\n"
     "\n"
     "DIR receives results.csv, results.json, images/, and (with the Python part installed by\n"
@@ -162,6 +170,29 @@ void write_text(const std::string& path, const std::string& text) {
     if (!out) throw std::runtime_error(path + ": cannot write");
 }
 
+int roofline(const gpu::Context& ctx, const bench::SweepOptions& o, const std::string& out) {
+    const scene::Scene s = o.scene_file ? scene::load_scene_file(*o.scene_file) : scene::default_scene();
+    const int lights = o.lights.front() > 0 ? o.lights.front() : 64;
+    const bench::Roofline r = bench::measure_roofline(ctx, s, o.width, o.height, lights, o.frames);
+    std::printf("%s, %dx%d, %d lights per pixel, median of %d dispatches:\n", ctx.device_name().c_str(), r.width, r.height,
+                r.lights, r.frames);
+    std::printf("  phong.glsl, lights in registers: %8.2f ms  %7.3f G evaluations/s (arithmetic ceiling)\n", r.phong_ms,
+                r.phong_evaluations_per_s * 1e-9);
+    std::printf("  plain FMA loop:                  %8.2f ms  %7.3f G FMA/s\n", r.fma_ms, r.fma_per_s * 1e-9);
+    std::filesystem::create_directories(out);
+    io::write_json(out + "/roofline.json", {{"device", ctx.device_name()},
+                                            {"driver", ctx.driver_info},
+                                            {"width", r.width},
+                                            {"height", r.height},
+                                            {"lights", r.lights},
+                                            {"frames", r.frames},
+                                            {"phong_ms", r.phong_ms},
+                                            {"phong_evaluations_per_s", r.phong_evaluations_per_s},
+                                            {"fma_ms", r.fma_ms},
+                                            {"fma_per_s", r.fma_per_s}});
+    return 0;
+}
+
 }  // namespace
 
 int run_bench(const std::vector<std::string>& args) {
@@ -173,8 +204,8 @@ int run_bench(const std::vector<std::string>& args) {
         if (args.size() != 3) throw CliError("--compare takes two results.json files");
         return compare(args[1], args[2]);
     }
-    const Flags flags(args, {"scene", "methods", "lights", "tessellation", "cutoff", "size", "frames", "device", "out"},
-                      {"quick", "no-report", "validate"});
+    const Flags flags(args, {"scene", "methods", "lights", "tessellation", "cutoff", "density", "size", "frames", "device", "out"},
+                      {"quick", "no-report", "validate", "roofline"});
     bench::SweepOptions o = bench::default_sweep(flags.has("quick"));
     o.scene_file = flags.text("scene");
     if (auto m = flags.text("methods")) {
@@ -190,10 +221,12 @@ int run_bench(const std::vector<std::string>& args) {
     if (auto v = flags.text("tessellation")) o.tessellation = parse_list<int>("tessellation", *v, 3, 4096);
     if (auto v = flags.text("cutoff")) o.cutoffs = parse_list<double>("cutoff", *v, 0.0, 1e30);
     if (auto size = flags.size("size", 16384)) std::tie(o.width, o.height) = *size;
+    o.density = flags.number("density", 0.01, 1e6);
     o.frames = int(flags.integer("frames", 1, 1000).value_or(o.frames));
     const std::string out = flags.text("out").value_or("out/bench");
 
     auto ctx = gpu::create_context({flags.text("device").value_or(""), flags.has("validate")});
+    if (flags.has("roofline")) return roofline(*ctx, o, out);
     std::fprintf(stderr, "shadelab bench: %zu configurations at %dx%d on %s\n", bench::configurations(o).size(), o.width,
                  o.height, ctx->device_name().c_str());
     // Results land in a staging folder that replaces `out` only when the sweep completed.
@@ -217,6 +250,7 @@ int run_bench(const std::vector<std::string>& args) {
                              {"lights", o.lights},
                              {"tessellation", o.tessellation},
                              {"cutoff", o.cutoffs},
+                             {"density", o.density ? nlohmann::json(*o.density) : nlohmann::json(nullptr)},
                              {"quick", o.quick},
                              {"exposure", o.exposure},
                              {"error_target_flip", o.error_target_flip}};

@@ -80,6 +80,35 @@ double gbuffer_error(const render::Frame& frame, const scene::Scene& scene, size
     return peak > 0 ? err / peak : err;
 }
 
+// Mean number of lights whose cutoff range covers each of `points`.
+double mean_lights_in_range(const scene::Scene& s, const std::vector<glm::dvec3>& points, double cutoff) {
+    scene::Scene c = s;
+    c.attenuation.cutoff = cutoff;
+    scene::assign_light_ranges(c);
+    double count = 0;
+    for (const glm::dvec3& p : points)
+        for (const scene::PointLight& l : c.point_lights)
+            count += (!l.range || glm::length(l.position - p) < *l.range) ? 1.0 : 0.0;
+    return count / double(std::max<size_t>(points.size(), 1));
+}
+
+// The cutoff at which a surface point is reached by `density` lights on average: bisection in
+// log(cutoff) (the count falls as the cutoff rises), on points ray-cast at 64 x 36.
+double cutoff_for_density(const scene::Scene& lit, double density) {
+    scene::Scene probe = lit;
+    probe.width = 64;
+    probe.height = 36;
+    std::vector<glm::dvec3> points;
+    for (const model::RayHit& h : model::raycast_scene(probe))
+        if (h.hit) points.push_back(h.surface.position);
+    double lo = 1e-8, hi = 1e4;  // counts: all lights at lo, none at hi
+    for (int k = 0; k < 40; ++k) {
+        const double mid = std::sqrt(lo * hi);
+        (mean_lights_in_range(lit, points, mid) > density ? lo : hi) = mid;
+    }
+    return std::sqrt(lo * hi);
+}
+
 }  // namespace
 
 SweepOptions default_sweep(bool quick) {
@@ -113,14 +142,16 @@ std::vector<Configuration> configurations(const SweepOptions& o) {
     for (int lights : o.lights)  // light count outermost: one ground truth per count
         for (int t : o.tessellation)
             for (render::Method m : o.methods) {
-                if (m == render::Method::deferred) {
+                if (o.density) {
+                    out.push_back({m, lights, t, -1.0});  // cutoff chosen per light count in run_sweep
+                } else if (m == render::Method::deferred) {
                     for (double c : o.cutoffs) out.push_back({m, lights, t, c});
                 } else {
                     out.push_back({m, lights, t, 0.0});
                 }
             }
     const bool tiled = std::find(o.methods.begin(), o.methods.end(), render::Method::deferred) != o.methods.end();
-    if (o.precision_study && tiled) {
+    if (o.precision_study && tiled && !o.density) {
         const int lights = o.lights[std::min<size_t>(1, o.lights.size() - 1)];
         const int t = o.tessellation[o.tessellation.size() / 2];
         for (double offset : o.precision_offsets)
@@ -144,8 +175,17 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
     const std::vector<Configuration> configs = configurations(o);
     nlohmann::json rows = nlohmann::json::array();
     std::map<std::pair<int, double>, std::vector<glm::dvec4>> truths;  // by light count and offset
+    std::map<int, double> density_cutoffs;  // by light count
     for (size_t k = 0; k < configs.size(); ++k) {
-        const Configuration& c = configs[k];
+        Configuration c = configs[k];
+        if (o.density) {
+            if (!density_cutoffs.count(c.lights)) {
+                scene::Scene lit = configured_scene(sized, {c.method, c.lights, c.tessellation, 0.0});
+                scene::expand_light_generators(lit);
+                density_cutoffs[c.lights] = cutoff_for_density(lit, *o.density);
+            }
+            c.cutoff = density_cutoffs[c.lights];
+        }
         progress(k, configs.size(), c);
         const scene::Scene s = configured_scene(sized, c);
 

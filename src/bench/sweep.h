@@ -23,6 +23,9 @@ struct SweepOptions {
     std::vector<int> lights;         // point lights generated over the scene's bounds
     std::vector<int> tessellation;   // applied to every object
     std::vector<double> cutoffs;     // swept for the tiled method only; the others run at cutoff 0
+    // Instead of `cutoffs`: per light count, the cutoff that gives about this many lights in range
+    // of a surface point on average (calibrated on ray-cast points), used by every method.
+    std::optional<double> density;
     // The G-buffer precision study: the tiled method at the second light count (or the only one),
     // the middle tessellation and cutoff 0, with positions and normals in fp32 and fp16, the scene
     // at the origin and moved `precision_offsets` away along x and z.

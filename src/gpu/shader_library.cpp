@@ -9,6 +9,8 @@
 #include "forward_vert.h"
 #include "lighting_comp.h"
 #include "lighting_fp16_comp.h"
+#include "roofline_fma_comp.h"
+#include "roofline_phong_comp.h"
 
 namespace gpu::shaders {
 
@@ -20,5 +22,7 @@ std::span<const uint32_t> forward_vert() { return shader_forward_vert; }
 std::span<const uint32_t> forward_frag() { return shader_forward_frag; }
 std::span<const uint32_t> lighting_comp() { return shader_lighting_comp; }
 std::span<const uint32_t> lighting_fp16_comp() { return shader_lighting_fp16_comp; }
+std::span<const uint32_t> roofline_phong_comp() { return shader_roofline_phong_comp; }
+std::span<const uint32_t> roofline_fma_comp() { return shader_roofline_fma_comp; }
 
 }  // namespace gpu::shaders

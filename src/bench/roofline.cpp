@@ -1,0 +1,85 @@
+#include "bench/roofline.h"
+
+#include <algorithm>
+#include <cstring>
+#include <vector>
+
+#include "gpu/commands.h"
+#include "gpu/context.h"
+#include "gpu/pipelines.h"
+#include "gpu/resources.h"
+#include "gpu/shader_library.h"
+#include "render/frame_params.h"
+#include "render/lighting_pass.h"
+
+namespace bench {
+namespace {
+
+constexpr int fma_chains = 8, fma_steps = 32;  // as in shaders/roofline_fma.comp
+
+// Median milliseconds of `frames` dispatches (after one warm-up) of `spirv` over width x height.
+double time_dispatch(const gpu::Context& ctx, std::span<const uint32_t> spirv, const render::Specialisation& spec,
+                     const shared::FrameParams& params, int width, int height, int frames) {
+    gpu::PipelineInterface iface;
+    iface.bindings = {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr},
+                      {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr}};
+    const gpu::Pipeline pipeline = gpu::create_compute_pipeline(ctx, spirv, iface, spec);
+    gpu::Buffer frame = gpu::create_host_buffer(ctx, sizeof(params), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+    std::memcpy(frame.mapped, &params, sizeof(params));
+    const gpu::Buffer sink = gpu::create_host_buffer(ctx, VkDeviceSize(width) * height * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+
+    VkDescriptorBufferInfo infos[2] = {{frame.buffer, 0, VK_WHOLE_SIZE}, {sink.buffer, 0, VK_WHOLE_SIZE}};
+    std::vector<VkWriteDescriptorSet> writes(2, {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET});
+    for (uint32_t i = 0; i < 2; ++i) {
+        writes[i].dstBinding = i;
+        writes[i].descriptorCount = 1;
+        writes[i].descriptorType = i == 0 ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        writes[i].pBufferInfo = &infos[i];
+    }
+    gpu::CommandRunner runner(ctx);
+    gpu::TimestampQueries timestamps(ctx, 2);
+    std::vector<double> ms;
+    for (int f = 0; f < frames + 1; ++f) {
+        VkCommandBuffer cmd = runner.begin();
+        timestamps.reset(cmd);
+        // Each dispatch overwrites the sink the previous one wrote.
+        gpu::buffer_barrier(cmd, sink.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                            VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+        timestamps.write(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, 0);
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.pipeline);
+        gpu::push_descriptors(ctx, cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline, writes);
+        vkCmdDispatch(cmd, (width + TILE_SIZE - 1) / TILE_SIZE, (height + TILE_SIZE - 1) / TILE_SIZE, 1);
+        timestamps.write(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, 1);
+        runner.submit_and_wait();
+        if (f > 0) ms.push_back(timestamps.read_ms(2)[1]);  // the first compiles the pipeline
+    }
+    std::sort(ms.begin(), ms.end());
+    return ms[ms.size() / 2];
+}
+
+}  // namespace
+
+Roofline measure_roofline(const gpu::Context& ctx, const scene::Scene& input, int width, int height, int lights,
+                          int frames) {
+    scene::Scene s = input;
+    s.width = width;
+    s.height = height;
+    s.point_lights.clear();
+    s.directional_lights.clear();
+    s.light_generators.clear();
+    s.fog.enabled = false;
+    shared::FrameParams params = render::make_frame_params(s, uint32_t(lights), glm::dvec3(0.0));
+    params.camera_position = glm::vec4(0.0f, 5.0f, 5.0f, 1.0f);
+    const render::Specialisation spec = render::shading_specialisation(s, true);
+
+    Roofline r{width, height, lights, frames};
+    r.phong_ms = time_dispatch(ctx, gpu::shaders::roofline_phong_comp(), spec, params, width, height, frames);
+    r.phong_evaluations_per_s = double(width) * height * lights / (r.phong_ms * 1e-3);
+    // The FMA loop runs `lights` rounds of fma_steps x fma_chains per pixel.
+    params.weights = glm::vec4(0.999f, 1e-4f, 0.0f, 0.0f);
+    r.fma_ms = time_dispatch(ctx, gpu::shaders::roofline_fma_comp(), spec, params, width, height, frames);
+    r.fma_per_s = double(width) * height * lights * fma_steps * fma_chains / (r.fma_ms * 1e-3);
+    return r;
+}
+
+}  // namespace bench
