@@ -2,9 +2,11 @@
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_arithmetic : require
 #extension GL_KHR_shader_subgroup_basic : require
-// Culling pass: per 16x16 tile, the world-space box of the surface points it covers, and the
-// list of lights whose range touches that box, in ascending light order (so that with every range
-// unlimited the tiled sum runs in the same order as the all-lights loop).
+// Culling pass: per 16x16 tile, the surface points it covers are split by distance from the camera
+// into CULL_SLICES slices, each with its box (camera-relative space); a light is listed when its
+// range touches any slice's box. Slicing keeps a silhouette tile (a sphere in front of a far floor)
+// from becoming one box that spans both. Lists are in ascending light order, so that with every
+// range unlimited the tiled sum runs in the same order as the all-lights loop.
 #include "shared.h"
 #include "phong.glsl"
 
@@ -21,7 +23,9 @@ layout(set = 0, binding = 2) uniform samplerBuffer lights;  // GpuLight, two tex
 layout(set = 0, binding = 3, std430) writeonly buffer TileCounts { uint tile_count[]; };  // > capacity: overflowed
 layout(set = 0, binding = 4, std430) writeonly buffer TileLights { uint tile_light[]; };  // TILE_LIGHT_CAPACITY per tile
 
-shared uint box_lo[3], box_hi[3];   // order-preserving encodings of floats, for atomicMin/Max
+// Order-preserving encodings of floats, for atomicMin/Max.
+shared uint depth_lo, depth_hi;
+shared uint box_lo[CULL_SLICES][3], box_hi[CULL_SLICES][3];
 shared uint subgroup_total[CULL_THREADS];
 shared uint listed;
 
@@ -38,39 +42,79 @@ void main() {
     uint t = gl_LocalInvocationIndex;
     uint tile = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
     if (t == 0u) {
-        for (int c = 0; c < 3; ++c) { box_lo[c] = 0xFFFFFFFFu; box_hi[c] = 0u; }
+        depth_lo = 0xFFFFFFFFu;
+        depth_hi = 0u;
+        for (int k = 0; k < CULL_SLICES; ++k)
+            for (int c = 0; c < 3; ++c) { box_lo[k][c] = 0xFFFFFFFFu; box_hi[k][c] = 0u; }
         listed = 0u;
     }
     barrier();
 
-    // The box of the tile's surface points: reduced in each subgroup, then one atomic per subgroup
-    // (lavapipe runs shared-memory atomics one lane at a time).
-    vec3 lo = vec3(3.0e38), hi = vec3(-3.0e38);
+    // Extremes are reduced in each subgroup, then one atomic per subgroup (lavapipe runs
+    // shared-memory atomics one lane at a time).
+    vec4 p[4];
+    float near = 3.0e38, far = -3.0e38;
     for (int k = 0; k < 4; ++k) {
         ivec2 pixel = 2 * ivec2(gl_GlobalInvocationID.xy) + ivec2(k & 1, k >> 1);
-        if (pixel.x >= int(frame.extent.x) || pixel.y >= int(frame.extent.y)) continue;
-        vec4 p = imageLoad(g_position, pixel);
-        if (p.w != 0.0) {
-            lo = min(lo, p.xyz);
-            hi = max(hi, p.xyz);
+        p[k] = pixel.x < int(frame.extent.x) && pixel.y < int(frame.extent.y) ? imageLoad(g_position, pixel) : vec4(0.0);
+        if (p[k].w != 0.0) {
+            float d = distance(p[k].xyz, frame.camera_position.xyz);
+            near = min(near, d);
+            far = max(far, d);
         }
     }
-    lo = subgroupMin(lo);
-    hi = subgroupMax(hi);
+    near = subgroupMin(near);
+    far = subgroupMax(far);
     if (subgroupElect()) {
-        for (int c = 0; c < 3; ++c) {
-            atomicMin(box_lo[c], ordered_bits(lo[c]));
-            atomicMax(box_hi[c], ordered_bits(hi[c]));
-        }
+        atomicMin(depth_lo, ordered_bits(near));
+        atomicMax(depth_hi, ordered_bits(far));
     }
     barrier();
-
-    if (box_lo[0] > box_hi[0]) {  // no surface in this tile (the sentinel survived): nothing to shade
+    if (depth_lo > depth_hi) {  // no surface in this tile (the sentinel survived): nothing to shade
         if (t == 0u) tile_count[tile] = 0u;
         return;
     }
-    lo = vec3(from_ordered_bits(box_lo[0]), from_ordered_bits(box_lo[1]), from_ordered_bits(box_lo[2]));
-    hi = vec3(from_ordered_bits(box_hi[0]), from_ordered_bits(box_hi[1]), from_ordered_bits(box_hi[2]));
+    near = from_ordered_bits(depth_lo);
+    far = from_ordered_bits(depth_hi);
+    float slices_per_unit = float(CULL_SLICES) / max(far - near, 1e-30);
+
+    int slice_of[4];
+    for (int k = 0; k < 4; ++k)
+        slice_of[k] = p[k].w == 0.0 ? -1
+                                    : min(int((distance(p[k].xyz, frame.camera_position.xyz) - near) * slices_per_unit),
+                                          CULL_SLICES - 1);
+    // Loops over constants only, so that the compiler keeps everything in registers (a run-time
+    // index into a local array puts it in memory on lavapipe).
+    vec3 lo[CULL_SLICES], hi[CULL_SLICES];
+    for (int slice = 0; slice < CULL_SLICES; ++slice) {
+        lo[slice] = vec3(3.0e38);
+        hi[slice] = vec3(-3.0e38);
+        for (int k = 0; k < 4; ++k) {
+            if (slice_of[k] != slice) continue;
+            lo[slice] = min(lo[slice], p[k].xyz);
+            hi[slice] = max(hi[slice], p[k].xyz);
+        }
+        lo[slice] = subgroupMin(lo[slice]);
+        hi[slice] = subgroupMax(hi[slice]);
+        if (subgroupElect()) {
+            for (int c = 0; c < 3; ++c) {
+                atomicMin(box_lo[slice][c], ordered_bits(lo[slice][c]));
+                atomicMax(box_hi[slice][c], ordered_bits(hi[slice][c]));
+            }
+        }
+    }
+    barrier();
+    // An empty slice keeps lo = +3e38, hi = -3e38: no light touches it. The tile's whole box
+    // rejects most lights with one test before the slices are tried.
+    vec3 tile_lo = vec3(3.0e38), tile_hi = vec3(-3.0e38);
+    for (int k = 0; k < CULL_SLICES; ++k) {
+        for (int c = 0; c < 3; ++c) {
+            lo[k][c] = from_ordered_bits(box_lo[k][c]);
+            hi[k][c] = from_ordered_bits(box_hi[k][c]);
+        }
+        tile_lo = min(tile_lo, lo[k]);
+        tile_hi = max(tile_hi, hi[k]);
+    }
 
     uint light_count = frame.modes.w;
     for (uint chunk = 0u; chunk < light_count; chunk += CULL_CHUNK) {
@@ -79,8 +123,11 @@ void main() {
         uint hits = 0u;
         for (uint b = 0u; b < 32u && first + b < light_count; ++b) {
             uint i = first + b;
-            if (light_reaches_box(texelFetch(lights, int(2u * i)), texelFetch(lights, int(2u * i + 1u)), lo, hi))
-                hits |= 1u << b;
+            vec4 position_type = texelFetch(lights, int(2u * i)), color_range = texelFetch(lights, int(2u * i + 1u));
+            bool reaches = false;
+            if (light_reaches_box(position_type, color_range, tile_lo, tile_hi))
+                for (int k = 0; k < CULL_SLICES; ++k) reaches = reaches || light_reaches_box(position_type, color_range, lo[k], hi[k]);
+            if (reaches) hits |= 1u << b;
         }
         // Exclusive prefix of the hit counts over the workgroup gives each thread its slots.
         uint n = bitCount(hits);

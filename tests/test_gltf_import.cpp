@@ -25,7 +25,7 @@ namespace {
 using Json = nlohmann::json;
 namespace fs = std::filesystem;
 
-constexpr int UBYTE = 5121, USHORT = 5123, FLOAT = 5126;
+constexpr int UBYTE = 5121, USHORT = 5123, UINT = 5125, FLOAT = 5126;
 constexpr double tol = 1e-12;
 
 void write_bytes(const fs::path& path, const void* data, std::size_t size) {
@@ -90,13 +90,24 @@ struct GltfBuilder {
         return view(values.data(), values.size() * sizeof(T), stride);
     }
 
-    int accessor(int view_index, int component_type, std::size_t count, const char* type, std::size_t offset = 0, bool normalized = false) {
+    int accessor(int view_index, int component_type, std::size_t count, const char* type, std::size_t offset = 0,
+                 bool normalized = false) {
         Json a = {{"componentType", component_type}, {"count", count}, {"type", type}};
         if (view_index >= 0) a["bufferView"] = view_index;
         if (offset != 0) a["byteOffset"] = offset;
         if (normalized) a["normalized"] = true;
         return push("accessors", a);
     }
+    // A sparse substitution on accessor `target`: `indices` (of componentType `index_type`) get `values`.
+    template <typename I>
+    void sparse(int target, const std::vector<I>& indices, int index_type, const std::vector<float>& values) {
+        const int index_view = view(indices);
+        const int value_view = view(values);
+        doc["accessors"][target]["sparse"] = {{"count", indices.size()},
+                                              {"indices", {{"bufferView", index_view}, {"componentType", index_type}}},
+                                              {"values", {{"bufferView", value_view}}}};
+    }
+
     int vec3s(const std::vector<float>& v) { return accessor(view(v), FLOAT, v.size() / 3, "VEC3"); }
     int vec2s(const std::vector<float>& v) { return accessor(view(v), FLOAT, v.size() / 2, "VEC2"); }
     int indices(const std::vector<std::uint16_t>& v) { return accessor(view(v), USHORT, v.size(), "SCALAR"); }
@@ -210,8 +221,10 @@ std::string error_of(const std::string& path) {
 ::testing::AssertionResult fails_with(const std::string& path, const std::string& element, const std::string& problem) {
     const std::string msg = error_of(path);
     const std::string prefix = path + ": " + element + (element.empty() ? "" : ": ");
-    if (msg.rfind(prefix, 0) != 0) return ::testing::AssertionFailure() << "\"" << msg << "\" does not start with \"" << prefix << "\"";
-    if (msg.find(problem) == std::string::npos) return ::testing::AssertionFailure() << "\"" << msg << "\" does not mention \"" << problem << "\"";
+    if (msg.rfind(prefix, 0) != 0)
+        return ::testing::AssertionFailure() << "\"" << msg << "\" does not start with \"" << prefix << "\"";
+    if (msg.find(problem) == std::string::npos)
+        return ::testing::AssertionFailure() << "\"" << msg << "\" does not mention \"" << problem << "\"";
     if (msg.find('\n') != std::string::npos) return ::testing::AssertionFailure() << "\"" << msg << "\" is not one line";
     return ::testing::AssertionSuccess() << msg;
 }
@@ -305,14 +318,10 @@ TEST_F(GltfImportTest, SparseAccessorSubstitutesOnBaseAndOnZeros) {
     // POSITION: base triangle, vertex 2 replaced by (0, 3, 0).
     const int base = b.view(std::vector<float>{0, 0, 0, 1, 0, 0, 0, 1, 0});
     const int position = b.accessor(base, FLOAT, 3, "VEC3");
-    b.doc["accessors"][position]["sparse"] = {{"count", 1},
-                                              {"indices", {{"bufferView", b.view(std::vector<std::uint32_t>{2})}, {"componentType", 5125}}},
-                                              {"values", {{"bufferView", b.view(std::vector<float>{0, 3, 0})}}}};
+    b.sparse(position, std::vector<std::uint32_t>{2}, UINT, {0, 3, 0});
     // TEXCOORD_0: no bufferView (zeros), elements 0 and 2 substituted; UNSIGNED_BYTE sparse indices.
     const int uv = b.accessor(-1, FLOAT, 3, "VEC2");
-    b.doc["accessors"][uv]["sparse"] = {{"count", 2},
-                                        {"indices", {{"bufferView", b.view(std::vector<std::uint8_t>{0, 2})}, {"componentType", UBYTE}}},
-                                        {"values", {{"bufferView", b.view(std::vector<float>{0.25f, 0.5f, 0.75f, 1.0f})}}}};
+    b.sparse(uv, std::vector<std::uint8_t>{0, 2}, UBYTE, {0.25f, 0.5f, 0.75f, 1.0f});
     b.single_mesh({{{"attributes", {{"POSITION", position}, {"TEXCOORD_0", uv}}}}});
     const scene::GltfImport g = scene::import_gltf(write(b));
     ASSERT_EQ(g.objects.size(), 1u);
@@ -330,7 +339,8 @@ TEST_F(GltfImportTest, NormalizedIntegerTexcoords) {
     GltfBuilder b;
     const int position = b.vec3s({0, 0, 0, 1, 0, 0, 0, 1, 0});
     // Vertex attributes are 4-byte aligned, so two-byte elements get byteStride 4.
-    const int uv8 = b.accessor(b.view(std::vector<std::uint8_t>{0, 255, 0, 0, 51, 102, 0, 0, 255, 0, 0, 0}, 4), UBYTE, 3, "VEC2", 0, true);
+    const int view8 = b.view(std::vector<std::uint8_t>{0, 255, 0, 0, 51, 102, 0, 0, 255, 0, 0, 0}, 4);
+    const int uv8 = b.accessor(view8, UBYTE, 3, "VEC2", 0, true);
     const int uv16 = b.accessor(b.view(std::vector<std::uint16_t>{0, 65535, 13107, 26214, 65535, 0}), USHORT, 3, "VEC2", 0, true);
     b.single_mesh({{{"attributes", {{"POSITION", position}, {"TEXCOORD_0", uv8}}}},
                    {{"attributes", {{"POSITION", position}, {"TEXCOORD_0", uv16}}}}});
@@ -390,7 +400,8 @@ TEST_F(GltfImportTest, BaseColorFactorAndSrgbTexture) {
         Json prim = b.primitive(quad, quad_indices);
         prim["attributes"]["TEXCOORD_0"] = b.vec2s({0, 1, 1, 1, 1, 0, 0, 0});
         prim["material"] = 0;
-        b.push("materials", {{"pbrMetallicRoughness", {{"baseColorFactor", {0.5, 2.0, -1.0, 1.0}}, {"baseColorTexture", {{"index", 0}}}}}});
+        b.push("materials",
+               {{"pbrMetallicRoughness", {{"baseColorFactor", {0.5, 2.0, -1.0, 1.0}}, {"baseColorTexture", {{"index", 0}}}}}});
         b.push("textures", {{"source", 0}});
         if (form == Form::glb)
             b.push("images", {{"bufferView", b.view(png)}, {"mimeType", "image/png"}});
@@ -502,7 +513,8 @@ TEST_F(GltfImportTest, FirstPerspectiveCamera) {
     EXPECT_NEAR(g.camera->fov_y_deg, 0.8 * 180.0 / M_PI, 1e-12);
     EXPECT_EQ(g.camera->near_plane, 0.5);
     EXPECT_EQ(g.camera->far_plane, 1000.0);
-    EXPECT_TRUE(has_warning(g, path + ": cameras[0]: skipped: only perspective cameras are imported (this one is \"orthographic\")"))
+    EXPECT_TRUE(
+        has_warning(g, path + ": cameras[0]: skipped: only perspective cameras are imported (this one is \"orthographic\")"))
         << all_warnings(g);
 }
 
@@ -602,7 +614,8 @@ TEST_F(GltfImportTest, MissingBin) {
 TEST_F(GltfImportTest, IndexOutOfRange) {
     GltfBuilder b;
     b.single_mesh({b.primitive(quad, {0, 1, 7})});
-    EXPECT_TRUE(fails_with(write(b), "meshes[0].primitives[0]", "indices (accessors[1]) element 2 is 7, but POSITION has 4 vertices"));
+    EXPECT_TRUE(fails_with(write(b), "meshes[0].primitives[0]",
+                           "indices (accessors[1]) element 2 is 7, but POSITION has 4 vertices"));
 }
 
 TEST_F(GltfImportTest, AccessorOverrunsBufferView) {
@@ -623,7 +636,8 @@ TEST_F(GltfImportTest, StrideOverrunAndHugeCountFailCleanly) {
     GltfBuilder b;
     const int v = b.view(std::vector<float>(9, 0.0f), 16);  // 3 elements need 2 * 16 + 12 = 44 bytes
     b.single_mesh({triangles(b.accessor(v, FLOAT, 3, "VEC3"))});
-    EXPECT_TRUE(fails_with(write(b, Form::data_uri, "stride"), "accessors[0]", "overruns bufferViews[0] (needs 44 bytes, has 36)"));
+    const std::string stride = write(b, Form::data_uri, "stride");
+    EXPECT_TRUE(fails_with(stride, "accessors[0]", "overruns bufferViews[0] (needs 44 bytes, has 36)"));
     b.doc["accessors"][0]["count"] = std::uint64_t(1) << 62;  // must not wrap around the bounds check
     EXPECT_TRUE(fails_with(write(b, Form::data_uri, "huge"), "accessors[0]", "overruns bufferViews[0]"));
 }
@@ -641,9 +655,7 @@ TEST_F(GltfImportTest, NanPosition) {
 TEST_F(GltfImportTest, SparseIndexOutOfRange) {
     GltfBuilder b;
     const int position = b.accessor(b.view(std::vector<float>{0, 0, 0, 1, 0, 0, 0, 1, 0}), FLOAT, 3, "VEC3");
-    b.doc["accessors"][position]["sparse"] = {{"count", 1},
-                                              {"indices", {{"bufferView", b.view(std::vector<std::uint16_t>{5, 0})}, {"componentType", USHORT}}},
-                                              {"values", {{"bufferView", b.view(std::vector<float>{0, 3, 0})}}}};
+    b.sparse(position, std::vector<std::uint16_t>{5}, USHORT, {0, 3, 0});
     b.single_mesh({triangles(position)});
     EXPECT_TRUE(fails_with(write(b), "accessors[0]", "sparse.indices[0] is 5, beyond count 3"));
 }

@@ -46,8 +46,15 @@ static_assert(std::endian::native == std::endian::little, "glTF buffers are litt
 // Accessors without a bufferView allocate `count` zeros: cap it so a hostile count cannot exhaust memory.
 constexpr std::size_t max_unbacked_elements = std::size_t(1) << 26;
 
+// Control characters (from a mangled file, quoted back by a parser) would break the one-line promise.
+std::string printable(std::string s) {
+    for (char& c : s)
+        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+    return s;
+}
+
 [[noreturn]] void fail(const std::string& file, const std::string& element, const std::string& problem) {
-    throw SceneError(file + ": " + element + ": " + problem);
+    throw SceneError(printable(file + ": " + element + ": " + problem));
 }
 
 std::string indexed(std::string_view array, std::int64_t index) {
@@ -102,19 +109,22 @@ std::string one_line(std::string_view text) {
 
 std::vector<unsigned char> read_file(const std::string& path) {
     std::error_code ec;
-    if (fs::is_directory(path, ec)) throw SceneError(path + ": is a directory, not a glTF file");
-    std::ifstream in(path, std::ios::binary);
+    if (fs::is_directory(path, ec)) throw SceneError(printable(path + ": is a directory, not a glTF file"));
+    std::ifstream in(path, std::ios::binary | std::ios::ate);
     if (!in) {
         const int err = errno;
-        throw SceneError(path + ": cannot open glTF file (" + std::strerror(err) + ")");
+        throw SceneError(printable(path + ": cannot open glTF file (" + std::strerror(err) + ")"));
     }
-    std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (in.bad()) {
+    const std::streamoff size = in.tellg();
+    if (size < 0 || std::uint64_t(size) > std::numeric_limits<std::uint32_t>::max())
+        throw SceneError(printable(path + ": cannot read glTF file (unknown size, or larger than the 4 GiB glTF allows)"));
+    if (size == 0) throw SceneError(printable(path + ": is empty, not a glTF file"));
+    std::vector<unsigned char> bytes(static_cast<std::size_t>(size));
+    in.seekg(0);
+    if (!in.read(reinterpret_cast<char*>(bytes.data()), size)) {
         const int err = errno;
-        throw SceneError(path + ": cannot read glTF file (" + std::strerror(err) + ")");
+        throw SceneError(printable(path + ": cannot read glTF file (" + std::strerror(err) + ")"));
     }
-    if (bytes.size() > std::numeric_limits<std::uint32_t>::max())
-        throw SceneError(path + ": is larger than 4 GiB, the most glTF (and tinygltf) allows");
     return bytes;
 }
 
@@ -136,11 +146,13 @@ GlbChunks check_glb(const std::string& path, const std::vector<unsigned char>& b
     if (u32(4) != 2) fail(path, "GLB", "container version " + std::to_string(u32(4)) + "; only version 2 is supported");
     const std::uint64_t length = u32(8);
     if (length > size)
-        fail(path, "GLB", "truncated: the header says " + std::to_string(length) + " bytes, the file has " + std::to_string(size));
+        fail(path, "GLB",
+             "truncated: the header says " + std::to_string(length) + " bytes, the file has " + std::to_string(size));
     if (u32(16) != 0x4E4F534Au) fail(path, "GLB", "the first chunk is not JSON");
     const std::uint64_t json_end = 20 + std::uint64_t(u32(12));
     if (json_end > length)
-        fail(path, "GLB", "truncated: the JSON chunk needs " + std::to_string(json_end) + " bytes, the file has " + std::to_string(length));
+        fail(path, "GLB",
+             "truncated: the JSON chunk needs " + std::to_string(json_end) + " bytes, the file has " + std::to_string(length));
 
     GlbChunks chunks;
     chunks.json = std::string_view(reinterpret_cast<const char*>(bytes.data()) + 20, u32(12));
@@ -149,7 +161,8 @@ GlbChunks check_glb(const std::string& path, const std::vector<unsigned char>& b
     const std::uint64_t bin_end = json_end + 8 + u32(json_end);
     if (u32(json_end + 4) == 0x004E4942u) {  // "BIN\0"
         if (bin_end > length)
-            fail(path, "GLB", "truncated: the BIN chunk needs " + std::to_string(bin_end) + " bytes, the file has " + std::to_string(length));
+            fail(path, "GLB",
+                 "truncated: the BIN chunk needs " + std::to_string(bin_end) + " bytes, the file has " + std::to_string(length));
         chunks.bin_size = u32(json_end);
     }
     return chunks;
@@ -229,7 +242,8 @@ void preflight(const std::string& path, std::string_view text, const fs::path& b
             const std::string u = uri->get<std::string>();
             if (u.rfind("data:", 0) == 0) {
                 if (const auto n = data_uri_size(u); n != *length)
-                    fail(path, element, "data URI holds " + std::to_string(n) + " bytes, byteLength says " + std::to_string(*length));
+                    fail(path, element,
+                         "data URI holds " + std::to_string(n) + " bytes, byteLength says " + std::to_string(*length));
                 continue;
             }
             const fs::path file = base_dir / url_decode(u);
@@ -242,7 +256,9 @@ void preflight(const std::string& path, std::string_view text, const fs::path& b
         } else if (glb && i == 0) {
             if (!bin_size) fail(path, element, "has no uri and the GLB has no BIN chunk");
             if (*length > *bin_size)
-                fail(path, element, "byteLength " + std::to_string(*length) + " exceeds the GLB BIN chunk (" + std::to_string(*bin_size) + " bytes)");
+                fail(path, element,
+                     "byteLength " + std::to_string(*length) + " exceeds the GLB BIN chunk (" + std::to_string(*bin_size) +
+                         " bytes)");
         } else {
             fail(path, element, glb ? "has no uri (only buffers[0] may be the GLB BIN chunk)" : "has no uri");
         }
@@ -324,7 +340,8 @@ bool format_allowed(Semantic s, const tinygltf::Accessor& a) {
         case Semantic::texcoord:
             return a.type == TINYGLTF_TYPE_VEC2 &&
                    (c == TINYGLTF_COMPONENT_TYPE_FLOAT ||
-                    (a.normalized && (c == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE || c == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT)));
+                    (a.normalized &&
+                     (c == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE || c == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT)));
         case Semantic::indices:
             return a.type == TINYGLTF_TYPE_SCALAR && !a.normalized &&
                    (c == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE || c == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ||
@@ -392,7 +409,9 @@ struct AccessorValues {
     int components = 0;
     std::vector<double> values;
 
-    double at(std::size_t element, int component) const { return values[element * std::size_t(components) + std::size_t(component)]; }
+    double at(std::size_t element, int component) const {
+        return values[element * std::size_t(components) + std::size_t(component)];
+    }
     glm::dvec3 vec3(std::size_t e) const { return {at(e, 0), at(e, 1), at(e, 2)}; }
     glm::dvec2 vec2(std::size_t e) const { return {at(e, 0), at(e, 1)}; }
 };
@@ -450,7 +469,9 @@ public:
 
 private:
     [[noreturn]] void fail(const std::string& element, const std::string& problem) const { scene::fail(path_, element, problem); }
-    void warn(const std::string& element, const std::string& what) { out_.warnings.push_back(path_ + ": " + element + ": " + what); }
+    void warn(const std::string& element, const std::string& what) {
+        out_.warnings.push_back(printable(path_ + ": " + element + ": " + what));
+    }
 
     // ---- byte ranges ----
 
@@ -485,7 +506,8 @@ private:
     // Reads an accessor used as `semantic` by `user` (e.g. "meshes[0].primitives[1]").
     AccessorValues read_accessor(int index, Semantic semantic, const std::string& user) const {
         if (index < 0 || std::size_t(index) >= model_.accessors.size())
-            fail(user, std::string(semantic_name(semantic)) + " refers to " + indexed("accessors", index) + ", which does not exist");
+            fail(user, std::string(semantic_name(semantic)) + " refers to " + indexed("accessors", index) +
+                           ", which does not exist");
         const tinygltf::Accessor& a = model_.accessors[std::size_t(index)];
         const std::string name = indexed("accessors", index);
         if (!format_allowed(semantic, a))
@@ -501,8 +523,9 @@ private:
         if (a.bufferView >= 0) {
             const tinygltf::BufferView& view = checked_view(a.bufferView, name);
             if (view.byteStride != 0 && (view.byteStride < element_size || view.byteStride > 252))
-                fail(indexed("bufferViews", a.bufferView), "byteStride " + std::to_string(view.byteStride) + " does not fit " + name +
-                                                               " (elements of " + std::to_string(element_size) + " bytes; at most 252)");
+                fail(indexed("bufferViews", a.bufferView),
+                     "byteStride " + std::to_string(view.byteStride) + " does not fit " + name + " (elements of " +
+                         std::to_string(element_size) + " bytes; at most 252)");
             const std::size_t stride = view.byteStride != 0 ? view.byteStride : element_size;
             const unsigned char* base = view_bytes(a.bufferView, a.byteOffset, stride, a.count, element_size, name);
             out.values.resize(a.count * std::size_t(out.components));
@@ -524,22 +547,25 @@ private:
                       AccessorValues& out) const {
         const auto& sparse = a.sparse;
         if (sparse.count < 1 || std::size_t(sparse.count) > a.count)
-            fail(name, "sparse.count " + std::to_string(sparse.count) + " is not in [1, count = " + std::to_string(a.count) + "]");
+            fail(name,
+                 "sparse.count " + std::to_string(sparse.count) + " is not in [1, count = " + std::to_string(a.count) + "]");
         const int index_type = sparse.indices.componentType;
         if (index_type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && index_type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
             index_type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
-            fail(name, "sparse.indices.componentType must be UNSIGNED_BYTE / UNSIGNED_SHORT / UNSIGNED_INT, not " + component_name(index_type));
+            fail(name, "sparse.indices.componentType must be UNSIGNED_BYTE / UNSIGNED_SHORT / UNSIGNED_INT, not " +
+                           component_name(index_type));
         if (sparse.indices.byteOffset < 0 || sparse.values.byteOffset < 0) fail(name, "a sparse byteOffset is negative");
         const std::size_t n = std::size_t(sparse.count);
         const std::size_t index_size = component_bytes(index_type);
-        const unsigned char* indices =
-            view_bytes(sparse.indices.bufferView, std::uint64_t(sparse.indices.byteOffset), index_size, n, index_size, name + ".sparse.indices");
-        const unsigned char* values =
-            view_bytes(sparse.values.bufferView, std::uint64_t(sparse.values.byteOffset), element_size, n, element_size, name + ".sparse.values");
+        const unsigned char* indices = view_bytes(sparse.indices.bufferView, std::uint64_t(sparse.indices.byteOffset), index_size,
+                                                  n, index_size, name + ".sparse.indices");
+        const unsigned char* values = view_bytes(sparse.values.bufferView, std::uint64_t(sparse.values.byteOffset), element_size,
+                                                 n, element_size, name + ".sparse.values");
         for (std::size_t k = 0; k < n; ++k) {
             const auto target = static_cast<std::uint64_t>(read_component(indices + k * index_size, index_type, false));
             if (target >= a.count)
-                fail(name, "sparse.indices[" + std::to_string(k) + "] is " + std::to_string(target) + ", beyond count " + std::to_string(a.count));
+                fail(name, "sparse.indices[" + std::to_string(k) + "] is " + std::to_string(target) + ", beyond count " +
+                               std::to_string(a.count));
             for (int c = 0; c < out.components; ++c)
                 out.values[target * std::size_t(out.components) + std::size_t(c)] =
                     read_component(values + k * element_size + std::size_t(c) * component_size, a.componentType, a.normalized);
@@ -560,10 +586,12 @@ private:
         PrimitiveImport result;
 
         const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
-        if (mode < TINYGLTF_MODE_POINTS || mode > TINYGLTF_MODE_TRIANGLE_FAN) fail(where, "mode " + std::to_string(mode) + " is not a glTF primitive mode");
+        if (mode < TINYGLTF_MODE_POINTS || mode > TINYGLTF_MODE_TRIANGLE_FAN)
+            fail(where, "mode " + std::to_string(mode) + " is not a glTF primitive mode");
         if (mode < TINYGLTF_MODE_TRIANGLES) {
             static constexpr std::array<const char*, 4> names = {"points", "lines", "line loop", "line strip"};
-            warn(where, std::string("skipped: mode ") + std::to_string(mode) + " (" + names[std::size_t(mode)] + ") is not triangles");
+            warn(where,
+                 std::string("skipped: mode ") + std::to_string(mode) + " (" + names[std::size_t(mode)] + ") is not triangles");
             return result;
         }
         const auto attribute = [&](const char* name) {
@@ -579,10 +607,10 @@ private:
 
         auto mesh = std::make_shared<TriangleMesh>();
         const AccessorValues positions = read_accessor(position_accessor, Semantic::position, where);
-        if (const auto bad = std::find_if(positions.values.begin(), positions.values.end(), [](double x) { return !std::isfinite(x); });
-            bad != positions.values.end())
-            fail(indexed("accessors", position_accessor), "POSITION element " + std::to_string((bad - positions.values.begin()) / 3) +
-                                                              " is not finite (NaN or Inf)");
+        const auto& pv = positions.values;
+        if (const auto bad = std::find_if(pv.begin(), pv.end(), [](double x) { return !std::isfinite(x); }); bad != pv.end())
+            fail(indexed("accessors", position_accessor),
+                 "POSITION element " + std::to_string((bad - pv.begin()) / 3) + " is not finite (NaN or Inf)");
         const std::size_t vertex_count = positions.count;
         for (std::size_t v = 0; v < vertex_count; ++v) mesh->positions.push_back(positions.vec3(v));
 
@@ -601,7 +629,8 @@ private:
                 const double v = indices.at(k, 0);
                 if (v >= double(vertex_count))
                     fail(where, "indices (" + indexed("accessors", prim.indices) + ") element " + std::to_string(k) + " is " +
-                                    std::to_string(std::uint64_t(v)) + ", but POSITION has " + std::to_string(vertex_count) + " vertices");
+                                std::to_string(std::uint64_t(v)) + ", but POSITION has " + std::to_string(vertex_count) +
+                                " vertices");
                 order.push_back(static_cast<std::uint32_t>(v));
             }
         } else {
@@ -661,8 +690,8 @@ private:
         if (to_compute > 0) {
             const std::size_t cancelled = compute_normals(*mesh, needs_normal);
             if (normal_accessor >= 0)
-                warn(where, "recomputed " + std::to_string(to_compute) + " zero-length or non-finite normal" + (to_compute == 1 ? "" : "s") +
-                                " from the faces");
+                warn(where, "recomputed " + std::to_string(to_compute) + " zero-length or non-finite normal" +
+                                (to_compute == 1 ? "" : "s") + " from the faces");
             if (cancelled > 0)
                 warn(where, std::to_string(cancelled) + " vertex normal" + (cancelled == 1 ? "" : "s") +
                                 " had cancelling faces; used the vertex's first triangle's normal");
@@ -672,7 +701,8 @@ private:
         if (uv_accessor >= 0) {
             const AccessorValues uvs = read_accessor(uv_accessor, Semantic::texcoord, where);
             same_count(uvs, "TEXCOORD_0", uv_accessor);
-            if (!all_finite(uvs.values)) fail(indexed("accessors", uv_accessor), "TEXCOORD_0 has a value that is not finite (NaN or Inf)");
+            if (!all_finite(uvs.values))
+                fail(indexed("accessors", uv_accessor), "TEXCOORD_0 has a value that is not finite (NaN or Inf)");
             for (std::size_t v = 0; v < vertex_count; ++v) mesh->uvs.push_back(uvs.vec2(v));
         }
 
@@ -680,7 +710,8 @@ private:
         result.material = material.material;
         if (material.image >= 0) {
             if (mesh->uvs.empty())
-                warn(where, indexed("materials", prim.material) + " has a baseColorTexture but the primitive has no TEXCOORD_0; texture ignored");
+                warn(where, indexed("materials", prim.material) +
+                                " has a baseColorTexture but the primitive has no TEXCOORD_0; texture ignored");
             else
                 result.texture = texture_for_image(material.image);
         }
@@ -696,7 +727,8 @@ private:
         std::vector<glm::dvec3> sum(n, glm::dvec3(0.0)), first(n, glm::dvec3(0.0));
         for (std::size_t i = 0; i + 2 < mesh.indices.size(); i += 3) {
             const std::uint32_t t[3] = {mesh.indices[i], mesh.indices[i + 1], mesh.indices[i + 2]};
-            const glm::dvec3 face = glm::cross(mesh.positions[t[1]] - mesh.positions[t[0]], mesh.positions[t[2]] - mesh.positions[t[0]]);
+            const glm::dvec3 p0 = mesh.positions[t[0]];
+            const glm::dvec3 face = glm::cross(mesh.positions[t[1]] - p0, mesh.positions[t[2]] - p0);
             for (std::uint32_t v : t) {
                 if (first[v] == glm::dvec3(0.0)) first[v] = glm::normalize(face);  // faces are non-degenerate by now
                 sum[v] += face;
@@ -736,7 +768,8 @@ private:
 
         if (pbr.baseColorFactor.size() != 4 || !all_finite(pbr.baseColorFactor))
             fail(element, "pbrMetallicRoughness.baseColorFactor must be 4 finite numbers");
-        m.material.albedo = glm::clamp(glm::dvec3(pbr.baseColorFactor[0], pbr.baseColorFactor[1], pbr.baseColorFactor[2]), 0.0, 1.0);
+        const auto& base = pbr.baseColorFactor;
+        m.material.albedo = glm::clamp(glm::dvec3(base[0], base[1], base[2]), 0.0, 1.0);
         if (!std::isfinite(pbr.roughnessFactor)) fail(element, "pbrMetallicRoughness.roughnessFactor is not finite");
         if (pbr.roughnessFactor < 0.0 || pbr.roughnessFactor > 1.0)
             warn(element, "roughnessFactor " + std::to_string(pbr.roughnessFactor) + " clamped to [0, 1]");
@@ -788,10 +821,12 @@ private:
         if (image.image.empty()) fail(element, "has no pixels (a missing file, or data stb_image cannot decode)");
         const int comps = image.component;
         if (image.width < 1 || image.height < 1 || comps < 1 || comps > 4 || (image.bits != 8 && image.bits != 16))
-            fail(element, "unsupported pixel layout (" + std::to_string(comps) + " channels of " + std::to_string(image.bits) + " bits)");
+            fail(element,
+                 "unsupported pixel layout (" + std::to_string(comps) + " channels of " + std::to_string(image.bits) + " bits)");
         const std::size_t texels = std::size_t(image.width) * std::size_t(image.height);
         const std::size_t bytes = std::size_t(image.bits / 8);
-        if (image.image.size() < texels * std::size_t(comps) * bytes) fail(element, "decoded pixel data is shorter than its size says");
+        if (image.image.size() < texels * std::size_t(comps) * bytes)
+            fail(element, "decoded pixel data is shorter than its size says");
 
         // 8-bit channels go through a table: 256 pow() calls instead of three per texel.
         static const std::array<float, 256> srgb8 = [] {
@@ -808,7 +843,8 @@ private:
         };
 
         Texture tex;
-        tex.name = !image.name.empty() ? image.name : (!image.uri.empty() && image.uri.rfind("data:", 0) != 0 ? image.uri : element);
+        const bool file_uri = !image.uri.empty() && image.uri.rfind("data:", 0) != 0;
+        tex.name = !image.name.empty() ? image.name : file_uri ? image.uri : element;
         tex.width = image.width;
         tex.height = image.height;
         tex.rgba.resize(texels * 4);
@@ -912,7 +948,8 @@ private:
                 const PrimitiveImport& prim = primitive(node.mesh, int(p));
                 if (!prim.mesh) continue;
                 Object object;
-                object.name = (node.name.empty() ? element : node.name) + (mesh.primitives.size() > 1 ? "/" + indexed("primitives", std::int64_t(p)) : "");
+                object.name = node.name.empty() ? element : node.name;
+                if (mesh.primitives.size() > 1) object.name += "/" + indexed("primitives", std::int64_t(p));
                 object.kind = MeshKind::triangles;
                 object.mesh = prim.mesh;
                 object.matrix = world;
@@ -963,7 +1000,8 @@ private:
         if (!std::isfinite(p.znear) || p.znear <= 0.0) fail(element, "perspective.znear must be a finite number > 0");
         const double far_plane = p.zfar == 0.0 ? 1000.0 : p.zfar;  // tinygltf: 0 = absent = infinite
         if (!std::isfinite(far_plane) || far_plane <= p.znear)
-            fail(element, "perspective.zfar must be greater than znear" + std::string(p.zfar == 0.0 ? " (infinite zfar becomes 1000)" : ""));
+            fail(element, "perspective.zfar must be greater than znear" +
+                              std::string(p.zfar == 0.0 ? " (infinite zfar becomes 1000)" : ""));
 
         Camera c;
         c.position = glm::dvec3(world * glm::dvec4(0.0, 0.0, 0.0, 1.0));
@@ -982,7 +1020,8 @@ private:
         const std::string element = "KHR_lights_punctual.lights[" + std::to_string(index) + "]";
         glm::dvec3 color(1.0);
         if (!light.color.empty()) {
-            if (light.color.size() != 3 || !all_finite(light.color) || *std::min_element(light.color.begin(), light.color.end()) < 0.0)
+            const auto& c = light.color;
+            if (c.size() != 3 || !all_finite(c) || *std::min_element(c.begin(), c.end()) < 0.0)
                 fail(element, "color must be 3 finite numbers >= 0");
             color = glm::dvec3(light.color[0], light.color[1], light.color[2]);
         }
@@ -1040,8 +1079,8 @@ GltfImport import_gltf(const std::string& path) {
     if (!ok) fail(path, "tinygltf", err.empty() ? "could not load the file" : one_line(err));
 
     std::vector<std::string> warnings;
-    if (!err.empty()) warnings.push_back(path + ": tinygltf: " + one_line(err));  // loaded, but it complained
-    if (!warn.empty()) warnings.push_back(path + ": tinygltf: " + one_line(warn));
+    if (!err.empty()) warnings.push_back(printable(path + ": tinygltf: " + one_line(err)));  // loaded, but it complained
+    if (!warn.empty()) warnings.push_back(printable(path + ": tinygltf: " + one_line(warn)));
     return Importer(path, std::move(model), std::move(warnings)).run();
 }
 
