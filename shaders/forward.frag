@@ -10,12 +10,14 @@ layout(constant_id = SPEC_FORWARD_MODE) const uint spec_forward_mode = FORWARD_P
 
 layout(set = 0, binding = 0) uniform FrameBlock { FrameParams frame; };
 layout(set = 0, binding = 1) uniform samplerBuffer lights;
+layout(set = 0, binding = 2) uniform sampler2D albedo_texture;
 layout(push_constant) uniform MaterialBlock { GpuMaterial material; };
 
 layout(location = 0) in vec3 in_position;
 layout(location = 1) in vec3 in_normal;
 layout(location = 2) flat in vec3 in_flat_radiance;
 layout(location = 3) in vec3 in_smooth_radiance;
+layout(location = 4) in vec2 in_uv;
 
 layout(location = 0) out vec4 out_color;  // rgb radiance after fog, a = coverage
 
@@ -24,6 +26,7 @@ void main() {
     s.position = in_position;
     s.normal = usable_normal(in_normal);
     s.albedo = material.albedo.rgb;
+    if (spec_albedo_texture) s.albedo *= texture(albedo_texture, in_uv).rgb;
     s.specular = material.specular_shininess.rgb;
     s.shininess = material.specular_shininess.w;
     float d;

@@ -9,25 +9,30 @@ layout(constant_id = SPEC_FORWARD_MODE) const uint spec_forward_mode = FORWARD_P
 
 layout(set = 0, binding = 0) uniform FrameBlock { FrameParams frame; };
 layout(set = 0, binding = 1) uniform samplerBuffer lights;  // GpuLight, two texels each
+layout(set = 0, binding = 2) uniform sampler2D albedo_texture;  // linear rho; 1x1 white without one
 layout(push_constant) uniform MaterialBlock { GpuMaterial material; };
 
 layout(location = 0) in vec3 in_position;
 layout(location = 1) in vec3 in_normal;
+layout(location = 2) in vec2 in_uv;
 
 layout(location = 0) out vec3 out_position;
 layout(location = 1) out vec3 out_normal;
 layout(location = 2) flat out vec3 out_flat_radiance;  // Vulkan's provoking vertex is the first
 layout(location = 3) out vec3 out_smooth_radiance;
+layout(location = 4) out vec2 out_uv;
 
 void main() {
     out_position = in_position;
     out_normal = in_normal;
+    out_uv = in_uv;
     vec3 radiance = vec3(0.0);
     if (spec_forward_mode != FORWARD_PHONG) {
         Surface s;
         s.position = in_position;
         s.normal = usable_normal(in_normal);
         s.albedo = material.albedo.rgb;
+        if (spec_albedo_texture) s.albedo *= textureLod(albedo_texture, in_uv, 0.0).rgb;  // at the vertex
         s.specular = material.specular_shininess.rgb;
         s.shininess = material.specular_shininess.w;
         float d;

@@ -8,6 +8,7 @@ layout(constant_id = SPEC_FOG) const bool spec_fog = true;
 layout(constant_id = SPEC_SPECULAR_TERM) const bool spec_specular_term = true;
 layout(constant_id = SPEC_AMBIENT) const bool spec_ambient = true;
 layout(constant_id = SPEC_DIRECTIONAL) const bool spec_directional = true;
+layout(constant_id = SPEC_ALBEDO_TEXTURE) const bool spec_albedo_texture = true;
 
 uint specular_model(FrameParams frame) {
     return spec_specular_model == SPECULAR_RUNTIME ? frame.modes.x : spec_specular_model;

@@ -51,7 +51,8 @@ using mat4 = glm::mat4;
 #define SPEC_DIRECTIONAL 5      // 0 = no parallel lights: the light-type test is compiled out
 #define SPEC_TILED 6            // lighting pass: 0 = every pixel loops over all lights, 1 = over its tile's list
 #define SPEC_FORWARD_MODE 7     // forward pass: FORWARD_FLAT | FORWARD_GOURAUD | FORWARD_PHONG
-#define SPEC_COUNT 8
+#define SPEC_ALBEDO_TEXTURE 8   // 0 = no object has a texture: rho is the material's, no sampling
+#define SPEC_COUNT 9
 #define FORWARD_FLAT 0          // per vertex, the provoking (first) vertex's colour over the triangle
 #define FORWARD_GOURAUD 1       // per vertex, colours interpolated
 #define FORWARD_PHONG 2         // positions and normals interpolated, per fragment
@@ -79,7 +80,8 @@ struct GpuLight {
     vec4 color_range;    // rgb = L_i (colour x intensity); w = range, 0 = unlimited
 };
 
-// Material of one draw in the G-buffer pass (push constant).
+// Material of one draw in the G-buffer and forward passes (push constant); rho is multiplied by
+// the draw's albedo texture (a 1x1 white one when it has none).
 struct GpuMaterial {
     vec4 albedo;              // rgb = rho
     vec4 specular_shininess;  // rgb = rho_s, w = m

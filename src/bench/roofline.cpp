@@ -10,7 +10,7 @@
 #include "gpu/resources.h"
 #include "gpu/shader_library.h"
 #include "render/frame_params.h"
-#include "render/lighting_pass.h"
+#include "render/specialisation.h"
 
 namespace bench {
 namespace {

@@ -3,6 +3,9 @@
 #include <optional>
 #include <string>
 
+#include <glm/gtc/packing.hpp>
+
+#include "gpu/commands.h"
 #include "gpu/context.h"
 #include "gpu/vk_check.h"
 
@@ -75,6 +78,50 @@ BufferView create_texel_view(const Context& ctx, const Buffer& buffer, VkFormat 
     info.range = VK_WHOLE_SIZE;
     VK_CHECK(vkCreateBufferView(ctx.device, &info, nullptr, &v.view));
     return v;
+}
+
+Sampler::~Sampler() {
+    if (sampler) vkDestroySampler(device, sampler, nullptr);
+}
+
+Sampler create_linear_sampler(const Context& ctx) {
+    Sampler s;
+    s.device = ctx.device;
+    VkSamplerCreateInfo info{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+    info.magFilter = info.minFilter = VK_FILTER_LINEAR;
+    info.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+    info.addressModeU = info.addressModeV = info.addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT;
+    info.maxLod = 0.0f;
+    VK_CHECK(vkCreateSampler(ctx.device, &info, nullptr, &s.sampler));
+    return s;
+}
+
+Image create_texture(const Context& ctx, int width, int height, const float* rgba) {
+    // RGBA16F: linear filtering of it is guaranteed by Vulkan (of RGBA32F it is not), and 11
+    // significant bits are finer than any 8-bit source texture.
+    Image image = create_image(ctx, {uint32_t(width), uint32_t(height)}, VK_FORMAT_R16G16B16A16_SFLOAT,
+                               VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
+    const size_t texels = size_t(width) * height;
+    Buffer staging = create_host_buffer(ctx, texels * 8, VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
+    auto* halves = static_cast<uint64_t*>(staging.mapped);  // four halves per texel
+    for (size_t i = 0; i < texels; ++i)
+        halves[i] = glm::packHalf4x16(glm::vec4(rgba[4 * i], rgba[4 * i + 1], rgba[4 * i + 2], rgba[4 * i + 3]));
+    CommandRunner runner(ctx);
+    VkCommandBuffer cmd = runner.begin();
+    transition_images(cmd, {{image.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_NONE, VK_PIPELINE_STAGE_2_COPY_BIT,
+                             VK_ACCESS_2_NONE, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                             VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL}});
+    VkBufferImageCopy region{};
+    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    region.imageExtent = {uint32_t(width), uint32_t(height), 1};
+    vkCmdCopyBufferToImage(cmd, staging.buffer, image.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+    // Read by the vertex (flat, Gouraud) and fragment stages of later submissions.
+    transition_images(cmd, {{image.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
+                             VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                             VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+                             VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL}});
+    runner.submit_and_wait();
+    return image;
 }
 
 Image::~Image() {

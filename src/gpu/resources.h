@@ -73,4 +73,23 @@ struct Image {
 // does not support `format` for `usage`.
 Image create_image(const Context& ctx, VkExtent2D extent, VkFormat format, VkImageUsageFlags usage);
 
+// A sampler: linear filtering, repeat addressing (glTF's default wrap), no mipmaps.
+struct Sampler {
+    VkDevice device = VK_NULL_HANDLE;
+    VkSampler sampler = VK_NULL_HANDLE;
+
+    Sampler() = default;
+    Sampler(Sampler&& o) noexcept { std::swap(device, o.device); std::swap(sampler, o.sampler); }
+    Sampler& operator=(Sampler&& o) noexcept { std::swap(device, o.device); std::swap(sampler, o.sampler); return *this; }
+    Sampler(const Sampler&) = delete;
+    Sampler& operator=(const Sampler&) = delete;
+    ~Sampler();
+};
+
+Sampler create_linear_sampler(const Context& ctx);
+
+// A sampled RGBA16F image holding `rgba` (width*height*4 linear floats, top row first), in
+// SHADER_READ_ONLY_OPTIMAL layout. Uploads through a staging buffer and waits for the copy.
+Image create_texture(const Context& ctx, int width, int height, const float* rgba);
+
 }  // namespace gpu

@@ -4,6 +4,7 @@
 #include "gpu/commands.h"
 #include "gpu/context.h"
 #include "gpu/shader_library.h"
+#include "render/specialisation.h"
 
 namespace render {
 namespace {
@@ -33,11 +34,17 @@ GBuffer create_gbuffer(const gpu::Context& ctx, VkExtent2D extent, GBufferPrecis
     return g;
 }
 
-GBufferPass::GBufferPass(const gpu::Context& ctx) : ctx_(ctx) {
+const gpu::Pipeline& GBufferPass::pipeline(GBufferPrecision precision, bool textured) {
+    const auto key = std::pair(precision, textured);
+    auto it = pipelines_.find(key);
+    if (it != pipelines_.end()) return it->second;
     gpu::PipelineInterface iface;
-    iface.bindings = {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT, nullptr}};
+    iface.bindings = {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT, nullptr},
+                      {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}};
     iface.push_constant_size = sizeof(shared::GpuMaterial);
     iface.push_constant_stages = VK_SHADER_STAGE_FRAGMENT_BIT;
+    Specialisation spec = unspecialised();
+    spec[SPEC_ALBEDO_TEXTURE] = textured;
 
     gpu::GraphicsPipelineDesc desc;
     desc.vertex_spirv = gpu::shaders::gbuffer_vert();
@@ -45,11 +52,10 @@ GBufferPass::GBufferPass(const gpu::Context& ctx) : ctx_(ctx) {
     desc.attributes = vertex_attributes();
     desc.vertex_stride = sizeof(Vertex);
     desc.depth_format = gbuffer_depth_format;
-    for (GBufferPrecision precision : {GBufferPrecision::fp32, GBufferPrecision::fp16}) {
-        const VkFormat geometry = gbuffer_geometry_format(precision);
-        desc.color_formats = {geometry, geometry, gbuffer_albedo_format, gbuffer_specular_format};
-        pipelines_[int(precision)] = gpu::create_graphics_pipeline(ctx, desc, iface);
-    }
+    const VkFormat geometry = gbuffer_geometry_format(precision);
+    desc.color_formats = {geometry, geometry, gbuffer_albedo_format, gbuffer_specular_format};
+    desc.specialization = spec;
+    return pipelines_.emplace(key, gpu::create_graphics_pipeline(ctx_, desc, iface)).first->second;
 }
 
 void GBufferPass::record(VkCommandBuffer cmd, const GBuffer& g, const SceneGeometry& geometry,
@@ -100,7 +106,7 @@ void GBufferPass::record(VkCommandBuffer cmd, const GBuffer& g, const SceneGeome
     VkRect2D scissor{{0, 0}, extent};
     vkCmdSetViewport(cmd, 0, 1, &viewport);
     vkCmdSetScissor(cmd, 0, 1, &scissor);
-    const gpu::Pipeline& pipeline = pipelines_[int(g.precision)];
+    const gpu::Pipeline& pipeline = this->pipeline(g.precision, geometry.textured);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline.pipeline);
     VkDescriptorBufferInfo frame_info{frame_params.buffer, 0, VK_WHOLE_SIZE};
     VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
@@ -113,6 +119,9 @@ void GBufferPass::record(VkCommandBuffer cmd, const GBuffer& g, const SceneGeome
     vkCmdBindVertexBuffers(cmd, 0, 1, &geometry.vertices.buffer, &offset);
     vkCmdBindIndexBuffer(cmd, geometry.indices.buffer, 0, VK_INDEX_TYPE_UINT32);
     for (const SceneGeometry::Draw& draw : geometry.draws) {
+        VkDescriptorImageInfo texture;
+        gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline,
+                              {texture_write(geometry, draw, 1, texture)});
         vkCmdPushConstants(cmd, pipeline.layout, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(draw.material), &draw.material);
         vkCmdDrawIndexed(cmd, draw.index_count, 1, draw.first_index, 0, 0);
     }

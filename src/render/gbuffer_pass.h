@@ -14,6 +14,7 @@
 // fp16 stores toward zero: a full ulp).
 #pragma once
 
+#include <map>
 #include <vector>
 
 #include <vulkan/vulkan.h>
@@ -46,13 +47,14 @@ GBuffer create_gbuffer(const gpu::Context& ctx, VkExtent2D extent, GBufferPrecis
 
 class GBufferPass {
 public:
-    explicit GBufferPass(const gpu::Context& ctx);
+    explicit GBufferPass(const gpu::Context& ctx) : ctx_(ctx) {}
     // Leaves the colour images in GENERAL layout, written, for the compute stage to read.
     void record(VkCommandBuffer cmd, const GBuffer& gbuffer, const SceneGeometry& geometry, const gpu::Buffer& frame_params);
 
 private:
+    const gpu::Pipeline& pipeline(GBufferPrecision precision, bool textured);
     const gpu::Context& ctx_;
-    gpu::Pipeline pipelines_[2];  // by GBufferPrecision
+    std::map<std::pair<GBufferPrecision, bool>, gpu::Pipeline> pipelines_;  // built on first use
 };
 
 }  // namespace render

@@ -33,29 +33,6 @@ gpu::Image create_lighting_output(const gpu::Context& ctx, VkExtent2D extent) {
                              VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
 }
 
-Specialisation shading_specialisation(const scene::Scene& s, bool specialise) {
-    Specialisation spec{};
-    if (!specialise) {
-        spec[SPEC_SPECULAR_MODEL] = SPECULAR_RUNTIME;
-        spec[SPEC_ATTENUATION] = ATTENUATION_RUNTIME;
-        spec[SPEC_FOG] = spec[SPEC_SPECULAR_TERM] = spec[SPEC_AMBIENT] = spec[SPEC_DIRECTIONAL] = 1;
-        return spec;
-    }
-    spec[SPEC_SPECULAR_MODEL] = s.shading.specular == scene::SpecularModel::phong ? SPECULAR_PHONG : SPECULAR_BLINN_PHONG;
-    switch (s.attenuation.model) {
-        case scene::AttenuationModel::none: spec[SPEC_ATTENUATION] = ATTENUATION_NONE; break;
-        case scene::AttenuationModel::inverse_square: spec[SPEC_ATTENUATION] = ATTENUATION_INVERSE_SQUARE; break;
-        case scene::AttenuationModel::polynomial: spec[SPEC_ATTENUATION] = ATTENUATION_POLYNOMIAL; break;
-    }
-    spec[SPEC_FOG] = s.fog.enabled;
-    bool any_specular = false;
-    for (const scene::Object& o : s.objects) any_specular |= glm::any(glm::greaterThan(o.material.specular, glm::dvec3(0.0)));
-    spec[SPEC_SPECULAR_TERM] = s.shading.gamma > 0.0 && any_specular;
-    spec[SPEC_AMBIENT] = s.shading.alpha > 0.0 && glm::any(glm::greaterThan(s.shading.ambient, glm::dvec3(0.0)));
-    spec[SPEC_DIRECTIONAL] = !s.directional_lights.empty();
-    return spec;
-}
-
 const gpu::Pipeline& LightingPass::pipeline(const Specialisation& spec, GBufferPrecision precision) {
     const auto key = std::pair(spec, precision);
     auto it = pipelines_.find(key);

@@ -2,7 +2,6 @@
 // every light (deferred-naive) or over its tile's list from the culling pass (deferred).
 #pragma once
 
-#include <array>
 #include <map>
 
 #include <vulkan/vulkan.h>
@@ -10,6 +9,7 @@
 #include "gpu/pipelines.h"
 #include "gpu/resources.h"
 #include "render/gbuffer_pass.h"
+#include "render/specialisation.h"
 #include "scene/scene.h"
 #include "shared.h"
 
@@ -30,12 +30,6 @@ struct LightBuffer {
 LightBuffer upload_lights(const gpu::Context& ctx, const scene::Scene& scene, glm::dvec3 origin);
 
 gpu::Image create_lighting_output(const gpu::Context& ctx, VkExtent2D extent);
-
-// Values of the specialisation constants (shared.h SPEC_*) for the model's features; the pass
-// sets its own (SPEC_TILED, SPEC_FORWARD_MODE). `specialise` = false keeps every feature decided
-// at run time: the baseline against which specialisation is measured.
-using Specialisation = std::array<uint32_t, SPEC_COUNT>;
-Specialisation shading_specialisation(const scene::Scene& scene, bool specialise);
 
 class LightingPass {
 public:

@@ -9,21 +9,30 @@ namespace render {
 
 std::vector<VkVertexInputAttributeDescription> vertex_attributes() {
     return {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
-            {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)}};
+            {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)},
+            {2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)}};
 }
 
 SceneGeometry upload_geometry(const gpu::Context& ctx, const scene::Scene& scene, glm::dvec3 origin) {
     std::vector<Vertex> vertices;
     std::vector<uint32_t> indices;
     SceneGeometry geometry;
+    const float white[4] = {1.0f, 1.0f, 1.0f, 1.0f};
+    geometry.textures.push_back(gpu::create_texture(ctx, 1, 1, white));
+    for (const scene::Texture& t : scene.textures) geometry.textures.push_back(gpu::create_texture(ctx, t.width, t.height, t.rgba.data()));
+    geometry.sampler = gpu::create_linear_sampler(ctx);
     for (const scene::Object& object : scene.objects) {
         const scene::Mesh mesh = scene::world_mesh(object);
         const auto base = uint32_t(vertices.size());
         for (size_t i = 0; i < mesh.positions.size(); ++i) {
             const glm::vec3 p(mesh.positions[i] - origin), n(mesh.normals[i]);
-            vertices.push_back({{p.x, p.y, p.z}, {n.x, n.y, n.z}});
+            const glm::vec2 uv = i < mesh.uvs.size() ? glm::vec2(mesh.uvs[i]) : glm::vec2(0.0f);
+            vertices.push_back({{p.x, p.y, p.z}, {n.x, n.y, n.z}, {uv.x, uv.y}});
         }
-        SceneGeometry::Draw draw{uint32_t(indices.size()), uint32_t(mesh.indices.size()), {}};
+        const bool has_texture = object.albedo_texture >= 0 && size_t(object.albedo_texture) < scene.textures.size();
+        geometry.textured |= has_texture;
+        SceneGeometry::Draw draw{uint32_t(indices.size()), uint32_t(mesh.indices.size()), {},
+                                 has_texture ? uint32_t(object.albedo_texture + 1) : 0u};
         for (uint32_t index : mesh.indices) indices.push_back(base + index);
         const scene::Material& m = object.material;
         draw.material.albedo = glm::vec4(glm::vec3(m.albedo), 1.0f);
@@ -38,6 +47,17 @@ SceneGeometry upload_geometry(const gpu::Context& ctx, const scene::Scene& scene
     std::memcpy(geometry.vertices.mapped, vertices.data(), vertices.size() * sizeof(Vertex));
     std::memcpy(geometry.indices.mapped, indices.data(), indices.size() * sizeof(uint32_t));
     return geometry;
+}
+
+VkWriteDescriptorSet texture_write(const SceneGeometry& geometry, const SceneGeometry::Draw& draw, uint32_t binding,
+                                   VkDescriptorImageInfo& info) {
+    info = {geometry.sampler.sampler, geometry.textures[draw.texture].view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    w.dstBinding = binding;
+    w.descriptorCount = 1;
+    w.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+    w.pImageInfo = &info;
+    return w;
 }
 
 }  // namespace render

@@ -20,21 +20,31 @@ namespace render {
 struct Vertex {
     float position[3];
     float normal[3];
+    float uv[2];
 };
 
 std::vector<VkVertexInputAttributeDescription> vertex_attributes();
 
-// The scene's triangles in world space (float), one draw per object with its material.
+// The scene's triangles (camera-relative, float), one draw per object with its material and
+// albedo texture; textures[0] is a 1x1 white texture for the objects without one.
 struct SceneGeometry {
     struct Draw {
         uint32_t first_index, index_count;
         shared::GpuMaterial material;
+        uint32_t texture;  // index into `textures`
     };
     gpu::Buffer vertices, indices;
     std::vector<Draw> draws;
+    std::vector<gpu::Image> textures;
+    gpu::Sampler sampler;
+    bool textured = false;  // some object has a texture of its own: SPEC_ALBEDO_TEXTURE
 };
 
 // Vertices relative to `origin` (the camera), subtracted in double before the rounding to float.
 SceneGeometry upload_geometry(const gpu::Context& ctx, const scene::Scene& scene, glm::dvec3 origin);
+
+// The push-descriptor write binding `draw`'s albedo texture at `binding`; `info` backs it.
+VkWriteDescriptorSet texture_write(const SceneGeometry& geometry, const SceneGeometry::Draw& draw, uint32_t binding,
+                                   VkDescriptorImageInfo& info);
 
 }  // namespace render

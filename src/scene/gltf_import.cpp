@@ -16,7 +16,6 @@
 #include <limits>
 #include <map>
 #include <memory>
-#include <sstream>
 #include <string_view>
 #include <utility>
 
@@ -434,6 +433,23 @@ double srgb_to_linear(double c) {
     return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
 }
 
+using Triangle = std::array<std::uint32_t, 3>;
+
+// Triangles of a triangle-list, -strip or -fan vertex order, as glTF orders them (spec 3.7.2.1), so
+// the winding is kept.
+std::vector<Triangle> triangulate(const std::vector<std::uint32_t>& order, int mode) {
+    std::vector<Triangle> triangles;
+    const std::size_t n = order.size();
+    if (mode == TINYGLTF_MODE_TRIANGLES) {
+        for (std::size_t i = 0; i + 2 < n; i += 3) triangles.push_back({order[i], order[i + 1], order[i + 2]});
+    } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+        for (std::size_t i = 0; i + 2 < n; ++i) triangles.push_back({order[i], order[i + 1 + i % 2], order[i + 2 - i % 2]});
+    } else {  // fan around the first vertex
+        for (std::size_t i = 1; i + 1 < n; ++i) triangles.push_back({order[i], order[i + 1], order[0]});
+    }
+    return triangles;
+}
+
 // ---- the importer -------------------------------------------------------------------------------
 
 // A triangle primitive, built once and shared by every node that instances its mesh.
@@ -458,6 +474,8 @@ public:
     GltfImport run() {
         for (const std::string& ext : model_.extensionsRequired)
             if (ext != "KHR_lights_punctual") fail("extensionsRequired", ext + " is not supported");
+        for (const std::string& ext : model_.extensionsUsed)  // optional, but it moves textures: say so
+            if (ext == "KHR_texture_transform") warn("extensionsUsed", ext + " ignored (textures are mapped untransformed)");
         const Roots roots = root_nodes();
         traverse(roots.nodes, roots.element);
         if (have_bounds_) {
@@ -614,12 +632,6 @@ private:
         const std::size_t vertex_count = positions.count;
         for (std::size_t v = 0; v < vertex_count; ++v) mesh->positions.push_back(positions.vec3(v));
 
-        const auto same_count = [&](const AccessorValues& values, const char* name, int accessor) {
-            if (values.count != vertex_count)
-                fail(where, std::string(name) + " (" + indexed("accessors", accessor) + ") has " + std::to_string(values.count) +
-                                " elements, POSITION has " + std::to_string(vertex_count));
-        };
-
         // Vertex order as drawn: the index buffer, or 0..n-1.
         std::vector<std::uint32_t> order;
         if (prim.indices >= 0) {
@@ -638,18 +650,9 @@ private:
             for (std::size_t v = 0; v < vertex_count; ++v) order[v] = static_cast<std::uint32_t>(v);
         }
 
-        // Triangles in glTF's vertex order for each mode (spec 3.7.2.1), so winding is kept.
-        std::vector<std::array<std::uint32_t, 3>> triangles;
-        const std::size_t n = order.size();
-        if (mode == TINYGLTF_MODE_TRIANGLES) {
-            for (std::size_t i = 0; i + 2 < n; i += 3) triangles.push_back({order[i], order[i + 1], order[i + 2]});
-            if (n % 3 != 0) warn(where, "ignored the last " + std::to_string(n % 3) + " vertices (not a whole triangle)");
-        } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
-            for (std::size_t i = 0; i + 2 < n; ++i)
-                triangles.push_back({order[i], order[i + 1 + i % 2], order[i + 2 - i % 2]});
-        } else {  // fan
-            for (std::size_t i = 1; i + 1 < n; ++i) triangles.push_back({order[i], order[i + 1], order[0]});
-        }
+        if (mode == TINYGLTF_MODE_TRIANGLES && order.size() % 3 != 0)
+            warn(where, "ignored the last " + std::to_string(order.size() % 3) + " vertices (not a whole triangle)");
+        const std::vector<Triangle> triangles = triangulate(order, mode);
 
         // Zero-area triangles have no normal and draw nothing: drop them (the threshold is relative
         // so it does not depend on the model's units).
@@ -670,37 +673,12 @@ private:
             return result;
         }
 
-        // Normals: given ones normalised, bad or missing ones computed from the faces.
-        const int normal_accessor = attribute("NORMAL");
-        std::vector<bool> needs_normal(vertex_count, true);
-        mesh->normals.assign(vertex_count, glm::dvec3(0.0));
-        if (normal_accessor >= 0) {
-            const AccessorValues normals = read_accessor(normal_accessor, Semantic::normal, where);
-            same_count(normals, "NORMAL", normal_accessor);
-            for (std::size_t v = 0; v < vertex_count; ++v) {
-                const glm::dvec3 nrm = normals.vec3(v);
-                const double len = glm::length(nrm);
-                if (std::isfinite(len) && len > 1e-12) {
-                    mesh->normals[v] = nrm / len;
-                    needs_normal[v] = false;
-                }
-            }
-        }
-        const std::size_t to_compute = std::size_t(std::count(needs_normal.begin(), needs_normal.end(), true));
-        if (to_compute > 0) {
-            const std::size_t cancelled = compute_normals(*mesh, needs_normal);
-            if (normal_accessor >= 0)
-                warn(where, "recomputed " + std::to_string(to_compute) + " zero-length or non-finite normal" +
-                                (to_compute == 1 ? "" : "s") + " from the faces");
-            if (cancelled > 0)
-                warn(where, std::to_string(cancelled) + " vertex normal" + (cancelled == 1 ? "" : "s") +
-                                " had cancelling faces; used the vertex's first triangle's normal");
-        }
+        fill_normals(*mesh, attribute("NORMAL"), where);
 
         const int uv_accessor = attribute("TEXCOORD_0");
         if (uv_accessor >= 0) {
             const AccessorValues uvs = read_accessor(uv_accessor, Semantic::texcoord, where);
-            same_count(uvs, "TEXCOORD_0", uv_accessor);
+            check_count(uvs, vertex_count, "TEXCOORD_0", uv_accessor, where);
             if (!all_finite(uvs.values))
                 fail(indexed("accessors", uv_accessor), "TEXCOORD_0 has a value that is not finite (NaN or Inf)");
             for (std::size_t v = 0; v < vertex_count; ++v) mesh->uvs.push_back(uvs.vec2(v));
@@ -717,6 +695,41 @@ private:
         }
         result.mesh = std::move(mesh);
         return result;
+    }
+
+    void check_count(const AccessorValues& values, std::size_t vertex_count, const char* name, int accessor,
+                     const std::string& where) const {
+        if (values.count != vertex_count)
+            fail(where, std::string(name) + " (" + indexed("accessors", accessor) + ") has " + std::to_string(values.count) +
+                            " elements, POSITION has " + std::to_string(vertex_count));
+    }
+
+    // Normals: given ones normalised, bad or missing ones computed from the faces.
+    void fill_normals(TriangleMesh& mesh, int normal_accessor, const std::string& where) {
+        const std::size_t vertex_count = mesh.positions.size();
+        std::vector<bool> needs_normal(vertex_count, true);
+        mesh.normals.assign(vertex_count, glm::dvec3(0.0));
+        if (normal_accessor >= 0) {
+            const AccessorValues normals = read_accessor(normal_accessor, Semantic::normal, where);
+            check_count(normals, vertex_count, "NORMAL", normal_accessor, where);
+            for (std::size_t v = 0; v < vertex_count; ++v) {
+                const glm::dvec3 n = normals.vec3(v);
+                const double len = glm::length(n);
+                if (std::isfinite(len) && len > 1e-12) {
+                    mesh.normals[v] = n / len;
+                    needs_normal[v] = false;
+                }
+            }
+        }
+        const std::size_t to_compute = std::size_t(std::count(needs_normal.begin(), needs_normal.end(), true));
+        if (to_compute == 0) return;
+        const std::size_t cancelled = compute_normals(mesh, needs_normal);
+        if (normal_accessor >= 0)
+            warn(where, "recomputed " + std::to_string(to_compute) + " zero-length or non-finite normal" +
+                            (to_compute == 1 ? "" : "s") + " from the faces");
+        if (cancelled > 0)
+            warn(where, std::to_string(cancelled) + " vertex normal" + (cancelled == 1 ? "" : "s") +
+                            " had cancelling faces; used the vertex's first triangle's normal");
     }
 
     // Area-weighted vertex normals for the vertices marked in `needs`: the cross product of two edges

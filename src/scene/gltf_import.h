@@ -3,6 +3,9 @@
 // as plain scene data for the Phong renderer.
 //
 // How glTF maps onto the Phong model:
+// - Nodes: those of the default scene (else scenes[0], else every node without a parent), world =
+//   parent * local (matrix, or T * R * S). Each (node, triangle primitive) becomes an Object whose
+//   matrix is the node's world matrix; nodes instancing one mesh share its TriangleMesh.
 // - albedo rho = pbrMetallicRoughness.baseColorFactor.rgb, clamped to [0, 1]; baseColorTexture (sRGB)
 //   is decoded to linear RGBA and multiplies it. Metallic and the other PBR inputs are ignored.
 // - shininess m = shininess_from_roughness(roughnessFactor); material extras {"shininess": m} win.
@@ -17,14 +20,15 @@
 //   looks along the node's -Z with up +Y; yfov becomes fov_y_deg; an infinite zfar becomes 1000;
 //   aspectRatio is ignored (the render size decides).
 //
-// Repairs, each reported as one warning line "FILE: ELEMENT: what":
-// - modes 0-3 (points, lines) are skipped; strips (5) and fans (6) are triangulated, no warning.
+// Repairs and skips, each reported as one warning line "FILE: ELEMENT: what":
+// - modes 0-3 (points, lines) are skipped; strips (5) and fans (6) are triangulated (no warning).
 // - zero-area triangles (|cross| <= 1e-12 x longest edge^2, in object space) are dropped.
-// - missing normals are computed as area-weighted vertex normals (no warning: glTF allows it);
-//   zero-length or NaN/Inf normals are recomputed the same way (warning). A vertex whose face
-//   normals cancel takes the normal of its first triangle; a vertex no triangle uses gets +Y.
-// - a trailing index count that is not a whole triangle is ignored.
-// - skins and morph targets are ignored (the mesh is imported in its base pose).
+// - zero-length or NaN/Inf normals are recomputed from the faces. Missing normals are computed the
+//   same way without a warning: area-weighted vertex normals (glTF suggests flat normals; smooth
+//   ones keep the mesh indexed, and equal the face normal on flat parts). A vertex whose face
+//   normals cancel takes its first triangle's normal; a vertex no triangle uses gets +Y.
+// - a trailing index count that is not a whole triangle is ignored; roughness is clamped to [0, 1].
+// - skins and morph targets are ignored (base pose); KHR_texture_transform is ignored.
 // Anything else that is wrong (unreadable/truncated files, indices or accessors out of range,
 // NaN/Inf positions, unsupported required extensions) throws SceneError.
 #pragma once

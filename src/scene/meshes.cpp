@@ -20,6 +20,7 @@ Mesh make_uv_sphere(int segments) {
             const glm::dvec3 p(std::sin(phi) * std::cos(theta), std::cos(phi), -std::sin(phi) * std::sin(theta));
             mesh.positions.push_back(p);
             mesh.normals.push_back(p);
+            mesh.uvs.emplace_back(double(j) / segments, double(i) / rings);
         }
     }
     const auto at = [&](int i, int j) { return std::uint32_t(i * (segments + 1) + j); };
@@ -39,6 +40,7 @@ Mesh make_plane_grid(int quads) {
     for (int i = 0; i <= quads; ++i) {
         for (int j = 0; j <= quads; ++j) {
             mesh.positions.emplace_back(double(j) / quads - 0.5, 0.0, double(i) / quads - 0.5);
+            mesh.uvs.emplace_back(double(j) / quads, double(i) / quads);
             mesh.normals.emplace_back(0.0, 1.0, 0.0);
         }
     }
