@@ -107,6 +107,12 @@ bad "zero-size image (image.width 0)" bad_zero_width.json image.width -- \
     --scene "$scenes/bad_zero_width.json"
 bad "number 1e999 (inf)" bad_inf_number.json "lights[0].intensity" -- --scene "$scenes/bad_inf_number.json"
 
+# glTF: a truncated file, and a scene file whose glTF reference is missing.
+head -c 300 "$scenes/../gltf/textured_quad.gltf" > "$work/bad_truncated.gltf"
+bad "truncated glTF" bad_truncated.gltf -- --scene "$work/bad_truncated.gltf"
+printf '{"gltf": "bad_missing.gltf"}\n' > "$work/bad_gltf_ref.json"
+bad "missing glTF referenced by a scene" bad_missing.gltf -- --scene "$work/bad_gltf_ref.json"
+
 # Flags: the line names the flag.
 bad "--size 0x10" --size -- --size 0x10
 bad "--frames 0" --frames -- --frames 0

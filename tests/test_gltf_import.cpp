@@ -401,7 +401,8 @@ TEST_F(GltfImportTest, BaseColorFactorAndSrgbTexture) {
         prim["attributes"]["TEXCOORD_0"] = b.vec2s({0, 1, 1, 1, 1, 0, 0, 0});
         prim["material"] = 0;
         b.push("materials",
-               {{"pbrMetallicRoughness", {{"baseColorFactor", {0.5, 2.0, -1.0, 1.0}}, {"baseColorTexture", {{"index", 0}}}}}});
+               {{"pbrMetallicRoughness", {{"baseColorFactor", {0.5, 2.0, -1.0, 1.0}}, {"metallicFactor", 0.0},
+                                          {"baseColorTexture", {{"index", 0}}}}}});
         b.push("textures", {{"source", 0}});
         if (form == Form::glb)
             b.push("images", {{"bufferView", b.view(png)}, {"mimeType", "image/png"}});
@@ -412,6 +413,7 @@ TEST_F(GltfImportTest, BaseColorFactorAndSrgbTexture) {
         ASSERT_EQ(g.objects.size(), 1u);
         const scene::Object& o = g.objects[0];
         EXPECT_EQ(o.material.albedo, glm::dvec3(0.5, 1.0, 0.0)) << "clamped to [0, 1]";
+        EXPECT_EQ(o.material.specular, glm::dvec3(0.04)) << "a dielectric's specular reflectance";
         ASSERT_EQ(o.albedo_texture, 0);
         ASSERT_EQ(g.textures.size(), 1u);
         const scene::Texture& t = g.textures[0];
@@ -434,10 +436,10 @@ TEST_F(GltfImportTest, RoughnessMapsToShininessAndExtrasWin) {
 
     GltfBuilder b;
     const int position = b.vec3s({0, 0, 0, 1, 0, 0, 0, 1, 0});
-    b.push("materials", {{"pbrMetallicRoughness", {{"roughnessFactor", 0.5}}}});
+    b.push("materials", {{"pbrMetallicRoughness", {{"roughnessFactor", 0.5}, {"metallicFactor", 0.0}}}});
     b.push("materials", {{"pbrMetallicRoughness", {{"roughnessFactor", 0.5}}},
                          {"extras", {{"shininess", 77.5}, {"specular", {0.1, 0.2, 0.3}}}}});
-    b.push("materials", Json::object());  // glTF defaults: roughness 1, white
+    b.push("materials", Json::object());  // glTF defaults: white, metallic 1, roughness 1
     std::vector<Json> prims;
     for (int m = 0; m < 3; ++m) {
         prims.push_back(triangles(position));
@@ -448,12 +450,14 @@ TEST_F(GltfImportTest, RoughnessMapsToShininessAndExtrasWin) {
     const scene::GltfImport g = scene::import_gltf(write(b));
     ASSERT_EQ(g.objects.size(), 4u);
     EXPECT_NEAR(g.objects[0].material.shininess, 30.0, 1e-12);
-    EXPECT_EQ(g.objects[0].material.specular, glm::dvec3(1.0));
+    EXPECT_EQ(g.objects[0].material.albedo, glm::dvec3(1.0));     // dielectric: all diffuse
+    EXPECT_EQ(g.objects[0].material.specular, glm::dvec3(0.04));  // and 4% specular
     EXPECT_EQ(g.objects[1].material.shininess, 77.5);
     EXPECT_EQ(g.objects[1].material.specular, glm::dvec3(0.1, 0.2, 0.3));
-    for (int i : {2, 3}) {
+    for (int i : {2, 3}) {  // a rough white metal: no diffuse term, a white uniform specular one
         EXPECT_EQ(g.objects[i].material.shininess, 0.0);
-        EXPECT_EQ(g.objects[i].material.albedo, glm::dvec3(1.0));
+        EXPECT_EQ(g.objects[i].material.albedo, glm::dvec3(0.0));
+        EXPECT_EQ(g.objects[i].material.specular, glm::dvec3(1.0));
         EXPECT_EQ(g.objects[i].albedo_texture, -1);
     }
 }

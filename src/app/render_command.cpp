@@ -97,6 +97,7 @@ int run_render(const std::vector<std::string>& args) {
     const auto cutoff = flags.number("cutoff", 0.0, 1e30);
 
     scene::Scene scene = flags.has("scene") ? scene::load_scene_file(*flags.text("scene")) : scene::default_scene();
+    for (const std::string& w : scene.warnings) std::fprintf(stderr, "shadelab render: warning: %s\n", w.c_str());
     if (size) std::tie(scene.width, scene.height) = *size;
     if (light_count) scene::replace_lights(scene, int(*light_count));
     if (cutoff) scene.attenuation.cutoff = *cutoff;

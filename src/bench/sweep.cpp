@@ -193,11 +193,16 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
         const std::string truth_image = "images/truth-l" + std::to_string(c.lights) +
                                         (c.offset != 0.0 ? "-o" + number_text(c.offset) : "") + ".png";
         if (!truths.count(truth_key)) {
-            // Exact geometry, every light, no cutoff: what every method approximates.
+            // Exact geometry, every light, no cutoff: what every method approximates. Triangle meshes
+            // (glTF) have no exact surface beyond their triangles: there the truth is the model on
+            // the G-buffer, which leaves the lighting's own error.
             scene::Scene exact = s;
             exact.attenuation.cutoff = 0.0;
             scene::expand_light_generators(exact);
-            truths[truth_key] = model::shade_exact(exact, model::raycast_scene(exact));
+            const bool meshes = std::any_of(exact.objects.begin(), exact.objects.end(),
+                                            [](const scene::Object& ob) { return ob.kind == scene::MeshKind::triangles; });
+            truths[truth_key] = meshes ? render::shade_reference(renderer.render(exact, {render::Method::deferred}).gbuffer, exact)
+                                       : model::shade_exact(exact, model::raycast_scene(exact));
             io::write_png_rgb8(out_dir + "/" + truth_image, o.width, o.height, tone_mapped(truths[truth_key], o.exposure));
         }
         const std::vector<glm::dvec4>& truth = truths[truth_key];

@@ -68,6 +68,7 @@ nlohmann::json scene_report(const scene::Scene& s) {
         if (o.kind == scene::MeshKind::sphere) obj["radius"] = o.radius;
         if (o.kind == scene::MeshKind::plane) obj["size"] = o.size;
         if (o.mesh) obj["triangles"] = o.mesh->indices.size() / 3;
+        if (o.albedo_texture >= 0) obj["albedo_texture"] = o.albedo_texture;
         objects.push_back(obj);
     }
     j["objects"] = objects;
@@ -80,6 +81,10 @@ nlohmann::json scene_report(const scene::Scene& s) {
     for (const scene::DirectionalLight& l : s.directional_lights)
         lights.push_back({{"type", "directional"}, {"direction", vec(l.direction)}, {"color", vec(l.color)}});
     j["lights"] = lights;
+    nlohmann::json textures = nlohmann::json::array();
+    for (const scene::Texture& t : s.textures) textures.push_back({{"name", t.name}, {"width", t.width}, {"height", t.height}});
+    j["textures"] = textures;
+    j["warnings"] = s.warnings;
     return j;
 }
 

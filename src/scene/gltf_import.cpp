@@ -28,6 +28,14 @@
 
 namespace scene {
 
+Material phong_material(glm::dvec3 base_color, double metallic, double roughness) {
+    Material m;
+    m.albedo = base_color * (1.0 - metallic);
+    m.specular = glm::mix(glm::dvec3(0.04), base_color, metallic);
+    m.shininess = shininess_from_roughness(roughness);
+    return m;
+}
+
 double shininess_from_roughness(double roughness) {
     const double r = std::isnan(roughness) ? 1.0 : std::clamp(roughness, 0.0, 1.0);
     const double alpha = r * r;
@@ -768,10 +776,8 @@ private:
     const MaterialImport& material_import(int index, const std::string& user) {
         if (auto it = materials_.find(index); it != materials_.end()) return it->second;
         MaterialImport m;
-        if (index < 0) {  // glTF's default material: white, metallic-roughness (1, 1)
-            m.material.albedo = glm::dvec3(1.0);
-            m.material.specular = glm::dvec3(1.0);
-            m.material.shininess = shininess_from_roughness(1.0);
+        if (index < 0) {  // glTF's default material: white, metallic 1, roughness 1 (a rough metal)
+            m.material = phong_material(glm::dvec3(1.0), 1.0, 1.0);
             return materials_[index] = m;
         }
         if (std::size_t(index) >= model_.materials.size()) fail(user, indexed("materials", index) + " does not exist");
@@ -782,12 +788,12 @@ private:
         if (pbr.baseColorFactor.size() != 4 || !all_finite(pbr.baseColorFactor))
             fail(element, "pbrMetallicRoughness.baseColorFactor must be 4 finite numbers");
         const auto& base = pbr.baseColorFactor;
-        m.material.albedo = glm::clamp(glm::dvec3(base[0], base[1], base[2]), 0.0, 1.0);
         if (!std::isfinite(pbr.roughnessFactor)) fail(element, "pbrMetallicRoughness.roughnessFactor is not finite");
         if (pbr.roughnessFactor < 0.0 || pbr.roughnessFactor > 1.0)
             warn(element, "roughnessFactor " + std::to_string(pbr.roughnessFactor) + " clamped to [0, 1]");
-        m.material.shininess = shininess_from_roughness(pbr.roughnessFactor);
-        m.material.specular = glm::dvec3(1.0);
+        if (!std::isfinite(pbr.metallicFactor)) fail(element, "pbrMetallicRoughness.metallicFactor is not finite");
+        m.material = phong_material(glm::clamp(glm::dvec3(base[0], base[1], base[2]), 0.0, 1.0),
+                                    std::clamp(pbr.metallicFactor, 0.0, 1.0), pbr.roughnessFactor);
 
         // Extras carry Phong parameters that the PBR model cannot express; they win.
         if (mat.extras.IsObject()) {

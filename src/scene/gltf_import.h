@@ -6,10 +6,13 @@
 // - Nodes: those of the default scene (else scenes[0], else every node without a parent), world =
 //   parent * local (matrix, or T * R * S). Each (node, triangle primitive) becomes an Object whose
 //   matrix is the node's world matrix; nodes instancing one mesh share its TriangleMesh.
-// - albedo rho = pbrMetallicRoughness.baseColorFactor.rgb, clamped to [0, 1]; baseColorTexture (sRGB)
-//   is decoded to linear RGBA and multiplies it. Metallic and the other PBR inputs are ignored.
-// - shininess m = shininess_from_roughness(roughnessFactor); material extras {"shininess": m} win.
-// - specular rho_s = (1, 1, 1) unless material extras give {"specular": [r, g, b]} (each in [0, 1]).
+// - phong_material(): with base = baseColorFactor.rgb (clamped to [0, 1]) and metallic =
+//   metallicFactor, albedo rho = base (1 - metallic) and specular rho_s = mix(0.04, base, metallic):
+//   a dielectric reflects 4% specularly (the usual F0), a metal tints its highlight and has no
+//   diffuse term. baseColorTexture (sRGB) is decoded to linear RGBA and multiplies rho (not rho_s).
+//   The other PBR inputs (metallic-roughness texture, normal maps, emission) are ignored.
+// - shininess m = shininess_from_roughness(roughnessFactor); material extras {"shininess": m} win,
+//   and extras {"specular": [r, g, b]} (each in [0, 1]) replace rho_s.
 // - A primitive without a material gets glTF's default material: white, roughness 1 (so m = 0).
 // - uvs are TEXCOORD_0 as glTF stores them: (0, 0) is the top-left corner of the image, which is
 //   Texture row 0 (textures are stored top row first).
@@ -56,6 +59,9 @@ struct GltfImport {
 // Loads a .gltf or .glb file (recognised by its content, not its extension). Throws SceneError,
 // one line naming the file and the glTF element, for anything it cannot repair.
 GltfImport import_gltf(const std::string& path);
+
+// The Phong material of a metallic-roughness material (see the mapping above).
+Material phong_material(glm::dvec3 base_color, double metallic, double roughness);
 
 // Phong shininess for a metallic-roughness roughness r: the Blinn-Phong exponent whose lobe matches
 // a GGX/Beckmann lobe of width alpha = r^2, m = 2 / alpha^2 - 2 (Walter et al. 2007), clamped to

@@ -126,6 +126,7 @@ struct Scene {
     std::vector<DirectionalLight> directional_lights;
     std::vector<LightGenerator> light_generators;    // expanded by scene::expand_light_generators
     std::vector<Texture> textures;
+    std::vector<std::string> warnings;  // repairs made while loading (one line each), for the user
 };
 
 }  // namespace scene

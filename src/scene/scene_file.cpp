@@ -20,6 +20,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "scene/gltf_scene.h"
+
 namespace scene {
 namespace {
 
@@ -95,6 +97,7 @@ public:
 
     const Json& json() const { return *value_; }
     const std::string& path() const { return path_; }
+    const std::string& source() const { return *source_; }
 
     [[noreturn]] void fail(const std::string& problem) const { fail_path(path_, problem); }
     // For problems with a key of this object that may be absent (missing, or a default in conflict).
@@ -535,8 +538,13 @@ LightGenerator read_light_generator(const Field& field) {
 
 Scene read_scene(const Field& root) {
     const Members o(root, {"image", "background", "camera", "shading", "attenuation", "fog", "objects", "lights",
-                           "light_generators"});
+                           "light_generators", "gltf"});
     Scene s;
+    if (auto f = o.find("gltf")) {
+        // Relative to the scene file; the file's own camera is used unless "camera" overrides it.
+        const std::filesystem::path file = std::filesystem::path(root.source()).parent_path() / f->string();
+        add_gltf(s, import_gltf(file.string()), false);
+    }
     if (auto f = o.find("image")) read_image(*f, s);
     if (auto f = o.find("background")) s.background = f->vec3(at_least(0.0));
     if (auto f = o.find("camera")) s.camera = read_camera(*f);
@@ -545,6 +553,9 @@ Scene read_scene(const Field& root) {
     if (auto f = o.find("fog")) s.fog = read_fog(*f);
     if (auto f = o.find("objects"))
         for (const Field& e : f->elements()) s.objects.push_back(read_object(e));
+    if (o.find("gltf") && !o.find("lights") && !o.find("light_generators") && s.point_lights.empty() &&
+        s.directional_lights.empty())
+        s.warnings.push_back(root.source() + ": the scene has no lights (neither the glTF file nor \"lights\")");
     if (auto f = o.find("lights"))
         for (const Field& e : f->elements()) read_light(e, s);
     if (auto f = o.find("light_generators"))
@@ -562,6 +573,7 @@ Scene parse_scene_json(std::string_view text, const std::string& source) {
 }
 
 Scene load_scene_file(const std::string& path) {
+    if (is_gltf_path(path)) return scene_from_gltf(path);
     std::error_code ec;
     // An ifstream opens a directory on Linux and then fails to read; say what is actually wrong.
     if (std::filesystem::is_directory(path, ec)) throw SceneError(path + ": is a directory, not a scene file");
