@@ -36,7 +36,7 @@ using mat4 = glm::mat4;
 // invocation costs at each barrier, and 64 threads keep all of them busy testing lights.
 #define CULL_THREADS 64
 // Slices by distance from the camera, each with its own box, per tile of the culling pass.
-#define CULL_SLICES 4
+#define CULL_SLICES 2
 // Lights the culling pass tests per round: 32 consecutive lights per thread, one bit each.
 #define CULL_CHUNK (32 * CULL_THREADS)
 
