@@ -11,6 +11,8 @@
 #include "phong.glsl"
 
 // rgba32f or rgba16f: the G-buffer precision this variant reads (CMakeLists.txt compiles both).
+layout(constant_id = SPEC_TILE_CAPACITY) const uint spec_tile_capacity = TILE_LIGHT_CAPACITY;
+
 #ifndef GBUFFER_GEOMETRY_FORMAT
 #error GBUFFER_GEOMETRY_FORMAT must be defined
 #endif
@@ -21,7 +23,7 @@ layout(set = 0, binding = 0) uniform FrameBlock { FrameParams frame; };
 layout(set = 0, binding = 1, GBUFFER_GEOMETRY_FORMAT) uniform readonly image2D g_position;
 layout(set = 0, binding = 2) uniform samplerBuffer lights;  // GpuLight, two texels each
 layout(set = 0, binding = 3, std430) writeonly buffer TileCounts { uint tile_count[]; };  // > capacity: overflowed
-layout(set = 0, binding = 4, std430) writeonly buffer TileLights { uint tile_light[]; };  // TILE_LIGHT_CAPACITY per tile
+layout(set = 0, binding = 4, std430) writeonly buffer TileLights { uint tile_light[]; };  // spec_tile_capacity per tile
 
 // Order-preserving encodings of floats, for atomicMin/Max.
 shared uint depth_lo, depth_hi;
@@ -53,14 +55,15 @@ void main() {
     // Extremes are reduced in each subgroup, then one atomic per subgroup (lavapipe runs
     // shared-memory atomics one lane at a time).
     vec4 p[4];
+    float d[4];
     float near = 3.0e38, far = -3.0e38;
     for (int k = 0; k < 4; ++k) {
         ivec2 pixel = 2 * ivec2(gl_GlobalInvocationID.xy) + ivec2(k & 1, k >> 1);
         p[k] = pixel.x < int(frame.extent.x) && pixel.y < int(frame.extent.y) ? imageLoad(g_position, pixel) : vec4(0.0);
+        d[k] = distance(p[k].xyz, frame.camera_position.xyz);
         if (p[k].w != 0.0) {
-            float d = distance(p[k].xyz, frame.camera_position.xyz);
-            near = min(near, d);
-            far = max(far, d);
+            near = min(near, d[k]);
+            far = max(far, d[k]);
         }
     }
     near = subgroupMin(near);
@@ -78,11 +81,9 @@ void main() {
     far = from_ordered_bits(depth_hi);
     float slices_per_unit = float(CULL_SLICES) / max(far - near, 1e-30);
 
-    int slice_of[4];
+    int slice_of[4];  // clamped as a float first: a huge ratio must not reach the int conversion
     for (int k = 0; k < 4; ++k)
-        slice_of[k] = p[k].w == 0.0 ? -1
-                                    : min(int((distance(p[k].xyz, frame.camera_position.xyz) - near) * slices_per_unit),
-                                          CULL_SLICES - 1);
+        slice_of[k] = p[k].w == 0.0 ? -1 : int(clamp((d[k] - near) * slices_per_unit, 0.0, float(CULL_SLICES - 1)));
     // Loops over constants only, so that the compiler keeps everything in registers (a run-time
     // index into a local array puts it in memory on lavapipe).
     vec3 lo[CULL_SLICES], hi[CULL_SLICES];
@@ -132,12 +133,13 @@ void main() {
         // Exclusive prefix of the hit counts over the workgroup gives each thread its slots.
         uint n = bitCount(hits);
         uint within = subgroupExclusiveAdd(n);
-        if (gl_SubgroupInvocationID == gl_SubgroupSize - 1u) subgroup_total[gl_SubgroupID] = within + n;
+        uint subgroup_hits = subgroupAdd(n);  // not the last lane's prefix: a subgroup may be partial
+        if (subgroupElect()) subgroup_total[gl_SubgroupID] = subgroup_hits;
         barrier();
         uint slot = listed + within;
         for (uint k = 0u; k < gl_SubgroupID; ++k) slot += subgroup_total[k];
         for (uint bits = hits; bits != 0u; bits &= bits - 1u, ++slot)
-            if (slot < TILE_LIGHT_CAPACITY) tile_light[tile * TILE_LIGHT_CAPACITY + slot] = first + uint(findLSB(bits));
+            if (slot < spec_tile_capacity) tile_light[tile * spec_tile_capacity + slot] = first + uint(findLSB(bits));
         barrier();  // every thread has read `listed` and subgroup_total
         if (t == CULL_THREADS - 1u) {
             uint total = 0u;
@@ -146,7 +148,7 @@ void main() {
         }
         barrier();
         // Past capacity the lighting pass shades this tile with every light: stop counting.
-        if (listed > TILE_LIGHT_CAPACITY) break;
+        if (listed > spec_tile_capacity) break;
     }
     if (t == 0u) tile_count[tile] = listed;
 }

@@ -7,6 +7,8 @@
 #include "phong.glsl"
 
 // rgba32f or rgba16f: the G-buffer precision this variant reads (CMakeLists.txt compiles both).
+layout(constant_id = SPEC_TILE_CAPACITY) const uint spec_tile_capacity = TILE_LIGHT_CAPACITY;
+
 #ifndef GBUFFER_GEOMETRY_FORMAT
 #error GBUFFER_GEOMETRY_FORMAT must be defined
 #endif
@@ -39,9 +41,9 @@ vec3 shade_pixel(vec4 position, ivec2 pixel, uint tile, inout uint evaluated, in
     vec3 v = view_direction(s, frame, d);
     vec3 radiance = shade_ambient(s, frame);
     uint listed = spec_tiled ? tile_count[tile] : 0u;
-    if (spec_tiled && listed <= TILE_LIGHT_CAPACITY) {
+    if (spec_tiled && listed <= spec_tile_capacity) {
         for (uint k = 0u; k < listed; ++k) {
-            uint i = tile_light[tile * TILE_LIGHT_CAPACITY + k];
+            uint i = tile_light[tile * spec_tile_capacity + k];
             radiance += shade_light(s, v, texelFetch(lights, int(2u * i)), texelFetch(lights, int(2u * i + 1u)), frame, reached);
         }
         evaluated += listed;

@@ -59,11 +59,11 @@ vec3 shade_direct(Surface s, vec3 v, vec3 l, vec3 radiance, FrameParams frame) {
     float cos_spec;
     if (specular_model(frame) == SPECULAR_PHONG) {
         vec3 r = 2.0 * n_dot_l * s.normal - l;
-        cos_spec = max(dot(r, v), 0.0);
+        cos_spec = clamp(dot(r, v), 0.0, 1.0);  // rounding can push a cosine past 1: s^m must not grow
     } else {
         vec3 h = l + v;
         float h2 = dot(h, h);
-        cos_spec = h2 > 0.0 ? max(dot(s.normal, h) * inversesqrt(h2), 0.0) : 0.0;
+        cos_spec = h2 > 0.0 ? clamp(dot(s.normal, h) * inversesqrt(h2), 0.0, 1.0) : 0.0;
     }
     vec3 brdf = diffuse + frame.weights.z * s.specular * phong_power(cos_spec, s.shininess);
     return radiance * n_dot_l * brdf;

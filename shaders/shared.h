@@ -29,8 +29,9 @@ using mat4 = glm::mat4;
 // Screen tiles of the culling pass; the lighting pass uses the same workgroups, tiled or not.
 #define TILE_SIZE 16
 #define TILE_THREADS (TILE_SIZE * TILE_SIZE)
-// Light indices one tile's list holds. A tile reached by more lights is shaded by the exact
-// all-lights loop instead (and counted): no light is ever dropped.
+// Light indices one tile's list holds (at most: large images get fewer, SPEC_TILE_CAPACITY, so
+// that the lists fit the device's maxStorageBufferRange). A tile reached by more lights is shaded
+// by the exact all-lights loop instead (and counted): no light is ever dropped.
 #define TILE_LIGHT_CAPACITY 1024
 // The culling pass runs 64 threads per tile, each reading a 2x2 pixel block: on lavapipe every
 // invocation costs at each barrier, and 64 threads keep all of them busy testing lights.
@@ -52,7 +53,8 @@ using mat4 = glm::mat4;
 #define SPEC_TILED 6            // lighting pass: 0 = every pixel loops over all lights, 1 = over its tile's list
 #define SPEC_FORWARD_MODE 7     // forward pass: FORWARD_FLAT | FORWARD_GOURAUD | FORWARD_PHONG
 #define SPEC_ALBEDO_TEXTURE 8   // 0 = no object has a texture: rho is the material's, no sampling
-#define SPEC_COUNT 9
+#define SPEC_TILE_CAPACITY 9    // culling and lighting passes: indices per tile list
+#define SPEC_COUNT 10
 #define FORWARD_FLAT 0          // per vertex, the provoking (first) vertex's colour over the triangle
 #define FORWARD_GOURAUD 1       // per vertex, colours interpolated
 #define FORWARD_PHONG 2         // positions and normals interpolated, per fragment

@@ -30,11 +30,13 @@ scene::LightGenerator lights_over_floor(int count, std::uint64_t seed = 5) {
 
 render::Frame render_with(const scene::Scene& s, render::Method method) { return gpu().renderer->render(s, {method}); }
 
+// Max |a - b| over RGB; a NaN or Inf anywhere makes it infinite (std::max would skip a NaN).
 double max_difference(const render::Frame& a, const render::Frame& b, double& peak) {
     double diff = 0.0;
     peak = 0.0;
     for (size_t i = 0; i < a.color.size(); ++i) {
         if (i % 4 == 3) continue;
+        if (!std::isfinite(a.color[i]) || !std::isfinite(b.color[i])) return INFINITY;
         peak = std::max(peak, double(b.color[i]));
         diff = std::max(diff, std::abs(double(a.color[i]) - double(b.color[i])));
     }
@@ -53,6 +55,25 @@ TEST_F(Culling, ZeroCutoffTiledEqualsNaive) {
     EXPECT_LE(diff, 1e-6 * peak);
     EXPECT_EQ(tiled.stats.in_range, tiled.stats.evaluated);  // nothing to cull
     EXPECT_EQ(tiled.stats.overflow_tiles, 0);
+}
+
+TEST_F(Culling, TiledEqualsNaiveWithRangesOverSeveralChunks) {
+    // With ranges, both methods evaluate the same windowed model; the tiled lists are in ascending
+    // light order, so a pixel sums the lights that reach it in the same order as the naive loop,
+    // and the lights it skips contribute exactly 0 there. 3000 lights span two culling rounds
+    // (CULL_CHUNK = 2048). A light wrongly culled shows as any difference at all.
+    scene::Scene s = small_scene(96, 64);
+    s.light_generators = {lights_over_floor(3000, 11)};
+    s.attenuation.cutoff = 0.5;
+    const render::Frame tiled = render_with(s, render::Method::deferred);
+    const render::Frame naive = render_with(s, render::Method::deferred_naive);
+    EXPECT_EQ(tiled.stats.overflow_tiles, 0);
+    EXPECT_LT(tiled.stats.evaluated, naive.stats.evaluated / 4);  // it did cull
+    EXPECT_EQ(tiled.stats.in_range, naive.stats.in_range);        // and kept every light in range
+    size_t differing = 0;
+    for (size_t i = 0; i < tiled.color.size(); ++i) differing += tiled.color[i] != naive.color[i] ? 1 : 0;
+    EXPECT_EQ(differing, 0u);
+    for (float v : tiled.color) ASSERT_TRUE(std::isfinite(v));
 }
 
 // The bound of docs/model.md: against the exact model (no ranges), the windowed light i changes a

@@ -29,11 +29,12 @@ using test_support::compare_with_model;
 using test_support::gpu;
 using test_support::small_scene;
 
-// Both GPU lighting methods, tiled and all-lights, against the model.
-void expect_matches_model(const scene::Scene& scene) {
+// Both GPU lighting methods, tiled and all-lights, against the model; `options` sets the rest.
+void expect_matches_model(const scene::Scene& scene, render::RenderOptions options = {}) {
     for (render::Method method : {render::Method::deferred, render::Method::deferred_naive}) {
         SCOPED_TRACE(render::method_name(method));
-        const render::Frame frame = gpu().renderer->render(scene, {method});
+        options.method = method;
+        const render::Frame frame = gpu().renderer->render(scene, options);
         const test_support::Comparison c = compare_with_model(frame, scene);
         std::printf("%s: max abs error %.3g, peak %.4g, relative %.3g, covered %d px\n",
                     render::method_name(method).c_str(), c.max_abs_error, c.peak, c.max_relative_error, c.covered_pixels);
@@ -85,6 +86,24 @@ TEST_F(DeferredVsModel, DirectionalAndPointLights) {
     s.directional_lights.push_back({glm::normalize(glm::dvec3(-0.3, -1.0, -0.5)), {0.8, 0.7, 0.6}});
     s.directional_lights.push_back({{0.0, 1.0, 0.0}, {5.0, 5.0, 5.0}});  // from below: lights nothing seen
     expect_matches_model(s);
+}
+
+TEST_F(DeferredVsModel, UnspecialisedAndHalfPrecisionGBuffer) {
+    // The run-time branches of every feature (no specialisation), with fog, both light types and
+    // polynomial attenuation; then the fp16 variants of the culling and lighting shaders (the model
+    // reads the same fp16 G-buffer, so the bound is unchanged).
+    scene::Scene s = small_scene();
+    s.fog = {true, 4.0, 9.0, {0.3, 0.35, 0.4}};
+    s.attenuation = {scene::AttenuationModel::polynomial, 1.0, 0.35, 0.44};
+    s.directional_lights.push_back({glm::normalize(glm::dvec3(-0.3, -1.0, -0.5)), {0.8, 0.7, 0.6}});
+    render::RenderOptions unspecialised;
+    unspecialised.specialise = false;
+    expect_matches_model(s, unspecialised);
+    s.shading.specular = scene::SpecularModel::blinn_phong;
+    expect_matches_model(s, unspecialised);
+    render::RenderOptions half;
+    half.gbuffer_fp16 = true;
+    expect_matches_model(s, half);
 }
 
 TEST_F(DeferredVsModel, SixteenLights) {

@@ -25,6 +25,8 @@ double relative_difference_where_both_cover(const render::Frame& a, const render
     double diff = 0, peak = 0;
     both = 0;
     for (size_t i = 0; i < a.color.size(); i += 4) {
+        for (int c = 0; c < 4; ++c)
+            if (!std::isfinite(a.color[i + c]) || !std::isfinite(b.color[i + c])) return INFINITY;  // max() skips NaN
         if (a.color[i + 3] == 0.0f || b.color[i + 3] == 0.0f) continue;
         ++both;
         for (int c = 0; c < 3; ++c) {
@@ -114,6 +116,7 @@ TEST_F(Forward, FlatAndGouraudEqualThePerVertexModel) {
             const glm::dvec3 ca = vertex_model(a), cb = vertex_model(b), cc = vertex_model(c);
             const glm::dvec3 expected_gouraud = w.x * ca + w.y * cb + w.z * cc;
             for (int ch = 0; ch < 3; ++ch) {
+                ASSERT_TRUE(std::isfinite(flat.color[4 * i + ch]) && std::isfinite(gouraud.color[4 * i + ch]));
                 peak = std::max(peak, expected_gouraud[ch]);
                 flat_err = std::max(flat_err, std::abs(flat.color[4 * i + ch] - ca[ch]));
                 gouraud_err = std::max(gouraud_err, std::abs(gouraud.color[4 * i + ch] - expected_gouraud[ch]));
@@ -133,7 +136,11 @@ TEST_F(Forward, FlatAndGouraudEqualThePerVertexModel) {
 // tessellation rises.
 double peak_luminance(const render::Frame& f) {
     double peak = 0;
-    for (size_t i = 0; i < f.color.size(); i += 4) peak = std::max(peak, double(f.color[i] + f.color[i + 1] + f.color[i + 2]));
+    for (size_t i = 0; i < f.color.size(); i += 4) {
+        const double sum = double(f.color[i]) + f.color[i + 1] + f.color[i + 2];
+        if (!std::isfinite(sum)) return INFINITY;  // fails the ratios below, as it should
+        peak = std::max(peak, sum);
+    }
     return peak;
 }
 

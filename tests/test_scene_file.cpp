@@ -257,7 +257,7 @@ TEST(SceneFileError, WrongType) {
 TEST(SceneFileError, NegativeShininess) {
     EXPECT_TRUE(reports(R"({"objects": [{"type": "sphere"}, {"type": "sphere"},
                                         {"type": "sphere", "material": {"shininess": -1}}]})",
-                        "objects[2].material.shininess", "must be >= 0 (got -1)"));
+                        "objects[2].material.shininess", "must be in [0, 10000] (got -1)"));
 }
 
 TEST(SceneFileError, AlbedoOutOfRange) {
@@ -333,9 +333,22 @@ TEST(SceneFileError, BadCamera) {
 }
 
 TEST(SceneFileError, PolynomialNeedsPositiveKc) {
-    EXPECT_TRUE(reports(R"({"attenuation": {"model": "polynomial", "kc": 0}})", "attenuation.kc", "must be > 0"));
+    EXPECT_TRUE(reports(R"({"attenuation": {"model": "polynomial", "kc": 0}})", "attenuation.kc", "must be >= 1e-06"));
     // The same coefficients are fine when the polynomial model is not used.
     EXPECT_NO_THROW(scene::parse_scene_json(R"({"attenuation": {"model": "none", "kc": 0}})", file));
+}
+
+TEST(SceneFileError, ValuesThatOverflowFloatOnTheGpu) {
+    // Finite in double, but inf or NaN once the GPU has them in float.
+    EXPECT_TRUE(reports(R"({"objects": [{"type": "sphere", "material": {"shininess": 1e39}}]})",
+                        "objects[0].material.shininess", "in [0, 10000]"));
+    EXPECT_TRUE(reports(R"({"attenuation": {"model": "polynomial", "kc": 1e-300}})", "attenuation.kc", "1e-06"));
+    EXPECT_TRUE(reports(R"({"lights": [{"type": "point", "position": [0, 1, 0], "intensity": 1e39}]})",
+                        "lights[0].intensity", "1e+12"));
+    EXPECT_TRUE(reports(R"({"lights": [{"type": "point", "position": [0, 1, 0], "color": [1e7, 1, 1], "intensity": 1e7}]})",
+                        "lights[0].intensity", "1e+12"));
+    EXPECT_TRUE(reports(R"({"lights": [{"type": "point", "position": [0, 1, 0], "range": 1e-39}]})", "lights[0].range",
+                        ">= 1e-04"));
 }
 
 TEST(SceneFileError, GeneratorMinAboveMax) {

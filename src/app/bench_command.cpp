@@ -14,6 +14,7 @@
 #include "bench/roofline.h"
 #include "bench/sweep.h"
 #include "gpu/context.h"
+#include "io/output_dir.h"
 #include "io/reports.h"
 #include "scene/default_scene.h"
 #include "scene/scene_file.h"
@@ -145,6 +146,9 @@ double median_of(const nlohmann::json& row, const char* key) {
 // B relative to A, per configuration present in both.
 int compare(const std::string& a_path, const std::string& b_path) {
     const nlohmann::json a = read_results(a_path), b = read_results(b_path);
+    const auto machine = [](const nlohmann::json& r, const char* key) {
+        return r.contains("machine") && r["machine"].is_object() ? r["machine"].value(key, "?") : std::string("?");
+    };
     std::map<std::string, nlohmann::json> by_id;
     for (const auto& row : a["configurations"]) by_id[row.value("id", "")] = row;
     std::printf("%-36s %12s %12s %9s %12s %12s\n", "configuration", "A total ms", "B total ms", "B/A", "A rmse", "B rmse");
@@ -158,8 +162,8 @@ int compare(const std::string& a_path, const std::string& b_path) {
                     it->second.value("rmse", NAN), row.value("rmse", NAN));
     }
     std::printf("%d configurations in both (A: %s on %s; B: %s on %s)\n", matched,
-                a["machine"].value("commit", "?").c_str(), a["machine"].value("device", "?").c_str(),
-                b["machine"].value("commit", "?").c_str(), b["machine"].value("device", "?").c_str());
+                machine(a, "commit").c_str(), machine(a, "device").c_str(), machine(b, "commit").c_str(),
+                machine(b, "device").c_str());
     return matched > 0 ? 0 : 1;
 }
 
@@ -225,23 +229,23 @@ int run_bench(const std::vector<std::string>& args) {
     o.frames = int(flags.integer("frames", 1, 1000).value_or(o.frames));
     const std::string out = flags.text("out").value_or("out/bench");
 
+    if (flags.has("roofline")) {
+        auto ctx = gpu::create_context({flags.text("device").value_or(""), flags.has("validate")});
+        return roofline(*ctx, o, out);
+    }
+    // Results land in a staging folder that replaces `out` only when the sweep completed; claimed
+    // before the sweep so that a bad --out fails at once, and never a folder holding other files.
+    io::OutputDir staging(out, {"results.json", "results.csv", "images", "charts", "report.html", "roofline.json"});
     auto ctx = gpu::create_context({flags.text("device").value_or(""), flags.has("validate")});
-    if (flags.has("roofline")) return roofline(*ctx, o, out);
     std::fprintf(stderr, "shadelab bench: %zu configurations at %dx%d on %s\n", bench::configurations(o).size(), o.width,
                  o.height, ctx->device_name().c_str());
-    // Results land in a staging folder that replaces `out` only when the sweep completed.
-    const std::filesystem::path target = std::filesystem::absolute(out), staging = target.string() + ".partial";
-    std::filesystem::remove_all(staging);
-    std::filesystem::create_directories(staging);
-
     ProgressBar bar;
-    nlohmann::json rows = bench::run_sweep(o, *ctx, staging.string(), [&](size_t k, size_t n, const bench::Configuration& c) {
+    nlohmann::json rows = bench::run_sweep(o, *ctx, staging.file(""), [&](size_t k, size_t n, const bench::Configuration& c) {
         bar.update(k, n, c.id());
     });
     bar.finish();
     if (ctx->validation->errors > 0)
-        throw std::runtime_error(std::to_string(ctx->validation->errors.load()) + " Vulkan validation errors; results left in " +
-                                 staging.string());
+        throw std::runtime_error(std::to_string(ctx->validation->errors.load()) + " Vulkan validation errors; nothing written");
 
     nlohmann::json params = {{"scene", o.scene_file.value_or("<default scene>")},
                              {"width", o.width},
@@ -266,20 +270,14 @@ int run_bench(const std::vector<std::string>& args) {
                                            {"date", now_utc()}}},
                               {"parameters", params},
                               {"configurations", rows}};
-    io::write_json((staging / "results.json").string(), results);
+    io::write_json(staging.file("results.json"), results);
     std::string csv;
     for (const std::string& c : bench::csv_columns()) csv += (csv.empty() ? "" : ",") + c;
     csv += '\n';
     for (const auto& row : rows) csv += bench::csv_row(row) + '\n';
-    write_text((staging / "results.csv").string(), csv);
-
-    if (std::filesystem::exists(target)) {
-        if (!std::filesystem::exists(target / "results.json"))
-            throw std::runtime_error(target.string() + ": exists and is not a bench output; results left in " +
-                                     staging.string());
-        std::filesystem::remove_all(target);
-    }
-    std::filesystem::rename(staging, target);
+    write_text(staging.file("results.csv"), csv);
+    staging.commit();
+    const std::string target = staging.target();
 
     const std::string python = SHADELAB_SOURCE_DIR "/tools/.venv/bin/python";
     const std::string report = SHADELAB_SOURCE_DIR "/tools/report.py";
@@ -291,7 +289,7 @@ int run_bench(const std::vector<std::string>& args) {
                      "Python part: bash tools/setup_report.sh, then %s %s %s\n",
                      out.c_str(), python.c_str(), report.c_str(), target.c_str());
     } else {
-        const int rc = std::system(("'" + python + "' '" + report + "' '" + target.string() + "'").c_str());
+        const int rc = std::system(("'" + python + "' '" + report + "' '" + target + "'").c_str());
         if (rc != 0) throw std::runtime_error("tools/report.py failed (exit " + std::to_string(rc) + ")");
         std::fprintf(stderr, "shadelab bench: report at %s/report.html\n", out.c_str());
     }

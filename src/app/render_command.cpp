@@ -25,7 +25,7 @@ const char* const render_help =
     "                   double-precision model on the same G-buffer) | flat | gouraud |\n"
     "                   forward-phong (forward rendering, docs/methods.md); default: deferred\n"
     "  --size WxH       image size, overrides the scene's\n"
-    "  --lights N       replace the scene's point lights by N generated over its bounds\n"
+    "  --lights N       replace the scene's generated lights by N generated over its bounds\n"
     "  --cutoff E       accuracy target in radiance units: lights without a range stop where\n"
     "                   att(r) max(L_i) <= E (overrides the scene's attenuation.cutoff)\n"
     "  --no-specialise  keep every lighting feature decided at run time (for measuring)\n"

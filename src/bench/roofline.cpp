@@ -28,14 +28,8 @@ double time_dispatch(const gpu::Context& ctx, std::span<const uint32_t> spirv, c
     std::memcpy(frame.mapped, &params, sizeof(params));
     const gpu::Buffer sink = gpu::create_host_buffer(ctx, VkDeviceSize(width) * height * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
 
-    VkDescriptorBufferInfo infos[2] = {{frame.buffer, 0, VK_WHOLE_SIZE}, {sink.buffer, 0, VK_WHOLE_SIZE}};
-    std::vector<VkWriteDescriptorSet> writes(2, {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET});
-    for (uint32_t i = 0; i < 2; ++i) {
-        writes[i].dstBinding = i;
-        writes[i].descriptorCount = 1;
-        writes[i].descriptorType = i == 0 ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-        writes[i].pBufferInfo = &infos[i];
-    }
+    gpu::DescriptorWrites writes;
+    writes.uniform_buffer(0, frame.buffer).storage_buffer(1, sink.buffer);
     gpu::CommandRunner runner(ctx);
     gpu::TimestampQueries timestamps(ctx, 2);
     std::vector<double> ms;

@@ -41,7 +41,7 @@ void transition_images(VkCommandBuffer cmd, const std::vector<ImageTransition>& 
 void buffer_barrier(VkCommandBuffer cmd, VkBuffer buffer, VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access,
                     VkPipelineStageFlags2 dst_stage, VkAccessFlags2 dst_access);
 
-// Timestamp slots written around the passes of one frame.
+// Timestamp slots written at the boundaries of the passes of one frame.
 struct TimestampQueries {
     VkDevice device = VK_NULL_HANDLE;
     VkQueryPool pool = VK_NULL_HANDLE;

@@ -63,6 +63,13 @@ std::string unsuitable_reason(VkPhysicalDevice device, uint32_t& family) {
     if (props.apiVersion < VK_API_VERSION_1_3) return "needs Vulkan 1.3 (dynamic rendering, synchronization2)";
     if (!has_device_extension(device, VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME)) return "needs VK_KHR_push_descriptor";
     if (!props.limits.timestampComputeAndGraphics) return "needs timestamps on graphics and compute queues";
+    // The culling and lighting passes reduce in subgroups (add, min, max, exclusive add).
+    VkPhysicalDeviceSubgroupProperties subgroup{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES};
+    VkPhysicalDeviceProperties2 props2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2, &subgroup};
+    vkGetPhysicalDeviceProperties2(device, &props2);
+    const VkSubgroupFeatureFlags ops = VK_SUBGROUP_FEATURE_BASIC_BIT | VK_SUBGROUP_FEATURE_ARITHMETIC_BIT;
+    if ((subgroup.supportedOperations & ops) != ops || !(subgroup.supportedStages & VK_SHADER_STAGE_COMPUTE_BIT))
+        return "needs subgroup arithmetic in compute shaders";
 
     uint32_t count = 0;
     vkGetPhysicalDeviceQueueFamilyProperties(device, &count, nullptr);

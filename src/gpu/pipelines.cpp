@@ -150,9 +150,45 @@ Pipeline create_graphics_pipeline(const Context& ctx, const GraphicsPipelineDesc
     return p;
 }
 
+VkWriteDescriptorSet& DescriptorWrites::add(uint32_t binding, VkDescriptorType type) {
+    VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    w.dstBinding = binding;
+    w.descriptorCount = 1;
+    w.descriptorType = type;
+    return writes_.emplace_back(w);
+}
+
+DescriptorWrites& DescriptorWrites::uniform_buffer(uint32_t binding, VkBuffer buffer) {
+    add(binding, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER).pBufferInfo = &buffers_.emplace_back(VkDescriptorBufferInfo{buffer, 0, VK_WHOLE_SIZE});
+    return *this;
+}
+
+DescriptorWrites& DescriptorWrites::storage_buffer(uint32_t binding, VkBuffer buffer) {
+    add(binding, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER).pBufferInfo = &buffers_.emplace_back(VkDescriptorBufferInfo{buffer, 0, VK_WHOLE_SIZE});
+    return *this;
+}
+
+DescriptorWrites& DescriptorWrites::storage_image(uint32_t binding, VkImageView view) {
+    add(binding, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE).pImageInfo =
+        &images_.emplace_back(VkDescriptorImageInfo{VK_NULL_HANDLE, view, VK_IMAGE_LAYOUT_GENERAL});
+    return *this;
+}
+
+DescriptorWrites& DescriptorWrites::texel_buffer(uint32_t binding, VkBufferView view) {
+    add(binding, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER).pTexelBufferView = &views_.emplace_back(view);
+    return *this;
+}
+
+DescriptorWrites& DescriptorWrites::sampled_image(uint32_t binding, VkSampler sampler, VkImageView view) {
+    add(binding, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER).pImageInfo =
+        &images_.emplace_back(VkDescriptorImageInfo{sampler, view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL});
+    return *this;
+}
+
 void push_descriptors(const Context& ctx, VkCommandBuffer cmd, VkPipelineBindPoint bind_point, const Pipeline& pipeline,
-                      const std::vector<VkWriteDescriptorSet>& writes) {
-    ctx.cmd_push_descriptor_set(cmd, bind_point, pipeline.layout, 0, uint32_t(writes.size()), writes.data());
+                      const DescriptorWrites& writes) {
+    const auto& w = writes.writes();
+    ctx.cmd_push_descriptor_set(cmd, bind_point, pipeline.layout, 0, uint32_t(w.size()), w.data());
 }
 
 }  // namespace gpu

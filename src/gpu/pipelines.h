@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <span>
 #include <vector>
 
@@ -51,8 +52,34 @@ struct GraphicsPipelineDesc {
 };
 Pipeline create_graphics_pipeline(const Context& ctx, const GraphicsPipelineDesc& desc, const PipelineInterface& iface);
 
-// Pushes set 0 for `pipeline`; writes' dstSet is ignored, as push descriptors require.
+// The writes of one push-descriptor update of set 0, built binding by binding. The buffer, image
+// and view infos they point to live in this object: it moves (deques keep their elements' addresses)
+// but never copies, which would leave the copy's writes pointing into the original.
+class DescriptorWrites {
+public:
+    DescriptorWrites() = default;
+    DescriptorWrites(DescriptorWrites&&) = default;
+    DescriptorWrites& operator=(DescriptorWrites&&) = default;
+    DescriptorWrites(const DescriptorWrites&) = delete;
+    DescriptorWrites& operator=(const DescriptorWrites&) = delete;
+
+    DescriptorWrites& uniform_buffer(uint32_t binding, VkBuffer buffer);
+    DescriptorWrites& storage_buffer(uint32_t binding, VkBuffer buffer);
+    DescriptorWrites& storage_image(uint32_t binding, VkImageView view);  // in GENERAL layout
+    DescriptorWrites& texel_buffer(uint32_t binding, VkBufferView view);
+    DescriptorWrites& sampled_image(uint32_t binding, VkSampler sampler, VkImageView view);  // SHADER_READ_ONLY_OPTIMAL
+    const std::vector<VkWriteDescriptorSet>& writes() const { return writes_; }
+
+private:
+    VkWriteDescriptorSet& add(uint32_t binding, VkDescriptorType type);
+    std::vector<VkWriteDescriptorSet> writes_;
+    std::deque<VkDescriptorBufferInfo> buffers_;  // deques: the writes keep pointers into them
+    std::deque<VkDescriptorImageInfo> images_;
+    std::deque<VkBufferView> views_;
+};
+
+// Pushes set 0 for `pipeline` (VK_KHR_push_descriptor).
 void push_descriptors(const Context& ctx, VkCommandBuffer cmd, VkPipelineBindPoint bind_point, const Pipeline& pipeline,
-                      const std::vector<VkWriteDescriptorSet>& writes);
+                      const DescriptorWrites& writes);
 
 }  // namespace gpu

@@ -30,6 +30,10 @@ OutputDir::OutputDir(fs::path target, std::vector<std::string> owned_names)
     if (target_.empty()) throw IoError("--out: empty path");
     target_ = fs::absolute(target_).lexically_normal();
     if (!target_.has_filename()) target_ = target_.parent_path();
+    // Replacing the folder we run in (or one above it) would pull the ground from under the user.
+    const fs::path here = fs::current_path().lexically_normal();
+    if (std::mismatch(target_.begin(), target_.end(), here.begin(), here.end()).first == target_.end())
+        throw IoError(target_.string() + ": is the current folder or contains it; choose another --out");
     check_replaceable(target_, owned_names_);
     staging_ = target_;
     staging_ += ".partial";

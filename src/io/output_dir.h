@@ -18,6 +18,7 @@ public:
     OutputDir& operator=(const OutputDir&) = delete;
 
     std::string file(const std::string& name) const;  // path inside the staging folder
+    std::string target() const { return target_.string(); }
     void commit();
 
 private:

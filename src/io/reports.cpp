@@ -79,7 +79,8 @@ nlohmann::json scene_report(const scene::Scene& s) {
                           {"color", vec(l.color)},
                           {"range", l.range ? nlohmann::json(*l.range) : nlohmann::json(nullptr)}});
     for (const scene::DirectionalLight& l : s.directional_lights)
-        lights.push_back({{"type", "directional"}, {"direction", vec(l.direction)}, {"color", vec(l.color)}});
+        lights.push_back({{"type", "directional"}, {"direction", vec(l.direction)}, {"color", vec(l.color)},
+                          {"range", nullptr}});
     j["lights"] = lights;
     nlohmann::json textures = nlohmann::json::array();
     for (const scene::Texture& t : s.textures) textures.push_back({{"name", t.name}, {"width", t.width}, {"height", t.height}});
@@ -121,7 +122,7 @@ nlohmann::json timings_report(const render::Frame& frame, const RunInfo& run) {
                       {"covered", st.covered_tiles},
                       {"mean_lights", st.mean_lights_per_tile},
                       {"max_lights", st.max_lights_per_tile},
-                      {"capacity", TILE_LIGHT_CAPACITY},
+                      {"capacity", st.tile_capacity},
                       {"overflow", st.overflow_tiles}};
     }
     if (run.validated)

@@ -49,9 +49,9 @@ dvec3 direct(const Surface& s, dvec3 n, dvec3 v, dvec3 l, dvec3 radiance, const 
     if (n_dot_l <= 0.0) return dvec3(0.0);  // light behind the surface: neither diffuse nor specular
     double cos_spec = 0.0;
     if (shading.specular == scene::SpecularModel::phong) {
-        cos_spec = std::max(glm::dot(reflection(l, n), v), 0.0);
+        cos_spec = std::clamp(glm::dot(reflection(l, n), v), 0.0, 1.0);  // a cosine: rounding may pass 1
     } else if (auto h = half_vector(l, v)) {
-        cos_spec = std::max(glm::dot(n, *h), 0.0);
+        cos_spec = std::clamp(glm::dot(n, *h), 0.0, 1.0);
     }
     const dvec3 brdf = shading.beta * s.albedo + shading.gamma * s.specular * power(cos_spec, s.shininess);
     return radiance * n_dot_l * brdf;

@@ -1,8 +1,13 @@
 #include "render/culling_pass.h"
 
+#include <algorithm>
+#include <string>
+
 #include "gpu/commands.h"
 #include "gpu/context.h"
 #include "gpu/shader_library.h"
+#include "gpu/vk_check.h"
+#include "render/specialisation.h"
 #include "shared.h"
 
 namespace render {
@@ -15,13 +20,23 @@ TileLists create_tile_lists(const gpu::Context& ctx, VkExtent2D image, bool list
     TileLists lists;
     lists.tiles = tile_grid(image);
     const VkDeviceSize tiles = listed ? VkDeviceSize(lists.tiles.width) * lists.tiles.height : 1;
-    const VkDeviceSize capacity = listed ? TILE_LIGHT_CAPACITY : 1;
+    // All lists are one storage buffer: large images get shorter lists so that it stays within
+    // maxStorageBufferRange (lavapipe: 128 MiB, i.e. 1024 per tile up to about 3840x2160).
+    const VkDeviceSize fit = ctx.properties.limits.maxStorageBufferRange / (tiles * sizeof(uint32_t));
+    lists.capacity = listed ? uint32_t(std::min<VkDeviceSize>(TILE_LIGHT_CAPACITY, fit)) : 1;
+    if (listed && lists.capacity < 64)
+        throw gpu::VulkanError("image " + std::to_string(image.width) + "x" + std::to_string(image.height) +
+                               " is too large for the tile lists on " + ctx.device_name() + " (maxStorageBufferRange " +
+                               std::to_string(ctx.properties.limits.maxStorageBufferRange) + "); use a smaller --size");
     lists.counts = gpu::create_host_buffer(ctx, tiles * sizeof(uint32_t), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
-    lists.indices = gpu::create_host_buffer(ctx, tiles * capacity * sizeof(uint32_t), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    lists.indices = gpu::create_host_buffer(ctx, tiles * lists.capacity * sizeof(uint32_t), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
     return lists;
 }
 
-CullingPass::CullingPass(const gpu::Context& ctx) : ctx_(ctx) {
+const gpu::Pipeline& CullingPass::pipeline(GBufferPrecision precision, uint32_t capacity) {
+    const auto key = std::pair(precision, capacity);
+    auto it = pipelines_.find(key);
+    if (it != pipelines_.end()) return it->second;
     gpu::PipelineInterface iface;
     const VkShaderStageFlags cs = VK_SHADER_STAGE_COMPUTE_BIT;
     iface.bindings = {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, cs, nullptr},
@@ -29,8 +44,10 @@ CullingPass::CullingPass(const gpu::Context& ctx) : ctx_(ctx) {
                       {2, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1, cs, nullptr},
                       {3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, nullptr},
                       {4, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, nullptr}};
-    pipelines_[int(GBufferPrecision::fp32)] = gpu::create_compute_pipeline(ctx, gpu::shaders::cull_comp(), iface);
-    pipelines_[int(GBufferPrecision::fp16)] = gpu::create_compute_pipeline(ctx, gpu::shaders::cull_fp16_comp(), iface);
+    Specialisation spec = unspecialised();
+    spec[SPEC_TILE_CAPACITY] = capacity;
+    const auto spirv = precision == GBufferPrecision::fp32 ? gpu::shaders::cull_comp() : gpu::shaders::cull_fp16_comp();
+    return pipelines_.emplace(key, gpu::create_compute_pipeline(ctx_, spirv, iface, spec)).first->second;
 }
 
 void CullingPass::record(VkCommandBuffer cmd, const GBuffer& g, const LightBuffer& lights,
@@ -39,25 +56,13 @@ void CullingPass::record(VkCommandBuffer cmd, const GBuffer& g, const LightBuffe
     for (const gpu::Buffer* b : {&lists.counts, &lists.indices})
         gpu::buffer_barrier(cmd, b->buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
 
-    VkDescriptorBufferInfo frame_info{frame_params.buffer, 0, VK_WHOLE_SIZE};
-    VkDescriptorImageInfo position{VK_NULL_HANDLE, g.position.view, VK_IMAGE_LAYOUT_GENERAL};
-    VkDescriptorBufferInfo counts{lists.counts.buffer, 0, VK_WHOLE_SIZE}, indices{lists.indices.buffer, 0, VK_WHOLE_SIZE};
-    std::vector<VkWriteDescriptorSet> writes(5, {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET});
-    const VkDescriptorType types[] = {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
-                                      VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                                      VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
-    for (uint32_t i = 0; i < 5; ++i) {
-        writes[i].dstBinding = i;
-        writes[i].descriptorCount = 1;
-        writes[i].descriptorType = types[i];
-    }
-    writes[0].pBufferInfo = &frame_info;
-    writes[1].pImageInfo = &position;
-    writes[2].pTexelBufferView = &lights.view.view;
-    writes[3].pBufferInfo = &counts;
-    writes[4].pBufferInfo = &indices;
-
-    const gpu::Pipeline& pipeline = pipelines_[int(g.precision)];
+    const gpu::Pipeline& pipeline = this->pipeline(g.precision, lists.capacity);
+    gpu::DescriptorWrites writes;
+    writes.uniform_buffer(0, frame_params.buffer)
+        .storage_image(1, g.position.view)
+        .texel_buffer(2, lights.view.view)
+        .storage_buffer(3, lists.counts.buffer)
+        .storage_buffer(4, lists.indices.buffer);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.pipeline);
     gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline, writes);
     vkCmdDispatch(cmd, lists.tiles.width, lists.tiles.height, 1);

@@ -108,20 +108,13 @@ void GBufferPass::record(VkCommandBuffer cmd, const GBuffer& g, const SceneGeome
     vkCmdSetScissor(cmd, 0, 1, &scissor);
     const gpu::Pipeline& pipeline = this->pipeline(g.precision, geometry.textured);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline.pipeline);
-    VkDescriptorBufferInfo frame_info{frame_params.buffer, 0, VK_WHOLE_SIZE};
-    VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-    write.dstBinding = 0;
-    write.descriptorCount = 1;
-    write.descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
-    write.pBufferInfo = &frame_info;
-    gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline, {write});
+    gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline,
+                          gpu::DescriptorWrites().uniform_buffer(0, frame_params.buffer));
     VkDeviceSize offset = 0;
     vkCmdBindVertexBuffers(cmd, 0, 1, &geometry.vertices.buffer, &offset);
     vkCmdBindIndexBuffer(cmd, geometry.indices.buffer, 0, VK_INDEX_TYPE_UINT32);
     for (const SceneGeometry::Draw& draw : geometry.draws) {
-        VkDescriptorImageInfo texture;
-        gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline,
-                              {texture_write(geometry, draw, 1, texture)});
+        gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline, texture_write(geometry, draw, 1));
         vkCmdPushConstants(cmd, pipeline.layout, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(draw.material), &draw.material);
         vkCmdDrawIndexed(cmd, draw.index_count, 1, draw.first_index, 0, 0);
     }

@@ -1,7 +1,7 @@
-// G-buffer pass: rasterises the scene's world-space triangles into what the lighting pass reads.
+// G-buffer pass: rasterises the scene's (camera-relative) triangles into what the lighting pass reads.
 //
 // Layout (52 bytes per pixel; 36 with GBufferPrecision::fp16):
-//   position  RGBA32F  xyz world position, w = coverage (1 surface, 0 background)        16 B
+//   position  RGBA32F  xyz position relative to the camera, w = coverage (1 surface, 0 none) 16 B
 //   normal    RGBA32F  xyz unit normal, w = shininess m                                  16 B
 //             (fp16: both RGBA16F, 8 B each; the benchmark measures what that costs)
 //   albedo    RGBA16   rgb = rho (UNORM)                                                  8 B
@@ -9,9 +9,10 @@
 //   depth     D32F                                                                        4 B
 // Reflectances are 16-bit: with 8 bits the rounding of rho alone (up to 1/510) was the largest
 // error of the whole deferred path against exact geometry on flat surfaces (measured 1e-3 of peak).
-// Positions are 32-bit by default so that a scene far from the origin keeps its lighting: fp16
-// has 11 significant bits, so at 1e4 units a position is off by up to 8 units (lavapipe rounds
-// fp16 stores toward zero: a full ulp).
+// Positions are relative to the camera (render/scene_geometry.h), so their float error grows with
+// the distance from the camera, not from the world origin. fp16 has 11 significant bits: 10 units
+// from the camera a position is off by up to 0.008 (lavapipe rounds fp16 stores toward zero: a
+// full ulp); the benchmark's precision study measures what that costs.
 #pragma once
 
 #include <map>

@@ -70,29 +70,17 @@ void LightingPass::record(VkCommandBuffer cmd, const Specialisation& spec, const
                         VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                         VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
 
-    VkDescriptorBufferInfo frame_info{frame_params.buffer, 0, VK_WHOLE_SIZE};
-    const gpu::Image* inputs[] = {&g.position, &g.normal, &g.albedo, &g.specular};
-    VkDescriptorImageInfo images[5];
-    for (int i = 0; i < 4; ++i) images[i] = {VK_NULL_HANDLE, inputs[i]->view, VK_IMAGE_LAYOUT_GENERAL};
-    images[4] = {VK_NULL_HANDLE, output.view, VK_IMAGE_LAYOUT_GENERAL};
-    VkDescriptorBufferInfo buffers[3] = {{lists.counts.buffer, 0, VK_WHOLE_SIZE},
-                                         {lists.indices.buffer, 0, VK_WHOLE_SIZE},
-                                         {stats.buffer, 0, VK_WHOLE_SIZE}};
-
-    std::vector<VkWriteDescriptorSet> writes;
-    const auto write = [&](uint32_t binding, VkDescriptorType type) -> VkWriteDescriptorSet& {
-        VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-        w.dstBinding = binding;
-        w.descriptorCount = 1;
-        w.descriptorType = type;
-        return writes.emplace_back(w);
-    };
-    write(0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER).pBufferInfo = &frame_info;
-    for (uint32_t i = 0; i < 4; ++i) write(1 + i, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE).pImageInfo = &images[i];
-    write(5, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER).pTexelBufferView = &lights.view.view;
-    write(6, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE).pImageInfo = &images[4];
-    for (uint32_t i = 0; i < 3; ++i) write(7 + i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER).pBufferInfo = &buffers[i];
-
+    gpu::DescriptorWrites writes;
+    writes.uniform_buffer(0, frame_params.buffer)
+        .storage_image(1, g.position.view)
+        .storage_image(2, g.normal.view)
+        .storage_image(3, g.albedo.view)
+        .storage_image(4, g.specular.view)
+        .texel_buffer(5, lights.view.view)
+        .storage_image(6, output.view)
+        .storage_buffer(7, lists.counts.buffer)
+        .storage_buffer(8, lists.indices.buffer)
+        .storage_buffer(9, stats.buffer);
     const gpu::Pipeline& p = pipeline(spec, g.precision);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
     gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p, writes);

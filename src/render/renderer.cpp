@@ -80,6 +80,7 @@ LightingStats read_stats(const gpu::Buffer& stats, const std::vector<uint32_t>& 
     LightingStats out;
     const size_t tile_count = covered.size();
     out.tiles = int(tile_count);
+    out.tile_capacity = lists ? int(lists->capacity) : 0;
     const auto* per_tile = static_cast<const shared::TileStats*>(stats.mapped);
     const auto* listed = lists ? static_cast<const uint32_t*>(lists->counts.mapped) : nullptr;
     double listed_sum = 0;
@@ -90,7 +91,7 @@ LightingStats read_stats(const gpu::Buffer& stats, const std::vector<uint32_t>& 
         out.covered_pixels += covered[t];
         ++out.covered_tiles;
         if (!listed) continue;
-        if (listed[t] > TILE_LIGHT_CAPACITY) {
+        if (listed[t] > lists->capacity) {
             ++out.overflow_tiles;
         } else {
             out.max_lights_per_tile = std::max(out.max_lights_per_tile, int(listed[t]));
@@ -178,6 +179,11 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
     Specialisation spec = shading_specialisation(s, options.specialise);
     spec[SPEC_TILED] = m.culling;
     spec[SPEC_FORWARD_MODE] = m.forward_mode >= 0 ? uint32_t(m.forward_mode) : FORWARD_PHONG;
+    // The host keeps a few copies of every image (readback, decoded, output): bound the size here
+    // rather than meet an out-of-memory kill.
+    if (pixels > size_t(4096) * 4096)
+        throw std::invalid_argument("image " + std::to_string(s.width) + "x" + std::to_string(s.height) +
+                                    " has more than 4096x4096 pixels; render it smaller");
 
     // Only what the method uses is created.
     std::optional<GBuffer> gbuffer;
@@ -190,6 +196,7 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
     if (m.lighting) {
         lit = create_lighting_output(ctx_, extent);
         lists = create_tile_lists(ctx_, extent, m.culling);
+        spec[SPEC_TILE_CAPACITY] = lists->capacity;
         stats = gpu::create_host_buffer(ctx_, tile_count * sizeof(shared::TileStats),
                                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
     }
@@ -207,14 +214,16 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
     if (forward) readbacks.push_back(readback_of(forward->color, 16));
     const glm::vec4 empty(glm::vec3(s.fog.enabled ? s.fog.color : s.background), 0.0f);
 
-    // The passes that run, in order; each gets a pair of timestamp slots.
+    // The passes that run, in order. Timestamps mark the boundaries: slot 0 before the first pass,
+    // slot k + 1 when pass k's last stage has finished, so a pass's time never includes the tail of
+    // the one before it (which a start timestamp at TOP_OF_PIPE would, on a GPU that overlaps).
     std::vector<std::string> pass_names;
     if (m.gbuffer) pass_names.push_back("gbuffer");
     if (m.culling) pass_names.push_back("culling");
     if (m.lighting) pass_names.push_back("lighting");
     if (forward) pass_names.push_back("forward");
     gpu::CommandRunner runner(ctx_);
-    gpu::TimestampQueries timestamps(ctx_, uint32_t(2 * pass_names.size()));
+    gpu::TimestampQueries timestamps(ctx_, uint32_t(pass_names.size() + 1));
     std::vector<std::vector<double>> pass_ms(pass_names.size());
     std::vector<double> total_ms;
     const int warmup = std::max(options.warmup, 0);
@@ -222,8 +231,8 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
         VkCommandBuffer cmd = runner.begin();
         timestamps.reset(cmd);
         uint32_t slot = 0;
+        timestamps.write(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, slot++);
         const auto timed = [&](VkPipelineStageFlags2 end_stage, auto&& record) {
-            timestamps.write(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, slot++);
             record();
             timestamps.write(cmd, end_stage, slot++);
         };
@@ -245,7 +254,7 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
         runner.submit_and_wait();
         if (f < warmup) continue;
         const std::vector<double> t = timestamps.read_ms(slot);
-        for (size_t p = 0; p < pass_names.size(); ++p) pass_ms[p].push_back(t[2 * p + 1] - t[2 * p]);
+        for (size_t p = 0; p < pass_names.size(); ++p) pass_ms[p].push_back(t[p + 1] - t[p]);
         total_ms.push_back(t.back());
     }
 

@@ -59,6 +59,7 @@ struct LightingStats {
     int tiles = 0, covered_tiles = 0;  // covered: holding at least one surface pixel
     double mean_lights_per_tile = 0;   // over covered tiles (tiled method)
     int max_lights_per_tile = 0;       // over tiles whose list held them all
+    int tile_capacity = 0;             // indices a tile's list holds
     int overflow_tiles = 0;            // tiles reached by more lights than a list holds: shaded with all
 };
 

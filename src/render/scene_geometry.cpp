@@ -49,15 +49,10 @@ SceneGeometry upload_geometry(const gpu::Context& ctx, const scene::Scene& scene
     return geometry;
 }
 
-VkWriteDescriptorSet texture_write(const SceneGeometry& geometry, const SceneGeometry::Draw& draw, uint32_t binding,
-                                   VkDescriptorImageInfo& info) {
-    info = {geometry.sampler.sampler, geometry.textures[draw.texture].view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-    VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-    w.dstBinding = binding;
-    w.descriptorCount = 1;
-    w.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-    w.pImageInfo = &info;
-    return w;
+gpu::DescriptorWrites texture_write(const SceneGeometry& geometry, const SceneGeometry::Draw& draw, uint32_t binding) {
+    gpu::DescriptorWrites writes;
+    writes.sampled_image(binding, geometry.sampler.sampler, geometry.textures[draw.texture].view);
+    return writes;
 }
 
 }  // namespace render

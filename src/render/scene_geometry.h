@@ -5,6 +5,7 @@
 
 #include <vulkan/vulkan.h>
 
+#include "gpu/pipelines.h"
 #include "gpu/resources.h"
 #include "scene/scene.h"
 #include "shared.h"
@@ -43,8 +44,7 @@ struct SceneGeometry {
 // Vertices relative to `origin` (the camera), subtracted in double before the rounding to float.
 SceneGeometry upload_geometry(const gpu::Context& ctx, const scene::Scene& scene, glm::dvec3 origin);
 
-// The push-descriptor write binding `draw`'s albedo texture at `binding`; `info` backs it.
-VkWriteDescriptorSet texture_write(const SceneGeometry& geometry, const SceneGeometry::Draw& draw, uint32_t binding,
-                                   VkDescriptorImageInfo& info);
+// The push-descriptor write binding `draw`'s albedo texture at `binding`.
+gpu::DescriptorWrites texture_write(const SceneGeometry& geometry, const SceneGeometry::Draw& draw, uint32_t binding);
 
 }  // namespace render

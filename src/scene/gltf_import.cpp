@@ -799,8 +799,9 @@ private:
         if (mat.extras.IsObject()) {
             if (mat.extras.Has("shininess")) {
                 const tinygltf::Value& s = mat.extras.Get("shininess");
-                if (!s.IsNumber() || !std::isfinite(s.GetNumberAsDouble()) || s.GetNumberAsDouble() < 0.0)
-                    fail(element, "extras.shininess must be a finite number >= 0");
+                // The same limit as scene files: s^m stays finite in float.
+                if (!s.IsNumber() || !(s.GetNumberAsDouble() >= 0.0 && s.GetNumberAsDouble() <= 1e4))
+                    fail(element, "extras.shininess must be a number in [0, 10000]");
                 m.material.shininess = s.GetNumberAsDouble();
             }
             if (mat.extras.Has("specular")) {

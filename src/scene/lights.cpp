@@ -94,7 +94,6 @@ void replace_lights(Scene& scene, int count) {
         g.bounds_min = glm::dvec3(lo.x, lo.y + margin, lo.z);
         g.bounds_max = glm::dvec3(hi.x, hi.y + margin, hi.z);
     }
-    scene.point_lights.clear();
     scene.light_generators = {g};
 }
 

@@ -28,8 +28,8 @@ int assign_light_ranges(Scene& scene);
 // Returns the number of lights removed as below the cutoff everywhere.
 int prepare_lights(Scene& scene);
 
-// Replaces the scene's point lights and generators by one generator of `count` lights over the
-// bounds of its objects (the --lights flag). Directional lights stay.
+// Replaces the scene's light generators by one generator of `count` lights over the bounds of its
+// objects (the --lights flag). Explicit point lights and directional lights stay.
 void replace_lights(Scene& scene, int count);
 
 }  // namespace scene

@@ -82,6 +82,14 @@ struct Range {
 };
 
 Range at_least(double lo) { return {lo, inf, false, false}; }
+// Upper limits that keep every value finite once the GPU converts it to float and sums many lights
+// (float overflows at 3.4e38; 1/r^2 reaches 1e8 at MIN_LIGHT_DISTANCE).
+constexpr double max_radiance = 1e12;  // colours, intensities, their products
+constexpr double max_weight = 1e6;     // alpha, beta, gamma, and kl, kq
+constexpr double max_shininess = 1e4;  // s^m of an s that float rounds up past 1 stays finite
+constexpr double min_kc = 1e-6;        // polynomial attenuation stays <= 1e6
+constexpr double min_range = 1e-4;     // MIN_LIGHT_DISTANCE: a shorter range is no light at all
+Range radiance_range() { return {0.0, max_radiance, false, false}; }
 Range above(double lo) { return {lo, inf, true, false}; }
 Range between(double lo, double hi) { return {lo, hi, false, false}; }
 Range strictly_between(double lo, double hi) { return {lo, hi, true, true}; }
@@ -408,10 +416,10 @@ Shading read_shading(const Field& field) {
     if (auto f = o.find("specular"))
         s.specular = f->choice<SpecularModel>(
             {{"phong", SpecularModel::phong}, {"blinn-phong", SpecularModel::blinn_phong}});
-    if (auto f = o.find("alpha")) s.alpha = f->number(at_least(0.0));
-    if (auto f = o.find("beta")) s.beta = f->number(at_least(0.0));
-    if (auto f = o.find("gamma")) s.gamma = f->number(at_least(0.0));
-    if (auto f = o.find("ambient")) s.ambient = f->vec3(at_least(0.0));
+    if (auto f = o.find("alpha")) s.alpha = f->number(between(0.0, max_weight));
+    if (auto f = o.find("beta")) s.beta = f->number(between(0.0, max_weight));
+    if (auto f = o.find("gamma")) s.gamma = f->number(between(0.0, max_weight));
+    if (auto f = o.find("ambient")) s.ambient = f->vec3(radiance_range());
     return s;
 }
 
@@ -422,13 +430,13 @@ Attenuation read_attenuation(const Field& field) {
         a.model = f->choice<AttenuationModel>({{"none", AttenuationModel::none},
                                                {"inverse-square", AttenuationModel::inverse_square},
                                                {"polynomial", AttenuationModel::polynomial}});
-    if (auto f = o.find("kc")) a.kc = f->number(at_least(0.0));
-    if (auto f = o.find("kl")) a.kl = f->number(at_least(0.0));
-    if (auto f = o.find("kq")) a.kq = f->number(at_least(0.0));
+    if (auto f = o.find("kc")) a.kc = f->number(between(0.0, max_weight));
+    if (auto f = o.find("kl")) a.kl = f->number(between(0.0, max_weight));
+    if (auto f = o.find("kq")) a.kq = f->number(between(0.0, max_weight));
     if (auto f = o.find("cutoff")) a.cutoff = f->number(at_least(0.0));
     // kc > 0 keeps 1/(kc + kl r + kq r^2) finite at r = 0 (and implies kc + kl + kq > 0).
-    if (a.model == AttenuationModel::polynomial && !(a.kc > 0.0))
-        field.fail_at("kc", "must be > 0 for the polynomial model, so attenuation stays finite at r = 0 (got " +
+    if (a.model == AttenuationModel::polynomial && !(a.kc >= min_kc))
+        field.fail_at("kc", "must be >= 1e-06 for the polynomial model, so attenuation stays finite at r = 0 (got " +
                                 format_number(a.kc) + ")");
     return a;
 }
@@ -439,7 +447,7 @@ Fog read_fog(const Field& field) {
     if (auto f = o.find("enabled")) fog.enabled = f->boolean();
     if (auto f = o.find("start")) fog.start = f->number(at_least(0.0));
     if (auto f = o.find("end")) fog.end = f->number(at_least(0.0));
-    if (auto f = o.find("color")) fog.color = f->vec3(at_least(0.0));
+    if (auto f = o.find("color")) fog.color = f->vec3(radiance_range());
     if (fog.end < fog.start)
         field.fail_at("end", "must be >= start (got end = " + format_number(fog.end) +
                                  ", start = " + format_number(fog.start) + ")");
@@ -451,7 +459,7 @@ Material read_material(const Field& field) {
     Material m;
     if (auto f = o.find("albedo")) m.albedo = f->vec3(between(0.0, 1.0));
     if (auto f = o.find("specular")) m.specular = f->vec3(between(0.0, 1.0));
-    if (auto f = o.find("shininess")) m.shininess = f->number(at_least(0.0));  // m = 0: uniform specular
+    if (auto f = o.find("shininess")) m.shininess = f->number(between(0.0, max_shininess));  // m = 0: uniform specular
     return m;
 }
 
@@ -487,18 +495,19 @@ void read_light(const Field& field, Scene& s) {
 
     glm::dvec3 color(1.0);
     double intensity = 1.0;
-    if (auto f = o.find("color")) color = f->vec3(at_least(0.0));
-    if (auto f = o.find("intensity")) intensity = f->number(at_least(0.0));
+    if (auto f = o.find("color")) color = f->vec3(radiance_range());
+    if (auto f = o.find("intensity")) intensity = f->number(radiance_range());
     const glm::dvec3 radiance = color * intensity;
-    if (!std::isfinite(radiance.x) || !std::isfinite(radiance.y) || !std::isfinite(radiance.z))
-        field.fail_at("intensity", "color * intensity overflows a double");
+    if (std::max({radiance.x, radiance.y, radiance.z}) > max_radiance)
+        field.fail_at("intensity", "color * intensity must be <= 1e+12 (got " +
+                                       format_number(std::max({radiance.x, radiance.y, radiance.z})) + ")");
 
     if (type == Type::point) {
         if (auto f = o.find("direction")) f->fail("only directional lights have a direction (a point light has a position)");
         PointLight light;
         light.position = o.require("position", "a point light needs a position").vec3();
         light.color = radiance;
-        if (auto f = o.find("range")) light.range = f->number(above(0.0));
+        if (auto f = o.find("range")) light.range = f->number(at_least(min_range));
         s.point_lights.push_back(light);
     } else {
         if (auto f = o.find("position")) f->fail("only point lights have a position (a directional light has a direction)");
@@ -524,15 +533,18 @@ LightGenerator read_light_generator(const Field& field) {
         if (auto m = b.find("max")) g.bounds_max = m->vec3();
         check_ordered(*f, "min", "max", g.bounds_min, g.bounds_max);
     }
-    if (auto f = o.find("color_min")) g.color_min = f->vec3(at_least(0.0));
-    if (auto f = o.find("color_max")) g.color_max = f->vec3(at_least(0.0));
+    if (auto f = o.find("color_min")) g.color_min = f->vec3(radiance_range());
+    if (auto f = o.find("color_max")) g.color_max = f->vec3(radiance_range());
     check_ordered(field, "color_min", "color_max", g.color_min, g.color_max);
-    if (auto f = o.find("intensity_min")) g.intensity_min = f->number(at_least(0.0));
-    if (auto f = o.find("intensity_max")) g.intensity_max = f->number(at_least(0.0));
+    if (auto f = o.find("intensity_min")) g.intensity_min = f->number(radiance_range());
+    if (auto f = o.find("intensity_max")) g.intensity_max = f->number(radiance_range());
     if (g.intensity_min > g.intensity_max)
         field.fail_at("intensity_max", "must be >= intensity_min (got intensity_max = " +
                                            format_number(g.intensity_max) + ", intensity_min = " +
                                            format_number(g.intensity_min) + ")");
+    const double peak = std::max({g.color_max.x, g.color_max.y, g.color_max.z}) * g.intensity_max;
+    if (peak > max_radiance)
+        field.fail_at("intensity_max", "color_max * intensity_max must be <= 1e+12 (got " + format_number(peak) + ")");
     return g;
 }
 
@@ -546,7 +558,7 @@ Scene read_scene(const Field& root) {
         add_gltf(s, import_gltf(file.string()), false);
     }
     if (auto f = o.find("image")) read_image(*f, s);
-    if (auto f = o.find("background")) s.background = f->vec3(at_least(0.0));
+    if (auto f = o.find("background")) s.background = f->vec3(radiance_range());
     if (auto f = o.find("camera")) s.camera = read_camera(*f);
     if (auto f = o.find("shading")) s.shading = read_shading(*f);
     if (auto f = o.find("attenuation")) s.attenuation = read_attenuation(*f);
