@@ -102,13 +102,19 @@ std::string format_duration(double seconds) {
     return text;
 }
 
-// One line per configuration on stderr; redrawn in place on a terminal.
+// One line per configuration on stderr; redrawn in place on a terminal. The ETA weighs each
+// configuration by its light count: the all-lights methods' time grows with it.
 class ProgressBar {
 public:
-    ProgressBar() : tty_(isatty(fileno(stderr))), start_(std::chrono::steady_clock::now()) {}
+    explicit ProgressBar(const std::vector<bench::Configuration>& configs)
+        : tty_(isatty(fileno(stderr))), start_(std::chrono::steady_clock::now()) {
+        for (const bench::Configuration& c : configs) cost_.push_back(16.0 + c.lights);
+    }
     void update(size_t done, size_t total, const std::string& label) {
         const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-        const std::string eta = done > 0 ? "ETA " + format_duration(elapsed / done * (total - done)) : "ETA ?";
+        double spent = 0, left = 0;
+        for (size_t k = 0; k < cost_.size(); ++k) (k < done ? spent : left) += cost_[k];
+        const std::string eta = done > 0 ? "ETA " + format_duration(elapsed / spent * left) : "ETA ?";
         const int width = 24, filled = int(width * done / std::max<size_t>(total, 1));
         std::fprintf(stderr, "%s[%s%s] %zu/%zu %-34s %s%s", tty_ ? "\r" : "", std::string(filled, '#').c_str(),
                      std::string(width - filled, '.').c_str(), done + 1, total, label.c_str(), eta.c_str(),
@@ -123,6 +129,7 @@ public:
 private:
     bool tty_;
     std::chrono::steady_clock::time_point start_;
+    std::vector<double> cost_;
 };
 
 nlohmann::json read_results(const std::string& path) {
@@ -239,7 +246,7 @@ int run_bench(const std::vector<std::string>& args) {
     auto ctx = gpu::create_context({flags.text("device").value_or(""), flags.has("validate")});
     std::fprintf(stderr, "shadelab bench: %zu configurations at %dx%d on %s\n", bench::configurations(o).size(), o.width,
                  o.height, ctx->device_name().c_str());
-    ProgressBar bar;
+    ProgressBar bar(bench::configurations(o));
     nlohmann::json rows = bench::run_sweep(o, *ctx, staging.file(""), [&](size_t k, size_t n, const bench::Configuration& c) {
         bar.update(k, n, c.id());
     });
@@ -256,7 +263,7 @@ int run_bench(const std::vector<std::string>& args) {
                              {"cutoff", o.cutoffs},
                              {"density", o.density ? nlohmann::json(*o.density) : nlohmann::json(nullptr)},
                              {"quick", o.quick},
-                             {"exposure", o.exposure},
+                             {"exposure", o.exposure > 0 ? nlohmann::json(o.exposure) : nlohmann::json("auto")},
                              {"error_target_flip", o.error_target_flip}};
     nlohmann::json methods = nlohmann::json::array();
     for (render::Method m : o.methods) methods.push_back(render::method_name(m));

@@ -109,6 +109,18 @@ double cutoff_for_density(const scene::Scene& lit, double density) {
     return std::sqrt(lo * hi);
 }
 
+// Maps the 99th percentile of the truth's brightest channel (over surface pixels) to 0.8: with
+// thousands of lights a fixed exposure saturates the image, and every method then "matches" it.
+double auto_exposure(const std::vector<glm::dvec4>& truth) {
+    std::vector<double> peaks;
+    for (const glm::dvec4& t : truth)
+        if (t.a > 0.0) peaks.push_back(std::max({t.r, t.g, t.b}));
+    if (peaks.empty()) return 1.0;
+    const size_t k = std::min(peaks.size() - 1, size_t(0.99 * double(peaks.size())));
+    std::nth_element(peaks.begin(), peaks.begin() + k, peaks.end());
+    return peaks[k] > 0.0 ? 0.8 / peaks[k] : 1.0;
+}
+
 }  // namespace
 
 SweepOptions default_sweep(bool quick) {
@@ -175,6 +187,7 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
     const std::vector<Configuration> configs = configurations(o);
     nlohmann::json rows = nlohmann::json::array();
     std::map<std::pair<int, double>, std::vector<glm::dvec4>> truths;  // by light count and offset
+    std::map<std::pair<int, double>, double> exposures;                // of the PNGs, PSNR and FLIP
     std::map<int, double> density_cutoffs;  // by light count
     for (size_t k = 0; k < configs.size(); ++k) {
         Configuration c = configs[k];
@@ -203,17 +216,20 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
                                             [](const scene::Object& ob) { return ob.kind == scene::MeshKind::triangles; });
             truths[truth_key] = meshes ? render::shade_reference(renderer.render(exact, {render::Method::deferred}).gbuffer, exact)
                                        : model::shade_exact(exact, model::raycast_scene(exact));
-            io::write_png_rgb8(out_dir + "/" + truth_image, o.width, o.height, tone_mapped(truths[truth_key], o.exposure));
+            exposures[truth_key] = o.exposure > 0.0 ? o.exposure : auto_exposure(truths[truth_key]);
+            io::write_png_rgb8(out_dir + "/" + truth_image, o.width, o.height,
+                               tone_mapped(truths[truth_key], exposures[truth_key]));
         }
         const std::vector<glm::dvec4>& truth = truths[truth_key];
+        const double exposure = exposures[truth_key];
 
         const auto start = std::chrono::steady_clock::now();
         const render::Frame frame = renderer.render(s, {c.method, o.frames, true, 1, c.gbuffer_fp16});
         const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
-        const ImageError e = compare_images(frame.color, truth, o.exposure);
+        const ImageError e = compare_images(frame.color, truth, exposure);
         const std::string image = "images/" + c.id() + ".png", error_map = "images/" + c.id() + "_error.png";
-        io::write_png_preview(out_dir + "/" + image, o.width, o.height, frame.color, o.exposure);
+        io::write_png_preview(out_dir + "/" + image, o.width, o.height, frame.color, exposure);
         io::write_png_rgb8(out_dir + "/" + error_map, o.width, o.height, error_heat_map(frame.color, truth, e.peak));
 
         const render::LightingStats& st = frame.stats;
@@ -236,6 +252,7 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
             {"forward_ms", pass_json(frame, "forward")},
             {"total_ms", {{"median", frame.total.median_ms}, {"min", frame.total.min_ms}, {"max", frame.total.max_ms}}},
             {"wall_ms", wall_ms},
+            {"exposure", exposure},
             {"rmse", e.rmse},
             {"max_abs_error", e.max_abs},
             {"psnr_db", std::isfinite(e.psnr_db) ? nlohmann::json(e.psnr_db) : nlohmann::json(nullptr)},
@@ -261,7 +278,7 @@ std::vector<std::string> csv_columns() {
     return {"id", "method", "lights", "tessellation", "cutoff", "gbuffer_precision", "offset", "gbuffer_bytes_per_pixel",
             "width", "height",
             "gbuffer_ms", "culling_ms", "lighting_ms", "forward_ms", "total_ms", "total_ms_min", "total_ms_max",
-            "wall_ms", "rmse", "max_abs_error", "psnr_db", "non_finite", "gbuffer_max_error", "evaluations",
+            "wall_ms", "exposure", "rmse", "max_abs_error", "psnr_db", "non_finite", "gbuffer_max_error", "evaluations",
             "in_range", "culling_efficiency", "mean_lights_per_tile", "overflow_tiles", "lights_below_cutoff",
             "image", "error_map", "truth_image", "flip_mean", "flip_p99"};
 }

@@ -34,7 +34,7 @@ struct SweepOptions {
     int width = 320, height = 180;
     int frames = 3;
     bool quick = false;
-    double exposure = 1.0;           // tone mapping of PNGs and PSNR
+    double exposure = 0.0;           // tone mapping of PNGs, PSNR and FLIP; 0 = per light count, from the truth
     double error_target_flip = 0.05; // for the report's recommendation
 };
 
