@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <tuple>
 #include <sstream>
 
 #include "bench/metrics.h"
@@ -177,6 +178,10 @@ std::vector<Configuration> configurations(const SweepOptions& o) {
 nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const std::string& out_dir,
                          const Progress& progress) {
     const scene::Scene base = o.scene_file ? scene::load_scene_file(*o.scene_file) : scene::default_scene();
+    if (o.density && std::any_of(base.objects.begin(), base.objects.end(),
+                                 [](const scene::Object& ob) { return ob.kind == scene::MeshKind::triangles; }))
+        throw std::invalid_argument("--density calibrates on the exact surfaces of procedural objects; " + base.source +
+                                    " has triangle meshes: give --cutoff instead");
     scene::Scene sized = base;
     sized.width = o.width;
     sized.height = o.height;
@@ -186,8 +191,8 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
     render::Renderer renderer(ctx);
     const std::vector<Configuration> configs = configurations(o);
     nlohmann::json rows = nlohmann::json::array();
-    std::map<std::pair<int, double>, std::vector<glm::dvec4>> truths;  // by light count and offset
-    std::map<std::pair<int, double>, double> exposures;                // of the PNGs, PSNR and FLIP
+    std::map<std::tuple<int, double, int>, std::vector<glm::dvec4>> truths;  // by light count, offset (tessellation)
+    std::map<std::tuple<int, double, int>, double> exposures;                // of the PNGs, PSNR and FLIP
     std::map<int, double> density_cutoffs;  // by light count
     for (size_t k = 0; k < configs.size(); ++k) {
         Configuration c = configs[k];
@@ -202,9 +207,14 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
         progress(k, configs.size(), c);
         const scene::Scene s = configured_scene(sized, c);
 
-        const auto truth_key = std::pair(c.lights, c.offset);
+        const bool meshes = std::any_of(s.objects.begin(), s.objects.end(),
+                                        [](const scene::Object& ob) { return ob.kind == scene::MeshKind::triangles; });
+        // With meshes the truth comes from a G-buffer, whose procedural objects follow the
+        // tessellation: one truth per tessellation then.
+        const auto truth_key = std::tuple(c.lights, c.offset, meshes ? c.tessellation : 0);
         const std::string truth_image = "images/truth-l" + std::to_string(c.lights) +
-                                        (c.offset != 0.0 ? "-o" + number_text(c.offset) : "") + ".png";
+                                        (c.offset != 0.0 ? "-o" + number_text(c.offset) : "") +
+                                        (meshes ? "-t" + std::to_string(c.tessellation) : "") + ".png";
         if (!truths.count(truth_key)) {
             // Exact geometry, every light, no cutoff: what every method approximates. Triangle meshes
             // (glTF) have no exact surface beyond their triangles: there the truth is the model on
@@ -212,8 +222,6 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
             scene::Scene exact = s;
             exact.attenuation.cutoff = 0.0;
             scene::expand_light_generators(exact);
-            const bool meshes = std::any_of(exact.objects.begin(), exact.objects.end(),
-                                            [](const scene::Object& ob) { return ob.kind == scene::MeshKind::triangles; });
             truths[truth_key] = meshes ? render::shade_reference(renderer.render(exact, {render::Method::deferred}).gbuffer, exact)
                                        : model::shade_exact(exact, model::raycast_scene(exact));
             exposures[truth_key] = o.exposure > 0.0 ? o.exposure : auto_exposure(truths[truth_key]);

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-#include <thread>
 
+#include "model/parallel_rows.h"
 #include "scene/camera.h"
 #include "scene/meshes.h"
 
@@ -85,18 +85,6 @@ ObjectHit hit_plane(dvec3 o, dvec3 d, double cos_forward, const scene::Camera& c
     return {t, dvec3(p.x, 0.0, p.z)};
 }
 
-// Runs row(y) for every row, over every hardware thread (rows interleaved: cost varies by row).
-template <class RowFn>
-void for_each_row(int height, const RowFn& row) {
-    const auto rows = [&](int first, int step) {
-        for (int y = first; y < height; y += step) row(y);
-    };
-    const int threads = int(std::clamp(std::thread::hardware_concurrency(), 1u, 64u));
-    std::vector<std::jthread> workers;
-    for (int t = 1; t < threads; ++t) workers.emplace_back(rows, t, threads);
-    rows(0, threads);
-}
-
 }  // namespace
 
 std::vector<RayHit> raycast_scene(const scene::Scene& scene) {
@@ -128,6 +116,7 @@ std::vector<RayHit> raycast_scene(const scene::Scene& scene) {
             ObjectHit best;
             const Placed* best_object = nullptr;
             for (const Placed& p : placed) {
+                if (p.object->kind == scene::MeshKind::triangles) continue;  // no exact surface: see raycast.h
                 const dvec3 o = dvec3(p.to_object * dvec4(camera.position, 1.0));
                 const dvec3 d_object = dmat3(p.to_object) * d;
                 ObjectHit candidate;

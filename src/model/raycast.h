@@ -29,7 +29,9 @@ struct RayHit {
 // (inverse transpose, normalised): outward for spheres, object +y for planes, whichever side the
 // ray comes from (there is no back-face culling; the model clamps n.l). Hits whose view depth lies
 // outside [near, far] are not hits, so a sphere cut by the near plane shows its far side, like the
-// rasteriser's depth clipping. Objects with a singular transform (a zero scale) are skipped.
+// rasteriser's depth clipping. Objects with a singular transform (a zero scale) are skipped, and
+// so are triangle meshes (glTF): they have no surface more exact than their triangles, and the
+// benchmark takes the model on the G-buffer as their truth.
 // Multi-threaded over rows.
 std::vector<RayHit> raycast_scene(const scene::Scene& scene);
 

@@ -10,7 +10,8 @@
 #include "gpu/pipelines.h"
 #include "gpu/resources.h"
 #include "render/gbuffer_pass.h"
-#include "render/lighting_pass.h"
+#include "render/light_buffer.h"
+#include "render/specialisation.h"
 
 namespace render {
 

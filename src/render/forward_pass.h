@@ -11,7 +11,8 @@
 
 #include "gpu/pipelines.h"
 #include "gpu/resources.h"
-#include "render/lighting_pass.h"
+#include "render/light_buffer.h"
+#include "render/specialisation.h"
 #include "render/scene_geometry.h"
 
 namespace render {

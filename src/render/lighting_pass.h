@@ -9,6 +9,7 @@
 #include "gpu/pipelines.h"
 #include "gpu/resources.h"
 #include "render/gbuffer_pass.h"
+#include "render/light_buffer.h"
 #include "render/specialisation.h"
 #include "scene/scene.h"
 #include "shared.h"
@@ -18,16 +19,6 @@ namespace render {
 struct TileLists;
 
 inline constexpr VkFormat lighting_output_format = VK_FORMAT_R32G32B32A32_SFLOAT;
-
-// Every light of the scene in the GpuLight layout: point lights first, then directional ones.
-struct LightBuffer {
-    gpu::Buffer buffer;
-    gpu::BufferView view;  // RGBA32F texels, two per light
-    uint32_t count = 0;
-};
-
-// Point lights relative to `origin` (the camera), like the geometry.
-LightBuffer upload_lights(const gpu::Context& ctx, const scene::Scene& scene, glm::dvec3 origin);
 
 gpu::Image create_lighting_output(const gpu::Context& ctx, VkExtent2D extent);
 

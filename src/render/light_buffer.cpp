@@ -1,0 +1,28 @@
+#include "render/light_buffer.h"
+
+#include <cstring>
+#include <vector>
+
+#include "shared.h"
+
+namespace render {
+
+LightBuffer upload_lights(const gpu::Context& ctx, const scene::Scene& scene, glm::dvec3 origin) {
+    std::vector<shared::GpuLight> lights;
+    for (const scene::PointLight& l : scene.point_lights)
+        lights.push_back({glm::vec4(glm::vec3(l.position - origin), float(LIGHT_POINT)),
+                          glm::vec4(glm::vec3(l.color), float(l.range.value_or(0.0)))});
+    for (const scene::DirectionalLight& l : scene.directional_lights)
+        lights.push_back({glm::vec4(glm::vec3(-glm::normalize(l.direction)), float(LIGHT_DIRECTIONAL)),
+                          glm::vec4(glm::vec3(l.color), 0.0f)});
+    LightBuffer out;
+    out.count = uint32_t(lights.size());
+    // One spare element: Vulkan forbids empty buffers, and the shader never reads past `count`.
+    out.buffer = gpu::create_host_buffer(ctx, (lights.size() + 1) * sizeof(shared::GpuLight),
+                                         VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT);
+    std::memcpy(out.buffer.mapped, lights.data(), lights.size() * sizeof(shared::GpuLight));
+    out.view = gpu::create_texel_view(ctx, out.buffer, VK_FORMAT_R32G32B32A32_SFLOAT);
+    return out;
+}
+
+}  // namespace render
