@@ -7,7 +7,7 @@
 // exp2(m log2 s), whose log2 adds to e). So the bound must grow with the largest shininess m_max;
 // the 2^-16 floor covers the sums over lights and the attenuation. Measured on lavapipe:
 // 1.6e-5 at m = 64 (bound 3.1e-5) and 3.5e-4 at m = 2000 (bound 4.9e-4); scenes with m <= 64
-// stay 3x inside design.md's 1e-4.
+// stay 3x inside the 1e-4 that the core issue asks for.
 #include <algorithm>
 #include <cmath>
 
@@ -140,7 +140,7 @@ TEST_F(DeferredVsModel, LightTouchingTheFloorStaysFinite) {
     // r -> 0: the light sits 1e-6 above the floor. The GPU works camera-relative, where the camera
     // is 3 units away, so float cannot place the light to better than 2.4e-7 (an ulp at 3): near
     // the light 1/r^2 turns that into a large relative difference, and on the floor n.l = h / r
-    // carries the 24% error of the height h itself. So: finite everywhere, and within design.md's
+    // carries the 24% error of the height h itself. So: finite everywhere, and within the issue's
     // 1e-4 of the model wherever the light is more than 0.05 away (measured 5.1e-5).
     scene::Scene s = small_scene();
     const glm::dvec3 light(0.7, 1e-6, 1.6);
