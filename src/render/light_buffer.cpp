@@ -1,8 +1,11 @@
 #include "render/light_buffer.h"
 
 #include <cstring>
+#include <string>
 #include <vector>
 
+#include "gpu/context.h"
+#include "gpu/vk_check.h"
 #include "shared.h"
 
 namespace render {
@@ -15,6 +18,12 @@ LightBuffer upload_lights(const gpu::Context& ctx, const scene::Scene& scene, gl
     for (const scene::DirectionalLight& l : scene.directional_lights)
         lights.push_back({glm::vec4(glm::vec3(-glm::normalize(l.direction)), float(LIGHT_DIRECTIONAL)),
                           glm::vec4(glm::vec3(l.color), 0.0f)});
+    // Two texels a light, in one texel buffer: the device bounds how many it may hold.
+    const uint64_t texels = 2 * uint64_t(lights.size() + 1);
+    if (texels > ctx.properties.limits.maxTexelBufferElements)
+        throw gpu::VulkanError(std::to_string(lights.size()) + " lights exceed what " + ctx.device_name() +
+                               " holds in one texel buffer (" +
+                               std::to_string(ctx.properties.limits.maxTexelBufferElements / 2 - 1) + ")");
     LightBuffer out;
     out.count = uint32_t(lights.size());
     // One spare element: Vulkan forbids empty buffers, and the shader never reads past `count`.

@@ -168,6 +168,11 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
 
     const VkExtent2D extent{uint32_t(s.width), uint32_t(s.height)};
     const size_t pixels = size_t(extent.width) * extent.height;
+    // The host keeps a few copies of every image (readback, decoded, output): bound the size here
+    // rather than meet an out-of-memory kill.
+    if (pixels > size_t(4096) * 4096)
+        throw std::invalid_argument("image " + std::to_string(s.width) + "x" + std::to_string(s.height) +
+                                    " has more than 4096x4096 pixels; render it smaller");
     const VkExtent2D tiles = tile_grid(extent);
     const size_t tile_count = size_t(tiles.width) * tiles.height;
     const glm::dvec3 origin = s.camera.position;
@@ -179,11 +184,6 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
     Specialisation spec = shading_specialisation(s, options.specialise);
     spec[SPEC_TILED] = m.culling;
     spec[SPEC_FORWARD_MODE] = m.forward_mode >= 0 ? uint32_t(m.forward_mode) : FORWARD_PHONG;
-    // The host keeps a few copies of every image (readback, decoded, output): bound the size here
-    // rather than meet an out-of-memory kill.
-    if (pixels > size_t(4096) * 4096)
-        throw std::invalid_argument("image " + std::to_string(s.width) + "x" + std::to_string(s.height) +
-                                    " has more than 4096x4096 pixels; render it smaller");
 
     // Only what the method uses is created.
     std::optional<GBuffer> gbuffer;
