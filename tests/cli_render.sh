@@ -65,6 +65,30 @@ if not ok:
 EOF
 }
 
+# exr_channels FILE NAME...: the EXR's header lists exactly these channels, each FLOAT (type 2).
+exr_channels() {
+    python3 - "$@" <<'EXR'
+import struct, sys
+path, want = sys.argv[1], sorted(sys.argv[2:])
+data = open(path, "rb").read()
+if data[:4] != b"\x76\x2f\x31\x01":
+    sys.exit(f"{path}: not an OpenEXR file")
+key = b"channels\0chlist\0"
+at = data.index(key) + len(key)
+size = struct.unpack_from("<i", data, at)[0]
+chlist, got = data[at + 4:at + 4 + size], []
+while chlist and chlist[0] != 0:
+    name, chlist = chlist.split(b"\0", 1)
+    pixel_type = struct.unpack_from("<i", chlist, 0)[0]
+    chlist = chlist[16:]
+    if pixel_type != 2:
+        sys.exit(f"{path}: channel {name.decode()} is not FLOAT")
+    got.append(name.decode())
+if sorted(got) != want:
+    sys.exit(f"{path}: channels {sorted(got)}, expected {want}")
+EXR
+}
+
 # files_written DIR FILE...: each FILE is in DIR and non-empty, and no DIR.partial is left.
 files_written() {
     local dir=$1 f missing=()
@@ -114,6 +138,14 @@ check "scene: point lights with position and range (number or null)" json "$s" \
          for l in d["lights"] if l["type"] == "point")'
 check "scene: directional lights with direction" json "$s" \
     'all(vec3(l["direction"]) for l in d["lights"] if l["type"] == "directional")'
+
+check "color.exr: R G B A" exr_channels "$out/color.exr" R G B A
+check "aov.exr: P, N, albedo, specular, shininess, A" exr_channels "$out/aov.exr" P.X P.Y P.Z N.X N.Y N.Z \
+    albedo.R albedo.G albedo.B specular.R specular.G specular.B shininess A
+check "scene: camera matrices and size" json "$s" \
+    'len(d["camera"]["view_matrix"]) == 4 and len(d["camera"]["projection_matrix"]) == 4 and d["camera"]["size"] == [160, 90]'
+check "scene: shading weights, attenuation and fog parameters" json "$s" \
+    'all(num(d["shading"][k]) for k in ("alpha", "beta", "gamma")) and vec3(d["shading"]["ambient"]) and all(num(d["attenuation"][k]) for k in ("kc", "kl", "kq")) and num(d["fog"]["start"]) and num(d["fog"]["end"]) and vec3(d["fog"]["color"])'
 
 # Rendering again into the same --out replaces it: a different size shows the new files are there.
 check "re-render into the same --out (--size 80x45)" render --size 80x45 --out "$out"
