@@ -5,17 +5,18 @@
 // Culling pass: per 16x16 tile, the surface points it covers are split by distance from the camera
 // into CULL_SLICES slices, each with its box (camera-relative space); a light is listed when its
 // range touches any slice's box. Slicing keeps a silhouette tile (a sphere in front of a far floor)
-// from becoming one box that spans both. Lists are in ascending light order, so that with every
-// range unlimited the tiled sum runs in the same order as the all-lights loop.
+// from becoming one box that spans both. Lists are in ascending light order: a pixel sums the
+// lights that reach it in the same order as the all-lights loop, so the two agree bit for bit.
 #include "shared.h"
 #include "phong.glsl"
 
 // rgba32f or rgba16f: the G-buffer precision this variant reads (CMakeLists.txt compiles both).
-layout(constant_id = SPEC_TILE_CAPACITY) const uint spec_tile_capacity = TILE_LIGHT_CAPACITY;
-
 #ifndef GBUFFER_GEOMETRY_FORMAT
 #error GBUFFER_GEOMETRY_FORMAT must be defined
 #endif
+
+// Indices per tile list: TILE_LIGHT_CAPACITY, or fewer for images whose lists would not fit.
+layout(constant_id = SPEC_TILE_CAPACITY) const uint spec_tile_capacity = TILE_LIGHT_CAPACITY;
 
 layout(local_size_x = TILE_SIZE / 2, local_size_y = TILE_SIZE / 2) in;
 

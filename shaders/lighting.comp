@@ -7,11 +7,12 @@
 #include "phong.glsl"
 
 // rgba32f or rgba16f: the G-buffer precision this variant reads (CMakeLists.txt compiles both).
-layout(constant_id = SPEC_TILE_CAPACITY) const uint spec_tile_capacity = TILE_LIGHT_CAPACITY;
-
 #ifndef GBUFFER_GEOMETRY_FORMAT
 #error GBUFFER_GEOMETRY_FORMAT must be defined
 #endif
+
+// Indices per tile list: TILE_LIGHT_CAPACITY, or fewer for images whose lists would not fit.
+layout(constant_id = SPEC_TILE_CAPACITY) const uint spec_tile_capacity = TILE_LIGHT_CAPACITY;
 
 layout(local_size_x = TILE_SIZE, local_size_y = TILE_SIZE) in;
 layout(constant_id = SPEC_TILED) const bool spec_tiled = false;
