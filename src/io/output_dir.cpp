@@ -53,12 +53,21 @@ std::string OutputDir::file(const std::string& name) const { return (staging_ / 
 
 void OutputDir::commit() {
     check_replaceable(target_, owned_names_);  // again: the run may have taken long
+    // Move the old folder aside, the new one in, then delete the old: a complete folder is at
+    // `target` at every moment but the one between the two renames.
     std::error_code ec;
-    fs::remove_all(target_, ec);
-    if (ec) throw IoError(target_.string() + ": cannot replace: " + ec.message());
+    fs::path old = target_;
+    old += ".old";
+    fs::remove_all(old, ec);
+    const bool replacing = fs::exists(target_, ec);
+    if (replacing) {
+        fs::rename(target_, old, ec);
+        if (ec) throw IoError(target_.string() + ": cannot replace: " + ec.message());
+    }
     fs::rename(staging_, target_, ec);
     if (ec) throw IoError(target_.string() + ": cannot move the output into place: " + ec.message());
     committed_ = true;
+    if (replacing) fs::remove_all(old, ec);
 }
 
 }  // namespace io
