@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Bad input to `shadelab render` (design.md, "Conventions"): each case must exit non-zero without
 # a crash, print exactly one line on stderr naming the file and the field (or the flag), and leave
-# no output folder behind, complete or .partial.
+# no output folder behind, complete or .shadelab-partial.
 #
 # usage: cli_bad_input.sh SHADELAB SCENES_DIR
 set -u
@@ -22,7 +22,7 @@ case_no=0
 
 # expect_failure NAME OUT NEEDLE... -- COMMAND...
 # Runs COMMAND and checks the failure contract: exit status in 1..127, stderr exactly one line,
-# that line contains every NEEDLE, and OUT.partial does not exist afterwards, nor OUT unless it
+# that line contains every NEEDLE, and OUT.shadelab-partial does not exist afterwards, nor OUT unless it
 # existed before the run.
 expect_failure() {
     local name=$1 out=$2
@@ -59,7 +59,7 @@ expect_failure() {
             [[ "${lines[0]}" == *"$needle"* ]] || reasons+=("stderr does not name '$needle': ${lines[0]}")
         done
     fi
-    [ -e "$out.partial" ] && reasons+=("$out.partial was left behind")
+    [ -e "$out.shadelab-partial" ] && reasons+=("$out.shadelab-partial was left behind")
     [ $out_existed -eq 0 ] && [ -e "$out" ] && reasons+=("$out was created")
 
     if [ ${#reasons[@]} -eq 0 ]; then

@@ -89,7 +89,7 @@ if sorted(got) != want:
 EXR
 }
 
-# files_written DIR FILE...: each FILE is in DIR and non-empty, and no DIR.partial is left.
+# files_written DIR FILE...: each FILE is in DIR and non-empty, and no DIR.shadelab-partial is left.
 files_written() {
     local dir=$1 f missing=()
     shift
@@ -100,8 +100,8 @@ files_written() {
         echo "missing or empty in $dir: ${missing[*]}"
         return 1
     fi
-    if [ -e "$dir.partial" ]; then
-        echo "$dir.partial was left behind"
+    if [ -e "$dir.shadelab-partial" ]; then
+        echo "$dir.shadelab-partial was left behind"
         return 1
     fi
 }

@@ -36,7 +36,7 @@ OutputDir::OutputDir(fs::path target, std::vector<std::string> owned_names)
         throw IoError(target_.string() + ": is the current folder or contains it; choose another --out");
     check_replaceable(target_, owned_names_);
     staging_ = target_;
-    staging_ += ".partial";
+    staging_ += ".shadelab-partial";  // a name no user folder is likely to have: it is deleted
     std::error_code ec;
     fs::remove_all(staging_, ec);  // left by a run that was killed
     if (!fs::create_directories(staging_, ec) || ec)
@@ -57,7 +57,7 @@ void OutputDir::commit() {
     // `target` at every moment but the one between the two renames.
     std::error_code ec;
     fs::path old = target_;
-    old += ".old";
+    old += ".shadelab-old";
     fs::remove_all(old, ec);
     const bool replacing = fs::exists(target_, ec);
     if (replacing) {
