@@ -347,6 +347,8 @@ TEST(SceneFileError, ValuesThatOverflowFloatOnTheGpu) {
                         "lights[0].intensity", "1e+12"));
     EXPECT_TRUE(reports(R"({"lights": [{"type": "point", "position": [0, 1, 0], "color": [1e7, 1, 1], "intensity": 1e7}]})",
                         "lights[0].intensity", "1e+12"));
+    EXPECT_TRUE(reports(R"({"lights": [{"type": "point", "position": [0, 1e39, 0]}]})", "lights[0].position[1]", "1e+09"));
+    EXPECT_TRUE(reports(R"({"objects": [{"type": "sphere", "radius": 1e300}]})", "objects[0].radius", "1e+09"));
     EXPECT_TRUE(reports(R"({"lights": [{"type": "point", "position": [0, 1, 0], "range": 1e-39}]})", "lights[0].range",
                         ">= 1e-04"));
 }

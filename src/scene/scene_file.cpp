@@ -89,7 +89,10 @@ constexpr double max_weight = 1e6;     // alpha, beta, gamma, and kl, kq
 constexpr double max_shininess = 1e4;  // s^m of an s that float rounds up past 1 stays finite
 constexpr double min_kc = 1e-6;        // polynomial attenuation stays <= 1e6
 constexpr double min_range = 1e-4;     // MIN_LIGHT_DISTANCE: a shorter range is no light at all
+constexpr double max_coordinate = 1e9; // positions and sizes: float keeps them, and their squares, finite
 Range radiance_range() { return {0.0, max_radiance, false, false}; }
+Range coordinate() { return {-max_coordinate, max_coordinate, false, false}; }
+Range extent() { return {0.0, max_coordinate, true, false}; }
 Range above(double lo) { return {lo, inf, true, false}; }
 Range between(double lo, double hi) { return {lo, hi, false, false}; }
 Range strictly_between(double lo, double hi) { return {lo, hi, true, true}; }
@@ -386,12 +389,12 @@ void read_image(const Field& field, Scene& s) {
 Camera read_camera(const Field& field) {
     const Members o(field, {"position", "target", "up", "fov_y", "near", "far"});
     Camera c;
-    if (auto f = o.find("position")) c.position = f->vec3();
-    if (auto f = o.find("target")) c.target = f->vec3();
+    if (auto f = o.find("position")) c.position = f->vec3(coordinate());
+    if (auto f = o.find("target")) c.target = f->vec3(coordinate());
     if (auto f = o.find("up")) c.up = f->vec3();
     if (auto f = o.find("fov_y")) c.fov_y_deg = f->number(strictly_between(0.0, 180.0));
-    if (auto f = o.find("near")) c.near_plane = f->number(above(0.0));
-    if (auto f = o.find("far")) c.far_plane = f->number(above(0.0));
+    if (auto f = o.find("near")) c.near_plane = f->number(extent());
+    if (auto f = o.find("far")) c.far_plane = f->number(extent());
 
     if (!(c.near_plane < c.far_plane))
         field.fail_at("far", "must be > near (got far = " + format_number(c.far_plane) +
@@ -473,16 +476,16 @@ Object read_object(const Field& field) {
     if (auto f = o.find("name")) obj.name = f->string();
     if (auto f = o.find("radius")) {
         if (!sphere) f->fail("only spheres have a radius (a plane has a size)");
-        obj.radius = f->number(above(0.0));
+        obj.radius = f->number(extent());
     }
     if (auto f = o.find("size")) {
         if (sphere) f->fail("only planes have a size (a sphere has a radius)");
-        obj.size = f->number(above(0.0));
+        obj.size = f->number(extent());
     }
     if (auto f = o.find("tessellation")) obj.tessellation = static_cast<int>(f->integer(sphere ? 3 : 1, 4096));
-    if (auto f = o.find("translation")) obj.translation = f->vec3();
+    if (auto f = o.find("translation")) obj.translation = f->vec3(coordinate());
     if (auto f = o.find("rotation")) obj.rotation_deg = f->vec3();
-    if (auto f = o.find("scale")) obj.scale = f->vec3(above(0.0));
+    if (auto f = o.find("scale")) obj.scale = f->vec3(extent());
     if (auto f = o.find("material")) obj.material = read_material(*f);
     return obj;
 }
@@ -505,7 +508,7 @@ void read_light(const Field& field, Scene& s) {
     if (type == Type::point) {
         if (auto f = o.find("direction")) f->fail("only directional lights have a direction (a point light has a position)");
         PointLight light;
-        light.position = o.require("position", "a point light needs a position").vec3();
+        light.position = o.require("position", "a point light needs a position").vec3(coordinate());
         light.color = radiance;
         if (auto f = o.find("range")) light.range = f->number(at_least(min_range));
         s.point_lights.push_back(light);
@@ -529,8 +532,8 @@ LightGenerator read_light_generator(const Field& field) {
     if (auto f = o.find("seed")) g.seed = f->integer(0, std::numeric_limits<std::uint64_t>::max());
     if (auto f = o.find("bounds")) {
         const Members b(*f, {"min", "max"});
-        if (auto m = b.find("min")) g.bounds_min = m->vec3();
-        if (auto m = b.find("max")) g.bounds_max = m->vec3();
+        if (auto m = b.find("min")) g.bounds_min = m->vec3(coordinate());
+        if (auto m = b.find("max")) g.bounds_max = m->vec3(coordinate());
         check_ordered(*f, "min", "max", g.bounds_min, g.bounds_max);
     }
     if (auto f = o.find("color_min")) g.color_min = f->vec3(radiance_range());
