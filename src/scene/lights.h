@@ -21,7 +21,8 @@ void expand_light_generators(Scene& scene);
 std::optional<double> cutoff_range(const Attenuation& att, double max_color, double epsilon);
 
 // Gives every point light without a range its cutoff_range (scene.attenuation.cutoff) and removes
-// the lights whose range is 0. Returns how many were removed.
+// the lights whose range is below 1e-4 (MIN_LIGHT_DISTANCE): they reach nothing. Returns how many
+// were removed.
 int assign_light_ranges(Scene& scene);
 
 // What the renderer needs before upload: generators expanded, ranges assigned.
