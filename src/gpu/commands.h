@@ -37,6 +37,17 @@ struct ImageTransition {
 };
 void transition_images(VkCommandBuffer cmd, const std::vector<ImageTransition>& transitions);
 
+// A colour attachment of begin_rendering: cleared to `clear`, stored.
+struct ColorTarget {
+    VkImageView view;
+    VkClearColorValue clear{};
+};
+
+// Begins dynamic rendering over all of `extent`: colour targets (COLOR_ATTACHMENT_OPTIMAL)
+// cleared and stored, depth (DEPTH_ATTACHMENT_OPTIMAL) cleared to 1 and not stored; sets the
+// viewport and scissor to match.
+void begin_rendering(VkCommandBuffer cmd, VkExtent2D extent, const std::vector<ColorTarget>& colors, VkImageView depth);
+
 // A buffer barrier covering the whole buffer.
 void buffer_barrier(VkCommandBuffer cmd, VkBuffer buffer, VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access,
                     VkPipelineStageFlags2 dst_stage, VkAccessFlags2 dst_access);

@@ -77,35 +77,11 @@ void GBufferPass::record(VkCommandBuffer cmd, const GBuffer& g, const SceneGeome
                              VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL});
     gpu::transition_images(cmd, to_attachment);
 
-    std::vector<VkRenderingAttachmentInfo> colors;
-    for (const gpu::Image* image : g.color_images()) {
-        VkRenderingAttachmentInfo a{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-        a.imageView = image->view;
-        a.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-        a.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;  // zero everywhere: coverage 0 marks the background
-        a.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-        colors.push_back(a);
-    }
-    VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-    depth.imageView = g.depth.view;
-    depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
-    depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    depth.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-    depth.clearValue.depthStencil = {1.0f, 0};
+    // Cleared to zero everywhere: coverage 0 marks the background.
+    std::vector<gpu::ColorTarget> colors;
+    for (const gpu::Image* image : g.color_images()) colors.push_back({image->view});
+    gpu::begin_rendering(cmd, g.position.extent, colors, g.depth.view);
 
-    const VkExtent2D extent = g.position.extent;
-    VkRenderingInfo rendering{VK_STRUCTURE_TYPE_RENDERING_INFO};
-    rendering.renderArea = {{0, 0}, extent};
-    rendering.layerCount = 1;
-    rendering.colorAttachmentCount = uint32_t(colors.size());
-    rendering.pColorAttachments = colors.data();
-    rendering.pDepthAttachment = &depth;
-    vkCmdBeginRendering(cmd, &rendering);
-
-    VkViewport viewport{0.0f, 0.0f, float(extent.width), float(extent.height), 0.0f, 1.0f};
-    VkRect2D scissor{{0, 0}, extent};
-    vkCmdSetViewport(cmd, 0, 1, &viewport);
-    vkCmdSetScissor(cmd, 0, 1, &scissor);
     const gpu::Pipeline& pipeline = this->pipeline(g.precision, geometry.textured);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline.pipeline);
     gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline,
