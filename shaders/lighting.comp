@@ -11,9 +11,6 @@
 #error GBUFFER_GEOMETRY_FORMAT must be defined
 #endif
 
-// Indices per tile list: TILE_LIGHT_CAPACITY, or fewer for images whose lists would not fit.
-layout(constant_id = SPEC_TILE_CAPACITY) const uint spec_tile_capacity = TILE_LIGHT_CAPACITY;
-
 layout(local_size_x = TILE_SIZE, local_size_y = TILE_SIZE) in;
 layout(constant_id = SPEC_TILED) const bool spec_tiled = false;
 
@@ -24,8 +21,10 @@ layout(set = 0, binding = 3, rgba16) uniform readonly image2D g_albedo;
 layout(set = 0, binding = 4, rgba16) uniform readonly image2D g_specular;
 layout(set = 0, binding = 5) uniform samplerBuffer lights;  // GpuLight, two texels each
 layout(set = 0, binding = 6, rgba32f) uniform writeonly image2D out_color;
-layout(set = 0, binding = 7, std430) readonly buffer TileCounts { uint tile_count[]; };
-layout(set = 0, binding = 8, std430) readonly buffer TileLights { uint tile_light[]; };
+layout(set = 0, binding = 7, std430) readonly buffer Lists { TileList tile_list[]; };
+// The lights of every tile's list, copied by the culling pass: read in order, without an index
+// (through a texel buffer: lavapipe reads those faster than storage buffers, which it scalarises).
+layout(set = 0, binding = 8) uniform samplerBuffer pool;
 layout(set = 0, binding = 9, std430) buffer Stats { TileStats tile_stats[]; };  // zeroed before the pass
 
 vec3 shade_pixel(vec4 position, ivec2 pixel, uint tile, inout uint evaluated, inout uint reached) {
@@ -41,13 +40,13 @@ vec3 shade_pixel(vec4 position, ivec2 pixel, uint tile, inout uint evaluated, in
     float d;
     vec3 v = view_direction(s, frame, d);
     vec3 radiance = shade_ambient(s, frame);
-    uint listed = spec_tiled ? tile_count[tile] : 0u;
-    if (spec_tiled && listed <= spec_tile_capacity) {
-        for (uint k = 0u; k < listed; ++k) {
-            uint i = tile_light[tile * spec_tile_capacity + k];
-            radiance += shade_light(s, v, texelFetch(lights, int(2u * i)), texelFetch(lights, int(2u * i + 1u)), frame, reached);
+    uvec2 list = spec_tiled ? tile_list[tile].offset_count.xy : uvec2(0u, TILE_LIST_OVERFLOW);
+    if (list.y != TILE_LIST_OVERFLOW) {
+        for (uint k = 0u; k < list.y; ++k) {
+            int entry = int(2u * (list.x + k));
+            radiance += shade_light(s, v, texelFetch(pool, entry), texelFetch(pool, entry + 1), frame, reached);
         }
-        evaluated += listed;
+        evaluated += list.y;
     } else {  // all lights: the naive method, or a tile whose list overflowed (exact either way)
         for (uint i = 0u; i < frame.modes.w; ++i)
             radiance += shade_light(s, v, texelFetch(lights, int(2u * i)), texelFetch(lights, int(2u * i + 1u)), frame, reached);

@@ -26,20 +26,25 @@ using mat4 = glm::mat4;
 // 1/r^2 stays finite (<= 1e8) when a light sits on a surface. The CPU model uses the same value.
 #define MIN_LIGHT_DISTANCE 1e-4
 
-// Screen tiles of the culling pass; the lighting pass uses the same workgroups, tiled or not.
-#define TILE_SIZE 16
+// Screen tiles: the lighting pass shades one tile per workgroup, with the tile's light list.
+// 8x8 measured best on lavapipe (docs/benchmarks.md): against 16x16 the lists are tighter
+// (fewer pairs out of range) and a workgroup's invocations fit in fewer SIMD rows.
+#define TILE_SIZE 8
 #define TILE_THREADS (TILE_SIZE * TILE_SIZE)
-// Light indices one tile's list holds (at most: large images get fewer, SPEC_TILE_CAPACITY, so
-// that the lists fit the device's maxStorageBufferRange). A tile reached by more lights is shaded
-// by the exact all-lights loop instead (and counted): no light is ever dropped.
+// The culling is hierarchical: a coarse tile is COARSE_TILE_TILES x COARSE_TILE_TILES tiles;
+// every light is tested against each coarse tile, and each tile only against its coarse tile's list.
+#define COARSE_TILE_TILES 4
+// Light indices a coarse tile's list holds. A coarse tile reached by more lights marks its tiles
+// for the exact all-lights loop (counted as overflow tiles): no light is ever dropped.
 #define TILE_LIGHT_CAPACITY 1024
-// The culling pass runs 64 threads per tile, each reading a 2x2 pixel block: on lavapipe every
-// invocation costs at each barrier, and 64 threads keep all of them busy testing lights.
-#define CULL_THREADS 64
-// Slices by distance from the camera, each with its own box, per tile of the culling pass.
+// A tile's list length that means "shade with every light": its coarse list overflowed, or the
+// pool that holds all tiles' lists had no room left for it.
+#define TILE_LIST_OVERFLOW 0xFFFFFFFFu
+// Slices by distance from the camera, each with its own box, per tile: slicing keeps a silhouette
+// tile (a sphere in front of a far floor) from becoming one box that spans both.
 #define CULL_SLICES 2
-// Lights the culling pass tests per round: 32 consecutive lights per thread, one bit each.
-#define CULL_CHUNK (32 * CULL_THREADS)
+// Workgroup of the culling steps that run one invocation per tile or per coarse tile.
+#define CULL_GROUP 8
 
 // Specialisation constants (ids): what a scene does not use is compiled out of the lighting pass.
 // Each *_RUNTIME value keeps the choice at run time, read from FrameParams (the unspecialised
@@ -53,8 +58,7 @@ using mat4 = glm::mat4;
 #define SPEC_TILED 6            // lighting pass: 0 = every pixel loops over all lights, 1 = over its tile's list
 #define SPEC_FORWARD_MODE 7     // forward pass: FORWARD_FLAT | FORWARD_GOURAUD | FORWARD_PHONG
 #define SPEC_ALBEDO_TEXTURE 8   // 0 = no object has a texture: rho is the material's, no sampling
-#define SPEC_TILE_CAPACITY 9    // culling and lighting passes: indices per tile list
-#define SPEC_COUNT 10
+#define SPEC_COUNT 9
 #define FORWARD_FLAT 0          // per vertex, the provoking (first) vertex's colour over the triangle
 #define FORWARD_GOURAUD 1       // per vertex, colours interpolated
 #define FORWARD_PHONG 2         // positions and normals interpolated, per fragment
@@ -95,7 +99,22 @@ struct TileStats {
     uvec4 counts;  // x = evaluated, y = in range
 };
 
+// The boxes of one tile's surface points (camera-relative), one per depth slice; an empty slice has
+// lo > hi, which no light reaches.
+struct TileBounds {
+    vec4 lo[CULL_SLICES];  // xyz
+    vec4 hi[CULL_SLICES];  // xyz
+};
+
+// One tile's light list: `count` lights stored from entry `offset` of the list pool (two texels
+// per light, as GpuLight), or count = TILE_LIST_OVERFLOW.
+struct TileList {
+    uvec4 offset_count;  // x = offset, y = count
+};
+
 #ifdef __cplusplus
+static_assert(sizeof(TileBounds) == 32 * CULL_SLICES, "TileBounds");
+static_assert(sizeof(TileList) == 16, "TileList");
 static_assert(sizeof(TileStats) == 16, "TileStats");
 static_assert(sizeof(FrameParams) == 64 + 8 * 16 + 16, "FrameParams layout must match std140");
 static_assert(sizeof(GpuLight) == 32, "GpuLight is two RGBA32F texels");

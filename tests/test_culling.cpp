@@ -57,16 +57,18 @@ TEST_F(Culling, ZeroCutoffTiledEqualsNaive) {
     EXPECT_EQ(tiled.stats.overflow_tiles, 0);
 }
 
-TEST_F(Culling, TiledEqualsNaiveWithRangesOverSeveralChunks) {
+TEST_F(Culling, TiledEqualsNaiveWithRangesOverThousandsOfLights) {
     // With ranges, both methods evaluate the same windowed model; the tiled lists are in ascending
     // light order, so a pixel sums the lights that reach it in the same order as the naive loop,
-    // and the lights it skips contribute exactly 0 there. 3000 lights span two culling rounds
-    // (CULL_CHUNK = 2048). A light wrongly culled shows as any difference at all.
-    scene::Scene s = small_scene(96, 64);
+    // and the lights it skips contribute exactly 0 there. 3000 lights, of which each coarse list
+    // holds fewer than its capacity: a light wrongly culled shows as any difference at all.
+    scene::Scene s = small_scene(192, 128);
     s.light_generators = {lights_over_floor(3000, 11)};
-    s.attenuation.cutoff = 0.5;
+    s.attenuation.cutoff = 1.0;
     const render::Frame tiled = render_with(s, render::Method::deferred);
     const render::Frame naive = render_with(s, render::Method::deferred_naive);
+    std::printf("%d of %d tiles overflowed, %.1f lights per tile (at most %d)\n", tiled.stats.overflow_tiles,
+                tiled.stats.covered_tiles, tiled.stats.mean_lights_per_tile, tiled.stats.max_lights_per_tile);
     EXPECT_EQ(tiled.stats.overflow_tiles, 0);
     EXPECT_LT(tiled.stats.evaluated, naive.stats.evaluated / 4);  // it did cull
     EXPECT_EQ(tiled.stats.in_range, naive.stats.in_range);        // and kept every light in range
@@ -135,7 +137,8 @@ TEST_F(Culling, HundredLightsWithinBound) { expect_within_cutoff_bound(100, 0.01
 TEST_F(Culling, TenThousandLightsWithinBound) { expect_within_cutoff_bound(10000, 2.0, 128, 96); }
 
 TEST_F(Culling, TileWithMoreLightsThanItsListIsExact) {
-    // Thousands of lights piled over one spot: those tiles overflow and are shaded with every light.
+    // Thousands of lights piled over one spot: their coarse lists overflow (the tiles below test
+    // every light), and with a pool too small for their lists those tiles are shaded with every light.
     scene::Scene s = small_scene(48, 32);
     scene::LightGenerator pile = lights_over_floor(3 * TILE_LIGHT_CAPACITY);
     pile.bounds_min = {0.5, 0.05, 0.5};
@@ -143,11 +146,22 @@ TEST_F(Culling, TileWithMoreLightsThanItsListIsExact) {
     pile.intensity_min = pile.intensity_max = 0.002;
     s.light_generators = {pile};
     s.attenuation.cutoff = 1e-5;  // ranges of about 14: every tile near the pile is reached by all
-    const render::Frame tiled = render_with(s, render::Method::deferred);
-    EXPECT_GT(tiled.stats.overflow_tiles, 0);
-    const test_support::Comparison c = compare_with_model(tiled, s);
-    EXPECT_EQ(c.non_finite, 0);
-    EXPECT_LE(c.max_relative_error, 1e-4);
+    for (std::uint32_t pool : {0u, 4000u}) {
+        render::RenderOptions options{render::Method::deferred};
+        options.pool_entries = pool;
+        const render::Frame tiled = gpu().renderer->render(s, options);
+        EXPECT_GT(tiled.stats.coarse_overflow_tiles, 0);
+        if (pool == 0) {
+            EXPECT_EQ(tiled.stats.overflow_tiles, 0);  // every list fitted the full-size pool
+            EXPECT_GT(tiled.stats.max_lights_per_tile, TILE_LIGHT_CAPACITY);
+        } else {
+            EXPECT_GT(tiled.stats.overflow_tiles, 0);
+            EXPECT_LE(tiled.stats.pool_used, pool);
+        }
+        const test_support::Comparison c = compare_with_model(tiled, s);
+        EXPECT_EQ(c.non_finite, 0);
+        EXPECT_LE(c.max_relative_error, 1e-4);
+    }
 }
 
 TEST_F(Culling, CameraInsideALightAndALightBehindTheCamera) {

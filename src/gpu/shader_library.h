@@ -9,8 +9,10 @@ namespace gpu::shaders {
 
 std::span<const uint32_t> gbuffer_vert();
 std::span<const uint32_t> gbuffer_frag();
-std::span<const uint32_t> cull_comp();
-std::span<const uint32_t> cull_fp16_comp();
+std::span<const uint32_t> tile_bounds_comp();
+std::span<const uint32_t> tile_bounds_fp16_comp();
+std::span<const uint32_t> cull_coarse_comp();
+std::span<const uint32_t> cull_fine_comp();
 std::span<const uint32_t> forward_vert();
 std::span<const uint32_t> forward_frag();
 std::span<const uint32_t> lighting_comp();

@@ -122,7 +122,11 @@ nlohmann::json timings_report(const render::Frame& frame, const RunInfo& run) {
                       {"covered", st.covered_tiles},
                       {"mean_lights", st.mean_lights_per_tile},
                       {"max_lights", st.max_lights_per_tile},
-                      {"capacity", st.tile_capacity},
+                      {"coarse_size", TILE_SIZE * COARSE_TILE_TILES},
+                      {"coarse_capacity", st.coarse_capacity},
+                      {"coarse_overflow", st.coarse_overflow_tiles},
+                      {"pool_entries", st.pool_entries},
+                      {"pool_used", st.pool_used},
                       {"overflow", st.overflow_tiles}};
     }
     if (run.validated)

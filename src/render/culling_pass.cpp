@@ -12,65 +12,139 @@
 
 namespace render {
 
-VkExtent2D tile_grid(VkExtent2D image) {
-    return {(image.width + TILE_SIZE - 1) / TILE_SIZE, (image.height + TILE_SIZE - 1) / TILE_SIZE};
+namespace {
+
+constexpr VkShaderStageFlags compute = VK_SHADER_STAGE_COMPUTE_BIT;
+
+uint32_t groups(uint32_t items, uint32_t per_group) { return (items + per_group - 1) / per_group; }
+
+// Each step's writes, read by the next step (and finally by the lighting pass and the host).
+void written_for_compute(VkCommandBuffer cmd, std::initializer_list<const gpu::Buffer*> buffers,
+                         VkPipelineStageFlags2 extra_stage = VK_PIPELINE_STAGE_2_NONE,
+                         VkAccessFlags2 extra_access = VK_ACCESS_2_NONE) {
+    for (const gpu::Buffer* b : buffers)
+        gpu::buffer_barrier(cmd, b->buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                            VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | extra_stage,
+                            VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | extra_access);
 }
 
-TileLists create_tile_lists(const gpu::Context& ctx, VkExtent2D image, bool listed) {
-    TileLists lists;
-    lists.tiles = tile_grid(image);
-    const VkDeviceSize tiles = listed ? VkDeviceSize(lists.tiles.width) * lists.tiles.height : 1;
-    // All lists are one storage buffer: large images get shorter lists so that it stays within
-    // maxStorageBufferRange (lavapipe: 128 MiB, i.e. 1024 per tile up to about 3840x2160).
-    const VkDeviceSize fit = ctx.properties.limits.maxStorageBufferRange / (tiles * sizeof(uint32_t));
-    lists.capacity = listed ? uint32_t(std::min<VkDeviceSize>(TILE_LIGHT_CAPACITY, fit)) : 1;
-    if (listed && lists.capacity < 64)
-        throw gpu::VulkanError("image " + std::to_string(image.width) + "x" + std::to_string(image.height) +
-                               " is too large for the tile lists on " + ctx.device_name() + " (maxStorageBufferRange " +
-                               std::to_string(ctx.properties.limits.maxStorageBufferRange) + "); use a smaller --size");
-    lists.counts = gpu::create_host_buffer(ctx, tiles * sizeof(uint32_t), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
-    lists.indices = gpu::create_host_buffer(ctx, tiles * lists.capacity * sizeof(uint32_t), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
-    return lists;
-}
-
-const gpu::Pipeline& CullingPass::pipeline(GBufferPrecision precision, uint32_t capacity) {
-    const auto key = std::pair(precision, capacity);
-    auto it = pipelines_.find(key);
-    if (it != pipelines_.end()) return it->second;
+gpu::Pipeline create_pipeline(const gpu::Context& ctx, std::span<const uint32_t> spirv,
+                              std::initializer_list<VkDescriptorType> bindings) {
     gpu::PipelineInterface iface;
-    const VkShaderStageFlags cs = VK_SHADER_STAGE_COMPUTE_BIT;
-    iface.bindings = {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, cs, nullptr},
-                      {1, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, cs, nullptr},
-                      {2, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1, cs, nullptr},
-                      {3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, nullptr},
-                      {4, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, nullptr}};
-    Specialisation spec = unspecialised();
-    spec[SPEC_TILE_CAPACITY] = capacity;
-    const auto spirv = precision == GBufferPrecision::fp32 ? gpu::shaders::cull_comp() : gpu::shaders::cull_fp16_comp();
-    return pipelines_.emplace(key, gpu::create_compute_pipeline(ctx_, spirv, iface, spec)).first->second;
+    uint32_t binding = 0;
+    for (VkDescriptorType type : bindings) iface.bindings.push_back({binding++, type, 1, compute, nullptr});
+    return gpu::create_compute_pipeline(ctx, spirv, iface, unspecialised());
+}
+
+}  // namespace
+
+VkExtent2D tile_grid(VkExtent2D image) { return {groups(image.width, TILE_SIZE), groups(image.height, TILE_SIZE)}; }
+
+TileLists create_tile_lists(const gpu::Context& ctx, VkExtent2D image, bool listed, uint32_t light_count,
+                            uint32_t pool_entries) {
+    TileLists l;
+    l.tiles = tile_grid(image);
+    l.coarse_tiles = {groups(l.tiles.width, COARSE_TILE_TILES), groups(l.tiles.height, COARSE_TILE_TILES)};
+    const VkDeviceSize tiles = listed ? VkDeviceSize(l.tiles.width) * l.tiles.height : 1;
+    const VkDeviceSize coarse = listed ? VkDeviceSize(l.coarse_tiles.width) * l.coarse_tiles.height : 1;
+    const VkPhysicalDeviceLimits& limits = ctx.properties.limits;
+    const VkDeviceSize coarse_bytes = coarse * TILE_LIGHT_CAPACITY * sizeof(uint32_t);
+    if (coarse_bytes > limits.maxStorageBufferRange || coarse * TILE_LIGHT_CAPACITY > limits.maxTexelBufferElements)
+        throw gpu::VulkanError("image " + std::to_string(image.width) + "x" + std::to_string(image.height) +
+                               " is too large for the coarse light lists on " + ctx.device_name() +
+                               "; use a smaller --size");
+    // The pool: as many entries as every tile listing every light, or what one storage buffer and
+    // one texel buffer may hold. A tile that finds it full is shaded with every light (and counted
+    // as overflowed).
+    VkDeviceSize entries = std::min<VkDeviceSize>({tiles * std::max(light_count, 1u),
+                                                   limits.maxStorageBufferRange / sizeof(shared::GpuLight),
+                                                   limits.maxTexelBufferElements / 2, 0x7FFFFFFFu / 2});
+    if (pool_entries > 0) entries = std::min<VkDeviceSize>(entries, pool_entries);
+    if (!listed) entries = 1;
+    l.pool_entries = uint32_t(entries);
+
+    const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+    const VkBufferUsageFlags texels = storage | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
+    l.bounds = gpu::create_host_buffer(ctx, tiles * sizeof(shared::TileBounds), storage);
+    l.coarse_counts = gpu::create_host_buffer(ctx, coarse * sizeof(uint32_t), storage);
+    l.coarse_indices = gpu::create_host_buffer(ctx, coarse_bytes, texels);
+    l.coarse_index_view = gpu::create_texel_view(ctx, l.coarse_indices, VK_FORMAT_R32_UINT);
+    l.lists = gpu::create_host_buffer(ctx, tiles * sizeof(shared::TileList), storage);
+    l.pool = gpu::create_host_buffer(ctx, entries * sizeof(shared::GpuLight), texels);
+    l.pool_view = gpu::create_texel_view(ctx, l.pool, VK_FORMAT_R32G32B32A32_SFLOAT);
+    l.pool_used = gpu::create_host_buffer(ctx, sizeof(uint32_t), storage | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+    return l;
+}
+
+const gpu::Pipeline& CullingPass::bounds_pipeline(GBufferPrecision precision) {
+    auto it = bounds_pipelines_.find(precision);
+    if (it != bounds_pipelines_.end()) return it->second;
+    const auto spirv = precision == GBufferPrecision::fp32 ? gpu::shaders::tile_bounds_comp() : gpu::shaders::tile_bounds_fp16_comp();
+    return bounds_pipelines_
+        .emplace(precision, create_pipeline(ctx_, spirv,
+                                            {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
+                                             VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}))
+        .first->second;
 }
 
 void CullingPass::record(VkCommandBuffer cmd, const GBuffer& g, const LightBuffer& lights,
-                         const gpu::Buffer& frame_params, const TileLists& lists) {
-    // The previous frame's lighting pass read the lists: finish those reads before rewriting.
-    for (const gpu::Buffer* b : {&lists.counts, &lists.indices})
-        gpu::buffer_barrier(cmd, b->buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+                         const gpu::Buffer& frame_params, const TileLists& l) {
+    if (!coarse_pipeline_)
+        coarse_pipeline_ = create_pipeline(ctx_, gpu::shaders::cull_coarse_comp(),
+                                           {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                            VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                            VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
+    if (!fine_pipeline_)
+        fine_pipeline_ = create_pipeline(ctx_, gpu::shaders::cull_fine_comp(),
+                                         {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                          VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                          VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                          VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
 
-    const gpu::Pipeline& pipeline = this->pipeline(g.precision, lists.capacity);
-    gpu::DescriptorWrites writes;
-    writes.uniform_buffer(0, frame_params.buffer)
-        .storage_image(1, g.position.view)
+    // The previous frame's steps and lighting pass read these: finish those reads before rewriting.
+    for (const gpu::Buffer* b : {&l.bounds, &l.coarse_counts, &l.coarse_indices, &l.lists, &l.pool})
+        gpu::buffer_barrier(cmd, b->buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_NONE,
+                            VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+    // The pool is handed out from zero each frame.
+    gpu::buffer_barrier(cmd, l.pool_used.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                        VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
+                        VK_ACCESS_2_TRANSFER_WRITE_BIT);
+    vkCmdFillBuffer(cmd, l.pool_used.buffer, 0, VK_WHOLE_SIZE, 0);
+    gpu::buffer_barrier(cmd, l.pool_used.buffer, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                        VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+
+    const auto dispatch = [&](const gpu::Pipeline& pipeline, const gpu::DescriptorWrites& writes, uint32_t x, uint32_t y) {
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.pipeline);
+        gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline, writes);
+        vkCmdDispatch(cmd, x, y, 1);
+    };
+
+    gpu::DescriptorWrites bounds;
+    bounds.uniform_buffer(0, frame_params.buffer).storage_image(1, g.position.view).storage_buffer(2, l.bounds.buffer);
+    dispatch(bounds_pipeline(g.precision), bounds, groups(l.tiles.width, CULL_GROUP), groups(l.tiles.height, CULL_GROUP));
+    written_for_compute(cmd, {&l.bounds});
+
+    gpu::DescriptorWrites coarse;
+    coarse.uniform_buffer(0, frame_params.buffer)
+        .storage_buffer(1, l.bounds.buffer)
         .texel_buffer(2, lights.view.view)
-        .storage_buffer(3, lists.counts.buffer)
-        .storage_buffer(4, lists.indices.buffer);
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.pipeline);
-    gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline, writes);
-    vkCmdDispatch(cmd, lists.tiles.width, lists.tiles.height, 1);
+        .storage_buffer(3, l.coarse_counts.buffer)
+        .storage_buffer(4, l.coarse_indices.buffer);
+    dispatch(*coarse_pipeline_, coarse, groups(l.coarse_tiles.width, CULL_GROUP), groups(l.coarse_tiles.height, CULL_GROUP));
+    written_for_compute(cmd, {&l.coarse_counts, &l.coarse_indices});
 
-    for (const gpu::Buffer* b : {&lists.counts, &lists.indices})
-        gpu::buffer_barrier(cmd, b->buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                            VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_HOST_BIT,
-                            VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_HOST_READ_BIT);
+    gpu::DescriptorWrites fine;
+    fine.uniform_buffer(0, frame_params.buffer)
+        .storage_buffer(1, l.bounds.buffer)
+        .texel_buffer(2, lights.view.view)
+        .storage_buffer(3, l.coarse_counts.buffer)
+        .texel_buffer(4, l.coarse_index_view.view)
+        .storage_buffer(5, l.lists.buffer)
+        .storage_buffer(6, l.pool.buffer)
+        .storage_buffer(7, l.pool_used.buffer);
+    dispatch(*fine_pipeline_, fine, l.coarse_tiles.width, l.coarse_tiles.height);
+    written_for_compute(cmd, {&l.lists, &l.pool, &l.pool_used}, VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
 }
 
 }  // namespace render

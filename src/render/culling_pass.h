@@ -1,9 +1,11 @@
-// Culling pass (compute): per 16x16 tile, the lights whose range touches the box of the tile's
-// surface points in any of its depth slices (shaders/cull.comp). The lighting pass then shades each
-// pixel with its tile's list.
+// Culling pass (compute, three dispatches): the boxes of each 8x8 tile's surface points per depth
+// slice (shaders/tile_bounds.comp); every light against each coarse tile of 4x4 tiles
+// (cull_coarse.comp); each tile against its coarse tile's list, the lights that reach it copied
+// into a pool (cull_fine.comp). The lighting pass then shades each pixel with its tile's list.
 #pragma once
 
 #include <map>
+#include <optional>
 
 #include <vulkan/vulkan.h>
 
@@ -11,33 +13,43 @@
 #include "gpu/resources.h"
 #include "render/gbuffer_pass.h"
 #include "render/light_buffer.h"
-#include "render/specialisation.h"
 
 namespace render {
 
-// Per-tile light lists (`capacity` indices per tile) and their lengths; a length above the
-// capacity marks a tile that the lighting pass shades with every light.
+// What the culling pass writes and the lighting pass reads.
 struct TileLists {
-    VkExtent2D tiles{};
-    uint32_t capacity = 0;  // TILE_LIGHT_CAPACITY, or fewer for images too large for it
-    gpu::Buffer counts, indices;
+    VkExtent2D tiles{}, coarse_tiles{};
+    gpu::Buffer bounds;                      // TileBounds per tile
+    gpu::Buffer coarse_counts;               // per coarse tile; > TILE_LIGHT_CAPACITY: overflowed
+    gpu::Buffer coarse_indices;              // TILE_LIGHT_CAPACITY light indices per coarse tile
+    gpu::BufferView coarse_index_view;       // R32_UINT
+    gpu::Buffer lists;                       // TileList per tile
+    gpu::Buffer pool;                        // every tile's lights, two RGBA32F texels each
+    gpu::BufferView pool_view;               // RGBA32F
+    gpu::Buffer pool_used;                   // one uint: entries the tiles took this frame
+    uint32_t pool_entries = 0;
 };
 
 VkExtent2D tile_grid(VkExtent2D image);
 // `listed` = false gives one-element buffers: the all-lights method binds but never reads them.
-TileLists create_tile_lists(const gpu::Context& ctx, VkExtent2D image, bool listed);
+// `pool_entries` bounds the pool (0: every tile listing all `light_count` lights, or as many as
+// the device allows in one buffer).
+TileLists create_tile_lists(const gpu::Context& ctx, VkExtent2D image, bool listed, uint32_t light_count,
+                            uint32_t pool_entries = 0);
 
 class CullingPass {
 public:
     explicit CullingPass(const gpu::Context& ctx) : ctx_(ctx) {}
-    // Expects the G-buffer in GENERAL, written; leaves the lists written for the compute stage.
+    // Expects the G-buffer in GENERAL, written; leaves the lists and the pool written for the
+    // compute stage and the host.
     void record(VkCommandBuffer cmd, const GBuffer& gbuffer, const LightBuffer& lights, const gpu::Buffer& frame_params,
                 const TileLists& lists);
 
 private:
-    const gpu::Pipeline& pipeline(GBufferPrecision precision, uint32_t capacity);
+    const gpu::Pipeline& bounds_pipeline(GBufferPrecision precision);
     const gpu::Context& ctx_;
-    std::map<std::pair<GBufferPrecision, uint32_t>, gpu::Pipeline> pipelines_;  // built on first use
+    std::map<GBufferPrecision, gpu::Pipeline> bounds_pipelines_;  // built on first use
+    std::optional<gpu::Pipeline> coarse_pipeline_, fine_pipeline_;
 };
 
 }  // namespace render

@@ -80,9 +80,16 @@ LightingStats read_stats(const gpu::Buffer& stats, const std::vector<uint32_t>& 
     LightingStats out;
     const size_t tile_count = covered.size();
     out.tiles = int(tile_count);
-    out.tile_capacity = lists ? int(lists->capacity) : 0;
     const auto* per_tile = static_cast<const shared::TileStats*>(stats.mapped);
-    const auto* listed = lists ? static_cast<const uint32_t*>(lists->counts.mapped) : nullptr;
+    const auto* listed = lists ? static_cast<const shared::TileList*>(lists->lists.mapped) : nullptr;
+    if (lists) {
+        out.coarse_capacity = TILE_LIGHT_CAPACITY;
+        out.pool_entries = lists->pool_entries;
+        out.pool_used = *static_cast<const uint32_t*>(lists->pool_used.mapped);
+        const auto* coarse = static_cast<const uint32_t*>(lists->coarse_counts.mapped);
+        out.coarse_overflow_tiles = int(std::count_if(coarse, coarse + size_t(lists->coarse_tiles.width) * lists->coarse_tiles.height,
+                                                      [](uint32_t n) { return n > TILE_LIGHT_CAPACITY; }));
+    }
     double listed_sum = 0;
     for (size_t t = 0; t < tile_count; ++t) {
         out.evaluated += per_tile[t].counts.x;
@@ -91,11 +98,12 @@ LightingStats read_stats(const gpu::Buffer& stats, const std::vector<uint32_t>& 
         out.covered_pixels += covered[t];
         ++out.covered_tiles;
         if (!listed) continue;
-        if (listed[t] > lists->capacity) {
+        const uint32_t count = listed[t].offset_count.y;
+        if (count == TILE_LIST_OVERFLOW) {
             ++out.overflow_tiles;
         } else {
-            out.max_lights_per_tile = std::max(out.max_lights_per_tile, int(listed[t]));
-            listed_sum += listed[t];
+            out.max_lights_per_tile = std::max(out.max_lights_per_tile, int(count));
+            listed_sum += count;
         }
     }
     const int counted = out.covered_tiles - out.overflow_tiles;
@@ -195,8 +203,7 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
     if (m.gbuffer) gbuffer = create_gbuffer(ctx_, extent, precision);
     if (m.lighting) {
         lit = create_lighting_output(ctx_, extent);
-        lists = create_tile_lists(ctx_, extent, m.culling);
-        spec[SPEC_TILE_CAPACITY] = lists->capacity;
+        lists = create_tile_lists(ctx_, extent, m.culling, lights.count, options.pool_entries);
         stats = gpu::create_host_buffer(ctx_, tile_count * sizeof(shared::TileStats),
                                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
     }

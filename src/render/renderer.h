@@ -59,8 +59,11 @@ struct LightingStats {
     int tiles = 0, covered_tiles = 0;  // covered: holding at least one surface pixel
     double mean_lights_per_tile = 0;   // over covered tiles (tiled method)
     int max_lights_per_tile = 0;       // over tiles whose list held them all
-    int tile_capacity = 0;             // indices a tile's list holds
-    int overflow_tiles = 0;            // tiles reached by more lights than a list holds: shaded with all
+    int coarse_capacity = 0;           // lights a coarse tile's list holds
+    int coarse_overflow_tiles = 0;     // coarse tiles reached by more: their tiles tested every light
+    int overflow_tiles = 0;            // covered tiles shaded with every light: the pool was full
+    std::uint64_t pool_entries = 0;    // lights the pool of all tiles' lists holds
+    std::uint64_t pool_used = 0;       // entries the tiles took
 };
 
 struct RenderOptions {
@@ -71,6 +74,9 @@ struct RenderOptions {
     // dispatch), which would otherwise land in the first frame's timings.
     int warmup = 0;
     bool gbuffer_fp16 = false;  // positions and normals in RGBA16F instead of RGBA32F
+    // Bound on the tiles' light-list pool (0: as large as the device allows); tests set it small
+    // to exercise the tiles that find the pool full.
+    std::uint32_t pool_entries = 0;
 };
 
 struct Frame {

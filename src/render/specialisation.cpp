@@ -11,7 +11,6 @@ Specialisation unspecialised() {
     spec[SPEC_FOG] = spec[SPEC_SPECULAR_TERM] = spec[SPEC_AMBIENT] = spec[SPEC_DIRECTIONAL] = 1;
     spec[SPEC_ALBEDO_TEXTURE] = 1;
     spec[SPEC_FORWARD_MODE] = FORWARD_PHONG;
-    spec[SPEC_TILE_CAPACITY] = TILE_LIGHT_CAPACITY;
     return spec;
 }
 

@@ -1,0 +1,42 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// Culling, step 2 of 3: per coarse tile (COARSE_TILE_TILES x COARSE_TILE_TILES tiles), the lights
+// whose range touches the box around its tiles' boxes, in ascending order. One invocation per
+// coarse tile loops over every light: the list is ordered without any prefix sum or barrier.
+#include "shared.h"
+#include "phong.glsl"
+
+layout(local_size_x = CULL_GROUP, local_size_y = CULL_GROUP) in;
+
+layout(set = 0, binding = 0) uniform FrameBlock { FrameParams frame; };
+layout(set = 0, binding = 1, std430) readonly buffer Bounds { TileBounds tile_bounds[]; };
+layout(set = 0, binding = 2) uniform samplerBuffer lights;  // GpuLight, two texels each
+layout(set = 0, binding = 3, std430) writeonly buffer CoarseCounts { uint coarse_count[]; };  // > capacity: overflowed
+layout(set = 0, binding = 4, std430) writeonly buffer CoarseLights { uint coarse_light[]; };  // TILE_LIGHT_CAPACITY per coarse tile
+
+void main() {
+    uvec2 tiles = (frame.extent.xy + (TILE_SIZE - 1)) / TILE_SIZE;
+    uvec2 coarse_tiles = (tiles + (COARSE_TILE_TILES - 1)) / COARSE_TILE_TILES;
+    uvec2 id = gl_GlobalInvocationID.xy;
+    if (id.x >= coarse_tiles.x || id.y >= coarse_tiles.y) return;
+
+    vec3 lo = vec3(3.0e38), hi = vec3(-3.0e38);
+    uvec2 first = id * COARSE_TILE_TILES;
+    uvec2 end = min(first + COARSE_TILE_TILES, tiles);
+    for (uint y = first.y; y < end.y; ++y)
+        for (uint x = first.x; x < end.x; ++x)
+            for (int k = 0; k < CULL_SLICES; ++k) {
+                lo = min(lo, tile_bounds[y * tiles.x + x].lo[k].xyz);
+                hi = max(hi, tile_bounds[y * tiles.x + x].hi[k].xyz);
+            }
+
+    uint coarse = id.y * coarse_tiles.x + id.x;
+    uint listed = 0u;
+    if (all(lessThanEqual(lo, hi)))  // some surface under this coarse tile
+        for (uint i = 0u; i < frame.modes.w && listed <= TILE_LIGHT_CAPACITY; ++i) {
+            if (!light_reaches_box(texelFetch(lights, int(2u * i)), texelFetch(lights, int(2u * i + 1u)), lo, hi)) continue;
+            if (listed < TILE_LIGHT_CAPACITY) coarse_light[coarse * TILE_LIGHT_CAPACITY + listed] = i;
+            ++listed;  // stops at capacity + 1: the mark of an overflowed list
+        }
+    coarse_count[coarse] = listed;
+}

@@ -1,0 +1,82 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// Culling, step 3 of 3: per tile, the lights of its coarse tile's list (or, where that list
+// overflowed, all lights) whose range touches one of the tile's slice boxes, copied (position,
+// colour, range) into the list pool, in ascending order.
+// A workgroup is one coarse tile and an invocation one of its tiles: every invocation walks the
+// same coarse list, so the loop is uniform and its fetches are the same address in every lane.
+#include "shared.h"
+#include "phong.glsl"
+
+layout(local_size_x = COARSE_TILE_TILES, local_size_y = COARSE_TILE_TILES) in;
+
+layout(set = 0, binding = 0) uniform FrameBlock { FrameParams frame; };
+layout(set = 0, binding = 1, std430) readonly buffer Bounds { TileBounds tile_bounds[]; };
+layout(set = 0, binding = 2) uniform samplerBuffer lights;  // GpuLight, two texels each
+layout(set = 0, binding = 3, std430) readonly buffer CoarseCounts { uint coarse_count[]; };
+layout(set = 0, binding = 4) uniform usamplerBuffer coarse_light;  // TILE_LIGHT_CAPACITY per coarse tile
+layout(set = 0, binding = 5, std430) writeonly buffer Lists { TileList tile_list[]; };
+layout(set = 0, binding = 6, std430) writeonly buffer ListPool { vec4 pool[]; };  // two texels per entry
+layout(set = 0, binding = 7, std430) buffer PoolUse { uint pool_used; };  // zeroed before the pass
+
+vec3 lo[CULL_SLICES], hi[CULL_SLICES];
+
+// Takes `count` entries of the pool; false when fewer are left (nothing is taken then, so the
+// counter never passes the pool's size nor wraps around, whatever the tiles ask for).
+bool allocate(uint count, out uint offset) {
+    uint entries = uint(pool.length()) / 2u;
+    offset = pool_used;
+    while (true) {
+        if (count > entries - offset) return false;
+        uint seen = atomicCompSwap(pool_used, offset, offset + count);
+        if (seen == offset) return true;
+        offset = seen;
+    }
+}
+
+bool reaches_tile(vec4 position_type, vec4 color_range) {
+    bool reaches = false;
+    for (int k = 0; k < CULL_SLICES; ++k) reaches = reaches || light_reaches_box(position_type, color_range, lo[k], hi[k]);
+    return reaches;
+}
+
+void main() {
+    uvec2 tiles = (frame.extent.xy + (TILE_SIZE - 1)) / TILE_SIZE;
+    uvec2 id = gl_GlobalInvocationID.xy;
+    bool in_image = id.x < tiles.x && id.y < tiles.y;
+    uint tile = id.y * tiles.x + id.x;
+    uint coarse = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
+    bool has_surface = false;
+    for (int k = 0; k < CULL_SLICES; ++k) {
+        lo[k] = in_image ? tile_bounds[tile].lo[k].xyz : vec3(3.0e38);
+        hi[k] = in_image ? tile_bounds[tile].hi[k].xyz : vec3(-3.0e38);
+        has_surface = has_surface || all(lessThanEqual(lo[k], hi[k]));
+    }
+    // An overflowed coarse list only costs this step time: its tiles test every light instead.
+    // A tile without surface lists nothing (not even the lights that reach everywhere).
+    bool every_light = coarse_count[coarse] > TILE_LIGHT_CAPACITY;
+    uint candidates = !has_surface ? 0u : every_light ? frame.modes.w : coarse_count[coarse];
+    int base = int(coarse * TILE_LIGHT_CAPACITY);
+
+    // Count first, then take that much room in the pool, then copy: the lists of all tiles share
+    // one pool sized to the device, not a fixed capacity per tile.
+    uint listed = 0u;
+    for (uint k = 0u; k < candidates; ++k) {
+        uint i = every_light ? k : texelFetch(coarse_light, base + int(k)).x;
+        listed += reaches_tile(texelFetch(lights, int(2u * i)), texelFetch(lights, int(2u * i + 1u))) ? 1u : 0u;
+    }
+    uint offset = 0u;
+    bool fits = listed == 0u || allocate(listed, offset);
+    if (fits) {
+        uint slot = offset;
+        for (uint k = 0u; k < candidates; ++k) {
+            uint i = every_light ? k : texelFetch(coarse_light, base + int(k)).x;
+            vec4 position_type = texelFetch(lights, int(2u * i)), color_range = texelFetch(lights, int(2u * i + 1u));
+            if (!reaches_tile(position_type, color_range)) continue;
+            pool[2u * slot] = position_type;
+            pool[2u * slot + 1u] = color_range;
+            ++slot;
+        }
+    }
+    if (in_image) tile_list[tile].offset_count = uvec4(offset, fits ? listed : TILE_LIST_OVERFLOW, 0u, 0u);
+}
