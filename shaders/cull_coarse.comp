@@ -34,7 +34,7 @@ void main() {
     uint listed = 0u;
     if (all(lessThanEqual(lo, hi)))  // some surface under this coarse tile
         for (uint i = 0u; i < frame.modes.w && listed <= TILE_LIGHT_CAPACITY; ++i) {
-            if (!light_reaches_box(texelFetch(lights, int(2u * i)), texelFetch(lights, int(2u * i + 1u)), lo, hi)) continue;
+            if (!light_reaches_box(texelFetch(lights, int(2u * i)), lo, hi)) continue;
             if (listed < TILE_LIGHT_CAPACITY) coarse_light[coarse * TILE_LIGHT_CAPACITY + listed] = i;
             ++listed;  // stops at capacity + 1: the mark of an overflowed list
         }

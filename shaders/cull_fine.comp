@@ -34,9 +34,9 @@ bool allocate(uint count, out uint offset) {
     }
 }
 
-bool reaches_tile(vec4 position_type, vec4 color_range) {
+bool reaches_tile(vec4 position_range) {
     bool reaches = false;
-    for (int k = 0; k < CULL_SLICES; ++k) reaches = reaches || light_reaches_box(position_type, color_range, lo[k], hi[k]);
+    for (int k = 0; k < CULL_SLICES; ++k) reaches = reaches || light_reaches_box(position_range, lo[k], hi[k]);
     return reaches;
 }
 
@@ -63,7 +63,7 @@ void main() {
     uint listed = 0u;
     for (uint k = 0u; k < candidates; ++k) {
         uint i = every_light ? k : texelFetch(coarse_light, base + int(k)).x;
-        listed += reaches_tile(texelFetch(lights, int(2u * i)), texelFetch(lights, int(2u * i + 1u))) ? 1u : 0u;
+        listed += reaches_tile(texelFetch(lights, int(2u * i))) ? 1u : 0u;
     }
     uint offset = 0u;
     bool fits = listed == 0u || allocate(listed, offset);
@@ -71,10 +71,10 @@ void main() {
         uint slot = offset;
         for (uint k = 0u; k < candidates; ++k) {
             uint i = every_light ? k : texelFetch(coarse_light, base + int(k)).x;
-            vec4 position_type = texelFetch(lights, int(2u * i)), color_range = texelFetch(lights, int(2u * i + 1u));
-            if (!reaches_tile(position_type, color_range)) continue;
-            pool[2u * slot] = position_type;
-            pool[2u * slot + 1u] = color_range;
+            vec4 position_range = texelFetch(lights, int(2u * i));
+            if (!reaches_tile(position_range)) continue;
+            pool[2u * slot] = position_range;
+            pool[2u * slot + 1u] = texelFetch(lights, int(2u * i + 1u));
             ++slot;
         }
     }

@@ -71,22 +71,22 @@ vec3 shade_direct(Surface s, vec3 v, vec3 l, vec3 radiance, FrameParams frame) {
 
 // One light of the texel-buffer layout (GpuLight). `reached` counts the lights whose range
 // covers the point (for the culling-efficiency statistics).
-vec3 shade_light(Surface s, vec3 v, vec4 position_type, vec4 color_range, FrameParams frame, inout uint reached) {
-    if (spec_directional && uint(position_type.w) == LIGHT_DIRECTIONAL) {
+vec3 shade_light(Surface s, vec3 v, vec4 position_range, vec4 color_type, FrameParams frame, inout uint reached) {
+    if (spec_directional && uint(color_type.w) == LIGHT_DIRECTIONAL) {
         reached += 1u;
-        return shade_direct(s, v, position_type.xyz, color_range.rgb, frame);
+        return shade_direct(s, v, position_range.xyz, color_type.rgb, frame);
     }
-    vec3 to_light = position_type.xyz - s.position;
+    vec3 to_light = position_range.xyz - s.position;
     float r = length(to_light);
-    bool in_range = color_range.w <= 0.0 || r < color_range.w;
+    bool in_range = position_range.w <= 0.0 || r < position_range.w;
     reached += in_range ? 1u : 0u;
     // Beyond its range the window is 0: skip the rest (tile lists are conservative, so this is
     // the common case at the edges of a light's sphere).
     if (!in_range) return vec3(0.0);
     // A light exactly on the point lights it head-on (l = n), at distance MIN_LIGHT_DISTANCE.
     vec3 l = r > 0.0 ? to_light / r : s.normal;
-    float att = distance_attenuation(r, frame) * range_window(r, color_range.w);
-    return shade_direct(s, v, l, att * color_range.rgb, frame);
+    float att = distance_attenuation(r, frame) * range_window(r, position_range.w);
+    return shade_direct(s, v, l, att * color_type.rgb, frame);
 }
 
 vec3 shade_ambient(Surface s, FrameParams frame) {
@@ -117,8 +117,8 @@ vec3 usable_normal(vec3 n) {
 // Does a light's sphere of influence touch the box [lo, hi]? Directional and unlimited lights
 // reach everything. Conservative by construction: it never rejects a light that reaches a point
 // in the box.
-bool light_reaches_box(vec4 position_type, vec4 color_range, vec3 lo, vec3 hi) {
-    if (uint(position_type.w) == LIGHT_DIRECTIONAL || color_range.w <= 0.0) return true;
-    vec3 outside = max(max(lo - position_type.xyz, position_type.xyz - hi), vec3(0.0));
-    return dot(outside, outside) < color_range.w * color_range.w;
+bool light_reaches_box(vec4 position_range, vec3 lo, vec3 hi) {
+    if (position_range.w <= 0.0) return true;
+    vec3 outside = max(max(lo - position_range.xyz, position_range.xyz - hi), vec3(0.0));
+    return dot(outside, outside) < position_range.w * position_range.w;
 }

@@ -26,10 +26,9 @@ void main() {
     for (uint i = 0u; i < frame.modes.w; ++i) {
         // A light near the pixel, different for every index: arithmetic only.
         float fi = float(i);
-        vec4 position_type = vec4(s.position + vec3(fract(fi * 0.618) - 0.5, 0.5 + fract(fi * 0.414), fract(fi * 0.732) - 0.5),
-                                  float(LIGHT_POINT));
-        vec4 color_range = vec4(vec3(0.5), 0.0);
-        radiance += shade_light(s, v, position_type, color_range, frame, reached);
+        vec4 position_range = vec4(s.position + vec3(fract(fi * 0.618) - 0.5, 0.5 + fract(fi * 0.414), fract(fi * 0.732) - 0.5), 0.0);
+        vec4 color_type = vec4(vec3(0.5), float(LIGHT_POINT));
+        radiance += shade_light(s, v, position_range, color_type, frame, reached);
     }
     sink[id.y * frame.extent.x + id.x] = vec4(radiance, float(reached));
 }

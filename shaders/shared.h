@@ -81,9 +81,11 @@ struct FrameParams {
 
 // One light as two RGBA32F texels of a uniform texel buffer (lavapipe reads texel buffers faster
 // than indexed SSBO loads, which it scalarises).
+// The first texel is all that the culling tests read.
 struct GpuLight {
-    vec4 position_type;  // xyz = position (point) or unit direction towards the light (directional); w = LIGHT_*
-    vec4 color_range;    // rgb = L_i (colour x intensity); w = range, 0 = unlimited
+    vec4 position_range;  // xyz = position (point) or unit direction towards the light (directional);
+                          // w = range, 0 = reaches everywhere (unlimited, and every directional light)
+    vec4 color_type;      // rgb = L_i (colour x intensity); w = LIGHT_*
 };
 
 // Material of one draw in the G-buffer and forward passes (push constant); rho is multiplied by

@@ -13,11 +13,11 @@ namespace render {
 LightBuffer upload_lights(const gpu::Context& ctx, const scene::Scene& scene, glm::dvec3 origin) {
     std::vector<shared::GpuLight> lights;
     for (const scene::PointLight& l : scene.point_lights)
-        lights.push_back({glm::vec4(glm::vec3(l.position - origin), float(LIGHT_POINT)),
-                          glm::vec4(glm::vec3(l.color), float(l.range.value_or(0.0)))});
+        lights.push_back({glm::vec4(glm::vec3(l.position - origin), float(l.range.value_or(0.0))),
+                          glm::vec4(glm::vec3(l.color), float(LIGHT_POINT))});
     for (const scene::DirectionalLight& l : scene.directional_lights)
-        lights.push_back({glm::vec4(glm::vec3(-glm::normalize(l.direction)), float(LIGHT_DIRECTIONAL)),
-                          glm::vec4(glm::vec3(l.color), 0.0f)});
+        lights.push_back({glm::vec4(glm::vec3(-glm::normalize(l.direction)), 0.0f),
+                          glm::vec4(glm::vec3(l.color), float(LIGHT_DIRECTIONAL))});
     // Two texels a light, in one texel buffer: the device bounds how many it may hold.
     const uint64_t texels = 2 * uint64_t(lights.size() + 1);
     if (texels > ctx.properties.limits.maxTexelBufferElements)
