@@ -25,7 +25,7 @@ vec3 lo[CULL_SLICES], hi[CULL_SLICES];
 // counter never passes the pool's size nor wraps around, whatever the tiles ask for).
 bool allocate(uint count, out uint offset) {
     uint entries = uint(pool.length()) / 2u;
-    offset = pool_used;
+    offset = atomicAdd(pool_used, 0u);  // an atomic read: other invocations are allocating
     while (true) {
         if (count > entries - offset) return false;
         uint seen = atomicCompSwap(pool_used, offset, offset + count);
