@@ -78,5 +78,8 @@ void main() {
             ++slot;
         }
     }
-    if (in_image) tile_list[tile].offset_count = uvec4(offset, fits ? listed : TILE_LIST_OVERFLOW, 0u, 0u);
+    uvec4 list = fits ? uvec4(offset, listed, TILE_LIST_POOL, 0u)
+                      : every_light ? uvec4(0u, frame.modes.w, TILE_LIST_ALL, 0u)
+                                    : uvec4(uint(base), candidates, TILE_LIST_COARSE, 0u);
+    if (in_image) tile_list[tile].list = list;
 }

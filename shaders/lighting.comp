@@ -26,6 +26,7 @@ layout(set = 0, binding = 7, std430) readonly buffer Lists { TileList tile_list[
 // (through a texel buffer: lavapipe reads those faster than storage buffers, which it scalarises).
 layout(set = 0, binding = 8) uniform samplerBuffer pool;
 layout(set = 0, binding = 9, std430) buffer Stats { TileStats tile_stats[]; };  // zeroed before the pass
+layout(set = 0, binding = 10) uniform usamplerBuffer coarse_light;  // where the pool was full
 
 vec3 shade_pixel(vec4 position, ivec2 pixel, uint tile, inout uint evaluated, inout uint reached) {
     if (position.w == 0.0) return frame.modes.z != 0u ? frame.fog_color.rgb : frame.background.rgb;
@@ -40,14 +41,20 @@ vec3 shade_pixel(vec4 position, ivec2 pixel, uint tile, inout uint evaluated, in
     float d;
     vec3 v = view_direction(s, frame, d);
     vec3 radiance = shade_ambient(s, frame);
-    uvec2 list = spec_tiled ? tile_list[tile].offset_count.xy : uvec2(0u, TILE_LIST_OVERFLOW);
-    if (list.y != TILE_LIST_OVERFLOW) {
+    uvec4 list = spec_tiled ? tile_list[tile].list : uvec4(0u, frame.modes.w, TILE_LIST_ALL, 0u);
+    if (list.z == TILE_LIST_POOL) {
         for (uint k = 0u; k < list.y; ++k) {
             int entry = int(2u * (list.x + k));
             radiance += shade_light(s, v, texelFetch(pool, entry), texelFetch(pool, entry + 1), frame, reached);
         }
         evaluated += list.y;
-    } else {  // all lights: the naive method, or a tile whose list overflowed (exact either way)
+    } else if (list.z == TILE_LIST_COARSE) {
+        for (uint k = 0u; k < list.y; ++k) {
+            int i = int(texelFetch(coarse_light, int(list.x + k)).x);
+            radiance += shade_light(s, v, texelFetch(lights, 2 * i), texelFetch(lights, 2 * i + 1), frame, reached);
+        }
+        evaluated += list.y;
+    } else {  // all lights: the naive method, or a tile whose lists overflowed (exact either way)
         for (uint i = 0u; i < frame.modes.w; ++i)
             radiance += shade_light(s, v, texelFetch(lights, int(2u * i)), texelFetch(lights, int(2u * i + 1u)), frame, reached);
         evaluated += frame.modes.w;

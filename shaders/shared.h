@@ -37,9 +37,12 @@ using mat4 = glm::mat4;
 // Light indices a coarse tile's list holds. A coarse tile reached by more lights marks its tiles
 // for the exact all-lights loop (counted as overflow tiles): no light is ever dropped.
 #define TILE_LIGHT_CAPACITY 1024
-// A tile's list length that means "shade with every light": its coarse list overflowed, or the
-// pool that holds all tiles' lists had no room left for it.
-#define TILE_LIST_OVERFLOW 0xFFFFFFFFu
+// Where a tile's lights are (TileList.list.z). The pool holds the lists of all tiles; a tile that
+// finds it full falls back to its coarse tile's list (exact too: a superset, in the same order,
+// whose extra lights contribute exactly 0), and only where that overflowed as well to every light.
+#define TILE_LIST_POOL 0u    // `count` lights from entry `offset` of the pool
+#define TILE_LIST_COARSE 1u  // `count` light indices from entry `offset` of the coarse lists
+#define TILE_LIST_ALL 2u     // every light
 // Slices by distance from the camera, each with its own box, per tile: slicing keeps a silhouette
 // tile (a sphere in front of a far floor) from becoming one box that spans both.
 #define CULL_SLICES 2
@@ -108,10 +111,9 @@ struct TileBounds {
     vec4 hi[CULL_SLICES];  // xyz
 };
 
-// One tile's light list: `count` lights stored from entry `offset` of the list pool (two texels
-// per light, as GpuLight), or count = TILE_LIST_OVERFLOW.
+// One tile's light list (pool entries are two texels per light, as GpuLight).
 struct TileList {
-    uvec4 offset_count;  // x = offset, y = count
+    uvec4 list;  // x = offset, y = count, z = TILE_LIST_*
 };
 
 #ifdef __cplusplus

@@ -62,20 +62,30 @@ TEST_F(Culling, TiledEqualsNaiveWithRangesOverThousandsOfLights) {
     // light order, so a pixel sums the lights that reach it in the same order as the naive loop,
     // and the lights it skips contribute exactly 0 there. 3000 lights, of which each coarse list
     // holds fewer than its capacity: a light wrongly culled shows as any difference at all.
+    // With a pool too small for every list, the tiles that find it full use their coarse lists,
+    // which must give the same image.
     scene::Scene s = small_scene(192, 128);
     s.light_generators = {lights_over_floor(3000, 11)};
     s.attenuation.cutoff = 1.0;
-    const render::Frame tiled = render_with(s, render::Method::deferred);
     const render::Frame naive = render_with(s, render::Method::deferred_naive);
-    std::printf("%d of %d tiles overflowed, %.1f lights per tile (at most %d)\n", tiled.stats.overflow_tiles,
-                tiled.stats.covered_tiles, tiled.stats.mean_lights_per_tile, tiled.stats.max_lights_per_tile);
-    EXPECT_EQ(tiled.stats.overflow_tiles, 0);
-    EXPECT_LT(tiled.stats.evaluated, naive.stats.evaluated / 4);  // it did cull
-    EXPECT_EQ(tiled.stats.in_range, naive.stats.in_range);        // and kept every light in range
-    size_t differing = 0;
-    for (size_t i = 0; i < tiled.color.size(); ++i) differing += tiled.color[i] != naive.color[i] ? 1 : 0;
-    EXPECT_EQ(differing, 0u);
-    for (float v : tiled.color) ASSERT_TRUE(std::isfinite(v));
+    for (std::uint32_t pool : {0u, 600u}) {
+        render::RenderOptions options{render::Method::deferred};
+        options.pool_entries = pool;
+        const render::Frame tiled = gpu().renderer->render(s, options);
+        std::printf("pool %u: %d of %d tiles from coarse lists, %.1f lights per tile (at most %d)\n", pool,
+                    tiled.stats.coarse_list_tiles, tiled.stats.covered_tiles, tiled.stats.mean_lights_per_tile,
+                    tiled.stats.max_lights_per_tile);
+        EXPECT_EQ(tiled.stats.coarse_overflow_tiles, 0);
+        EXPECT_EQ(tiled.stats.overflow_tiles, 0);
+        if (pool == 0) EXPECT_EQ(tiled.stats.coarse_list_tiles, 0);
+        else EXPECT_GT(tiled.stats.coarse_list_tiles, tiled.stats.covered_tiles / 2);
+        EXPECT_LT(tiled.stats.evaluated, naive.stats.evaluated / 4);  // it did cull
+        EXPECT_EQ(tiled.stats.in_range, naive.stats.in_range);        // and kept every light in range
+        size_t differing = 0;
+        for (size_t i = 0; i < tiled.color.size(); ++i) differing += tiled.color[i] != naive.color[i] ? 1 : 0;
+        EXPECT_EQ(differing, 0u);
+        for (float v : tiled.color) ASSERT_TRUE(std::isfinite(v));
+    }
 }
 
 // The bound of docs/model.md: against the exact model (no ranges), the windowed light i changes a

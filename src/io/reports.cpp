@@ -125,6 +125,7 @@ nlohmann::json timings_report(const render::Frame& frame, const RunInfo& run) {
                       {"coarse_size", TILE_SIZE * COARSE_TILE_TILES},
                       {"coarse_capacity", st.coarse_capacity},
                       {"coarse_overflow", st.coarse_overflow_tiles},
+                      {"coarse_list_fallback", st.coarse_list_tiles},
                       {"pool_entries", st.pool_entries},
                       {"pool_used", st.pool_used},
                       {"overflow", st.overflow_tiles}};

@@ -29,7 +29,8 @@ const gpu::Pipeline& LightingPass::pipeline(const Specialisation& spec, GBufferP
                       {6, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, cs, nullptr},
                       {7, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, nullptr},
                       {8, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1, cs, nullptr},
-                      {9, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, nullptr}};
+                      {9, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, nullptr},
+                      {10, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1, cs, nullptr}};
     const auto spirv = precision == GBufferPrecision::fp32 ? gpu::shaders::lighting_comp() : gpu::shaders::lighting_fp16_comp();
     return pipelines_.emplace(key, gpu::create_compute_pipeline(ctx_, spirv, iface, spec)).first->second;
 }
@@ -61,7 +62,8 @@ void LightingPass::record(VkCommandBuffer cmd, const Specialisation& spec, const
         .storage_image(6, output.view)
         .storage_buffer(7, lists.lists.buffer)
         .texel_buffer(8, lists.pool_view.view)
-        .storage_buffer(9, stats.buffer);
+        .storage_buffer(9, stats.buffer)
+        .texel_buffer(10, lists.coarse_index_view.view);
     const gpu::Pipeline& p = pipeline(spec, g.precision);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
     gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p, writes);

@@ -98,12 +98,13 @@ LightingStats read_stats(const gpu::Buffer& stats, const std::vector<uint32_t>& 
         out.covered_pixels += covered[t];
         ++out.covered_tiles;
         if (!listed) continue;
-        const uint32_t count = listed[t].offset_count.y;
-        if (count == TILE_LIST_OVERFLOW) {
+        const glm::uvec4 list = listed[t].list;
+        if (list.z == TILE_LIST_ALL) {
             ++out.overflow_tiles;
         } else {
-            out.max_lights_per_tile = std::max(out.max_lights_per_tile, int(count));
-            listed_sum += count;
+            out.coarse_list_tiles += list.z == TILE_LIST_COARSE ? 1 : 0;
+            out.max_lights_per_tile = std::max(out.max_lights_per_tile, int(list.y));
+            listed_sum += list.y;
         }
     }
     const int counted = out.covered_tiles - out.overflow_tiles;

@@ -57,11 +57,14 @@ struct LightingStats {
     std::uint64_t in_range = 0;   // of those, pairs where the pixel lies within the light's range
     std::uint64_t covered_pixels = 0;  // pixels with a surface
     int tiles = 0, covered_tiles = 0;  // covered: holding at least one surface pixel
-    double mean_lights_per_tile = 0;   // over covered tiles (tiled method)
-    int max_lights_per_tile = 0;       // over tiles whose list held them all
+    double mean_lights_per_tile = 0;   // lights a covered tile was shaded with (tiled method), over
+    int max_lights_per_tile = 0;       // the tiles not shaded with every light
     int coarse_capacity = 0;           // lights a coarse tile's list holds
     int coarse_overflow_tiles = 0;     // coarse tiles reached by more: their tiles tested every light
+    int coarse_list_tiles = 0;         // covered tiles that found the pool full: shaded with their
+                                       // coarse tile's list
     int overflow_tiles = 0;            // covered tiles shaded with every light: the pool was full
+                                       // and their coarse list had overflowed
     std::uint64_t pool_entries = 0;    // lights the pool of all tiles' lists holds
     std::uint64_t pool_used = 0;       // entries the tiles took
 };
