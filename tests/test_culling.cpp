@@ -88,6 +88,27 @@ TEST_F(Culling, TiledEqualsNaiveWithRangesOverThousandsOfLights) {
     }
 }
 
+TEST_F(Culling, TiledEqualsNaiveAtSizesThatAreNotMultiplesOfTheTiles) {
+    // Partial tiles and partial coarse tiles at the right and bottom edges, and a single pixel.
+    for (auto [width, height] : {std::pair(37, 23), std::pair(203, 9), std::pair(1, 1)}) {
+        scene::Scene s = small_scene(width, height);
+        if (width == 1) s.camera.target = {0.0, 1.0, 0.0};  // the single pixel sees the sphere
+        s.light_generators = {lights_over_floor(500, 3)};
+        s.attenuation.cutoff = 0.5;
+        const render::Frame tiled = render_with(s, render::Method::deferred);
+        const render::Frame naive = render_with(s, render::Method::deferred_naive);
+        EXPECT_EQ(tiled.stats.in_range, naive.stats.in_range) << width << "x" << height;
+        EXPECT_LT(tiled.stats.evaluated, naive.stats.evaluated) << width << "x" << height;  // it did cull
+        EXPECT_GT(tiled.stats.covered_pixels, 0u) << width << "x" << height;
+        size_t differing = 0;
+        for (size_t i = 0; i < tiled.color.size(); ++i) {
+            ASSERT_TRUE(std::isfinite(tiled.color[i]));
+            differing += tiled.color[i] != naive.color[i] ? 1 : 0;
+        }
+        EXPECT_EQ(differing, 0u) << width << "x" << height;
+    }
+}
+
 // The bound of docs/model.md: against the exact model (no ranges), the windowed light i changes a
 // pixel by at most b_i = max(L_i) att_i(r) (1 - w_i(r)) times the reflectance factor
 // (beta max rho + gamma max rho_s); b_i <= 1.09 eps inside the range and <= eps beyond it.
