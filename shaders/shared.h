@@ -34,9 +34,13 @@ using mat4 = glm::mat4;
 // The culling is hierarchical: a coarse tile is COARSE_TILE_TILES x COARSE_TILE_TILES tiles;
 // every light is tested against each coarse tile, and each tile only against its coarse tile's list.
 #define COARSE_TILE_TILES 4
-// Light indices a coarse tile's list holds. A coarse tile reached by more lights marks its tiles
-// for the exact all-lights loop (counted as overflow tiles): no light is ever dropped.
+// Light indices a coarse tile's list holds. The tiles of a coarse tile reached by more lights are
+// tested against every light instead: no light is ever dropped.
 #define TILE_LIGHT_CAPACITY 1024
+// The pool that holds every tile's list (two texels a light) is sized for this many lights per
+// tile on average, 8x the 32 per pixel the many-lights benchmark aims at: on a GPU it must not
+// take gigabytes. Lists may be longer than the average (or than TILE_LIGHT_CAPACITY).
+#define POOL_LIGHTS_PER_TILE 256
 // Where a tile's lights are (TileList.list.z). The pool holds the lists of all tiles; a tile that
 // finds it full falls back to its coarse tile's list (exact too: a superset, in the same order,
 // whose extra lights contribute exactly 0), and only where that overflowed as well to every light.
@@ -105,7 +109,8 @@ struct TileStats {
 };
 
 // The boxes of one tile's surface points (camera-relative), one per depth slice; an empty slice has
-// lo > hi, which no light reaches.
+// lo > hi, which no light of limited range reaches (the culling steps skip tiles without surface,
+// so that the lights of unlimited range are not listed there either).
 struct TileBounds {
     vec4 lo[CULL_SLICES];  // xyz
     vec4 hi[CULL_SLICES];  // xyz

@@ -177,13 +177,13 @@ TEST_F(Culling, TileWithMoreLightsThanItsListIsExact) {
     pile.intensity_min = pile.intensity_max = 0.002;
     s.light_generators = {pile};
     s.attenuation.cutoff = 1e-5;  // ranges of about 14: every tile near the pile is reached by all
-    for (std::uint32_t pool : {0u, 4000u}) {
+    for (std::uint32_t pool : {200000u, 4000u}) {
         render::RenderOptions options{render::Method::deferred};
         options.pool_entries = pool;
         const render::Frame tiled = gpu().renderer->render(s, options);
         EXPECT_GT(tiled.stats.coarse_overflow_tiles, 0);
-        if (pool == 0) {
-            EXPECT_EQ(tiled.stats.overflow_tiles, 0);  // every list fitted the full-size pool
+        if (pool == 200000u) {
+            EXPECT_EQ(tiled.stats.overflow_tiles, 0);  // every list fitted
             EXPECT_GT(tiled.stats.max_lights_per_tile, TILE_LIGHT_CAPACITY);
         } else {
             EXPECT_GT(tiled.stats.overflow_tiles, 0);

@@ -38,7 +38,7 @@ CANONICAL_CSV = [
     "id", "method", "lights", "tessellation", "cutoff", "gbuffer_precision", "width", "height",
     "gbuffer_ms", "culling_ms", "lighting_ms", "forward_ms", "total_ms", "total_ms_min", "total_ms_max",
     "wall_ms", "rmse", "max_abs_error", "psnr_db", "non_finite", "gbuffer_max_error", "evaluations",
-    "in_range", "culling_efficiency", "mean_lights_per_tile", "overflow_tiles", "lights_below_cutoff",
+    "in_range", "culling_efficiency", "mean_lights_per_tile", "coarse_list_tiles", "overflow_tiles", "lights_below_cutoff",
     "image", "error_map", "truth_image", "flip_mean", "flip_p99",
 ]
 FLIP_COLUMNS = ["flip_mean", "flip_p99"]

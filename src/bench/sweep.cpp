@@ -270,6 +270,7 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
             {"in_range", st.in_range},
             {"culling_efficiency", st.evaluated ? nlohmann::json(double(st.in_range) / double(st.evaluated)) : nlohmann::json(nullptr)},
             {"mean_lights_per_tile", st.mean_lights_per_tile},
+            {"coarse_list_tiles", st.coarse_list_tiles},
             {"overflow_tiles", st.overflow_tiles},
             {"lights_below_cutoff", frame.lights_below_cutoff},
             {"image", image},
@@ -287,7 +288,7 @@ std::vector<std::string> csv_columns() {
             "width", "height",
             "gbuffer_ms", "culling_ms", "lighting_ms", "forward_ms", "total_ms", "total_ms_min", "total_ms_max",
             "wall_ms", "exposure", "rmse", "max_abs_error", "psnr_db", "non_finite", "gbuffer_max_error", "evaluations",
-            "in_range", "culling_efficiency", "mean_lights_per_tile", "overflow_tiles", "lights_below_cutoff",
+            "in_range", "culling_efficiency", "mean_lights_per_tile", "coarse_list_tiles", "overflow_tiles", "lights_below_cutoff",
             "image", "error_map", "truth_image", "flip_mean", "flip_p99"};
 }
 

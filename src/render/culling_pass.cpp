@@ -53,13 +53,13 @@ TileLists create_tile_lists(const gpu::Context& ctx, VkExtent2D image, bool list
         throw gpu::VulkanError("image " + std::to_string(image.width) + "x" + std::to_string(image.height) +
                                " is too large for the coarse light lists on " + ctx.device_name() +
                                "; use a smaller --size");
-    // The pool: as many entries as every tile listing every light, or what one storage buffer and
-    // one texel buffer may hold. A tile that finds it full is shaded with every light (and counted
-    // as overflowed).
-    VkDeviceSize entries = std::min<VkDeviceSize>({tiles * std::max(light_count, 1u),
-                                                   limits.maxStorageBufferRange / sizeof(shared::GpuLight),
-                                                   limits.maxTexelBufferElements / 2, 0x7FFFFFFFu / 2});
-    if (pool_entries > 0) entries = std::min<VkDeviceSize>(entries, pool_entries);
+    // The pool: POOL_LIGHTS_PER_TILE per tile on average (no more than every tile listing every
+    // light), or `pool_entries`; at most what one storage buffer and one texel buffer may hold. A
+    // tile that finds it full is shaded with its coarse tile's list instead.
+    VkDeviceSize entries = pool_entries > 0 ? pool_entries
+                                            : tiles * std::min<uint32_t>(std::max(light_count, 1u), POOL_LIGHTS_PER_TILE);
+    entries = std::min<VkDeviceSize>({entries, limits.maxStorageBufferRange / sizeof(shared::GpuLight),
+                                      limits.maxTexelBufferElements / 2, 0x7FFFFFFFu / 2});
     if (!listed) entries = 1;
     l.pool_entries = uint32_t(entries);
 
@@ -132,7 +132,8 @@ void CullingPass::record(VkCommandBuffer cmd, const GBuffer& g, const LightBuffe
         .storage_buffer(3, l.coarse_counts.buffer)
         .storage_buffer(4, l.coarse_indices.buffer);
     dispatch(*coarse_pipeline_, coarse, groups(l.coarse_tiles.width, CULL_GROUP), groups(l.coarse_tiles.height, CULL_GROUP));
-    written_for_compute(cmd, {&l.coarse_counts, &l.coarse_indices});
+    written_for_compute(cmd, {&l.coarse_counts, &l.coarse_indices}, VK_PIPELINE_STAGE_2_HOST_BIT,
+                        VK_ACCESS_2_HOST_READ_BIT);  // the host counts the overflowed coarse lists
 
     gpu::DescriptorWrites fine;
     fine.uniform_buffer(0, frame_params.buffer)

@@ -32,8 +32,8 @@ struct TileLists {
 
 VkExtent2D tile_grid(VkExtent2D image);
 // `listed` = false gives one-element buffers: the all-lights method binds but never reads them.
-// `pool_entries` bounds the pool (0: every tile listing all `light_count` lights, or as many as
-// the device allows in one buffer).
+// `pool_entries` sizes the pool (0: POOL_LIGHTS_PER_TILE per tile, or fewer when there are fewer
+// lights); the device's buffer limits bound it either way.
 TileLists create_tile_lists(const gpu::Context& ctx, VkExtent2D image, bool listed, uint32_t light_count,
                             uint32_t pool_entries = 0);
 

@@ -77,8 +77,8 @@ struct RenderOptions {
     // dispatch), which would otherwise land in the first frame's timings.
     int warmup = 0;
     bool gbuffer_fp16 = false;  // positions and normals in RGBA16F instead of RGBA32F
-    // Bound on the tiles' light-list pool (0: as large as the device allows); tests set it small
-    // to exercise the tiles that find the pool full.
+    // Lights the tiles' list pool holds (0: POOL_LIGHTS_PER_TILE per tile); tests set it to
+    // exercise the tiles that find the pool full, and lists longer than the default allows.
     std::uint32_t pool_entries = 0;
 };
 
