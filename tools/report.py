@@ -839,6 +839,7 @@ TABLE_COLUMNS = [
     ("G-buffer max error", lambda c: c.get("gbuffer_max_error"), True),
     ("culling efficiency", lambda c: c.get("culling_efficiency"), True),
     ("lights / tile", lambda c: c.get("mean_lights_per_tile"), True),
+    ("coarse-list tiles", lambda c: c.get("coarse_list_tiles"), True),
     ("overflow tiles", lambda c: c.get("overflow_tiles"), True),
 ]
 
