@@ -30,7 +30,6 @@ using mat4 = glm::mat4;
 // 8x8 measured best on lavapipe (docs/benchmarks.md): against 16x16 the lists are tighter
 // (fewer pairs out of range) and a workgroup's invocations fit in fewer SIMD rows.
 #define TILE_SIZE 8
-#define TILE_THREADS (TILE_SIZE * TILE_SIZE)
 // The culling is hierarchical: a coarse tile is COARSE_TILE_TILES x COARSE_TILE_TILES tiles;
 // every light is tested against each coarse tile, and each tile only against its coarse tile's list.
 #define COARSE_TILE_TILES 4
