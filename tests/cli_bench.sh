@@ -36,10 +36,16 @@ for r in rows:
     else: check(f"{r['id']}: numbers parse and are finite", True)
     check(f"{r['id']}: no NaN/Inf pixel", r["non_finite"] == "0", r["non_finite"])
     check(f"{r['id']}: image written", os.path.getsize(os.path.join(out, r["image"])) > 0)
+ceilings = results.get("ceilings") or {}
+check("ceilings measured", ceilings.get("phong_evaluations_per_s", 0) > 0 and ceilings.get("fma_per_s", 0) > 0, str(ceilings))
 for c in configs:
     if c["method"].startswith("deferred"):
         check(f"{c['id']}: lighting matches the model on its G-buffer (<= 1e-4 of peak)",
               c["gbuffer_max_error"] <= 1e-4, str(c["gbuffer_max_error"]))
+        ratio = c["ceiling_fraction"]
+        check(f"{c['id']}: ceiling fraction is evaluations/s over the ceiling",
+              ratio is not None and ratio > 0 and math.isclose(ratio, c["evaluations_per_s"] / ceilings["phong_evaluations_per_s"]),
+              repr(ratio))
 # Discretisation: against exact geometry the error falls as the spheres get finer.
 by = {}
 for c in configs:

@@ -38,7 +38,7 @@ CANONICAL_CSV = [
     "id", "method", "lights", "tessellation", "cutoff", "gbuffer_precision", "width", "height",
     "gbuffer_ms", "culling_ms", "lighting_ms", "forward_ms", "total_ms", "total_ms_min", "total_ms_max",
     "wall_ms", "rmse", "max_abs_error", "psnr_db", "non_finite", "gbuffer_max_error", "evaluations",
-    "in_range", "culling_efficiency", "mean_lights_per_tile", "coarse_list_tiles", "overflow_tiles", "lights_below_cutoff",
+    "in_range", "culling_efficiency", "evaluations_per_s", "ceiling_fraction", "mean_lights_per_tile", "coarse_list_tiles", "overflow_tiles", "lights_below_cutoff",
     "image", "error_map", "truth_image", "flip_mean", "flip_p99",
 ]
 FLIP_COLUMNS = ["flip_mean", "flip_p99"]
@@ -838,6 +838,7 @@ TABLE_COLUMNS = [
     ("non-finite", lambda c: c.get("non_finite"), True),
     ("G-buffer max error", lambda c: c.get("gbuffer_max_error"), True),
     ("culling efficiency", lambda c: c.get("culling_efficiency"), True),
+    ("of ceiling", lambda c: c.get("ceiling_fraction"), True),
     ("lights / tile", lambda c: c.get("mean_lights_per_tile"), True),
     ("coarse-list tiles", lambda c: c.get("coarse_list_tiles"), True),
     ("overflow tiles", lambda c: c.get("overflow_tiles"), True),

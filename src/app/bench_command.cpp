@@ -53,6 +53,9 @@ const char* const bench_help =
 
 namespace {
 
+// Lights per pixel of the ceilings measured with a sweep: the many-lights benchmark's density.
+constexpr int ceiling_lights = 32;
+
 template <typename T>
 std::vector<T> parse_list(const std::string& flag, const std::string& text, T lo, T hi) {
     std::vector<T> out;
@@ -181,26 +184,33 @@ void write_text(const std::string& path, const std::string& text) {
     if (!out) throw std::runtime_error(path + ": cannot write");
 }
 
+nlohmann::json roofline_json(const bench::Roofline& r) {
+    return {{"width", r.width},   {"height", r.height},
+            {"lights", r.lights}, {"frames", r.frames},
+            {"phong_ms", r.phong_ms}, {"phong_evaluations_per_s", r.phong_evaluations_per_s},
+            {"fma_ms", r.fma_ms}, {"fma_per_s", r.fma_per_s}};
+}
+
+void print_roofline(FILE* to, const gpu::Context& ctx, const bench::Roofline& r) {
+    std::fprintf(to, "%s, %dx%d, %d lights per pixel, median of %d dispatches:\n", ctx.device_name().c_str(), r.width,
+                 r.height, r.lights, r.frames);
+    std::fprintf(to, "  phong.glsl, lights in registers: %8.2f ms  %7.3f G evaluations/s (arithmetic ceiling)\n",
+                 r.phong_ms, r.phong_evaluations_per_s * 1e-9);
+    std::fprintf(to, "  plain FMA loop:                  %8.2f ms  %7.3f G FMA/s\n", r.fma_ms, r.fma_per_s * 1e-9);
+}
+
+scene::Scene sweep_scene(const bench::SweepOptions& o) {
+    return o.scene_file ? scene::load_scene_file(*o.scene_file) : scene::default_scene();
+}
+
 int roofline(const gpu::Context& ctx, const bench::SweepOptions& o, const std::string& out) {
-    const scene::Scene s = o.scene_file ? scene::load_scene_file(*o.scene_file) : scene::default_scene();
     const int lights = o.lights.front() > 0 ? o.lights.front() : 64;
-    const bench::Roofline r = bench::measure_roofline(ctx, s, o.width, o.height, lights, o.frames);
-    std::printf("%s, %dx%d, %d lights per pixel, median of %d dispatches:\n", ctx.device_name().c_str(), r.width, r.height,
-                r.lights, r.frames);
-    std::printf("  phong.glsl, lights in registers: %8.2f ms  %7.3f G evaluations/s (arithmetic ceiling)\n", r.phong_ms,
-                r.phong_evaluations_per_s * 1e-9);
-    std::printf("  plain FMA loop:                  %8.2f ms  %7.3f G FMA/s\n", r.fma_ms, r.fma_per_s * 1e-9);
+    const bench::Roofline r = bench::measure_roofline(ctx, sweep_scene(o), o.width, o.height, lights, o.frames);
+    print_roofline(stdout, ctx, r);
     std::filesystem::create_directories(out);
-    io::write_json(out + "/roofline.json", {{"device", ctx.device_name()},
-                                            {"driver", ctx.driver_info},
-                                            {"width", r.width},
-                                            {"height", r.height},
-                                            {"lights", r.lights},
-                                            {"frames", r.frames},
-                                            {"phong_ms", r.phong_ms},
-                                            {"phong_evaluations_per_s", r.phong_evaluations_per_s},
-                                            {"fma_ms", r.fma_ms},
-                                            {"fma_per_s", r.fma_per_s}});
+    nlohmann::json j = {{"device", ctx.device_name()}, {"driver", ctx.driver_info}};
+    j.update(roofline_json(r));
+    io::write_json(out + "/roofline.json", j);
     return 0;
 }
 
@@ -251,6 +261,16 @@ int run_bench(const std::vector<std::string>& args) {
         bar.update(k, n, c.id());
     });
     bar.finish();
+    // The ceilings of the compute lighting, measured in the same run on the same device, so that
+    // each configuration's evaluations per second can be read against them.
+    nlohmann::json ceilings = nullptr;
+    if (std::any_of(o.methods.begin(), o.methods.end(),
+                    [](render::Method m) { return m == render::Method::deferred || m == render::Method::deferred_naive; })) {
+        const bench::Roofline r = bench::measure_roofline(*ctx, sweep_scene(o), o.width, o.height, ceiling_lights, o.frames);
+        print_roofline(stderr, *ctx, r);
+        bench::set_ceiling_fractions(rows, r.phong_evaluations_per_s);
+        ceilings = roofline_json(r);
+    }
     if (ctx->validation->errors > 0)
         throw std::runtime_error(std::to_string(ctx->validation->errors.load()) + " Vulkan validation errors; nothing written");
 
@@ -276,6 +296,7 @@ int run_bench(const std::vector<std::string>& args) {
                                            {"commit", commit.empty() ? "unknown" : commit},
                                            {"date", now_utc()}}},
                               {"parameters", params},
+                              {"ceilings", ceilings},
                               {"configurations", rows}};
     io::write_json(staging.file("results.json"), results);
     std::string csv;

@@ -32,6 +32,14 @@ nlohmann::json pass_json(const render::Frame& frame, const std::string& name) {
     return nullptr;
 }
 
+// Light–pixel evaluations per second of the compute lighting pass (median time); null without one.
+nlohmann::json evaluations_per_s(const render::Frame& frame) {
+    for (const render::PassTime& p : frame.passes)
+        if (p.name == "lighting" && p.median_ms > 0.0 && frame.stats.evaluated > 0)
+            return double(frame.stats.evaluated) / (p.median_ms * 1e-3);
+    return nullptr;
+}
+
 // Moves everything by `d`: objects, explicit lights and the camera (generated lights follow the
 // objects' bounds in replace_lights).
 void translate(scene::Scene& s, glm::dvec3 d) {
@@ -269,6 +277,8 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
             {"evaluations", st.evaluated},
             {"in_range", st.in_range},
             {"culling_efficiency", st.evaluated ? nlohmann::json(double(st.in_range) / double(st.evaluated)) : nlohmann::json(nullptr)},
+            {"evaluations_per_s", evaluations_per_s(frame)},
+            {"ceiling_fraction", nullptr},  // set_ceiling_fractions, once the ceiling is measured
             {"mean_lights_per_tile", st.mean_lights_per_tile},
             {"coarse_list_tiles", st.coarse_list_tiles},
             {"overflow_tiles", st.overflow_tiles},
@@ -288,8 +298,14 @@ std::vector<std::string> csv_columns() {
             "width", "height",
             "gbuffer_ms", "culling_ms", "lighting_ms", "forward_ms", "total_ms", "total_ms_min", "total_ms_max",
             "wall_ms", "exposure", "rmse", "max_abs_error", "psnr_db", "non_finite", "gbuffer_max_error", "evaluations",
-            "in_range", "culling_efficiency", "mean_lights_per_tile", "coarse_list_tiles", "overflow_tiles", "lights_below_cutoff",
+            "in_range", "culling_efficiency", "evaluations_per_s", "ceiling_fraction", "mean_lights_per_tile", "coarse_list_tiles", "overflow_tiles", "lights_below_cutoff",
             "image", "error_map", "truth_image", "flip_mean", "flip_p99"};
+}
+
+void set_ceiling_fractions(nlohmann::json& configurations, double ceiling_evaluations_per_s) {
+    for (nlohmann::json& row : configurations)
+        if (row["evaluations_per_s"].is_number() && ceiling_evaluations_per_s > 0.0)
+            row["ceiling_fraction"] = row["evaluations_per_s"].get<double>() / ceiling_evaluations_per_s;
 }
 
 std::string csv_row(const nlohmann::json& row) {

@@ -61,6 +61,10 @@ using Progress = std::function<void(size_t, size_t, const Configuration&)>;
 nlohmann::json run_sweep(const SweepOptions& options, const gpu::Context& ctx, const std::string& out_dir,
                          const Progress& progress);
 
+// Sets each configuration's `ceiling_fraction`: its lighting pass's evaluations per second over
+// the arithmetic ceiling measured on the same device (bench/roofline.h).
+void set_ceiling_fractions(nlohmann::json& configurations, double ceiling_evaluations_per_s);
+
 // The columns of results.csv, in order, and one row of them from a configuration's JSON.
 std::vector<std::string> csv_columns();
 std::string csv_row(const nlohmann::json& configuration);
