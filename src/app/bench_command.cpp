@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <optional>
 #include <fstream>
 #include <sstream>
 #include <unistd.h>
@@ -257,21 +258,22 @@ int run_bench(const std::vector<std::string>& args) {
     auto ctx = gpu::create_context({flags.text("device").value_or(""), flags.has("validate")});
     std::fprintf(stderr, "shadelab bench: %zu configurations at %dx%d on %s\n", bench::configurations(o).size(), o.width,
                  o.height, ctx->device_name().c_str());
+    // The ceilings of the compute lighting, measured in the same run on the same device, so that
+    // each configuration's evaluations per second can be read against them. Measured first: after
+    // a sweep, lavapipe's timestamps around a lone compute dispatch came out near zero (the
+    // dispatch ran, its wall time was right), which the passes of a frame never showed.
+    std::optional<bench::Roofline> ceiling;
+    if (std::any_of(o.methods.begin(), o.methods.end(),
+                    [](render::Method m) { return m == render::Method::deferred || m == render::Method::deferred_naive; })) {
+        ceiling = bench::measure_roofline(*ctx, sweep_scene(o), o.width, o.height, ceiling_lights, o.frames);
+        print_roofline(stderr, *ctx, *ceiling);
+    }
     ProgressBar bar(bench::configurations(o));
     nlohmann::json rows = bench::run_sweep(o, *ctx, staging.file(""), [&](size_t k, size_t n, const bench::Configuration& c) {
         bar.update(k, n, c.id());
     });
     bar.finish();
-    // The ceilings of the compute lighting, measured in the same run on the same device, so that
-    // each configuration's evaluations per second can be read against them.
-    nlohmann::json ceilings = nullptr;
-    if (std::any_of(o.methods.begin(), o.methods.end(),
-                    [](render::Method m) { return m == render::Method::deferred || m == render::Method::deferred_naive; })) {
-        const bench::Roofline r = bench::measure_roofline(*ctx, sweep_scene(o), o.width, o.height, ceiling_lights, o.frames);
-        print_roofline(stderr, *ctx, r);
-        bench::set_ceiling_fractions(rows, r.phong_evaluations_per_s);
-        ceilings = roofline_json(r);
-    }
+    if (ceiling) bench::set_ceiling_fractions(rows, ceiling->phong_evaluations_per_s);
     if (ctx->validation->errors > 0)
         throw std::runtime_error(std::to_string(ctx->validation->errors.load()) + " Vulkan validation errors; nothing written");
 
@@ -297,7 +299,7 @@ int run_bench(const std::vector<std::string>& args) {
                                            {"commit", commit.empty() ? "unknown" : commit},
                                            {"date", now_utc()}}},
                               {"parameters", params},
-                              {"ceilings", ceilings},
+                              {"ceilings", ceiling ? roofline_json(*ceiling) : nlohmann::json(nullptr)},
                               {"configurations", rows}};
     io::write_json(staging.file("results.json"), results);
     std::string csv;
