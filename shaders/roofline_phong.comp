@@ -24,9 +24,10 @@ void main() {
     vec3 radiance = vec3(0.0);
     uint reached = 0u;
     for (uint i = 0u; i < frame.modes.w; ++i) {
-        // A light near the pixel, different for every index: arithmetic only.
+        // A light near the pixel, different for every index: arithmetic only. Its range (4) holds
+        // the pixel, so the evaluation is the one a listed light in range gets, window included.
         float fi = float(i);
-        vec4 position_range = vec4(s.position + vec3(fract(fi * 0.618) - 0.5, 0.5 + fract(fi * 0.414), fract(fi * 0.732) - 0.5), 0.0);
+        vec4 position_range = vec4(s.position + vec3(fract(fi * 0.618) - 0.5, 0.5 + fract(fi * 0.414), fract(fi * 0.732) - 0.5), 4.0);
         vec4 color_type = vec4(vec3(0.5), float(LIGHT_POINT));
         radiance += shade_light(s, v, position_range, color_type, frame, reached);
     }
