@@ -38,7 +38,7 @@ const char* const bench_help =
     "  --cutoff LIST        accuracy targets for the tiled method (deferred); default 0,0.001,0.01\n"
     "  --density D          instead of --cutoff: per light count, the cutoff that leaves about D\n"
     "                       lights in range of a surface point, for every method\n"
-    "  --size WxH           default 320x180 (the default sweep takes about a minute on 2 cores)\n"
+    "  --size WxH           default 320x180 (the default sweep: about 2 min 15 s on 2 cores)\n"
     "  --frames N           timed frames per configuration; default 3\n"
     "  --device NAME        Vulkan device whose name contains NAME\n"
     "  --out DIR            default: out/bench\n"
