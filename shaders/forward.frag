@@ -11,7 +11,7 @@ layout(constant_id = SPEC_FORWARD_MODE) const uint spec_forward_mode = FORWARD_P
 layout(set = 0, binding = 0) uniform FrameBlock { FrameParams frame; };
 layout(set = 0, binding = 1) uniform samplerBuffer lights;
 layout(set = 0, binding = 2) uniform sampler2D albedo_texture;
-layout(push_constant) uniform MaterialBlock { GpuMaterial material; };
+layout(push_constant) uniform DrawBlock { ForwardDraw draw; };
 
 layout(location = 0) in vec3 in_position;
 layout(location = 1) in vec3 in_normal;
@@ -25,10 +25,10 @@ void main() {
     Surface s;
     s.position = in_position;
     s.normal = usable_normal(in_normal);
-    s.albedo = material.albedo.rgb;
+    s.albedo = draw.material.albedo.rgb;
     if (spec_albedo_texture) s.albedo *= texture(albedo_texture, in_uv).rgb;
-    s.specular = material.specular_shininess.rgb;
-    s.shininess = material.specular_shininess.w;
+    s.specular = draw.material.specular_shininess.rgb;
+    s.shininess = draw.material.specular_shininess.w;
     float d;
     vec3 v = view_direction(s, frame, d);
     vec3 radiance;
@@ -37,10 +37,14 @@ void main() {
     } else if (spec_forward_mode == FORWARD_GOURAUD) {
         radiance = in_smooth_radiance;
     } else {
-        radiance = shade_ambient(s, frame);
+        radiance = draw.lights.range.z != 0u ? shade_ambient(s, frame) : vec3(0.0);
         uint reached = 0u;
-        for (uint i = 0u; i < frame.modes.w; ++i)
+        uint end = min(frame.modes.w, draw.lights.range.y);
+        for (uint i = draw.lights.range.x; i < end; ++i)
             radiance += shade_light(s, v, texelFetch(lights, int(2u * i)), texelFetch(lights, int(2u * i + 1u)), frame, reached);
     }
-    out_color = vec4(apply_fog(radiance, d, frame), 1.0);
+    // The first light range writes the colour with fog; later ones add their lights' share,
+    // weighted as fog weighs the surface (the pipeline blends them in additively).
+    out_color = draw.lights.range.z != 0u ? vec4(apply_fog(radiance, d, frame), 1.0)
+                                          : vec4(fog_factor(d, frame) * radiance, 0.0);
 }

@@ -10,7 +10,7 @@ layout(constant_id = SPEC_FORWARD_MODE) const uint spec_forward_mode = FORWARD_P
 layout(set = 0, binding = 0) uniform FrameBlock { FrameParams frame; };
 layout(set = 0, binding = 1) uniform samplerBuffer lights;  // GpuLight, two texels each
 layout(set = 0, binding = 2) uniform sampler2D albedo_texture;  // linear rho; 1x1 white without one
-layout(push_constant) uniform MaterialBlock { GpuMaterial material; };
+layout(push_constant) uniform DrawBlock { ForwardDraw draw; };
 
 layout(location = 0) in vec3 in_position;
 layout(location = 1) in vec3 in_normal;
@@ -21,6 +21,9 @@ layout(location = 1) out vec3 out_normal;
 layout(location = 2) flat out vec3 out_flat_radiance;  // Vulkan's provoking vertex is the first
 layout(location = 3) out vec3 out_smooth_radiance;
 layout(location = 4) out vec2 out_uv;
+// A pass split over light ranges draws each triangle once per range, the later ones where the
+// depth equals the first's: the position must come out bit for bit the same each time.
+invariant gl_Position;
 
 void main() {
     out_position = in_position;
@@ -31,15 +34,16 @@ void main() {
         Surface s;
         s.position = in_position;
         s.normal = usable_normal(in_normal);
-        s.albedo = material.albedo.rgb;
+        s.albedo = draw.material.albedo.rgb;
         if (spec_albedo_texture) s.albedo *= textureLod(albedo_texture, in_uv, 0.0).rgb;  // at the vertex
-        s.specular = material.specular_shininess.rgb;
-        s.shininess = material.specular_shininess.w;
+        s.specular = draw.material.specular_shininess.rgb;
+        s.shininess = draw.material.specular_shininess.w;
         float d;
         vec3 v = view_direction(s, frame, d);
-        radiance = shade_ambient(s, frame);
+        if (draw.lights.range.z != 0u) radiance = shade_ambient(s, frame);
         uint reached = 0u;  // statistics are the deferred passes' concern
-        for (uint i = 0u; i < frame.modes.w; ++i)
+        uint end = min(frame.modes.w, draw.lights.range.y);
+        for (uint i = draw.lights.range.x; i < end; ++i)
             radiance += shade_light(s, v, texelFetch(lights, int(2u * i)), texelFetch(lights, int(2u * i + 1u)), frame, reached);
     }
     out_flat_radiance = radiance;

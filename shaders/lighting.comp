@@ -20,16 +20,39 @@ layout(set = 0, binding = 2, GBUFFER_GEOMETRY_FORMAT) uniform readonly image2D g
 layout(set = 0, binding = 3, rgba16) uniform readonly image2D g_albedo;
 layout(set = 0, binding = 4, rgba16) uniform readonly image2D g_specular;
 layout(set = 0, binding = 5) uniform samplerBuffer lights;  // GpuLight, two texels each
-layout(set = 0, binding = 6, rgba32f) uniform writeonly image2D out_color;
+// Read as well as written: a pass split over light ranges (LightRange) adds each range to the last.
+layout(set = 0, binding = 6, rgba32f) uniform image2D out_color;
 layout(set = 0, binding = 7, std430) readonly buffer Lists { TileList tile_list[]; };
 // The lights of every tile's list, copied by the culling pass: read in order, without an index
 // (through a texel buffer: lavapipe reads those faster than storage buffers, which it scalarises).
 layout(set = 0, binding = 8) uniform samplerBuffer pool;
 layout(set = 0, binding = 9, std430) buffer Stats { TileStats tile_stats[]; };  // zeroed before the pass
 layout(set = 0, binding = 10) uniform usamplerBuffer coarse_light;  // where the pool was full
+layout(push_constant) uniform RangeBlock { LightRange range; };
 
-vec3 shade_pixel(vec4 position, ivec2 pixel, uint tile, inout uint evaluated, inout uint reached) {
-    if (position.w == 0.0) return frame.modes.z != 0u ? frame.fog_color.rgb : frame.background.rgb;
+// Adds entries [range.x, range.y) of the pixel's list: its tile's (pool or coarse list), or every light.
+void shade_range(Surface s, vec3 v, uint tile, inout vec3 radiance, inout uint evaluated, inout uint reached) {
+    uvec4 list = spec_tiled ? tile_list[tile].list : uvec4(0u, frame.modes.w, TILE_LIST_ALL, 0u);
+    uint end = min(list.y, range.range.y);
+    if (list.z == TILE_LIST_POOL) {
+        for (uint k = range.range.x; k < end; ++k) {
+            int entry = int(2u * (list.x + k));
+            radiance += shade_light(s, v, texelFetch(pool, entry), texelFetch(pool, entry + 1), frame, reached);
+        }
+    } else if (list.z == TILE_LIST_COARSE) {
+        for (uint k = range.range.x; k < end; ++k) {
+            int i = int(texelFetch(coarse_light, int(list.x + k)).x);
+            radiance += shade_light(s, v, texelFetch(lights, 2 * i), texelFetch(lights, 2 * i + 1), frame, reached);
+        }
+    } else {  // all lights: the naive method, or a tile whose lists overflowed (exact either way)
+        for (uint i = range.range.x; i < end; ++i)
+            radiance += shade_light(s, v, texelFetch(lights, int(2u * i)), texelFetch(lights, int(2u * i + 1u)), frame, reached);
+    }
+    evaluated += end > range.range.x ? end - range.range.x : 0u;
+}
+
+vec4 shade_pixel(vec4 position, ivec2 pixel, uint tile, inout uint evaluated, inout uint reached) {
+    if (position.w == 0.0) return vec4(frame.modes.z != 0u ? frame.fog_color.rgb : frame.background.rgb, 0.0);
     vec4 normal_m = imageLoad(g_normal, pixel);
     Surface s;
     s.position = position.xyz;
@@ -40,26 +63,10 @@ vec3 shade_pixel(vec4 position, ivec2 pixel, uint tile, inout uint evaluated, in
 
     float d;
     vec3 v = view_direction(s, frame, d);
-    vec3 radiance = shade_ambient(s, frame);
-    uvec4 list = spec_tiled ? tile_list[tile].list : uvec4(0u, frame.modes.w, TILE_LIST_ALL, 0u);
-    if (list.z == TILE_LIST_POOL) {
-        for (uint k = 0u; k < list.y; ++k) {
-            int entry = int(2u * (list.x + k));
-            radiance += shade_light(s, v, texelFetch(pool, entry), texelFetch(pool, entry + 1), frame, reached);
-        }
-        evaluated += list.y;
-    } else if (list.z == TILE_LIST_COARSE) {
-        for (uint k = 0u; k < list.y; ++k) {
-            int i = int(texelFetch(coarse_light, int(list.x + k)).x);
-            radiance += shade_light(s, v, texelFetch(lights, 2 * i), texelFetch(lights, 2 * i + 1), frame, reached);
-        }
-        evaluated += list.y;
-    } else {  // all lights: the naive method, or a tile whose lists overflowed (exact either way)
-        for (uint i = 0u; i < frame.modes.w; ++i)
-            radiance += shade_light(s, v, texelFetch(lights, int(2u * i)), texelFetch(lights, int(2u * i + 1u)), frame, reached);
-        evaluated += frame.modes.w;
-    }
-    return apply_fog(radiance, d, frame);
+    // The sum runs on from the previous range's, in the same order as one loop over the list would.
+    vec3 radiance = range.range.z != 0u ? shade_ambient(s, frame) : imageLoad(out_color, pixel).rgb;
+    shade_range(s, v, tile, radiance, evaluated, reached);
+    return vec4(range.range.w != 0u ? apply_fog(radiance, d, frame) : radiance, position.w);
 }
 
 void main() {
@@ -68,7 +75,7 @@ void main() {
     ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
     if (pixel.x < int(frame.extent.x) && pixel.y < int(frame.extent.y)) {
         vec4 position = imageLoad(g_position, pixel);
-        imageStore(out_color, pixel, vec4(shade_pixel(position, pixel, tile, evaluated, reached), position.w));
+        imageStore(out_color, pixel, shade_pixel(position, pixel, tile, evaluated, reached));
     }
     // Counts per tile: summed in the subgroup, then one atomic per subgroup (no barrier, which
     // lavapipe would pay for at every invocation).

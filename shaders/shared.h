@@ -46,6 +46,15 @@ using mat4 = glm::mat4;
 #define TILE_LIST_POOL 0u    // `count` lights from entry `offset` of the pool
 #define TILE_LIST_COARSE 1u  // `count` light indices from entry `offset` of the coarse lists
 #define TILE_LIST_ALL 2u     // every light
+// llvmpipe (lavapipe) stops a shader invocation's loops after this many iterations in total,
+// shared by every loop of the shader (LP_MAX_TGSI_LOOP_ITERATIONS in gallivm), without a word:
+// the lights after that are silently dropped. No invocation may come near it on any input.
+#define LLVMPIPE_LOOP_LIMIT 65535
+// So every loop over lights runs over at most this many per dispatch: the lighting pass, the
+// coarse culling and the forward pass split the lights into ranges of this size, one dispatch or
+// draw each, accumulating (LightRange). 16384 leaves room below the limit for the culling's
+// two walks over a list (count, then copy) and the short loops beside them.
+#define LIGHTS_PER_DISPATCH 16384u
 // Slices by distance from the camera, each with its own box, per tile: slicing keeps a silhouette
 // tile (a sphere in front of a far floor) from becoming one box that spans both.
 #define CULL_SLICES 2
@@ -70,6 +79,22 @@ using mat4 = glm::mat4;
 #define FORWARD_PHONG 2         // positions and normals interpolated, per fragment
 #define SPECULAR_RUNTIME 2
 #define ATTENUATION_RUNTIME 3
+
+// The lights one dispatch or draw of a split pass evaluates (push constant): entries [x, y) of the
+// light list (or of a tile's list). z = 1 on the pass's first range, which starts from the ambient
+// term and replaces the output; later ranges add to it. w = 1 on the last, which applies fog.
+struct LightRange {
+    uvec4 range;
+};
+
+// One dispatch of the fine culling step (push constant): the candidates of `candidates.range`
+// (its z = 1 on the first range), and what it does: CULL_COUNT, CULL_COPY or both.
+#define CULL_COUNT 1u
+#define CULL_COPY 2u
+struct FineCullStep {
+    LightRange candidates;
+    uvec4 phase;  // x
+};
 
 // Per-frame constants, one uniform buffer (std140: only vec4-sized members, no padding rules to trip on).
 struct FrameParams {
@@ -101,6 +126,12 @@ struct GpuMaterial {
     vec4 specular_shininess;  // rgb = rho_s, w = m
 };
 
+// Push constants of one forward draw: its material and the lights it evaluates.
+struct ForwardDraw {
+    GpuMaterial material;
+    LightRange lights;
+};
+
 // Per-workgroup counters of the lighting pass: light–pixel evaluations and, of those, pairs
 // where the pixel lies within the light's range.
 struct TileStats {
@@ -117,7 +148,7 @@ struct TileBounds {
 
 // One tile's light list (pool entries are two texels per light, as GpuLight).
 struct TileList {
-    uvec4 list;  // x = offset, y = count, z = TILE_LIST_*
+    uvec4 list;  // x = offset, y = count, z = TILE_LIST_*; w: the culling's own bookkeeping
 };
 
 #ifdef __cplusplus
@@ -127,6 +158,12 @@ static_assert(sizeof(TileStats) == 16, "TileStats");
 static_assert(sizeof(FrameParams) == 64 + 8 * 16 + 16, "FrameParams layout must match std140");
 static_assert(sizeof(GpuLight) == 32, "GpuLight is two RGBA32F texels");
 static_assert(sizeof(GpuMaterial) == 32, "GpuMaterial push constant");
+static_assert(sizeof(LightRange) == 16, "LightRange push constant");
+static_assert(sizeof(ForwardDraw) == 48, "ForwardDraw push constant");
+static_assert(sizeof(FineCullStep) == 32, "FineCullStep push constant");
+// The longest loops: the fine culling walks a range twice when one dispatch counts and copies;
+// the rest of each shader loops a few hundred times at most.
+static_assert(2 * LIGHTS_PER_DISPATCH + 1024 < LLVMPIPE_LOOP_LIMIT, "the fine culling stays under the loop limit");
 }  // namespace shared
 #endif
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "scene/lights.h"
+#include "scene/meshes.h"
 
 namespace test_support {
 
@@ -37,6 +38,23 @@ Comparison compare_with_model(const render::Frame& frame, const scene::Scene& in
     }
     c.max_relative_error = c.peak > 0 ? c.max_abs_error / c.peak : c.max_abs_error;
     return c;
+}
+
+FloatMesh gpu_mesh(const scene::Object& object, glm::dvec3 origin) {
+    const scene::Mesh m = scene::world_mesh(object);
+    FloatMesh out{{}, {}, m.indices};
+    for (const auto& p : m.positions) out.positions.push_back(origin + glm::dvec3(glm::vec3(p - origin)));
+    for (const auto& n : m.normals) out.normals.push_back(glm::dvec3(glm::vec3(n)));
+    return out;
+}
+
+glm::dvec3 barycentric(glm::dvec3 p, glm::dvec3 a, glm::dvec3 b, glm::dvec3 c) {
+    const glm::dvec3 n = glm::cross(b - a, c - a);
+    const double area2 = glm::dot(n, n);
+    if (area2 == 0.0) return glm::dvec3(-1.0);
+    const double u = glm::dot(glm::cross(c - b, p - b), n) / area2;
+    const double v = glm::dot(glm::cross(a - c, p - c), n) / area2;
+    return {u, v, 1.0 - u - v};
 }
 
 scene::Scene small_scene(int width, int height) {

@@ -4,6 +4,9 @@
 
 #include <memory>
 #include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
 
 #include <gtest/gtest.h>
 
@@ -39,6 +42,16 @@ struct Comparison {
     int covered_pixels = 0;
 };
 Comparison compare_with_model(const render::Frame& frame, const scene::Scene& scene);
+
+// The mesh as the GPU draws it: world space, rounded to float once (relative to `origin`).
+struct FloatMesh {
+    std::vector<glm::dvec3> positions, normals;
+    std::vector<uint32_t> indices;
+};
+FloatMesh gpu_mesh(const scene::Object& object, glm::dvec3 origin);
+
+// Barycentric coordinates of p in triangle (a, b, c) after projecting p onto its plane.
+glm::dvec3 barycentric(glm::dvec3 p, glm::dvec3 a, glm::dvec3 b, glm::dvec3 c);
 
 // A small scene that exercises every term: a sphere on a plane, camera looking down at both.
 scene::Scene small_scene(int width = 96, int height = 64);

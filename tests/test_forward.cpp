@@ -13,7 +13,10 @@
 
 namespace {
 
+using test_support::barycentric;
+using test_support::FloatMesh;
 using test_support::gpu;
+using test_support::gpu_mesh;
 using test_support::small_scene;
 
 class Forward : public test_support::GpuTest {};
@@ -58,29 +61,6 @@ TEST_F(Forward, PerFragmentPhongAgreesWithDeferred) {
         EXPECT_GT(both, 1000);
         EXPECT_LE(d, 1e-4);
     }
-}
-
-// The mesh as the GPU draws it: world space, rounded to float once.
-struct FloatMesh {
-    std::vector<glm::dvec3> positions, normals;
-    std::vector<uint32_t> indices;
-};
-FloatMesh gpu_mesh(const scene::Object& object, glm::dvec3 origin) {
-    const scene::Mesh m = scene::world_mesh(object);
-    FloatMesh out{{}, {}, m.indices};
-    for (const auto& p : m.positions) out.positions.push_back(origin + glm::dvec3(glm::vec3(p - origin)));
-    for (const auto& n : m.normals) out.normals.push_back(glm::dvec3(glm::vec3(n)));
-    return out;
-}
-
-// Barycentric coordinates of p in triangle (a, b, c) after projecting p onto its plane.
-glm::dvec3 barycentric(glm::dvec3 p, glm::dvec3 a, glm::dvec3 b, glm::dvec3 c) {
-    const glm::dvec3 n = glm::cross(b - a, c - a);
-    const double area2 = glm::dot(n, n);
-    if (area2 == 0.0) return glm::dvec3(-1.0);
-    const double u = glm::dot(glm::cross(c - b, p - b), n) / area2;
-    const double v = glm::dot(glm::cross(a - c, p - c), n) / area2;
-    return {u, v, 1.0 - u - v};
 }
 
 // Flat is the model at each triangle's first vertex; Gouraud interpolates the model at its three

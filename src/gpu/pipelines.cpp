@@ -113,13 +113,20 @@ Pipeline create_graphics_pipeline(const Context& ctx, const GraphicsPipelineDesc
 
     VkPipelineDepthStencilStateCreateInfo depth{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
     depth.depthTestEnable = desc.depth_format != VK_FORMAT_UNDEFINED;
-    depth.depthWriteEnable = depth.depthTestEnable;
-    depth.depthCompareOp = VK_COMPARE_OP_LESS;
+    depth.depthWriteEnable = depth.depthTestEnable && !desc.accumulate;
+    depth.depthCompareOp = desc.accumulate ? VK_COMPARE_OP_EQUAL : VK_COMPARE_OP_LESS;
 
     std::vector<VkPipelineColorBlendAttachmentState> blend(desc.color_formats.size());
-    for (auto& b : blend)
+    for (auto& b : blend) {
         b.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT |
                            VK_COLOR_COMPONENT_A_BIT;
+        if (!desc.accumulate) continue;
+        b.blendEnable = VK_TRUE;
+        b.srcColorBlendFactor = b.dstColorBlendFactor = VK_BLEND_FACTOR_ONE;
+        b.colorBlendOp = b.alphaBlendOp = VK_BLEND_OP_ADD;
+        b.srcAlphaBlendFactor = VK_BLEND_FACTOR_ZERO;  // coverage stays as the first draw wrote it
+        b.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+    }
     VkPipelineColorBlendStateCreateInfo color_blend{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
     color_blend.attachmentCount = uint32_t(blend.size());
     color_blend.pAttachments = blend.data();

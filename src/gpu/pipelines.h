@@ -49,6 +49,9 @@ struct GraphicsPipelineDesc {
     std::vector<VkFormat> color_formats;
     VkFormat depth_format = VK_FORMAT_UNDEFINED;
     std::span<const uint32_t> specialization;  // ids 0, 1, 2, ..., for both stages
+    // Adds its colour (not alpha) to the attachments where the depth equals the stored one, and
+    // writes no depth: a later draw of the same triangles with more of a sum (light ranges).
+    bool accumulate = false;
 };
 Pipeline create_graphics_pipeline(const Context& ctx, const GraphicsPipelineDesc& desc, const PipelineInterface& iface);
 

@@ -29,10 +29,12 @@ void written_for_compute(VkCommandBuffer cmd, std::initializer_list<const gpu::B
 }
 
 gpu::Pipeline create_pipeline(const gpu::Context& ctx, std::span<const uint32_t> spirv,
-                              std::initializer_list<VkDescriptorType> bindings) {
+                              std::initializer_list<VkDescriptorType> bindings, uint32_t push_constant_size = 0) {
     gpu::PipelineInterface iface;
     uint32_t binding = 0;
     for (VkDescriptorType type : bindings) iface.bindings.push_back({binding++, type, 1, compute, nullptr});
+    iface.push_constant_size = push_constant_size;
+    iface.push_constant_stages = push_constant_size ? compute : 0;
     return gpu::create_compute_pipeline(ctx, spirv, iface, unspecialised());
 }
 
@@ -93,18 +95,21 @@ void CullingPass::record(VkCommandBuffer cmd, const GBuffer& g, const LightBuffe
         coarse_pipeline_ = create_pipeline(ctx_, gpu::shaders::cull_coarse_comp(),
                                            {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                             VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                                            VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
+                                            VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+                                           sizeof(shared::LightRange));
     if (!fine_pipeline_)
         fine_pipeline_ = create_pipeline(ctx_, gpu::shaders::cull_fine_comp(),
                                          {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                           VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                           VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                                          VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
+                                          VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+                                         sizeof(shared::FineCullStep));
 
     // The previous frame's steps and lighting pass read these: finish those reads before rewriting.
     for (const gpu::Buffer* b : {&l.bounds, &l.coarse_counts, &l.coarse_indices, &l.lists, &l.pool})
         gpu::buffer_barrier(cmd, b->buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_NONE,
-                            VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+                            VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                            VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
     // The pool is handed out from zero each frame.
     gpu::buffer_barrier(cmd, l.pool_used.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                         VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
@@ -114,15 +119,15 @@ void CullingPass::record(VkCommandBuffer cmd, const GBuffer& g, const LightBuffe
                         VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                         VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
 
-    const auto dispatch = [&](const gpu::Pipeline& pipeline, const gpu::DescriptorWrites& writes, uint32_t x, uint32_t y) {
+    const auto bind = [&](const gpu::Pipeline& pipeline, const gpu::DescriptorWrites& writes) {
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.pipeline);
         gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline, writes);
-        vkCmdDispatch(cmd, x, y, 1);
     };
 
     gpu::DescriptorWrites bounds;
     bounds.uniform_buffer(0, frame_params.buffer).storage_image(1, g.position.view).storage_buffer(2, l.bounds.buffer);
-    dispatch(bounds_pipeline(g.precision), bounds, groups(l.tiles.width, CULL_GROUP), groups(l.tiles.height, CULL_GROUP));
+    bind(bounds_pipeline(g.precision), bounds);
+    vkCmdDispatch(cmd, groups(l.tiles.width, CULL_GROUP), groups(l.tiles.height, CULL_GROUP), 1);
     written_for_compute(cmd, {&l.bounds});
 
     gpu::DescriptorWrites coarse;
@@ -131,7 +136,16 @@ void CullingPass::record(VkCommandBuffer cmd, const GBuffer& g, const LightBuffe
         .texel_buffer(2, lights.view.view)
         .storage_buffer(3, l.coarse_counts.buffer)
         .storage_buffer(4, l.coarse_indices.buffer);
-    dispatch(*coarse_pipeline_, coarse, groups(l.coarse_tiles.width, CULL_GROUP), groups(l.coarse_tiles.height, CULL_GROUP));
+    // The lights in bounded ranges (llvmpipe's loop limit), each appending to the lists in order.
+    const std::vector<shared::LightRange> ranges = light_ranges(lights.count);
+    bind(*coarse_pipeline_, coarse);
+    for (size_t r = 0; r < ranges.size(); ++r) {
+        if (r > 0)
+            written_for_compute(cmd, {&l.coarse_counts, &l.coarse_indices}, VK_PIPELINE_STAGE_2_NONE,
+                                VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+        vkCmdPushConstants(cmd, coarse_pipeline_->layout, compute, 0, sizeof(shared::LightRange), &ranges[r]);
+        vkCmdDispatch(cmd, groups(l.coarse_tiles.width, CULL_GROUP), groups(l.coarse_tiles.height, CULL_GROUP), 1);
+    }
     written_for_compute(cmd, {&l.coarse_counts, &l.coarse_indices}, VK_PIPELINE_STAGE_2_HOST_BIT,
                         VK_ACCESS_2_HOST_READ_BIT);  // the host counts the overflowed coarse lists
 
@@ -144,7 +158,22 @@ void CullingPass::record(VkCommandBuffer cmd, const GBuffer& g, const LightBuffe
         .storage_buffer(5, l.lists.buffer)
         .storage_buffer(6, l.pool.buffer)
         .storage_buffer(7, l.pool_used.buffer);
-    dispatch(*fine_pipeline_, fine, l.coarse_tiles.width, l.coarse_tiles.height);
+    // One dispatch counts and copies; where the candidates take more than one range, every range
+    // counts, then every range copies.
+    std::vector<shared::FineCullStep> steps;
+    for (const shared::LightRange& range : ranges) steps.push_back({range, {CULL_COUNT | CULL_COPY, 0, 0, 0}});
+    if (steps.size() > 1) {
+        for (shared::FineCullStep& step : steps) step.phase.x = CULL_COUNT;
+        for (const shared::LightRange& range : ranges) steps.push_back({range, {CULL_COPY, 0, 0, 0}});
+    }
+    bind(*fine_pipeline_, fine);
+    for (size_t k = 0; k < steps.size(); ++k) {
+        if (k > 0)
+            written_for_compute(cmd, {&l.lists, &l.pool, &l.pool_used}, VK_PIPELINE_STAGE_2_NONE,
+                                VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+        vkCmdPushConstants(cmd, fine_pipeline_->layout, compute, 0, sizeof(shared::FineCullStep), &steps[k]);
+        vkCmdDispatch(cmd, l.coarse_tiles.width, l.coarse_tiles.height, 1);
+    }
     written_for_compute(cmd, {&l.lists, &l.pool, &l.pool_used}, VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
 }
 

@@ -12,15 +12,16 @@ ForwardTarget create_forward_target(const gpu::Context& ctx, VkExtent2D extent) 
             gpu::create_image(ctx, extent, forward_depth_format, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT)};
 }
 
-const gpu::Pipeline& ForwardPass::pipeline(const Specialisation& spec) {
-    auto it = pipelines_.find(spec);
+const gpu::Pipeline& ForwardPass::pipeline(const Specialisation& spec, bool accumulate) {
+    const auto key = std::pair(spec, accumulate);
+    auto it = pipelines_.find(key);
     if (it != pipelines_.end()) return it->second;
     gpu::PipelineInterface iface;
     const VkShaderStageFlags stages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
     iface.bindings = {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, stages, nullptr},
                       {1, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1, stages, nullptr},
                       {2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, stages, nullptr}};
-    iface.push_constant_size = sizeof(shared::GpuMaterial);
+    iface.push_constant_size = sizeof(shared::ForwardDraw);
     iface.push_constant_stages = stages;
     gpu::GraphicsPipelineDesc desc;
     desc.vertex_spirv = gpu::shaders::forward_vert();
@@ -30,7 +31,8 @@ const gpu::Pipeline& ForwardPass::pipeline(const Specialisation& spec) {
     desc.color_formats = {forward_color_format};
     desc.depth_format = forward_depth_format;
     desc.specialization = spec;
-    return pipelines_.emplace(spec, gpu::create_graphics_pipeline(ctx_, desc, iface)).first->second;
+    desc.accumulate = accumulate;
+    return pipelines_.emplace(key, gpu::create_graphics_pipeline(ctx_, desc, iface)).first->second;
 }
 
 void ForwardPass::record(VkCommandBuffer cmd, const Specialisation& spec, const ForwardTarget& target,
@@ -50,18 +52,24 @@ void ForwardPass::record(VkCommandBuffer cmd, const Specialisation& spec, const 
 
     gpu::begin_rendering(cmd, target.color.extent, {{target.color.view, {{clear.r, clear.g, clear.b, clear.a}}}},
                          target.depth.view);
-    const gpu::Pipeline& p = pipeline(spec);
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.pipeline);
-    gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p,
-                          gpu::DescriptorWrites().uniform_buffer(0, frame_params.buffer).texel_buffer(1, lights.view.view));
-    VkDeviceSize offset = 0;
-    vkCmdBindVertexBuffers(cmd, 0, 1, &geometry.vertices.buffer, &offset);
-    vkCmdBindIndexBuffer(cmd, geometry.indices.buffer, 0, VK_INDEX_TYPE_UINT32);
-    for (const SceneGeometry::Draw& draw : geometry.draws) {
-        gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p, texture_write(geometry, draw, 2));
-        vkCmdPushConstants(cmd, p.layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
-                           sizeof(draw.material), &draw.material);
-        vkCmdDrawIndexed(cmd, draw.index_count, 1, draw.first_index, 0, 0);
+    // Every triangle once per light range (llvmpipe's loop limit): the first range draws as
+    // usual, the later ones add their lights where the depth equals the first's.
+    const std::vector<shared::LightRange> ranges = light_ranges(lights.count);
+    for (size_t r = 0; r < ranges.size(); ++r) {
+        const gpu::Pipeline& p = pipeline(spec, r > 0);
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.pipeline);
+        gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p,
+                              gpu::DescriptorWrites().uniform_buffer(0, frame_params.buffer).texel_buffer(1, lights.view.view));
+        VkDeviceSize offset = 0;
+        vkCmdBindVertexBuffers(cmd, 0, 1, &geometry.vertices.buffer, &offset);
+        vkCmdBindIndexBuffer(cmd, geometry.indices.buffer, 0, VK_INDEX_TYPE_UINT32);
+        for (const SceneGeometry::Draw& draw : geometry.draws) {
+            gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p, texture_write(geometry, draw, 2));
+            const shared::ForwardDraw constants{draw.material, ranges[r]};
+            vkCmdPushConstants(cmd, p.layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                               sizeof(constants), &constants);
+            vkCmdDrawIndexed(cmd, draw.index_count, 1, draw.first_index, 0, 0);
+        }
     }
     vkCmdEndRendering(cmd);
 

@@ -35,9 +35,10 @@ public:
                 const glm::vec4& clear);
 
 private:
-    const gpu::Pipeline& pipeline(const Specialisation& spec);
+    // `accumulate`: the pipeline of the second and later light ranges (GraphicsPipelineDesc).
+    const gpu::Pipeline& pipeline(const Specialisation& spec, bool accumulate);
     const gpu::Context& ctx_;
-    std::map<Specialisation, gpu::Pipeline> pipelines_;
+    std::map<std::pair<Specialisation, bool>, gpu::Pipeline> pipelines_;
 };
 
 }  // namespace render

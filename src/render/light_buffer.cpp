@@ -34,4 +34,15 @@ LightBuffer upload_lights(const gpu::Context& ctx, const scene::Scene& scene, gl
     return out;
 }
 
+std::vector<shared::LightRange> light_ranges(uint32_t count) {
+    std::vector<shared::LightRange> ranges;
+    uint32_t first = 0;
+    do {
+        const uint32_t end = count - first > LIGHTS_PER_DISPATCH ? first + LIGHTS_PER_DISPATCH : count;
+        ranges.push_back({{first, end, first == 0 ? 1u : 0u, end == count ? 1u : 0u}});
+        first = end;
+    } while (first < count);
+    return ranges;
+}
+
 }  // namespace render

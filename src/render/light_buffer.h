@@ -1,10 +1,13 @@
 // The scene's lights on the GPU, as the culling, lighting and forward passes read them.
 #pragma once
 
+#include <vector>
+
 #include <glm/glm.hpp>
 
 #include "gpu/resources.h"
 #include "scene/scene.h"
+#include "shared.h"
 
 namespace gpu {
 struct Context;
@@ -21,5 +24,10 @@ struct LightBuffer {
 
 // Point lights relative to `origin` (the camera), like the geometry.
 LightBuffer upload_lights(const gpu::Context& ctx, const scene::Scene& scene, glm::dvec3 origin);
+
+// The ranges of at most LIGHTS_PER_DISPATCH lists entries that a pass looping over `count` lights
+// (or over lists of up to `count`) is split into, one dispatch or draw each: llvmpipe's loop
+// limit. At least one range, also for no lights (it still writes the ambient term and fog).
+std::vector<shared::LightRange> light_ranges(uint32_t count);
 
 }  // namespace render

@@ -31,6 +31,8 @@ const gpu::Pipeline& LightingPass::pipeline(const Specialisation& spec, GBufferP
                       {8, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1, cs, nullptr},
                       {9, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, nullptr},
                       {10, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1, cs, nullptr}};
+    iface.push_constant_size = sizeof(shared::LightRange);
+    iface.push_constant_stages = cs;
     const auto spirv = precision == GBufferPrecision::fp32 ? gpu::shaders::lighting_comp() : gpu::shaders::lighting_fp16_comp();
     return pipelines_.emplace(key, gpu::create_compute_pipeline(ctx_, spirv, iface, spec)).first->second;
 }
@@ -41,7 +43,8 @@ void LightingPass::record(VkCommandBuffer cmd, const Specialisation& spec, const
     // The previous frame's readback copied `output`: wait for it before overwriting.
     gpu::transition_images(cmd, {{output.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
                                   VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_NONE,
-                                  VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                                  VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                                  VK_IMAGE_LAYOUT_UNDEFINED,
                                   VK_IMAGE_LAYOUT_GENERAL}});
 
     // The counters accumulate with atomics: zero them after the previous frame's pass.
@@ -68,7 +71,18 @@ void LightingPass::record(VkCommandBuffer cmd, const Specialisation& spec, const
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
     gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p, writes);
     const VkExtent2D tiles = tile_grid(output.extent);
-    vkCmdDispatch(cmd, tiles.width, tiles.height, 1);
+    // No list is longer than the light count: that many entries, a bounded range per dispatch,
+    // each adding to the sum the one before left in `output`.
+    const std::vector<shared::LightRange> ranges = light_ranges(lights.count);
+    for (size_t r = 0; r < ranges.size(); ++r) {
+        if (r > 0)
+            gpu::transition_images(cmd, {{output.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                                          VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                                          VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                                          VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_GENERAL}});
+        vkCmdPushConstants(cmd, p.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(shared::LightRange), &ranges[r]);
+        vkCmdDispatch(cmd, tiles.width, tiles.height, 1);
+    }
 
     gpu::transition_images(cmd, {{output.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                                   VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
