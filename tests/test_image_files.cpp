@@ -6,6 +6,7 @@
 
 #include <array>
 #include <bit>
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -14,6 +15,7 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <system_error>
 #include <vector>
 
 namespace fs = std::filesystem;
@@ -128,6 +130,24 @@ TEST_F(ImageFilesTest, WriteToUnwritablePathThrows) {
     expect_io_error_naming([&] { io::write_exr(exr, 2, 2, channels); }, exr);
     const std::vector<float> rgba(16, 0.5f);
     expect_io_error_naming([&] { io::write_png_preview(png, 2, 2, rgba, 1.0); }, png);
+}
+
+// The final rename fails (a folder holds the name): the message gives the rename's reason, not
+// the "Success" of the cleanup that ran after it, and no .partial file is left.
+TEST_F(ImageFilesTest, FailedRenameReportsItsOwnError) {
+    const std::string exr = path("color.exr");
+    const std::string png = path("color.png");
+    for (const std::string& name : {exr, png}) {
+        fs::create_directories(name);
+        std::ofstream(name + "/keep.txt") << "x";  // non-empty, so rename cannot replace it
+    }
+    const std::vector<io::ExrChannel> channels = {{"R", std::vector<float>(4, 0.5f)}};
+    const std::vector<float> rgba(16, 0.5f);
+    const std::string reason = std::error_code(EISDIR, std::generic_category()).message();
+    expect_io_error_naming([&] { io::write_exr(exr, 2, 2, channels); }, reason);
+    expect_io_error_naming([&] { io::write_png_preview(png, 2, 2, rgba, 1.0); }, reason);
+    EXPECT_FALSE(fs::exists(exr + ".partial"));
+    EXPECT_FALSE(fs::exists(png + ".partial"));
 }
 
 TEST_F(ImageFilesTest, MismatchedSizesThrow) {

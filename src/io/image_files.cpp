@@ -28,18 +28,18 @@ std::string quoted(const std::string& path) { return "'" + path + "'"; }
 // leave a truncated file under the real name looking complete.
 std::string temp_path_for(const std::string& path) { return path + ".partial"; }
 
+void discard_temp(const std::string& temp) {
+    std::error_code ec;  // best effort: the original error is the one worth reporting
+    std::filesystem::remove(temp, ec);
+}
+
 void commit_temp(const std::string& temp, const std::string& path) {
     std::error_code ec;
     std::filesystem::rename(temp, path, ec);
     if (ec) {
-        std::filesystem::remove(temp, ec);
+        discard_temp(temp);  // with its own error_code: reusing ec here reported "Success"
         throw IoError("cannot move " + quoted(temp) + " to " + quoted(path) + ": " + ec.message());
     }
-}
-
-void discard_temp(const std::string& temp) {
-    std::error_code ec;  // best effort: the original error is the one worth reporting
-    std::filesystem::remove(temp, ec);
 }
 
 std::size_t pixel_count(const char* what, const std::string& path, int width, int height) {
