@@ -1,0 +1,45 @@
+#include "io/folder_lock.h"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+#include "io/image_files.h"
+
+namespace io {
+
+FolderLock::FolderLock(std::filesystem::path lock_file, const std::string& folder) : path_(std::move(lock_file)) {
+    // The holder deletes the lock file when it is done, so a run may lock a file that was deleted
+    // after it opened it, which no later run can see; such a lock is worthless and taken again.
+    for (int attempt = 0; attempt < 100; ++attempt) {
+        const int fd = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+        if (fd < 0) throw IoError(path_.string() + ": cannot create lock file: " + std::strerror(errno));
+        if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+            const int error = errno;
+            ::close(fd);
+            if (error == EWOULDBLOCK)
+                throw IoError(folder + ": another shadelab run is writing this folder (it holds " + path_.string() +
+                              "); wait for it to end or choose another --out");
+            throw IoError(path_.string() + ": cannot lock: " + std::strerror(error));
+        }
+        struct stat held {}, named {};
+        if (::fstat(fd, &held) == 0 && ::stat(path_.c_str(), &named) == 0 && held.st_dev == named.st_dev &&
+            held.st_ino == named.st_ino) {
+            fd_ = fd;
+            return;
+        }
+        ::close(fd);
+    }
+    throw IoError(path_.string() + ": the lock file keeps disappearing; is another program deleting it?");
+}
+
+FolderLock::~FolderLock() {
+    ::unlink(path_.c_str());  // while still holding the lock, so no other run holds this file
+    ::close(fd_);
+}
+
+}  // namespace io
