@@ -19,6 +19,9 @@ add_test(NAME cli_bad_input
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:shadelab> ${CMAKE_CURRENT_SOURCE_DIR}/scenes)
 add_test(NAME cli_render_default
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_render.sh $<TARGET_FILE:shadelab>)
+# Kills, failed renames, a full disk and concurrent runs: --out is the old output or the new, whole.
+add_test(NAME cli_output_faults
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_output_faults.sh $<TARGET_FILE:shadelab>)
 add_test(NAME cli_bench_quick
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bench.sh $<TARGET_FILE:shadelab>)
-set_tests_properties(cli_bad_input cli_render_default cli_bench_quick PROPERTIES ENVIRONMENT "${LAVAPIPE_ENV}")
+set_tests_properties(cli_bad_input cli_render_default cli_output_faults cli_bench_quick PROPERTIES ENVIRONMENT "${LAVAPIPE_ENV}")

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Bad input to `shadelab render` (design.md, "Conventions"): each case must exit non-zero without
 # a crash, print exactly one line on stderr naming the file and the field (or the flag), and leave
-# no output folder behind, complete or .shadelab-partial.
+# no output folder behind, complete or staged (OUT.shadelab-partial-*), nor its lock file.
 #
 # usage: cli_bad_input.sh SHADELAB SCENES_DIR
 set -u
@@ -22,8 +22,8 @@ case_no=0
 
 # expect_failure NAME OUT NEEDLE... -- COMMAND...
 # Runs COMMAND and checks the failure contract: exit status in 1..127, stderr exactly one line,
-# that line contains every NEEDLE, and OUT.shadelab-partial does not exist afterwards, nor OUT unless it
-# existed before the run.
+# that line contains every NEEDLE, and nothing named OUT.shadelab-* exists afterwards, nor OUT unless
+# it existed before the run.
 expect_failure() {
     local name=$1 out=$2
     shift 2
@@ -59,7 +59,8 @@ expect_failure() {
             [[ "${lines[0]}" == *"$needle"* ]] || reasons+=("stderr does not name '$needle': ${lines[0]}")
         done
     fi
-    [ -e "$out.shadelab-partial" ] && reasons+=("$out.shadelab-partial was left behind")
+    local left
+    left=$(compgen -G "$out.shadelab-*") && reasons+=("left behind: $left")
     [ $out_existed -eq 0 ] && [ -e "$out" ] && reasons+=("$out was created")
 
     if [ ${#reasons[@]} -eq 0 ]; then
@@ -139,6 +140,34 @@ if [ "$(cat "$keep/keep.txt" 2>/dev/null)" = "not shadelab's" ] && [ "$(ls -A "$
     passed=$((passed + 1))
 else
     echo "not ok - --out folder still holds only keep.txt, intact: it holds: $(ls -A "$keep" 2>&1 | paste -sd' ')"
+    failed=$((failed + 1))
+fi
+
+# Only plain files of the contract's names may be replaced: a folder or a link under such a name
+# is the user's, and refused with everything in it kept.
+named_dir="$work/named_dir_out"
+mkdir -p "$named_dir/color.exr"
+echo "my thesis" >"$named_dir/color.exr/thesis.txt"
+expect_failure "--out holds a folder named color.exr" "$named_dir" "$named_dir" color.exr -- \
+    "$shadelab" render --size 16x16 --out "$named_dir"
+if [ "$(cat "$named_dir/color.exr/thesis.txt" 2>/dev/null)" = "my thesis" ]; then
+    echo "ok - color.exr/thesis.txt intact"
+    passed=$((passed + 1))
+else
+    echo "not ok - color.exr/thesis.txt intact: $named_dir holds: $(ls -AR "$named_dir" 2>&1 | paste -sd' ')"
+    failed=$((failed + 1))
+fi
+linked="$work/linked_out"
+mkdir "$linked"
+echo "my picture" >"$work/picture.png"
+ln -s "$work/picture.png" "$linked/color.png"
+expect_failure "--out holds a link named color.png" "$linked" "$linked" color.png -- \
+    "$shadelab" render --size 16x16 --out "$linked"
+if [ -L "$linked/color.png" ] && [ "$(cat "$work/picture.png")" = "my picture" ]; then
+    echo "ok - the link color.png and its target intact"
+    passed=$((passed + 1))
+else
+    echo "not ok - the link color.png and its target intact: $(ls -l "$linked" 2>&1 | paste -sd' ')"
     failed=$((failed + 1))
 fi
 

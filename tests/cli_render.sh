@@ -89,7 +89,8 @@ if sorted(got) != want:
 EXR
 }
 
-# files_written DIR FILE...: each FILE is in DIR and non-empty, and no DIR.shadelab-partial is left.
+# files_written DIR FILE...: each FILE is in DIR and non-empty, and nothing named DIR.shadelab-*
+# (staging folder, old output, lock file) is left.
 files_written() {
     local dir=$1 f missing=()
     shift
@@ -100,8 +101,9 @@ files_written() {
         echo "missing or empty in $dir: ${missing[*]}"
         return 1
     fi
-    if [ -e "$dir.shadelab-partial" ]; then
-        echo "$dir.shadelab-partial was left behind"
+    local left
+    if left=$(compgen -G "$dir.shadelab-*"); then
+        echo "left behind: $left"
         return 1
     fi
 }

@@ -254,7 +254,7 @@ int run_bench(const std::vector<std::string>& args) {
     }
     // Results land in a staging folder that replaces `out` only when the sweep completed; claimed
     // before the sweep so that a bad --out fails at once, and never a folder holding other files.
-    io::OutputDir staging(out, {"results.json", "results.csv", "images", "charts", "report.html", "roofline.json"});
+    io::OutputDir staging(out, {"results.json", "results.csv", "images/", "charts/", "report.html", "roofline.json"});
     auto ctx = gpu::create_context({flags.text("device").value_or(""), flags.has("validate")});
     std::fprintf(stderr, "shadelab bench: %zu configurations at %dx%d on %s\n", bench::configurations(o).size(), o.width,
                  o.height, ctx->device_name().c_str());

@@ -40,7 +40,8 @@ const char* const render_help =
     "  --out DIR        output folder; default: out\n"
     "\n"
     "DIR receives color.exr, aov.exr (deferred methods), color.png, scene.json and timings.json;\n"
-    "it appears only when the whole render succeeded.\n";
+    "it appears only when the whole render succeeded, and replaces only a folder holding nothing\n"
+    "but those files. One run at a time may write a given DIR; a second one exits at once.\n";
 
 namespace {
 

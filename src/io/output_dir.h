@@ -1,17 +1,23 @@
 // An output folder that appears complete or not at all: files are written into a staging
-// folder beside it, which replaces the target only when commit() is called.
+// folder beside it, which replaces the target only when commit() is called. One run at a time
+// may write a given folder (FolderLock), from the constructor until the destructor.
 #pragma once
 
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "io/folder_lock.h"
+
 namespace io {
 
 class OutputDir {
 public:
-    // `owned_names` are the files a previous run may have left in `target`: only a folder that
-    // holds nothing else is replaced. Throws io::IoError when `target` cannot be used.
+    // `owned_names` are what a run writes into `target`: file names, and folder names ending in
+    // '/' (each holding files only). `target` is replaced only when it holds nothing else, each
+    // of the right kind; a link is never followed. Takes the lock, puts back an output that a
+    // killed run left aside and deletes dead runs' staging folders. Throws io::IoError when
+    // `target` cannot be used.
     OutputDir(std::filesystem::path target, std::vector<std::string> owned_names);
     ~OutputDir();  // removes the staging folder unless committed
     OutputDir(const OutputDir&) = delete;
@@ -22,8 +28,10 @@ public:
     void commit();
 
 private:
-    std::filesystem::path target_, staging_;
+    std::filesystem::path target_;
+    FolderLock lock_;
     std::vector<std::string> owned_names_;
+    std::filesystem::path staging_;
     bool committed_ = false;
 };
 
