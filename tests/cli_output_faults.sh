@@ -141,14 +141,15 @@ with_fault() {
 # GLOB; fails when COMMAND ends first, so the stage was not reached.
 kill_when() {
     python3 - "$@" <<'EOF'
-import glob, os, signal, subprocess, sys
+import glob, signal, subprocess, sys, time
 pattern, command = sys.argv[1], sys.argv[2:]
 process = subprocess.Popen(command, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 while process.poll() is None:
-    if glob.glob(pattern):  # a busy poll: the stage may last only milliseconds
+    if glob.glob(pattern):
         process.send_signal(signal.SIGKILL)
         process.wait()
         sys.exit(0)
+    time.sleep(0.001)  # the stage may last only milliseconds
 sys.exit(f"exit status {process.returncode} before {pattern} appeared")
 EOF
 }
@@ -157,6 +158,7 @@ EOF
 wait_for() {
     while ! compgen -G "$1" >/dev/null; do
         kill -0 "$2" 2>/dev/null || { echo "process $2 ended before $1 appeared"; return 1; }
+        sleep 0.01
     done
 }
 
