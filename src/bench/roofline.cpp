@@ -10,6 +10,7 @@
 #include "gpu/resources.h"
 #include "gpu/shader_library.h"
 #include "render/frame_params.h"
+#include "shared.h"
 #include "render/specialisation.h"
 
 namespace bench {
@@ -55,6 +56,9 @@ double time_dispatch(const gpu::Context& ctx, std::span<const uint32_t> spirv, c
 
 Roofline measure_roofline(const gpu::Context& ctx, const scene::Scene& input, int width, int height, int lights,
                           int frames) {
+    // The ceilings are rates per evaluation: one dispatch's worth of lights measures them, and
+    // more would pass llvmpipe's loop limit (the loops would stop early, the rates would lie).
+    lights = std::min(lights, int(LIGHTS_PER_DISPATCH));
     scene::Scene s = input;
     s.width = width;
     s.height = height;
