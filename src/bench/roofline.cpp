@@ -10,8 +10,8 @@
 #include "gpu/resources.h"
 #include "gpu/shader_library.h"
 #include "render/frame_params.h"
-#include "shared.h"
 #include "render/specialisation.h"
+#include "shared.h"
 
 namespace bench {
 namespace {
