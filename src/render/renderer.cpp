@@ -15,6 +15,7 @@
 #include "render/frame_params.h"
 #include "render/gbuffer_pass.h"
 #include "render/lighting_pass.h"
+#include "render/view.h"
 #include "scene/camera.h"
 #include "scene/lights.h"
 #include "shared.h"
@@ -126,17 +127,16 @@ namespace {
 struct MethodInfo {
     Method method;
     const char* name;
-    bool gbuffer, culling, lighting;  // deferred passes
-    int forward_mode;                 // FORWARD_*, or -1: no forward pass
+    MethodPasses passes;
 };
 
 constexpr MethodInfo method_table[] = {
-    {Method::deferred, "deferred", true, true, true, -1},
-    {Method::deferred_naive, "deferred-naive", true, false, true, -1},
-    {Method::reference, "reference", true, false, false, -1},
-    {Method::flat, "flat", false, false, false, FORWARD_FLAT},
-    {Method::gouraud, "gouraud", false, false, false, FORWARD_GOURAUD},
-    {Method::forward_phong, "forward-phong", false, false, false, FORWARD_PHONG},
+    {Method::deferred, "deferred", {true, true, true, -1}},
+    {Method::deferred_naive, "deferred-naive", {true, false, true, -1}},
+    {Method::reference, "reference", {true, false, false, -1}},
+    {Method::flat, "flat", {false, false, false, FORWARD_FLAT}},
+    {Method::gouraud, "gouraud", {false, false, false, FORWARD_GOURAUD}},
+    {Method::forward_phong, "forward-phong", {false, false, false, FORWARD_PHONG}},
 };
 
 const MethodInfo& info(Method method) {
@@ -161,7 +161,19 @@ std::string method_names() {
     return names;
 }
 
-bool is_deferred(Method method) { return info(method).gbuffer; }
+bool is_deferred(Method method) { return info(method).passes.gbuffer; }
+
+MethodPasses method_passes(Method method) { return info(method).passes; }
+
+std::vector<std::string> pass_names(Method method) {
+    const MethodPasses m = method_passes(method);
+    std::vector<std::string> names;
+    if (m.gbuffer) names.push_back("gbuffer");
+    if (m.culling) names.push_back("culling");
+    if (m.lighting) names.push_back("lighting");
+    if (m.forward_mode >= 0) names.push_back("forward");
+    return names;
+}
 
 Renderer::Renderer(const gpu::Context& ctx)
     : ctx_(ctx),
@@ -169,100 +181,85 @@ Renderer::Renderer(const gpu::Context& ctx)
 
 Renderer::~Renderer() = default;
 
+void Renderer::record(VkCommandBuffer cmd, const GpuScene& g, const ViewTargets& t, const Specialisation& shading,
+                      const FrameInputs& inputs, gpu::TimestampQueries& timestamps) {
+    const MethodPasses m = method_passes(t.method);
+    Specialisation spec = shading;
+    spec[SPEC_TILED] = m.culling;
+    spec[SPEC_FORWARD_MODE] = m.forward_mode >= 0 ? uint32_t(m.forward_mode) : FORWARD_PHONG;
+    const glm::vec4 empty(glm::vec3(g.scene.fog.enabled ? g.scene.fog.color : g.scene.background), 0.0f);
+
+    // Timestamps mark the boundaries: slot 0 before the first pass, slot k + 1 when pass k's last
+    // stage has finished, so a pass's time never includes the tail of the one before it (which a
+    // start timestamp at TOP_OF_PIPE would, on a GPU that overlaps).
+    timestamps.reset(cmd);
+    uint32_t slot = 0;
+    timestamps.write(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, slot++);
+    const auto timed = [&](VkPipelineStageFlags2 end_stage, auto&& record_pass) {
+        record_pass();
+        timestamps.write(cmd, end_stage, slot++);
+    };
+    if (m.gbuffer)
+        timed(VK_PIPELINE_STAGE_2_ALL_GRAPHICS_BIT,
+              [&] { passes_->gbuffer.record(cmd, *t.gbuffer, g.geometry, inputs.params); });
+    if (m.culling)
+        timed(VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+              [&] { passes_->culling.record(cmd, *t.gbuffer, g.lights, inputs.params, *t.lists); });
+    if (m.lighting)
+        timed(VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, [&] {
+            passes_->lighting.record(cmd, spec, *t.gbuffer, g.lights, inputs.params, *t.lists, inputs.stats, *t.lit);
+        });
+    if (m.forward_mode >= 0)
+        timed(VK_PIPELINE_STAGE_2_ALL_GRAPHICS_BIT, [&] {
+            passes_->forward.record(cmd, spec, *t.forward, g.geometry, g.lights, inputs.params, empty);
+        });
+}
+
 Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) {
     if (options.frames < 1) throw std::invalid_argument("frames must be >= 1");
-    scene::Scene s = input;
-    const int below_cutoff = scene::prepare_lights(s);
-    const MethodInfo& m = info(options.method);
-
-    const VkExtent2D extent{uint32_t(s.width), uint32_t(s.height)};
+    const VkExtent2D extent{uint32_t(input.width), uint32_t(input.height)};
     const size_t pixels = size_t(extent.width) * extent.height;
     // The host keeps a few copies of every image (readback, decoded, output): bound the size here
     // rather than meet an out-of-memory kill.
     if (pixels > size_t(4096) * 4096)
-        throw std::invalid_argument("image " + std::to_string(s.width) + "x" + std::to_string(s.height) +
+        throw std::invalid_argument("image " + std::to_string(input.width) + "x" + std::to_string(input.height) +
                                     " has more than 4096x4096 pixels; render it smaller");
-    const VkExtent2D tiles = tile_grid(extent);
-    const size_t tile_count = size_t(tiles.width) * tiles.height;
-    const glm::dvec3 origin = s.camera.position;
-    const SceneGeometry geometry = upload_geometry(ctx_, s, origin);
-    const LightBuffer lights = upload_lights(ctx_, s, origin);
-    gpu::Buffer frame_params = gpu::create_host_buffer(ctx_, sizeof(shared::FrameParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
-    const shared::FrameParams params = make_frame_params(s, lights.count, origin);
-    std::memcpy(frame_params.mapped, &params, sizeof(params));
-    Specialisation spec = shading_specialisation(s, options.specialise);
-    spec[SPEC_TILED] = m.culling;
-    spec[SPEC_FORWARD_MODE] = m.forward_mode >= 0 ? uint32_t(m.forward_mode) : FORWARD_PHONG;
-
-    // Only what the method uses is created.
-    std::optional<GBuffer> gbuffer;
-    std::optional<gpu::Image> lit;
-    std::optional<TileLists> lists;
-    std::optional<gpu::Buffer> stats;
-    std::optional<ForwardTarget> forward;
+    const MethodPasses m = method_passes(options.method);
     const GBufferPrecision precision = options.gbuffer_fp16 ? GBufferPrecision::fp16 : GBufferPrecision::fp32;
-    if (m.gbuffer) gbuffer = create_gbuffer(ctx_, extent, precision);
-    if (m.lighting) {
-        lit = create_lighting_output(ctx_, extent);
-        lists = create_tile_lists(ctx_, extent, m.culling, lights.count, options.pool_entries);
-        stats = gpu::create_host_buffer(ctx_, tile_count * sizeof(shared::TileStats),
-                                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
-    }
-    if (m.forward_mode >= 0) forward = create_forward_target(ctx_, extent);
+
+    const GpuScene g = upload_scene(ctx_, input, input.camera.position);
+    const scene::Scene& s = g.scene;
+    const ViewTargets targets = create_view_targets(ctx_, options.method, extent, precision, g.lights.count,
+                                                    options.pool_entries);
+    FrameInputs inputs = create_frame_inputs(ctx_, extent);
+    write_frame_params(inputs, s, g.lights.count, g.origin);
+    const Specialisation shading = shading_specialisation(s, options.specialise);
 
     const auto readback_of = [&](const gpu::Image& image, size_t texel_bytes) {
         return Readback{&image, gpu::create_host_buffer(ctx_, pixels * texel_bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT),
                         texel_bytes};
     };
     std::vector<Readback> readbacks;  // G-buffer images (if any), then the colour image (if any)
-    if (gbuffer)
-        for (const gpu::Image* image : gbuffer->color_images())
+    if (targets.gbuffer)
+        for (const gpu::Image* image : targets.gbuffer->color_images())
             readbacks.push_back(readback_of(*image, image->format == VK_FORMAT_R32G32B32A32_SFLOAT ? 16 : 8));
-    if (lit) readbacks.push_back(readback_of(*lit, 16));
-    if (forward) readbacks.push_back(readback_of(forward->color, 16));
-    const glm::vec4 empty(glm::vec3(s.fog.enabled ? s.fog.color : s.background), 0.0f);
+    if (targets.color()) readbacks.push_back(readback_of(*targets.color(), 16));
 
-    // The passes that run, in order. Timestamps mark the boundaries: slot 0 before the first pass,
-    // slot k + 1 when pass k's last stage has finished, so a pass's time never includes the tail of
-    // the one before it (which a start timestamp at TOP_OF_PIPE would, on a GPU that overlaps).
-    std::vector<std::string> pass_names;
-    if (m.gbuffer) pass_names.push_back("gbuffer");
-    if (m.culling) pass_names.push_back("culling");
-    if (m.lighting) pass_names.push_back("lighting");
-    if (forward) pass_names.push_back("forward");
+    const std::vector<std::string> names = pass_names(options.method);
     gpu::CommandRunner runner(ctx_);
-    gpu::TimestampQueries timestamps(ctx_, uint32_t(pass_names.size() + 1));
-    std::vector<std::vector<double>> pass_ms(pass_names.size());
+    gpu::TimestampQueries timestamps(ctx_, uint32_t(names.size() + 1));
+    std::vector<std::vector<double>> pass_ms(names.size());
     std::vector<double> total_ms;
     const int warmup = std::max(options.warmup, 0);
     for (int f = 0; f < warmup + options.frames; ++f) {
         VkCommandBuffer cmd = runner.begin();
-        timestamps.reset(cmd);
-        uint32_t slot = 0;
-        timestamps.write(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, slot++);
-        const auto timed = [&](VkPipelineStageFlags2 end_stage, auto&& record) {
-            record();
-            timestamps.write(cmd, end_stage, slot++);
-        };
-        if (gbuffer)
-            timed(VK_PIPELINE_STAGE_2_ALL_GRAPHICS_BIT, [&] { passes_->gbuffer.record(cmd, *gbuffer, geometry, frame_params); });
-        if (m.culling)
-            timed(VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                  [&] { passes_->culling.record(cmd, *gbuffer, lights, frame_params, *lists); });
-        if (m.lighting)
-            timed(VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, [&] {
-                passes_->lighting.record(cmd, spec, *gbuffer, lights, frame_params, *lists, *stats, *lit);
-            });
-        if (forward)
-            timed(VK_PIPELINE_STAGE_2_ALL_GRAPHICS_BIT, [&] {
-                passes_->forward.record(cmd, spec, *forward, geometry, lights, frame_params, empty);
-            });
+        record(cmd, g, targets, shading, inputs, timestamps);
         if (f == warmup + options.frames - 1)
             for (const Readback& r : readbacks) record_readback(cmd, r);
         runner.submit_and_wait();
         if (f < warmup) continue;
-        const std::vector<double> t = timestamps.read_ms(slot);
-        for (size_t p = 0; p < pass_names.size(); ++p) pass_ms[p].push_back(t[p + 1] - t[p]);
+        const std::vector<double> t = timestamps.read_ms(uint32_t(names.size() + 1));
+        for (size_t p = 0; p < names.size(); ++p) pass_ms[p].push_back(t[p + 1] - t[p]);
         total_ms.push_back(t.back());
     }
 
@@ -270,15 +267,15 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
     frame.method = options.method;
     frame.width = s.width;
     frame.height = s.height;
-    frame.light_count = int(lights.count);
-    frame.lights_below_cutoff = below_cutoff;
+    frame.light_count = int(g.lights.count);
+    frame.lights_below_cutoff = g.lights_below_cutoff;
     frame.frames = options.frames;
     frame.specialised = options.specialise;
     frame.gbuffer_fp16 = options.gbuffer_fp16;
     frame.gbuffer.width = s.width;
     frame.gbuffer.height = s.height;
-    frame.gbuffer.origin = origin;
-    if (gbuffer) {
+    frame.gbuffer.origin = g.origin;
+    if (targets.gbuffer) {
         const auto decode_geometry = precision == GBufferPrecision::fp32 ? decode_float4 : decode_half4;
         frame.gbuffer.position = decode_geometry(readbacks[0]);
         frame.gbuffer.normal = decode_geometry(readbacks[1]);
@@ -286,12 +283,14 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
         frame.gbuffer.albedo = decode_unorm16(readbacks[2]);
         frame.gbuffer.specular = decode_unorm16(readbacks[3]);
     }
-    for (size_t p = 0; p < pass_names.size(); ++p) frame.passes.push_back(summarise(pass_names[p], pass_ms[p]));
+    for (size_t p = 0; p < names.size(); ++p) frame.passes.push_back(summarise(names[p], pass_ms[p]));
     frame.total = summarise("total", total_ms);
     frame.color.resize(pixels * 4);
-    if (lit || forward) {
+    if (targets.color()) {
         std::memcpy(frame.color.data(), readbacks.back().buffer.mapped, pixels * 16);
-        if (stats) frame.stats = read_stats(*stats, covered_pixels_per_tile(frame.gbuffer, tiles), m.culling ? &*lists : nullptr);
+        if (m.lighting)
+            frame.stats = read_stats(inputs.stats, covered_pixels_per_tile(frame.gbuffer, targets.lists->tiles),
+                                     m.culling ? &*targets.lists : nullptr);
     } else {
         // The CPU model runs once: its wall time is reported as the "reference" pass.
         const auto start = std::chrono::steady_clock::now();

@@ -9,14 +9,21 @@
 #include <vector>
 
 #include <glm/glm.hpp>
+#include <vulkan/vulkan.h>
 
+#include "render/specialisation.h"
 #include "scene/scene.h"
 
 namespace gpu {
 struct Context;
-}
+struct TimestampQueries;
+}  // namespace gpu
 
 namespace render {
+
+struct GpuScene;
+struct ViewTargets;
+struct FrameInputs;
 
 enum class Method {
     deferred,        // G-buffer, tiled light culling, compute lighting over each tile's list
@@ -31,6 +38,14 @@ std::optional<Method> parse_method(std::string_view name);
 std::string method_name(Method method);
 std::string method_names();  // "deferred|deferred-naive|...", for --help and errors
 bool is_deferred(Method method);  // has a G-buffer (and so a GBufferContents in its Frame)
+
+// The passes a method runs, in this order.
+struct MethodPasses {
+    bool gbuffer, culling, lighting;  // deferred passes
+    int forward_mode;                 // FORWARD_*, or -1: no forward pass
+};
+MethodPasses method_passes(Method method);
+std::vector<std::string> pass_names(Method method);  // "gbuffer", "culling", "lighting", "forward"
 
 // The G-buffer as the lighting pass read it, decoded to float (RGBA per pixel, row-major, top row first).
 // Positions are relative to `origin`, the camera: the GPU works camera-relative so that float
@@ -108,6 +123,14 @@ public:
     // `scene` may still hold light generators and lights without ranges: a copy is prepared
     // (scene::prepare_lights) before upload.
     Frame render(const scene::Scene& scene, const RenderOptions& options);
+
+    // Records `targets.method`'s passes into `cmd`, a timestamp before the first (slot 0) and
+    // after each (slot k + 1, pass_names order). `shading` as shading_specialisation gives it.
+    // Leaves targets.color() in GENERAL, written, ready for a copy or a compute read, the
+    // G-buffer likewise, and inputs.stats written for the host. Frames recorded one after the
+    // other on one queue may share the targets: each pass waits for the previous frame's reads.
+    void record(VkCommandBuffer cmd, const GpuScene& scene, const ViewTargets& targets, const Specialisation& shading,
+                const FrameInputs& inputs, gpu::TimestampQueries& timestamps);
 
 private:
     struct Passes;

@@ -1,0 +1,50 @@
+#include "render/view.h"
+
+#include <cstring>
+
+#include "render/frame_params.h"
+#include "render/lighting_pass.h"
+#include "scene/lights.h"
+#include "shared.h"
+
+namespace render {
+
+GpuScene upload_scene(const gpu::Context& ctx, const scene::Scene& input, glm::dvec3 origin) {
+    GpuScene g;
+    g.scene = input;
+    g.lights_below_cutoff = scene::prepare_lights(g.scene);
+    g.origin = origin;
+    g.geometry = upload_geometry(ctx, g.scene, origin);
+    g.lights = upload_lights(ctx, g.scene, origin);
+    return g;
+}
+
+ViewTargets create_view_targets(const gpu::Context& ctx, Method method, VkExtent2D extent, GBufferPrecision precision,
+                                uint32_t light_count, uint32_t pool_entries) {
+    const MethodPasses m = method_passes(method);
+    ViewTargets t;
+    t.method = method;
+    t.extent = extent;
+    t.precision = precision;
+    if (m.gbuffer) t.gbuffer = create_gbuffer(ctx, extent, precision);
+    if (m.lighting) {
+        t.lit = create_lighting_output(ctx, extent);
+        t.lists = create_tile_lists(ctx, extent, m.culling, light_count, pool_entries);
+    }
+    if (m.forward_mode >= 0) t.forward = create_forward_target(ctx, extent);
+    return t;
+}
+
+FrameInputs create_frame_inputs(const gpu::Context& ctx, VkExtent2D extent) {
+    const VkExtent2D tiles = tile_grid(extent);
+    return {gpu::create_host_buffer(ctx, sizeof(shared::FrameParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT),
+            gpu::create_host_buffer(ctx, VkDeviceSize(tiles.width) * tiles.height * sizeof(shared::TileStats),
+                                    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT)};
+}
+
+void write_frame_params(FrameInputs& inputs, const scene::Scene& scene, uint32_t light_count, glm::dvec3 origin) {
+    const shared::FrameParams params = make_frame_params(scene, light_count, origin);
+    std::memcpy(inputs.params.mapped, &params, sizeof(params));
+}
+
+}  // namespace render

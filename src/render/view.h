@@ -1,0 +1,57 @@
+// What `Renderer::record` draws with, split by how long each part lives, so that every front
+// door (render, bench, the viewer) drives the same passes:
+//   GpuScene     the scene on the GPU, uploaded once: kept while the camera, size or method change
+//   ViewTargets  the images and lists one method needs at one size and G-buffer precision
+//   FrameInputs  what the host writes before a frame and reads after it: one per frame in flight
+#pragma once
+
+#include <optional>
+
+#include <glm/glm.hpp>
+#include <vulkan/vulkan.h>
+
+#include "gpu/resources.h"
+#include "render/culling_pass.h"
+#include "render/forward_pass.h"
+#include "render/gbuffer_pass.h"
+#include "render/light_buffer.h"
+#include "render/renderer.h"
+#include "render/scene_geometry.h"
+#include "render/specialisation.h"
+
+namespace render {
+
+struct GpuScene {
+    scene::Scene scene;           // prepared: generators expanded, ranges assigned
+    int lights_below_cutoff = 0;  // lights the cutoff removed
+    glm::dvec3 origin{0.0};       // world position of the GPU's (0, 0, 0): the camera at upload
+    SceneGeometry geometry;
+    LightBuffer lights;
+};
+// Prepares a copy of `input` (scene::prepare_lights) and uploads it relative to `origin`.
+GpuScene upload_scene(const gpu::Context& ctx, const scene::Scene& input, glm::dvec3 origin);
+
+struct ViewTargets {
+    Method method = Method::deferred;
+    VkExtent2D extent{};
+    GBufferPrecision precision = GBufferPrecision::fp32;
+    std::optional<GBuffer> gbuffer;      // deferred methods
+    std::optional<gpu::Image> lit;       // the compute lighting's output
+    std::optional<TileLists> lists;      // bound by both lighting methods, filled by the tiled one
+    std::optional<ForwardTarget> forward;
+    // Image `record` leaves the method's linear radiance in (RGBA32F, GENERAL); null for `reference`.
+    const gpu::Image* color() const { return lit ? &*lit : forward ? &forward->color : nullptr; }
+};
+// Only what `method` uses is created. `pool_entries` as RenderOptions::pool_entries.
+ViewTargets create_view_targets(const gpu::Context& ctx, Method method, VkExtent2D extent, GBufferPrecision precision,
+                                uint32_t light_count, uint32_t pool_entries = 0);
+
+struct FrameInputs {
+    gpu::Buffer params;  // FrameParams (uniform)
+    gpu::Buffer stats;   // TileStats per tile, written by the lighting pass
+};
+FrameInputs create_frame_inputs(const gpu::Context& ctx, VkExtent2D extent);
+// Writes the camera and settings of `scene` (positions relative to `origin`) into `inputs.params`.
+void write_frame_params(FrameInputs& inputs, const scene::Scene& scene, uint32_t light_count, glm::dvec3 origin);
+
+}  // namespace render
