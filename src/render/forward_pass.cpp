@@ -8,7 +8,8 @@ namespace render {
 
 ForwardTarget create_forward_target(const gpu::Context& ctx, VkExtent2D extent) {
     return {gpu::create_image(ctx, extent, forward_color_format,
-                              VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT),
+                              VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT |
+                                  VK_IMAGE_USAGE_STORAGE_BIT),  // the viewer's presentation reads it in compute
             gpu::create_image(ctx, extent, forward_depth_format, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT)};
 }
 
@@ -40,10 +41,13 @@ void ForwardPass::record(VkCommandBuffer cmd, const Specialisation& spec, const 
                          const glm::vec4& clear) {
     const VkPipelineStageFlags2 depth_stages =
         VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
-    // The previous frame's readback copied the colour image: wait for it, then discard.
+    // The previous frame's readback copied the colour image (or a compute pass read it): wait for
+    // those reads, then discard.
     gpu::transition_images(
-        cmd, {{target.color.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
-               VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_NONE, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+        cmd, {{target.color.image, VK_IMAGE_ASPECT_COLOR_BIT,
+               VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+               VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_NONE,
+               VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,  // read: blending
                VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL},
               {target.depth.image, VK_IMAGE_ASPECT_DEPTH_BIT, depth_stages, depth_stages,
                VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
@@ -74,8 +78,10 @@ void ForwardPass::record(VkCommandBuffer cmd, const Specialisation& spec, const 
     vkCmdEndRendering(cmd);
 
     gpu::transition_images(cmd, {{target.color.image, VK_IMAGE_ASPECT_COLOR_BIT,
-                                  VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
-                                  VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+                                  VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                                  VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                                  VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+                                  VK_ACCESS_2_TRANSFER_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
                                   VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL}});
 }
 

@@ -40,8 +40,10 @@ const gpu::Pipeline& LightingPass::pipeline(const Specialisation& spec, GBufferP
 void LightingPass::record(VkCommandBuffer cmd, const Specialisation& spec, const GBuffer& g, const LightBuffer& lights,
                           const gpu::Buffer& frame_params, const TileLists& lists, const gpu::Buffer& stats,
                           const gpu::Image& output) {
-    // The previous frame's readback copied `output`: wait for it before overwriting.
-    gpu::transition_images(cmd, {{output.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
+    // The previous frame's readback copied `output` (or a viewer's compute pass read it): wait for
+    // those reads before overwriting.
+    gpu::transition_images(cmd, {{output.image, VK_IMAGE_ASPECT_COLOR_BIT,
+                                  VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                                   VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_NONE,
                                   VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                                   VK_IMAGE_LAYOUT_UNDEFINED,
@@ -84,9 +86,12 @@ void LightingPass::record(VkCommandBuffer cmd, const Specialisation& spec, const
         vkCmdDispatch(cmd, tiles.width, tiles.height, 1);
     }
 
+    // Read next by a copy (readback) or a compute pass (the viewer's presentation).
     gpu::transition_images(cmd, {{output.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                                  VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                                  VK_ACCESS_2_TRANSFER_READ_BIT, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_GENERAL}});
+                                  VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                                  VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                                  VK_ACCESS_2_TRANSFER_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
+                                  VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_GENERAL}});
     gpu::buffer_barrier(cmd, stats.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                         VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
 }
