@@ -56,13 +56,15 @@ int type_rank(VkPhysicalDeviceType type) {
     }
 }
 
-// Returns why `device` cannot run shadelab, or an empty string; sets `family` on success.
-std::string unsuitable_reason(VkPhysicalDevice device, uint32_t& family) {
+// Returns why `device` cannot run shadelab (and present to `surface`, when there is one), or an
+// empty string; sets `family` on success.
+std::string unsuitable_reason(VkPhysicalDevice device, VkSurfaceKHR surface, uint32_t& family) {
     VkPhysicalDeviceProperties props;
     vkGetPhysicalDeviceProperties(device, &props);
     if (props.apiVersion < VK_API_VERSION_1_3) return "needs Vulkan 1.3 (dynamic rendering, synchronization2)";
     if (!has_device_extension(device, VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME)) return "needs VK_KHR_push_descriptor";
     if (!props.limits.timestampComputeAndGraphics) return "needs timestamps on graphics and compute queues";
+    if (surface && !has_device_extension(device, VK_KHR_SWAPCHAIN_EXTENSION_NAME)) return "needs VK_KHR_swapchain";
     // The culling and lighting passes reduce in subgroups (add, min, max, exclusive add).
     VkPhysicalDeviceSubgroupProperties subgroup{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES};
     VkPhysicalDeviceProperties2 props2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2, &subgroup};
@@ -77,18 +79,22 @@ std::string unsuitable_reason(VkPhysicalDevice device, uint32_t& family) {
     vkGetPhysicalDeviceQueueFamilyProperties(device, &count, families.data());
     const VkQueueFlags needed = VK_QUEUE_GRAPHICS_BIT | VK_QUEUE_COMPUTE_BIT;
     for (uint32_t i = 0; i < count; ++i) {
-        if ((families[i].queueFlags & needed) == needed && families[i].timestampValidBits > 0) {
+        VkBool32 presents = VK_TRUE;
+        if (surface) VK_CHECK(vkGetPhysicalDeviceSurfaceSupportKHR(device, i, surface, &presents));
+        if ((families[i].queueFlags & needed) == needed && families[i].timestampValidBits > 0 && presents) {
             family = i;
             return {};
         }
     }
-    return "no graphics+compute queue with timestamps";
+    return surface ? "no graphics+compute queue with timestamps that presents to the window"
+                   : "no graphics+compute queue with timestamps";
 }
 
 }  // namespace
 
 Context::~Context() {
     if (device) vkDestroyDevice(device, nullptr);
+    if (surface) vkDestroySurfaceKHR(instance, surface, nullptr);
     if (messenger) {
         auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
             vkGetInstanceProcAddr(instance, "vkDestroyDebugUtilsMessengerEXT"));
@@ -134,6 +140,7 @@ std::unique_ptr<Context> create_context(const ContextOptions& options) {
         features.pNext = &messenger_info;
         instance_info.pNext = &features;
     }
+    for (const std::string& e : options.instance_extensions) extensions.push_back(e.c_str());
     instance_info.enabledLayerCount = uint32_t(layers.size());
     instance_info.ppEnabledLayerNames = layers.data();
     instance_info.enabledExtensionCount = uint32_t(extensions.size());
@@ -149,6 +156,8 @@ std::unique_ptr<Context> create_context(const ContextOptions& options) {
             vkGetInstanceProcAddr(ctx->instance, "vkCreateDebugUtilsMessengerEXT"));
         VK_CHECK(create(ctx->instance, &messenger_info, nullptr, &ctx->messenger));
     }
+
+    if (options.create_surface) ctx->surface = options.create_surface(ctx->instance);
 
     uint32_t count = 0;
     VK_CHECK(vkEnumeratePhysicalDevices(ctx->instance, &count, nullptr));
@@ -167,7 +176,7 @@ std::unique_ptr<Context> create_context(const ContextOptions& options) {
             continue;
         }
         uint32_t family = 0;
-        std::string reason = unsuitable_reason(candidate, family);
+        std::string reason = unsuitable_reason(candidate, ctx->surface, family);
         if (!reason.empty()) {
             rejected += std::string(rejected.empty() ? "" : ", ") + props.deviceName + " (" + reason + ")";
             continue;
@@ -202,12 +211,13 @@ std::unique_ptr<Context> create_context(const ContextOptions& options) {
     features13.maintenance4 = VK_TRUE;  // required by 1.3; glslang's SPIR-V 1.6 uses LocalSizeId
     VkPhysicalDeviceFeatures2 features2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &features13};
 
-    const char* device_extensions[] = {VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME};
+    std::vector<const char*> device_extensions = {VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME};
+    if (ctx->surface) device_extensions.push_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);
     VkDeviceCreateInfo device_info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &features2};
     device_info.queueCreateInfoCount = 1;
     device_info.pQueueCreateInfos = &queue_info;
-    device_info.enabledExtensionCount = 1;
-    device_info.ppEnabledExtensionNames = device_extensions;
+    device_info.enabledExtensionCount = uint32_t(device_extensions.size());
+    device_info.ppEnabledExtensionNames = device_extensions.data();
     VK_CHECK(vkCreateDevice(ctx->physical_device, &device_info, nullptr, &ctx->device));
     vkGetDeviceQueue(ctx->device, ctx->queue_family, 0, &ctx->queue);
     ctx->cmd_push_descriptor_set = reinterpret_cast<PFN_vkCmdPushDescriptorSetKHR>(

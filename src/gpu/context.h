@@ -1,10 +1,13 @@
 // The Vulkan context: instance, validation messenger, the chosen physical device, one queue.
-// Headless: no window-system extension is needed, so it runs without DISPLAY.
+// Headless by default: no window-system extension is needed, so it runs without DISPLAY; a
+// window's surface is made here when asked for (the viewer), and the queue then presents to it.
 #pragma once
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <vulkan/vulkan.h>
 
@@ -13,6 +16,11 @@ namespace gpu {
 struct ContextOptions {
     std::string device_name;  // case-insensitive substring of the device name; empty = best device
     bool validate = false;    // VK_LAYER_KHRONOS_validation with synchronization validation
+    // For a window (both or neither): the instance extensions its surface needs, and a function
+    // that makes the surface once the instance exists. The device chosen must then present to it
+    // from its queue, and gets VK_KHR_swapchain.
+    std::vector<std::string> instance_extensions;
+    std::function<VkSurfaceKHR(VkInstance)> create_surface;
 };
 
 // Counted by the debug messenger; the tests fail on any error.
@@ -24,6 +32,7 @@ struct ValidationCounts {
 struct Context {
     VkInstance instance = VK_NULL_HANDLE;
     VkDebugUtilsMessengerEXT messenger = VK_NULL_HANDLE;
+    VkSurfaceKHR surface = VK_NULL_HANDLE;  // a window's, when ContextOptions asked for one
     VkPhysicalDevice physical_device = VK_NULL_HANDLE;
     VkDevice device = VK_NULL_HANDLE;
     VkQueue queue = VK_NULL_HANDLE;
