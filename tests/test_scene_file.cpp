@@ -6,6 +6,7 @@
 #include <string>
 #include <string_view>
 
+#include "scene/message_format.h"
 #include "scene/scene_file.h"
 
 namespace {
@@ -381,4 +382,21 @@ TEST(SceneFileError, DirectoryIsNotAFile) {
     } catch (const scene::SceneError& e) {
         EXPECT_NE(std::string(e.what()).find("directory"), std::string::npos) << e.what();
     }
+}
+
+TEST(MessageFormat, NumbersReadAsGiven) {
+    EXPECT_EQ(scene::format_number(1e30), "1e+30");
+    EXPECT_EQ(scene::format_number(0.1), "0.1");
+    EXPECT_EQ(scene::format_number(-0.0), "-0");
+    EXPECT_EQ(scene::format_number(1e-6), "1e-06");
+    EXPECT_EQ(scene::format_bytes(512ull << 20), "512 MiB");
+    EXPECT_EQ(scene::format_bytes(5ull << 29), "2.5 GiB");
+}
+
+TEST(MessageFormat, RawBytesAreEscaped) {
+    EXPECT_EQ(scene::printable("a\x01" "b\nc"), "a\\x01b\\x0Ac");
+    EXPECT_EQ(scene::printable("\xff\xfe"), "\\xFF\\xFE");             // not UTF-8
+    EXPECT_EQ(scene::printable("\xc3\xa9t\xc3\xa9"), "\xc3\xa9t\xc3\xa9");  // valid UTF-8 is kept
+    EXPECT_EQ(scene::printable("\xed\xa0\x80"), "\\xED\\xA0\\x80");      // a UTF-16 surrogate is not UTF-8
+    EXPECT_EQ(scene::printable("\xc2\x85"), "\\xC2\\x85");              // U+0085, a C1 control
 }

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "scene/message_format.h"
+
 namespace app {
 
 Flags::Flags(const std::vector<std::string>& args, const std::vector<std::string>& with_value,
@@ -55,8 +57,8 @@ std::optional<double> Flags::number(const std::string& name, double lo, double h
     if (value->empty() || *end != '\0' || !std::isfinite(v))
         throw CliError("--" + name + ": '" + *value + "' is not a finite number");
     if (v < lo || v > hi)
-        throw CliError("--" + name + ": " + *value + " is out of range [" + std::to_string(lo) + ", " +
-                       std::to_string(hi) + "]");
+        throw CliError("--" + name + ": " + *value + " is out of range [" + scene::format_number(lo) + ", " +
+                       scene::format_number(hi) + "]");
     return v;
 }
 

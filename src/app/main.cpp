@@ -7,6 +7,7 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
+#include "scene/message_format.h"
 
 namespace {
 
@@ -32,13 +33,13 @@ int main(int argc, char** argv) {
     try {
         if (command == "render") return app::run_render(args);
         if (command == "bench") return app::run_bench(args);
-        std::fprintf(stderr, "shadelab: unknown command '%s'\n%s", command.c_str(), usage);
+        std::fprintf(stderr, "shadelab: unknown command '%s'\n%s", scene::printable(command).c_str(), usage);
         return 2;
     } catch (const app::CliError& e) {
-        std::fprintf(stderr, "shadelab %s: %s\n", command.c_str(), e.what());
+        std::fprintf(stderr, "shadelab %s: %s\n", command.c_str(), scene::printable(e.what()).c_str());
         return 2;
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "shadelab %s: %s\n", command.c_str(), e.what());
+        std::fprintf(stderr, "shadelab %s: %s\n", command.c_str(), scene::printable(e.what()).c_str());
         return 1;
     }
 }
