@@ -121,6 +121,54 @@ bad "--method bogus" --method -- --method bogus
 bad "unknown flag --bogus" --bogus -- --bogus
 bad "--lights -1" --lights -- --lights -1
 
+# Bounded resources (docs/scene-format.md, "Limits"): refused before the device opens, so these
+# cases run without a Vulkan driver and fail in seconds.
+no_vulkan() {
+    local name=$1
+    shift
+    local needles=()
+    while [ $# -gt 0 ] && [ "$1" != "--" ]; do
+        needles+=("$1")
+        shift
+    done
+    shift
+    case_no=$((case_no + 1))
+    local out="$work/out$case_no"
+    expect_failure "$name" "$out" "${needles[@]}" -- \
+        env -u VK_INSTANCE_LAYERS VK_DRIVER_FILES=/nonexistent/icd.json "$shadelab" render "$@" --out "$out"
+}
+no_vulkan "endless scene file (/dev/zero)" /dev/zero "64 MiB" -- --scene /dev/zero
+gen='{"count": 1000000}'
+printf '{"light_generators": [%s, %s, %s, %s, %s, %s, %s, %s, %s, %s]}\n' "$gen" "$gen" "$gen" "$gen" "$gen" "$gen" \
+    "$gen" "$gen" "$gen" "$gen" > "$work/bad_ten_generators.json"
+no_vulkan "ten generators of 1e6 lights" bad_ten_generators.json "light_generators[1].count" "1000000" -- \
+    --scene "$work/bad_ten_generators.json"
+sphere='{"type": "sphere", "tessellation": 4096}'
+{
+    printf '{"objects": [%s' "$sphere"
+    for _ in $(seq 19); do printf ', %s' "$sphere"; done
+    printf ']}\n'
+} > "$work/bad_fine_spheres.json"
+no_vulkan "twenty spheres at tessellation 4096" bad_fine_spheres.json "objects[0].tessellation" "memory budget of 4 GiB" \
+    "--max-memory 4G" -- --scene "$work/bad_fine_spheres.json" --max-memory 4G
+printf '{"asset": {"version": "2.0"}, "accessors": [{"componentType": 5126, "count": 67108864, "type": "VEC3"}],
+ "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}], "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}]}\n' \
+    > "$work/bad_huge_accessor.gltf"
+no_vulkan "1 KB glTF accessor of 2^26 elements" bad_huge_accessor.gltf "accessors[0]" "memory budget of 1 GiB" -- \
+    --scene "$work/bad_huge_accessor.gltf" --max-memory 1G
+no_vulkan "--size over 4096x4096 pixels" --size 16777216 -- --size 8192x4096
+no_vulkan "--max-memory 2X" --max-memory "2X" -- --max-memory 2X
+
+# Messages: numbers as people write them, raw bytes escaped, -0 as given.
+bad "--cutoff 1e31" --cutoff "[0, 1e+30]" -- --cutoff 1e31
+bad "--exposure -0" "--exposure: -0 is out of range [1e-06, 1e+06]" -- --exposure -0
+bad "--method with raw bytes" --method '\xFF\x01' -- --method $'\xff\x01'
+
+# A dangling symbolic link as --out: refused before rendering, not after.
+ln -s "$work/no_such_folder/out" "$work/dangling_out"
+expect_failure "--out is a dangling symbolic link" "$work/dangling_out" dangling_out "does not exist" -- \
+    env -u VK_INSTANCE_LAYERS VK_DRIVER_FILES=/nonexistent/icd.json "$shadelab" render --out "$work/dangling_out"
+
 # The machine: no driver at all, or no device of that name.
 case_no=$((case_no + 1))
 expect_failure "no Vulkan device" "$work/out$case_no" Vulkan -- \

@@ -696,4 +696,21 @@ TEST_F(GltfImportTest, TinygltfErrorsAreOneLine) {
     EXPECT_TRUE(fails_with(write(b), "tinygltf", "componentType"));
 }
 
+// ---- bounded input ------------------------------------------------------------------------------
+
+TEST_F(GltfImportTest, AccessorsAreDecodedWithinTheMemoryBudget) {
+    GltfBuilder b;
+    b.single_mesh({triangles(b.accessor(-1, FLOAT, std::size_t(1) << 20, "VEC3"))});  // 1 KB of JSON, 48 MiB decoded
+    const std::string path = write(b);
+    const scene::MemoryBudget budget{16ull << 20, "--max-memory 16M"};
+    try {
+        scene::import_gltf(path, budget);
+        FAIL() << "expected a SceneError";
+    } catch (const scene::SceneError& e) {
+        EXPECT_EQ(std::string(e.what()), path + ": accessors[0]: count 1048576 would take about 48 MiB decoded, more than "
+                                                "the memory budget of 16 MiB (--max-memory 16M)");
+    }
+    EXPECT_NO_THROW(scene::import_gltf(path));  // within the default budget (zeros: no triangles, a warning)
+}
+
 }  // namespace

@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "scene/message_format.h"
+#include "scene/scene_budget.h"
 #include "scene/scene_file.h"
 
 namespace {
@@ -382,6 +383,90 @@ TEST(SceneFileError, DirectoryIsNotAFile) {
     } catch (const scene::SceneError& e) {
         EXPECT_NE(std::string(e.what()).find("directory"), std::string::npos) << e.what();
     }
+}
+
+// ---- bounded resources --------------------------------------------------------------------------
+
+TEST(SceneFileError, GeneratedLightsAreCappedInTotal) {
+    std::string text = R"({"light_generators": [)";
+    for (int i = 0; i < 10; ++i) text += std::string(i ? ", " : "") + R"({"count": 1000000})";
+    text += "]}";
+    EXPECT_TRUE(reports(text, "light_generators[1].count", "add up to 2000000, more than the 1000000"));
+}
+
+TEST(SceneFileError, EndlessFileFailsFast) {
+    try {
+        scene::load_scene_file("/dev/zero");
+        FAIL() << "expected a SceneError";
+    } catch (const scene::SceneError& e) {
+        EXPECT_EQ(std::string(e.what()), "/dev/zero: is larger than the 64 MiB a scene file may have");
+    }
+}
+
+TEST(SceneFile, NearPlaneThatDropsTheSceneWarns) {
+    const scene::Scene s = scene::parse_scene_json(R"({"camera": {"near": 1e-7, "far": 100}})", file);
+    ASSERT_EQ(s.warnings.size(), 1u);
+    EXPECT_EQ(s.warnings[0], file + ": camera.near: near 1e-07 with far 100 draws nothing beyond about 3.36 from the camera "
+                                    "(the float depth buffer rounds it to the far plane); a near of at least 2.98e-06 avoids it");
+    EXPECT_TRUE(scene::parse_scene_json(R"({"camera": {"near": 0.01, "far": 1000}})", file).warnings.empty());
+}
+
+TEST(SceneBudget, ImageSizeHasOneLimitForFileAndFlag) {
+    EXPECT_NO_THROW(scene::check_image_size(4096, 4096, "--size"));
+    EXPECT_NO_THROW(scene::check_image_size(16384, 1024, "--size"));
+    try {
+        scene::check_image_size(8192, 4096, "--size");
+        FAIL() << "expected a SceneError";
+    } catch (const scene::SceneError& e) {
+        EXPECT_EQ(std::string(e.what()), "--size: 8192x4096 is 33554432 pixels, more than the 16777216 (4096x4096) an image may have");
+    }
+    try {
+        scene::check_image_size(16385, 1, "a.json: image");
+        FAIL() << "expected a SceneError";
+    } catch (const scene::SceneError& e) {
+        EXPECT_EQ(std::string(e.what()), "a.json: image: 16385x1 is not in 1 ... 16384 per edge");
+    }
+}
+
+TEST(SceneBudget, TwentyFineSpheresAreRefusedNamingTheField) {
+    std::string text = R"({"objects": [)";
+    for (int i = 0; i < 20; ++i) text += std::string(i ? ", " : "") + R"({"type": "sphere", "tessellation": 4096})";
+    text += "]}";
+    const scene::Scene s = scene::parse_scene_json(text, file);
+    const scene::MemoryBudget budget{8ull << 30, "--max-memory 8G"};
+    try {
+        scene::check_scene_budget(s, budget, true, file + ": image");
+        FAIL() << "expected a SceneError";
+    } catch (const scene::SceneError& e) {
+        const std::string msg = e.what();
+        EXPECT_EQ(msg.rfind(file + ": objects[0].tessellation: the render needs about ", 0), 0u) << msg;
+        EXPECT_NE(msg.find("more than the memory budget of 8 GiB (--max-memory 8G); the largest part: 20 objects, 167895060 vertices"),
+                  std::string::npos)
+            << msg;
+    }
+    // The same scene at tessellation 32 fits easily.
+    std::string small = text;
+    for (std::size_t at; (at = small.find("4096")) != std::string::npos;) small.replace(at, 4, "32");
+    EXPECT_NO_THROW(scene::check_scene_budget(scene::parse_scene_json(small, file), budget, true, file + ": image"));
+}
+
+TEST(SceneBudget, EstimateCountsGeneratedLightsAndTheListPool) {
+    const scene::Scene s = scene::parse_scene_json(R"({"image": {"width": 4096, "height": 4096},
+                                                "light_generators": [{"count": 1000000}]})", file);
+    const auto needs = scene::estimate_memory(s, true, "--size");
+    ASSERT_EQ(needs.size(), 5u);
+    EXPECT_EQ(needs[0].field, file + ": light_generators");
+    EXPECT_EQ(needs[0].what, "1000000 lights");
+    EXPECT_EQ(needs[3].bytes, 4096ull * 4096 * 256);                    // the image and its copies
+    EXPECT_EQ(needs[4].bytes, 512ull * 512 * 256 * 32);                 // 256 lights per 8x8 tile, 32 bytes each
+    EXPECT_EQ(scene::estimate_memory(s, false, "--size").size(), 4u);  // no lists without the tiled method
+}
+
+TEST(SceneBudget, DefaultBudgetIsHalfTheAvailableMemory) {
+    const scene::MemoryBudget b = scene::default_memory_budget();
+    EXPECT_GT(b.bytes, 0u);
+    EXPECT_LT(b.bytes, std::numeric_limits<std::uint64_t>::max());
+    EXPECT_EQ(b.origin, "half the memory available");
 }
 
 TEST(MessageFormat, NumbersReadAsGiven) {

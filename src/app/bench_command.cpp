@@ -18,6 +18,8 @@
 #include "io/output_dir.h"
 #include "io/reports.h"
 #include "scene/default_scene.h"
+#include "scene/lights.h"
+#include "scene/scene_budget.h"
 #include "scene/scene_file.h"
 
 namespace app {
@@ -49,6 +51,8 @@ const char* const bench_help =
     "                       and the first --lights count; writes DIR/roofline.json (a sweep with\n"
     "                       deferred methods measures them too, at 32 lights, into results.json)\n"
     "  --validate           validation layers on (timings then mean little); errors fail the run\n"
+    "  --max-memory S       memory a configuration may take (e.g. 2G); default: half the memory\n"
+    "                       available; checked for the largest configuration before the sweep\n"
     "\n"
     "DIR receives results.csv, results.json, images/, and (with the Python part installed by\n"
     "tools/setup_report.sh) charts/ and report.html. docs/bench-results.md lists the columns.\n";
@@ -205,6 +209,19 @@ scene::Scene sweep_scene(const bench::SweepOptions& o) {
     return o.scene_file ? scene::load_scene_file(*o.scene_file) : scene::default_scene();
 }
 
+// The sweep's largest configuration (most lights, finest tessellation) against the budget, before
+// the device opens: the sweep would meet it only after the smaller configurations ran.
+void check_sweep_budget(const bench::SweepOptions& o, const scene::MemoryBudget& budget, bool size_given) {
+    scene::Scene s = o.scene_file ? scene::load_scene_file(*o.scene_file, budget) : scene::default_scene();
+    s.width = o.width;
+    s.height = o.height;
+    scene::replace_lights(s, *std::max_element(o.lights.begin(), o.lights.end()));
+    const int tessellation = *std::max_element(o.tessellation.begin(), o.tessellation.end());
+    for (scene::Object& object : s.objects) object.tessellation = tessellation;
+    const bool tiled = std::find(o.methods.begin(), o.methods.end(), render::Method::deferred) != o.methods.end();
+    scene::check_scene_budget(s, budget, tiled, size_given ? "--size" : s.source + ": image");
+}
+
 int roofline(const gpu::Context& ctx, const bench::SweepOptions& o, const std::string& out) {
     const int lights = o.lights.front() > 0 ? o.lights.front() : 64;
     const bench::Roofline r = bench::measure_roofline(ctx, sweep_scene(o), o.width, o.height, lights, o.frames);
@@ -227,7 +244,9 @@ int run_bench(const std::vector<std::string>& args) {
         if (args.size() != 3) throw CliError("--compare takes two results.json files");
         return compare(args[1], args[2]);
     }
-    const Flags flags(args, {"scene", "methods", "lights", "tessellation", "cutoff", "density", "size", "frames", "device", "out"},
+    const Flags flags(args,
+                      {"scene", "methods", "lights", "tessellation", "cutoff", "density", "size", "frames", "device", "max-memory",
+                       "out"},
                       {"quick", "no-report", "validate", "roofline"});
     bench::SweepOptions o = bench::default_sweep(flags.has("quick"));
     o.scene_file = flags.text("scene");
@@ -243,10 +262,11 @@ int run_bench(const std::vector<std::string>& args) {
     if (auto v = flags.text("lights")) o.lights = parse_list<int>("lights", *v, 0, 1000000);
     if (auto v = flags.text("tessellation")) o.tessellation = parse_list<int>("tessellation", *v, 3, 4096);
     if (auto v = flags.text("cutoff")) o.cutoffs = parse_list<double>("cutoff", *v, 0.0, 1e30);
-    if (auto size = flags.size("size", 16384)) std::tie(o.width, o.height) = *size;
+    if (auto size = flags.size("size", scene::max_image_edge)) std::tie(o.width, o.height) = *size;
     o.density = flags.number("density", 0.01, 1e6);
     o.frames = int(flags.integer("frames", 1, 1000).value_or(o.frames));
     const std::string out = flags.text("out").value_or("out/bench");
+    check_sweep_budget(o, memory_budget(flags), flags.has("size"));
 
     if (flags.has("roofline")) {
         auto ctx = gpu::create_context({flags.text("device").value_or(""), flags.has("validate")});

@@ -1,6 +1,8 @@
 #include "app/cli.h"
 
 #include <algorithm>
+#include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 
@@ -76,6 +78,27 @@ std::optional<std::pair<int, int>> Flags::size(const std::string& name, int max_
     };
     if (x == std::string::npos) throw CliError("--" + name + ": '" + *value + "' is not WxH (e.g. 1280x720)");
     return std::pair{edge(value->substr(0, x)), edge(value->substr(x + 1))};
+}
+
+std::optional<std::uint64_t> Flags::bytes(const std::string& name) const {
+    auto value = text(name);
+    if (!value) return std::nullopt;
+    char* end = nullptr;
+    const double v = std::strtod(value->c_str(), &end);
+    std::string unit(end);
+    if (unit.ends_with("iB")) unit.erase(unit.size() - 2);
+    else if (unit.ends_with("B")) unit.erase(unit.size() - 1);
+    static const std::string units = "KMGT";
+    const std::size_t power = unit.empty() ? 0 : unit.size() == 1 ? units.find(char(std::toupper(unit[0]))) + 1 : 0;
+    const double bytes = v * std::pow(1024.0, double(power));
+    if (end == value->c_str() || (!unit.empty() && power == 0) || !std::isfinite(v) || v <= 0.0 || !(bytes < 0x1p64))
+        throw CliError("--" + name + ": '" + *value + "' is not a size in bytes (e.g. 2G, 512M; K, M, G, T are powers of 1024)");
+    return std::uint64_t(bytes);
+}
+
+scene::MemoryBudget memory_budget(const Flags& flags) {
+    if (auto bytes = flags.bytes("max-memory")) return {*bytes, "--max-memory " + *flags.text("max-memory")};
+    return scene::default_memory_budget();
 }
 
 }  // namespace app

@@ -1,11 +1,14 @@
 // Command-line flags: a small parser that names the flag in every error.
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "scene/scene_budget.h"
 
 namespace app {
 
@@ -25,11 +28,16 @@ public:
     // Integer in [lo, hi]; none when the flag is absent.
     std::optional<long long> integer(const std::string& name, long long lo, long long hi) const;
     std::optional<double> number(const std::string& name, double lo, double hi) const;
+    // A size in bytes: a positive number with an optional K, M, G or T (powers of 1024; "2G", "1.5GiB").
+    std::optional<std::uint64_t> bytes(const std::string& name) const;
     // "WxH", each in [1, max_edge].
     std::optional<std::pair<int, int>> size(const std::string& name, int max_edge) const;
 
 private:
     std::map<std::string, std::string> values_;
 };
+
+// --max-memory SIZE, else scene::default_memory_budget().
+scene::MemoryBudget memory_budget(const Flags& flags);
 
 }  // namespace app

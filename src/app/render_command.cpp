@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "app/cli.h"
 #include "app/commands.h"
@@ -12,6 +13,8 @@
 #include "render/renderer.h"
 #include "scene/default_scene.h"
 #include "scene/lights.h"
+#include "scene/message_format.h"
+#include "scene/scene_budget.h"
 #include "scene/scene_file.h"
 
 namespace app {
@@ -37,12 +40,16 @@ const char* const render_help =
     "  --device NAME    use the Vulkan device whose name contains NAME; default: the best one\n"
     "  --validate       enable VK_LAYER_KHRONOS_validation with synchronization validation;\n"
     "                   any validation error fails the run\n"
+    "  --max-memory S   memory the render may take (e.g. 2G, 512M); default: half the memory\n"
+    "                   available; a scene estimated to need more is refused before rendering\n"
     "  --out DIR        output folder; default: out\n"
     "\n"
     "DIR receives color.exr, aov.exr (deferred methods), color.png, scene.json and timings.json;\n"
     "it appears only when the whole render succeeded.\n";
 
 namespace {
+
+namespace fs = std::filesystem;
 
 const std::vector<std::string> output_names = {"color.exr", "aov.exr", "color.png", "scene.json", "timings.json"};
 
@@ -74,6 +81,28 @@ void write_aov_exr(const std::string& path, const render::GBufferContents& g) {
     io::write_exr(path, g.width, g.height, channels);
 }
 
+// io::OutputDir finds a dangling symbolic link as --out only when it moves the finished output
+// into place, after the whole render: refuse it before rendering.
+void check_out_path(const std::string& out) {
+    std::error_code ec;
+    if (fs::is_symlink(fs::symlink_status(out, ec)) && !fs::exists(out, ec))
+        throw CliError("--out: '" + scene::printable(out) + "' is a symbolic link to '" +
+                       scene::printable(fs::read_symlink(out, ec).string()) + "', which does not exist");
+}
+
+// The limits only the device knows, named as the input checks name them.
+void check_device_limits(const scene::Scene& scene, const gpu::Context& ctx, const std::string& size_field) {
+    const uint32_t max_edge = ctx.properties.limits.maxImageDimension2D;
+    const auto too_large = [&](int w, int h) { return uint32_t(w) > max_edge || uint32_t(h) > max_edge; };
+    const auto size = [](int w, int h) { return std::to_string(w) + "x" + std::to_string(h); };
+    const std::string allows = " is larger than the " + std::to_string(max_edge) + " per edge that " + ctx.device_name() + " allows";
+    if (too_large(scene.width, scene.height)) throw CliError(size_field + ": " + size(scene.width, scene.height) + allows);
+    for (const scene::Texture& t : scene.textures)
+        if (too_large(t.width, t.height))
+            throw std::runtime_error(scene.source + ": texture \"" + scene::printable(t.name) + "\": " + size(t.width, t.height) +
+                                     allows);
+}
+
 }  // namespace
 
 int run_render(const std::vector<std::string>& args) {
@@ -81,7 +110,8 @@ int run_render(const std::vector<std::string>& args) {
         std::fputs(render_help, stdout);
         return 0;
     }
-    const Flags flags(args, {"scene", "method", "size", "lights", "cutoff", "frames", "exposure", "device", "gbuffer", "out"},
+    const Flags flags(args,
+                      {"scene", "method", "size", "lights", "cutoff", "frames", "exposure", "device", "gbuffer", "max-memory", "out"},
                       {"validate", "no-specialise"});
     const render::Method method = [&] {
         const std::string name = flags.text("method").value_or("deferred");
@@ -93,25 +123,32 @@ int run_render(const std::vector<std::string>& args) {
     const std::string precision = flags.text("gbuffer").value_or("fp32");
     if (precision != "fp32" && precision != "fp16") throw CliError("--gbuffer: '" + precision + "' is not fp32 or fp16");
     const double exposure = flags.number("exposure", 1e-6, 1e6).value_or(1.0);
-    const auto size = flags.size("size", 16384);
+    const auto size = flags.size("size", scene::max_image_edge);
     const auto light_count = flags.integer("lights", 0, 1000000);
     const auto cutoff = flags.number("cutoff", 0.0, 1e30);
+    const scene::MemoryBudget budget = memory_budget(flags);
+    const std::string out_path = flags.text("out").value_or("out");
+    check_out_path(out_path);
 
-    scene::Scene scene = flags.has("scene") ? scene::load_scene_file(*flags.text("scene")) : scene::default_scene();
-    for (const std::string& w : scene.warnings) std::fprintf(stderr, "shadelab render: warning: %s\n", w.c_str());
+    scene::Scene scene = flags.has("scene") ? scene::load_scene_file(*flags.text("scene"), budget) : scene::default_scene();
+    for (const std::string& w : scene.warnings)
+        std::fprintf(stderr, "shadelab render: warning: %s\n", scene::printable(w).c_str());
     if (size) std::tie(scene.width, scene.height) = *size;
     if (light_count) scene::replace_lights(scene, int(*light_count));
     if (cutoff) scene.attenuation.cutoff = *cutoff;
+    const std::string size_field = size ? "--size" : scene.source + ": image";
+    scene::check_scene_budget(scene, budget, method == render::Method::deferred, size_field);
     const int below_cutoff = scene::prepare_lights(scene);  // so that scene.json lists what is rendered
     if (below_cutoff > 0)
         std::fprintf(stderr, "shadelab render: %d lights never exceed the cutoff and are left out\n", below_cutoff);
 
     // Claim the output folder before the (possibly long) render, so a bad --out fails fast.
-    io::OutputDir out(flags.text("out").value_or("out"), output_names);
+    io::OutputDir out(out_path, output_names);
 
     const bool validate = flags.has("validate");
     auto ctx = gpu::create_context({flags.text("device").value_or(""), validate});
-    std::fprintf(stderr, "shadelab render: %s, %dx%d, %zu lights, %s on %s\n", scene.source.c_str(), scene.width,
+    check_device_limits(scene, *ctx, size_field);
+    std::fprintf(stderr, "shadelab render: %s, %dx%d, %zu lights, %s on %s\n", scene::printable(scene.source).c_str(), scene.width,
                  scene.height, scene.point_lights.size() + scene.directional_lights.size(),
                  render::method_name(method).c_str(), ctx->device_name().c_str());
 
@@ -120,7 +157,8 @@ int run_render(const std::vector<std::string>& args) {
     frame.lights_below_cutoff = below_cutoff;
 
     const auto bad = std::count_if(frame.color.begin(), frame.color.end(), [](float v) { return !std::isfinite(v); });
-    if (bad > 0) throw std::runtime_error(std::to_string(bad) + " NaN/Inf values in the rendered image; nothing written");
+    if (bad > 0)
+        throw std::runtime_error(scene.source + ": " + std::to_string(bad) + " NaN/Inf values in the rendered image; nothing written");
     const io::RunInfo run{ctx->device_name(), ctx->driver_info, ctx->validation->errors, ctx->validation->warnings, validate};
     if (run.validation_errors > 0)
         throw std::runtime_error(std::to_string(run.validation_errors) + " Vulkan validation errors; nothing written");
@@ -134,7 +172,7 @@ int run_render(const std::vector<std::string>& args) {
 
     std::fprintf(stderr, "shadelab render: ");
     for (const render::PassTime& p : frame.passes) std::fprintf(stderr, "%s %.2f ms, ", p.name.c_str(), p.median_ms);
-    std::fprintf(stderr, "total %.2f ms; wrote %s\n", frame.total.median_ms, flags.text("out").value_or("out").c_str());
+    std::fprintf(stderr, "total %.2f ms; wrote %s\n", frame.total.median_ms, scene::printable(out_path).c_str());
     return 0;
 }
 

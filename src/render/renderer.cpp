@@ -17,6 +17,7 @@
 #include "render/lighting_pass.h"
 #include "scene/camera.h"
 #include "scene/lights.h"
+#include "scene/scene_budget.h"
 #include "shared.h"
 
 namespace render {
@@ -177,11 +178,9 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
 
     const VkExtent2D extent{uint32_t(s.width), uint32_t(s.height)};
     const size_t pixels = size_t(extent.width) * extent.height;
-    // The host keeps a few copies of every image (readback, decoded, output): bound the size here
-    // rather than meet an out-of-memory kill.
-    if (pixels > size_t(4096) * 4096)
-        throw std::invalid_argument("image " + std::to_string(s.width) + "x" + std::to_string(s.height) +
-                                    " has more than 4096x4096 pixels; render it smaller");
+    // The commands check the size with the other input, before the device opens; this keeps
+    // library callers within the same documented limit.
+    scene::check_image_size(s.width, s.height, s.source + ": image");
     const VkExtent2D tiles = tile_grid(extent);
     const size_t tile_count = size_t(tiles.width) * tiles.height;
     const glm::dvec3 origin = s.camera.position;

@@ -24,6 +24,8 @@
 #include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
 
+#include "scene/camera.h"
+#include "scene/message_format.h"
 #include "scene/scene_file.h"
 
 namespace scene {
@@ -53,12 +55,10 @@ static_assert(std::endian::native == std::endian::little, "glTF buffers are litt
 // Accessors without a bufferView allocate `count` zeros: cap it so a hostile count cannot exhaust memory.
 constexpr std::size_t max_unbacked_elements = std::size_t(1) << 26;
 
-// Control characters (from a mangled file, quoted back by a parser) would break the one-line promise.
-std::string printable(std::string s) {
-    for (char& c : s)
-        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
-    return s;
-}
+// The limits scene files give coordinates and radiance (scene_file.cpp, docs/scene-format.md):
+// float keeps positions and their squares finite, and sums of many lights stay finite on the GPU.
+constexpr double max_coordinate = 1e9;
+constexpr double max_radiance = 1e12;
 
 [[noreturn]] void fail(const std::string& file, const std::string& element, const std::string& problem) {
     throw SceneError(printable(file + ": " + element + ": " + problem));
@@ -114,7 +114,7 @@ std::string one_line(std::string_view text) {
 
 // ---- the file, before tinygltf sees it ----------------------------------------------------------
 
-std::vector<unsigned char> read_file(const std::string& path) {
+std::vector<unsigned char> read_file(const std::string& path, const MemoryBudget& budget) {
     std::error_code ec;
     if (fs::is_directory(path, ec)) throw SceneError(printable(path + ": is a directory, not a glTF file"));
     std::ifstream in(path, std::ios::binary | std::ios::ate);
@@ -126,6 +126,8 @@ std::vector<unsigned char> read_file(const std::string& path) {
     if (size < 0 || std::uint64_t(size) > std::numeric_limits<std::uint32_t>::max())
         throw SceneError(printable(path + ": cannot read glTF file (unknown size, or larger than the 4 GiB glTF allows)"));
     if (size == 0) throw SceneError(printable(path + ": is empty, not a glTF file"));
+    if (std::uint64_t(size) > budget.bytes)
+        throw SceneError(printable(path + ": is " + format_bytes(std::uint64_t(size)) + ", more than " + describe(budget)));
     std::vector<unsigned char> bytes(static_cast<std::size_t>(size));
     in.seekg(0);
     if (!in.read(reinterpret_cast<char*>(bytes.data()), size)) {
@@ -211,7 +213,7 @@ std::uint64_t data_uri_size(std::string_view uri) {
 // What tinygltf reports without naming the element (missing or short buffer files, JSON syntax) or
 // does not check at all (an image's bufferView outside its buffer, which it would read past).
 void preflight(const std::string& path, std::string_view text, const fs::path& base_dir, bool glb,
-               std::optional<std::size_t> bin_size) {
+               std::optional<std::size_t> bin_size, const MemoryBudget& budget) {
     Json doc;
     try {
         doc = Json::parse(text.begin(), text.end());
@@ -239,11 +241,15 @@ void preflight(const std::string& path, std::string_view text, const fs::path& b
     const Json& views = array("bufferViews");
     const Json& images = array("images");
 
+    std::uint64_t buffer_bytes = 0;  // tinygltf loads them all
     for (std::size_t i = 0; i < buffers.size(); ++i) {
         const Json& b = buffers[i];
         const auto length = b.is_object() ? unsigned_field(b, "byteLength") : std::nullopt;
         if (!length) continue;  // tinygltf reports the malformed entry
         const std::string element = indexed("buffers", std::int64_t(i));
+        buffer_bytes = add_sat(buffer_bytes, *length);
+        if (buffer_bytes > budget.bytes)
+            fail(path, element, "brings the buffers to " + format_bytes(buffer_bytes) + ", more than " + describe(budget));
         const auto uri = b.find("uri");
         if (uri != b.end() && uri->is_string() && !uri->get<std::string>().empty()) {
             const std::string u = uri->get<std::string>();
@@ -474,8 +480,8 @@ struct MaterialImport {
 
 class Importer {
 public:
-    Importer(std::string path, tinygltf::Model model, std::vector<std::string> warnings)
-        : path_(std::move(path)), model_(std::move(model)) {
+    Importer(std::string path, tinygltf::Model model, std::vector<std::string> warnings, MemoryBudget budget)
+        : path_(std::move(path)), model_(std::move(model)), budget_(std::move(budget)) {
         out_.warnings = std::move(warnings);
     }
 
@@ -539,6 +545,13 @@ private:
         if (!format_allowed(semantic, a))
             fail(name, std::string(semantic_name(semantic)) + " must be " + format_rule(semantic) + ", not " + type_name(a.type) +
                            " of " + (a.normalized ? "normalized " : "") + component_name(a.componentType));
+
+        // Decoded to doubles, then copied into the mesh: a count the file need not back with bytes
+        // (no bufferView) or a large buffer of floats grows several times over.
+        const std::uint64_t decoded = mul_sat(mul_sat(a.count, std::uint64_t(component_count(a.type))), 2 * sizeof(double));
+        if (decoded > budget_.bytes)
+            fail(name, "count " + std::to_string(a.count) + " would take about " + format_bytes(decoded) + " decoded, more than " +
+                           describe(budget_));
 
         AccessorValues out;
         out.count = a.count;
@@ -1067,6 +1080,7 @@ private:
 
     const std::string path_;
     const tinygltf::Model model_;
+    const MemoryBudget budget_;
     GltfImport out_;
     std::map<std::pair<int, int>, PrimitiveImport> primitives_;  // (mesh, primitive)
     std::map<int, MaterialImport> materials_;
@@ -1077,8 +1091,8 @@ private:
 
 }  // namespace
 
-GltfImport import_gltf(const std::string& path) {
-    const std::vector<unsigned char> bytes = read_file(path);
+GltfImport import_gltf(const std::string& path, const MemoryBudget& budget) {
+    const std::vector<unsigned char> bytes = read_file(path, budget);
     const bool glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;  // by content, not extension
     std::string_view json_text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
     std::optional<std::size_t> bin_size;
@@ -1088,7 +1102,7 @@ GltfImport import_gltf(const std::string& path) {
         bin_size = chunks.bin_size;
     }
     const fs::path base_dir = fs::path(path).parent_path();
-    preflight(path, json_text, base_dir, glb, bin_size);
+    preflight(path, json_text, base_dir, glb, bin_size, budget);
 
     tinygltf::TinyGLTF loader;
     tinygltf::Model model;
@@ -1101,7 +1115,7 @@ GltfImport import_gltf(const std::string& path) {
     std::vector<std::string> warnings;
     if (!err.empty()) warnings.push_back(printable(path + ": tinygltf: " + one_line(err)));  // loaded, but it complained
     if (!warn.empty()) warnings.push_back(printable(path + ": tinygltf: " + one_line(warn)));
-    return Importer(path, std::move(model), std::move(warnings)).run();
+    return Importer(path, std::move(model), std::move(warnings), budget).run();
 }
 
 }  // namespace scene

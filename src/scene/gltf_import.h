@@ -43,6 +43,7 @@
 #include <glm/glm.hpp>
 
 #include "scene/scene.h"
+#include "scene/scene_budget.h"
 
 namespace scene {
 
@@ -57,8 +58,9 @@ struct GltfImport {
 };
 
 // Loads a .gltf or .glb file (recognised by its content, not its extension). Throws SceneError,
-// one line naming the file and the glTF element, for anything it cannot repair.
-GltfImport import_gltf(const std::string& path);
+// one line naming the file and the glTF element, for anything it cannot repair, and for a file,
+// its buffers or a decoded accessor larger than `budget`.
+GltfImport import_gltf(const std::string& path, const MemoryBudget& budget = {});
 
 // The Phong material of a metallic-roughness material (see the mapping above).
 Material phong_material(glm::dvec3 base_color, double metallic, double roughness);

@@ -34,10 +34,10 @@ Camera framing_camera(glm::dvec3 lo, glm::dvec3 hi) {
     return c;
 }
 
-Scene scene_from_gltf(const std::string& path) {
+Scene scene_from_gltf(const std::string& path, const MemoryBudget& budget) {
     Scene s;
     s.source = path;
-    GltfImport import = import_gltf(path);
+    GltfImport import = import_gltf(path, budget);
     const bool lit = !import.point_lights.empty() || !import.directional_lights.empty();
     add_gltf(s, std::move(import), false);
     if (!lit) {

@@ -18,7 +18,7 @@ Camera framing_camera(glm::dvec3 lo, glm::dvec3 hi);
 
 // A glTF file alone as a scene. Without a camera in the file, framing_camera of its bounds;
 // without lights, a key and a fill directional light and a little ambient light.
-Scene scene_from_gltf(const std::string& path);
+Scene scene_from_gltf(const std::string& path, const MemoryBudget& budget = {});
 
 // .gltf or .glb, by extension (case-insensitive).
 bool is_gltf_path(const std::string& path);

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -14,13 +13,15 @@
 #include <limits>
 #include <optional>
 #include <set>
-#include <sstream>
 #include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "scene/camera.h"
 #include "scene/gltf_scene.h"
+#include "scene/message_format.h"
+#include "scene/scene_budget.h"
 
 namespace scene {
 namespace {
@@ -29,12 +30,6 @@ using Json = nlohmann::json;
 constexpr double inf = std::numeric_limits<double>::infinity();
 
 // ---- message formatting -------------------------------------------------------------------------
-
-std::string format_number(double x) {
-    char buf[32];
-    auto [end, ec] = std::to_chars(buf, buf + sizeof buf, x);  // shortest form that round-trips
-    return std::string(buf, end);
-}
 
 // A JSON value as it appears in a message: dump() escapes control characters, so it stays on one
 // line, and long values are cut so a stray blob cannot flood the terminal.
@@ -551,18 +546,22 @@ LightGenerator read_light_generator(const Field& field) {
     return g;
 }
 
-Scene read_scene(const Field& root) {
+Scene read_scene(const Field& root, const MemoryBudget& budget) {
     const Members o(root, {"image", "background", "camera", "shading", "attenuation", "fog", "objects", "lights",
                            "light_generators", "gltf"});
     Scene s;
     if (auto f = o.find("gltf")) {
         // Relative to the scene file; the file's own camera is used unless "camera" overrides it.
         const std::filesystem::path file = std::filesystem::path(root.source()).parent_path() / f->string();
-        add_gltf(s, import_gltf(file.string()), false);
+        add_gltf(s, import_gltf(file.string(), budget), false);
     }
     if (auto f = o.find("image")) read_image(*f, s);
     if (auto f = o.find("background")) s.background = f->vec3(radiance_range());
-    if (auto f = o.find("camera")) s.camera = read_camera(*f);
+    if (auto f = o.find("camera")) {
+        s.camera = read_camera(*f);
+        if (const std::string w = depth_range_warning(s.camera); !w.empty())
+            s.warnings.push_back(root.source() + ": " + join_key(f->path(), "near") + ": " + w);
+    }
     if (auto f = o.find("shading")) s.shading = read_shading(*f);
     if (auto f = o.find("attenuation")) s.attenuation = read_attenuation(*f);
     if (auto f = o.find("fog")) s.fog = read_fog(*f);
@@ -573,22 +572,30 @@ Scene read_scene(const Field& root) {
         s.warnings.push_back(root.source() + ": the scene has no lights (neither the glTF file nor \"lights\")");
     if (auto f = o.find("lights"))
         for (const Field& e : f->elements()) read_light(e, s);
-    if (auto f = o.find("light_generators"))
-        for (const Field& e : f->elements()) s.light_generators.push_back(read_light_generator(e));
+    if (auto f = o.find("light_generators")) {
+        std::uint64_t total = 0;
+        for (const Field& e : f->elements()) {
+            s.light_generators.push_back(read_light_generator(e));
+            total += std::uint64_t(s.light_generators.back().count);
+            if (total > max_generated_lights)
+                e.fail_at("count", "the generators' counts add up to " + std::to_string(total) + ", more than the " +
+                                       std::to_string(max_generated_lights) + " generated lights a scene may have");
+        }
+    }
     return s;
 }
 
 }  // namespace
 
-Scene parse_scene_json(std::string_view text, const std::string& source) {
+Scene parse_scene_json(std::string_view text, const std::string& source, const MemoryBudget& budget) {
     const Json json = parse_json(text, source);
-    Scene s = read_scene(Field(json, "", source));
+    Scene s = read_scene(Field(json, "", source), budget);
     s.source = source;
     return s;
 }
 
-Scene load_scene_file(const std::string& path) {
-    if (is_gltf_path(path)) return scene_from_gltf(path);
+Scene load_scene_file(const std::string& path, const MemoryBudget& budget) {
+    if (is_gltf_path(path)) return scene_from_gltf(path, budget);
     std::error_code ec;
     // An ifstream opens a directory on Linux and then fails to read; say what is actually wrong.
     if (std::filesystem::is_directory(path, ec)) throw SceneError(path + ": is a directory, not a scene file");
@@ -597,13 +604,19 @@ Scene load_scene_file(const std::string& path) {
         const int err = errno;
         throw SceneError(path + ": cannot open scene file (" + std::strerror(err) + ")");
     }
-    std::ostringstream text;
-    text << in.rdbuf();
+    // Read at most one byte past the limit, in chunks: a device such as /dev/zero, or a pipe, has
+    // no size to ask for first.
+    std::string text;
+    char chunk[1 << 16];
+    while (text.size() <= max_scene_file_bytes && in.read(chunk, sizeof chunk).gcount() > 0)
+        text.append(chunk, std::size_t(in.gcount()));
     if (in.bad()) {
         const int err = errno;
         throw SceneError(path + ": cannot read scene file (" + std::strerror(err) + ")");
     }
-    return parse_scene_json(text.str(), path);
+    if (text.size() > max_scene_file_bytes)
+        throw SceneError(path + ": is larger than the " + format_bytes(max_scene_file_bytes) + " a scene file may have");
+    return parse_scene_json(text, path, budget);
 }
 
 }  // namespace scene
