@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 #include <stb/stb_image_write.h>
 
+#include "scene/camera.h"
 #include "scene/gltf_import.h"
 #include "scene/scene_file.h"
 
@@ -697,6 +698,69 @@ TEST_F(GltfImportTest, TinygltfErrorsAreOneLine) {
 }
 
 // ---- bounded input ------------------------------------------------------------------------------
+
+TEST_F(GltfImportTest, CameraUpParallelToViewIsRepairedWithAWarning) {
+    GltfBuilder b;
+    b.push("cameras", {{"type", "perspective"}, {"perspective", {{"yfov", 0.8}, {"znear", 0.1}, {"zfar", 100}}}});
+    // The node's +Y is mapped onto its -Z (a flattening, sheared transform): lookAt has no side vector.
+    b.node({{"camera", 0}, {"matrix", {1, 0, 0, 0, 0, 0, -1, 0, 0, 0, 1, 0, 0, 0, 5, 1}}});
+    b.scene({0});
+    const std::string path = write(b);
+    const scene::GltfImport g = scene::import_gltf(path);
+    ASSERT_TRUE(g.camera.has_value());
+    EXPECT_TRUE(has_warning(g, path + ": nodes[0]: the camera's up (the node's +Y) is parallel to its view direction (-Z); "
+                                      "used world +Y as up"))
+        << all_warnings(g);
+    const glm::dmat4 view = scene::view_matrix(*g.camera);
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r) EXPECT_TRUE(std::isfinite(view[c][r])) << c << "," << r;
+}
+
+TEST_F(GltfImportTest, NearPlaneThatDropsTheSceneWarns) {
+    GltfBuilder b;
+    b.push("cameras", {{"type", "perspective"}, {"perspective", {{"yfov", 0.8}, {"znear", 1e-7}, {"zfar", 100}}}});
+    b.node({{"camera", 0}});
+    b.scene({0});
+    const std::string path = write(b);
+    const scene::GltfImport g = scene::import_gltf(path);
+    EXPECT_TRUE(has_warning(g, path + ": cameras[0]: perspective.znear: near 1e-07 with far 100 draws nothing beyond about 3.36 "
+                                      "from the camera (the float depth buffer rounds it to the far plane); a near of at "
+                                      "least 2.98e-06 avoids it"))
+        << all_warnings(g);
+}
+
+TEST_F(GltfImportTest, CoordinatesHaveTheSceneFileLimits) {
+    GltfBuilder huge;
+    huge.single_mesh({huge.primitive({0, 0, 0, 3e38f, 0, 0, 0, 1, 0})});
+    EXPECT_TRUE(fails_with(write(huge, Form::data_uri, "huge"), "accessors[0]",
+                           "POSITION element 1 (x = 3.0000000054977558e+38) is outside [-1e+09, 1e+09], the limit of scene "
+                           "coordinates"));
+    GltfBuilder far;
+    const int mesh = far.mesh({far.primitive({0, 0, 0, 1, 0, 0, 0, 1, 0})});
+    far.scene({far.node({{"mesh", mesh}, {"translation", {0, 1e300, 0}}})});
+    EXPECT_TRUE(fails_with(write(far, Form::data_uri, "far"), "nodes[0]", "vertex 0 1e+300 (world y) is outside"));
+    GltfBuilder light;
+    light.doc["extensionsUsed"] = {"KHR_lights_punctual"};
+    light.doc["extensions"]["KHR_lights_punctual"]["lights"] = Json::array({Json{{"type", "point"}, {"intensity", 1e38}}});
+    light.scene({light.node({{"extensions", Json{{"KHR_lights_punctual", {{"light", 0}}}}}})});
+    EXPECT_TRUE(fails_with(write(light, Form::data_uri, "light"), "KHR_lights_punctual.lights[0]",
+                           "color * intensity must be <= 1e+12, as in scene files (got 1e+38)"));
+}
+
+TEST_F(GltfImportTest, NoSceneAndUnreachableCycleWarn) {
+    GltfBuilder b;
+    const int mesh = b.mesh({b.primitive({0, 0, 0, 1, 0, 0, 0, 1, 0})});
+    b.node({{"mesh", mesh}});         // a root: imported
+    b.node({{"children", {2}}});      // 1 -> 2 -> 1: no root reaches them
+    b.node({{"children", {1}}, {"mesh", mesh}});
+    const std::string path = write(b);
+    const scene::GltfImport g = scene::import_gltf(path);
+    EXPECT_EQ(g.objects.size(), 1u);
+    EXPECT_TRUE(has_warning(g, path + ": scenes: the file has no scene; imported every node without a parent")) << all_warnings(g);
+    EXPECT_TRUE(has_warning(g, path + ": nodes[1]: not imported, nor any node of its cycle: the nodes are each other's "
+                                      "children, so none is a root"))
+        << all_warnings(g);
+}
 
 TEST_F(GltfImportTest, AccessorsAreDecodedWithinTheMemoryBudget) {
     GltfBuilder b;

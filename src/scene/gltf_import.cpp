@@ -491,7 +491,14 @@ public:
         for (const std::string& ext : model_.extensionsUsed)  // optional, but it moves textures: say so
             if (ext == "KHR_texture_transform") warn("extensionsUsed", ext + " ignored (textures are mapped untransformed)");
         const Roots roots = root_nodes();
-        traverse(roots.nodes, roots.element);
+        const std::vector<bool> reached = traverse(roots.nodes, roots.element);
+        if (model_.scenes.empty()) {
+            warn("scenes", "the file has no scene; imported every node without a parent");
+            // Every node then hangs below a root or in a loop of children that no root reaches.
+            if (const auto it = std::find(reached.begin(), reached.end(), false); it != reached.end())
+                warn(indexed("nodes", it - reached.begin()),
+                     "not imported, nor any node of its cycle: the nodes are each other's children, so none is a root");
+        }
         if (have_bounds_) {
             out_.bounds_min = bounds_min_;
             out_.bounds_max = bounds_max_;
@@ -650,6 +657,13 @@ private:
         if (const auto bad = std::find_if(pv.begin(), pv.end(), [](double x) { return !std::isfinite(x); }); bad != pv.end())
             fail(indexed("accessors", position_accessor),
                  "POSITION element " + std::to_string((bad - pv.begin()) / 3) + " is not finite (NaN or Inf)");
+        // Object space as well as world space (check_coordinates): a huge vertex would otherwise
+        // drop its triangles as degenerate, and leave an empty image without a word.
+        if (const auto big = std::find_if(pv.begin(), pv.end(), [](double x) { return std::abs(x) > max_coordinate; });
+            big != pv.end())
+            fail(indexed("accessors", position_accessor), "POSITION element " + std::to_string((big - pv.begin()) / 3) + " (" +
+                                                              "xyz"[(big - pv.begin()) % 3] + " = " + format_number(*big) +
+                                                              ") is outside [-1e+09, 1e+09], the limit of scene coordinates");
         const std::size_t vertex_count = positions.count;
         for (std::size_t v = 0; v < vertex_count; ++v) mesh->positions.push_back(positions.vec3(v));
 
@@ -803,7 +817,7 @@ private:
         const auto& base = pbr.baseColorFactor;
         if (!std::isfinite(pbr.roughnessFactor)) fail(element, "pbrMetallicRoughness.roughnessFactor is not finite");
         if (pbr.roughnessFactor < 0.0 || pbr.roughnessFactor > 1.0)
-            warn(element, "roughnessFactor " + std::to_string(pbr.roughnessFactor) + " clamped to [0, 1]");
+            warn(element, "roughnessFactor " + format_number(pbr.roughnessFactor) + " clamped to [0, 1]");
         if (!std::isfinite(pbr.metallicFactor)) fail(element, "pbrMetallicRoughness.metallicFactor is not finite");
         m.material = phong_material(glm::clamp(glm::dvec3(base[0], base[1], base[2]), 0.0, 1.0),
                                     std::clamp(pbr.metallicFactor, 0.0, 1.0), pbr.roughnessFactor);
@@ -945,7 +959,8 @@ private:
     }
 
     // Depth first with an explicit stack, so a deep or cyclic hierarchy cannot overflow the C++ stack.
-    void traverse(const std::vector<int>& roots, const std::string& from) {
+    // Returns which nodes were reached.
+    std::vector<bool> traverse(const std::vector<int>& roots, const std::string& from) {
         struct Pending {
             int node;
             glm::dmat4 parent;
@@ -968,6 +983,7 @@ private:
             const auto& children = model_.nodes[std::size_t(p.node)].children;
             for (auto it = children.rbegin(); it != children.rend(); ++it) stack.push_back({*it, world, element});
         }
+        return seen;
     }
 
     void import_node(int index, const glm::dmat4& world) {
@@ -988,7 +1004,7 @@ private:
                 object.matrix = world;
                 object.material = prim.material;
                 object.albedo_texture = prim.texture;
-                grow_bounds(*prim.mesh, world);
+                grow_bounds(*prim.mesh, world, element);
                 out_.objects.push_back(std::move(object));
             }
         }
@@ -1001,9 +1017,19 @@ private:
         }
     }
 
-    void grow_bounds(const TriangleMesh& mesh, const glm::dmat4& world) {
+    // World coordinates within +-1e9, as scene files have them: float keeps them, and their
+    // squares, finite (3e38 positions or a 1e300 translation would render an empty image).
+    void check_coordinates(const glm::dvec3& p, const std::string& element, const std::string& what) const {
+        for (int i = 0; i < 3; ++i)
+            if (!(std::abs(p[i]) <= max_coordinate))
+                fail(element, what + " " + format_number(p[i]) + " (world " + "xyz"[i] +
+                                  ") is outside [-1e+09, 1e+09], the limit of scene coordinates");
+    }
+
+    void grow_bounds(const TriangleMesh& mesh, const glm::dmat4& world, const std::string& element) {
         for (std::uint32_t v : mesh.indices) {
             const glm::dvec3 p = glm::dvec3(world * glm::dvec4(mesh.positions[v], 1.0));
+            check_coordinates(p, element, "vertex " + std::to_string(v));
             bounds_min_ = have_bounds_ ? glm::min(bounds_min_, p) : p;
             bounds_max_ = have_bounds_ ? glm::max(bounds_max_, p) : p;
             have_bounds_ = true;
@@ -1036,13 +1062,26 @@ private:
             fail(element, "perspective.zfar must be greater than znear" +
                               std::string(p.zfar == 0.0 ? " (infinite zfar becomes 1000)" : ""));
 
+        if (far_plane > max_coordinate) fail(element, "perspective.zfar must be <= 1e+09 (got " + format_number(p.zfar) + ")");
+
         Camera c;
         c.position = glm::dvec3(world * glm::dvec4(0.0, 0.0, 0.0, 1.0));
-        c.target = c.position + world_axis(world, glm::dvec3(0.0, 0.0, -1.0), node_element, "camera direction");
+        check_coordinates(c.position, node_element, "camera position");
+        const glm::dvec3 dir = world_axis(world, glm::dvec3(0.0, 0.0, -1.0), node_element, "camera direction");
+        c.target = c.position + dir;
         c.up = world_axis(world, glm::dvec3(0.0, 1.0, 0.0), node_element, "camera up");
+        // lookAt needs a side vector cross(dir, up): a transform that maps the node's +Y onto its
+        // -Z (a shear, or a flattening scale) leaves none, and the view matrix would be NaN.
+        if (glm::length(glm::cross(dir, c.up)) < 1e-6) {
+            const bool vertical = std::abs(dir.y) > 0.9;
+            c.up = vertical ? glm::dvec3(0.0, 0.0, -1.0) : glm::dvec3(0.0, 1.0, 0.0);
+            warn(node_element, std::string("the camera's up (the node's +Y) is parallel to its view direction (-Z); used world ") +
+                                   (vertical ? "-Z" : "+Y") + " as up");
+        }
         c.fov_y_deg = glm::degrees(p.yfov);
         c.near_plane = p.znear;
         c.far_plane = far_plane;
+        if (const std::string w = depth_range_warning(c); !w.empty()) warn(element, "perspective.znear: " + w);
         out_.camera = c;
     }
 
@@ -1060,6 +1099,9 @@ private:
         }
         if (!std::isfinite(light.intensity) || light.intensity < 0.0) fail(element, "intensity must be a finite number >= 0");
         if (!std::isfinite(light.range) || light.range < 0.0) fail(element, "range must be a finite number > 0");
+        const double peak = std::max({color.r, color.g, color.b}) * light.intensity;
+        if (peak > max_radiance)
+            fail(element, "color * intensity must be <= 1e+12, as in scene files (got " + format_number(peak) + ")");
 
         if (light.type == "directional") {
             out_.directional_lights.push_back(
@@ -1073,6 +1115,7 @@ private:
         if (light.type == "spot") warn(element, "spot light imported as a point light (cone ignored)");
         PointLight point;
         point.position = glm::dvec3(world * glm::dvec4(0.0, 0.0, 0.0, 1.0));
+        check_coordinates(point.position, node_element, "light position");
         point.color = color * light.intensity;
         if (light.range > 0.0) point.range = light.range;  // tinygltf: 0 = absent = infinite
         out_.point_lights.push_back(point);
