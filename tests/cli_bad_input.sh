@@ -159,9 +159,17 @@ no_vulkan "1 KB glTF accessor of 2^26 elements" bad_huge_accessor.gltf "accessor
 no_vulkan "--size over 4096x4096 pixels" --size 16777216 -- --size 8192x4096
 no_vulkan "--max-memory 2X" --max-memory "2X" -- --max-memory 2X
 
+case_no=$((case_no + 1))
+expect_failure "bench: the largest configuration over --max-memory" "$work/out$case_no" "objects[0].tessellation" \
+    "--max-memory 1G" -- env -u VK_INSTANCE_LAYERS VK_DRIVER_FILES=/nonexistent/icd.json \
+    "$shadelab" bench --tessellation 8,4096 --max-memory 1G --no-report --out "$work/out$case_no"
+
 # Messages: numbers as people write them, raw bytes escaped, -0 as given.
 bad "--cutoff 1e31" --cutoff "[0, 1e+30]" -- --cutoff 1e31
 bad "--exposure -0" "--exposure: -0 is out of range [1e-06, 1e+06]" -- --exposure -0
+case_no=$((case_no + 1))
+expect_failure "bench --cutoff 1e31" "$work/out$case_no" "--cutoff" "[0, 1e+30]" -- \
+    "$shadelab" bench --cutoff 1e31 --out "$work/out$case_no"
 bad "--method with raw bytes" --method '\xFF\x01' -- --method $'\xff\x01'
 
 # A dangling symbolic link as --out: refused before rendering, not after.

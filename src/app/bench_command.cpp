@@ -8,6 +8,7 @@
 #include <fstream>
 #include <optional>
 #include <sstream>
+#include <type_traits>
 #include <unistd.h>
 
 #include "app/cli.h"
@@ -19,6 +20,7 @@
 #include "io/reports.h"
 #include "scene/default_scene.h"
 #include "scene/lights.h"
+#include "scene/message_format.h"
 #include "scene/scene_budget.h"
 #include "scene/scene_file.h"
 
@@ -62,6 +64,13 @@ namespace {
 // Lights per pixel of the ceilings measured with a sweep: the many-lights benchmark's density.
 constexpr int ceiling_lights = 32;
 
+// A list bound as people write it: 1000000 for counts, 1e+30 for numbers (not 1000000000000000019884...).
+template <typename T>
+std::string bound_text(T bound) {
+    if constexpr (std::is_integral_v<T>) return std::to_string(bound);
+    else return scene::format_number(bound);
+}
+
 template <typename T>
 std::vector<T> parse_list(const std::string& flag, const std::string& text, T lo, T hi) {
     std::vector<T> out;
@@ -70,8 +79,8 @@ std::vector<T> parse_list(const std::string& flag, const std::string& text, T lo
         std::istringstream in(item);
         T v{};
         if (!(in >> v) || !in.eof() || !(v >= lo && v <= hi))
-            throw CliError("--" + flag + ": '" + item + "' is not a number in [" + std::to_string(lo) + ", " +
-                           std::to_string(hi) + "]");
+            throw CliError("--" + flag + ": '" + item + "' is not a number in [" + bound_text(lo) + ", " + bound_text(hi) +
+                           "]");
         out.push_back(v);
     }
     if (out.empty()) throw CliError("--" + flag + ": empty list");
