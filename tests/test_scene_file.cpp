@@ -466,7 +466,7 @@ TEST(SceneBudget, DefaultBudgetIsHalfTheAvailableMemory) {
     const scene::MemoryBudget b = scene::default_memory_budget();
     EXPECT_GT(b.bytes, 0u);
     EXPECT_LT(b.bytes, std::numeric_limits<std::uint64_t>::max());
-    EXPECT_EQ(b.origin, "half the memory available");
+    EXPECT_EQ(b.origin, "half the memory available; --max-memory sets it");
 }
 
 TEST(MessageFormat, NumbersReadAsGiven) {
@@ -476,6 +476,7 @@ TEST(MessageFormat, NumbersReadAsGiven) {
     EXPECT_EQ(scene::format_number(1e-6), "1e-06");
     EXPECT_EQ(scene::format_bytes(512ull << 20), "512 MiB");
     EXPECT_EQ(scene::format_bytes(5ull << 29), "2.5 GiB");
+    EXPECT_EQ(scene::format_bytes(1000 << 10), "1000 KiB");
 }
 
 TEST(MessageFormat, RawBytesAreEscaped) {

@@ -26,7 +26,7 @@ std::string format_bytes(std::uint64_t bytes) {
         ++unit;
     }
     char buf[32];
-    std::snprintf(buf, sizeof buf, "%.3g %s", value, units[unit]);
+    std::snprintf(buf, sizeof buf, value >= 100.0 ? "%.0f %s" : "%.3g %s", value, units[unit]);  // never "1e+03"
     return buf;
 }
 

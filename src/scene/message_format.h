@@ -15,7 +15,7 @@ std::string format_number(double x);
 // `x` to 3 significant digits ("3.36", "2.98e-06"), for estimates that more digits would overstate.
 std::string format_rounded(double x);
 
-// A byte count with a binary unit, to 3 significant digits ("512 MiB", "2.5 GiB").
+// A byte count with a binary unit, to 3 significant digits ("512 MiB", "2.5 GiB", "1000 KiB").
 std::string format_bytes(std::uint64_t bytes);
 
 // `text` with control characters, DEL and bytes that are not valid UTF-8 written as \xNN, so a

@@ -77,15 +77,14 @@ std::uint64_t meminfo_available() {
 
 MemoryBudget default_memory_budget() {
     if (const std::uint64_t available = meminfo_available(); available > 0)
-        return {available / 2, "half the memory available"};
+        return {available / 2, "half the memory available; --max-memory sets it"};
     const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
-    if (pages > 0 && page > 0) return {std::uint64_t(pages) * std::uint64_t(page) / 2, "half the physical memory"};
+    if (pages > 0 && page > 0) return {std::uint64_t(pages) * std::uint64_t(page) / 2, "half the physical memory; --max-memory sets it"};
     return {};
 }
 
 std::string describe(const MemoryBudget& budget) {
-    return "the memory budget of " + format_bytes(budget.bytes) + " (" + budget.origin +
-           (budget.origin.starts_with("--max-memory") ? ")" : "; --max-memory sets it)");
+    return "the memory budget of " + format_bytes(budget.bytes) + " (" + budget.origin + ")";
 }
 
 std::vector<MemoryNeed> estimate_memory(const Scene& s, bool light_lists, const std::string& size_field) {

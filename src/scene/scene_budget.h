@@ -23,7 +23,7 @@ constexpr std::uint64_t max_scene_file_bytes = 64ull << 20;       // a scene JSO
 // since a 1 KB glTF file can ask for gigabytes.
 struct MemoryBudget {
     std::uint64_t bytes = std::numeric_limits<std::uint64_t>::max();
-    std::string origin;  // how it was chosen, for messages ("--max-memory 2G")
+    std::string origin;  // how it was chosen, for messages: "--max-memory 2G", "half the memory available; ..."
 };
 
 // Half of MemAvailable (/proc/meminfo), else half of the physical memory: what the rest of the
