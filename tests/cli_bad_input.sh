@@ -172,6 +172,23 @@ expect_failure "bench --cutoff 1e31" "$work/out$case_no" "--cutoff" "[0, 1e+30]"
     "$shadelab" bench --cutoff 1e31 --out "$work/out$case_no"
 bad "--method with raw bytes" --method '\xFF\x01' -- --method $'\xff\x01'
 
+# Found once the device is open, but still named: a texture wider than the device allows
+# (lavapipe: 16384), from a PNG of 16385x1 in place of textured_quad.gltf's texture.
+python3 - "$scenes/../gltf/textured_quad.gltf" "$work" <<'PY'
+import json, struct, sys, zlib
+def chunk(kind, data):
+    return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
+width = 16385
+png = (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", width, 1, 8, 6, 0, 0, 0)) +
+       chunk(b"IDAT", zlib.compress(b"\x00" + b"\xff" * 4 * width)) + chunk(b"IEND", b""))
+open(sys.argv[2] + "/wide.png", "wb").write(png)
+doc = json.load(open(sys.argv[1]))
+doc["images"] = [{"uri": "wide.png"}]
+json.dump(doc, open(sys.argv[2] + "/bad_wide_texture.gltf", "w"))
+PY
+bad "texture wider than the device allows" bad_wide_texture.gltf 'texture "wide.png"' 16385x1 -- \
+    --scene "$work/bad_wide_texture.gltf" --size 16x16
+
 # A dangling symbolic link as --out: refused before rendering, not after.
 ln -s "$work/no_such_folder/out" "$work/dangling_out"
 expect_failure "--out is a dangling symbolic link" "$work/dangling_out" dangling_out "does not exist" -- \

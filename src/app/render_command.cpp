@@ -86,8 +86,8 @@ void write_aov_exr(const std::string& path, const render::GBufferContents& g) {
 void check_out_path(const std::string& out) {
     std::error_code ec;
     if (fs::is_symlink(fs::symlink_status(out, ec)) && !fs::exists(out, ec))
-        throw CliError("--out: '" + scene::printable(out) + "' is a symbolic link to '" +
-                       scene::printable(fs::read_symlink(out, ec).string()) + "', which does not exist");
+        throw CliError("--out: '" + out + "' is a symbolic link to '" + fs::read_symlink(out, ec).string() +
+                       "', which does not exist");
 }
 
 // The limits only the device knows, named as the input checks name them.
@@ -99,8 +99,7 @@ void check_device_limits(const scene::Scene& scene, const gpu::Context& ctx, con
     if (too_large(scene.width, scene.height)) throw CliError(size_field + ": " + size(scene.width, scene.height) + allows);
     for (const scene::Texture& t : scene.textures)
         if (too_large(t.width, t.height))
-            throw std::runtime_error(scene.source + ": texture \"" + scene::printable(t.name) + "\": " + size(t.width, t.height) +
-                                     allows);
+            throw std::runtime_error(scene.source + ": texture \"" + t.name + "\": " + size(t.width, t.height) + allows);
 }
 
 }  // namespace
