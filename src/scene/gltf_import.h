@@ -32,8 +32,14 @@
 //   normals cancel takes its first triangle's normal; a vertex no triangle uses gets +Y.
 // - a trailing index count that is not a whole triangle is ignored; roughness is clamped to [0, 1].
 // - skins and morph targets are ignored (base pose); KHR_texture_transform is ignored.
+// - a camera whose up (+Y) is parallel to its view (-Z) gets world +Y (or -Z) as up; a znear that
+//   leaves the float depth buffer almost no range is kept, with a warning (camera.h).
+// - without scenes, every node without a parent is imported, with a warning; so are nodes in a
+//   cycle that no such root reaches (skipped).
 // Anything else that is wrong (unreadable/truncated files, indices or accessors out of range,
-// NaN/Inf positions, unsupported required extensions) throws SceneError.
+// NaN/Inf positions, unsupported required extensions) throws SceneError; so do the limits scene
+// files have (positions in object and world space within +-1e9, zfar <= 1e9, a light's colour x
+// intensity <= 1e12), and a file, its buffers or a decoded accessor beyond the memory budget.
 #pragma once
 
 #include <optional>
