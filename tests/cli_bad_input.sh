@@ -122,6 +122,79 @@ bad "--method bogus" --method -- --method bogus
 bad "unknown flag --bogus" --bogus -- --bogus
 bad "--lights -1" --lights -- --lights -1
 
+# Bounded resources (docs/scene-format.md, "Limits"): refused before the device opens, so these
+# cases run without a Vulkan driver and fail in seconds.
+no_vulkan() {
+    local name=$1
+    shift
+    local needles=()
+    while [ $# -gt 0 ] && [ "$1" != "--" ]; do
+        needles+=("$1")
+        shift
+    done
+    shift
+    case_no=$((case_no + 1))
+    local out="$work/out$case_no"
+    expect_failure "$name" "$out" "${needles[@]}" -- \
+        env -u VK_INSTANCE_LAYERS VK_DRIVER_FILES=/nonexistent/icd.json "$shadelab" render "$@" --out "$out"
+}
+no_vulkan "endless scene file (/dev/zero)" /dev/zero "64 MiB" -- --scene /dev/zero
+gen='{"count": 1000000}'
+printf '{"light_generators": [%s, %s, %s, %s, %s, %s, %s, %s, %s, %s]}\n' "$gen" "$gen" "$gen" "$gen" "$gen" "$gen" \
+    "$gen" "$gen" "$gen" "$gen" > "$work/bad_ten_generators.json"
+no_vulkan "ten generators of 1e6 lights" bad_ten_generators.json "light_generators[1].count" "1000000" -- \
+    --scene "$work/bad_ten_generators.json"
+sphere='{"type": "sphere", "tessellation": 4096}'
+{
+    printf '{"objects": [%s' "$sphere"
+    for _ in $(seq 19); do printf ', %s' "$sphere"; done
+    printf ']}\n'
+} > "$work/bad_fine_spheres.json"
+no_vulkan "twenty spheres at tessellation 4096" bad_fine_spheres.json "objects[0].tessellation" "memory budget of 4 GiB" \
+    "--max-memory 4G" -- --scene "$work/bad_fine_spheres.json" --max-memory 4G
+printf '{"asset": {"version": "2.0"}, "accessors": [{"componentType": 5126, "count": 67108864, "type": "VEC3"}],
+ "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}], "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}]}\n' \
+    > "$work/bad_huge_accessor.gltf"
+no_vulkan "1 KB glTF accessor of 2^26 elements" bad_huge_accessor.gltf "accessors[0]" "memory budget of 1 GiB" -- \
+    --scene "$work/bad_huge_accessor.gltf" --max-memory 1G
+no_vulkan "--size over 4096x4096 pixels" --size 16777216 -- --size 8192x4096
+no_vulkan "--max-memory 2X" --max-memory "2X" -- --max-memory 2X
+
+case_no=$((case_no + 1))
+expect_failure "bench: the largest configuration over --max-memory" "$work/out$case_no" "objects[0].tessellation" \
+    "--max-memory 1G" -- env -u VK_INSTANCE_LAYERS VK_DRIVER_FILES=/nonexistent/icd.json \
+    "$shadelab" bench --tessellation 8,4096 --max-memory 1G --no-report --out "$work/out$case_no"
+
+# Messages: numbers as people write them, raw bytes escaped, -0 as given.
+bad "--cutoff 1e31" --cutoff "[0, 1e+30]" -- --cutoff 1e31
+bad "--exposure -0" "--exposure: -0 is out of range [1e-06, 1e+06]" -- --exposure -0
+case_no=$((case_no + 1))
+expect_failure "bench --cutoff 1e31" "$work/out$case_no" "--cutoff" "[0, 1e+30]" -- \
+    "$shadelab" bench --cutoff 1e31 --out "$work/out$case_no"
+bad "--method with raw bytes" --method '\xFF\x01' -- --method $'\xff\x01'
+
+# Found once the device is open, but still named: a texture wider than the device allows
+# (lavapipe: 16384), from a PNG of 16385x1 in place of textured_quad.gltf's texture.
+python3 - "$scenes/../gltf/textured_quad.gltf" "$work" <<'PY'
+import json, struct, sys, zlib
+def chunk(kind, data):
+    return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
+width = 16385
+png = (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", width, 1, 8, 6, 0, 0, 0)) +
+       chunk(b"IDAT", zlib.compress(b"\x00" + b"\xff" * 4 * width)) + chunk(b"IEND", b""))
+open(sys.argv[2] + "/wide.png", "wb").write(png)
+doc = json.load(open(sys.argv[1]))
+doc["images"] = [{"uri": "wide.png"}]
+json.dump(doc, open(sys.argv[2] + "/bad_wide_texture.gltf", "w"))
+PY
+bad "texture wider than the device allows" bad_wide_texture.gltf 'texture "wide.png"' 16385x1 -- \
+    --scene "$work/bad_wide_texture.gltf" --size 16x16
+
+# A dangling symbolic link as --out: refused before rendering, not after.
+ln -s "$work/no_such_folder/out" "$work/dangling_out"
+expect_failure "--out is a dangling symbolic link" "$work/dangling_out" dangling_out "does not exist" -- \
+    env -u VK_INSTANCE_LAYERS VK_DRIVER_FILES=/nonexistent/icd.json "$shadelab" render --out "$work/dangling_out"
+
 # The machine: no driver at all, or no device of that name.
 case_no=$((case_no + 1))
 expect_failure "no Vulkan device" "$work/out$case_no" Vulkan -- \

@@ -18,6 +18,7 @@
 #include "render/view.h"
 #include "scene/camera.h"
 #include "scene/lights.h"
+#include "scene/scene_budget.h"
 #include "shared.h"
 
 namespace render {
@@ -219,11 +220,9 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
     if (options.frames < 1) throw std::invalid_argument("frames must be >= 1");
     const VkExtent2D extent{uint32_t(input.width), uint32_t(input.height)};
     const size_t pixels = size_t(extent.width) * extent.height;
-    // The host keeps a few copies of every image (readback, decoded, output): bound the size here
-    // rather than meet an out-of-memory kill.
-    if (pixels > size_t(4096) * 4096)
-        throw std::invalid_argument("image " + std::to_string(input.width) + "x" + std::to_string(input.height) +
-                                    " has more than 4096x4096 pixels; render it smaller");
+    // The commands check the size with the other input, before the device opens; this keeps
+    // library callers within the same documented limit.
+    scene::check_image_size(input.width, input.height, input.source + ": image");
     const MethodPasses m = method_passes(options.method);
     const GBufferPrecision precision = options.gbuffer_fp16 ? GBufferPrecision::fp16 : GBufferPrecision::fp32;
 

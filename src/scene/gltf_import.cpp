@@ -24,6 +24,8 @@
 #include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
 
+#include "scene/camera.h"
+#include "scene/message_format.h"
 #include "scene/scene_file.h"
 
 namespace scene {
@@ -53,12 +55,10 @@ static_assert(std::endian::native == std::endian::little, "glTF buffers are litt
 // Accessors without a bufferView allocate `count` zeros: cap it so a hostile count cannot exhaust memory.
 constexpr std::size_t max_unbacked_elements = std::size_t(1) << 26;
 
-// Control characters (from a mangled file, quoted back by a parser) would break the one-line promise.
-std::string printable(std::string s) {
-    for (char& c : s)
-        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
-    return s;
-}
+// The limits scene files give coordinates and radiance (scene_file.cpp, docs/scene-format.md):
+// float keeps positions and their squares finite, and sums of many lights stay finite on the GPU.
+constexpr double max_coordinate = 1e9;
+constexpr double max_radiance = 1e12;
 
 [[noreturn]] void fail(const std::string& file, const std::string& element, const std::string& problem) {
     throw SceneError(printable(file + ": " + element + ": " + problem));
@@ -114,7 +114,7 @@ std::string one_line(std::string_view text) {
 
 // ---- the file, before tinygltf sees it ----------------------------------------------------------
 
-std::vector<unsigned char> read_file(const std::string& path) {
+std::vector<unsigned char> read_file(const std::string& path, const MemoryBudget& budget) {
     std::error_code ec;
     if (fs::is_directory(path, ec)) throw SceneError(printable(path + ": is a directory, not a glTF file"));
     std::ifstream in(path, std::ios::binary | std::ios::ate);
@@ -126,6 +126,8 @@ std::vector<unsigned char> read_file(const std::string& path) {
     if (size < 0 || std::uint64_t(size) > std::numeric_limits<std::uint32_t>::max())
         throw SceneError(printable(path + ": cannot read glTF file (unknown size, or larger than the 4 GiB glTF allows)"));
     if (size == 0) throw SceneError(printable(path + ": is empty, not a glTF file"));
+    if (std::uint64_t(size) > budget.bytes)
+        throw SceneError(printable(path + ": is " + format_bytes(std::uint64_t(size)) + ", more than " + describe(budget)));
     std::vector<unsigned char> bytes(static_cast<std::size_t>(size));
     in.seekg(0);
     if (!in.read(reinterpret_cast<char*>(bytes.data()), size)) {
@@ -211,7 +213,7 @@ std::uint64_t data_uri_size(std::string_view uri) {
 // What tinygltf reports without naming the element (missing or short buffer files, JSON syntax) or
 // does not check at all (an image's bufferView outside its buffer, which it would read past).
 void preflight(const std::string& path, std::string_view text, const fs::path& base_dir, bool glb,
-               std::optional<std::size_t> bin_size) {
+               std::optional<std::size_t> bin_size, const MemoryBudget& budget) {
     Json doc;
     try {
         doc = Json::parse(text.begin(), text.end());
@@ -239,11 +241,15 @@ void preflight(const std::string& path, std::string_view text, const fs::path& b
     const Json& views = array("bufferViews");
     const Json& images = array("images");
 
+    std::uint64_t buffer_bytes = 0;  // tinygltf loads them all
     for (std::size_t i = 0; i < buffers.size(); ++i) {
         const Json& b = buffers[i];
         const auto length = b.is_object() ? unsigned_field(b, "byteLength") : std::nullopt;
         if (!length) continue;  // tinygltf reports the malformed entry
         const std::string element = indexed("buffers", std::int64_t(i));
+        buffer_bytes = add_sat(buffer_bytes, *length);
+        if (buffer_bytes > budget.bytes)
+            fail(path, element, "brings the buffers to " + format_bytes(buffer_bytes) + ", more than " + describe(budget));
         const auto uri = b.find("uri");
         if (uri != b.end() && uri->is_string() && !uri->get<std::string>().empty()) {
             const std::string u = uri->get<std::string>();
@@ -474,8 +480,8 @@ struct MaterialImport {
 
 class Importer {
 public:
-    Importer(std::string path, tinygltf::Model model, std::vector<std::string> warnings)
-        : path_(std::move(path)), model_(std::move(model)) {
+    Importer(std::string path, tinygltf::Model model, std::vector<std::string> warnings, MemoryBudget budget)
+        : path_(std::move(path)), model_(std::move(model)), budget_(std::move(budget)) {
         out_.warnings = std::move(warnings);
     }
 
@@ -485,7 +491,14 @@ public:
         for (const std::string& ext : model_.extensionsUsed)  // optional, but it moves textures: say so
             if (ext == "KHR_texture_transform") warn("extensionsUsed", ext + " ignored (textures are mapped untransformed)");
         const Roots roots = root_nodes();
-        traverse(roots.nodes, roots.element);
+        const std::vector<bool> reached = traverse(roots.nodes, roots.element);
+        if (model_.scenes.empty()) {
+            warn("scenes", "the file has no scene; imported every node without a parent");
+            // Every node then hangs below a root or in a loop of children that no root reaches.
+            if (const auto it = std::find(reached.begin(), reached.end(), false); it != reached.end())
+                warn(indexed("nodes", it - reached.begin()),
+                     "not imported, nor any node of its cycle: the nodes are each other's children, so none is a root");
+        }
         if (have_bounds_) {
             out_.bounds_min = bounds_min_;
             out_.bounds_max = bounds_max_;
@@ -539,6 +552,13 @@ private:
         if (!format_allowed(semantic, a))
             fail(name, std::string(semantic_name(semantic)) + " must be " + format_rule(semantic) + ", not " + type_name(a.type) +
                            " of " + (a.normalized ? "normalized " : "") + component_name(a.componentType));
+
+        // Decoded to doubles, then copied into the mesh: a count the file need not back with bytes
+        // (no bufferView) or a large buffer of floats grows several times over.
+        const std::uint64_t decoded = mul_sat(mul_sat(a.count, std::uint64_t(component_count(a.type))), 2 * sizeof(double));
+        if (decoded > budget_.bytes)
+            fail(name, "count " + std::to_string(a.count) + " would take about " + format_bytes(decoded) + " decoded, more than " +
+                           describe(budget_));
 
         AccessorValues out;
         out.count = a.count;
@@ -637,6 +657,13 @@ private:
         if (const auto bad = std::find_if(pv.begin(), pv.end(), [](double x) { return !std::isfinite(x); }); bad != pv.end())
             fail(indexed("accessors", position_accessor),
                  "POSITION element " + std::to_string((bad - pv.begin()) / 3) + " is not finite (NaN or Inf)");
+        // Object space as well as world space (check_coordinates): a huge vertex would otherwise
+        // drop its triangles as degenerate, and leave an empty image without a word.
+        if (const auto big = std::find_if(pv.begin(), pv.end(), [](double x) { return std::abs(x) > max_coordinate; });
+            big != pv.end())
+            fail(indexed("accessors", position_accessor), "POSITION element " + std::to_string((big - pv.begin()) / 3) + " (" +
+                                                              "xyz"[(big - pv.begin()) % 3] + " = " + format_number(*big) +
+                                                              ") is outside [-1e+09, 1e+09], the limit of scene coordinates");
         const std::size_t vertex_count = positions.count;
         for (std::size_t v = 0; v < vertex_count; ++v) mesh->positions.push_back(positions.vec3(v));
 
@@ -790,7 +817,7 @@ private:
         const auto& base = pbr.baseColorFactor;
         if (!std::isfinite(pbr.roughnessFactor)) fail(element, "pbrMetallicRoughness.roughnessFactor is not finite");
         if (pbr.roughnessFactor < 0.0 || pbr.roughnessFactor > 1.0)
-            warn(element, "roughnessFactor " + std::to_string(pbr.roughnessFactor) + " clamped to [0, 1]");
+            warn(element, "roughnessFactor " + format_number(pbr.roughnessFactor) + " clamped to [0, 1]");
         if (!std::isfinite(pbr.metallicFactor)) fail(element, "pbrMetallicRoughness.metallicFactor is not finite");
         m.material = phong_material(glm::clamp(glm::dvec3(base[0], base[1], base[2]), 0.0, 1.0),
                                     std::clamp(pbr.metallicFactor, 0.0, 1.0), pbr.roughnessFactor);
@@ -932,7 +959,8 @@ private:
     }
 
     // Depth first with an explicit stack, so a deep or cyclic hierarchy cannot overflow the C++ stack.
-    void traverse(const std::vector<int>& roots, const std::string& from) {
+    // Returns which nodes were reached.
+    std::vector<bool> traverse(const std::vector<int>& roots, const std::string& from) {
         struct Pending {
             int node;
             glm::dmat4 parent;
@@ -955,6 +983,7 @@ private:
             const auto& children = model_.nodes[std::size_t(p.node)].children;
             for (auto it = children.rbegin(); it != children.rend(); ++it) stack.push_back({*it, world, element});
         }
+        return seen;
     }
 
     void import_node(int index, const glm::dmat4& world) {
@@ -975,7 +1004,7 @@ private:
                 object.matrix = world;
                 object.material = prim.material;
                 object.albedo_texture = prim.texture;
-                grow_bounds(*prim.mesh, world);
+                grow_bounds(*prim.mesh, world, element);
                 out_.objects.push_back(std::move(object));
             }
         }
@@ -988,9 +1017,19 @@ private:
         }
     }
 
-    void grow_bounds(const TriangleMesh& mesh, const glm::dmat4& world) {
+    // World coordinates within +-1e9, as scene files have them: float keeps them, and their
+    // squares, finite (3e38 positions or a 1e300 translation would render an empty image).
+    void check_coordinates(const glm::dvec3& p, const std::string& element, const std::string& what) const {
+        for (int i = 0; i < 3; ++i)
+            if (!(std::abs(p[i]) <= max_coordinate))
+                fail(element, what + " " + format_number(p[i]) + " (world " + "xyz"[i] +
+                                  ") is outside [-1e+09, 1e+09], the limit of scene coordinates");
+    }
+
+    void grow_bounds(const TriangleMesh& mesh, const glm::dmat4& world, const std::string& element) {
         for (std::uint32_t v : mesh.indices) {
             const glm::dvec3 p = glm::dvec3(world * glm::dvec4(mesh.positions[v], 1.0));
+            check_coordinates(p, element, "vertex " + std::to_string(v));
             bounds_min_ = have_bounds_ ? glm::min(bounds_min_, p) : p;
             bounds_max_ = have_bounds_ ? glm::max(bounds_max_, p) : p;
             have_bounds_ = true;
@@ -1023,13 +1062,26 @@ private:
             fail(element, "perspective.zfar must be greater than znear" +
                               std::string(p.zfar == 0.0 ? " (infinite zfar becomes 1000)" : ""));
 
+        if (far_plane > max_coordinate) fail(element, "perspective.zfar must be <= 1e+09 (got " + format_number(p.zfar) + ")");
+
         Camera c;
         c.position = glm::dvec3(world * glm::dvec4(0.0, 0.0, 0.0, 1.0));
-        c.target = c.position + world_axis(world, glm::dvec3(0.0, 0.0, -1.0), node_element, "camera direction");
+        check_coordinates(c.position, node_element, "camera position");
+        const glm::dvec3 dir = world_axis(world, glm::dvec3(0.0, 0.0, -1.0), node_element, "camera direction");
+        c.target = c.position + dir;
         c.up = world_axis(world, glm::dvec3(0.0, 1.0, 0.0), node_element, "camera up");
+        // lookAt needs a side vector cross(dir, up): a transform that maps the node's +Y onto its
+        // -Z (a shear, or a flattening scale) leaves none, and the view matrix would be NaN.
+        if (glm::length(glm::cross(dir, c.up)) < 1e-6) {
+            const bool vertical = std::abs(dir.y) > 0.9;
+            c.up = vertical ? glm::dvec3(0.0, 0.0, -1.0) : glm::dvec3(0.0, 1.0, 0.0);
+            warn(node_element, std::string("the camera's up (the node's +Y) is parallel to its view direction (-Z); used world ") +
+                                   (vertical ? "-Z" : "+Y") + " as up");
+        }
         c.fov_y_deg = glm::degrees(p.yfov);
         c.near_plane = p.znear;
         c.far_plane = far_plane;
+        if (const std::string w = depth_range_warning(c); !w.empty()) warn(element, "perspective.znear: " + w);
         out_.camera = c;
     }
 
@@ -1047,6 +1099,9 @@ private:
         }
         if (!std::isfinite(light.intensity) || light.intensity < 0.0) fail(element, "intensity must be a finite number >= 0");
         if (!std::isfinite(light.range) || light.range < 0.0) fail(element, "range must be a finite number > 0");
+        const double peak = std::max({color.r, color.g, color.b}) * light.intensity;
+        if (peak > max_radiance)
+            fail(element, "color * intensity must be <= 1e+12, as in scene files (got " + format_number(peak) + ")");
 
         if (light.type == "directional") {
             out_.directional_lights.push_back(
@@ -1060,6 +1115,7 @@ private:
         if (light.type == "spot") warn(element, "spot light imported as a point light (cone ignored)");
         PointLight point;
         point.position = glm::dvec3(world * glm::dvec4(0.0, 0.0, 0.0, 1.0));
+        check_coordinates(point.position, node_element, "light position");
         point.color = color * light.intensity;
         if (light.range > 0.0) point.range = light.range;  // tinygltf: 0 = absent = infinite
         out_.point_lights.push_back(point);
@@ -1067,6 +1123,7 @@ private:
 
     const std::string path_;
     const tinygltf::Model model_;
+    const MemoryBudget budget_;
     GltfImport out_;
     std::map<std::pair<int, int>, PrimitiveImport> primitives_;  // (mesh, primitive)
     std::map<int, MaterialImport> materials_;
@@ -1077,8 +1134,8 @@ private:
 
 }  // namespace
 
-GltfImport import_gltf(const std::string& path) {
-    const std::vector<unsigned char> bytes = read_file(path);
+GltfImport import_gltf(const std::string& path, const MemoryBudget& budget) {
+    const std::vector<unsigned char> bytes = read_file(path, budget);
     const bool glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;  // by content, not extension
     std::string_view json_text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
     std::optional<std::size_t> bin_size;
@@ -1088,7 +1145,7 @@ GltfImport import_gltf(const std::string& path) {
         bin_size = chunks.bin_size;
     }
     const fs::path base_dir = fs::path(path).parent_path();
-    preflight(path, json_text, base_dir, glb, bin_size);
+    preflight(path, json_text, base_dir, glb, bin_size, budget);
 
     tinygltf::TinyGLTF loader;
     tinygltf::Model model;
@@ -1101,7 +1158,7 @@ GltfImport import_gltf(const std::string& path) {
     std::vector<std::string> warnings;
     if (!err.empty()) warnings.push_back(printable(path + ": tinygltf: " + one_line(err)));  // loaded, but it complained
     if (!warn.empty()) warnings.push_back(printable(path + ": tinygltf: " + one_line(warn)));
-    return Importer(path, std::move(model), std::move(warnings)).run();
+    return Importer(path, std::move(model), std::move(warnings), budget).run();
 }
 
 }  // namespace scene

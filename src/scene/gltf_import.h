@@ -32,8 +32,14 @@
 //   normals cancel takes its first triangle's normal; a vertex no triangle uses gets +Y.
 // - a trailing index count that is not a whole triangle is ignored; roughness is clamped to [0, 1].
 // - skins and morph targets are ignored (base pose); KHR_texture_transform is ignored.
+// - a camera whose up (+Y) is parallel to its view (-Z) gets world +Y (or -Z) as up; a znear that
+//   leaves the float depth buffer almost no range is kept, with a warning (camera.h).
+// - without scenes, every node without a parent is imported, with a warning; so are nodes in a
+//   cycle that no such root reaches (skipped).
 // Anything else that is wrong (unreadable/truncated files, indices or accessors out of range,
-// NaN/Inf positions, unsupported required extensions) throws SceneError.
+// NaN/Inf positions, unsupported required extensions) throws SceneError; so do the limits scene
+// files have (positions in object and world space within +-1e9, zfar <= 1e9, a light's colour x
+// intensity <= 1e12), and a file, its buffers or a decoded accessor beyond the memory budget.
 #pragma once
 
 #include <optional>
@@ -43,6 +49,7 @@
 #include <glm/glm.hpp>
 
 #include "scene/scene.h"
+#include "scene/scene_budget.h"
 
 namespace scene {
 
@@ -57,8 +64,9 @@ struct GltfImport {
 };
 
 // Loads a .gltf or .glb file (recognised by its content, not its extension). Throws SceneError,
-// one line naming the file and the glTF element, for anything it cannot repair.
-GltfImport import_gltf(const std::string& path);
+// one line naming the file and the glTF element, for anything it cannot repair, and for a file,
+// its buffers or a decoded accessor larger than `budget`.
+GltfImport import_gltf(const std::string& path, const MemoryBudget& budget = {});
 
 // The Phong material of a metallic-roughness material (see the mapping above).
 Material phong_material(glm::dvec3 base_color, double metallic, double roughness);
