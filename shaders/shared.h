@@ -96,6 +96,17 @@ struct FineCullStep {
     uvec4 phase;  // x
 };
 
+// The viewer's pictures (shaders/present*.comp): the lit image, G-buffer channels, statistics.
+#define VIEW_LIT 0
+#define VIEW_POSITION 1
+#define VIEW_NORMAL 2
+#define VIEW_ALBEDO 3
+#define VIEW_SPECULAR 4
+#define VIEW_SHININESS 5
+#define VIEW_EVALUATIONS 6  // light evaluations per covered pixel, per tile (heat map)
+#define VIEW_EFFICIENCY 7   // evaluations in range over evaluations, per tile (heat map)
+#define VIEW_COUNT 8
+
 // Per-frame constants, one uniform buffer (std140: only vec4-sized members, no padding rules to trip on).
 struct FrameParams {
     mat4 view_proj;         // world -> clip (Vulkan clip space: y down, depth 0..1)

@@ -6,6 +6,7 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
+#include "app/render_output.h"
 #include "gpu/context.h"
 #include "io/image_files.h"
 #include "io/output_dir.h"
@@ -36,7 +37,8 @@ const char* const render_help =
     "  --frames N       render N timed frames (after one warm-up frame when N > 1) and report\n"
     "                   median pass times; default 1, whose times include compiling the\n"
     "                   pipelines at their first use (lavapipe compiles at the first dispatch)\n"
-    "  --exposure E     multiplier before tone mapping color.png; default 1\n"
+    "  --exposure E     multiplier before tone mapping color.png, or 'auto': the geometric mean of the\n"
+    "                   image's luminance to mid grey (0.18); default 1\n"
     "  --device NAME    use the Vulkan device whose name contains NAME; default: the best one\n"
     "  --validate       enable VK_LAYER_KHRONOS_validation with synchronization validation;\n"
     "                   any validation error fails the run\n"
@@ -51,36 +53,6 @@ const char* const render_help =
 namespace {
 
 namespace fs = std::filesystem;
-
-const std::vector<std::string> output_names = {"color.exr", "aov.exr", "color.png", "scene.json", "timings.json"};
-
-std::vector<io::ExrChannel> planar(const std::vector<glm::vec4>& pixels, const std::vector<std::string>& names) {
-    std::vector<io::ExrChannel> channels;
-    for (size_t c = 0; c < names.size(); ++c) {
-        io::ExrChannel ch{names[c], {}};
-        ch.values.reserve(pixels.size());
-        for (const glm::vec4& p : pixels) ch.values.push_back(p[int(c)]);
-        channels.push_back(std::move(ch));
-    }
-    return channels;
-}
-
-void write_color_exr(const std::string& path, const render::Frame& f) {
-    std::vector<glm::vec4> pixels(f.color.size() / 4);
-    for (size_t i = 0; i < pixels.size(); ++i)
-        pixels[i] = {f.color[4 * i], f.color[4 * i + 1], f.color[4 * i + 2], f.color[4 * i + 3]};
-    io::write_exr(path, f.width, f.height, planar(pixels, {"R", "G", "B", "A"}));
-}
-
-void write_aov_exr(const std::string& path, const render::GBufferContents& g) {
-    std::vector<glm::vec4> world(g.position.size());  // the contract's P is world space
-    for (size_t i = 0; i < world.size(); ++i) world[i] = glm::vec4(glm::vec3(g.world_position(i)), g.position[i].w);
-    auto channels = planar(world, {"P.X", "P.Y", "P.Z", "A"});
-    for (auto&& c : planar(g.normal, {"N.X", "N.Y", "N.Z", "shininess"})) channels.push_back(std::move(c));
-    for (auto&& c : planar(g.albedo, {"albedo.R", "albedo.G", "albedo.B"})) channels.push_back(std::move(c));
-    for (auto&& c : planar(g.specular, {"specular.R", "specular.G", "specular.B"})) channels.push_back(std::move(c));
-    io::write_exr(path, g.width, g.height, channels);
-}
 
 // io::OutputDir finds a dangling symbolic link as --out only when it moves the finished output
 // into place, after the whole render: refuse it before rendering.
@@ -122,7 +94,10 @@ int run_render(const std::vector<std::string>& args) {
     const int frames = int(flags.integer("frames", 1, 10000).value_or(1));
     const std::string precision = flags.text("gbuffer").value_or("fp32");
     if (precision != "fp32" && precision != "fp16") throw CliError("--gbuffer: '" + precision + "' is not fp32 or fp16");
-    const double exposure = flags.number("exposure", 1e-6, 1e6).value_or(1.0);
+    // "auto": from the image, after rendering (png_exposure); a number: as given.
+    const bool auto_exposure = flags.text("exposure") == "auto";
+    const std::optional<double> exposure =
+        auto_exposure ? std::nullopt : std::optional<double>(flags.number("exposure", 1e-6, 1e6).value_or(1.0));
     const auto size = flags.size("size", scene::max_image_edge);
     const auto light_count = flags.integer("lights", 0, 1000000);
     const auto cutoff = flags.number("cutoff", 0.0, 1e30);
@@ -143,7 +118,7 @@ int run_render(const std::vector<std::string>& args) {
         std::fprintf(stderr, "shadelab render: %d lights never exceed the cutoff and are left out\n", below_cutoff);
 
     // Claim the output folder before the (possibly long) render, so a bad --out fails fast.
-    io::OutputDir out(out_path, output_names);
+    io::OutputDir out(out_path, render_output_names);
 
     const bool validate = flags.has("validate");
     auto ctx = gpu::create_context({flags.text("device").value_or(""), validate});
@@ -156,19 +131,7 @@ int run_render(const std::vector<std::string>& args) {
     render::Frame frame = renderer.render(scene, {method, frames, !flags.has("no-specialise"), frames > 1 ? 1 : 0, precision == "fp16"});
     frame.lights_below_cutoff = below_cutoff;
 
-    const auto bad = std::count_if(frame.color.begin(), frame.color.end(), [](float v) { return !std::isfinite(v); });
-    if (bad > 0)
-        throw std::runtime_error(scene.source + ": " + std::to_string(bad) + " NaN/Inf values in the rendered image; nothing written");
-    const io::RunInfo run{ctx->device_name(), ctx->driver_info, ctx->validation->errors, ctx->validation->warnings, validate};
-    if (run.validation_errors > 0)
-        throw std::runtime_error(std::to_string(run.validation_errors) + " Vulkan validation errors; nothing written");
-
-    write_color_exr(out.file("color.exr"), frame);
-    if (render::is_deferred(method)) write_aov_exr(out.file("aov.exr"), frame.gbuffer);
-    io::write_png_preview(out.file("color.png"), frame.width, frame.height, frame.color, exposure);
-    io::write_json(out.file("scene.json"), io::scene_report(scene));
-    io::write_json(out.file("timings.json"), io::timings_report(frame, run));
-    out.commit();
+    write_render_output(out, scene, frame, run_info(*ctx, validate), png_exposure(frame, exposure));
 
     std::fprintf(stderr, "shadelab render: ");
     for (const render::PassTime& p : frame.passes) std::fprintf(stderr, "%s %.2f ms, ", p.name.c_str(), p.median_ms);

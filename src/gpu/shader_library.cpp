@@ -11,6 +11,9 @@
 #include "forward_vert.h"
 #include "lighting_comp.h"
 #include "lighting_fp16_comp.h"
+#include "present_comp.h"
+#include "present_gbuffer_comp.h"
+#include "present_gbuffer_fp16_comp.h"
 #include "roofline_fma_comp.h"
 #include "roofline_phong_comp.h"
 
@@ -26,6 +29,9 @@ std::span<const uint32_t> forward_vert() { return shader_forward_vert; }
 std::span<const uint32_t> forward_frag() { return shader_forward_frag; }
 std::span<const uint32_t> lighting_comp() { return shader_lighting_comp; }
 std::span<const uint32_t> lighting_fp16_comp() { return shader_lighting_fp16_comp; }
+std::span<const uint32_t> present_comp() { return shader_present_comp; }
+std::span<const uint32_t> present_gbuffer_comp() { return shader_present_gbuffer_comp; }
+std::span<const uint32_t> present_gbuffer_fp16_comp() { return shader_present_gbuffer_fp16_comp; }
 std::span<const uint32_t> roofline_phong_comp() { return shader_roofline_phong_comp; }
 std::span<const uint32_t> roofline_fma_comp() { return shader_roofline_fma_comp; }
 

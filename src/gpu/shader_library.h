@@ -17,6 +17,9 @@ std::span<const uint32_t> forward_vert();
 std::span<const uint32_t> forward_frag();
 std::span<const uint32_t> lighting_comp();
 std::span<const uint32_t> lighting_fp16_comp();
+std::span<const uint32_t> present_comp();
+std::span<const uint32_t> present_gbuffer_comp();
+std::span<const uint32_t> present_gbuffer_fp16_comp();
 std::span<const uint32_t> roofline_phong_comp();
 std::span<const uint32_t> roofline_fma_comp();
 

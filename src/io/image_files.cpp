@@ -151,6 +151,24 @@ double srgb_encode(double linear) {
     return x <= 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1.0 / 2.4) - 0.055;
 }
 
+double auto_exposure_from_log_mean(double mean_log_luminance, std::size_t count) {
+    if (count == 0 || !std::isfinite(mean_log_luminance)) return 1.0;
+    return std::clamp(0.18 / std::exp(mean_log_luminance), 1e-6, 1e6);
+}
+
+double auto_exposure(std::span<const float> rgba) {
+    double sum = 0.0;
+    std::size_t count = 0;
+    for (std::size_t i = 0; i + 3 < rgba.size(); i += 4) {
+        if (rgba[i + 3] == 0.0f) continue;
+        const double luminance = 0.2126 * rgba[i] + 0.7152 * rgba[i + 1] + 0.0722 * rgba[i + 2];
+        if (!std::isfinite(luminance)) continue;
+        sum += std::log(std::max(luminance, 1e-6));
+        ++count;
+    }
+    return auto_exposure_from_log_mean(count ? sum / double(count) : 0.0, count);
+}
+
 void write_png_rgb8(const std::string& path, int width, int height, std::span<const std::uint8_t> rgb) {
     const std::size_t pixels = pixel_count("write_png_rgb8", path, width, height);
     if (rgb.size() != pixels * 3)

@@ -49,4 +49,11 @@ void write_png_rgb8(const std::string& path, int width, int height, std::span<co
 // Inputs outside [0,1] are clamped; NaN stays NaN.
 double srgb_encode(double linear);
 
+// Auto exposure: the multiplier that takes the geometric mean of the luminance (Rec. 709) over the
+// covered pixels (A != 0; finite values only) to 0.18, the photographer's mid grey; 1 for an
+// image with no lit surface. Within [1e-6, 1e6], the range --exposure accepts.
+double auto_exposure(std::span<const float> rgba);
+// The same from the mean of log(max(luminance, 1e-6)) over `count` pixels (the viewer sums on the GPU).
+double auto_exposure_from_log_mean(double mean_log_luminance, std::size_t count);
+
 }  // namespace io

@@ -1,0 +1,58 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// The viewer's picture: a method's linear radiance tone-mapped exactly as color.png is (exposure,
+// clamp, sRGB encode), or the lighting pass's statistics per tile as a heat map, into an RGBA8
+// image that is copied to the window. The bytes are encoded here, so the window's format is UNORM.
+#include "shared.h"
+
+layout(local_size_x = 8, local_size_y = 8) in;
+
+layout(set = 0, binding = 0, rgba32f) uniform readonly image2D radiance;  // a = coverage
+layout(set = 0, binding = 1, rgba8) uniform writeonly image2D display;
+layout(set = 0, binding = 2, std430) readonly buffer Stats { TileStats tile_stats[]; };
+layout(push_constant) uniform PresentBlock {
+    uvec4 mode;    // x = VIEW_*, y = tiles across
+    vec4 params;   // x = exposure, y = the heat map's top value
+};
+
+// IEC 61966-2-1, as io::srgb_encode; then rounded to the byte color.png would hold.
+vec3 srgb_bytes(vec3 linear) {
+    vec3 x = clamp(linear, 0.0, 1.0);
+    vec3 encoded = mix(1.055 * pow(x, vec3(1.0 / 2.4)) - 0.055, 12.92 * x, lessThanEqual(x, vec3(0.0031308)));
+    return floor(encoded * 255.0 + 0.5) / 255.0;
+}
+
+// Dark blue (0) through cyan, green and yellow to red (1).
+vec3 heat(float t) {
+    t = clamp(t, 0.0, 1.0);
+    vec3 c0 = vec3(0.05, 0.05, 0.45), c1 = vec3(0.0, 0.75, 1.0), c2 = vec3(0.1, 0.85, 0.2), c3 = vec3(1.0, 0.9, 0.0),
+         c4 = vec3(0.9, 0.05, 0.05);
+    float s = t * 4.0;
+    return s < 1.0 ? mix(c0, c1, s) : s < 2.0 ? mix(c1, c2, s - 1.0) : s < 3.0 ? mix(c2, c3, s - 2.0) : mix(c3, c4, s - 3.0);
+}
+
+void main() {
+    ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
+    ivec2 size = imageSize(display);
+    if (pixel.x >= size.x || pixel.y >= size.y) return;
+    vec4 l = imageLoad(radiance, pixel);
+    vec3 color;
+    if (mode.x == VIEW_LIT) {
+        bool finite = !any(isnan(l.rgb)) && !any(isinf(l.rgb));
+        color = finite ? srgb_bytes(l.rgb * params.x) : vec3(1.0, 0.0, 1.0);  // a NaN must show, as in color.png
+    } else {
+        // Per tile: evaluations per covered pixel, or the share of them in range (efficiency).
+        ivec2 tile = pixel / TILE_SIZE;
+        TileStats s = tile_stats[uint(tile.y) * mode.y + uint(tile.x)];
+        uint covered = 0u;
+        for (int y = 0; y < TILE_SIZE; ++y)
+            for (int x = 0; x < TILE_SIZE; ++x) {
+                ivec2 p = tile * TILE_SIZE + ivec2(x, y);
+                if (p.x < size.x && p.y < size.y && imageLoad(radiance, p).a != 0.0) ++covered;
+            }
+        float value = mode.x == VIEW_EVALUATIONS ? float(s.counts.x) / max(float(covered), 1.0) / params.y
+                                                 : float(s.counts.y) / max(float(s.counts.x), 1.0);
+        color = covered == 0u ? vec3(0.0) : heat(value);
+    }
+    imageStore(display, pixel, vec4(color, 1.0));
+}

@@ -1,0 +1,68 @@
+#include "app/render_output.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "io/image_files.h"
+
+namespace app {
+
+const std::vector<std::string> render_output_names = {"color.exr", "aov.exr", "color.png", "scene.json", "timings.json"};
+
+namespace {
+
+std::vector<io::ExrChannel> planar(const std::vector<glm::vec4>& pixels, const std::vector<std::string>& names) {
+    std::vector<io::ExrChannel> channels;
+    for (size_t c = 0; c < names.size(); ++c) {
+        io::ExrChannel ch{names[c], {}};
+        ch.values.reserve(pixels.size());
+        for (const glm::vec4& p : pixels) ch.values.push_back(p[int(c)]);
+        channels.push_back(std::move(ch));
+    }
+    return channels;
+}
+
+void write_color_exr(const std::string& path, const render::Frame& f) {
+    std::vector<glm::vec4> pixels(f.color.size() / 4);
+    for (size_t i = 0; i < pixels.size(); ++i)
+        pixels[i] = {f.color[4 * i], f.color[4 * i + 1], f.color[4 * i + 2], f.color[4 * i + 3]};
+    io::write_exr(path, f.width, f.height, planar(pixels, {"R", "G", "B", "A"}));
+}
+
+void write_aov_exr(const std::string& path, const render::GBufferContents& g) {
+    std::vector<glm::vec4> world(g.position.size());  // the contract's P is world space
+    for (size_t i = 0; i < world.size(); ++i) world[i] = glm::vec4(glm::vec3(g.world_position(i)), g.position[i].w);
+    auto channels = planar(world, {"P.X", "P.Y", "P.Z", "A"});
+    for (auto&& c : planar(g.normal, {"N.X", "N.Y", "N.Z", "shininess"})) channels.push_back(std::move(c));
+    for (auto&& c : planar(g.albedo, {"albedo.R", "albedo.G", "albedo.B"})) channels.push_back(std::move(c));
+    for (auto&& c : planar(g.specular, {"specular.R", "specular.G", "specular.B"})) channels.push_back(std::move(c));
+    io::write_exr(path, g.width, g.height, channels);
+}
+
+}  // namespace
+
+io::RunInfo run_info(const gpu::Context& ctx, bool validated) {
+    return {ctx.device_name(), ctx.driver_info, ctx.validation->errors, ctx.validation->warnings, validated};
+}
+
+double png_exposure(const render::Frame& frame, std::optional<double> exposure) {
+    return exposure ? *exposure : io::auto_exposure(frame.color);
+}
+
+void write_render_output(io::OutputDir& out, const scene::Scene& scene, const render::Frame& frame,
+                         const io::RunInfo& run, double exposure) {
+    const auto bad = std::count_if(frame.color.begin(), frame.color.end(), [](float v) { return !std::isfinite(v); });
+    if (bad > 0)
+        throw std::runtime_error(scene.source + ": " + std::to_string(bad) + " NaN/Inf values in the rendered image; nothing written");
+    if (run.validation_errors > 0)
+        throw std::runtime_error(std::to_string(run.validation_errors) + " Vulkan validation errors; nothing written");
+    write_color_exr(out.file("color.exr"), frame);
+    if (render::is_deferred(frame.method)) write_aov_exr(out.file("aov.exr"), frame.gbuffer);
+    io::write_png_preview(out.file("color.png"), frame.width, frame.height, frame.color, exposure);
+    io::write_json(out.file("scene.json"), io::scene_report(scene));
+    io::write_json(out.file("timings.json"), io::timings_report(frame, run));
+    out.commit();
+}
+
+}  // namespace app

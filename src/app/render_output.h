@@ -1,0 +1,30 @@
+// The output contract of `shadelab render` (and of the viewer's screenshots): color.exr, aov.exr,
+// color.png, scene.json, timings.json, written into a staged folder that appears whole or not at all.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gpu/context.h"
+#include "io/output_dir.h"
+#include "io/reports.h"
+#include "render/renderer.h"
+#include "scene/scene.h"
+
+namespace app {
+
+extern const std::vector<std::string> render_output_names;
+
+io::RunInfo run_info(const gpu::Context& ctx, bool validated);
+
+// color.png's exposure: `exposure`, or where it is none, auto exposure from the image
+// (io::auto_exposure), as `render --exposure auto` and the viewer's E key choose.
+double png_exposure(const render::Frame& frame, std::optional<double> exposure);
+
+// Writes `frame` of `scene` (prepared: lights as rendered) into `out` and commits it. Nothing is
+// written when the image holds NaN/Inf or the device reported validation errors.
+void write_render_output(io::OutputDir& out, const scene::Scene& scene, const render::Frame& frame,
+                         const io::RunInfo& run, double exposure);
+
+}  // namespace app

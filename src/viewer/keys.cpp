@@ -1,0 +1,35 @@
+#include "viewer/keys.h"
+
+#include <GLFW/glfw3.h>
+
+namespace viewer {
+
+std::optional<int> key_code(const std::string& name) {
+    if (name.size() == 1 && ((name[0] >= 'A' && name[0] <= 'Z') || (name[0] >= '0' && name[0] <= '9')))
+        return int(name[0]);  // GLFW's codes for letters and digits are their ASCII capitals
+    struct Named {
+        const char* name;
+        int code;
+    };
+    static constexpr Named named[] = {{"HOME", GLFW_KEY_HOME},   {"PLUS", GLFW_KEY_EQUAL},       {"MINUS", GLFW_KEY_MINUS},
+                                      {"ESCAPE", GLFW_KEY_ESCAPE}, {"SPACE", GLFW_KEY_SPACE},
+                                      {"UP", GLFW_KEY_UP},       {"DOWN", GLFW_KEY_DOWN}};
+    for (const Named& n : named)
+        if (name == n.name) return n.code;
+    return std::nullopt;
+}
+
+const char* key_help() {
+    return "  left drag: orbit; middle or shift + left drag: pan; wheel: dolly (fly: speed)\n"
+           "  F: fly mode (WASD, Q/E down/up, mouse look with the left button)\n"
+           "  R: the scene's camera   HOME: frame the scene\n"
+           "  1-5: flat, gouraud, forward-phong, deferred-naive, deferred (6: reference runs on the CPU: use render)\n"
+           "  V: next view (lit, position, normal, albedo, specular, shininess, evaluations, efficiency)\n"
+           "  E: auto exposure on/off   PLUS/MINUS: exposure x2, /2\n"
+           "  L/K: lights x2, /2 (from the scene's generators, same seed)   C/X: cutoff x10, /10\n"
+           "  G: fog on/off   B: Phong / Blinn-Phong   T/Y: tessellation x2, /2   H: fp32 / fp16 G-buffer\n"
+           "  P: screenshot (the render output folder, in --screenshot DIR or shadelab-screenshot-N)\n"
+           "  ESCAPE: quit\n";
+}
+
+}  // namespace viewer

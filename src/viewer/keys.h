@@ -1,0 +1,15 @@
+// The viewer's keys, by the names the script and --help use, and what each does.
+#pragma once
+
+#include <optional>
+#include <string>
+
+namespace viewer {
+
+// GLFW key code of a name ("W", "1", "HOME", "PLUS", ...); nullopt for an unknown name.
+std::optional<int> key_code(const std::string& name);
+
+// One line per key, for --help.
+const char* key_help();
+
+}  // namespace viewer

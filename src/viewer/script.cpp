@@ -1,0 +1,85 @@
+#include "viewer/script.h"
+
+#include <GLFW/glfw3.h>
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
+#include "viewer/keys.h"
+
+namespace viewer {
+
+std::vector<ScriptEvent> parse_script(const std::string& text, const std::string& file) {
+    std::vector<ScriptEvent> events;
+    std::istringstream lines(text);
+    std::string line;
+    for (int number = 1; std::getline(lines, line); ++number) {
+        line = line.substr(0, line.find('#'));
+        std::istringstream words(line);
+        std::string verb;
+        ScriptEvent e;
+        if (!(words >> e.frame)) {
+            if (line.find_first_not_of(" \t\r") == std::string::npos) continue;  // blank
+            throw ScriptError(file + ":" + std::to_string(number) + ": expected a frame number first");
+        }
+        const auto fail = [&](const std::string& what) {
+            return ScriptError(file + ":" + std::to_string(number) + ": " + what);
+        };
+        if (e.frame < 0) throw fail("frame numbers start at 0");
+        if (!(words >> verb)) throw fail("expected an event after the frame number");
+        const auto key = [&] {
+            std::string name;
+            if (!(words >> name)) throw fail("expected a key name");
+            const std::optional<int> code = key_code(name);
+            if (!code) throw fail("unknown key '" + name + "'");
+            return *code;
+        };
+        if (verb == "key") {
+            e.kind = ScriptEvent::Kind::key;
+            e.key = key();
+        } else if (verb == "hold") {
+            e.kind = ScriptEvent::Kind::hold;
+            e.key = key();
+            if (!(words >> e.frames) || e.frames < 1) throw fail("hold: expected a number of frames >= 1");
+        } else if (verb == "drag") {
+            e.kind = ScriptEvent::Kind::drag;
+            std::string button, modifier;
+            if (!(words >> button >> e.dx >> e.dy)) throw fail("drag: expected left|middle DX DY");
+            if (button == "left") e.button = GLFW_MOUSE_BUTTON_LEFT;
+            else if (button == "middle") e.button = GLFW_MOUSE_BUTTON_MIDDLE;
+            else throw fail("drag: the button is left or middle, not '" + button + "'");
+            if (words >> modifier) {
+                if (modifier != "shift") throw fail("drag: the only modifier is shift");
+                e.shift = true;
+            }
+        } else if (verb == "wheel") {
+            e.kind = ScriptEvent::Kind::wheel;
+            if (!(words >> e.dx)) throw fail("wheel: expected a number of steps");
+        } else if (verb == "resize") {
+            e.kind = ScriptEvent::Kind::resize;
+            if (!(words >> e.width >> e.height) || e.width < 0 || e.height < 0 || e.width > 16384 || e.height > 16384)
+                throw fail("resize: expected WIDTH HEIGHT, each 0..16384");
+        } else if (verb == "screenshot") {
+            e.kind = ScriptEvent::Kind::screenshot;
+            if (!(words >> e.path)) throw fail("screenshot: expected a folder");
+        } else {
+            throw fail("unknown event '" + verb + "' (key, hold, drag, wheel, resize, screenshot)");
+        }
+        std::string extra;
+        if (words >> extra) throw fail("unexpected '" + extra + "' at the end of the line");
+        events.push_back(e);
+    }
+    std::stable_sort(events.begin(), events.end(), [](const ScriptEvent& a, const ScriptEvent& b) { return a.frame < b.frame; });
+    return events;
+}
+
+std::vector<ScriptEvent> load_script(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw ScriptError(path + ": cannot read the script");
+    std::ostringstream text;
+    text << in.rdbuf();
+    return parse_script(text.str(), path);
+}
+
+}  // namespace viewer

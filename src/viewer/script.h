@@ -1,0 +1,39 @@
+// Scripted input for the viewer (`shadelab view --script FILE`): the tests drive every key, drag,
+// wheel, resize and screenshot through it, at given frame numbers. One event per line:
+//   <frame> key <KEY>                    press and release KEY (names: viewer/keys.h)
+//   <frame> hold <KEY> <frames>          hold KEY down for that many frames (fly mode moves)
+//   <frame> drag <left|middle> <dx> <dy> [shift]   move the mouse by (dx, dy) pixels, button down
+//   <frame> wheel <steps>
+//   <frame> resize <width> <height>      the window's size (0 0 minimises it)
+//   <frame> screenshot <DIR>             write the render output folder of the current view
+// '#' starts a comment. Frames count from 0.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace viewer {
+
+struct ScriptEvent {
+    enum class Kind { key, hold, drag, wheel, resize, screenshot };
+    int frame = 0;
+    Kind kind = Kind::key;
+    int key = 0;             // GLFW key code (key, hold)
+    int frames = 0;          // hold
+    int button = 0;          // GLFW mouse button (drag)
+    bool shift = false;      // drag
+    double dx = 0, dy = 0;   // drag; dx = steps for wheel
+    int width = 0, height = 0;  // resize
+    std::string path;        // screenshot
+};
+
+struct ScriptError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+// Events in frame order. Throws ScriptError naming the file and line.
+std::vector<ScriptEvent> parse_script(const std::string& text, const std::string& file);
+std::vector<ScriptEvent> load_script(const std::string& path);
+
+}  // namespace viewer
