@@ -10,6 +10,8 @@ layout(local_size_x = 8, local_size_y = 8) in;
 layout(set = 0, binding = 0, rgba32f) uniform readonly image2D radiance;  // a = coverage
 layout(set = 0, binding = 1, rgba8) uniform writeonly image2D display;
 layout(set = 0, binding = 2, std430) readonly buffer Stats { TileStats tile_stats[]; };
+// log(max(luminance, 1e-6)) per pixel for the auto exposure (io::auto_exposure); 3e38: no surface.
+layout(set = 0, binding = 3, std430) writeonly buffer LogLuminance { float log_luminance[]; };
 layout(push_constant) uniform PresentBlock {
     uvec4 mode;    // x = VIEW_*, y = tiles across
     vec4 params;   // x = exposure, y = the heat map's top value
@@ -36,6 +38,9 @@ void main() {
     ivec2 size = imageSize(display);
     if (pixel.x >= size.x || pixel.y >= size.y) return;
     vec4 l = imageLoad(radiance, pixel);
+    float luminance = dot(l.rgb, vec3(0.2126, 0.7152, 0.0722));
+    bool counted = l.a != 0.0 && !isnan(luminance) && !isinf(luminance);
+    log_luminance[uint(pixel.y) * uint(size.x) + uint(pixel.x)] = counted ? log(max(luminance, 1e-6)) : 3.0e38;
     vec3 color;
     if (mode.x == VIEW_LIT) {
         bool finite = !any(isnan(l.rgb)) && !any(isinf(l.rgb));

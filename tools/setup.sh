@@ -9,7 +9,8 @@ packages=(
   glslang-tools                                              # glslangValidator, shaders compile at build time
   libglm-dev nlohmann-json3-dev libtinygltf-dev libstb-dev   # header libraries
   libopenexr-dev                                             # EXR output
-  libgtest-dev python3                                       # tests (python3 reads JSON in the CLI tests)
+  libglfw3-dev libimgui-dev                                  # the viewer: window, overlay
+  libgtest-dev python3 xvfb xauth                            # tests (python3 reads JSON in the CLI tests; the viewer's under Xvfb)
 )
 
 missing=()

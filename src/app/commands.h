@@ -12,4 +12,7 @@ extern const char* const render_help;
 int run_bench(const std::vector<std::string>& args);
 extern const char* const bench_help;
 
+int run_view(const std::vector<std::string>& args);
+extern const char* const view_help;
+
 }  // namespace app

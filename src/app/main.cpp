@@ -18,6 +18,7 @@ const char* const usage =
     "  render   render one scene with one method into --out DIR (EXR, PNG, JSON)\n"
     "  bench    the benchmark: sweep methods, light counts, tessellation and cutoffs; time\n"
     "           every pass and measure the error against exact geometry (CSV, JSON, report)\n"
+    "  view     a window onto the same passes: fly the camera, switch methods and views live\n"
     "\n"
     "`shadelab <command> --help` lists a command's flags.\n";
 
@@ -33,6 +34,7 @@ int main(int argc, char** argv) {
     try {
         if (command == "render") return app::run_render(args);
         if (command == "bench") return app::run_bench(args);
+        if (command == "view") return app::run_view(args);
         std::fprintf(stderr, "shadelab: unknown command '%s'\n%s", scene::printable(command).c_str(), usage);
         return 2;
     } catch (const app::CliError& e) {

@@ -35,6 +35,7 @@ public:
     const std::vector<VkImage>& images() const { return images_; }
     const std::vector<VkImageView>& views() const { return views_; }
     uint32_t min_image_count() const { return min_images_; }
+    bool readable() const { return usage_ & VK_IMAGE_USAGE_TRANSFER_SRC_BIT; }  // can be copied from (screenshots)
 
 private:
     void create(VkExtent2D framebuffer, VkSwapchainKHR old);
@@ -47,6 +48,7 @@ private:
     VkExtent2D extent_{};
     VkPresentModeKHR present_mode_ = VK_PRESENT_MODE_FIFO_KHR;
     uint32_t min_images_ = 2;
+    VkImageUsageFlags usage_ = 0;
     std::vector<VkImage> images_;
     std::vector<VkImageView> views_;
 };

@@ -1,0 +1,154 @@
+#include "viewer/overlay.h"
+
+#include <imgui.h>
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_vulkan.h>
+
+#include "gpu/commands.h"
+#include "gpu/context.h"
+#include "gpu/swapchain.h"
+#include "gpu/vk_check.h"
+
+namespace viewer {
+namespace {
+
+void check_imgui_result(VkResult r) {
+    if (r != VK_SUCCESS) ::gpu::throw_vulkan_error(r, "ImGui Vulkan backend", __FILE__, __LINE__);
+}
+
+}  // namespace
+
+Overlay::Overlay(const gpu::Context& ctx, GLFWwindow* window, const gpu::Swapchain& swapchain) : ctx_(ctx) {
+    // ImGui's backend allocates its font's descriptor set from a pool of ours (the passes push theirs).
+    VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 4};
+    VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+    pool_info.flags = VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT;
+    pool_info.maxSets = 4;
+    pool_info.poolSizeCount = 1;
+    pool_info.pPoolSizes = &size;
+    VK_CHECK(vkCreateDescriptorPool(ctx.device, &pool_info, nullptr, &pool_));
+
+    // ImGui 1.86 draws in a render pass: one over the blitted picture (load), ending ready to present.
+    VkAttachmentDescription attachment{};
+    attachment.format = swapchain.format();
+    attachment.samples = VK_SAMPLE_COUNT_1_BIT;
+    attachment.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
+    attachment.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    attachment.stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+    attachment.stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    attachment.initialLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+    attachment.finalLayout = VK_IMAGE_LAYOUT_PRESENT_SRC_KHR;
+    VkAttachmentReference color{0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
+    VkSubpassDescription subpass{};
+    subpass.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
+    subpass.colorAttachmentCount = 1;
+    subpass.pColorAttachments = &color;
+    // After the blit (and any readback copy) of the picture into the image.
+    VkSubpassDependency after_blit{};
+    after_blit.srcSubpass = VK_SUBPASS_EXTERNAL;
+    after_blit.dstSubpass = 0;
+    after_blit.srcStageMask = VK_PIPELINE_STAGE_TRANSFER_BIT;
+    after_blit.dstStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
+    after_blit.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT;
+    after_blit.dstAccessMask = VK_ACCESS_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
+    VkRenderPassCreateInfo rp{VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO};
+    rp.attachmentCount = 1;
+    rp.pAttachments = &attachment;
+    rp.subpassCount = 1;
+    rp.pSubpasses = &subpass;
+    rp.dependencyCount = 1;
+    rp.pDependencies = &after_blit;
+    VK_CHECK(vkCreateRenderPass(ctx.device, &rp, nullptr, &render_pass_));
+    create_framebuffers(swapchain);
+
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini left in the user's folder
+    ImGui::StyleColorsDark();
+    ImGui_ImplGlfw_InitForVulkan(window, true);
+    ImGui_ImplVulkan_InitInfo info{};
+    info.Instance = ctx.instance;
+    info.PhysicalDevice = ctx.physical_device;
+    info.Device = ctx.device;
+    info.QueueFamily = ctx.queue_family;
+    info.Queue = ctx.queue;
+    info.DescriptorPool = pool_;
+    info.MinImageCount = swapchain.min_image_count();
+    info.ImageCount = uint32_t(swapchain.images().size());
+    info.MSAASamples = VK_SAMPLE_COUNT_1_BIT;
+    info.CheckVkResultFn = check_imgui_result;
+    ImGui_ImplVulkan_Init(&info, render_pass_);
+
+    gpu::CommandRunner upload(ctx);
+    ImGui_ImplVulkan_CreateFontsTexture(upload.begin());
+    upload.submit_and_wait();
+    ImGui_ImplVulkan_DestroyFontUploadObjects();
+}
+
+Overlay::~Overlay() {
+    vkDeviceWaitIdle(ctx_.device);
+    ImGui_ImplVulkan_Shutdown();
+    ImGui_ImplGlfw_Shutdown();
+    ImGui::DestroyContext();
+    destroy_framebuffers();
+    vkDestroyRenderPass(ctx_.device, render_pass_, nullptr);
+    vkDestroyDescriptorPool(ctx_.device, pool_, nullptr);
+}
+
+void Overlay::create_framebuffers(const gpu::Swapchain& swapchain) {
+    for (VkImageView view : swapchain.views()) {
+        VkFramebufferCreateInfo fb{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
+        fb.renderPass = render_pass_;
+        fb.attachmentCount = 1;
+        fb.pAttachments = &view;
+        fb.width = swapchain.extent().width;
+        fb.height = swapchain.extent().height;
+        fb.layers = 1;
+        VK_CHECK(vkCreateFramebuffer(ctx_.device, &fb, nullptr, &framebuffers_.emplace_back()));
+    }
+}
+
+void Overlay::destroy_framebuffers() {
+    for (VkFramebuffer fb : framebuffers_) vkDestroyFramebuffer(ctx_.device, fb, nullptr);
+    framebuffers_.clear();
+}
+
+void Overlay::swapchain_recreated(const gpu::Swapchain& swapchain) {
+    destroy_framebuffers();
+    create_framebuffers(swapchain);
+    ImGui_ImplVulkan_SetMinImageCount(swapchain.min_image_count());
+}
+
+bool Overlay::wants_mouse() const { return ImGui::GetIO().WantCaptureMouse; }
+
+void Overlay::record(VkCommandBuffer cmd, uint32_t index, VkExtent2D extent, const OverlayText& text) {
+    history_.push_back(float(text.frame_ms));
+    while (history_.size() > 240) history_.pop_front();
+    const std::vector<float> graph(history_.begin(), history_.end());
+
+    ImGui_ImplVulkan_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowBgAlpha(0.75f);
+    ImGui::Begin("shadelab", nullptr, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoFocusOnAppearing);
+    ImGui::TextUnformatted(text.title.c_str());
+    for (const std::string& line : text.lines) ImGui::TextUnformatted(line.c_str());
+    ImGui::Separator();
+    for (const auto& [name, ms] : text.passes_ms) ImGui::Text("%-12s %9.2f ms", name.c_str(), ms);
+    ImGui::Text("%-12s %9.2f ms", "frame (GPU)", text.frame_ms);
+    ImGui::PlotLines("##frame", graph.data(), int(graph.size()), 0, "frame ms", 0.0f, FLT_MAX, ImVec2(240, 48));
+    if (!text.message.empty()) ImGui::TextWrapped("%s", text.message.c_str());
+    ImGui::End();
+    ImGui::Render();
+
+    VkRenderPassBeginInfo begin{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
+    begin.renderPass = render_pass_;
+    begin.framebuffer = framebuffers_.at(index);
+    begin.renderArea.extent = extent;
+    vkCmdBeginRenderPass(cmd, &begin, VK_SUBPASS_CONTENTS_INLINE);
+    ImGui_ImplVulkan_RenderDrawData(ImGui::GetDrawData(), cmd);
+    vkCmdEndRenderPass(cmd);
+}
+
+}  // namespace viewer

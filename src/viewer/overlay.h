@@ -1,0 +1,52 @@
+// The viewer's overlay (Dear ImGui 1.86, Debian's libimgui-dev with its GLFW and Vulkan backends):
+// method, settings, per-pass GPU times with a rolling graph, drawn over the swapchain image.
+#pragma once
+
+#include <deque>
+#include <string>
+#include <vector>
+
+#include <vulkan/vulkan.h>
+
+struct GLFWwindow;
+
+namespace gpu {
+struct Context;
+class Swapchain;
+}  // namespace gpu
+
+namespace viewer {
+
+// What the overlay shows, filled by the viewer each frame.
+struct OverlayText {
+    std::string title;                // scene, method
+    std::vector<std::string> lines;   // settings and statistics
+    std::vector<std::pair<std::string, double>> passes_ms;  // per pass, the last finished frame
+    double frame_ms = 0;              // GPU time of that frame, every pass
+    std::string message;              // the last action's note (e.g. a screenshot's folder)
+};
+
+class Overlay {
+public:
+    // Installs ImGui's GLFW callbacks after the viewer's own (it chains them).
+    Overlay(const gpu::Context& ctx, GLFWwindow* window, const gpu::Swapchain& swapchain);
+    ~Overlay();
+    Overlay(const Overlay&) = delete;
+    Overlay& operator=(const Overlay&) = delete;
+
+    void swapchain_recreated(const gpu::Swapchain& swapchain);  // after Swapchain::recreate
+    bool wants_mouse() const;  // the cursor is over the overlay: camera drags are not for us
+    // Records the overlay over swapchain image `index` (in TRANSFER_DST_OPTIMAL), leaving it in PRESENT_SRC_KHR.
+    void record(VkCommandBuffer cmd, uint32_t index, VkExtent2D extent, const OverlayText& text);
+
+private:
+    void create_framebuffers(const gpu::Swapchain& swapchain);
+    void destroy_framebuffers();
+    const gpu::Context& ctx_;
+    VkDescriptorPool pool_ = VK_NULL_HANDLE;
+    VkRenderPass render_pass_ = VK_NULL_HANDLE;
+    std::vector<VkFramebuffer> framebuffers_;
+    std::deque<float> history_;  // frame ms, the last 240 frames
+};
+
+}  // namespace viewer

@@ -1,0 +1,101 @@
+#include "viewer/presenter.h"
+
+#include "gpu/commands.h"
+#include "gpu/context.h"
+#include "gpu/shader_library.h"
+#include "shared.h"
+
+namespace viewer {
+namespace {
+
+struct PresentConstants {
+    glm::uvec4 mode;
+    glm::vec4 params;
+};
+
+gpu::Pipeline compute_pipeline(const gpu::Context& ctx, std::span<const uint32_t> spirv,
+                               std::initializer_list<VkDescriptorType> bindings) {
+    gpu::PipelineInterface iface;
+    uint32_t binding = 0;
+    for (VkDescriptorType type : bindings) iface.bindings.push_back({binding++, type, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
+    iface.push_constant_size = sizeof(PresentConstants);
+    iface.push_constant_stages = VK_SHADER_STAGE_COMPUTE_BIT;
+    return gpu::create_compute_pipeline(ctx, spirv, iface);
+}
+
+}  // namespace
+
+Presenter::Presenter(const gpu::Context& ctx) : ctx_(ctx) {
+    const VkDescriptorType image = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, buffer = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    lit_ = compute_pipeline(ctx, gpu::shaders::present_comp(), {image, image, buffer, buffer});
+    gbuffer_.emplace(render::GBufferPrecision::fp32,
+                     compute_pipeline(ctx, gpu::shaders::present_gbuffer_comp(), {image, image, image, image, image}));
+    gbuffer_.emplace(render::GBufferPrecision::fp16,
+                     compute_pipeline(ctx, gpu::shaders::present_gbuffer_fp16_comp(), {image, image, image, image, image}));
+}
+
+Presenter::Picture Presenter::create_picture(VkExtent2D extent) const {
+    return {gpu::create_image(ctx_, extent, VK_FORMAT_R8G8B8A8_UNORM, VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT),
+            gpu::create_host_buffer(ctx_, VkDeviceSize(extent.width) * extent.height * sizeof(float),
+                                    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT)};
+}
+
+bool Presenter::shows(int view, render::Method method) {
+    const render::MethodPasses m = render::method_passes(method);
+    if (view == VIEW_LIT) return method != render::Method::reference;
+    if (view == VIEW_EVALUATIONS || view == VIEW_EFFICIENCY) return m.lighting;
+    return m.gbuffer;
+}
+
+void Presenter::record(VkCommandBuffer cmd, const render::ViewTargets& t, const gpu::Buffer& stats,
+                       const PresentSettings& settings, const Picture& picture, VkImage swapchain_image,
+                       VkExtent2D swapchain_extent) {
+    // The previous frame's blit read the picture: wait for it, then overwrite.
+    gpu::transition_images(cmd, {{picture.image.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_BLIT_BIT,
+                                  VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_NONE,
+                                  VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                                  VK_IMAGE_LAYOUT_GENERAL}});
+    const VkExtent2D tiles = render::tile_grid(t.extent);
+    const PresentConstants constants{{uint32_t(settings.view), tiles.width, 0, 0},
+                                     {float(settings.exposure), float(settings.heat_top), float(settings.position_scale),
+                                      float(settings.max_shininess)}};
+    const bool gbuffer_view = settings.view != VIEW_LIT && settings.view != VIEW_EVALUATIONS && settings.view != VIEW_EFFICIENCY;
+    const gpu::Pipeline& p = gbuffer_view ? gbuffer_.at(t.precision) : lit_;
+    gpu::DescriptorWrites writes;
+    if (gbuffer_view)
+        writes.storage_image(0, t.gbuffer->position.view)
+            .storage_image(1, t.gbuffer->normal.view)
+            .storage_image(2, t.gbuffer->albedo.view)
+            .storage_image(3, t.gbuffer->specular.view)
+            .storage_image(4, picture.image.view);
+    else
+        writes.storage_image(0, t.color()->view)
+            .storage_image(1, picture.image.view)
+            .storage_buffer(2, stats.buffer)
+            .storage_buffer(3, picture.log_luminance.buffer);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
+    gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p, writes);
+    vkCmdPushConstants(cmd, p.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(constants), &constants);
+    vkCmdDispatch(cmd, (t.extent.width + 7) / 8, (t.extent.height + 7) / 8, 1);
+    gpu::buffer_barrier(cmd, picture.log_luminance.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                        VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+
+    gpu::transition_images(
+        cmd, {{picture.image.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+               VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+               VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL},
+              // The acquire semaphore is waited on at the blit stage: the transition follows it.
+              {swapchain_image, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_BLIT_BIT, VK_PIPELINE_STAGE_2_BLIT_BIT,
+               VK_ACCESS_2_NONE, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+               VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL}});
+    VkImageBlit blit{};
+    blit.srcSubresource = blit.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    blit.srcOffsets[1] = {int32_t(t.extent.width), int32_t(t.extent.height), 1};
+    blit.dstOffsets[1] = {int32_t(swapchain_extent.width), int32_t(swapchain_extent.height), 1};
+    // Nearest: at the same size the bytes arrive as they are (equal to color.png's); scaled up
+    // while moving, the reduced resolution shows as what it is.
+    vkCmdBlitImage(cmd, picture.image.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, swapchain_image,
+                   VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &blit, VK_FILTER_NEAREST);
+}
+
+}  // namespace viewer

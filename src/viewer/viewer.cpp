@@ -1,0 +1,667 @@
+#include "viewer/viewer.h"
+
+#define GLFW_INCLUDE_VULKAN
+#include <GLFW/glfw3.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <memory>
+#include <set>
+#include <stdexcept>
+
+#include "app/render_output.h"
+#include "gpu/commands.h"
+#include "gpu/context.h"
+#include "gpu/swapchain.h"
+#include "gpu/vk_check.h"
+#include "io/image_files.h"
+#include "io/output_dir.h"
+#include "render/view.h"
+#include "scene/lights.h"
+#include "scene/meshes.h"
+#include "scene/scene_budget.h"
+#include "shared.h"
+#include "viewer/camera_controller.h"
+#include "viewer/overlay.h"
+#include "viewer/presenter.h"
+
+namespace viewer {
+namespace {
+
+constexpr int frames_in_flight = 2;  // the CPU records one frame while the GPU runs the other
+constexpr uint32_t timestamp_slots = 8;
+
+const char* view_name(int view) {
+    static const char* names[VIEW_COUNT] = {"lit",      "position", "normal",      "albedo",
+                                            "specular", "shininess", "evaluations", "efficiency"};
+    return names[view];
+}
+
+// The window and GLFW, and what its callbacks saw since the last frame.
+struct Window {
+    GLFWwindow* handle = nullptr;
+    bool resized = false;
+    std::vector<int> pressed;  // keys, in order
+    std::set<int> held;
+    double wheel = 0;
+    glm::dvec2 cursor{0.0}, drag{0.0};  // drag: cursor motion with a button down since the last frame
+    int drag_button = -1;
+    bool drag_shift = false;
+
+    Window(int width, int height, const std::string& title) {
+        if (!glfwInit()) throw std::runtime_error("cannot initialise GLFW (no window system?)");
+        glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);  // Vulkan draws, not OpenGL
+        handle = glfwCreateWindow(width, height, title.c_str(), nullptr, nullptr);
+        if (!handle) {
+            glfwTerminate();
+            throw std::runtime_error("cannot open a window");
+        }
+        glfwSetWindowUserPointer(handle, this);
+        glfwSetFramebufferSizeCallback(handle, [](GLFWwindow* w, int, int) { self(w).resized = true; });
+        glfwSetKeyCallback(handle, [](GLFWwindow* w, int key, int, int action, int) {
+            Window& s = self(w);
+            if (action == GLFW_PRESS) {
+                s.pressed.push_back(key);
+                s.held.insert(key);
+            } else if (action == GLFW_RELEASE) {
+                s.held.erase(key);
+            }
+        });
+        glfwSetScrollCallback(handle, [](GLFWwindow* w, double, double dy) { self(w).wheel += dy; });
+        glfwSetCursorPosCallback(handle, [](GLFWwindow* w, double x, double y) {
+            Window& s = self(w);
+            const glm::dvec2 now(x, y);
+            const bool left = glfwGetMouseButton(w, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
+            const bool middle = glfwGetMouseButton(w, GLFW_MOUSE_BUTTON_MIDDLE) == GLFW_PRESS;
+            if (left || middle) {
+                s.drag += now - s.cursor;
+                s.drag_button = middle ? GLFW_MOUSE_BUTTON_MIDDLE : GLFW_MOUSE_BUTTON_LEFT;
+                s.drag_shift = glfwGetKey(w, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS ||
+                               glfwGetKey(w, GLFW_KEY_RIGHT_SHIFT) == GLFW_PRESS;
+            }
+            s.cursor = now;
+        });
+    }
+    ~Window() {
+        glfwDestroyWindow(handle);
+        glfwTerminate();
+    }
+    Window(const Window&) = delete;
+    Window& operator=(const Window&) = delete;
+
+    static Window& self(GLFWwindow* w) { return *static_cast<Window*>(glfwGetWindowUserPointer(w)); }
+    VkExtent2D framebuffer() const {
+        int w = 0, h = 0;
+        glfwGetFramebufferSize(handle, &w, &h);
+        return {uint32_t(std::max(w, 0)), uint32_t(std::max(h, 0))};
+    }
+};
+
+// What one frame in flight owns; reused when its fence has signalled.
+struct FrameSlot {
+    VkCommandPool pool = VK_NULL_HANDLE;
+    VkCommandBuffer cmd = VK_NULL_HANDLE;
+    VkFence fence = VK_NULL_HANDLE;
+    VkSemaphore acquired = VK_NULL_HANDLE;
+    std::unique_ptr<gpu::TimestampQueries> timestamps;
+    std::unique_ptr<render::FrameInputs> inputs;
+    VkExtent2D inputs_extent{};
+    // What the frame recorded, read back once its fence signals.
+    bool pending = false;
+    std::vector<std::string> passes;
+    const Presenter::Picture* picture = nullptr;
+    VkExtent2D extent{};
+    int view = VIEW_LIT;
+    // Retired when this slot last ran: destroyed once its fence signals again, by then every
+    // frame that could use them has finished (a queue completes its submissions in order).
+    std::vector<std::shared_ptr<void>> retired;
+};
+
+// The targets and picture of one method at one size and precision.
+struct ViewEntry {
+    render::ViewTargets targets;
+    Presenter::Picture picture;
+};
+
+class Viewer {
+public:
+    explicit Viewer(const ViewerOptions& o);
+    ~Viewer();
+    int run();
+
+private:
+    void settings_changed(bool rebuild_scene);
+    void handle_key(int key);
+    void apply_input(double seconds);
+    void collect(FrameSlot& slot);
+    std::shared_ptr<ViewEntry> view_for(VkExtent2D extent);
+    void draw_frame();
+    void screenshot(const std::string& dir);
+    void recreate_swapchain();
+    scene::Camera camera() const { return controller_.apply(scene_.camera); }
+    std::string title() const;
+
+    ViewerOptions o_;
+    scene::Scene scene_;  // the current settings: camera base, shading, lights, tessellation
+    int light_count_ = 0;  // generated lights (0: the scene's own)
+    Window window_;
+    std::unique_ptr<gpu::Context> ctx_;
+    std::unique_ptr<gpu::Swapchain> swapchain_;
+    std::unique_ptr<render::Renderer> renderer_;
+    std::unique_ptr<Presenter> presenter_;
+    std::unique_ptr<Overlay> overlay_;
+    CameraController controller_;
+    std::shared_ptr<render::GpuScene> gpu_scene_;
+    std::map<std::pair<uint32_t, uint32_t>, std::shared_ptr<ViewEntry>> views_;  // by extent, this method and precision
+    FrameSlot slots_[frames_in_flight];
+    std::vector<VkSemaphore> rendered_;  // per swapchain image: presentation waits on it
+    render::Method method_;
+    bool fp16_;
+    int view_ = VIEW_LIT;
+    bool auto_exposure_;
+    double exposure_;
+    int frame_ = 0;
+    int scale_ = 1;             // the view renders at 1/scale_ of the window while the camera moves
+    double full_frame_ms_ = 0;  // GPU time of the last frame at full size
+    bool moving_ = false;
+    bool minimised_ = false;
+    int screenshots_ = 0;
+    std::string pending_screenshot_;  // written after the next frame, with what that frame presented
+    struct Capture {
+        gpu::Buffer picture, window;  // the swapchain image before and after the overlay (BGRA or RGBA)
+        VkExtent2D extent{};
+    };
+    std::optional<Capture> capture_;
+    void record_capture(VkCommandBuffer cmd, VkImage image, const gpu::Buffer& into, VkImageLayout layout,
+                        VkPipelineStageFlags2 stage, VkAccessFlags2 access);
+    OverlayText text_;
+    glm::dvec3 bounds_lo_{0.0}, bounds_hi_{0.0};
+};
+
+Viewer::Viewer(const ViewerOptions& o)
+    : o_(o),
+      scene_(o.scene),
+      window_(o.scene.width, o.scene.height, "shadelab view"),
+      controller_(o.scene.camera),
+      method_(o.method == render::Method::reference ? render::Method::deferred : o.method),
+      fp16_(o.gbuffer_fp16),
+      auto_exposure_(!o.exposure),
+      exposure_(o.exposure.value_or(1.0)) {
+    uint32_t count = 0;
+    const char** required = glfwGetRequiredInstanceExtensions(&count);
+    if (!required) throw std::runtime_error("GLFW finds no Vulkan window-system support (install a Vulkan loader)");
+    gpu::ContextOptions options{o.device, o.validate, std::vector<std::string>(required, required + count), nullptr};
+    options.create_surface = [this](VkInstance instance) {
+        VkSurfaceKHR surface = VK_NULL_HANDLE;
+        VK_CHECK(glfwCreateWindowSurface(instance, window_.handle, nullptr, &surface));
+        return surface;
+    };
+    ctx_ = gpu::create_context(options);
+    VkExtent2D fb = window_.framebuffer();
+    swapchain_ = std::make_unique<gpu::Swapchain>(*ctx_, VkExtent2D{std::max(fb.width, 1u), std::max(fb.height, 1u)}, o.vsync);
+    renderer_ = std::make_unique<render::Renderer>(*ctx_);
+    presenter_ = std::make_unique<Presenter>(*ctx_);
+    overlay_ = std::make_unique<Overlay>(*ctx_, window_.handle, *swapchain_);
+    for (FrameSlot& s : slots_) {
+        VkCommandPoolCreateInfo pool{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+        pool.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+        pool.queueFamilyIndex = ctx_->queue_family;
+        VK_CHECK(vkCreateCommandPool(ctx_->device, &pool, nullptr, &s.pool));
+        VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+        alloc.commandPool = s.pool;
+        alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+        alloc.commandBufferCount = 1;
+        VK_CHECK(vkAllocateCommandBuffers(ctx_->device, &alloc, &s.cmd));
+        VkFenceCreateInfo fence{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+        fence.flags = VK_FENCE_CREATE_SIGNALED_BIT;
+        VK_CHECK(vkCreateFence(ctx_->device, &fence, nullptr, &s.fence));
+        VkSemaphoreCreateInfo semaphore{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
+        VK_CHECK(vkCreateSemaphore(ctx_->device, &semaphore, nullptr, &s.acquired));
+        s.timestamps = std::make_unique<gpu::TimestampQueries>(*ctx_, timestamp_slots);
+    }
+    for (const scene::LightGenerator& g : scene_.light_generators) light_count_ += g.count;
+    bool first = true;
+    for (const scene::Object& object : scene_.objects)
+        for (const glm::dvec3& p : scene::world_mesh(object).positions) {
+            bounds_lo_ = first ? p : glm::min(bounds_lo_, p);
+            bounds_hi_ = first ? p : glm::max(bounds_hi_, p);
+            first = false;
+        }
+    settings_changed(true);
+}
+
+Viewer::~Viewer() {
+    if (!ctx_) return;
+    vkDeviceWaitIdle(ctx_->device);
+    overlay_.reset();
+    for (FrameSlot& s : slots_) {
+        s.retired.clear();
+        s.inputs.reset();
+        s.timestamps.reset();
+        vkDestroySemaphore(ctx_->device, s.acquired, nullptr);
+        vkDestroyFence(ctx_->device, s.fence, nullptr);
+        vkDestroyCommandPool(ctx_->device, s.pool, nullptr);
+    }
+    for (VkSemaphore r : rendered_) vkDestroySemaphore(ctx_->device, r, nullptr);
+    views_.clear();
+    gpu_scene_.reset();
+    presenter_.reset();
+    renderer_.reset();
+    swapchain_.reset();
+}
+
+std::string Viewer::title() const {
+    return scene_.source + " - " + render::method_name(method_) + " - " +
+           std::to_string(gpu_scene_ ? gpu_scene_->lights.count : 0) + " lights";
+}
+
+// A setting changed: the scene's copy on the GPU is remade where lights or geometry changed;
+// the views where the method or precision changed. What frames in flight still use is retired.
+void Viewer::settings_changed(bool rebuild_scene) {
+    FrameSlot& slot = slots_[frame_ % frames_in_flight];
+    if (rebuild_scene) {
+        scene::Scene s = scene_;
+        if (light_count_ > 0 || !scene_.light_generators.empty()) scene::replace_lights(s, light_count_);
+        if (gpu_scene_) slot.retired.push_back(gpu_scene_);
+        gpu_scene_ = std::make_shared<render::GpuScene>(render::upload_scene(*ctx_, s, scene_.camera.position));
+    }
+    for (auto& [extent, entry] : views_) slot.retired.push_back(entry);
+    views_.clear();
+}
+
+std::shared_ptr<ViewEntry> Viewer::view_for(VkExtent2D extent) {
+    auto& entry = views_[{extent.width, extent.height}];
+    if (!entry) {
+        entry = std::make_shared<ViewEntry>(ViewEntry{
+            render::create_view_targets(*ctx_, method_, extent,
+                                        fp16_ ? render::GBufferPrecision::fp16 : render::GBufferPrecision::fp32,
+                                        gpu_scene_->lights.count),
+            presenter_->create_picture(extent)});
+    }
+    // Two sizes are kept (full and reduced); others from earlier window sizes are retired.
+    while (views_.size() > 2) {
+        auto oldest = std::find_if(views_.begin(), views_.end(), [&](const auto& v) { return v.second != entry; });
+        slots_[frame_ % frames_in_flight].retired.push_back(oldest->second);
+        views_.erase(oldest);
+    }
+    return entry;
+}
+
+void Viewer::handle_key(int key) {
+    static const render::Method methods[] = {render::Method::flat, render::Method::gouraud, render::Method::forward_phong,
+                                             render::Method::deferred_naive, render::Method::deferred};
+    text_.message.clear();
+    if (key >= GLFW_KEY_1 && key <= GLFW_KEY_5) {
+        method_ = methods[key - GLFW_KEY_1];
+        if (!Presenter::shows(view_, method_)) view_ = VIEW_LIT;
+        settings_changed(false);
+    } else if (key == GLFW_KEY_6) {
+        text_.message = "reference shades on the CPU (seconds a frame): use `shadelab render --method reference`";
+    } else if (key == GLFW_KEY_V) {
+        do view_ = (view_ + 1) % VIEW_COUNT;
+        while (!Presenter::shows(view_, method_));
+    } else if (key == GLFW_KEY_F) {
+        controller_.set_flying(!controller_.flying());
+    } else if (key == GLFW_KEY_R) {
+        controller_.reset(scene_.camera);
+    } else if (key == GLFW_KEY_HOME) {
+        controller_.frame(bounds_lo_, bounds_hi_);
+    } else if (key == GLFW_KEY_E) {
+        auto_exposure_ = !auto_exposure_;
+    } else if (key == GLFW_KEY_EQUAL || key == GLFW_KEY_KP_ADD) {
+        auto_exposure_ = false;
+        exposure_ = std::min(exposure_ * 2.0, 1e6);
+    } else if (key == GLFW_KEY_MINUS || key == GLFW_KEY_KP_SUBTRACT) {
+        auto_exposure_ = false;
+        exposure_ = std::max(exposure_ / 2.0, 1e-6);
+    } else if (key == GLFW_KEY_L || key == GLFW_KEY_K) {
+        light_count_ = key == GLFW_KEY_L ? std::min(std::max(light_count_ * 2, 1), int(scene::max_generated_lights))
+                                         : light_count_ / 2;
+        settings_changed(true);
+    } else if (key == GLFW_KEY_C || key == GLFW_KEY_X) {
+        double& cutoff = scene_.attenuation.cutoff;
+        cutoff = key == GLFW_KEY_C ? (cutoff == 0 ? 1e-4 : std::min(cutoff * 10, 1.0)) : (cutoff < 1e-6 ? 0 : cutoff / 10);
+        settings_changed(true);
+    } else if (key == GLFW_KEY_G) {
+        scene_.fog.enabled = !scene_.fog.enabled;
+        settings_changed(false);
+    } else if (key == GLFW_KEY_B) {
+        scene_.shading.specular = scene_.shading.specular == scene::SpecularModel::phong ? scene::SpecularModel::blinn_phong
+                                                                                       : scene::SpecularModel::phong;
+    } else if (key == GLFW_KEY_T || key == GLFW_KEY_Y) {
+        for (scene::Object& object : scene_.objects)
+            object.tessellation = std::clamp(key == GLFW_KEY_T ? object.tessellation * 2 : object.tessellation / 2, 1, 1024);
+        settings_changed(true);
+    } else if (key == GLFW_KEY_H) {
+        fp16_ = !fp16_;
+        settings_changed(false);
+    } else if (key == GLFW_KEY_P) {
+        pending_screenshot_ = o_.screenshot_dir.empty() ? "shadelab-screenshot-" + std::to_string(++screenshots_) : o_.screenshot_dir;
+    } else if (key == GLFW_KEY_ESCAPE) {
+        glfwSetWindowShouldClose(window_.handle, GLFW_TRUE);
+    }
+}
+
+// The camera from this frame's mouse and held keys; `seconds` of movement for the fly keys.
+void Viewer::apply_input(double seconds) {
+    const int height = int(std::max(swapchain_->extent().height, 1u));
+    moving_ = false;
+    if (!overlay_->wants_mouse() || !o_.script.empty()) {
+        if (window_.drag != glm::dvec2(0.0)) {
+            moving_ = true;
+            if (window_.drag_button == GLFW_MOUSE_BUTTON_MIDDLE || window_.drag_shift) controller_.pan(window_.drag.x, window_.drag.y, height);
+            else if (controller_.flying()) controller_.look(window_.drag.x, window_.drag.y, height);
+            else controller_.orbit(window_.drag.x, window_.drag.y, height);
+        }
+        if (window_.wheel != 0) {
+            moving_ = true;
+            controller_.dolly(window_.wheel);
+        }
+    }
+    window_.drag = glm::dvec2(0.0);
+    window_.wheel = 0;
+    if (controller_.flying()) {
+        const auto axis = [&](int plus, int minus) { return (window_.held.count(plus) ? 1.0 : 0.0) - (window_.held.count(minus) ? 1.0 : 0.0); };
+        const glm::dvec3 move(axis(GLFW_KEY_D, GLFW_KEY_A), axis(GLFW_KEY_E, GLFW_KEY_Q), axis(GLFW_KEY_W, GLFW_KEY_S));
+        if (move != glm::dvec3(0.0)) {
+            moving_ = true;
+            controller_.fly(move, seconds);
+        }
+    }
+}
+
+// A finished frame's numbers: pass times, statistics, and the auto exposure for the frames to come.
+void Viewer::collect(FrameSlot& slot) {
+    if (!slot.pending) return;
+    slot.pending = false;
+    const std::vector<double> t = slot.timestamps->read_ms(uint32_t(slot.passes.size() + 2));
+    text_.passes_ms.clear();
+    for (size_t p = 0; p < slot.passes.size(); ++p) text_.passes_ms.push_back({slot.passes[p], t[p + 1] - t[p]});
+    text_.passes_ms.push_back({"present", t[slot.passes.size() + 1] - t[slot.passes.size()]});
+    text_.frame_ms = t.back();
+    if (slot.extent.width == swapchain_->extent().width && slot.extent.height == swapchain_->extent().height)
+        full_frame_ms_ = t[slot.passes.size()];
+
+    const auto* log_luminance = static_cast<const float*>(slot.picture->log_luminance.mapped);
+    double sum = 0;
+    size_t covered = 0;
+    for (size_t i = 0; i < size_t(slot.extent.width) * slot.extent.height; ++i)
+        if (log_luminance[i] < 1e30f) {
+            sum += log_luminance[i];
+            ++covered;
+        }
+    if (auto_exposure_ && slot.view == VIEW_LIT && covered > 0) exposure_ = io::auto_exposure_from_log_mean(sum / double(covered), covered);
+
+    uint64_t evaluated = 0, in_range = 0;
+    const auto* stats = static_cast<const shared::TileStats*>(slot.inputs->stats.mapped);
+    const VkExtent2D tiles = render::tile_grid(slot.extent);
+    for (size_t i = 0; i < size_t(tiles.width) * tiles.height; ++i) {
+        evaluated += stats[i].counts.x;
+        in_range += stats[i].counts.y;
+    }
+    text_.lines = {
+        "view " + std::string(view_name(slot.view)) + ", " + std::to_string(slot.extent.width) + "x" +
+            std::to_string(slot.extent.height) + (scale_ > 1 ? " (reduced while moving)" : ""),
+        std::to_string(gpu_scene_->lights.count) + " lights, cutoff " + std::to_string(scene_.attenuation.cutoff) + ", " +
+            (scene_.shading.specular == scene::SpecularModel::phong ? "Phong" : "Blinn-Phong") + ", fog " +
+            (scene_.fog.enabled ? "on" : "off") + ", G-buffer " + (fp16_ ? "fp16" : "fp32"),
+        "exposure " + std::to_string(exposure_) + (auto_exposure_ ? " (auto)" : ""),
+    };
+    if (render::method_passes(method_).lighting && covered > 0) {
+        char line[128];
+        std::snprintf(line, sizeof line, "%.1f evaluations per pixel, %.0f%% in range", double(evaluated) / double(covered),
+                      evaluated ? 100.0 * double(in_range) / double(evaluated) : 0.0);
+        text_.lines.push_back(line);
+    }
+    text_.title = title();
+    char name[256];
+    std::snprintf(name, sizeof name, "%s - %.1f ms", title().c_str(), text_.frame_ms);
+    glfwSetWindowTitle(window_.handle, name);
+}
+
+void Viewer::recreate_swapchain() {
+    const VkExtent2D fb = window_.framebuffer();
+    swapchain_->recreate(fb);
+    overlay_->swapchain_recreated(*swapchain_);
+    window_.resized = false;
+}
+
+void Viewer::draw_frame() {
+    FrameSlot& slot = slots_[frame_ % frames_in_flight];
+    VK_CHECK(vkWaitForFences(ctx_->device, 1, &slot.fence, VK_TRUE, UINT64_MAX));
+    collect(slot);
+    slot.retired.clear();
+
+    uint32_t index = 0;
+    if (!swapchain_->acquire(slot.acquired, index)) {
+        recreate_swapchain();
+        return;
+    }
+    if (rendered_.size() != swapchain_->images().size()) {
+        VK_CHECK(vkDeviceWaitIdle(ctx_->device));
+        for (VkSemaphore r : rendered_) vkDestroySemaphore(ctx_->device, r, nullptr);
+        rendered_.assign(swapchain_->images().size(), VK_NULL_HANDLE);
+        VkSemaphoreCreateInfo info{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
+        for (VkSemaphore& r : rendered_) VK_CHECK(vkCreateSemaphore(ctx_->device, &info, nullptr, &r));
+    }
+
+    // While the camera moves on a slow device, a smaller view keeps input within a frame.
+    scale_ = moving_ && full_frame_ms_ > 160 ? 4 : moving_ && full_frame_ms_ > 40 ? 2 : 1;
+    const VkExtent2D full = swapchain_->extent();
+    const VkExtent2D extent{std::max(full.width / scale_, 1u), std::max(full.height / scale_, 1u)};
+    const std::shared_ptr<ViewEntry> view = view_for(extent);
+    if (!slot.inputs || slot.inputs_extent.width != extent.width || slot.inputs_extent.height != extent.height) {
+        if (slot.inputs) slot.retired.push_back(std::shared_ptr<render::FrameInputs>(std::move(slot.inputs)));
+        slot.inputs = std::make_unique<render::FrameInputs>(render::create_frame_inputs(*ctx_, extent));
+        slot.inputs_extent = extent;
+    }
+    slot.retired.push_back(view);  // kept alive until this frame is done
+    slot.retired.push_back(gpu_scene_);
+
+    scene::Scene frame_scene = scene_;
+    frame_scene.camera = camera();
+    frame_scene.width = int(extent.width);
+    frame_scene.height = int(extent.height);
+    render::write_frame_params(*slot.inputs, frame_scene, gpu_scene_->lights.count, gpu_scene_->origin);
+
+    VK_CHECK(vkResetCommandBuffer(slot.cmd, 0));
+    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    VK_CHECK(vkBeginCommandBuffer(slot.cmd, &begin));
+    renderer_->record(slot.cmd, *gpu_scene_, view->targets, render::shading_specialisation(frame_scene, true), *slot.inputs,
+                      *slot.timestamps);
+    slot.passes = render::pass_names(method_);
+    PresentSettings present;
+    present.view = view_;
+    present.exposure = exposure_;
+    present.position_scale = 1.0 / std::max(glm::length(bounds_hi_ - bounds_lo_), 1e-6);
+    for (const scene::Object& object : scene_.objects) present.max_shininess = std::max(present.max_shininess, object.material.shininess);
+    const VkImage image = swapchain_->images()[index];
+    presenter_->record(slot.cmd, view->targets, slot.inputs->stats, present, view->picture, image, full);
+    slot.timestamps->write(slot.cmd, VK_PIPELINE_STAGE_2_BLIT_BIT, uint32_t(slot.passes.size() + 1));
+    // A screenshot also keeps what the window shows: the picture, then the picture with the overlay.
+    const bool capturing = !pending_screenshot_.empty() && swapchain_->readable();
+    if (capturing) {
+        const VkDeviceSize bytes = VkDeviceSize(full.width) * full.height * 4;
+        capture_ = Capture{gpu::create_host_buffer(*ctx_, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT),
+                           gpu::create_host_buffer(*ctx_, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT), full};
+        record_capture(slot.cmd, image, capture_->picture, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_BLIT_BIT,
+                       VK_ACCESS_2_TRANSFER_WRITE_BIT);
+    }
+    overlay_->record(slot.cmd, index, full, text_);
+    if (capturing)
+        record_capture(slot.cmd, image, capture_->window, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR,
+                       VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+    VK_CHECK(vkEndCommandBuffer(slot.cmd));
+
+    VkSemaphoreSubmitInfo wait{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
+    wait.semaphore = slot.acquired;
+    wait.stageMask = VK_PIPELINE_STAGE_2_BLIT_BIT;  // the passes run before the image is needed
+    VkSemaphoreSubmitInfo signal{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
+    signal.semaphore = rendered_[index];
+    signal.stageMask = capturing ? VK_PIPELINE_STAGE_2_COPY_BIT : VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
+    VkCommandBufferSubmitInfo cmd{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
+    cmd.commandBuffer = slot.cmd;
+    VkSubmitInfo2 submit{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
+    submit.waitSemaphoreInfoCount = 1;
+    submit.pWaitSemaphoreInfos = &wait;
+    submit.commandBufferInfoCount = 1;
+    submit.pCommandBufferInfos = &cmd;
+    submit.signalSemaphoreInfoCount = 1;
+    submit.pSignalSemaphoreInfos = &signal;
+    VK_CHECK(vkResetFences(ctx_->device, 1, &slot.fence));
+    VK_CHECK(vkQueueSubmit2(ctx_->queue, 1, &submit, slot.fence));
+    slot.pending = true;
+    slot.picture = &view->picture;
+    slot.extent = extent;
+    slot.view = view_;
+    const bool presented = swapchain_->present(index, rendered_[index]);
+    if (!pending_screenshot_.empty()) {
+        screenshot(pending_screenshot_);
+        pending_screenshot_.clear();
+    }
+    if (!presented || window_.resized) recreate_swapchain();
+}
+
+// Copies `image` (in `layout`, last written at `stage` with `access`) into `into`, and puts it back.
+void Viewer::record_capture(VkCommandBuffer cmd, VkImage image, const gpu::Buffer& into, VkImageLayout layout,
+                            VkPipelineStageFlags2 stage, VkAccessFlags2 access) {
+    gpu::transition_images(cmd, {{image, VK_IMAGE_ASPECT_COLOR_BIT, stage, VK_PIPELINE_STAGE_2_COPY_BIT, access,
+                                  VK_ACCESS_2_TRANSFER_READ_BIT, layout, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL}});
+    VkBufferImageCopy region{};
+    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    region.imageExtent = {capture_->extent.width, capture_->extent.height, 1};
+    vkCmdCopyImageToBuffer(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, into.buffer, 1, &region);
+    gpu::buffer_barrier(cmd, into.buffer, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                        VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+    gpu::transition_images(cmd, {{image, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_COPY_BIT, stage,
+                                  VK_ACCESS_2_TRANSFER_READ_BIT, access, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, layout}});
+}
+
+// The render output folder of the current view, rendered by the same Renderer::render that
+// `shadelab render` runs (so `render --scene DIR/scene.json` gives the same image).
+void Viewer::screenshot(const std::string& dir) {
+    VK_CHECK(vkDeviceWaitIdle(ctx_->device));
+    scene::Scene s = scene_;
+    if (light_count_ > 0 || !scene_.light_generators.empty()) scene::replace_lights(s, light_count_);
+    s.camera = camera();
+    const VkExtent2D full = swapchain_->extent();
+    s.width = int(full.width);
+    s.height = int(full.height);
+    std::vector<std::string> names = app::render_output_names;
+    names.insert(names.end(), {"presented.png", "window.png"});
+    io::OutputDir out(dir, names);
+    if (capture_) {
+        // What the window showed, as RGB bytes: presented.png the picture, window.png with the overlay.
+        const bool bgra = swapchain_->format() == VK_FORMAT_B8G8R8A8_UNORM;
+        for (const auto& [name, buffer] : {std::pair{"presented.png", &capture_->picture}, std::pair{"window.png", &capture_->window}}) {
+            const auto* texels = static_cast<const uint8_t*>(buffer->mapped);
+            std::vector<uint8_t> rgb(size_t(capture_->extent.width) * capture_->extent.height * 3);
+            for (size_t i = 0; i < rgb.size() / 3; ++i)
+                for (int c = 0; c < 3; ++c) rgb[3 * i + c] = texels[4 * i + (bgra ? 2 - c : c)];
+            io::write_png_rgb8(out.file(name), int(capture_->extent.width), int(capture_->extent.height), rgb);
+        }
+        capture_.reset();
+    }
+    render::Frame frame = renderer_->render(s, {method_, 1, true, 0, fp16_});
+    scene::Scene prepared = s;
+    frame.lights_below_cutoff = scene::prepare_lights(prepared);
+    app::write_render_output(out, prepared, frame, app::run_info(*ctx_, o_.validate),
+                             auto_exposure_ ? io::auto_exposure(frame.color) : exposure_);
+    text_.message = "wrote " + dir;
+    std::fprintf(stderr, "shadelab view: wrote %s\n", dir.c_str());
+}
+
+int Viewer::run() {
+    auto last = std::chrono::steady_clock::now();
+    size_t next_event = 0;
+    std::map<int, int> held_until;  // scripted holds: key -> last frame held
+    for (; !glfwWindowShouldClose(window_.handle) && (o_.frames == 0 || frame_ < o_.frames); ++frame_) {
+        glfwPollEvents();
+        // Scripted input: at fixed steps of 1/60 s, so that a script gives the same camera anywhere.
+        const bool scripted = !o_.script.empty();
+        for (; next_event < o_.script.size() && o_.script[next_event].frame <= frame_; ++next_event) {
+            const ScriptEvent& e = o_.script[next_event];
+            switch (e.kind) {
+                case ScriptEvent::Kind::key: window_.pressed.push_back(e.key); break;
+                case ScriptEvent::Kind::hold:
+                    window_.held.insert(e.key);
+                    held_until[e.key] = frame_ + e.frames - 1;
+                    break;
+                case ScriptEvent::Kind::drag:
+                    window_.drag += glm::dvec2(e.dx, e.dy);
+                    window_.drag_button = e.button;
+                    window_.drag_shift = e.shift;
+                    break;
+                case ScriptEvent::Kind::wheel: window_.wheel += e.dx; break;
+                case ScriptEvent::Kind::resize:
+                    if (e.width == 0 || e.height == 0) {
+                        glfwIconifyWindow(window_.handle);
+                    } else {
+                        glfwRestoreWindow(window_.handle);
+                        glfwSetWindowSize(window_.handle, e.width, e.height);
+                    }
+                    break;
+                case ScriptEvent::Kind::screenshot: pending_screenshot_ = e.path; break;
+            }
+        }
+        // --frames with --screenshot: the last frame's view is written.
+        if (o_.frames > 0 && frame_ == o_.frames - 1 && !o_.screenshot_dir.empty()) pending_screenshot_ = o_.screenshot_dir;
+        const std::vector<int> pressed = std::move(window_.pressed);
+        window_.pressed.clear();
+        for (int key : pressed) handle_key(key);
+        const auto now = std::chrono::steady_clock::now();
+        const double seconds = scripted ? 1.0 / 60.0 : std::min(std::chrono::duration<double>(now - last).count(), 0.25);
+        last = now;
+        apply_input(seconds);
+        for (auto it = held_until.begin(); it != held_until.end();)
+            if (it->second <= frame_) {
+                window_.held.erase(it->first);
+                it = held_until.erase(it);
+            } else {
+                ++it;
+            }
+
+        // Minimised (0x0): nothing to draw into. Wait for events, without a zero-sized swapchain.
+        const VkExtent2D fb = window_.framebuffer();
+        if (fb.width == 0 || fb.height == 0 || glfwGetWindowAttrib(window_.handle, GLFW_ICONIFIED)) {
+            minimised_ = true;
+            if (!scripted) glfwWaitEventsTimeout(0.1);
+            continue;
+        }
+        if (minimised_ || window_.resized) {
+            minimised_ = false;
+            recreate_swapchain();
+        }
+        draw_frame();
+    }
+    VK_CHECK(vkDeviceWaitIdle(ctx_->device));
+    for (FrameSlot& s : slots_) collect(s);
+    if (!pending_screenshot_.empty()) screenshot(pending_screenshot_);  // the last frame was not drawn (minimised)
+
+    const int errors = ctx_->validation->errors;
+    if (errors > 0) {
+        std::fprintf(stderr, "shadelab view: %d Vulkan validation errors\n", errors);
+        return 1;
+    }
+    return 0;
+}
+
+}  // namespace
+
+bool has_display() {
+    const char* x = std::getenv("DISPLAY");
+    const char* wayland = std::getenv("WAYLAND_DISPLAY");
+    return (x && *x) || (wayland && *wayland);
+}
+
+int run_viewer(const ViewerOptions& options) {
+    Viewer viewer(options);
+    return viewer.run();
+}
+
+}  // namespace viewer

@@ -1,0 +1,37 @@
+// `shadelab view`: a GLFW window onto the same passes that `render` and `bench` run
+// (render::Renderer::record), presented through a swapchain, with a camera to fly, live switching
+// of methods, settings and views, an overlay of per-pass GPU times, and screenshots that write
+// the render output contract.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "render/renderer.h"
+#include "scene/scene.h"
+#include "viewer/script.h"
+
+namespace viewer {
+
+struct ViewerOptions {
+    scene::Scene scene;            // as loaded: generators not yet expanded
+    render::Method method = render::Method::deferred;
+    bool gbuffer_fp16 = false;
+    bool vsync = true;
+    bool validate = false;
+    std::string device;
+    std::optional<double> exposure;  // none: auto exposure
+    int frames = 0;                  // 0: until the window is closed
+    std::string screenshot_dir;      // P writes here (numbered when empty); with --frames, the last frame too
+    std::vector<ScriptEvent> script;
+};
+
+// Runs the window until it is closed (or `frames` have been shown). Throws on errors; the caller
+// checks for a display first (has_display).
+int run_viewer(const ViewerOptions& options);
+
+// Whether a window system is there to open a window on (DISPLAY or WAYLAND_DISPLAY).
+bool has_display();
+
+}  // namespace viewer
