@@ -3,7 +3,7 @@ include(GoogleTest)
 
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(shadelab_tests ${TEST_SOURCES})
-target_link_libraries(shadelab_tests PRIVATE shadelab_core GTest::gtest_main PkgConfig::STB)
+target_link_libraries(shadelab_tests PRIVATE shadelab_core shadelab_viewer GTest::gtest_main PkgConfig::STB)
 target_compile_options(shadelab_tests PRIVATE ${SHADELAB_WARNINGS})
 target_compile_definitions(shadelab_tests PRIVATE SHADELAB_TEST_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/scenes")
 
@@ -25,3 +25,12 @@ add_test(NAME cli_output_faults
 add_test(NAME cli_bench_quick
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bench.sh $<TARGET_FILE:shadelab>)
 set_tests_properties(cli_bad_input cli_render_default cli_output_faults cli_bench_quick PROPERTIES ENVIRONMENT "${LAVAPIPE_ENV}")
+
+# The viewer in a real window: Xvfb at depth 24 (a surface needs it to have formats).
+find_program(XVFB_RUN xvfb-run)
+if(XVFB_RUN)
+  add_test(NAME cli_view
+           COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24"
+                   bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_view.sh $<TARGET_FILE:shadelab> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(cli_view PROPERTIES ENVIRONMENT "${LAVAPIPE_ENV}")
+endif()

@@ -147,7 +147,8 @@ private:
 
     ViewerOptions o_;
     scene::Scene scene_;  // the current settings: camera base, shading, lights, tessellation
-    int light_count_ = 0;  // generated lights (0: the scene's own)
+    int light_count_ = 0;  // generated lights, as the scene's generators make them
+    bool lights_changed_ = false;  // by L/K: then scene::replace_lights(light_count_), as render --lights N
     Window window_;
     std::unique_ptr<gpu::Context> ctx_;
     std::unique_ptr<gpu::Swapchain> swapchain_;
@@ -265,7 +266,7 @@ void Viewer::settings_changed(bool rebuild_scene) {
     FrameSlot& slot = slots_[frame_ % frames_in_flight];
     if (rebuild_scene) {
         scene::Scene s = scene_;
-        if (light_count_ > 0 || !scene_.light_generators.empty()) scene::replace_lights(s, light_count_);
+        if (lights_changed_) scene::replace_lights(s, light_count_);
         if (gpu_scene_) slot.retired.push_back(gpu_scene_);
         gpu_scene_ = std::make_shared<render::GpuScene>(render::upload_scene(*ctx_, s, scene_.camera.position));
     }
@@ -321,6 +322,7 @@ void Viewer::handle_key(int key) {
     } else if (key == GLFW_KEY_L || key == GLFW_KEY_K) {
         light_count_ = key == GLFW_KEY_L ? std::min(std::max(light_count_ * 2, 1), int(scene::max_generated_lights))
                                          : light_count_ / 2;
+        lights_changed_ = true;
         settings_changed(true);
     } else if (key == GLFW_KEY_C || key == GLFW_KEY_X) {
         double& cutoff = scene_.attenuation.cutoff;
@@ -547,7 +549,7 @@ void Viewer::record_capture(VkCommandBuffer cmd, VkImage image, const gpu::Buffe
 void Viewer::screenshot(const std::string& dir) {
     VK_CHECK(vkDeviceWaitIdle(ctx_->device));
     scene::Scene s = scene_;
-    if (light_count_ > 0 || !scene_.light_generators.empty()) scene::replace_lights(s, light_count_);
+    if (lights_changed_) scene::replace_lights(s, light_count_);
     s.camera = camera();
     const VkExtent2D full = swapchain_->extent();
     s.width = int(full.width);

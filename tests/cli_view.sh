@@ -1,0 +1,153 @@
+#!/usr/bin/env bash
+# `shadelab view` in a real window under Xvfb (ctest runs this script inside xvfb-run with a
+# 24-bit screen), lavapipe, validation and synchronization validation on:
+# - without a display: one line saying so, non-zero exit;
+# - a screenshot equals `shadelab render` of the same scene, camera and method (the same passes),
+#   and what the window presented equals color.png to 1/255;
+# - scripted input: an orbit by 90 degrees moves the camera where the rotation puts it (computed
+#   here from first principles) and the image equals `render` from there;
+# - every key, 50 resizes (1x1 and 0x0 among them) and 50 method switches: no validation message.
+#
+# usage: cli_view.sh SHADELAB SOURCE_DIR
+set -u
+
+if [ $# -ne 2 ]; then
+    echo "usage: $0 SHADELAB SOURCE_DIR" >&2
+    exit 2
+fi
+shadelab=$1
+source_dir=$2
+compare="python3 $source_dir/tests/png_compare.py"
+
+work=$(mktemp -d "${TMPDIR:-/tmp}/shadelab_cli_view.XXXXXX") || exit 2
+trap 'rm -rf "$work"' EXIT
+passed=0
+failed=0
+
+check() {
+    local name=$1
+    shift
+    local output
+    if output=$("$@" 2>&1); then
+        echo "ok - $name"
+        passed=$((passed + 1))
+    else
+        echo "not ok - $name: $(printf '%s\n' "$output" | tail -n 1)"
+        failed=$((failed + 1))
+    fi
+}
+
+# view LOG ARGS...: shadelab view ARGS with validation on; fails on a non-zero exit or any
+# validation message (leaks at shutdown included: the layer reports them when the device goes).
+view() {
+    local log=$1
+    shift
+    timeout -k 10 300 "$shadelab" view --validate "$@" >"$log" 2>&1 </dev/null
+    local rc=$?
+    if [ $rc -ne 0 ]; then
+        echo "exit status $rc: $(tail -n 1 "$log")"
+        return 1
+    fi
+    if grep -q "^vulkan \(error\|warning\)" "$log"; then
+        echo "validation: $(grep -m1 "^vulkan" "$log")"
+        return 1
+    fi
+}
+
+render() {
+    timeout -k 10 300 "$shadelab" render "$@" >"$work/render.log" 2>&1 </dev/null || {
+        echo "render: $(tail -n 1 "$work/render.log")"
+        return 1
+    }
+}
+
+no_display() {
+    local out
+    out=$(env -u DISPLAY -u WAYLAND_DISPLAY "$shadelab" view 2>&1)
+    local rc=$?
+    [ $rc -ne 0 ] || { echo "exit status 0 without a display"; return 1; }
+    [ "$(printf '%s\n' "$out" | wc -l)" -eq 1 ] || { echo "more than one line: $out"; return 1; }
+    printf '%s\n' "$out" | grep -q "needs a display" || { echo "unexpected message: $out"; return 1; }
+}
+check "without a display: one line, non-zero exit" no_display
+
+if [ -z "${DISPLAY:-}" ]; then
+    echo "# no DISPLAY: the window tests need Xvfb (ctest runs this script under xvfb-run)"
+    echo "$passed passed, $failed failed"
+    [ $failed -eq 0 ]
+    exit
+fi
+
+size=160x90
+screenshot_equals_render() {
+    view "$work/view.log" --size $size --frames 3 --exposure 1 --screenshot "$work/shot" || return 1
+    for f in color.exr aov.exr color.png scene.json timings.json presented.png window.png; do
+        [ -f "$work/shot/$f" ] || { echo "missing $f"; return 1; }
+    done
+    render --size $size --exposure 1 --out "$work/render" || return 1
+    cmp -s "$work/shot/color.exr" "$work/render/color.exr" || { echo "color.exr differs from render's"; return 1; }
+    $compare "$work/shot/color.png" "$work/render/color.png" 0 || return 1
+    $compare "$work/shot/presented.png" "$work/render/color.png" 1
+}
+check "screenshot equals render; the presented image equals color.png to 1/255" screenshot_equals_render
+
+# A drag of half the window's height across orbits by 90 degrees about the up vector (+y):
+# (x, y, z) - target turns into (z, y, -x).
+orbit_by_90_degrees() {
+    printf '0 drag left -45 0\n' >"$work/orbit.txt"
+    view "$work/orbit.log" --size $size --frames 2 --exposure 1 --script "$work/orbit.txt" --screenshot "$work/orbit" || return 1
+    python3 - "$source_dir/assets/default_scene.json" "$work/orbit/scene.json" "$work/orbited_scene.json" <<'PY' || return 1
+import json, sys
+scene = json.load(open(sys.argv[1]))
+shot = json.load(open(sys.argv[2]))
+p, t = scene["camera"]["position"], scene["camera"]["target"]
+o = [p[i] - t[i] for i in range(3)]
+expected = [t[0] + o[2], t[1] + o[1], t[2] - o[0]]
+got = shot["camera"]["position"]
+if max(abs(a - b) for a, b in zip(got, expected)) > 1e-9:
+    sys.exit(f"camera at {got}, expected {expected}")
+scene["camera"]["position"] = got
+json.dump(scene, open(sys.argv[3], "w"))
+PY
+    render --scene "$work/orbited_scene.json" --size $size --exposure 1 --out "$work/orbit_render" || return 1
+    $compare "$work/orbit/color.png" "$work/orbit_render/color.png" 0
+}
+check "an orbit by 90 degrees: the camera where the rotation puts it, the image render's from there" orbit_by_90_degrees
+
+every_key() {
+    local f=0
+    {
+        for k in 1 2 3 4 5 6; do echo "$((f++)) key $k"; done
+        for v in 1 2 3 4 5 6 7 8; do echo "$((f++)) key V"; done
+        echo "$((f++)) key F"; echo "$((f++)) hold W 3"; f=$((f + 3)); echo "$((f++)) drag left 10 5"
+        echo "$((f++)) wheel 2"; echo "$((f++)) key F"; echo "$((f++)) drag middle 5 5"; echo "$((f++)) drag left 4 4 shift"
+        echo "$((f++)) wheel -1"; echo "$((f++)) key R"; echo "$((f++)) key HOME"
+        for k in E PLUS MINUS E L K C X C G B T Y H H G; do echo "$((f++)) key $k"; done
+        echo "$((f++)) screenshot $work/keys"
+    } >"$work/keys.txt"
+    view "$work/keys.log" --size $size --frames $((f + 2)) --script "$work/keys.txt" || return 1
+    [ -f "$work/keys/color.png" ] || { echo "no screenshot"; return 1; }
+}
+check "every key (methods, views, fly, camera, exposure, lights, cutoff, fog, shading, tessellation, precision)" every_key
+
+resizes_and_switches() {
+    local f=0
+    {
+        for i in $(seq 1 50); do
+            case $((i % 5)) in
+                0) echo "$f resize 1 1" ;;
+                1) echo "$f resize 0 0" ;;
+                2) echo "$f resize 200 120" ;;
+                3) echo "$f resize 97 61" ;;
+                4) echo "$f resize 160 90" ;;
+            esac
+            echo "$f key $((i % 5 + 1))"
+            f=$((f + 2))
+        done
+    } >"$work/resize.txt"
+    view "$work/resize.log" --size $size --frames $((f + 2)) --script "$work/resize.txt"
+}
+check "50 resizes (1x1 and 0x0 among them) and 50 method switches: no validation message" resizes_and_switches
+
+echo "$passed passed, $failed failed"
+[ $failed -eq 0 ]

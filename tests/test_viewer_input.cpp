@@ -1,0 +1,114 @@
+// The viewer's input without a window: the camera controller's motions checked from first
+// principles (hand-computed positions), and the script parser's errors (file and line named).
+#include <cmath>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "viewer/camera_controller.h"
+#include "viewer/script.h"
+
+namespace {
+
+scene::Camera camera_at(glm::dvec3 position, glm::dvec3 target) {
+    scene::Camera c;
+    c.position = position;
+    c.target = target;
+    c.fov_y_deg = 90.0;  // tan(45 degrees) = 1: a pan of h/2 pixels moves the target by the distance
+    return c;
+}
+
+void expect_near(glm::dvec3 a, glm::dvec3 b, double tolerance = 1e-12) {
+    EXPECT_NEAR(a.x, b.x, tolerance);
+    EXPECT_NEAR(a.y, b.y, tolerance);
+    EXPECT_NEAR(a.z, b.z, tolerance);
+}
+
+// Catches: a reset that does not give back the scene's camera exactly (the R key, and the first
+// frame, which must equal `render`).
+TEST(CameraController, ResetIsTheScenesCamera) {
+    const scene::Camera c = camera_at({1.0, 2.0, 7.0}, {0.5, 0.25, -1.0});
+    const viewer::CameraController controller(c);
+    expect_near(controller.apply(c).position, c.position);
+    expect_near(controller.apply(c).target, c.target);
+}
+
+// Catches: a wrong sign or scale of the orbit: a drag of half the window's height to the left turns
+// the eye by +90 degrees about +y, (x, y, z) -> (z, y, -x) around the target.
+TEST(CameraController, OrbitQuarterTurn) {
+    const scene::Camera c = camera_at({0.0, 3.0, 4.0}, {0.0, 0.0, 0.0});
+    viewer::CameraController controller(c);
+    controller.orbit(-50.0, 0.0, 100);
+    expect_near(controller.apply(c).position, {4.0, 3.0, 0.0});
+    // Pitch stops short of the pole: the up vector never lines up with the view.
+    controller.orbit(0.0, 1e6, 100);
+    const glm::dvec3 d = glm::normalize(controller.apply(c).position - c.target);
+    EXPECT_LT(d.y, std::sin(89.5 * std::numbers::pi / 180.0));
+}
+
+// Catches: a pan that does not keep the point under the cursor there: with a 90-degree field of
+// view, half the window's height is `distance` units at the target.
+TEST(CameraController, PanMovesTheTargetWithTheCursor) {
+    const scene::Camera c = camera_at({0.0, 0.0, 10.0}, {0.0, 0.0, 0.0});
+    viewer::CameraController controller(c);
+    controller.pan(50.0, 0.0, 100);  // cursor right: the scene follows it, the target moves left
+    expect_near(controller.apply(c).target, {-10.0, 0.0, 0.0});
+    expect_near(controller.apply(c).position, {-10.0, 0.0, 10.0});
+}
+
+// Catches: dolly steps that are not multiplicative, and fly moves that depend on the frame rate.
+TEST(CameraController, DollyAndFly) {
+    const scene::Camera c = camera_at({0.0, 0.0, 10.0}, {0.0, 0.0, 0.0});
+    viewer::CameraController controller(c);
+    controller.dolly(1.0);
+    expect_near(controller.apply(c).position, {0.0, 0.0, 8.5});
+    controller.set_flying(true);
+    const double speed = controller.fly_speed();
+    viewer::CameraController halves = controller;
+    controller.fly({0.0, 0.0, 1.0}, 1.0);  // forward for a second, in one frame
+    halves.fly({0.0, 0.0, 1.0}, 0.5);      // or in two
+    halves.fly({0.0, 0.0, 1.0}, 0.5);
+    expect_near(controller.apply(c).position, {0.0, 0.0, 8.5 - speed}, 1e-9);
+    expect_near(halves.apply(c).position, controller.apply(c).position, 1e-9);
+}
+
+// Catches: events applied out of frame order, or a field read into the wrong place.
+TEST(ViewerScript, ParsesEveryEventInFrameOrder) {
+    const auto events = viewer::parse_script("# comment\n3 key V\n1 drag middle 4 -2 shift\n2 resize 0 0\n"
+                                             "5 hold W 10\n6 wheel -1.5\n7 screenshot out/dir\n",
+                                             "s.txt");
+    ASSERT_EQ(events.size(), 6u);
+    using Kind = viewer::ScriptEvent::Kind;
+    EXPECT_EQ(events[0].frame, 1);
+    EXPECT_EQ(events[0].kind, Kind::drag);
+    EXPECT_EQ(events[0].dx, 4.0);
+    EXPECT_EQ(events[0].dy, -2.0);
+    EXPECT_TRUE(events[0].shift);
+    EXPECT_EQ(events[1].kind, Kind::resize);
+    EXPECT_EQ(events[1].width, 0);
+    EXPECT_EQ(events[2].kind, Kind::key);
+    EXPECT_EQ(events[2].key, 'V');
+    EXPECT_EQ(events[3].kind, Kind::hold);
+    EXPECT_EQ(events[3].frames, 10);
+    EXPECT_EQ(events[4].dx, -1.5);
+    EXPECT_EQ(events[5].path, "out/dir");
+}
+
+// Catches: a script error that does not name the file and the line, or that is skipped silently.
+TEST(ViewerScript, ErrorsNameFileAndLine) {
+    const auto message = [](const std::string& text) {
+        try {
+            viewer::parse_script(text, "s.txt");
+        } catch (const viewer::ScriptError& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    EXPECT_EQ(message("0 key V\n1 key NOPE\n"), "s.txt:2: unknown key 'NOPE'");
+    EXPECT_EQ(message("x key V\n"), "s.txt:1: expected a frame number first");
+    EXPECT_EQ(message("0 drag right 1 1\n"), "s.txt:1: drag: the button is left or middle, not 'right'");
+    EXPECT_EQ(message("0 resize 5\n"), "s.txt:1: resize: expected WIDTH HEIGHT, each 0..16384");
+    EXPECT_EQ(message("0 key V extra\n"), "s.txt:1: unexpected 'extra' at the end of the line");
+}
+
+}  // namespace
