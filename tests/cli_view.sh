@@ -96,7 +96,7 @@ check "screenshot equals render; the presented image equals color.png to 1/255" 
 orbit_by_90_degrees() {
     printf '0 drag left -45 0\n' >"$work/orbit.txt"
     view "$work/orbit.log" --size $size --frames 2 --exposure 1 --script "$work/orbit.txt" --screenshot "$work/orbit" || return 1
-    python3 - "$source_dir/assets/default_scene.json" "$work/orbit/scene.json" "$work/orbited_scene.json" <<'PY' || return 1
+    python3 - "$source_dir/assets/default_scene.json" "$work/orbit/scene.json" <<'PY' || return 1
 import json, sys
 scene = json.load(open(sys.argv[1]))
 shot = json.load(open(sys.argv[2]))
@@ -106,13 +106,12 @@ expected = [t[0] + o[2], t[1] + o[1], t[2] - o[0]]
 got = shot["camera"]["position"]
 if max(abs(a - b) for a, b in zip(got, expected)) > 1e-9:
     sys.exit(f"camera at {got}, expected {expected}")
-scene["camera"]["position"] = got
-json.dump(scene, open(sys.argv[3], "w"))
 PY
-    render --scene "$work/orbited_scene.json" --size $size --exposure 1 --out "$work/orbit_render" || return 1
-    $compare "$work/orbit/color.png" "$work/orbit_render/color.png" 0
+    # The screenshot's scene.json is a scene: render reproduces the image from it, bit for bit.
+    render --scene "$work/orbit/scene.json" --exposure 1 --out "$work/orbit_render" || return 1
+    cmp -s "$work/orbit/color.exr" "$work/orbit_render/color.exr" || { echo "render --scene scene.json differs"; return 1; }
 }
-check "an orbit by 90 degrees: the camera where the rotation puts it, the image render's from there" orbit_by_90_degrees
+check "an orbit by 90 degrees: the camera where the rotation puts it; render --scene DIR/scene.json gives the same image" orbit_by_90_degrees
 
 every_key() {
     local f=0

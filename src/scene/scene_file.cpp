@@ -381,8 +381,13 @@ void read_image(const Field& field, Scene& s) {
     if (auto f = o.find("height")) s.height = static_cast<int>(f->integer(1, 16384));
 }
 
+// size and the matrices: what a render's scene.json adds, derived from the rest (read_scene takes size).
+Members camera_members(const Field& field) {
+    return Members(field, {"position", "target", "up", "fov_y", "near", "far", "size", "view_matrix", "projection_matrix"});
+}
+
 Camera read_camera(const Field& field) {
-    const Members o(field, {"position", "target", "up", "fov_y", "near", "far"});
+    const Members o = camera_members(field);
     Camera c;
     if (auto f = o.find("position")) c.position = f->vec3(coordinate());
     if (auto f = o.find("target")) c.target = f->vec3(coordinate());
@@ -505,11 +510,11 @@ void read_light(const Field& field, Scene& s) {
         PointLight light;
         light.position = o.require("position", "a point light needs a position").vec3(coordinate());
         light.color = radiance;
-        if (auto f = o.find("range")) light.range = f->number(at_least(min_range));
+        if (auto f = o.find("range"); f && !f->json().is_null()) light.range = f->number(at_least(min_range));
         s.point_lights.push_back(light);
     } else {
         if (auto f = o.find("position")) f->fail("only point lights have a position (a directional light has a direction)");
-        if (auto f = o.find("range")) f->fail("only point lights have a range");
+        if (auto f = o.find("range"); f && !f->json().is_null()) f->fail("only point lights have a range");
         const Field f = o.require("direction", "a directional light needs a direction");
         const auto dir = unit(f.vec3());
         if (!dir) f.fail("must be non-zero");
@@ -547,8 +552,9 @@ LightGenerator read_light_generator(const Field& field) {
 }
 
 Scene read_scene(const Field& root, const MemoryBudget& budget) {
+    // source, textures and warnings: what a render's scene.json adds for people, not read back.
     const Members o(root, {"image", "background", "camera", "shading", "attenuation", "fog", "objects", "lights",
-                           "light_generators", "gltf"});
+                           "light_generators", "gltf", "source", "textures", "warnings"});
     Scene s;
     if (auto f = o.find("gltf")) {
         // Relative to the scene file; the file's own camera is used unless "camera" overrides it.
@@ -556,6 +562,14 @@ Scene read_scene(const Field& root, const MemoryBudget& budget) {
         add_gltf(s, import_gltf(file.string(), budget), false);
     }
     if (auto f = o.find("image")) read_image(*f, s);
+    // A render's scene.json gives the image size as the camera's.
+    if (auto f = o.find("camera"); f && !o.find("image"))
+        if (auto size = camera_members(*f).find("size")) {
+            const auto elements = size->elements();
+            if (elements.size() != 2) size->fail("must be [width, height]");
+            s.width = static_cast<int>(elements[0].integer(1, 16384));
+            s.height = static_cast<int>(elements[1].integer(1, 16384));
+        }
     if (auto f = o.find("background")) s.background = f->vec3(radiance_range());
     if (auto f = o.find("camera")) {
         s.camera = read_camera(*f);

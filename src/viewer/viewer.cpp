@@ -405,16 +405,18 @@ void Viewer::collect(FrameSlot& slot) {
         evaluated += stats[i].counts.x;
         in_range += stats[i].counts.y;
     }
-    text_.lines = {
-        "view " + std::string(view_name(slot.view)) + ", " + std::to_string(slot.extent.width) + "x" +
-            std::to_string(slot.extent.height) + (scale_ > 1 ? " (reduced while moving)" : ""),
-        std::to_string(gpu_scene_->lights.count) + " lights, cutoff " + std::to_string(scene_.attenuation.cutoff) + ", " +
-            (scene_.shading.specular == scene::SpecularModel::phong ? "Phong" : "Blinn-Phong") + ", fog " +
-            (scene_.fog.enabled ? "on" : "off") + ", G-buffer " + (fp16_ ? "fp16" : "fp32"),
-        "exposure " + std::to_string(exposure_) + (auto_exposure_ ? " (auto)" : ""),
-    };
+    char line[160];
+    text_.lines.clear();
+    std::snprintf(line, sizeof line, "view %s, %ux%u%s", view_name(slot.view), slot.extent.width, slot.extent.height,
+                  slot.extent.width < swapchain_->extent().width ? " (reduced while moving)" : "");
+    text_.lines.push_back(line);
+    std::snprintf(line, sizeof line, "%u lights, cutoff %g, %s, fog %s, G-buffer %s", gpu_scene_->lights.count,
+                  scene_.attenuation.cutoff, scene_.shading.specular == scene::SpecularModel::phong ? "Phong" : "Blinn-Phong",
+                  scene_.fog.enabled ? "on" : "off", fp16_ ? "fp16" : "fp32");
+    text_.lines.push_back(line);
+    std::snprintf(line, sizeof line, "exposure %.4g%s", exposure_, auto_exposure_ ? " (auto)" : "");
+    text_.lines.push_back(line);
     if (render::method_passes(method_).lighting && covered > 0) {
-        char line[128];
         std::snprintf(line, sizeof line, "%.1f evaluations per pixel, %.0f%% in range", double(evaluated) / double(covered),
                       evaluated ? 100.0 * double(in_range) / double(evaluated) : 0.0);
         text_.lines.push_back(line);
