@@ -6,6 +6,9 @@
 #include "shared.h"
 
 layout(local_size_x = 8, local_size_y = 8) in;
+// 1: the statistics views, compiled in only where shown: llvmpipe pays for the heat map's loop
+// even where a uniform branch skips it (twice the lit view's cost at 1280x720).
+layout(constant_id = 0) const bool statistics = false;
 
 layout(set = 0, binding = 0, rgba32f) uniform readonly image2D radiance;  // a = coverage
 layout(set = 0, binding = 1, rgba8) uniform writeonly image2D display;
@@ -42,7 +45,7 @@ void main() {
     bool counted = l.a != 0.0 && !isnan(luminance) && !isinf(luminance);
     log_luminance[uint(pixel.y) * uint(size.x) + uint(pixel.x)] = counted ? log(max(luminance, 1e-6)) : 3.0e38;
     vec3 color;
-    if (mode.x == VIEW_LIT) {
+    if (!statistics) {
         bool finite = !any(isnan(l.rgb)) && !any(isinf(l.rgb));
         color = finite ? srgb_bytes(l.rgb * params.x) : vec3(1.0, 0.0, 1.0);  // a NaN must show, as in color.png
     } else {

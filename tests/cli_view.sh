@@ -132,7 +132,12 @@ check "every key (methods, views, fly, camera, exposure, lights, cutoff, fog, sh
 resizes_and_switches() {
     local f=0
     {
-        for i in $(seq 1 50); do
+        # One round first: every method's pipelines are built once and kept (as every size's).
+        for i in $(seq 1 10) memory $(seq 1 50); do
+            if [ "$i" = memory ]; then
+                echo "$f memory"
+                continue
+            fi
             case $((i % 5)) in
                 0) echo "$f resize 1 1" ;;
                 1) echo "$f resize 0 0" ;;
@@ -143,10 +148,21 @@ resizes_and_switches() {
             echo "$f key $((i % 5 + 1))"
             f=$((f + 2))
         done
+        echo "$f memory"
     } >"$work/resize.txt"
-    view "$work/resize.log" --size $size --frames $((f + 2)) --script "$work/resize.txt"
+    view "$work/resize.log" --size $size --frames $((f + 2)) --script "$work/resize.txt" || return 1
+    # Resident memory after the loop within a few MiB of before it: nothing kept per resize or switch.
+    python3 - "$work/resize.log" <<'PY'
+import re, sys
+mib = [float(m) for m in re.findall(r"resident ([0-9.]+) MiB", open(sys.argv[1]).read())]
+if len(mib) != 2:
+    sys.exit(f"expected two memory reports, got {mib}")
+print(f"resident {mib[0]:.1f} MiB after the first round, {mib[1]:.1f} MiB after 50 more")
+if mib[1] - mib[0] > 8:
+    sys.exit(f"resident memory grew by {mib[1] - mib[0]:.1f} MiB over 50 resizes and switches")
+PY
 }
-check "50 resizes (1x1 and 0x0 among them) and 50 method switches: no validation message" resizes_and_switches
+check "50 resizes (1x1 and 0x0 among them) and 50 method switches: no validation message, no memory growth" resizes_and_switches
 
 echo "$passed passed, $failed failed"
 [ $failed -eq 0 ]

@@ -14,20 +14,22 @@ struct PresentConstants {
 };
 
 gpu::Pipeline compute_pipeline(const gpu::Context& ctx, std::span<const uint32_t> spirv,
-                               std::initializer_list<VkDescriptorType> bindings) {
+                               std::initializer_list<VkDescriptorType> bindings, std::span<const uint32_t> spec = {}) {
     gpu::PipelineInterface iface;
     uint32_t binding = 0;
     for (VkDescriptorType type : bindings) iface.bindings.push_back({binding++, type, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
     iface.push_constant_size = sizeof(PresentConstants);
     iface.push_constant_stages = VK_SHADER_STAGE_COMPUTE_BIT;
-    return gpu::create_compute_pipeline(ctx, spirv, iface);
+    return gpu::create_compute_pipeline(ctx, spirv, iface, spec);
 }
 
 }  // namespace
 
 Presenter::Presenter(const gpu::Context& ctx) : ctx_(ctx) {
     const VkDescriptorType image = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, buffer = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    lit_ = compute_pipeline(ctx, gpu::shaders::present_comp(), {image, image, buffer, buffer});
+    const uint32_t lit = 0, statistics = 1;
+    lit_ = compute_pipeline(ctx, gpu::shaders::present_comp(), {image, image, buffer, buffer}, {&lit, 1});
+    statistics_ = compute_pipeline(ctx, gpu::shaders::present_comp(), {image, image, buffer, buffer}, {&statistics, 1});
     gbuffer_.emplace(render::GBufferPrecision::fp32,
                      compute_pipeline(ctx, gpu::shaders::present_gbuffer_comp(), {image, image, image, image, image}));
     gbuffer_.emplace(render::GBufferPrecision::fp16,
@@ -60,7 +62,7 @@ void Presenter::record(VkCommandBuffer cmd, const render::ViewTargets& t, const 
                                      {float(settings.exposure), float(settings.heat_top), float(settings.position_scale),
                                       float(settings.max_shininess)}};
     const bool gbuffer_view = settings.view != VIEW_LIT && settings.view != VIEW_EVALUATIONS && settings.view != VIEW_EFFICIENCY;
-    const gpu::Pipeline& p = gbuffer_view ? gbuffer_.at(t.precision) : lit_;
+    const gpu::Pipeline& p = gbuffer_view ? gbuffer_.at(t.precision) : settings.view == VIEW_LIT ? lit_ : statistics_;
     gpu::DescriptorWrites writes;
     if (gbuffer_view)
         writes.storage_image(0, t.gbuffer->position.view)

@@ -45,7 +45,7 @@ public:
 
 private:
     const gpu::Context& ctx_;
-    gpu::Pipeline lit_;
+    gpu::Pipeline lit_, statistics_;
     std::map<render::GBufferPrecision, gpu::Pipeline> gbuffer_;
 };
 

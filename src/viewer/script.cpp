@@ -63,8 +63,10 @@ std::vector<ScriptEvent> parse_script(const std::string& text, const std::string
         } else if (verb == "screenshot") {
             e.kind = ScriptEvent::Kind::screenshot;
             if (!(words >> e.path)) throw fail("screenshot: expected a folder");
+        } else if (verb == "memory") {
+            e.kind = ScriptEvent::Kind::memory;
         } else {
-            throw fail("unknown event '" + verb + "' (key, hold, drag, wheel, resize, screenshot)");
+            throw fail("unknown event '" + verb + "' (key, hold, drag, wheel, resize, screenshot, memory)");
         }
         std::string extra;
         if (words >> extra) throw fail("unexpected '" + extra + "' at the end of the line");

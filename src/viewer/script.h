@@ -6,6 +6,7 @@
 //   <frame> wheel <steps>
 //   <frame> resize <width> <height>      the window's size (0 0 minimises it)
 //   <frame> screenshot <DIR>             write the render output folder of the current view
+//   <frame> memory                       print the resident memory (the tests watch it for leaks)
 // '#' starts a comment. Frames count from 0.
 #pragma once
 
@@ -16,7 +17,7 @@
 namespace viewer {
 
 struct ScriptEvent {
-    enum class Kind { key, hold, drag, wheel, resize, screenshot };
+    enum class Kind { key, hold, drag, wheel, resize, screenshot, memory };
     int frame = 0;
     Kind kind = Kind::key;
     int key = 0;             // GLFW key code (key, hold)

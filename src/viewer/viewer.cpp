@@ -13,6 +13,8 @@
 #include <set>
 #include <stdexcept>
 
+#include <unistd.h>
+
 #include "app/render_output.h"
 #include "gpu/commands.h"
 #include "gpu/context.h"
@@ -34,6 +36,16 @@ namespace {
 
 constexpr int frames_in_flight = 2;  // the CPU records one frame while the GPU runs the other
 constexpr uint32_t timestamp_slots = 8;
+
+// This process's resident memory (Linux: /proc/self/statm), for the scripted leak checks.
+double resident_mib() {
+    long pages = 0, resident = 0;
+    if (FILE* f = std::fopen("/proc/self/statm", "r")) {
+        if (std::fscanf(f, "%ld %ld", &pages, &resident) != 2) resident = 0;
+        std::fclose(f);
+    }
+    return double(resident) * double(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
+}
 
 const char* view_name(int view) {
     static const char* names[VIEW_COUNT] = {"lit",      "position", "normal",      "albedo",
@@ -180,6 +192,7 @@ private:
     void record_capture(VkCommandBuffer cmd, VkImage image, const gpu::Buffer& into, VkImageLayout layout,
                         VkPipelineStageFlags2 stage, VkAccessFlags2 access);
     OverlayText text_;
+    std::map<std::string, std::vector<double>> pass_history_;  // ms per pass, every finished frame
     glm::dvec3 bounds_lo_{0.0}, bounds_hi_{0.0};
 };
 
@@ -385,6 +398,7 @@ void Viewer::collect(FrameSlot& slot) {
     for (size_t p = 0; p < slot.passes.size(); ++p) text_.passes_ms.push_back({slot.passes[p], t[p + 1] - t[p]});
     text_.passes_ms.push_back({"present", t[slot.passes.size() + 1] - t[slot.passes.size()]});
     text_.frame_ms = t.back();
+    for (const auto& [name, ms] : text_.passes_ms) pass_history_[name].push_back(ms);
     if (slot.extent.width == swapchain_->extent().width && slot.extent.height == swapchain_->extent().height)
         full_frame_ms_ = t[slot.passes.size()];
 
@@ -611,6 +625,9 @@ int Viewer::run() {
                     }
                     break;
                 case ScriptEvent::Kind::screenshot: pending_screenshot_ = e.path; break;
+                case ScriptEvent::Kind::memory:
+                    std::fprintf(stderr, "shadelab view: frame %d: resident %.1f MiB\n", frame_, resident_mib());
+                    break;
             }
         }
         // --frames with --screenshot: the last frame's view is written.
@@ -647,6 +664,17 @@ int Viewer::run() {
     for (FrameSlot& s : slots_) collect(s);
     if (!pending_screenshot_.empty()) screenshot(pending_screenshot_);  // the last frame was not drawn (minimised)
 
+    // The medians of the frames shown (the first, which compiles the pipelines, left out): what the
+    // presentation adds to the passes that `render` times.
+    std::string summary;
+    for (auto& [name, ms] : pass_history_) {
+        if (ms.size() > 1) ms.erase(ms.begin());
+        std::sort(ms.begin(), ms.end());
+        char item[96];
+        std::snprintf(item, sizeof item, "%s%s %.2f ms", summary.empty() ? "" : ", ", name.c_str(), ms[ms.size() / 2]);
+        summary += item;
+    }
+    if (!summary.empty()) std::fprintf(stderr, "shadelab view: %d frames, median per pass: %s\n", frame_, summary.c_str());
     const int errors = ctx_->validation->errors;
     if (errors > 0) {
         std::fprintf(stderr, "shadelab view: %d Vulkan validation errors\n", errors);
