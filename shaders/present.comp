@@ -13,7 +13,7 @@ layout(constant_id = 0) const bool statistics = false;
 layout(set = 0, binding = 0, rgba32f) uniform readonly image2D radiance;  // a = coverage
 layout(set = 0, binding = 1, rgba8) uniform writeonly image2D display;
 layout(set = 0, binding = 2, std430) readonly buffer Stats { TileStats tile_stats[]; };
-// log(max(luminance, 1e-6)) per pixel for the auto exposure (io::auto_exposure); 3e38: no surface.
+// log(max(luminance, 1e-6)) per 4x4 block for the auto exposure (io::auto_exposure); 3e38: no surface.
 layout(set = 0, binding = 3, std430) writeonly buffer LogLuminance { float log_luminance[]; };
 layout(push_constant) uniform PresentBlock {
     uvec4 mode;    // x = VIEW_*, y = tiles across
@@ -41,9 +41,14 @@ void main() {
     ivec2 size = imageSize(display);
     if (pixel.x >= size.x || pixel.y >= size.y) return;
     vec4 l = imageLoad(radiance, pixel);
-    float luminance = dot(l.rgb, vec3(0.2126, 0.7152, 0.0722));
-    bool counted = l.a != 0.0 && !isnan(luminance) && !isinf(luminance);
-    log_luminance[uint(pixel.y) * uint(size.x) + uint(pixel.x)] = counted ? log(max(luminance, 1e-6)) : 3.0e38;
+    // The auto exposure samples one pixel in each 4x4 block: the mean of a log hardly moves, and
+    // the pass stays cheap (a quarter of its time went into these writes at every pixel).
+    if ((pixel.x & 3) == 0 && (pixel.y & 3) == 0) {
+        float luminance = dot(l.rgb, vec3(0.2126, 0.7152, 0.0722));
+        bool counted = l.a != 0.0 && !isnan(luminance) && !isinf(luminance);
+        uint samples_across = (uint(size.x) + 3u) / 4u;
+        log_luminance[uint(pixel.y / 4) * samples_across + uint(pixel.x / 4)] = counted ? log(max(luminance, 1e-6)) : 3.0e38;
+    }
     vec3 color;
     if (!statistics) {
         bool finite = !any(isnan(l.rgb)) && !any(isinf(l.rgb));

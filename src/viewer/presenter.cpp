@@ -38,7 +38,7 @@ Presenter::Presenter(const gpu::Context& ctx) : ctx_(ctx) {
 
 Presenter::Picture Presenter::create_picture(VkExtent2D extent) const {
     return {gpu::create_image(ctx_, extent, VK_FORMAT_R8G8B8A8_UNORM, VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT),
-            gpu::create_host_buffer(ctx_, VkDeviceSize(extent.width) * extent.height * sizeof(float),
+            gpu::create_host_buffer(ctx_, VkDeviceSize(samples(extent.width)) * samples(extent.height) * sizeof(float),
                                     VK_BUFFER_USAGE_STORAGE_BUFFER_BIT)};
 }
 

@@ -26,11 +26,12 @@ class Presenter {
 public:
     explicit Presenter(const gpu::Context& ctx);
 
-    // An RGBA8 picture of `extent` and the per-pixel log luminance the auto exposure reads.
+    // An RGBA8 picture of `extent` and the log luminance the auto exposure reads, one pixel of each 4x4 block.
     struct Picture {
         gpu::Image image;
-        gpu::Buffer log_luminance;  // float per pixel; 3e38 where no surface
+        gpu::Buffer log_luminance;  // samples(width) x samples(height) floats; 3e38 where no surface
     };
+    static uint32_t samples(uint32_t pixels) { return (pixels + 3) / 4; }
     Picture create_picture(VkExtent2D extent) const;
 
     // Records the picture of `targets` (left by Renderer::record) and its blit to `swapchain_image`,

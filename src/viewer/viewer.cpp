@@ -405,7 +405,7 @@ void Viewer::collect(FrameSlot& slot) {
     const auto* log_luminance = static_cast<const float*>(slot.picture->log_luminance.mapped);
     double sum = 0;
     size_t covered = 0;
-    for (size_t i = 0; i < size_t(slot.extent.width) * slot.extent.height; ++i)
+    for (size_t i = 0; i < size_t(Presenter::samples(slot.extent.width)) * Presenter::samples(slot.extent.height); ++i)
         if (log_luminance[i] < 1e30f) {
             sum += log_luminance[i];
             ++covered;
@@ -500,7 +500,6 @@ void Viewer::draw_frame() {
     for (const scene::Object& object : scene_.objects) present.max_shininess = std::max(present.max_shininess, object.material.shininess);
     const VkImage image = swapchain_->images()[index];
     presenter_->record(slot.cmd, view->targets, slot.inputs->stats, present, view->picture, image, full);
-    slot.timestamps->write(slot.cmd, VK_PIPELINE_STAGE_2_BLIT_BIT, uint32_t(slot.passes.size() + 1));
     // A screenshot also keeps what the window shows: the picture, then the picture with the overlay.
     const bool capturing = !pending_screenshot_.empty() && swapchain_->readable();
     if (capturing) {
@@ -511,6 +510,8 @@ void Viewer::draw_frame() {
                        VK_ACCESS_2_TRANSFER_WRITE_BIT);
     }
     overlay_->record(slot.cmd, index, full, text_);
+    // The presentation's time: the tone map, the copy to the window and the overlay.
+    slot.timestamps->write(slot.cmd, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, uint32_t(slot.passes.size() + 1));
     if (capturing)
         record_capture(slot.cmd, image, capture_->window, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR,
                        VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
