@@ -15,6 +15,8 @@ layout(set = 0, binding = 1, rgba8) uniform writeonly image2D display;
 layout(set = 0, binding = 2, std430) readonly buffer Stats { TileStats tile_stats[]; };
 // log(max(luminance, 1e-6)) per 4x4 block for the auto exposure (io::auto_exposure); 3e38: no surface.
 layout(set = 0, binding = 3, std430) writeonly buffer LogLuminance { float log_luminance[]; };
+// VIEW_DIFFERENCE: deferred-naive's radiance of the same frame (the radiance itself otherwise).
+layout(set = 0, binding = 4, rgba32f) uniform readonly image2D truth;
 layout(push_constant) uniform PresentBlock {
     uvec4 mode;    // x = VIEW_*, y = tiles across
     vec4 params;   // x = exposure, y = the heat map's top value
@@ -53,6 +55,12 @@ void main() {
     if (!statistics) {
         bool finite = !any(isnan(l.rgb)) && !any(isinf(l.rgb));
         color = finite ? srgb_bytes(l.rgb * params.x) : vec3(1.0, 0.0, 1.0);  // a NaN must show, as in color.png
+    } else if (mode.x == VIEW_DIFFERENCE) {
+        // log10 of the difference over the image's mid level (0.18 / exposure), from -6 (blue) to 0 (red).
+        vec3 d = abs(l.rgb - imageLoad(truth, pixel).rgb);
+        float relative = max(max(d.r, d.g), d.b) * params.x / 0.18;
+        color = l.a == 0.0 ? vec3(0.0) : isnan(relative) || isinf(relative) ? vec3(1.0, 0.0, 1.0)
+                                                                             : heat((log(max(relative, 1e-7)) / log(10.0) + 6.0) / 6.0);
     } else {
         // Per tile: evaluations per covered pixel, or the share of them in range (efficiency).
         ivec2 tile = pixel / TILE_SIZE;

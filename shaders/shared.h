@@ -105,7 +105,8 @@ struct FineCullStep {
 #define VIEW_SHININESS 5
 #define VIEW_EVALUATIONS 6  // light evaluations per covered pixel, per tile (heat map)
 #define VIEW_EFFICIENCY 7   // evaluations in range over evaluations, per tile (heat map)
-#define VIEW_COUNT 8
+#define VIEW_DIFFERENCE 8   // |method - deferred-naive| over the image's mid level, log scale (heat map)
+#define VIEW_COUNT 9
 
 // Per-frame constants, one uniform buffer (std140: only vec4-sized members, no padding rules to trip on).
 struct FrameParams {

@@ -113,11 +113,33 @@ PY
 }
 check "an orbit by 90 degrees: the camera where the rotation puts it; render --scene DIR/scene.json gives the same image" orbit_by_90_degrees
 
+# The difference view of deferred against deferred-naive, every light at full reach: the tiled
+# method equals the naive one bit for bit, so every covered pixel shows the heat map's bottom.
+difference_view() {
+    {
+        for v in 1 2 3 4 5 6 7 8; do echo "$v key V"; done
+        echo "10 screenshot $work/difference"
+    } >"$work/difference.txt"
+    view "$work/difference.log" --size $size --frames 12 --script "$work/difference.txt" || return 1
+    python3 - "$source_dir/tests/png_compare.py" "$work/difference/presented.png" <<'PY'
+import importlib.util, sys
+spec = importlib.util.spec_from_file_location("png_compare", sys.argv[1])
+png = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(png)
+w, h, rgb = png.read_png(sys.argv[2])
+colours = {rgb[i:i + 3] for i in range(0, len(rgb), 3)}
+bottom = bytes([13, 13, 115])  # heat(0) = (0.05, 0.05, 0.45), as the picture's bytes
+if not colours <= {bytes(3), bottom} or bottom not in colours:
+    sys.exit(f"expected only black and {tuple(bottom)}, got {sorted(colours)[:6]}")
+PY
+}
+check "the difference view: deferred against deferred-naive is zero everywhere" difference_view
+
 every_key() {
     local f=0
     {
         for k in 1 2 3 4 5 6; do echo "$((f++)) key $k"; done
-        for v in 1 2 3 4 5 6 7 8; do echo "$((f++)) key V"; done
+        for v in 1 2 3 4 5 6 7 8 9; do echo "$((f++)) key V"; done
         echo "$((f++)) key F"; echo "$((f++)) hold W 3"; f=$((f + 3)); echo "$((f++)) drag left 10 5"
         echo "$((f++)) wheel 2"; echo "$((f++)) key F"; echo "$((f++)) drag middle 5 5"; echo "$((f++)) drag left 4 4 shift"
         echo "$((f++)) wheel -1"; echo "$((f++)) key R"; echo "$((f++)) key HOME"

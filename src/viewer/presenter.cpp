@@ -28,8 +28,8 @@ gpu::Pipeline compute_pipeline(const gpu::Context& ctx, std::span<const uint32_t
 Presenter::Presenter(const gpu::Context& ctx) : ctx_(ctx) {
     const VkDescriptorType image = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, buffer = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
     const uint32_t lit = 0, statistics = 1;
-    lit_ = compute_pipeline(ctx, gpu::shaders::present_comp(), {image, image, buffer, buffer}, {&lit, 1});
-    statistics_ = compute_pipeline(ctx, gpu::shaders::present_comp(), {image, image, buffer, buffer}, {&statistics, 1});
+    lit_ = compute_pipeline(ctx, gpu::shaders::present_comp(), {image, image, buffer, buffer, image}, {&lit, 1});
+    statistics_ = compute_pipeline(ctx, gpu::shaders::present_comp(), {image, image, buffer, buffer, image}, {&statistics, 1});
     gbuffer_.emplace(render::GBufferPrecision::fp32,
                      compute_pipeline(ctx, gpu::shaders::present_gbuffer_comp(), {image, image, image, image, image}));
     gbuffer_.emplace(render::GBufferPrecision::fp16,
@@ -46,12 +46,13 @@ bool Presenter::shows(int view, render::Method method) {
     const render::MethodPasses m = render::method_passes(method);
     if (view == VIEW_LIT) return method != render::Method::reference;
     if (view == VIEW_EVALUATIONS || view == VIEW_EFFICIENCY) return m.lighting;
+    if (view == VIEW_DIFFERENCE) return method != render::Method::deferred_naive && method != render::Method::reference;
     return m.gbuffer;
 }
 
-void Presenter::record(VkCommandBuffer cmd, const render::ViewTargets& t, const gpu::Buffer& stats,
-                       const PresentSettings& settings, const Picture& picture, VkImage swapchain_image,
-                       VkExtent2D swapchain_extent) {
+void Presenter::record(VkCommandBuffer cmd, const render::ViewTargets& t, const render::ViewTargets* truth,
+                       const gpu::Buffer& stats, const PresentSettings& settings, const Picture& picture,
+                       VkImage swapchain_image, VkExtent2D swapchain_extent) {
     // The previous frame's blit read the picture: wait for it, then overwrite.
     gpu::transition_images(cmd, {{picture.image.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_BLIT_BIT,
                                   VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_NONE,
@@ -61,7 +62,7 @@ void Presenter::record(VkCommandBuffer cmd, const render::ViewTargets& t, const 
     const PresentConstants constants{{uint32_t(settings.view), tiles.width, 0, 0},
                                      {float(settings.exposure), float(settings.heat_top), float(settings.position_scale),
                                       float(settings.max_shininess)}};
-    const bool gbuffer_view = settings.view != VIEW_LIT && settings.view != VIEW_EVALUATIONS && settings.view != VIEW_EFFICIENCY;
+    const bool gbuffer_view = settings.view >= VIEW_POSITION && settings.view <= VIEW_SHININESS;
     const gpu::Pipeline& p = gbuffer_view ? gbuffer_.at(t.precision) : settings.view == VIEW_LIT ? lit_ : statistics_;
     gpu::DescriptorWrites writes;
     if (gbuffer_view)
@@ -74,7 +75,8 @@ void Presenter::record(VkCommandBuffer cmd, const render::ViewTargets& t, const 
         writes.storage_image(0, t.color()->view)
             .storage_image(1, picture.image.view)
             .storage_buffer(2, stats.buffer)
-            .storage_buffer(3, picture.log_luminance.buffer);
+            .storage_buffer(3, picture.log_luminance.buffer)
+            .storage_image(4, truth ? truth->color()->view : t.color()->view);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
     gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p, writes);
     vkCmdPushConstants(cmd, p.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(constants), &constants);

@@ -36,10 +36,11 @@ public:
 
     // Records the picture of `targets` (left by Renderer::record) and its blit to `swapchain_image`,
     // which ends in TRANSFER_DST_OPTIMAL (the overlay draws next). `swapchain_image` starts in any
-    // layout: its acquire semaphore is waited on at the blit stage.
-    void record(VkCommandBuffer cmd, const render::ViewTargets& targets, const gpu::Buffer& stats,
-                const PresentSettings& settings, const Picture& picture, VkImage swapchain_image,
-                VkExtent2D swapchain_extent);
+    // layout: its acquire semaphore is waited on at the blit stage. `truth`: deferred-naive's
+    // targets of the same frame, for VIEW_DIFFERENCE (else null).
+    void record(VkCommandBuffer cmd, const render::ViewTargets& targets, const render::ViewTargets* truth,
+                const gpu::Buffer& stats, const PresentSettings& settings, const Picture& picture,
+                VkImage swapchain_image, VkExtent2D swapchain_extent);
 
     // Whether `view` can be shown for `method` (G-buffer views need a G-buffer, statistics the lighting pass).
     static bool shows(int view, render::Method method);

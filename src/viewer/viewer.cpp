@@ -48,8 +48,8 @@ double resident_mib() {
 }
 
 const char* view_name(int view) {
-    static const char* names[VIEW_COUNT] = {"lit",      "position", "normal",      "albedo",
-                                            "specular", "shininess", "evaluations", "efficiency"};
+    static const char* names[VIEW_COUNT] = {"lit",       "position",    "normal",     "albedo",    "specular",
+                                            "shininess", "evaluations", "efficiency", "difference"};
     return names[view];
 }
 
@@ -122,6 +122,9 @@ struct FrameSlot {
     std::unique_ptr<gpu::TimestampQueries> timestamps;
     std::unique_ptr<render::FrameInputs> inputs;
     VkExtent2D inputs_extent{};
+    // The difference view renders deferred-naive too, with its own inputs and timestamps.
+    std::unique_ptr<render::FrameInputs> truth_inputs;
+    std::unique_ptr<gpu::TimestampQueries> truth_timestamps;
     // What the frame recorded, read back once its fence signals.
     bool pending = false;
     std::vector<std::string> passes;
@@ -137,6 +140,7 @@ struct FrameSlot {
 struct ViewEntry {
     render::ViewTargets targets;
     Presenter::Picture picture;
+    std::optional<render::ViewTargets> truth;  // deferred-naive's, made for the difference view
 };
 
 class Viewer {
@@ -255,7 +259,9 @@ Viewer::~Viewer() {
     for (FrameSlot& s : slots_) {
         s.retired.clear();
         s.inputs.reset();
+        s.truth_inputs.reset();
         s.timestamps.reset();
+        s.truth_timestamps.reset();
         vkDestroySemaphore(ctx_->device, s.acquired, nullptr);
         vkDestroyFence(ctx_->device, s.fence, nullptr);
         vkDestroyCommandPool(ctx_->device, s.pool, nullptr);
@@ -430,6 +436,11 @@ void Viewer::collect(FrameSlot& slot) {
     text_.lines.push_back(line);
     std::snprintf(line, sizeof line, "exposure %.4g%s", exposure_, auto_exposure_ ? " (auto)" : "");
     text_.lines.push_back(line);
+    if (slot.view == VIEW_EVALUATIONS)
+        text_.lines.push_back("heat map: light evaluations per covered pixel, per tile: 0 (blue) to every light (red)");
+    if (slot.view == VIEW_EFFICIENCY) text_.lines.push_back("heat map: evaluations in range, per tile: 0% (blue) to 100% (red)");
+    if (slot.view == VIEW_DIFFERENCE)
+        text_.lines.push_back("heat map: |this - deferred-naive| / mid grey: 1e-6 (blue) to 1 (red); magenta: NaN");
     if (render::method_passes(method_).lighting && covered > 0) {
         std::snprintf(line, sizeof line, "%.1f evaluations per pixel, %.0f%% in range", double(evaluated) / double(covered),
                       evaluated ? 100.0 * double(in_range) / double(evaluated) : 0.0);
@@ -474,9 +485,16 @@ void Viewer::draw_frame() {
     const std::shared_ptr<ViewEntry> view = view_for(extent);
     if (!slot.inputs || slot.inputs_extent.width != extent.width || slot.inputs_extent.height != extent.height) {
         if (slot.inputs) slot.retired.push_back(std::shared_ptr<render::FrameInputs>(std::move(slot.inputs)));
+        if (slot.truth_inputs) slot.retired.push_back(std::shared_ptr<render::FrameInputs>(std::move(slot.truth_inputs)));
         slot.inputs = std::make_unique<render::FrameInputs>(render::create_frame_inputs(*ctx_, extent));
+        slot.truth_inputs = std::make_unique<render::FrameInputs>(render::create_frame_inputs(*ctx_, extent));
         slot.inputs_extent = extent;
     }
+    const bool difference = view_ == VIEW_DIFFERENCE;
+    if (difference && !view->truth)
+        view->truth = render::create_view_targets(*ctx_, render::Method::deferred_naive, extent, view->targets.precision,
+                                                  gpu_scene_->lights.count);
+    if (!slot.truth_timestamps) slot.truth_timestamps = std::make_unique<gpu::TimestampQueries>(*ctx_, timestamp_slots);
     slot.retired.push_back(view);  // kept alive until this frame is done
     slot.retired.push_back(gpu_scene_);
 
@@ -485,21 +503,25 @@ void Viewer::draw_frame() {
     frame_scene.width = int(extent.width);
     frame_scene.height = int(extent.height);
     render::write_frame_params(*slot.inputs, frame_scene, gpu_scene_->lights.count, gpu_scene_->origin);
+    render::write_frame_params(*slot.truth_inputs, frame_scene, gpu_scene_->lights.count, gpu_scene_->origin);
 
     VK_CHECK(vkResetCommandBuffer(slot.cmd, 0));
     VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     VK_CHECK(vkBeginCommandBuffer(slot.cmd, &begin));
-    renderer_->record(slot.cmd, *gpu_scene_, view->targets, render::shading_specialisation(frame_scene, true), *slot.inputs,
-                      *slot.timestamps);
+    const render::Specialisation shading = render::shading_specialisation(frame_scene, true);
+    renderer_->record(slot.cmd, *gpu_scene_, view->targets, shading, *slot.inputs, *slot.timestamps);
+    if (difference) renderer_->record(slot.cmd, *gpu_scene_, *view->truth, shading, *slot.truth_inputs, *slot.truth_timestamps);
     slot.passes = render::pass_names(method_);
     PresentSettings present;
     present.view = view_;
     present.exposure = exposure_;
+    present.heat_top = std::max(1u, gpu_scene_->lights.count);
     present.position_scale = 1.0 / std::max(glm::length(bounds_hi_ - bounds_lo_), 1e-6);
     for (const scene::Object& object : scene_.objects) present.max_shininess = std::max(present.max_shininess, object.material.shininess);
     const VkImage image = swapchain_->images()[index];
-    presenter_->record(slot.cmd, view->targets, slot.inputs->stats, present, view->picture, image, full);
+    presenter_->record(slot.cmd, view->targets, difference ? &*view->truth : nullptr, slot.inputs->stats, present,
+                       view->picture, image, full);
     // A screenshot also keeps what the window shows: the picture, then the picture with the overlay.
     const bool capturing = !pending_screenshot_.empty() && swapchain_->readable();
     if (capturing) {
