@@ -20,13 +20,17 @@ Gpu& gpu() {
 Comparison compare_with_model(const render::Frame& frame, const scene::Scene& input) {
     scene::Scene s = input;
     scene::prepare_lights(s);  // the lights exactly as the renderer uploads them, ranges included
-    const std::vector<glm::dvec4> reference = render::shade_reference(frame.gbuffer, s);
+    return compare_with_reference(frame.color, render::shade_reference(frame.gbuffer, s));
+}
+
+Comparison compare_with_reference(const std::vector<float>& color, const std::vector<glm::dvec4>& reference) {
     Comparison c;
     for (size_t i = 0; i < reference.size(); ++i) {
         c.covered_pixels += reference[i].a > 0 ? 1 : 0;
-        if (frame.color[4 * i + 3] != float(reference[i].a)) ++c.coverage_mismatches;
+        if (!std::isfinite(color[4 * i + 3])) ++c.non_finite;
+        if (color[4 * i + 3] != float(reference[i].a)) ++c.coverage_mismatches;
         for (int ch = 0; ch < 3; ++ch) {
-            const double gpu_value = frame.color[4 * i + ch];
+            const double gpu_value = color[4 * i + ch];
             if (!std::isfinite(gpu_value)) {
                 ++c.non_finite;
                 continue;
@@ -37,6 +41,12 @@ Comparison compare_with_model(const render::Frame& frame, const scene::Scene& in
     }
     c.max_relative_error = c.peak > 0 ? c.max_abs_error / c.peak : c.max_abs_error;
     return c;
+}
+
+double lighting_tolerance(const scene::Scene& scene) {
+    double m_max = 0.0;
+    for (const scene::Object& o : scene.objects) m_max = std::max(m_max, o.material.shininess);
+    return std::ldexp(1.0, -16) + m_max * std::ldexp(1.0, -22);
 }
 
 scene::Scene small_scene(int width, int height) {

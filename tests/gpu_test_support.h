@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -39,6 +40,12 @@ struct Comparison {
     int covered_pixels = 0;
 };
 Comparison compare_with_model(const render::Frame& frame, const scene::Scene& scene);
+// The same against a given reference image (RGBA per pixel, as render::shade_reference returns).
+Comparison compare_with_reference(const std::vector<float>& color, const std::vector<glm::dvec4>& reference);
+
+// What the GPU lighting may differ from the model on the same surface points, relative to the
+// image peak, for the largest shininess in `scene` (docs/model.md, "Precision of the GPU path").
+double lighting_tolerance(const scene::Scene& scene);
 
 // A small scene that exercises every term: a sphere on a plane, camera looking down at both.
 scene::Scene small_scene(int width = 96, int height = 64);

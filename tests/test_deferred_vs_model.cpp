@@ -19,12 +19,6 @@ namespace {
 
 class DeferredVsModel : public test_support::GpuTest {};
 
-double tolerance(const scene::Scene& scene) {
-    double m_max = 0.0;
-    for (const scene::Object& o : scene.objects) m_max = std::max(m_max, o.material.shininess);
-    return std::ldexp(1.0, -16) + m_max * std::ldexp(1.0, -22);
-}
-
 using test_support::compare_with_model;
 using test_support::gpu;
 using test_support::small_scene;
@@ -42,7 +36,7 @@ void expect_matches_model(const scene::Scene& scene, render::RenderOptions optio
         EXPECT_EQ(c.coverage_mismatches, 0);
         EXPECT_GT(c.covered_pixels, 0);
         EXPECT_GT(c.peak, 0.0);
-        EXPECT_LE(c.max_relative_error, tolerance(scene));
+        EXPECT_LE(c.max_relative_error, test_support::lighting_tolerance(scene));
     }
 }
 
