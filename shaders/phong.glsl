@@ -1,4 +1,5 @@
-// The lecture's Phong illumination model, once, for every shader that shades (design.md "The model").
+// The lecture's Phong illumination model (Teschner, "Computer Graphics: Shading"), once, for every
+// shader that shades; docs/model.md states it with every edge case.
 // Include after shared.h. Every edge case is guarded so that no NaN or Inf can leave a pass.
 
 // Specialisation (shared.h): the defaults are the unspecialised, decide-at-run-time pipeline.
@@ -25,10 +26,24 @@ struct Surface {
     float shininess;
 };
 
-// x^m with x^0 = 1 for every x >= 0 (pow(0, 0) is undefined in GLSL), and 0 for x <= 0 when m > 0.
-float phong_power(float x, float m) {
-    if (m == 0.0) return 1.0;
-    return x > 0.0 ? pow(x, m) : 0.0;
+// ln(1 - x) for 0 <= x < 1, to a few ulps of the result also where x is tiny. log(1.0 - x) is
+// not: 1 - x rounds away the low digits of a small x, and GLSL guarantees log only to an absolute
+// 2^-21 near 1 (which also rules out the log(u) * x / (u - 1) trick). Below 1/16 the series
+// -(x + x^2/2 + ... + x^6/6), whose omitted terms are below 2^-24 / 6 of the sum; from 1/16 on,
+// 1 - x <= 15/16 is far enough from 1 for log.
+float log_one_minus(float x) {
+    if (x >= 0.0625) return log(1.0 - x);
+    return -x * (1.0 + x * (1.0 / 2.0 + x * (1.0 / 3.0 + x * (1.0 / 4.0 + x * (1.0 / 5.0 + x * (1.0 / 6.0))))));
+}
+
+// s^m from x = 1 - s (docs/model.md, "Precision of the GPU path"). In the highlight s is within
+// about 1/m of 1, where a rounded s keeps few digits of 1 - s and pow(s, m) multiplies their error
+// by m; from x the error grows only with sqrt(m). s^0 = 1 for every s >= 0 (GLSL leaves pow(0, 0)
+// undefined), s^m = 0 for s <= 0 (x >= 1) when m > 0, and 1^m = 1 (x = 0) for any m.
+float phong_power(float one_minus_s, float m) {
+    if (m == 0.0 || one_minus_s <= 0.0) return 1.0;
+    if (one_minus_s >= 1.0) return 0.0;
+    return exp(m * log_one_minus(one_minus_s));
 }
 
 float distance_attenuation(float r, FrameParams frame) {
@@ -56,16 +71,23 @@ vec3 shade_direct(Surface s, vec3 v, vec3 l, vec3 radiance, FrameParams frame) {
     if (n_dot_l <= 0.0) return vec3(0.0);  // also the zero normal: no direct light
     vec3 diffuse = frame.weights.y * s.albedo;
     if (!spec_specular_term) return radiance * n_dot_l * diffuse;
-    float cos_spec;
+    // 1 - s without cancellation: for unit vectors a, b, 1 - a.b = |a - b|^2 / 2, and a small
+    // error in the length of a or b changes it only by the same small factor. Never below 0, so
+    // s never passes 1 (s^m must not grow past the peak); s <= 0 is x >= 1.
+    float one_minus_s;
     if (specular_model(frame) == SPECULAR_PHONG) {
-        vec3 r = 2.0 * n_dot_l * s.normal - l;
-        cos_spec = clamp(dot(r, v), 0.0, 1.0);  // rounding can push a cosine past 1: s^m must not grow
+        vec3 r_minus_v = 2.0 * n_dot_l * s.normal - l - v;  // r = 2 (n.l) n - l
+        one_minus_s = 0.5 * dot(r_minus_v, r_minus_v);
     } else {
         vec3 h = l + v;
         float h2 = dot(h, h);
-        cos_spec = h2 > 0.0 ? clamp(dot(s.normal, h) * inversesqrt(h2), 0.0, 1.0) : 0.0;
+        one_minus_s = 1.0;  // l + v = 0: h is undefined, s = 0
+        if (h2 > 0.0) {
+            vec3 n_minus_h = s.normal - h * inversesqrt(h2);
+            one_minus_s = 0.5 * dot(n_minus_h, n_minus_h);
+        }
     }
-    vec3 brdf = diffuse + frame.weights.z * s.specular * phong_power(cos_spec, s.shininess);
+    vec3 brdf = diffuse + frame.weights.z * s.specular * phong_power(one_minus_s, s.shininess);
     return radiance * n_dot_l * brdf;
 }
 

@@ -43,10 +43,12 @@ Comparison compare_with_reference(const std::vector<float>& color, const std::ve
     return c;
 }
 
+// From the error analysis in docs/model.md: the specular power turns a direction error of about
+// 26 ulps into at most 0.61 sqrt(m) times that (= 2^-20 sqrt(m)); 2^-16 for everything else.
 double lighting_tolerance(const scene::Scene& scene) {
     double m_max = 0.0;
     for (const scene::Object& o : scene.objects) m_max = std::max(m_max, o.material.shininess);
-    return std::ldexp(1.0, -16) + m_max * std::ldexp(1.0, -22);
+    return std::ldexp(1.0, -16) + std::sqrt(m_max) * std::ldexp(1.0, -20);
 }
 
 scene::Scene small_scene(int width, int height) {

@@ -1,13 +1,12 @@
 // The deferred path (G-buffer + compute lighting) against the CPU double model, per pixel, on the
 // same G-buffer: this isolates the float precision of the lighting pass.
 //
-// Tolerance, relative to the image peak: 2^-16 + m_max * 2^-22.
-// The directions l, r, v and h carry float rounding of about 1e-7 absolute, and s^m turns an
-// absolute error e in s into a relative error of about m * e in the highlight (on lavapipe pow is
-// exp2(m log2 s), whose log2 adds to e). So the bound must grow with the largest shininess m_max;
-// the 2^-16 floor covers the sums over lights and the attenuation. Measured on lavapipe:
-// 1.6e-5 at m = 64 (bound 3.1e-5) and 3.5e-4 at m = 2000 (bound 4.9e-4); scenes with m <= 64
-// stay 3x inside the 1e-4 that the core issue asks for.
+// Tolerance, relative to the image peak: 2^-16 + sqrt(m_max) * 2^-20 (test_support::lighting_tolerance;
+// docs/model.md derives it). The GPU evaluates s^m from 1 - s computed without cancellation, so
+// the float rounding of the directions (estimated at 26 ulps of angle, 1.5e-6) costs at most
+// 0.61 sqrt(m) times that in the highlight; the 2^-16 floor covers the sums over lights and the attenuation.
+// Measured on lavapipe: 6.6e-7 at m = 64 (tolerance 2.3e-5) and 4.8e-6 at m = 2000 (5.8e-5);
+// tests/test_highlight_precision.cpp zooms in on highlights up to m = 10000.
 #include <algorithm>
 #include <cmath>
 
