@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# `shadelab render` on the embedded default scene, small and fast, against the output contract
-# (design.md, "Output contract of `shadelab render`"): the five files, timings.json and scene.json
-# keys, replacing an earlier --out, and the reference method.
+# `shadelab render` on the embedded default scene, small and fast, against the README's output
+# contract: the five files, timings.json and scene.json keys, replacing an earlier --out, the
+# reference method, and the fp16 G-buffer's fallback.
 #
 # usage: cli_render.sh SHADELAB
 set -u
@@ -162,6 +162,27 @@ check "reference: color, scene and timings files, no .partial left" \
     files_written "$ref" color.exr color.png scene.json timings.json
 check "reference: timings method is reference" json "$ref/timings.json" 'd["method"] == "reference"'
 check "reference: validation.errors == 0" json "$ref/timings.json" 'd["validation"]["errors"] == 0'
+
+# --gbuffer fp16 where the scene reaches beyond what half floats hold (a sphere 70000 to 76000
+# units away): one warning line, an fp32 render, and timings.json says so.
+far="$work/far.json"
+cat >"$far" <<'JSON'
+{
+  "image": {"width": 64, "height": 48},
+  "camera": {"position": [0, 0, 0], "target": [0, 0, -73000], "fov_y": 6, "near": 100, "far": 200000},
+  "objects": [{"type": "sphere", "radius": 3000, "translation": [0, 0, -73000]}],
+  "lights": [{"type": "point", "position": [5000, 5000, -68000], "intensity": 1e8}]
+}
+JSON
+check "render a far scene with --gbuffer fp16" render --scene "$far" --gbuffer fp16 --out "$work/far"
+check "far scene: one warning line naming the fp16 limit" \
+    bash -c '[ "$(grep -c "warning: --gbuffer fp16: .*65504" "$1")" = 1 ]' _ "$log"
+check "far scene: timings say fp32, requested fp16, and why" json "$work/far/timings.json" \
+    'd["gbuffer_precision"] == "fp32" and d["gbuffer_requested"] == "fp16" and "65504" in d["gbuffer_fallback"]'
+check "default scene with --gbuffer fp16 keeps fp16" render --size 80x45 --gbuffer fp16 --out "$work/near"
+check "default scene: fp16, no fallback, no warning" json "$work/near/timings.json" \
+    'd["gbuffer_precision"] == "fp16" and d["gbuffer_requested"] == "fp16" and d["gbuffer_fallback"] is None'
+check "default scene: no fp16 warning" bash -c '! grep -q "warning: --gbuffer" "$1"' _ "$log"
 
 echo "$passed passed, $failed failed"
 [ $failed -eq 0 ]

@@ -29,7 +29,9 @@ const char* const render_help =
     "  --cutoff E       accuracy target in radiance units: lights without a range stop where\n"
     "                   att(r) max(L_i) <= E (overrides the scene's attenuation.cutoff)\n"
     "  --no-specialise  keep every lighting feature decided at run time (for measuring)\n"
-    "  --gbuffer P      fp32 | fp16: precision of G-buffer positions and normals; default fp32\n"
+    "  --gbuffer P      fp32 | fp16: precision of G-buffer positions and normals; default fp32;\n"
+    "                   fp16 falls back to fp32 with a warning where the scene reaches more\n"
+    "                   than 32752 units (65504 / 2) from the camera\n"
     "  --frames N       render N timed frames (after one warm-up frame when N > 1) and report\n"
     "                   median pass times; default 1, whose times include compiling the\n"
     "                   pipelines at their first use (lavapipe compiles at the first dispatch)\n"
@@ -118,6 +120,8 @@ int run_render(const std::vector<std::string>& args) {
     render::Renderer renderer(*ctx);
     render::Frame frame = renderer.render(scene, {method, frames, !flags.has("no-specialise"), frames > 1 ? 1 : 0, precision == "fp16"});
     frame.lights_below_cutoff = below_cutoff;
+    if (!frame.gbuffer_fallback.empty())
+        std::fprintf(stderr, "shadelab render: warning: --gbuffer fp16: %s; rendering with fp32\n", frame.gbuffer_fallback.c_str());
 
     const auto bad = std::count_if(frame.color.begin(), frame.color.end(), [](float v) { return !std::isfinite(v); });
     if (bad > 0) throw std::runtime_error(std::to_string(bad) + " NaN/Inf values in the rendered image; nothing written");

@@ -256,7 +256,7 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
             {"lights", c.lights},
             {"tessellation", c.tessellation},
             {"cutoff", c.cutoff},
-            {"gbuffer_precision", render::is_deferred(c.method) ? nlohmann::json(c.gbuffer_fp16 ? "fp16" : "fp32")
+            {"gbuffer_precision", render::is_deferred(c.method) ? nlohmann::json(frame.gbuffer_fp16 ? "fp16" : "fp32")
                                                                 : nlohmann::json(nullptr)},
             {"offset", c.offset},
             {"gbuffer_bytes_per_pixel", frame.gbuffer_bytes_per_pixel},

@@ -106,7 +106,10 @@ nlohmann::json timings_report(const render::Frame& frame, const RunInfo& run) {
                         {"total_ms", frame.total.median_ms},
                         {"passes", detail},
                         {"gbuffer_bytes_per_pixel", frame.gbuffer_bytes_per_pixel},
-                        {"gbuffer_precision", frame.gbuffer_fp16 ? "fp16" : "fp32"}};
+                        {"gbuffer_precision", frame.gbuffer_fp16 ? "fp16" : "fp32"},
+                        {"gbuffer_requested", frame.gbuffer_fp16_requested ? "fp16" : "fp32"},
+                        {"gbuffer_fallback", frame.gbuffer_fallback.empty() ? nlohmann::json(nullptr)
+                                                                            : nlohmann::json(frame.gbuffer_fallback)}};
     j["lights_below_cutoff"] = frame.lights_below_cutoff;
     j["specialised"] = frame.specialised;
     const bool lighting_pass = std::any_of(frame.passes.begin(), frame.passes.end(),

@@ -1,5 +1,6 @@
 #include "render/gbuffer_pass.h"
 
+#include <cstdio>
 
 #include "gpu/commands.h"
 #include "gpu/context.h"
@@ -21,6 +22,14 @@ VkFormat gbuffer_geometry_format(GBufferPrecision precision) {
 int gbuffer_bytes_per_pixel(GBufferPrecision precision) {
     const int geometry = precision == GBufferPrecision::fp32 ? 16 : 8;
     return 2 * geometry + 8 + 8 + 4;  // position, normal, albedo, specular, depth
+}
+
+std::string fp16_gbuffer_problem(const SceneGeometry& geometry) {
+    if (geometry.max_vertex_distance <= fp16_distance_limit) return "";
+    char line[160];
+    std::snprintf(line, sizeof line, "the scene reaches %.6g units from the camera, beyond the %.6g (65504 / 2) that fp16 positions hold",
+                  geometry.max_vertex_distance, fp16_distance_limit);
+    return line;
 }
 
 GBuffer create_gbuffer(const gpu::Context& ctx, VkExtent2D extent, GBufferPrecision precision) {

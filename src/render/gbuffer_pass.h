@@ -13,9 +13,19 @@
 // the distance from the camera, not from the world origin. fp16 has 11 significant bits: 10 units
 // from the camera a position is off by up to 0.008 (lavapipe rounds fp16 stores toward zero: a
 // full ulp); the benchmark's precision study measures what that costs.
+//
+// fp16 ends at 65504: beyond it a store saturates (or becomes Inf) without a word. So an fp16
+// G-buffer is used only where every vertex lies within fp16_distance_limit of the camera (every
+// surface point lies within its triangle's vertices, so within that distance too, and each
+// coordinate is at most the distance); otherwise the renderer falls back to fp32 and says why
+// (Frame::gbuffer_fallback). The limit is half of 65504: a margin for the rasteriser's
+// interpolation, which keeps within the vertices only up to rounding, that needs no finer
+// analysis (and that far out fp16 positions are 16 units apart). The shininess in normal.w is at
+// most 10000 (scene files and glTF extras are checked on load), well inside fp16.
 #pragma once
 
 #include <map>
+#include <string>
 #include <vector>
 
 #include <vulkan/vulkan.h>
@@ -33,6 +43,10 @@ namespace render {
 enum class GBufferPrecision { fp32, fp16 };  // of positions and normals
 VkFormat gbuffer_geometry_format(GBufferPrecision precision);
 int gbuffer_bytes_per_pixel(GBufferPrecision precision);
+inline constexpr double fp16_max = 65504.0;  // the largest finite half float
+inline constexpr double fp16_distance_limit = fp16_max / 2.0;
+// Why an fp16 G-buffer cannot hold `geometry` (one line, for the user), or "" when it can.
+std::string fp16_gbuffer_problem(const SceneGeometry& geometry);
 inline constexpr VkFormat gbuffer_albedo_format = VK_FORMAT_R16G16B16A16_UNORM;
 inline constexpr VkFormat gbuffer_specular_format = VK_FORMAT_R16G16B16A16_UNORM;
 inline constexpr VkFormat gbuffer_depth_format = VK_FORMAT_D32_SFLOAT;

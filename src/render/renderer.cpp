@@ -200,7 +200,10 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
     std::optional<TileLists> lists;
     std::optional<gpu::Buffer> stats;
     std::optional<ForwardTarget> forward;
-    const GBufferPrecision precision = options.gbuffer_fp16 ? GBufferPrecision::fp16 : GBufferPrecision::fp32;
+    // fp16 saturates silently beyond its range: decided here, before anything is rendered.
+    const std::string fp16_problem = m.gbuffer && options.gbuffer_fp16 ? fp16_gbuffer_problem(geometry) : "";
+    const GBufferPrecision precision =
+        options.gbuffer_fp16 && fp16_problem.empty() ? GBufferPrecision::fp16 : GBufferPrecision::fp32;
     if (m.gbuffer) gbuffer = create_gbuffer(ctx_, extent, precision);
     if (m.lighting) {
         lit = create_lighting_output(ctx_, extent);
@@ -274,7 +277,9 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
     frame.lights_below_cutoff = below_cutoff;
     frame.frames = options.frames;
     frame.specialised = options.specialise;
-    frame.gbuffer_fp16 = options.gbuffer_fp16;
+    frame.gbuffer_fp16 = precision == GBufferPrecision::fp16;
+    frame.gbuffer_fp16_requested = options.gbuffer_fp16;
+    frame.gbuffer_fallback = fp16_problem;
     frame.gbuffer.width = s.width;
     frame.gbuffer.height = s.height;
     frame.gbuffer.origin = origin;

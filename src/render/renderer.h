@@ -76,7 +76,8 @@ struct RenderOptions {
     // Untimed frames first: pipelines compile at their first use (lavapipe: at the first
     // dispatch), which would otherwise land in the first frame's timings.
     int warmup = 0;
-    bool gbuffer_fp16 = false;  // positions and normals in RGBA16F instead of RGBA32F
+    bool gbuffer_fp16 = false;  // positions and normals in RGBA16F instead of RGBA32F, where
+                                // they fit (else fp32: Frame::gbuffer_fallback says why)
     // Lights the tiles' list pool holds (0: POOL_LIGHTS_PER_TILE per tile); tests set it to
     // exercise the tiles that find the pool full, and lists longer than the default allows.
     std::uint32_t pool_entries = 0;
@@ -89,7 +90,9 @@ struct Frame {
     int lights_below_cutoff = 0;   // lights removed: below the cutoff everywhere
     int frames = 0;                // timed frames
     bool specialised = true;
-    bool gbuffer_fp16 = false;
+    bool gbuffer_fp16 = false;            // the precision used
+    bool gbuffer_fp16_requested = false;  // RenderOptions::gbuffer_fp16
+    std::string gbuffer_fallback;         // why fp16 was requested but fp32 used; "" otherwise
     int gbuffer_bytes_per_pixel = 0;  // 0 for the forward methods
     LightingStats stats;           // GPU lighting methods only
     std::vector<float> color;      // RGBA linear radiance after fog; A = coverage

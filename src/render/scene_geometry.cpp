@@ -25,6 +25,7 @@ SceneGeometry upload_geometry(const gpu::Context& ctx, const scene::Scene& scene
         const scene::Mesh mesh = scene::world_mesh(object);
         const auto base = uint32_t(vertices.size());
         for (size_t i = 0; i < mesh.positions.size(); ++i) {
+            geometry.max_vertex_distance = std::max(geometry.max_vertex_distance, glm::length(mesh.positions[i] - origin));
             const glm::vec3 p(mesh.positions[i] - origin), n(mesh.normals[i]);
             const glm::vec2 uv = i < mesh.uvs.size() ? glm::vec2(mesh.uvs[i]) : glm::vec2(0.0f);
             vertices.push_back({{p.x, p.y, p.z}, {n.x, n.y, n.z}, {uv.x, uv.y}});

@@ -39,6 +39,9 @@ struct SceneGeometry {
     std::vector<gpu::Image> textures;
     gpu::Sampler sampler;
     bool textured = false;  // some object has a texture of its own: SPEC_ALBEDO_TEXTURE
+    // Whether an fp16 G-buffer can hold the scene (render/gbuffer_pass.h): every surface point
+    // lies within its triangle's vertices, so no farther from the camera than this.
+    double max_vertex_distance = 0.0;
 };
 
 // Vertices relative to `origin` (the camera), subtracted in double before the rounding to float.
