@@ -21,13 +21,17 @@ Gpu& gpu() {
 Comparison compare_with_model(const render::Frame& frame, const scene::Scene& input) {
     scene::Scene s = input;
     scene::prepare_lights(s);  // the lights exactly as the renderer uploads them, ranges included
-    const std::vector<glm::dvec4> reference = render::shade_reference(frame.gbuffer, s);
+    return compare_with_reference(frame.color, render::shade_reference(frame.gbuffer, s));
+}
+
+Comparison compare_with_reference(const std::vector<float>& color, const std::vector<glm::dvec4>& reference) {
     Comparison c;
     for (size_t i = 0; i < reference.size(); ++i) {
         c.covered_pixels += reference[i].a > 0 ? 1 : 0;
-        if (frame.color[4 * i + 3] != float(reference[i].a)) ++c.coverage_mismatches;
+        if (!std::isfinite(color[4 * i + 3])) ++c.non_finite;
+        if (color[4 * i + 3] != float(reference[i].a)) ++c.coverage_mismatches;
         for (int ch = 0; ch < 3; ++ch) {
-            const double gpu_value = frame.color[4 * i + ch];
+            const double gpu_value = color[4 * i + ch];
             if (!std::isfinite(gpu_value)) {
                 ++c.non_finite;
                 continue;
@@ -55,6 +59,14 @@ glm::dvec3 barycentric(glm::dvec3 p, glm::dvec3 a, glm::dvec3 b, glm::dvec3 c) {
     const double u = glm::dot(glm::cross(c - b, p - b), n) / area2;
     const double v = glm::dot(glm::cross(a - c, p - c), n) / area2;
     return {u, v, 1.0 - u - v};
+}
+
+// From the error analysis in docs/model.md: the specular power turns a direction error of about
+// 26 ulps into at most 0.61 sqrt(m) times that (= 2^-20 sqrt(m)); 2^-16 for everything else.
+double lighting_tolerance(const scene::Scene& scene) {
+    double m_max = 0.0;
+    for (const scene::Object& o : scene.objects) m_max = std::max(m_max, o.material.shininess);
+    return std::ldexp(1.0, -16) + std::sqrt(m_max) * std::ldexp(1.0, -20);
 }
 
 scene::Scene small_scene(int width, int height) {

@@ -42,6 +42,12 @@ struct Comparison {
     int covered_pixels = 0;
 };
 Comparison compare_with_model(const render::Frame& frame, const scene::Scene& scene);
+// The same against a given reference image (RGBA per pixel, as render::shade_reference returns).
+Comparison compare_with_reference(const std::vector<float>& color, const std::vector<glm::dvec4>& reference);
+
+// What the GPU lighting may differ from the model on the same surface points, relative to the
+// image peak, for the largest shininess in `scene` (docs/model.md, "Precision of the GPU path").
+double lighting_tolerance(const scene::Scene& scene);
 
 // The mesh as the GPU draws it: world space, rounded to float once (relative to `origin`).
 struct FloatMesh {

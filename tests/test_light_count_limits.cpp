@@ -9,8 +9,8 @@
 // light at the pixels it faces, and the dim lights before it the rest: a dropped range of dim lights
 // or the last light is a few percent to 60% of the peak, far above the tolerance below.
 //
-// Tolerance, relative to the peak: the method's own (2^-16 + m * 2^-22 for the lighting pass,
-// 1e-4 for the forward path, as in test_deferred_vs_model.cpp and test_forward.cpp) plus
+// Tolerance, relative to the peak: the method's own (test_support::lighting_tolerance for the
+// lighting pass, 1e-4 for the forward path, as in test_forward.cpp) plus
 // N * 2^-24, the bound on the rounding of a float sum of N positive terms relative to the sum.
 #include <algorithm>
 #include <cmath>
@@ -113,7 +113,7 @@ void expect_every_method_matches_model(int count, double cutoff) {
     const scene::Scene s = scene_with_lights(count, cutoff);
     scene::Scene prepared = s;
     scene::prepare_lights(prepared);
-    const double lighting_tolerance = std::ldexp(1.0, -16) + 64.0 * std::ldexp(1.0, -22) + sum_rounding(count);
+    const double lighting_tolerance = test_support::lighting_tolerance(s) + sum_rounding(count);
     const double forward_tolerance = 1e-4 + sum_rounding(count);
 
     const render::Frame naive = gpu().renderer->render(s, {render::Method::deferred_naive});

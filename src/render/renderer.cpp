@@ -224,10 +224,13 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
     // library callers within the same documented limit.
     scene::check_image_size(input.width, input.height, input.source + ": image");
     const MethodPasses m = method_passes(options.method);
-    const GBufferPrecision precision = options.gbuffer_fp16 ? GBufferPrecision::fp16 : GBufferPrecision::fp32;
 
     const GpuScene g = upload_scene(ctx_, input, input.camera.position);
     const scene::Scene& s = g.scene;
+    // fp16 saturates silently beyond its range: decided here, before anything is rendered.
+    const std::string fp16_problem = m.gbuffer && options.gbuffer_fp16 ? fp16_gbuffer_problem(g.geometry) : "";
+    const GBufferPrecision precision =
+        options.gbuffer_fp16 && fp16_problem.empty() ? GBufferPrecision::fp16 : GBufferPrecision::fp32;
     const ViewTargets targets = create_view_targets(ctx_, options.method, extent, precision, g.lights.count,
                                                     options.pool_entries);
     FrameInputs inputs = create_frame_inputs(ctx_, extent);
@@ -270,7 +273,9 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
     frame.lights_below_cutoff = g.lights_below_cutoff;
     frame.frames = options.frames;
     frame.specialised = options.specialise;
-    frame.gbuffer_fp16 = options.gbuffer_fp16;
+    frame.gbuffer_fp16 = precision == GBufferPrecision::fp16;
+    frame.gbuffer_fp16_requested = options.gbuffer_fp16;
+    frame.gbuffer_fallback = fp16_problem;
     frame.gbuffer.width = s.width;
     frame.gbuffer.height = s.height;
     frame.gbuffer.origin = g.origin;
