@@ -131,6 +131,7 @@ struct FrameSlot {
     const Presenter::Picture* picture = nullptr;
     VkExtent2D extent{};
     int view = VIEW_LIT;
+    bool fp16 = false;  // the G-buffer precision used (fp32 where fp16 would not hold the positions)
     // Retired when this slot last ran: destroyed once its fence signals again, by then every
     // frame that could use them has finished (a queue completes its submissions in order).
     std::vector<std::shared_ptr<void>> retired;
@@ -296,9 +297,13 @@ void Viewer::settings_changed(bool rebuild_scene) {
 std::shared_ptr<ViewEntry> Viewer::view_for(VkExtent2D extent) {
     auto& entry = views_[{extent.width, extent.height}];
     if (!entry) {
+        // As render does: fp16 only where the scene's positions fit it, else fp32, said on screen.
+        const std::string fp16_problem = fp16_ ? render::fp16_gbuffer_problem(gpu_scene_->geometry) : "";
+        if (!fp16_problem.empty()) text_.message = "fp16 G-buffer: " + fp16_problem;
+        const bool fp16 = fp16_ && fp16_problem.empty();
         entry = std::make_shared<ViewEntry>(ViewEntry{
             render::create_view_targets(*ctx_, method_, extent,
-                                        fp16_ ? render::GBufferPrecision::fp16 : render::GBufferPrecision::fp32,
+                                        fp16 ? render::GBufferPrecision::fp16 : render::GBufferPrecision::fp32,
                                         gpu_scene_->lights.count),
             presenter_->create_picture(extent)});
     }
@@ -432,7 +437,7 @@ void Viewer::collect(FrameSlot& slot) {
     text_.lines.push_back(line);
     std::snprintf(line, sizeof line, "%u lights, cutoff %g, %s, fog %s, G-buffer %s", gpu_scene_->lights.count,
                   scene_.attenuation.cutoff, scene_.shading.specular == scene::SpecularModel::phong ? "Phong" : "Blinn-Phong",
-                  scene_.fog.enabled ? "on" : "off", fp16_ ? "fp16" : "fp32");
+                  scene_.fog.enabled ? "on" : "off", slot.fp16 ? "fp16" : "fp32");
     text_.lines.push_back(line);
     std::snprintf(line, sizeof line, "exposure %.4g%s", exposure_, auto_exposure_ ? " (auto)" : "");
     text_.lines.push_back(line);
@@ -560,6 +565,7 @@ void Viewer::draw_frame() {
     slot.picture = &view->picture;
     slot.extent = extent;
     slot.view = view_;
+    slot.fp16 = view->targets.precision == render::GBufferPrecision::fp16;
     const bool presented = swapchain_->present(index, rendered_[index]);
     if (!pending_screenshot_.empty()) {
         screenshot(pending_screenshot_);
