@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Bad input to `shadelab render` (design.md, "Conventions"): each case must exit non-zero without
+# Bad input to `shadelab render` (the README: one line naming the file and field): each case must exit non-zero without
 # a crash, print exactly one line on stderr naming the file and the field (or the flag), and leave
 # no output folder behind, complete or staged (OUT.shadelab-partial-*), nor its lock file.
 #

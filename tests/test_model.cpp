@@ -1,4 +1,4 @@
-// The CPU model against the lecture's worked examples and design.md's edge conventions.
+// The CPU model against the lecture's worked examples and the edge conventions of docs/model.md.
 #include <cmath>
 #include <numbers>
 

@@ -1,4 +1,4 @@
-// shadelab render: one scene, one method, the output contract of design.md.
+// shadelab render: one scene, one method, the output contract of the README ("shadelab render").
 #include <algorithm>
 #include <cmath>
 #include <cstdio>

@@ -1,6 +1,6 @@
 // The Phong illumination model on the CPU, in double precision: the oracle every GPU path is
-// checked against. Written from the lecture (shared/seed/shading-lecture.txt) with the edge
-// conventions of design.md; it shares no code with shaders/phong.glsl on purpose.
+// checked against. Written from the lecture (Teschner, "Computer Graphics: Shading") with the edge
+// conventions of docs/model.md; it shares no code with shaders/phong.glsl on purpose.
 #pragma once
 
 #include <optional>
@@ -48,7 +48,7 @@ dvec3 ambient(const Surface& s, const scene::Shading& shading);
 // f(d) of linear fog: 1 = clear, 0 = all fog.
 double fog_visibility(const scene::Fog& fog, double d);
 
-// L_cam of design.md before fog, for camera position `camera`, every light of `scene`
+// L_cam of docs/model.md before fog, for camera position `camera`, every light of `scene`
 // (generators must already be expanded: scene::expand_light_generators).
 dvec3 radiance_before_fog(const Surface& s, const scene::Scene& scene);
 
