@@ -72,6 +72,11 @@ target_link_libraries(shadelab_core PUBLIC Vulkan::Vulkan glm::glm nlohmann_json
                       PRIVATE PkgConfig::STB TinyGLTF::TinyGLTF)
 # {VK_STRUCTURE_TYPE_...} zero-fills the rest of a Vulkan struct on purpose.
 set(SHADELAB_WARNINGS -Wall -Wextra -Wno-missing-field-initializers)
+# tools/build.sh (and so CI) turns warnings into errors: the build stays warning-free.
+option(SHADELAB_WERROR "Treat compiler warnings as errors" OFF)
+if(SHADELAB_WERROR)
+  list(APPEND SHADELAB_WARNINGS -Werror)
+endif()
 target_compile_options(shadelab_core PRIVATE ${SHADELAB_WARNINGS})
 
 # --- The viewer: GLFW for the window, Dear ImGui (Debian's libimgui-dev, with its GLFW and Vulkan

@@ -88,7 +88,6 @@ constexpr double max_coordinate = 1e9; // positions and sizes: float keeps them,
 Range radiance_range() { return {0.0, max_radiance, false, false}; }
 Range coordinate() { return {-max_coordinate, max_coordinate, false, false}; }
 Range extent() { return {0.0, max_coordinate, true, false}; }
-Range above(double lo) { return {lo, inf, true, false}; }
 Range between(double lo, double hi) { return {lo, hi, false, false}; }
 Range strictly_between(double lo, double hi) { return {lo, hi, true, true}; }
 
