@@ -6,9 +6,16 @@
 
 #include "gpu/context.h"
 #include "gpu/vk_check.h"
+#include "model/phong.h"
+#include "scene/lights.h"
 #include "shared.h"
 
 namespace render {
+
+// One distance, three places that must agree: the shaders, the CPU model (written apart from the
+// shaders on purpose) and the scene's range checks.
+static_assert(model::min_light_distance == MIN_LIGHT_DISTANCE, "the model's MIN_LIGHT_DISTANCE");
+static_assert(scene::min_light_range == MIN_LIGHT_DISTANCE, "the scene's shortest range");
 
 LightBuffer upload_lights(const gpu::Context& ctx, const scene::Scene& scene, glm::dvec3 origin) {
     std::vector<shared::GpuLight> lights;

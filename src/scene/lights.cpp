@@ -70,9 +70,9 @@ int assign_light_ranges(Scene& scene) {
         const double peak = std::max({light.color.r, light.color.g, light.color.b});
         light.range = cutoff_range(scene.attenuation, peak, scene.attenuation.cutoff);
     }
-    // A range shorter than the model's MIN_LIGHT_DISTANCE (1e-4) reaches nothing; removing such
+    // A range shorter than the model's MIN_LIGHT_DISTANCE (min_light_range) reaches nothing; removing such
     // lights also keeps the GPU's encoding safe, where a range of 0 means unlimited.
-    std::erase_if(scene.point_lights, [](const PointLight& l) { return l.range && !(*l.range >= 1e-4); });
+    std::erase_if(scene.point_lights, [](const PointLight& l) { return l.range && !(*l.range >= min_light_range); });
     return int(before - scene.point_lights.size());
 }
 

@@ -20,9 +20,12 @@ void expand_light_generators(Scene& scene);
 // constant polynomial); 0 = the light never exceeds epsilon anywhere.
 std::optional<double> cutoff_range(const Attenuation& att, double max_color, double epsilon);
 
+// The model's MIN_LIGHT_DISTANCE (shaders/shared.h; render/light_buffer.cpp asserts they agree):
+// a point light nearer than this counts as this far, so a range below it reaches nothing.
+inline constexpr double min_light_range = 1e-4;
+
 // Gives every point light without a range its cutoff_range (scene.attenuation.cutoff) and removes
-// the lights whose range is below 1e-4 (MIN_LIGHT_DISTANCE): they reach nothing. Returns how many
-// were removed.
+// the lights whose range is below min_light_range: they reach nothing. Returns how many were removed.
 int assign_light_ranges(Scene& scene);
 
 // What the renderer needs before upload: generators expanded, ranges assigned.

@@ -20,6 +20,7 @@
 
 #include "scene/camera.h"
 #include "scene/gltf_scene.h"
+#include "scene/lights.h"
 #include "scene/message_format.h"
 #include "scene/scene_budget.h"
 
@@ -83,7 +84,7 @@ constexpr double max_radiance = 1e12;  // colours, intensities, their products
 constexpr double max_weight = 1e6;     // alpha, beta, gamma, and kl, kq
 constexpr double max_shininess = 1e4;  // s^m of an s that float rounds up past 1 stays finite
 constexpr double min_kc = 1e-6;        // polynomial attenuation stays <= 1e6
-constexpr double min_range = 1e-4;     // MIN_LIGHT_DISTANCE: a shorter range is no light at all
+constexpr double min_range = min_light_range;  // a shorter range is no light at all
 constexpr double max_coordinate = 1e9; // positions and sizes: float keeps them, and their squares, finite
 Range radiance_range() { return {0.0, max_radiance, false, false}; }
 Range coordinate() { return {-max_coordinate, max_coordinate, false, false}; }
