@@ -24,6 +24,7 @@
 #include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
 
+#include "scene/json_nesting.h"
 #include "scene/scene_file.h"
 
 namespace scene {
@@ -1087,6 +1088,7 @@ GltfImport import_gltf(const std::string& path) {
         json_text = chunks.json;
         bin_size = chunks.bin_size;
     }
+    check_json_nesting(json_text, path, glb ? "GLB JSON chunk, " : "");  // before tinygltf recurses into it
     const fs::path base_dir = fs::path(path).parent_path();
     preflight(path, json_text, base_dir, glb, bin_size);
 

@@ -21,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "scene/gltf_scene.h"
+#include "scene/json_nesting.h"
 
 namespace scene {
 namespace {
@@ -347,6 +348,7 @@ Json parse_json(std::string_view text, const std::string& source) {
     });
     if (blank) throw SceneError(source + ": file is empty (a scene is a JSON object; {} is the smallest valid one)");
 
+    check_json_nesting(text, source);
     SyntaxCheck check(text, source);
     if (!Json::sax_parse(text.begin(), text.end(), &check)) throw SceneError(check.error());
     try {
