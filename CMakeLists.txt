@@ -8,6 +8,16 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
 
+# AddressSanitizer + UndefinedBehaviorSanitizer for every target (tools/test.sh builds build-asan with
+# it). UB aborts instead of printing and going on, so a test fails on it. Only our code is
+# instrumented: the Vulkan loader, lavapipe and the validation layer are not, but ASan's malloc
+# still covers what they allocate.
+option(SHADELAB_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(SHADELAB_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # Every dependency comes from Debian 12 packages (tools/setup.sh installs them).
 find_package(Vulkan REQUIRED COMPONENTS glslangValidator)
 find_package(glm CONFIG REQUIRED)
@@ -77,6 +87,9 @@ target_link_libraries(shadelab PRIVATE shadelab_core)
 # Where `shadelab bench` finds tools/report.py and its virtual environment (tools/setup_report.sh).
 target_compile_definitions(shadelab PRIVATE SHADELAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_compile_options(shadelab PRIVATE ${SHADELAB_WARNINGS})
+if(SHADELAB_SANITIZE)
+  target_sources(shadelab PRIVATE src/sanitizer_options.cpp)
+endif()
 
 # --- Tests: headless on lavapipe, validation layers on ---
 option(SHADELAB_TESTS "Build the tests" ON)

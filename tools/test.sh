@@ -1,9 +1,17 @@
 #!/usr/bin/env bash
-# The test command of the README: set-up, build, then every test on lavapipe with validation on.
+# The test command of the README: set-up, build, then every test on lavapipe with validation on,
+# twice: in build/ (the normal build) and in build-asan/ (AddressSanitizer + UBSan, where the
+# fuzz test runs its full count). Extra arguments go to both ctest runs (e.g. -R Fuzz).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/build.sh
+# -O1: ASan's recommended level (readable stack traces, a fraction of -O2's compile time); asserts on.
+[ -f build-asan/build.ninja ] || cmake -S . -B build-asan -G Ninja -DSHADELAB_SANITIZE=ON \
+  -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" >/dev/null
+cmake --build build-asan
 # lavapipe, even where a GPU exists: the suite's numbers and tolerances are measured there.
 export VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.x86_64.json
 export VK_INSTANCE_LAYERS=VK_LAYER_KHRONOS_validation
 ctest --test-dir build --output-on-failure -j2 "$@"
+# The sanitizer options are in the tests' environment (tests/CMakeLists.txt).
+ctest --test-dir build-asan --output-on-failure -j2 "$@"
