@@ -168,6 +168,14 @@ TEST_F(DeferredVsModel, LightTouchingTheFloorStaysFinite) {
     }
 }
 
+TEST_F(DeferredVsModel, SceneWithoutLightsIsAmbientOnly) {
+    scene::Scene s = small_scene(17, 9);
+    s.point_lights.clear();  // an empty light buffer: nothing to copy (the sanitizer build checks it)
+    s.directional_lights.clear();
+    s.light_generators.clear();
+    expect_matches_model(s);
+}
+
 TEST_F(DeferredVsModel, EmptySceneIsAllBackground) {
     scene::Scene s = small_scene(17, 9);
     s.objects.clear();

@@ -148,7 +148,8 @@ TEST(Raycast, PlaneSeenFromBelowKeepsItsUpNormal) {
     scene::Scene s = head_on_scene();
     s.camera.position = {0.0, -3.0, 5.0};
     s.objects = {plane(10.0)};
-    const model::RayHit& h = centre(s, model::raycast_scene(s));
+    const std::vector<model::RayHit> hits = model::raycast_scene(s);  // outlives the reference into it
+    const model::RayHit& h = centre(s, hits);
     ASSERT_TRUE(h.hit);
     expect_near(h.surface.normal, dvec3(0.0, 1.0, 0.0), 1e-15);  // as the rasteriser: the model clamps n.l
 }

@@ -29,7 +29,8 @@ LightBuffer upload_lights(const gpu::Context& ctx, const scene::Scene& scene, gl
     // One spare element: Vulkan forbids empty buffers, and the shader never reads past `count`.
     out.buffer = gpu::create_host_buffer(ctx, (lights.size() + 1) * sizeof(shared::GpuLight),
                                          VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT);
-    std::memcpy(out.buffer.mapped, lights.data(), lights.size() * sizeof(shared::GpuLight));
+    // An empty vector's data() may be null, and memcpy from null is undefined even for 0 bytes.
+    if (!lights.empty()) std::memcpy(out.buffer.mapped, lights.data(), lights.size() * sizeof(shared::GpuLight));
     out.view = gpu::create_texel_view(ctx, out.buffer, VK_FORMAT_R32G32B32A32_SFLOAT);
     return out;
 }

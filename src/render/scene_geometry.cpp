@@ -44,8 +44,9 @@ SceneGeometry upload_geometry(const gpu::Context& ctx, const scene::Scene& scene
                                                 VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
     geometry.indices = gpu::create_host_buffer(ctx, std::max<size_t>(1, indices.size()) * sizeof(uint32_t),
                                                VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
-    std::memcpy(geometry.vertices.mapped, vertices.data(), vertices.size() * sizeof(Vertex));
-    std::memcpy(geometry.indices.mapped, indices.data(), indices.size() * sizeof(uint32_t));
+    // An empty vector's data() may be null, and memcpy from null is undefined even for 0 bytes.
+    if (!vertices.empty()) std::memcpy(geometry.vertices.mapped, vertices.data(), vertices.size() * sizeof(Vertex));
+    if (!indices.empty()) std::memcpy(geometry.indices.mapped, indices.data(), indices.size() * sizeof(uint32_t));
     return geometry;
 }
 
