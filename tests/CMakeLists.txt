@@ -8,7 +8,15 @@ if(SHADELAB_SANITIZE)
   target_sources(shadelab_tests PRIVATE ${CMAKE_SOURCE_DIR}/src/sanitizer_options.cpp)
 endif()
 target_compile_options(shadelab_tests PRIVATE ${SHADELAB_WARNINGS})
-target_compile_definitions(shadelab_tests PRIVATE SHADELAB_TEST_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/scenes")
+target_compile_definitions(shadelab_tests PRIVATE SHADELAB_TEST_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/scenes"
+                                                  SHADELAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# Mutated inputs per fuzz test (test_fuzz_inputs.cpp): a quick sample in the normal build, the full
+# run where the sanitizers catch what a mutant breaks without crashing.
+if(SHADELAB_SANITIZE)
+  target_compile_definitions(shadelab_tests PRIVATE SHADELAB_FUZZ_CASES=3000)
+else()
+  target_compile_definitions(shadelab_tests PRIVATE SHADELAB_FUZZ_CASES=300)
+endif()
 
 # Every GPU test runs on lavapipe with the validation layer (and synchronization validation,
 # enabled by the context) on; the tests fail on any validation error.

@@ -1,0 +1,379 @@
+// A bounded fuzz test of the loaders: mutants of the repository's own scenes and glTF/GLB files
+// (byte flips, truncations, extreme numbers, huge counts, deep nesting), each loaded in-process.
+// Bad input must end in a SceneError; anything else (another exception, a crash, a sanitizer
+// report, a hang, a non-finite value in a loaded scene or a rendered pixel) fails the test.
+// The seed is fixed, so a failing case number reproduces; the sanitizer build runs more cases.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <mutex>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "gpu_test_support.h"
+#include "scene/scene_file.h"
+
+#ifndef SHADELAB_FUZZ_CASES
+#define SHADELAB_FUZZ_CASES 300
+#endif
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+// The environment may override the build's count, the time budget and the seed, to fuzz longer
+// by hand: SHADELAB_FUZZ_CASES=100000 SHADELAB_FUZZ_SECONDS=3600 SHADELAB_FUZZ_SEED=7.
+long env_or(const char* name, long fallback) {
+    const char* env = std::getenv(name);
+    return env ? std::atol(env) : fallback;
+}
+int case_count() { return int(env_or("SHADELAB_FUZZ_CASES", SHADELAB_FUZZ_CASES)); }
+// Stop early rather than let a slow machine run past ctest's patience; the count tried is printed.
+std::chrono::seconds time_budget() { return std::chrono::seconds(env_or("SHADELAB_FUZZ_SECONDS", 60)); }
+std::uint64_t fuzz_seed() { return std::uint64_t(env_or("SHADELAB_FUZZ_SEED", 20261215)); }
+// One case taking this long is a hang (a load takes milliseconds, a 16x16 render well under this).
+constexpr auto hang_limit = std::chrono::seconds(60);
+
+std::vector<unsigned char> read_bytes(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void write_bytes(const fs::path& path, const std::vector<unsigned char>& bytes) {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+}
+
+struct Seed {
+    std::string name;  // file name in the work directory (its extension picks the loader)
+    std::vector<unsigned char> bytes;
+};
+
+// Aborts the process, naming the case, when one case runs longer than hang_limit.
+class Watchdog {
+public:
+    Watchdog() : thread_([this] { watch(); }) {}
+    ~Watchdog() {
+        {
+            std::lock_guard lock(mutex_);
+            done_ = true;
+        }
+        wake_.notify_one();
+        thread_.join();
+    }
+    void start(std::string what) {
+        std::lock_guard lock(mutex_);
+        what_ = std::move(what);
+        started_ = Clock::now();
+    }
+
+private:
+    void watch() {
+        std::unique_lock lock(mutex_);
+        while (!done_) {
+            wake_.wait_for(lock, std::chrono::seconds(1));
+            if (!done_ && !what_.empty() && Clock::now() - started_ > hang_limit) {
+                std::fprintf(stderr, "fuzz: hang (over %llds): %s\n", (long long)hang_limit.count(), what_.c_str());
+                std::abort();
+            }
+        }
+    }
+    std::mutex mutex_;
+    std::condition_variable wake_;
+    bool done_ = false;
+    std::string what_;
+    Clock::time_point started_;
+    std::thread thread_;
+};
+
+// ---- mutations ----------------------------------------------------------------------------------
+
+using Rng = std::mt19937_64;
+
+std::size_t pick(Rng& rng, std::size_t n) { return n == 0 ? 0 : std::size_t(rng() % n); }
+
+// Numbers a validator must reject or survive: overflow, signed zero, NaN/Infinity text (not JSON),
+// integer limits, counts that would allocate gigabytes.
+const char* const extremes[] = {
+    "1e308", "-1e308", "1e999", "-1e999", "5e-324", "-0", "-0.0", "NaN", "nan", "Infinity", "-Infinity",
+    "0", "1", "-1", "0.5", "2147483647", "2147483648", "-2147483649", "4294967295", "4294967296",
+    "9223372036854775807", "18446744073709551615", "18446744073709551616", "-9223372036854775809",
+    "1000000", "1e9", "65535", "16384", "16385", "1e-320", "3.4e38",
+};
+
+bool is_number_char(unsigned char c) { return std::isdigit(c) || c == '-' || c == '+' || c == '.' || c == 'e' || c == 'E'; }
+
+// [begin, end) of a numeric token chosen at random, or none.
+bool random_number(Rng& rng, const std::vector<unsigned char>& b, std::size_t& begin, std::size_t& end) {
+    std::vector<std::size_t> starts;
+    for (std::size_t i = 0; i < b.size(); ++i)
+        if ((std::isdigit(b[i]) || b[i] == '-') && (i == 0 || !(std::isalnum(b[i - 1]) || is_number_char(b[i - 1]))))
+            starts.push_back(i);
+    if (starts.empty()) return false;
+    begin = starts[pick(rng, starts.size())];
+    end = begin + 1;
+    while (end < b.size() && is_number_char(b[end])) ++end;
+    return true;
+}
+
+void replace(std::vector<unsigned char>& b, std::size_t begin, std::size_t end, const std::string& with) {
+    b.erase(b.begin() + std::ptrdiff_t(begin), b.begin() + std::ptrdiff_t(end));
+    b.insert(b.begin() + std::ptrdiff_t(begin), with.begin(), with.end());
+}
+
+// One random mutation of JSON text (or any bytes); appends what it did to `log`.
+void mutate(Rng& rng, std::vector<unsigned char>& b, std::string& log) {
+    const std::size_t at = pick(rng, b.size());
+    switch (pick(rng, 10)) {
+        case 0:
+            if (b.empty()) break;
+            b[at] ^= std::uint8_t(1u << pick(rng, 8));
+            log += " flip@" + std::to_string(at);
+            break;
+        case 1: {
+            static const char punct[] = "{}[]\",:0-.eE\\ \n\x7f";
+            if (b.empty()) break;
+            b[at] = rng() % 2 ? std::uint8_t(punct[pick(rng, sizeof punct - 1)]) : std::uint8_t(rng());
+            log += " byte@" + std::to_string(at);
+            break;
+        }
+        case 2:
+            b.resize(at);
+            log += " truncate@" + std::to_string(at);
+            break;
+        case 3: {
+            const std::size_t n = std::min(b.size() - std::min(at, b.size()), 1 + pick(rng, 16));
+            b.erase(b.begin() + std::ptrdiff_t(at), b.begin() + std::ptrdiff_t(at + n));
+            log += " erase@" + std::to_string(at);
+            break;
+        }
+        case 4: {
+            const std::size_t n = std::min(b.size() - std::min(at, b.size()), 1 + pick(rng, 64));
+            const std::vector<unsigned char> copy(b.begin() + std::ptrdiff_t(at), b.begin() + std::ptrdiff_t(at + n));
+            b.insert(b.begin() + std::ptrdiff_t(pick(rng, b.size() + 1)), copy.begin(), copy.end());
+            log += " duplicate@" + std::to_string(at);
+            break;
+        }
+        case 5:
+        case 6: {  // twice as likely: numbers are where validation lives
+            std::size_t begin, end;
+            if (!random_number(rng, b, begin, end)) break;
+            const std::string with = extremes[pick(rng, std::size(extremes))];
+            replace(b, begin, end, with);
+            log += " number@" + std::to_string(begin) + "=" + with;
+            break;
+        }
+        case 7: {  // a number becomes a deeply nested array around it
+            std::size_t begin, end;
+            if (!random_number(rng, b, begin, end)) break;
+            static const std::size_t depths[] = {2, 200, 255, 256, 257, 1000, 20000};
+            const std::size_t depth = depths[pick(rng, std::size(depths))];
+            replace(b, begin, end, std::string(depth, '[') + "1" + std::string(depth, ']'));
+            log += " nest@" + std::to_string(begin) + "x" + std::to_string(depth);
+            break;
+        }
+        case 8: {  // deep "extras" in an object: tinygltf converts extras recursively
+            std::vector<std::size_t> objects;
+            for (std::size_t i = 0; i < b.size(); ++i)
+                if (b[i] == '{') objects.push_back(i);
+            if (objects.empty()) break;
+            const std::size_t object = objects[pick(rng, objects.size())];
+            const std::size_t depth = rng() % 2 ? 20000 : 255;
+            replace(b, object + 1, object + 1,
+                    "\"extras\": " + std::string(depth, '[') + std::string(depth, ']') + ", ");
+            log += " extras@" + std::to_string(object) + "x" + std::to_string(depth);
+            break;
+        }
+        case 9: {  // an ordinary number elsewhere: an index, a count or a size that still parses
+            std::size_t begin, end;
+            if (!random_number(rng, b, begin, end)) break;
+            const std::string with = rng() % 2 ? std::to_string(pick(rng, 10)) : std::to_string(double(rng() % 2001) / 100.0 - 10.0);
+            replace(b, begin, end, with);
+            log += " number@" + std::to_string(begin) + "=" + with;
+            break;
+        }
+    }
+}
+
+// GLB: half the time the JSON chunk is mutated as text and the container rebuilt with consistent
+// lengths (so the mutation reaches the JSON); otherwise the raw bytes are mutated.
+void mutate_glb(Rng& rng, std::vector<unsigned char>& b, std::string& log) {
+    std::uint32_t json_length = 0;
+    if (b.size() >= 20) std::memcpy(&json_length, b.data() + 12, 4);
+    if (rng() % 2 || b.size() < 20 || 20 + std::uint64_t(json_length) > b.size()) {
+        mutate(rng, b, log);
+        return;
+    }
+    std::vector<unsigned char> json(b.begin() + 20, b.begin() + 20 + json_length);
+    const std::vector<unsigned char> rest(b.begin() + 20 + json_length, b.end());
+    log += " json:";
+    mutate(rng, json, log);
+    while (json.size() % 4 != 0) json.push_back(' ');
+    b.resize(12);
+    const std::uint32_t length = std::uint32_t(20 + json.size() + rest.size());
+    const std::uint32_t chunk = std::uint32_t(json.size()), type = 0x4E4F534Au;  // "JSON"
+    std::memcpy(b.data() + 8, &length, 4);
+    b.insert(b.end(), reinterpret_cast<const unsigned char*>(&chunk), reinterpret_cast<const unsigned char*>(&chunk) + 4);
+    b.insert(b.end(), reinterpret_cast<const unsigned char*>(&type), reinterpret_cast<const unsigned char*>(&type) + 4);
+    b.insert(b.end(), json.begin(), json.end());
+    b.insert(b.end(), rest.begin(), rest.end());
+}
+
+// ---- the loop -----------------------------------------------------------------------------------
+
+bool finite(const glm::dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+// What validation promises of a scene it accepts: every number the renderer reads is finite.
+std::string non_finite_field(const scene::Scene& s) {
+    if (!finite(s.camera.position) || !finite(s.camera.target) || !finite(s.camera.up)) return "camera";
+    if (!finite(s.background) || !finite(s.shading.ambient) || !finite(s.fog.color)) return "colours";
+    for (const scene::Object& o : s.objects) {
+        if (!finite(o.translation) || !finite(o.rotation_deg) || !finite(o.scale)) return "object " + o.name;
+        if (o.matrix)
+            for (int c = 0; c < 4; ++c)
+                for (int r = 0; r < 4; ++r)
+                    if (!std::isfinite((*o.matrix)[c][r])) return "object matrix " + o.name;
+        if (o.mesh) {
+            for (const auto& p : o.mesh->positions)
+                if (!finite(p)) return "mesh positions " + o.name;
+            for (const auto& n : o.mesh->normals)
+                if (!finite(n)) return "mesh normals " + o.name;
+        }
+    }
+    for (const scene::PointLight& l : s.point_lights)
+        if (!finite(l.position) || !finite(l.color)) return "point light";
+    for (const scene::DirectionalLight& l : s.directional_lights)
+        if (!finite(l.direction) || !finite(l.color)) return "directional light";
+    for (const scene::Texture& t : s.textures)
+        for (float x : t.rgba)
+            if (!std::isfinite(x)) return "texture " + t.name;
+    return "";
+}
+
+struct Counts {
+    int tried = 0, rejected = 0, loaded = 0;
+};
+
+class FuzzInputs : public ::testing::Test {
+protected:
+    void SetUp() override {
+        dir_ = fs::temp_directory_path() / ("shadelab_fuzz_" + std::to_string(::getpid()));
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+        // Scenes may name files beside them ("gltf": "textured_quad.gltf"): copy every seed into one
+        // folder, where each mutant is written next to the originals.
+        const fs::path source = SHADELAB_SOURCE_DIR;
+        for (const char* folder : {"tests/scenes", "tests/gltf", "assets"})
+            for (const auto& entry : fs::directory_iterator(source / folder)) {
+                fs::copy_file(entry.path(), dir_ / entry.path().filename(), fs::copy_options::overwrite_existing);
+                seeds_.push_back({entry.path().filename().string(), read_bytes(entry.path())});
+            }
+        std::sort(seeds_.begin(), seeds_.end(), [](const Seed& a, const Seed& b) { return a.name < b.name; });
+        ASSERT_GE(seeds_.size(), 10u);
+    }
+    void TearDown() override {
+        std::error_code ec;
+        fs::remove_all(dir_, ec);
+    }
+
+    // Loads `count` mutants (fewer if the time budget runs out); `accepted` sees each scene that
+    // loaded, with its case name. Failures name the case, which the fixed seed reproduces.
+    Counts run(int count, const std::function<void(const scene::Scene&, const std::string&)>& accepted) {
+        Rng rng(fuzz_seed());
+        Watchdog watchdog;
+        Counts n;
+        const auto deadline = Clock::now() + time_budget();
+        for (int i = 0; i < count && Clock::now() < deadline; ++i) {
+            const Seed& seed = seeds_[pick(rng, seeds_.size())];
+            std::vector<unsigned char> bytes = seed.bytes;
+            const bool glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+            std::string log;
+            // Mostly one mutation, so that some mutants still load and reach validation and rendering.
+            for (std::size_t k = 0, m = rng() % 2 ? 1 : 2 + pick(rng, 2); k < m; ++k) (glb ? mutate_glb : mutate)(rng, bytes, log);
+            const fs::path path = dir_ / ("mutant" + fs::path(seed.name).extension().string());
+            write_bytes(path, bytes);
+            const std::string what = "case " + std::to_string(i) + " (" + seed.name + ":" + log + ")";
+            watchdog.start(what);
+            ++n.tried;
+            try {
+                const scene::Scene s = scene::load_scene_file(path.string());
+                ++n.loaded;
+                const std::string bad = non_finite_field(s);
+                EXPECT_EQ(bad, "") << what << ": accepted a non-finite value";
+                accepted(s, what);
+            } catch (const scene::SceneError& e) {
+                ++n.rejected;
+                const std::string msg = e.what();
+                EXPECT_EQ(msg.find('\n'), std::string::npos) << what << ": error is not one line: " << msg;
+            } catch (const std::exception& e) {
+                ADD_FAILURE() << what << ": not a SceneError: " << e.what();
+            }
+            if (HasFailure()) {
+                const fs::path kept = fs::temp_directory_path() / ("shadelab_fuzz_failure" + path.extension().string());
+                write_bytes(kept, bytes);
+                ADD_FAILURE() << "stopped at the first failing case; its input is kept as " << kept.string();
+                break;
+            }
+        }
+        return n;
+    }
+
+    fs::path dir_;
+    std::vector<Seed> seeds_;
+};
+
+TEST_F(FuzzInputs, MutatedFilesLoadOrFailWithASceneError) {
+    const Counts n = run(case_count(), [](const scene::Scene&, const std::string&) {});
+    std::printf("fuzz: %d mutated files tried: %d rejected with a SceneError, %d loaded\n", n.tried, n.rejected, n.loaded);
+    EXPECT_GT(n.rejected, 0);
+    EXPECT_GT(n.loaded, 0);
+}
+
+// The same mutants; a sample of those that load is rendered at 16x16 by every method in turn.
+TEST_F(FuzzInputs, SampleOfLoadedMutantsRendersFinitePixels) {
+    const int max_renders = std::max(6, case_count() / 50);
+    int renders = 0, skipped = 0;
+    const render::Method methods[] = {render::Method::deferred,       render::Method::deferred_naive,
+                                      render::Method::reference,      render::Method::flat,
+                                      render::Method::gouraud,        render::Method::forward_phong};
+    const Counts n = run(case_count(), [&](const scene::Scene& loaded_scene, const std::string& what) {
+        if (renders >= max_renders) return;
+        // A mutated count can ask for a million lights: valid, but minutes of lavapipe time, not a test.
+        std::size_t lights = loaded_scene.point_lights.size();
+        for (const scene::LightGenerator& g : loaded_scene.light_generators) lights += std::size_t(g.count);
+        if (lights > 4096) {
+            ++skipped;
+            return;
+        }
+        scene::Scene s = loaded_scene;
+        s.width = s.height = 16;
+        const render::Method method = methods[renders++ % std::size(methods)];
+        const render::Frame frame = test_support::gpu().renderer->render(s, {method});
+        const auto bad = std::find_if(frame.color.begin(), frame.color.end(), [](float x) { return !std::isfinite(x); });
+        EXPECT_EQ(bad, frame.color.end()) << what << ": " << render::method_name(method) << " rendered a non-finite value";
+    });
+    if (renders > 0) {
+        EXPECT_EQ(test_support::gpu().ctx->validation->errors, 0) << "Vulkan validation errors";
+    }
+    std::printf("fuzz: %d mutated files tried, %d loaded, %d rendered at 16x16 (%d skipped: over 4096 lights)\n",
+                n.tried, n.loaded, renders, skipped);
+    EXPECT_GT(renders, 0);
+}
+
+}  // namespace
