@@ -462,6 +462,15 @@ TEST_F(GltfImportTest, RoughnessMapsToShininessAndExtrasWin) {
     }
 }
 
+// Found by the fuzz test: each factor finite, the product 6e308 is not.
+TEST_F(GltfImportTest, LightColourTimesIntensityBeyondTheSceneLimitFails) {
+    GltfBuilder b;
+    b.doc["extensionsUsed"] = {"KHR_lights_punctual"};
+    b.doc["extensions"]["KHR_lights_punctual"]["lights"] = {{{"type", "point"}, {"color", {1e308, 0.9, 0.8}}, {"intensity", 6}}};
+    b.scene({b.node({{"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}})});
+    EXPECT_TRUE(fails_with(write(b), "KHR_lights_punctual.lights[0]", "color * intensity must be <= 1e+12"));
+}
+
 TEST_F(GltfImportTest, PunctualLights) {
     GltfBuilder b;
     b.doc["extensionsUsed"] = {"KHR_lights_punctual"};

@@ -1048,6 +1048,10 @@ private:
         }
         if (!std::isfinite(light.intensity) || light.intensity < 0.0) fail(element, "intensity must be a finite number >= 0");
         if (!std::isfinite(light.range) || light.range < 0.0) fail(element, "range must be a finite number > 0");
+        // The scene file's limit on L_i (docs/scene-format.md): each factor may be finite and their
+        // product overflow, or be too large for float sums over many lights.
+        const double peak = std::max({color.x, color.y, color.z}) * light.intensity;
+        if (peak > 1e12) fail(element, "color * intensity must be <= 1e+12");
 
         if (light.type == "directional") {
             out_.directional_lights.push_back(
