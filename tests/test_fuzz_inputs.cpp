@@ -203,7 +203,8 @@ void mutate(Rng& rng, std::vector<unsigned char>& b, std::string& log) {
         case 9: {  // an ordinary number elsewhere: an index, a count or a size that still parses
             std::size_t begin, end;
             if (!random_number(rng, b, begin, end)) break;
-            const std::string with = rng() % 2 ? std::to_string(pick(rng, 10)) : std::to_string(double(rng() % 2001) / 100.0 - 10.0);
+            const std::string with =
+                rng() % 2 ? std::to_string(pick(rng, 10)) : std::to_string(double(rng() % 2001) / 100.0 - 10.0);
             replace(b, begin, end, with);
             log += " number@" + std::to_string(begin) + "=" + with;
             break;
@@ -305,7 +306,8 @@ protected:
             const bool glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
             std::string log;
             // Mostly one mutation, so that some mutants still load and reach validation and rendering.
-            for (std::size_t k = 0, m = rng() % 2 ? 1 : 2 + pick(rng, 2); k < m; ++k) (glb ? mutate_glb : mutate)(rng, bytes, log);
+            const std::size_t mutations = rng() % 2 ? 1 : 2 + pick(rng, 2);
+            for (std::size_t k = 0; k < mutations; ++k) (glb ? mutate_glb : mutate)(rng, bytes, log);
             const fs::path path = dir_ / ("mutant" + fs::path(seed.name).extension().string());
             write_bytes(path, bytes);
             const std::string what = "case " + std::to_string(i) + " (" + seed.name + ":" + log + ")";
@@ -325,7 +327,8 @@ protected:
                 ADD_FAILURE() << what << ": not a SceneError: " << e.what();
             }
             if (HasFailure()) {
-                const fs::path kept = fs::temp_directory_path() / ("shadelab_fuzz_failure" + path.extension().string());
+                const fs::path kept = fs::temp_directory_path() /
+                                      ("shadelab_fuzz_failure_" + std::to_string(::getpid()) + path.extension().string());
                 write_bytes(kept, bytes);
                 ADD_FAILURE() << "stopped at the first failing case; its input is kept as " << kept.string();
                 break;
