@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/build.sh
-# -O1: ASan's recommended level (readable stack traces, a fraction of -O2's compile time); asserts on.
+# -O1, as ASan's documentation recommends (usable speed, accurate stack traces); asserts stay on.
 [ -f build-asan/build.ninja ] || cmake -S . -B build-asan -G Ninja -DSHADELAB_SANITIZE=ON \
   -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" >/dev/null
 cmake --build build-asan
@@ -13,5 +13,5 @@ cmake --build build-asan
 export VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.x86_64.json
 export VK_INSTANCE_LAYERS=VK_LAYER_KHRONOS_validation
 ctest --test-dir build --output-on-failure -j2 "$@"
-# The sanitizer options are in the tests' environment (tests/CMakeLists.txt).
+# The sanitizers' options are built in (src/sanitizer_options.cpp); ASAN_OPTIONS can add to them.
 ctest --test-dir build-asan --output-on-failure -j2 "$@"
