@@ -471,6 +471,29 @@ TEST_F(GltfImportTest, LightColourTimesIntensityBeyondTheSceneLimitFails) {
     EXPECT_TRUE(fails_with(write(b), "KHR_lights_punctual.lights[0]", "color * intensity must be <= 1e+12"));
 }
 
+// Found by the fuzz test: tinygltf threw std::out_of_range on a GLB whose buffer has byteLength 0.
+TEST_F(GltfImportTest, ZeroByteLengthBufferFails) {
+    std::string json = R"({"asset": {"version": "2.0"}, "buffers": [{"byteLength": 0}]})";
+    while (json.size() % 4 != 0) json += ' ';
+    std::vector<unsigned char> glb = {'g', 'l', 'T', 'F'};
+    auto u32 = [&](std::uint32_t v) {
+        unsigned char b[4];
+        std::memcpy(b, &v, 4);
+        glb.insert(glb.end(), b, b + 4);
+    };
+    u32(2);
+    u32(std::uint32_t(12 + 8 + json.size() + 8 + 4));
+    u32(std::uint32_t(json.size()));
+    u32(0x4E4F534Au);  // "JSON"
+    glb.insert(glb.end(), json.begin(), json.end());
+    u32(4);
+    u32(0x004E4942u);  // "BIN\0", 4 bytes that the buffer does not use
+    u32(0);
+    const std::string path = (dir / "zero.glb").string();
+    write_bytes(path, glb.data(), glb.size());
+    EXPECT_TRUE(fails_with(path, "buffers[0]", "byteLength must be >= 1"));
+}
+
 TEST_F(GltfImportTest, PunctualLights) {
     GltfBuilder b;
     b.doc["extensionsUsed"] = {"KHR_lights_punctual"};

@@ -245,6 +245,8 @@ void preflight(const std::string& path, std::string_view text, const fs::path& b
         const auto length = b.is_object() ? unsigned_field(b, "byteLength") : std::nullopt;
         if (!length) continue;  // tinygltf reports the malformed entry
         const std::string element = indexed("buffers", std::int64_t(i));
+        // glTF requires >= 1, and tinygltf copies a GLB buffer with data.at(0), which throws on 0.
+        if (*length == 0) fail(path, element, "byteLength must be >= 1");
         const auto uri = b.find("uri");
         if (uri != b.end() && uri->is_string() && !uri->get<std::string>().empty()) {
             const std::string u = uri->get<std::string>();
