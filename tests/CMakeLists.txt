@@ -4,14 +4,28 @@ include(GoogleTest)
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(shadelab_tests ${TEST_SOURCES})
 target_link_libraries(shadelab_tests PRIVATE shadelab_core shadelab_viewer GTest::gtest_main PkgConfig::STB)
+if(SHADELAB_SANITIZE)
+  target_sources(shadelab_tests PRIVATE ${CMAKE_SOURCE_DIR}/src/sanitizer_options.cpp)
+endif()
 target_compile_options(shadelab_tests PRIVATE ${SHADELAB_WARNINGS})
-target_compile_definitions(shadelab_tests PRIVATE SHADELAB_TEST_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/scenes")
+target_compile_definitions(shadelab_tests PRIVATE SHADELAB_TEST_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/scenes"
+                                                  SHADELAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# Mutated inputs per fuzz test (test_fuzz_inputs.cpp): a quick sample in the normal build, the full
+# run where the sanitizers catch what a mutant breaks without crashing.
+if(SHADELAB_SANITIZE)
+  target_compile_definitions(shadelab_tests PRIVATE SHADELAB_FUZZ_CASES=3000)
+else()
+  target_compile_definitions(shadelab_tests PRIVATE SHADELAB_FUZZ_CASES=300)
+endif()
 
 # Every GPU test runs on lavapipe with the validation layer (and synchronization validation,
 # enabled by the context) on; the tests fail on any validation error.
 set(LAVAPIPE_ENV
     VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.x86_64.json
     VK_INSTANCE_LAYERS=VK_LAYER_KHRONOS_validation)
+# gtest_discover_tests flattens PROPERTIES, so only the first entry of a list reaches ENVIRONMENT:
+# lavapipe is selected here, and the GPU tests turn the validation layer on themselves
+# (test_support::gpu() creates the context with validation and synchronization validation).
 gtest_discover_tests(shadelab_tests PROPERTIES ENVIRONMENT "${LAVAPIPE_ENV}" DISCOVERY_TIMEOUT 60)
 
 # The command line, as a user runs it: bad input fails with one line and leaves no output folder.

@@ -25,6 +25,7 @@
 #include <tiny_gltf.h>
 
 #include "scene/camera.h"
+#include "scene/json_nesting.h"
 #include "scene/message_format.h"
 #include "scene/scene_file.h"
 
@@ -247,6 +248,8 @@ void preflight(const std::string& path, std::string_view text, const fs::path& b
         const auto length = b.is_object() ? unsigned_field(b, "byteLength") : std::nullopt;
         if (!length) continue;  // tinygltf reports the malformed entry
         const std::string element = indexed("buffers", std::int64_t(i));
+        // glTF requires >= 1, and tinygltf copies a GLB buffer with data.at(0), which throws on 0.
+        if (*length == 0) fail(path, element, "byteLength must be >= 1");
         buffer_bytes = add_sat(buffer_bytes, *length);
         if (buffer_bytes > budget.bytes)
             fail(path, element, "brings the buffers to " + format_bytes(buffer_bytes) + ", more than " + describe(budget));
@@ -1144,6 +1147,7 @@ GltfImport import_gltf(const std::string& path, const MemoryBudget& budget) {
         json_text = chunks.json;
         bin_size = chunks.bin_size;
     }
+    check_json_nesting(json_text, path, glb ? "GLB JSON chunk, " : "");  // before tinygltf recurses into it
     const fs::path base_dir = fs::path(path).parent_path();
     preflight(path, json_text, base_dir, glb, bin_size, budget);
 

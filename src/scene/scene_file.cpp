@@ -20,6 +20,7 @@
 
 #include "scene/camera.h"
 #include "scene/gltf_scene.h"
+#include "scene/json_nesting.h"
 #include "scene/lights.h"
 #include "scene/message_format.h"
 #include "scene/scene_budget.h"
@@ -342,6 +343,7 @@ Json parse_json(std::string_view text, const std::string& source) {
     });
     if (blank) throw SceneError(source + ": file is empty (a scene is a JSON object; {} is the smallest valid one)");
 
+    check_json_nesting(text, source);
     SyntaxCheck check(text, source);
     if (!Json::sax_parse(text.begin(), text.end(), &check)) throw SceneError(check.error());
     try {
