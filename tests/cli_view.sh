@@ -113,6 +113,15 @@ PY
 }
 check "an orbit by 90 degrees: the camera where the rotation puts it; render --scene DIR/scene.json gives the same image" orbit_by_90_degrees
 
+# Key 6: the CPU model shades each frame; what the window shows is render --method reference's color.png.
+reference_method() {
+    printf '1 key 6\n4 screenshot %s\n' "$work/reference" >"$work/reference.txt"
+    view "$work/reference.log" --size $size --frames 6 --exposure 1 --script "$work/reference.txt" || return 1
+    render --method reference --size $size --exposure 1 --out "$work/reference_render" || return 1
+    $compare "$work/reference/presented.png" "$work/reference_render/color.png" 0
+}
+check "the reference method (key 6): the window shows render --method reference's image" reference_method
+
 # The difference view of deferred against deferred-naive, every light at full reach: the tiled
 # method equals the naive one bit for bit, so every covered pixel shows the heat map's bottom.
 difference_view() {

@@ -47,8 +47,6 @@ int run_view(const std::vector<std::string>& args) {
     const std::string method = flags.text("method").value_or("deferred");
     const auto m = render::parse_method(method);
     if (!m) throw CliError("--method: '" + method + "' is not one of " + render::method_names());
-    if (*m == render::Method::reference)
-        throw CliError("--method: reference shades on the CPU, seconds a frame: use `shadelab render --method reference`");
     o.method = *m;
     const std::string precision = flags.text("gbuffer").value_or("fp32");
     if (precision != "fp32" && precision != "fp16") throw CliError("--gbuffer: '" + precision + "' is not fp32 or fp16");

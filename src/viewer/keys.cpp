@@ -23,7 +23,7 @@ const char* key_help() {
     return "  left drag: orbit; middle or shift + left drag: pan; wheel: dolly (fly: speed)\n"
            "  F: fly mode (WASD, Q/E down/up, mouse look with the left button)\n"
            "  R: the scene's camera   HOME: frame the scene\n"
-           "  1-5: flat, gouraud, forward-phong, deferred-naive, deferred (6: reference runs on the CPU: use render)\n"
+           "  1-6: flat, gouraud, forward-phong, deferred-naive, deferred, reference (the CPU model: slow)\n"
            "  V: next view (lit, position, normal, albedo, specular, shininess, evaluations, efficiency,\n"
            "     difference against deferred-naive)\n"
            "  E: auto exposure on/off   PLUS/MINUS: exposure x2, /2\n"

@@ -44,7 +44,7 @@ Presenter::Picture Presenter::create_picture(VkExtent2D extent) const {
 
 bool Presenter::shows(int view, render::Method method) {
     const render::MethodPasses m = render::method_passes(method);
-    if (view == VIEW_LIT) return method != render::Method::reference;
+    if (view == VIEW_LIT) return true;
     if (view == VIEW_EVALUATIONS || view == VIEW_EFFICIENCY) return m.lighting;
     if (view == VIEW_DIFFERENCE) return method != render::Method::deferred_naive && method != render::Method::reference;
     return m.gbuffer;

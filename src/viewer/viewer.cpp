@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <map>
 #include <memory>
 #include <set>
@@ -22,6 +23,7 @@
 #include "gpu/vk_check.h"
 #include "io/image_files.h"
 #include "io/output_dir.h"
+#include "render/lighting_pass.h"
 #include "render/view.h"
 #include "scene/lights.h"
 #include "scene/meshes.h"
@@ -142,6 +144,7 @@ struct ViewEntry {
     render::ViewTargets targets;
     Presenter::Picture picture;
     std::optional<render::ViewTargets> truth;  // deferred-naive's, made for the difference view
+    gpu::Buffer reference_upload;               // reference: the CPU's image on its way to targets.lit
 };
 
 class Viewer {
@@ -157,6 +160,7 @@ private:
     void collect(FrameSlot& slot);
     std::shared_ptr<ViewEntry> view_for(VkExtent2D extent);
     void draw_frame();
+    void record_reference(FrameSlot& slot, ViewEntry& view, const scene::Scene& frame_scene);
     void screenshot(const std::string& dir);
     void recreate_swapchain();
     scene::Camera camera() const { return controller_.apply(scene_.camera); }
@@ -184,7 +188,8 @@ private:
     double exposure_;
     int frame_ = 0;
     int scale_ = 1;             // the view renders at 1/scale_ of the window while the camera moves
-    double full_frame_ms_ = 0;  // GPU time of the last frame at full size
+    double full_frame_ms_ = 0;  // GPU time of the last frame at full size (reference: CPU time too)
+    double reference_ms_ = 0;   // the reference method's CPU shading, the last frame
     bool moving_ = false;
     bool minimised_ = false;
     int screenshots_ = 0;
@@ -206,7 +211,7 @@ Viewer::Viewer(const ViewerOptions& o)
       scene_(o.scene),
       window_(o.scene.width, o.scene.height, "shadelab view"),
       controller_(o.scene.camera),
-      method_(o.method == render::Method::reference ? render::Method::deferred : o.method),
+      method_(o.method),
       fp16_(o.gbuffer_fp16),
       auto_exposure_(!o.exposure),
       exposure_(o.exposure.value_or(1.0)) {
@@ -301,11 +306,24 @@ std::shared_ptr<ViewEntry> Viewer::view_for(VkExtent2D extent) {
         const std::string fp16_problem = fp16_ ? render::fp16_gbuffer_problem(gpu_scene_->geometry) : "";
         if (!fp16_problem.empty()) text_.message = "fp16 G-buffer: " + fp16_problem;
         const bool fp16 = fp16_ && fp16_problem.empty();
-        entry = std::make_shared<ViewEntry>(ViewEntry{
-            render::create_view_targets(*ctx_, method_, extent,
-                                        fp16 ? render::GBufferPrecision::fp16 : render::GBufferPrecision::fp32,
-                                        gpu_scene_->lights.count),
-            presenter_->create_picture(extent)});
+        const auto precision = fp16 ? render::GBufferPrecision::fp16 : render::GBufferPrecision::fp32;
+        if (method_ == render::Method::reference) {
+            // The CPU shades (Renderer::render, as `render --method reference`); its image is uploaded
+            // into an image the presentation reads like the lighting pass's output.
+            render::ViewTargets t;
+            t.method = method_;
+            t.extent = extent;
+            t.precision = precision;
+            t.lit = gpu::create_image(*ctx_, extent, render::lighting_output_format,
+                                      VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
+            entry = std::make_shared<ViewEntry>(ViewEntry{std::move(t), presenter_->create_picture(extent), std::nullopt,
+                                                          gpu::create_host_buffer(*ctx_, VkDeviceSize(extent.width) * extent.height * 16,
+                                                                                  VK_BUFFER_USAGE_TRANSFER_SRC_BIT)});
+        } else {
+            entry = std::make_shared<ViewEntry>(ViewEntry{
+                render::create_view_targets(*ctx_, method_, extent, precision, gpu_scene_->lights.count),
+                presenter_->create_picture(extent), std::nullopt, {}});
+        }
     }
     // Two sizes are kept (full and reduced); others from earlier window sizes are retired.
     while (views_.size() > 2) {
@@ -317,15 +335,15 @@ std::shared_ptr<ViewEntry> Viewer::view_for(VkExtent2D extent) {
 }
 
 void Viewer::handle_key(int key) {
-    static const render::Method methods[] = {render::Method::flat, render::Method::gouraud, render::Method::forward_phong,
-                                             render::Method::deferred_naive, render::Method::deferred};
+    static const render::Method methods[] = {render::Method::flat,           render::Method::gouraud,
+                                             render::Method::forward_phong,  render::Method::deferred_naive,
+                                             render::Method::deferred,       render::Method::reference};
     text_.message.clear();
-    if (key >= GLFW_KEY_1 && key <= GLFW_KEY_5) {
+    if (key >= GLFW_KEY_1 && key <= GLFW_KEY_6) {
         method_ = methods[key - GLFW_KEY_1];
         if (!Presenter::shows(view_, method_)) view_ = VIEW_LIT;
+        if (method_ == render::Method::reference) text_.message = "reference: the CPU model shades every frame (slow)";
         settings_changed(false);
-    } else if (key == GLFW_KEY_6) {
-        text_.message = "reference shades on the CPU (seconds a frame): use `shadelab render --method reference`";
     } else if (key == GLFW_KEY_V) {
         do view_ = (view_ + 1) % VIEW_COUNT;
         while (!Presenter::shows(view_, method_));
@@ -409,9 +427,13 @@ void Viewer::collect(FrameSlot& slot) {
     for (size_t p = 0; p < slot.passes.size(); ++p) text_.passes_ms.push_back({slot.passes[p], t[p + 1] - t[p]});
     text_.passes_ms.push_back({"present", t[slot.passes.size() + 1] - t[slot.passes.size()]});
     text_.frame_ms = t.back();
+    if (method_ == render::Method::reference) {
+        text_.passes_ms.insert(text_.passes_ms.begin(), {"reference (CPU)", reference_ms_});
+        text_.frame_ms += reference_ms_;
+    }
     for (const auto& [name, ms] : text_.passes_ms) pass_history_[name].push_back(ms);
     if (slot.extent.width == swapchain_->extent().width && slot.extent.height == swapchain_->extent().height)
-        full_frame_ms_ = t[slot.passes.size()];
+        full_frame_ms_ = text_.frame_ms;
 
     const auto* log_luminance = static_cast<const float*>(slot.picture->log_luminance.mapped);
     double sum = 0;
@@ -515,9 +537,12 @@ void Viewer::draw_frame() {
     begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     VK_CHECK(vkBeginCommandBuffer(slot.cmd, &begin));
     const render::Specialisation shading = render::shading_specialisation(frame_scene, true);
-    renderer_->record(slot.cmd, *gpu_scene_, view->targets, shading, *slot.inputs, *slot.timestamps);
+    if (method_ == render::Method::reference)
+        record_reference(slot, *view, frame_scene);
+    else
+        renderer_->record(slot.cmd, *gpu_scene_, view->targets, shading, *slot.inputs, *slot.timestamps);
     if (difference) renderer_->record(slot.cmd, *gpu_scene_, *view->truth, shading, *slot.truth_inputs, *slot.truth_timestamps);
-    slot.passes = render::pass_names(method_);
+    slot.passes = method_ == render::Method::reference ? std::vector<std::string>{"upload"} : render::pass_names(method_);
     PresentSettings present;
     present.view = view_;
     present.exposure = exposure_;
@@ -587,6 +612,34 @@ void Viewer::record_capture(VkCommandBuffer cmd, VkImage image, const gpu::Buffe
                         VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
     gpu::transition_images(cmd, {{image, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_COPY_BIT, stage,
                                   VK_ACCESS_2_TRANSFER_READ_BIT, access, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, layout}});
+}
+
+// The reference method: the CPU model shades the frame now (seconds at full size; while the camera
+// moves the view is smaller), and `slot.cmd` uploads the image where the presentation reads it.
+void Viewer::record_reference(FrameSlot& slot, ViewEntry& view, const scene::Scene& frame_scene) {
+    scene::Scene s = gpu_scene_->scene;  // prepared: the lights the other methods shade
+    s.camera = frame_scene.camera;
+    s.width = frame_scene.width;
+    s.height = frame_scene.height;
+    const render::Frame frame = renderer_->render(s, {render::Method::reference, 1, true, 0, fp16_});
+    std::memcpy(view.reference_upload.mapped, frame.color.data(), frame.color.size() * sizeof(float));
+    reference_ms_ = frame.passes.back().median_ms;
+
+    slot.timestamps->reset(slot.cmd);
+    slot.timestamps->write(slot.cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, 0);
+    const gpu::Image& image = *view.targets.lit;
+    gpu::transition_images(slot.cmd, {{image.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                                       VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                                       VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL}});
+    VkBufferImageCopy region{};
+    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    region.imageExtent = {image.extent.width, image.extent.height, 1};
+    vkCmdCopyBufferToImage(slot.cmd, view.reference_upload.buffer, image.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+    gpu::transition_images(slot.cmd, {{image.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
+                                       VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                                       VK_ACCESS_2_SHADER_STORAGE_READ_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                                       VK_IMAGE_LAYOUT_GENERAL}});
+    slot.timestamps->write(slot.cmd, VK_PIPELINE_STAGE_2_COPY_BIT, 1);
 }
 
 // The render output folder of the current view, rendered by the same Renderer::render that
