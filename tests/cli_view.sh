@@ -147,7 +147,7 @@ check "the difference view: deferred against deferred-naive is zero everywhere" 
 every_key() {
     local f=0
     {
-        for k in 1 2 3 4 5 6; do echo "$((f++)) key $k"; done
+        for k in 6 1 2 3 4 5; do echo "$((f++)) key $k"; done  # ends on deferred, which has every view
         for v in 1 2 3 4 5 6 7 8 9; do echo "$((f++)) key V"; done
         echo "$((f++)) key F"; echo "$((f++)) hold W 3"; f=$((f + 3)); echo "$((f++)) drag left 10 5"
         echo "$((f++)) wheel 2"; echo "$((f++)) key F"; echo "$((f++)) drag middle 5 5"; echo "$((f++)) drag left 4 4 shift"

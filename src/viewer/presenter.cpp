@@ -45,6 +45,7 @@ Presenter::Picture Presenter::create_picture(VkExtent2D extent) const {
 bool Presenter::shows(int view, render::Method method) {
     const render::MethodPasses m = render::method_passes(method);
     if (view == VIEW_LIT) return true;
+    if (method == render::Method::reference) return false;  // the viewer holds only its image (Viewer::record_reference)
     if (view == VIEW_EVALUATIONS || view == VIEW_EFFICIENCY) return m.lighting;
     if (view == VIEW_DIFFERENCE) return method != render::Method::deferred_naive && method != render::Method::reference;
     return m.gbuffer;
