@@ -71,17 +71,19 @@ vec4 shade_pixel(vec4 position, ivec2 pixel, uint tile, inout uint evaluated, in
 
 void main() {
     uint tile = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
-    uint evaluated = 0u, reached = 0u;
+    uint evaluated = 0u, reached = 0u, covered = 0u;
     ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
     if (pixel.x < int(frame.extent.x) && pixel.y < int(frame.extent.y)) {
         vec4 position = imageLoad(g_position, pixel);
         imageStore(out_color, pixel, shade_pixel(position, pixel, tile, evaluated, reached));
+        covered = position.w != 0.0 && range.range.z != 0u ? 1u : 0u;  // once, on the first range
     }
     // Counts per tile: summed in the subgroup, then one atomic per subgroup (no barrier, which
     // lavapipe would pay for at every invocation).
-    uint e = subgroupAdd(evaluated), r = subgroupAdd(reached);
+    uint e = subgroupAdd(evaluated), r = subgroupAdd(reached), c = subgroupAdd(covered);
     if (subgroupElect()) {
         atomicAdd(tile_stats[tile].counts.x, e);
         atomicAdd(tile_stats[tile].counts.y, r);
+        atomicAdd(tile_stats[tile].counts.z, c);
     }
 }

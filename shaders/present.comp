@@ -6,8 +6,8 @@
 #include "shared.h"
 
 layout(local_size_x = 8, local_size_y = 8) in;
-// 1: the statistics views, compiled in only where shown: llvmpipe pays for the heat map's loop
-// even where a uniform branch skips it (twice the lit view's cost at 1280x720).
+// 1: the statistics views, compiled in only where shown: llvmpipe pays for code that a uniform
+// branch skips (an earlier heat map's loop doubled the lit view's cost at 1280x720).
 layout(constant_id = 0) const bool statistics = false;
 
 layout(set = 0, binding = 0, rgba32f) uniform readonly image2D radiance;  // a = coverage
@@ -63,17 +63,10 @@ void main() {
                                                                              : heat((log(max(relative, 1e-7)) / log(10.0) + 6.0) / 6.0);
     } else {
         // Per tile: evaluations per covered pixel, or the share of them in range (efficiency).
-        ivec2 tile = pixel / TILE_SIZE;
-        TileStats s = tile_stats[uint(tile.y) * mode.y + uint(tile.x)];
-        uint covered = 0u;
-        for (int y = 0; y < TILE_SIZE; ++y)
-            for (int x = 0; x < TILE_SIZE; ++x) {
-                ivec2 p = tile * TILE_SIZE + ivec2(x, y);
-                if (p.x < size.x && p.y < size.y && imageLoad(radiance, p).a != 0.0) ++covered;
-            }
-        float value = mode.x == VIEW_EVALUATIONS ? float(s.counts.x) / max(float(covered), 1.0) / params.y
+        TileStats s = tile_stats[uint(pixel.y / TILE_SIZE) * mode.y + uint(pixel.x / TILE_SIZE)];
+        float value = mode.x == VIEW_EVALUATIONS ? float(s.counts.x) / max(float(s.counts.z), 1.0) / params.y
                                                  : float(s.counts.y) / max(float(s.counts.x), 1.0);
-        color = covered == 0u ? vec3(0.0) : heat(value);
+        color = s.counts.z == 0u ? vec3(0.0) : heat(value);
     }
     imageStore(display, pixel, vec4(color, 1.0));
 }

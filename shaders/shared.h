@@ -51,8 +51,8 @@ using mat4 = glm::mat4;
 // the lights after that are silently dropped. No invocation may come near it on any input.
 #define LLVMPIPE_LOOP_LIMIT 65535
 // So every loop over lights runs over at most this many per dispatch: the lighting pass, the
-// coarse culling and the forward pass split the lights into ranges of this size, one dispatch or
-// draw each, accumulating (LightRange). 16384 leaves room below the limit for the culling's
+// coarse and fine culling and the forward pass split the lights into ranges of this size, one
+// dispatch or draw each, accumulating (LightRange, FineCullStep). 16384 leaves room below the limit for the culling's
 // two walks over a list (count, then copy) and the short loops beside them.
 #define LIGHTS_PER_DISPATCH 16384u
 // Slices by distance from the camera, each with its own box, per tile: slicing keeps a silhouette
@@ -82,7 +82,8 @@ using mat4 = glm::mat4;
 
 // The lights one dispatch or draw of a split pass evaluates (push constant): entries [x, y) of the
 // light list (or of a tile's list). z = 1 on the pass's first range, which starts from the ambient
-// term and replaces the output; later ranges add to it. w = 1 on the last, which applies fog.
+// term and replaces the output; later ranges add to it. w = 1 on the last (the lighting pass applies
+// fog there; the forward pass weighs each range by the fog factor instead).
 struct LightRange {
     uvec4 range;
 };
@@ -145,9 +146,9 @@ struct ForwardDraw {
 };
 
 // Per-workgroup counters of the lighting pass: light–pixel evaluations and, of those, pairs
-// where the pixel lies within the light's range.
+// where the pixel lies within the light's range; and the pixels with a surface.
 struct TileStats {
-    uvec4 counts;  // x = evaluated, y = in range
+    uvec4 counts;  // x = evaluated, y = in range, z = covered pixels
 };
 
 // The boxes of one tile's surface points (camera-relative), one per depth slice; an empty slice has
@@ -174,7 +175,8 @@ static_assert(sizeof(LightRange) == 16, "LightRange push constant");
 static_assert(sizeof(ForwardDraw) == 48, "ForwardDraw push constant");
 static_assert(sizeof(FineCullStep) == 32, "FineCullStep push constant");
 // The longest loops: the fine culling walks a range twice when one dispatch counts and copies;
-// the rest of each shader loops a few hundred times at most.
+// the rest of each shader loops a few hundred times at most (the per-light loop over the
+// CULL_SLICES boxes is unrolled: tests/test_light_count_limits.cpp walks 16384 candidates at once).
 static_assert(2 * LIGHTS_PER_DISPATCH + 1024 < LLVMPIPE_LOOP_LIMIT, "the fine culling stays under the loop limit");
 }  // namespace shared
 #endif

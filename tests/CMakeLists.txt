@@ -46,5 +46,11 @@ if(XVFB_RUN)
   add_test(NAME cli_view
            COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24"
                    bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_view.sh $<TARGET_FILE:shadelab> ${CMAKE_SOURCE_DIR})
-  set_tests_properties(cli_view PROPERTIES ENVIRONMENT "${LAVAPIPE_ENV}")
+  # Under AddressSanitizer, freed memory waits in its quarantine (up to 256 MiB): the resident-memory
+  # check of the resize loop is the normal build's.
+  set(VIEW_ENV ${LAVAPIPE_ENV})
+  if(SHADELAB_SANITIZE)
+    list(APPEND VIEW_ENV SHADELAB_SANITIZED=1)
+  endif()
+  set_tests_properties(cli_view PROPERTIES ENVIRONMENT "${VIEW_ENV}")
 endif()

@@ -183,6 +183,8 @@ resizes_and_switches() {
     } >"$work/resize.txt"
     view "$work/resize.log" --size $size --frames $((f + 2)) --script "$work/resize.txt" || return 1
     # Resident memory after the loop within a few MiB of before it: nothing kept per resize or switch.
+    # (Not under AddressSanitizer, whose quarantine holds freed memory.)
+    [ -n "${SHADELAB_SANITIZED:-}" ] && return 0
     python3 - "$work/resize.log" <<'PY'
 import re, sys
 mib = [float(m) for m in re.findall(r"resident ([0-9.]+) MiB", open(sys.argv[1]).read())]

@@ -168,6 +168,21 @@ TEST_F(LightCountLimits, EveryMethodAt200000Lights) { expect_every_method_matche
 // With ranges: the culling's lists are shorter than the lights but longer than one range.
 TEST_F(LightCountLimits, EveryMethodAt70000LightsWithRanges) { expect_every_method_matches_model(70000, 1e-6); }
 
+// The one dispatch that both counts and copies: 16384 candidates (every light, the coarse lists
+// overflowed) walked twice, with the per-light loop over the tile's slice boxes. Catches a walk
+// that passes the loop limit (lights dropped: the tiled image leaves the naive one).
+TEST_F(LightCountLimits, OneDispatchCountsAndCopiesSixteenThousandCandidates) {
+    const scene::Scene s = scene_with_lights(int(LIGHTS_PER_DISPATCH), 1e-6);
+    const render::Frame naive = gpu().renderer->render(s, {render::Method::deferred_naive});
+    render::RenderOptions tiled{render::Method::deferred};
+    tiled.pool_entries = uint32_t(naive.stats.tiles) * LIGHTS_PER_DISPATCH;
+    const render::Frame deferred = gpu().renderer->render(s, tiled);
+    EXPECT_GT(deferred.stats.coarse_overflow_tiles, 0);
+    EXPECT_EQ(deferred.stats.overflow_tiles, 0);
+    EXPECT_EQ(deferred.stats.coarse_list_tiles, 0);
+    EXPECT_EQ(deferred.color, naive.color);  // the same lights in the same order: bit for bit
+}
+
 // One range exactly, and one more light: the first split.
 TEST(LightRanges, SplitAtTheBound) {
     EXPECT_EQ(render::light_ranges(0).size(), 1u);

@@ -1,8 +1,11 @@
 #include "render/forward_pass.h"
 
+#include <string>
+
 #include "gpu/commands.h"
 #include "gpu/context.h"
 #include "gpu/shader_library.h"
+#include "gpu/vk_check.h"
 
 namespace render {
 
@@ -33,6 +36,13 @@ const gpu::Pipeline& ForwardPass::pipeline(const Specialisation& spec, bool accu
     desc.depth_format = forward_depth_format;
     desc.specialization = spec;
     desc.accumulate = accumulate;
+    if (accumulate) {  // blending an RGBA32F attachment is optional in Vulkan; lavapipe and GPUs we know have it
+        VkFormatProperties props;
+        vkGetPhysicalDeviceFormatProperties(ctx_.physical_device, forward_color_format, &props);
+        if (!(props.optimalTilingFeatures & VK_FORMAT_FEATURE_COLOR_ATTACHMENT_BLEND_BIT))
+            throw gpu::VulkanError(ctx_.device_name() + " cannot blend RGBA32F attachments, which the forward methods need past " +
+                                   std::to_string(LIGHTS_PER_DISPATCH) + " lights; use a deferred method");
+    }
     return pipelines_.emplace(key, gpu::create_graphics_pipeline(ctx_, desc, iface)).first->second;
 }
 

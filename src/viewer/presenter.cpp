@@ -37,9 +37,12 @@ Presenter::Presenter(const gpu::Context& ctx) : ctx_(ctx) {
 }
 
 Presenter::Picture Presenter::create_picture(VkExtent2D extent) const {
-    return {gpu::create_image(ctx_, extent, VK_FORMAT_R8G8B8A8_UNORM, VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT),
-            gpu::create_host_buffer(ctx_, VkDeviceSize(samples(extent.width)) * samples(extent.height) * sizeof(float),
-                                    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT)};
+    return {gpu::create_image(ctx_, extent, VK_FORMAT_R8G8B8A8_UNORM, VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT)};
+}
+
+gpu::Buffer Presenter::create_log_luminance(VkExtent2D extent) const {
+    return gpu::create_host_buffer(ctx_, VkDeviceSize(samples(extent.width)) * samples(extent.height) * sizeof(float),
+                                   VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
 }
 
 bool Presenter::shows(int view, render::Method method) {
@@ -53,7 +56,7 @@ bool Presenter::shows(int view, render::Method method) {
 
 void Presenter::record(VkCommandBuffer cmd, const render::ViewTargets& t, const render::ViewTargets* truth,
                        const gpu::Buffer& stats, const PresentSettings& settings, const Picture& picture,
-                       VkImage swapchain_image, VkExtent2D swapchain_extent) {
+                       const gpu::Buffer& log_luminance, VkImage swapchain_image, VkExtent2D swapchain_extent) {
     // The previous frame's blit read the picture: wait for it, then overwrite.
     gpu::transition_images(cmd, {{picture.image.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_BLIT_BIT,
                                   VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_NONE,
@@ -76,13 +79,13 @@ void Presenter::record(VkCommandBuffer cmd, const render::ViewTargets& t, const 
         writes.storage_image(0, t.color()->view)
             .storage_image(1, picture.image.view)
             .storage_buffer(2, stats.buffer)
-            .storage_buffer(3, picture.log_luminance.buffer)
+            .storage_buffer(3, log_luminance.buffer)
             .storage_image(4, truth ? truth->color()->view : t.color()->view);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
     gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p, writes);
     vkCmdPushConstants(cmd, p.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(constants), &constants);
     vkCmdDispatch(cmd, (t.extent.width + 7) / 8, (t.extent.height + 7) / 8, 1);
-    gpu::buffer_barrier(cmd, picture.log_luminance.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+    gpu::buffer_barrier(cmd, log_luminance.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                         VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
 
     gpu::transition_images(

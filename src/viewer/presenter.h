@@ -26,13 +26,15 @@ class Presenter {
 public:
     explicit Presenter(const gpu::Context& ctx);
 
-    // An RGBA8 picture of `extent` and the log luminance the auto exposure reads, one pixel of each 4x4 block.
+    // An RGBA8 picture of `extent`.
     struct Picture {
         gpu::Image image;
-        gpu::Buffer log_luminance;  // samples(width) x samples(height) floats; 3e38 where no surface
     };
-    static uint32_t samples(uint32_t pixels) { return (pixels + 3) / 4; }
     Picture create_picture(VkExtent2D extent) const;
+    // The log luminance the auto exposure reads, one pixel of each 4x4 block: samples(width) x
+    // samples(height) floats, 3e38 where no surface. One per frame in flight: the host reads it.
+    static uint32_t samples(uint32_t pixels) { return (pixels + 3) / 4; }
+    gpu::Buffer create_log_luminance(VkExtent2D extent) const;
 
     // Records the picture of `targets` (left by Renderer::record) and its blit to `swapchain_image`,
     // which ends in TRANSFER_DST_OPTIMAL (the overlay draws next). `swapchain_image` starts in any
@@ -40,7 +42,7 @@ public:
     // targets of the same frame, for VIEW_DIFFERENCE (else null).
     void record(VkCommandBuffer cmd, const render::ViewTargets& targets, const render::ViewTargets* truth,
                 const gpu::Buffer& stats, const PresentSettings& settings, const Picture& picture,
-                VkImage swapchain_image, VkExtent2D swapchain_extent);
+                const gpu::Buffer& log_luminance, VkImage swapchain_image, VkExtent2D swapchain_extent);
 
     // Whether `view` can be shown for `method` (G-buffer views need a G-buffer, statistics the lighting pass).
     static bool shows(int view, render::Method method);

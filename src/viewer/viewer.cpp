@@ -127,10 +127,11 @@ struct FrameSlot {
     // The difference view renders deferred-naive too, with its own inputs and timestamps.
     std::unique_ptr<render::FrameInputs> truth_inputs;
     std::unique_ptr<gpu::TimestampQueries> truth_timestamps;
+    std::unique_ptr<gpu::Buffer> log_luminance;  // the presentation's samples for the auto exposure
     // What the frame recorded, read back once its fence signals.
     bool pending = false;
     std::vector<std::string> passes;
-    const Presenter::Picture* picture = nullptr;
+    render::Method method = render::Method::deferred;
     VkExtent2D extent{};
     int view = VIEW_LIT;
     bool fp16 = false;  // the G-buffer precision used (fp32 where fp16 would not hold the positions)
@@ -145,6 +146,7 @@ struct ViewEntry {
     Presenter::Picture picture;
     std::optional<render::ViewTargets> truth;  // deferred-naive's, made for the difference view
     gpu::Buffer reference_upload;               // reference: the CPU's image on its way to targets.lit
+    int last_used = 0;                          // frame number
 };
 
 class Viewer {
@@ -162,6 +164,7 @@ private:
     void draw_frame();
     void record_reference(FrameSlot& slot, ViewEntry& view, const scene::Scene& frame_scene);
     void screenshot(const std::string& dir);
+    void write_screenshot(const std::string& dir);
     void recreate_swapchain();
     scene::Camera camera() const { return controller_.apply(scene_.camera); }
     std::string title() const;
@@ -268,6 +271,7 @@ Viewer::~Viewer() {
         s.truth_inputs.reset();
         s.timestamps.reset();
         s.truth_timestamps.reset();
+        s.log_luminance.reset();
         vkDestroySemaphore(ctx_->device, s.acquired, nullptr);
         vkDestroyFence(ctx_->device, s.fence, nullptr);
         vkDestroyCommandPool(ctx_->device, s.pool, nullptr);
@@ -325,9 +329,12 @@ std::shared_ptr<ViewEntry> Viewer::view_for(VkExtent2D extent) {
                 presenter_->create_picture(extent), std::nullopt, {}});
         }
     }
-    // Two sizes are kept (full and reduced); others from earlier window sizes are retired.
+    // Two sizes are kept (full and reduced); the least recently used goes (earlier window sizes).
+    entry->last_used = frame_;
     while (views_.size() > 2) {
-        auto oldest = std::find_if(views_.begin(), views_.end(), [&](const auto& v) { return v.second != entry; });
+        auto oldest = std::min_element(views_.begin(), views_.end(), [](const auto& a, const auto& b) {
+            return a.second->last_used < b.second->last_used;
+        });
         slots_[frame_ % frames_in_flight].retired.push_back(oldest->second);
         views_.erase(oldest);
     }
@@ -353,7 +360,7 @@ void Viewer::handle_key(int key) {
         controller_.reset(scene_.camera);
     } else if (key == GLFW_KEY_HOME) {
         controller_.frame(bounds_lo_, bounds_hi_);
-    } else if (key == GLFW_KEY_E) {
+    } else if (key == GLFW_KEY_E && !controller_.flying()) {  // flying, E moves up
         auto_exposure_ = !auto_exposure_;
     } else if (key == GLFW_KEY_EQUAL || key == GLFW_KEY_KP_ADD) {
         auto_exposure_ = false;
@@ -427,7 +434,7 @@ void Viewer::collect(FrameSlot& slot) {
     for (size_t p = 0; p < slot.passes.size(); ++p) text_.passes_ms.push_back({slot.passes[p], t[p + 1] - t[p]});
     text_.passes_ms.push_back({"present", t[slot.passes.size() + 1] - t[slot.passes.size()]});
     text_.frame_ms = t.back();
-    if (method_ == render::Method::reference) {
+    if (slot.method == render::Method::reference) {
         text_.passes_ms.insert(text_.passes_ms.begin(), {"reference (CPU)", reference_ms_});
         text_.frame_ms += reference_ms_;
     }
@@ -435,22 +442,27 @@ void Viewer::collect(FrameSlot& slot) {
     if (slot.extent.width == swapchain_->extent().width && slot.extent.height == swapchain_->extent().height)
         full_frame_ms_ = text_.frame_ms;
 
-    const auto* log_luminance = static_cast<const float*>(slot.picture->log_luminance.mapped);
-    double sum = 0;
-    size_t covered = 0;
-    for (size_t i = 0; i < size_t(Presenter::samples(slot.extent.width)) * Presenter::samples(slot.extent.height); ++i)
-        if (log_luminance[i] < 1e30f) {
-            sum += log_luminance[i];
-            ++covered;
-        }
-    if (auto_exposure_ && slot.view == VIEW_LIT && covered > 0) exposure_ = io::auto_exposure_from_log_mean(sum / double(covered), covered);
+    const bool lit_view = slot.view == VIEW_LIT || slot.view >= VIEW_EVALUATIONS;  // present.comp wrote the samples
+    if (auto_exposure_ && lit_view) {
+        const auto* log_luminance = static_cast<const float*>(slot.log_luminance->mapped);
+        double sum = 0;
+        size_t samples = 0;
+        for (size_t i = 0; i < size_t(Presenter::samples(slot.extent.width)) * Presenter::samples(slot.extent.height); ++i)
+            if (log_luminance[i] < 1e30f) {
+                sum += log_luminance[i];
+                ++samples;
+            }
+        if (samples > 0) exposure_ = io::auto_exposure_from_log_mean(sum / double(samples), samples);
+    }
 
-    uint64_t evaluated = 0, in_range = 0;
+    uint64_t evaluated = 0, in_range = 0, covered = 0;
+    const bool lighting = render::method_passes(slot.method).lighting;
     const auto* stats = static_cast<const shared::TileStats*>(slot.inputs->stats.mapped);
     const VkExtent2D tiles = render::tile_grid(slot.extent);
-    for (size_t i = 0; i < size_t(tiles.width) * tiles.height; ++i) {
+    for (size_t i = 0; lighting && i < size_t(tiles.width) * tiles.height; ++i) {
         evaluated += stats[i].counts.x;
         in_range += stats[i].counts.y;
+        covered += stats[i].counts.z;
     }
     char line[160];
     text_.lines.clear();
@@ -468,7 +480,7 @@ void Viewer::collect(FrameSlot& slot) {
     if (slot.view == VIEW_EFFICIENCY) text_.lines.push_back("heat map: evaluations in range, per tile: 0% (blue) to 100% (red)");
     if (slot.view == VIEW_DIFFERENCE)
         text_.lines.push_back("heat map: |this - deferred-naive| / mid grey: 1e-6 (blue) to 1 (red); magenta: NaN");
-    if (render::method_passes(method_).lighting && covered > 0) {
+    if (lighting && covered > 0) {
         std::snprintf(line, sizeof line, "%.1f evaluations per pixel, %.0f%% in range", double(evaluated) / double(covered),
                       evaluated ? 100.0 * double(in_range) / double(evaluated) : 0.0);
         text_.lines.push_back(line);
@@ -481,6 +493,10 @@ void Viewer::collect(FrameSlot& slot) {
 
 void Viewer::recreate_swapchain() {
     const VkExtent2D fb = window_.framebuffer();
+    if (fb.width == 0 || fb.height == 0) {  // minimised: run() remakes it when the window is back
+        minimised_ = true;
+        return;
+    }
     swapchain_->recreate(fb);
     overlay_->swapchain_recreated(*swapchain_);
     window_.resized = false;
@@ -515,6 +531,8 @@ void Viewer::draw_frame() {
         if (slot.truth_inputs) slot.retired.push_back(std::shared_ptr<render::FrameInputs>(std::move(slot.truth_inputs)));
         slot.inputs = std::make_unique<render::FrameInputs>(render::create_frame_inputs(*ctx_, extent));
         slot.truth_inputs = std::make_unique<render::FrameInputs>(render::create_frame_inputs(*ctx_, extent));
+        if (slot.log_luminance) slot.retired.push_back(std::shared_ptr<gpu::Buffer>(std::move(slot.log_luminance)));
+        slot.log_luminance = std::make_unique<gpu::Buffer>(presenter_->create_log_luminance(extent));
         slot.inputs_extent = extent;
     }
     const bool difference = view_ == VIEW_DIFFERENCE;
@@ -551,7 +569,7 @@ void Viewer::draw_frame() {
     for (const scene::Object& object : scene_.objects) present.max_shininess = std::max(present.max_shininess, object.material.shininess);
     const VkImage image = swapchain_->images()[index];
     presenter_->record(slot.cmd, view->targets, difference ? &*view->truth : nullptr, slot.inputs->stats, present,
-                       view->picture, image, full);
+                       view->picture, *slot.log_luminance, image, full);
     // A screenshot also keeps what the window shows: the picture, then the picture with the overlay.
     const bool capturing = !pending_screenshot_.empty() && swapchain_->readable();
     if (capturing) {
@@ -574,7 +592,8 @@ void Viewer::draw_frame() {
     wait.stageMask = VK_PIPELINE_STAGE_2_BLIT_BIT;  // the passes run before the image is needed
     VkSemaphoreSubmitInfo signal{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
     signal.semaphore = rendered_[index];
-    signal.stageMask = capturing ? VK_PIPELINE_STAGE_2_COPY_BIT : VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
+    // After every command, the last layout transition (to PRESENT_SRC) included: presentation reads the image.
+    signal.stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
     VkCommandBufferSubmitInfo cmd{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
     cmd.commandBuffer = slot.cmd;
     VkSubmitInfo2 submit{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
@@ -587,7 +606,7 @@ void Viewer::draw_frame() {
     VK_CHECK(vkResetFences(ctx_->device, 1, &slot.fence));
     VK_CHECK(vkQueueSubmit2(ctx_->queue, 1, &submit, slot.fence));
     slot.pending = true;
-    slot.picture = &view->picture;
+    slot.method = method_;
     slot.extent = extent;
     slot.view = view_;
     slot.fp16 = view->targets.precision == render::GBufferPrecision::fp16;
@@ -645,6 +664,17 @@ void Viewer::record_reference(FrameSlot& slot, ViewEntry& view, const scene::Sce
 // The render output folder of the current view, rendered by the same Renderer::render that
 // `shadelab render` runs (so `render --scene DIR/scene.json` gives the same image).
 void Viewer::screenshot(const std::string& dir) {
+    try {
+        write_screenshot(dir);
+    } catch (const std::exception& e) {  // a folder that cannot be written: say so, keep the window
+        capture_.reset();
+        text_.message = std::string("screenshot failed: ") + e.what();
+        std::fprintf(stderr, "shadelab view: screenshot failed: %s\n", e.what());
+        if (!o_.script.empty()) throw;  // scripted runs (the tests) fail on it
+    }
+}
+
+void Viewer::write_screenshot(const std::string& dir) {
     VK_CHECK(vkDeviceWaitIdle(ctx_->device));
     scene::Scene s = scene_;
     if (lights_changed_) scene::replace_lights(s, light_count_);
