@@ -1,0 +1,60 @@
+// The benchmark's image metrics (src/bench/metrics.cpp) on images small enough to compute by hand.
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "bench/metrics.h"
+#include "io/image_files.h"
+
+namespace {
+
+// Two pixels. The truth's peak, 2, is in a blue channel: a peak over red and green only would be 1.
+const std::vector<glm::dvec4> truth = {{1.0, 1.0, 1.0, 1.0}, {0.5, 0.0, 2.0, 1.0}};
+// The frame: +0.2 on the first red, -0.4 on the last blue, every other channel exact.
+const std::vector<float> frame = {1.2f, 1.0f, 1.0f, 1.0f, 0.5f, 0.0f, 1.6f, 1.0f};
+
+// Catches: RMSE without its square root, max error or RMSE not made relative to the peak, the
+// peak taken over fewer channels (each changes the numbers below by far more than float rounding).
+TEST(Metrics, RmseAndMaxErrorByHand) {
+    const bench::ImageError e = bench::compare_images(frame, truth, 1.0);
+    EXPECT_DOUBLE_EQ(e.peak, 2.0);
+    // RMSE = sqrt((0.2^2 + 0.4^2) / 6 channels) / peak = sqrt(0.2 / 6) / 2 = 0.0912871;
+    // float(1.2) and float(1.6) are off by < 6e-8, which moves it by < 1e-7.
+    EXPECT_NEAR(e.rmse, std::sqrt(0.2 / 6.0) / 2.0, 1e-6);
+    EXPECT_NEAR(e.max_abs, 0.4 / 2.0, 1e-6);
+    EXPECT_EQ(e.non_finite, 0);
+}
+
+// Catches: 20 log10 of a mean square (PSNR is 10 log10(1 / MSE)), and the frame tone-mapped
+// without the exposure the truth gets. With exposure 0.5 the two differing channels map to
+// srgb(0.6) - srgb(0.5) and srgb(0.8) - srgb(1.0) (the lecture's piecewise sRGB, checked against
+// its formula in test_image_files.cpp).
+TEST(Metrics, PsnrOfTheToneMappedImagesByHand) {
+    const double exposure = 0.5;
+    const bench::ImageError e = bench::compare_images(frame, truth, exposure);
+    const double d1 = io::srgb_encode(double(1.2f) * exposure) - io::srgb_encode(1.0 * exposure);
+    const double d2 = io::srgb_encode(double(1.6f) * exposure) - io::srgb_encode(2.0 * exposure);
+    const double mse = (d1 * d1 + d2 * d2) / 6.0;
+    EXPECT_NEAR(e.psnr_db, 10.0 * std::log10(1.0 / mse), 1e-9);
+    EXPECT_NEAR(e.psnr_db, 26.755, 0.001);  // the same number, worked out once by hand: d1 = 0.0624, d2 = -0.0937
+    // Identical images: no error, infinite PSNR.
+    const std::vector<float> same = {1.0f, 1.0f, 1.0f, 1.0f, 0.5f, 0.0f, 2.0f, 1.0f};
+    const bench::ImageError zero = bench::compare_images(same, truth, exposure);
+    EXPECT_EQ(zero.rmse, 0.0);
+    EXPECT_EQ(zero.max_abs, 0.0);
+    EXPECT_TRUE(std::isinf(zero.psnr_db));
+}
+
+// Catches: a NaN counted into (and so poisoning) the error sums instead of being counted apart.
+TEST(Metrics, NonFiniteChannelsAreCountedApart) {
+    std::vector<float> bad = frame;
+    bad[1] = NAN;
+    bad[5] = INFINITY;
+    const bench::ImageError e = bench::compare_images(bad, truth, 1.0);
+    EXPECT_EQ(e.non_finite, 2);
+    EXPECT_NEAR(e.rmse, std::sqrt(0.2 / 4.0) / 2.0, 1e-6);  // four finite channels remain
+    EXPECT_TRUE(std::isinf(e.psnr_db));  // both differing channels exceed 1: tone-mapped they agree
+}
+
+}  // namespace
