@@ -9,7 +9,10 @@
 // 1.6e-5 at m = 64 (bound 3.1e-5) and 3.5e-4 at m = 2000 (bound 4.9e-4); scenes with m <= 64
 // stay 3x inside the 1e-4 that the core issue asks for.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+
+#include <glm/gtc/packing.hpp>
 
 #include <gtest/gtest.h>
 
@@ -201,17 +204,58 @@ TEST_F(DeferredVsModel, ReferenceMethodUsesTheSameGBuffer) {
     ASSERT_EQ(reference.passes.back().name, "reference");
 }
 
-TEST_F(DeferredVsModel, TimingsArePositiveAndMedianOfFrames) {
+// Catches: a pass timed between the wrong query slots (from the frame's start, say), the total
+// read from the wrong slot, timestamps not made relative to the first, the tick period scaled
+// wrongly. The passes tile the frame: slot k + 1 ends pass k and starts pass k + 1, so per frame
+// the passes sum to the total exactly, and with two frames the medians are means, which sum the
+// same way. No GPU time can exceed the wall time of the synchronous render() call around it.
+TEST_F(DeferredVsModel, TimingsArePositiveMediansThatSumToTheTotal) {
     auto& g = gpu();
-    const render::Frame f = g.renderer->render(small_scene(), {render::Method::deferred, 3, true, 1});
+    const auto start = std::chrono::steady_clock::now();
+    const render::Frame f = g.renderer->render(small_scene(), {render::Method::deferred, 2, true, 1});
+    const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     ASSERT_EQ(f.passes.size(), 3u);  // gbuffer, culling, lighting
+    double sum = 0.0;
     for (const auto& p : f.passes) {
         EXPECT_GT(p.median_ms, 0.0) << p.name;
         EXPECT_LE(p.min_ms, p.median_ms);
         EXPECT_LE(p.median_ms, p.max_ms);
+        EXPECT_DOUBLE_EQ(p.median_ms, 0.5 * (p.min_ms + p.max_ms)) << p.name;  // two frames
+        sum += p.median_ms;
     }
-    EXPECT_GE(f.total.median_ms, f.passes[0].median_ms);
-    EXPECT_EQ(f.frames, 3);
+    EXPECT_NEAR(f.total.median_ms, sum, 1e-9 * sum);
+    EXPECT_LE(f.total.max_ms, wall_ms);
+    EXPECT_EQ(f.frames, 2);
+}
+
+// Catches: the specular or the ambient term compiled out because rho_s or L_indirect has no red
+// (the other tests use grey and white, where any channel stands for all three).
+TEST_F(DeferredVsModel, SpecialisedForColouredSpecularAndAmbient) {
+    scene::Scene s = small_scene();
+    for (scene::Object& o : s.objects) o.material.specular = {0.0, 0.6, 0.3};
+    s.shading.ambient = {0.0, 0.2, 0.1};
+    expect_matches_model(s);
+}
+
+// Catches: --gbuffer fp16 rendering fp32 after all (every test above would still pass). Half
+// precision holds every stored coordinate exactly as a half; fp32 positions of this scene do not.
+TEST_F(DeferredVsModel, HalfPrecisionGBufferHoldsHalves) {
+    const scene::Scene s = small_scene();
+    render::RenderOptions half{render::Method::deferred};
+    half.gbuffer_fp16 = true;
+    const render::Frame f16 = gpu().renderer->render(s, half);
+    const render::Frame f32 = gpu().renderer->render(s, {render::Method::deferred});
+    EXPECT_LT(f16.gbuffer_bytes_per_pixel, f32.gbuffer_bytes_per_pixel);
+    const auto halves = [](const std::vector<glm::vec4>& texels) {
+        size_t exact = 0;
+        for (const glm::vec4& t : texels)
+            for (int c = 0; c < 3; ++c) exact += glm::unpackHalf1x16(glm::packHalf1x16(t[c])) == t[c] ? 1 : 0;
+        return exact;
+    };
+    const size_t channels = 3 * f16.gbuffer.position.size();
+    EXPECT_EQ(halves(f16.gbuffer.position), channels);
+    EXPECT_EQ(halves(f16.gbuffer.normal), channels);
+    EXPECT_LT(halves(f32.gbuffer.position), channels / 2);  // the test can tell fp32 from fp16
 }
 
 }  // namespace
