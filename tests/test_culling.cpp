@@ -109,22 +109,36 @@ TEST_F(Culling, TiledEqualsNaiveAtSizesThatAreNotMultiplesOfTheTiles) {
     }
 }
 
-// The bound of docs/model.md: against the exact model (no ranges), the windowed light i changes a
-// pixel by at most b_i = max(L_i) att_i(r) (1 - w_i(r)) times the reflectance factor
-// (beta max rho + gamma max rho_s); b_i <= 1.09 eps inside the range and <= eps beyond it.
+// The cutoff's promise (docs/model.md), checked from first principles. For inverse-square
+// attenuation a light of peak colour L reaches R = sqrt(L / eps) (where L / R^2 = eps), and inside
+// it the window w = (1 - (r/R)^4)^2 scales its contribution. So, with the ranges computed here and
+// not taken from the renderer:
+// - the tiled image is the windowed model: equal to it up to the lighting pass's float error,
+//   1e-4 of the pixel's own value plus 1e-6 (test_deferred_vs_model.cpp: 1.6e-5 at m = 64; near a
+//   light, float positions (ulp 2.4e-7 at 3 units) change 1/r^2 by 5e-5 of itself at r = 0.01).
+//   A light dropped from a tile's list, or cut off short of R, takes away a share of the pixel's
+//   light of the order of 1 / (the lights that reach it): at least 1e-3 here.
+// - against the exact model (no ranges) each light i changes a pixel by at most
+//   b_i = max(L_i) att_i(r) (1 - w_i(r)) times the reflectance factor (beta max rho + gamma max rho_s),
+//   which is <= 1.09 eps inside the range and <= eps beyond it, so per pixel the error is at most
+//   the sum of the b_i (plus float rounding).
 void expect_within_cutoff_bound(int light_count, double cutoff, int width = 64, int height = 44) {
     scene::Scene s = small_scene(width, height);
     s.point_lights.clear();
     s.light_generators = {lights_over_floor(light_count)};
     s.attenuation.cutoff = cutoff;
+    ASSERT_EQ(s.attenuation.model, scene::AttenuationModel::inverse_square);
     const render::Frame tiled = render_with(s, render::Method::deferred);
 
     scene::Scene exact = s;
     exact.attenuation.cutoff = 0.0;
     scene::expand_light_generators(exact);
-    scene::Scene windowed = s;
-    scene::prepare_lights(windowed);
+    scene::Scene windowed = exact;  // the same lights, each given its range by hand
+    for (scene::PointLight& light : windowed.point_lights)
+        light.range = std::sqrt(std::max({light.color.r, light.color.g, light.color.b}) / cutoff);
     const std::vector<glm::dvec4> reference = render::shade_reference(tiled.gbuffer, exact);
+    const std::vector<glm::dvec4> windowed_reference = render::shade_reference(tiled.gbuffer, windowed);
+    ASSERT_EQ(tiled.light_count, light_count) << "pick a cutoff that removes no light";
 
     double max_rho = 0.0, max_rho_s = 0.0;
     for (const auto& o : s.objects) {
@@ -132,8 +146,7 @@ void expect_within_cutoff_bound(int light_count, double cutoff, int width = 64, 
         max_rho_s = std::max({max_rho_s, o.material.specular.r, o.material.specular.g, o.material.specular.b});
     }
     const double factor = s.shading.beta * max_rho + s.shading.gamma * max_rho_s;
-    double worst_ratio = 0.0, worst_error = 0.0;
-    ASSERT_EQ(windowed.point_lights.size(), exact.point_lights.size()) << "pick a cutoff that removes no light";
+    double worst_windowed = 0.0, worst_error = 0.0, worst_light_bound = 0.0, worst_sum = 0.0;
     for (size_t i = 0; i < reference.size(); ++i) {
         if (reference[i].a == 0.0) continue;
         const glm::dvec3 p = tiled.gbuffer.world_position(i);
@@ -141,26 +154,32 @@ void expect_within_cutoff_bound(int light_count, double cutoff, int width = 64, 
         for (const scene::PointLight& light : windowed.point_lights) {
             const double r = glm::length(light.position - p);
             const double peak_color = std::max({light.color.r, light.color.g, light.color.b});
-            const double w = model::range_window(r, light.range);
-            bound += peak_color * model::attenuation(s.attenuation, r) * (1.0 - w);
+            const double b = peak_color * model::attenuation(s.attenuation, r) * (1.0 - model::range_window(r, light.range));
+            worst_light_bound = std::max(worst_light_bound, b / cutoff);
+            bound += b;
         }
         bound *= factor;
+        worst_sum = std::max(worst_sum, bound / (factor * cutoff));
         for (int c = 0; c < 3; ++c) {
-            const double error = std::abs(double(tiled.color[4 * i + c]) - reference[i][c]);
-            const double allowed = bound + 1e-4 * std::abs(reference[i][c]) + 1e-6;  // + float rounding
-            ASSERT_LE(error, allowed) << "pixel " << i;
+            const double gpu = tiled.color[4 * i + c];
+            const double float_tolerance = 1e-4 * std::abs(windowed_reference[i][c]) + 1e-6;
+            const double windowed_error = std::abs(gpu - windowed_reference[i][c]);
+            ASSERT_LE(windowed_error, float_tolerance) << "pixel " << i << ": not the windowed model";
+            const double error = std::abs(gpu - reference[i][c]);
+            ASSERT_LE(error, bound + float_tolerance) << "pixel " << i << ": beyond the cutoff's bound";
+            worst_windowed = std::max(worst_windowed, windowed_error / float_tolerance);
             worst_error = std::max(worst_error, error);
-            worst_ratio = std::max(worst_ratio, bound / (factor * cutoff));
         }
     }
-    std::printf("%d lights, cutoff %g: max error %.3g; largest bound %.1f x (factor x cutoff); "
-                "culling efficiency %.2f, %.1f lights per covered tile\n",
-                light_count, cutoff, worst_error, worst_ratio,
+    std::printf("%d lights, cutoff %g: against the windowed model %.2f of the tolerance; against the exact "
+                "one %.3g, the largest bound %.1f x (factor x cutoff); culling efficiency %.2f, %.1f lights "
+                "per covered tile\n",
+                light_count, cutoff, worst_windowed, worst_error, worst_sum,
                 double(tiled.stats.in_range) / double(std::max<std::uint64_t>(tiled.stats.evaluated, 1)),
                 tiled.stats.mean_lights_per_tile);
-    std::printf("overflow tiles %d of %d covered\n", tiled.stats.overflow_tiles, tiled.stats.covered_tiles);
-    // Per light the bound is 1.09 eps: the sum over the scene's lights can never exceed that.
-    EXPECT_LE(worst_ratio, 1.09 * light_count);
+    // The window's own promise, over every light and pixel seen: b_i <= 1.09 eps.
+    EXPECT_LE(worst_light_bound, 1.09);
+    EXPECT_LT(tiled.stats.evaluated, uint64_t(light_count) * tiled.stats.covered_pixels);  // it did cull
 }
 
 TEST_F(Culling, OneLightWithinBound) { expect_within_cutoff_bound(1, 0.01); }
@@ -238,10 +257,38 @@ TEST_F(Culling, CutoffRangesFollowTheAttenuation) {
     att.kl = 0.0;
     EXPECT_FALSE(scene::cutoff_range(att, 5.0, 1.0).has_value());  // constant above epsilon: unlimited
     EXPECT_EQ(*scene::cutoff_range(att, 0.5, 1.0), 0.0);           // never above epsilon
+    // kl != 0 and kq != 1, where a lost parenthesis or sign in the quadratic formula shows (with
+    // kl = 0, kq = 1 above, (-kl + sqrt(...)) / 2 * kq gives the same root):
+    att = {scene::AttenuationModel::polynomial, 1.0, 2.0, 3.0, 0.0};
+    EXPECT_NEAR(*scene::cutoff_range(att, 17.0, 1.0), 2.0, 1e-12);  // 17 / (1 + 2*2 + 3*4) = 1
+    att = {scene::AttenuationModel::polynomial, 0.5, 1.0, 0.25, 0.0};
+    EXPECT_NEAR(*scene::cutoff_range(att, 4.25, 0.5), 4.0, 1e-12);  // 4.25 / (0.5 + 4 + 4) = 0.5
     att.model = scene::AttenuationModel::none;
     EXPECT_FALSE(scene::cutoff_range(att, 5.0, 1.0).has_value());
     att.model = scene::AttenuationModel::inverse_square;
     EXPECT_FALSE(scene::cutoff_range(att, 5.0, 0.0).has_value());  // epsilon 0: exact
+}
+
+// Catches: generated lights that drop their intensity (the GPU and the model would share the
+// wrong lights). Every light lies in the box, with colour x intensity in the products of the ranges.
+TEST_F(Culling, GeneratedLightsHaveTheirBoxColourAndIntensity) {
+    scene::LightGenerator g = lights_over_floor(500, 9);
+    g.color_min = {0.2, 0.4, 0.6};
+    g.color_max = {0.3, 0.5, 0.9};
+    const std::vector<scene::PointLight> lights = scene::generate_lights(g);
+    ASSERT_EQ(lights.size(), 500u);
+    double brightest = 0.0;
+    for (const scene::PointLight& l : lights) {
+        for (int c = 0; c < 3; ++c) {
+            EXPECT_GE(l.position[c], g.bounds_min[c]);
+            EXPECT_LE(l.position[c], g.bounds_max[c]);
+            EXPECT_GE(l.color[c], g.color_min[c] * g.intensity_min);
+            EXPECT_LE(l.color[c], g.color_max[c] * g.intensity_max);
+        }
+        EXPECT_FALSE(l.range.has_value());
+        brightest = std::max(brightest, l.color.b);
+    }
+    EXPECT_GT(brightest, 0.8 * g.color_max.b * g.intensity_max);  // the whole range is used
 }
 
 TEST_F(Culling, LightsNeverAboveTheCutoffAreRemovedAndCounted) {
