@@ -1,5 +1,6 @@
 // shadelab bench: the offline benchmark of many lights, speed against accuracy.
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -65,12 +66,13 @@ std::vector<T> parse_list(const std::string& flag, const std::string& text, T lo
     for (std::string item; std::getline(items, item, ',');) {
         std::istringstream in(item);
         T v{};
-        if (!(in >> v) || !in.eof() || !(v >= lo && v <= hi))
+        if (item.empty() || std::isspace(static_cast<unsigned char>(item.front())) || !(in >> v) || !in.eof() ||
+            !(v >= lo && v <= hi))
             throw CliError("--" + flag + ": '" + item + "' is not a number in [" + std::to_string(lo) + ", " +
                            std::to_string(hi) + "]");
         out.push_back(v);
     }
-    if (out.empty()) throw CliError("--" + flag + ": empty list");
+    if (out.empty() || text.back() == ',') throw CliError("--" + flag + ": '" + text + "' has an empty item");
     return out;
 }
 

@@ -1,10 +1,20 @@
 #include "app/cli.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 
 namespace app {
+namespace {
+
+// strtol and strtod skip leading white space, and stop quietly at the first character they
+// cannot read: a number is only taken when it starts at the first character and ends at the last.
+bool starts_with_space(const std::string& text) {
+    return !text.empty() && std::isspace(static_cast<unsigned char>(text.front()));
+}
+
+}  // namespace
 
 Flags::Flags(const std::vector<std::string>& args, const std::vector<std::string>& with_value,
              const std::vector<std::string>& switches) {
@@ -39,7 +49,7 @@ std::optional<long long> Flags::integer(const std::string& name, long long lo, l
     char* end = nullptr;
     errno = 0;
     const long long v = std::strtoll(value->c_str(), &end, 10);
-    if (value->empty() || *end != '\0' || errno == ERANGE)
+    if (value->empty() || starts_with_space(*value) || *end != '\0' || errno == ERANGE)
         throw CliError("--" + name + ": '" + *value + "' is not an integer");
     if (v < lo || v > hi)
         throw CliError("--" + name + ": " + *value + " is out of range [" + std::to_string(lo) + ", " +
@@ -52,7 +62,7 @@ std::optional<double> Flags::number(const std::string& name, double lo, double h
     if (!value) return std::nullopt;
     char* end = nullptr;
     const double v = std::strtod(value->c_str(), &end);
-    if (value->empty() || *end != '\0' || !std::isfinite(v))
+    if (value->empty() || starts_with_space(*value) || *end != '\0' || !std::isfinite(v))
         throw CliError("--" + name + ": '" + *value + "' is not a finite number");
     if (v < lo || v > hi)
         throw CliError("--" + name + ": " + *value + " is out of range [" + std::to_string(lo) + ", " +
@@ -67,7 +77,7 @@ std::optional<std::pair<int, int>> Flags::size(const std::string& name, int max_
     const auto edge = [&](const std::string& part) {
         char* end = nullptr;
         const long v = std::strtol(part.c_str(), &end, 10);
-        if (part.empty() || *end != '\0' || v < 1 || v > max_edge)
+        if (part.empty() || starts_with_space(part) || *end != '\0' || v < 1 || v > max_edge)
             throw CliError("--" + name + ": '" + *value + "' is not WxH with W and H in [1, " +
                            std::to_string(max_edge) + "]");
         return int(v);
