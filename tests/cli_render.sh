@@ -124,6 +124,16 @@ check "timings: passes_ms.gbuffer and .lighting > 0" json "$t" \
 check "timings: total_ms > 0" json "$t" 'num(d["total_ms"]) and d["total_ms"] > 0'
 check "timings: validation.errors == 0" json "$t" 'd["validation"]["errors"] == 0'
 
+# The numbers, not just their presence (catches: passes_ms or total_ms from the wrong frame or
+# query slot, the efficiency upside down). The passes tile the frame, so per frame they sum to
+# the total; over --frames 2 the medians are means, which sum the same way.
+check "timings: total_ms is the sum of passes_ms" json "$t" \
+    'abs(d["total_ms"] - sum(d["passes_ms"].values())) <= 1e-9 * d["total_ms"]'
+check "timings: each pass median between its min and max" json "$t" \
+    'all(p["min_ms"] <= d["passes_ms"][p["name"]] <= p["max_ms"] for p in d["passes"])'
+check "timings: culling_efficiency = pairs in range / evaluations, in (0, 1]" json "$t" \
+    'abs(d["culling_efficiency"] - d["light_pixel_pairs_in_range"] / d["light_pixel_evaluations"]) < 1e-12 and 0 < d["culling_efficiency"] <= 1'
+
 s="$out/scene.json"
 check "scene.json parses" json "$s" 'isinstance(d, dict)'
 check "scene: camera.position" json "$s" 'vec3(d["camera"]["position"])'
@@ -164,6 +174,51 @@ check "reference: color, scene and timings files, no .partial left" \
     files_written "$ref" color.exr color.png scene.json timings.json
 check "reference: timings method is reference" json "$ref/timings.json" 'd["method"] == "reference"'
 check "reference: validation.errors == 0" json "$ref/timings.json" 'd["validation"]["errors"] == 0'
+
+# png FILE EXPR: succeeds when EXPR is true, with px the PNG's bytes (8-bit RGB, filters undone).
+png() {
+    python3 - "$1" "$2" <<'PNG'
+import struct, sys, zlib
+path, expr = sys.argv[1], sys.argv[2]
+data = open(path, "rb").read()
+if data[:8] != b"\x89PNG\r\n\x1a\n":
+    sys.exit(f"{path}: not a PNG")
+at, idat = 8, b""
+while at < len(data):
+    length, kind = struct.unpack_from(">I4s", data, at)
+    body = data[at + 8:at + 8 + length]
+    if kind == b"IHDR":
+        width, height, depth, colour = struct.unpack_from(">IIBB", body)
+    elif kind == b"IDAT":
+        idat += body
+    at += 12 + length
+if (depth, colour) != (8, 2):
+    sys.exit(f"{path}: not 8-bit RGB")
+raw, stride, px, prev = zlib.decompress(idat), 3 * width, [], [0] * (3 * width)
+for y in range(height):
+    kind, row = raw[y * (stride + 1)], list(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+    for i in range(stride):
+        a, b, c = (row[i - 3] if i >= 3 else 0), prev[i], (prev[i - 3] if i >= 3 else 0)
+        p = a + b - c
+        pred = [0, a, b, (a + b) // 2, a if abs(p - a) <= min(abs(p - b), abs(p - c)) else b if abs(p - b) <= abs(p - c) else c][kind]
+        row[i] = (row[i] + pred) & 255
+    px += row
+    prev = row
+if not eval(expr):
+    sys.exit(f"{path}: false: {expr}")
+PNG
+}
+
+# --exposure reaches color.png (catches: the flag parsed but not passed on). Exposure 1e-6 maps
+# every radiance below 150 to byte 0 (sRGB: 12.92 x 255 x 1.5e-4 < 0.5); exposure 1 does not.
+# --gbuffer fp16 reaches the renderer (catches: the flag parsed but fp32 rendered).
+dim="$work/dim"
+check "render --exposure 1e-6 --gbuffer fp16" render --size 64x36 --exposure 1e-6 --gbuffer fp16 --out "$dim"
+check "color.png at exposure 1e-6 is black" png "$dim/color.png" 'max(px) == 0'
+check "color.png at exposure 1 is not" png "$out/color.png" 'max(px) > 0'
+fp32_bytes=$(python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["gbuffer_bytes_per_pixel"])' "$out/timings.json")
+check "timings: --gbuffer fp16 rendered fp16, fewer bytes a pixel than fp32" json "$dim/timings.json" \
+    "d[\"gbuffer_precision\"] == \"fp16\" and d[\"gbuffer_bytes_per_pixel\"] < ${fp32_bytes:-0}"
 
 echo "$passed passed, $failed failed"
 [ $failed -eq 0 ]
