@@ -237,6 +237,32 @@ TEST_F(DeferredVsModel, SpecialisedForColouredSpecularAndAmbient) {
     expect_matches_model(s);
 }
 
+// Catches: the G-buffer's 16-bit reflectances decoded with the wrong scale (the model would read
+// slightly different materials than the lighting pass, by less than the lighting tolerance).
+// Stored as UNORM16, each value is within half a step, 0.5 / 65535, of the material's.
+TEST_F(DeferredVsModel, GBufferHoldsTheMaterialsToTheirQuantisation) {
+    const scene::Scene s = small_scene();
+    const render::Frame f = gpu().renderer->render(s, {render::Method::deferred});
+    const double step = 0.5 / 65535.0 + 1e-7;  // + the float decode
+    int covered = 0;
+    for (size_t i = 0; i < f.gbuffer.albedo.size(); ++i) {
+        if (f.gbuffer.position[i].w == 0.0f) continue;
+        ++covered;
+        bool matched = false;
+        for (const scene::Object& o : s.objects) {
+            bool same = std::abs(f.gbuffer.normal[i].w - o.material.shininess) == 0.0;
+            for (int c = 0; c < 3; ++c) {
+                same = same && std::abs(f.gbuffer.albedo[i][c] - o.material.albedo[c]) <= step;
+                same = same && std::abs(f.gbuffer.specular[i][c] - o.material.specular[c]) <= step;
+            }
+            matched = matched || same;
+        }
+        ASSERT_TRUE(matched) << "pixel " << i << ": albedo " << f.gbuffer.albedo[i].r << " " << f.gbuffer.albedo[i].g
+                             << " " << f.gbuffer.albedo[i].b;
+    }
+    EXPECT_GT(covered, 0);
+}
+
 // Catches: --gbuffer fp16 rendering fp32 after all (every test above would still pass). Half
 // precision holds every stored coordinate exactly as a half; fp32 positions of this scene do not.
 TEST_F(DeferredVsModel, HalfPrecisionGBufferHoldsHalves) {
