@@ -93,7 +93,10 @@ def sync(root, tree):
         except OSError:
             pass
         os.makedirs(os.path.dirname(dst), exist_ok=True)
-        shutil.copy2(src, dst)
+        # A fresh time stamp, not the source's: the copy is newer than anything built from the
+        # old one, so the build sees the change.
+        shutil.copyfile(src, dst)
+        shutil.copymode(src, dst)
     for dirpath, _, files in os.walk(tree):
         for name in files:
             rel = os.path.relpath(os.path.join(dirpath, name), tree)
