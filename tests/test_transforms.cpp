@@ -78,12 +78,16 @@ TEST_F(TransformsGpu, NonUniformScaleGBufferNormalsMatchTheExactSurface) {
 }
 
 // The small scene moved 10^4 units away, to coordinates that float cannot hold (its spacing there
-// is 2^-10 = 0.00098), with the camera off that grid too.
+// is 2^-10 = 0.00098), with the camera off that grid too. Rounded before the camera is subtracted,
+// every vertex with the same fraction moves by the same amount: a shift along a level floor would
+// leave it the same plane, so the floor is tilted (20 degrees about z, 10 about x) to make any
+// shift move it off its exact position.
 scene::Scene far_scene() {
     const dvec3 offset(10000.3, 0.0, -10000.7);
     scene::Scene s = test_support::small_scene(64, 48);
     s.camera.position += offset + dvec3(0.0123, 0.0, 0.0456);
     s.camera.target += offset;
+    s.objects[0].rotation_deg = {10.0, 0.0, 20.0};
     for (scene::Object& o : s.objects) o.translation += offset;
     for (scene::PointLight& l : s.point_lights) l.position += offset;
     s.point_lights.push_back({offset + dvec3(-1.3, 1.7, 1.1), {2.0, 1.5, 1.0}, std::nullopt});
@@ -91,20 +95,21 @@ scene::Scene far_scene() {
 }
 
 // Catches: vertex positions rounded to float before the camera is subtracted (an error of up to
-// 4.9e-4, half the float spacing at 10^4). Done right, the GPU only rounds camera-relative
+// 4.9e-4, half the float spacing at 10^4; here a shift of about 4e-4 in x and 3e-4 in z, which
+// the tilt turns into 1e-4 off the surface). Done right, the GPU only rounds camera-relative
 // coordinates below 16 (ulp 1.9e-6): the flat floor's positions then match the exact surface to
 // 1e-5 (a few ulps through rasterisation), as at the origin (test_raycast.cpp).
 TEST_F(TransformsGpu, FarFromTheOriginFloorPositionsMatchTheExactSurface) {
     const scene::Scene s = far_scene();
     const render::Frame frame = gpu().renderer->render(s, {render::Method::deferred});
     const std::vector<model::RayHit> hits = model::raycast_scene(s);
-    const double floor_y = s.objects[0].translation.y;
+    const dvec3 floor_albedo = s.objects[0].material.albedo;
     int compared = 0;
     double worst = 0.0;
     for (size_t i = 0; i < hits.size(); ++i) {
-        if (!hits[i].hit || frame.gbuffer.position[i].w == 0.0f || hits[i].surface.position.y != floor_y) continue;
-        const dvec3 albedo_gap = glm::abs(dvec3(frame.gbuffer.albedo[i]) - hits[i].surface.albedo);
-        if (std::max({albedo_gap.x, albedo_gap.y, albedo_gap.z}) > 1.0 / 255.0) continue;  // the sphere in front
+        if (!hits[i].hit || frame.gbuffer.position[i].w == 0.0f || hits[i].surface.albedo != floor_albedo) continue;
+        const dvec3 albedo_gap = glm::abs(dvec3(frame.gbuffer.albedo[i]) - floor_albedo);
+        if (std::max({albedo_gap.x, albedo_gap.y, albedo_gap.z}) > 1.0 / 255.0) continue;  // the sphere's edge
         ++compared;
         worst = std::max(worst, glm::length(frame.gbuffer.world_position(i) - hits[i].surface.position));
     }
