@@ -122,29 +122,30 @@ bad "--method bogus" --method -- --method bogus
 bad "unknown flag --bogus" --bogus -- --bogus
 bad "--lights -1" --lights -- --lights -1
 # A flag given twice, and numbers with anything around them, are refused, never half-read
-# (catches: the last value silently winning; strtol's "3" taken from "3x").
-bad "--frames given twice" --frames twice -- --frames 2 --frames 3
-bad "--validate given twice" --validate twice -- --validate --validate
-bad "--frames 3x" --frames 3x -- --frames 3x
-bad "--frames ' 3' (leading space)" --frames -- --frames " 3"
-bad "--lights 7.5" --lights -- --lights 7.5
-bad "--exposure 2x" --exposure 2x -- --exposure 2x
-bad "--cutoff 0.1.2" --cutoff -- --cutoff 0.1.2
+# (catches: the last value silently winning; strtol's "3" taken from "3x"). --size 16x16 keeps the
+# render short where a bug lets it run.
+bad "--frames given twice" --frames twice -- --frames 2 --frames 3 --size 16x16
+bad "--validate given twice" --validate twice -- --validate --validate --size 16x16
+bad "--frames 3x" --frames 3x -- --frames 3x --size 16x16
+bad "--frames ' 3' (leading space)" --frames -- --frames " 3" --size 16x16
+bad "--lights 7.5" --lights -- --lights 7.5 --size 16x16
+bad "--exposure 2x" --exposure 2x -- --exposure 2x --size 16x16
+bad "--cutoff 0.1.2" --cutoff -- --cutoff 0.1.2 --size 16x16
 bad "--size 16x16x" --size -- --size 16x16x
 bad "--size '16x 16' (inner space)" --size -- --size "16x 16"
 # The bench parses its flags and lists the same way.
 case_no=$((case_no + 1))
 expect_failure "bench --frames 2x" "$work/out$case_no" --frames 2x -- \
-    "$shadelab" bench --quick --frames 2x --out "$work/out$case_no"
+    "$shadelab" bench --quick --size 16x16 --frames 2x --out "$work/out$case_no"
 case_no=$((case_no + 1))
 expect_failure "bench --lights given twice" "$work/out$case_no" --lights twice -- \
-    "$shadelab" bench --quick --lights 4 --lights 8 --out "$work/out$case_no"
+    "$shadelab" bench --quick --size 16x16 --lights 4 --lights 8 --out "$work/out$case_no"
 case_no=$((case_no + 1))
 expect_failure "bench --lights 16,32x" "$work/out$case_no" --lights 32x -- \
-    "$shadelab" bench --quick --lights 16,32x --out "$work/out$case_no"
+    "$shadelab" bench --quick --size 16x16 --lights 16,32x --out "$work/out$case_no"
 case_no=$((case_no + 1))
 expect_failure "bench --lights 16, (trailing comma)" "$work/out$case_no" --lights -- \
-    "$shadelab" bench --quick --lights 16, --out "$work/out$case_no"
+    "$shadelab" bench --quick --size 16x16 --lights 16, --out "$work/out$case_no"
 
 # The machine: no driver at all, or no device of that name.
 case_no=$((case_no + 1))
