@@ -45,7 +45,26 @@ mkdir -p "$tree" "$logs"
 
 # Whatever happens (a failed build, Ctrl-C, a kill), the planted mutant is taken out again.
 restore() { "${helper[@]}" restore "$tree" "$save"; }
-trap 'restore; exit 130' INT TERM
+# run COMMAND...: in its own process group, waited for with `wait`, which a signal interrupts at
+# once (bash runs no trap while a foreground command runs, and none at all when that command
+# handles Ctrl-C itself, as ninja and ctest do); stop() then ends the whole group.
+child=
+exec 3>&2  # the trap runs inside run()'s redirections: its message goes to the real stderr
+run() {
+    setsid "$@" &
+    child=$!
+    wait "$child"
+    local rc=$?
+    child=
+    return $rc
+}
+stop() {
+    [ -n "$child" ] && kill -TERM -- "-$child" 2>/dev/null && wait "$child"
+    restore
+    echo "mutate: interrupted; $tree is restored" >&3
+    exit 130
+}
+trap stop INT TERM
 trap restore EXIT
 restore  # a mutant left by a run that was killed with SIGKILL
 
@@ -72,12 +91,12 @@ slow='^LightCountLimits[.]EveryMethod'
 # 2 = the build failed. Stops at the first failure: one is enough to kill a mutant.
 suite() {
     local log=$1 stage
-    cmake --build "$build" >"$log" 2>&1 || return 2
+    run cmake --build "$build" >"$log" 2>&1 || return 2
     for stage in -E -R; do
         # Without cost data ctest runs the tests in the order they are declared, not the slowest
         # (or last run's failures) first: the same order for every mutant.
         rm -f "$build/Testing/Temporary/CTestCostData.txt"
-        timeout -k 30 "$timeout_s" ctest --test-dir "$build" -j "$jobs" --timeout 600 --stop-on-failure \
+        run timeout -k 30 "$timeout_s" ctest --test-dir "$build" -j "$jobs" --timeout 600 --stop-on-failure \
             --output-on-failure "$stage" "$slow" >>"$log" 2>&1 || return 1
     done
     return 0
@@ -118,7 +137,7 @@ for id in $list; do
     echo "$line" | tee -a "$results"
 done
 # Build the unmutated tree again so that build-mutate ends as the tree is.
-cmake --build "$build" >"$logs/final-build.log" 2>&1
+run cmake --build "$build" >"$logs/final-build.log" 2>&1
 
 echo
 echo "mutation score: $killed killed of $total ($(( total ? 100 * killed / total : 0 ))%)," \
