@@ -32,8 +32,10 @@ using test_support::gpu;
 class LightCountLimits : public test_support::GpuTest {};
 
 // A plane and a sphere, N - 1 dim lights on a grid over them and a bright last light.
-scene::Scene scene_with_lights(int count, double cutoff) {
+scene::Scene scene_with_lights(int count, double cutoff, bool fog = false) {
     scene::Scene s = test_support::small_scene(32, 20);
+    // Fog is applied once to the sum (the lighting pass's last range) or weighs each range (forward).
+    if (fog) s.fog = {true, 3.0, 9.0, {0.2, 0.25, 0.3}};
     s.objects[1].tessellation = 8;  // few vertices: the per-vertex model runs on the host
     s.attenuation.cutoff = cutoff;
     s.point_lights.clear();
@@ -80,17 +82,17 @@ std::vector<glm::dvec3> model_per_pixel(const render::GBufferContents& g, const 
     return out;
 }
 
-// Flat (the first vertex's model) or Gouraud (the vertices' model, interpolated) at every pixel
-// whose G-buffer point lies well inside one triangle; NaN elsewhere.
+// Flat (the first vertex's model) or Gouraud (the vertices' model, interpolated), then fog at the
+// pixel, at every pixel whose G-buffer point lies well inside one triangle; NaN elsewhere.
 std::vector<glm::dvec3> per_vertex_model(const render::GBufferContents& g, const scene::Scene& prepared, bool flat) {
     std::vector<glm::dvec3> out(g.position.size(), glm::dvec3(NAN));
     for (const scene::Object& object : prepared.objects) {
         const test_support::FloatMesh mesh = test_support::gpu_mesh(object, prepared.camera.position);
         std::vector<glm::dvec3> at_vertex(mesh.positions.size());
         for (size_t v = 0; v < mesh.positions.size(); ++v)
-            at_vertex[v] = model::shade({mesh.positions[v], mesh.normals[v], object.material.albedo,
-                                         object.material.specular, object.material.shininess},
-                                        prepared);
+            at_vertex[v] = model::radiance_before_fog({mesh.positions[v], mesh.normals[v], object.material.albedo,
+                                                       object.material.specular, object.material.shininess},
+                                                      prepared);
         for (size_t i = 0; i < g.position.size(); ++i) {
             if (g.position[i].w == 0.0f) continue;
             const glm::dvec3 p = g.world_position(i);
@@ -101,7 +103,10 @@ std::vector<glm::dvec3> per_vertex_model(const render::GBufferContents& g, const
                 const glm::dvec3 n = glm::normalize(glm::cross(mesh.positions[b] - mesh.positions[a],
                                                                mesh.positions[c] - mesh.positions[a]));
                 if (std::abs(glm::dot(p - mesh.positions[a], n)) > 1e-5) continue;  // not on this triangle
-                out[i] = flat ? at_vertex[a] : w.x * at_vertex[a] + w.y * at_vertex[b] + w.z * at_vertex[c];
+                const glm::dvec3 radiance = flat ? at_vertex[a] : w.x * at_vertex[a] + w.y * at_vertex[b] + w.z * at_vertex[c];
+                // Fog per fragment, at the pixel's own distance (forward.frag).
+                const double f = model::fog_visibility(prepared.fog, glm::length(p - prepared.camera.position));
+                out[i] = prepared.fog.enabled ? f * radiance + (1.0 - f) * prepared.fog.color : radiance;
                 break;
             }
         }
@@ -109,8 +114,8 @@ std::vector<glm::dvec3> per_vertex_model(const render::GBufferContents& g, const
     return out;
 }
 
-void expect_every_method_matches_model(int count, double cutoff) {
-    const scene::Scene s = scene_with_lights(count, cutoff);
+void expect_every_method_matches_model(int count, double cutoff, bool fog = false) {
+    const scene::Scene s = scene_with_lights(count, cutoff, fog);
     scene::Scene prepared = s;
     scene::prepare_lights(prepared);
     const double lighting_tolerance = test_support::lighting_tolerance(s) + sum_rounding(count);
@@ -165,8 +170,8 @@ TEST_F(LightCountLimits, EveryMethodAt65535Lights) { expect_every_method_matches
 TEST_F(LightCountLimits, EveryMethodAt65536Lights) { expect_every_method_matches_model(65536, 0.0); }
 TEST_F(LightCountLimits, EveryMethodAt70000Lights) { expect_every_method_matches_model(70000, 0.0); }
 TEST_F(LightCountLimits, EveryMethodAt200000Lights) { expect_every_method_matches_model(200000, 0.0); }
-// With ranges: the culling's lists are shorter than the lights but longer than one range.
-TEST_F(LightCountLimits, EveryMethodAt70000LightsWithRanges) { expect_every_method_matches_model(70000, 1e-6); }
+// With ranges (the culling's lists shorter than the lights but longer than one range), and fog.
+TEST_F(LightCountLimits, EveryMethodAt70000LightsWithRangesAndFog) { expect_every_method_matches_model(70000, 1e-6, true); }
 
 // The one dispatch that both counts and copies: 16384 candidates (every light, the coarse lists
 // overflowed) walked twice, with the per-light loop over the tile's slice boxes. Catches a walk
