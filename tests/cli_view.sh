@@ -160,6 +160,14 @@ every_key() {
 }
 check "every key (methods, views, fly, camera, exposure, lights, cutoff, fog, shading, tessellation, precision)" every_key
 
+# More lights than the memory budget allows: the key is undone with a message, the window stays.
+budget_refuses() {
+    { for i in $(seq 1 16); do echo "$i key L"; done; } >"$work/budget.txt"
+    view "$work/budget.log" --size $size --frames 20 --max-memory 256M --script "$work/budget.txt" || return 1
+    grep -q "not changed: .*memory budget" "$work/budget.log" || { echo "no refusal: $(tail -n 1 "$work/budget.log")"; return 1; }
+}
+check "a key that would pass the memory budget is undone, with a message" budget_refuses
+
 resizes_and_switches() {
     local f=0
     {

@@ -70,6 +70,7 @@ int run_view(const std::vector<std::string>& args) {
     const auto lights = flags.integer("lights", 0, 1000000);
     const auto cutoff = flags.number("cutoff", 0.0, 1e30);
     const scene::MemoryBudget budget = memory_budget(flags);
+    o.budget = budget;
     // Before anything opens: without a window system there is nothing to show.
     if (!viewer::has_display())
         throw std::runtime_error("needs a display (DISPLAY or WAYLAND_DISPLAY is not set); `shadelab render` works headless");

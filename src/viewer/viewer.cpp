@@ -158,6 +158,8 @@ public:
 private:
     void settings_changed(bool rebuild_scene);
     void handle_key(int key);
+    enum class Change { none, views, scene };  // what a key changed: nothing, the views, the scene too
+    Change apply_key(int key);
     void apply_input(double seconds);
     void collect(FrameSlot& slot);
     std::shared_ptr<ViewEntry> view_for(VkExtent2D extent);
@@ -341,16 +343,44 @@ std::shared_ptr<ViewEntry> Viewer::view_for(VkExtent2D extent) {
     return entry;
 }
 
+// A key that changes the scene or the method is undone when the result would not fit the memory
+// budget (as render refuses it before opening the device): the window stays, the message says why.
 void Viewer::handle_key(int key) {
+    const scene::Scene scene_before = scene_;
+    const int lights_before = light_count_;
+    const bool lights_changed_before = lights_changed_;
+    const render::Method method_before = method_;
+    text_.message.clear();
+    const Change change = apply_key(key);
+    if (change == Change::none) return;
+    try {
+        scene::Scene s = scene_;
+        if (lights_changed_) scene::replace_lights(s, light_count_);
+        const VkExtent2D full = swapchain_->extent();
+        s.width = int(full.width);
+        s.height = int(full.height);
+        scene::check_scene_budget(s, o_.budget, method_ == render::Method::deferred, "the window");
+    } catch (const std::exception& e) {
+        scene_ = scene_before;
+        light_count_ = lights_before;
+        lights_changed_ = lights_changed_before;
+        method_ = method_before;
+        text_.message = std::string("not changed: ") + e.what();
+        std::fprintf(stderr, "shadelab view: %s\n", text_.message.c_str());
+        return;
+    }
+    settings_changed(change == Change::scene);
+}
+
+Viewer::Change Viewer::apply_key(int key) {
     static const render::Method methods[] = {render::Method::flat,           render::Method::gouraud,
                                              render::Method::forward_phong,  render::Method::deferred_naive,
                                              render::Method::deferred,       render::Method::reference};
-    text_.message.clear();
     if (key >= GLFW_KEY_1 && key <= GLFW_KEY_6) {
         method_ = methods[key - GLFW_KEY_1];
         if (!Presenter::shows(view_, method_)) view_ = VIEW_LIT;
         if (method_ == render::Method::reference) text_.message = "reference: the CPU model shades every frame (slow)";
-        settings_changed(false);
+        return Change::views;
     } else if (key == GLFW_KEY_V) {
         do view_ = (view_ + 1) % VIEW_COUNT;
         while (!Presenter::shows(view_, method_));
@@ -372,29 +402,29 @@ void Viewer::handle_key(int key) {
         light_count_ = key == GLFW_KEY_L ? std::min(std::max(light_count_ * 2, 1), int(scene::max_generated_lights))
                                          : light_count_ / 2;
         lights_changed_ = true;
-        settings_changed(true);
+        return Change::scene;
     } else if (key == GLFW_KEY_C || key == GLFW_KEY_X) {
         double& cutoff = scene_.attenuation.cutoff;
         cutoff = key == GLFW_KEY_C ? (cutoff == 0 ? 1e-4 : std::min(cutoff * 10, 1.0)) : (cutoff < 1e-6 ? 0 : cutoff / 10);
-        settings_changed(true);
+        return Change::scene;
     } else if (key == GLFW_KEY_G) {
-        scene_.fog.enabled = !scene_.fog.enabled;
-        settings_changed(false);
+        scene_.fog.enabled = !scene_.fog.enabled;  // a frame parameter and a specialisation: nothing to remake
     } else if (key == GLFW_KEY_B) {
         scene_.shading.specular = scene_.shading.specular == scene::SpecularModel::phong ? scene::SpecularModel::blinn_phong
                                                                                        : scene::SpecularModel::phong;
     } else if (key == GLFW_KEY_T || key == GLFW_KEY_Y) {
         for (scene::Object& object : scene_.objects)
             object.tessellation = std::clamp(key == GLFW_KEY_T ? object.tessellation * 2 : object.tessellation / 2, 1, 1024);
-        settings_changed(true);
+        return Change::scene;
     } else if (key == GLFW_KEY_H) {
         fp16_ = !fp16_;
-        settings_changed(false);
+        return Change::views;
     } else if (key == GLFW_KEY_P) {
         pending_screenshot_ = o_.screenshot_dir.empty() ? "shadelab-screenshot-" + std::to_string(++screenshots_) : o_.screenshot_dir;
     } else if (key == GLFW_KEY_ESCAPE) {
         glfwSetWindowShouldClose(window_.handle, GLFW_TRUE);
     }
+    return Change::none;
 }
 
 // The camera from this frame's mouse and held keys; `seconds` of movement for the fly keys.

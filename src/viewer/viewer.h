@@ -10,6 +10,7 @@
 
 #include "render/renderer.h"
 #include "scene/scene.h"
+#include "scene/scene_budget.h"
 #include "viewer/script.h"
 
 namespace viewer {
@@ -25,6 +26,7 @@ struct ViewerOptions {
     int frames = 0;                  // 0: until the window is closed
     std::string screenshot_dir;      // P writes here (numbered when empty); with --frames, the last frame too
     std::vector<ScriptEvent> script;
+    scene::MemoryBudget budget;      // what a change of lights, tessellation or method may use
 };
 
 // Runs the window until it is closed (or `frames` have been shown). Throws on errors; the caller
