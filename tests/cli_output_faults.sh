@@ -26,22 +26,7 @@ cleanup() {
 trap cleanup EXIT
 err="$work/stderr.txt"
 
-passed=0
-failed=0
-
-# check NAME COMMAND...: ok when COMMAND succeeds; otherwise the reason is its last output line.
-check() {
-    local name=$1
-    shift
-    local output
-    if output=$("$@" 2>&1); then
-        echo "ok - $name"
-        passed=$((passed + 1))
-    else
-        echo "not ok - $name: $(printf '%s\n' "$output" | tail -n 1)"
-        failed=$((failed + 1))
-    fi
-}
+. "$(dirname "$0")/cli_common.sh"  # check, finish
 
 # render OUT WxH [ARGS...]: a render that must succeed.
 render() {
@@ -231,5 +216,4 @@ check "  output complete (64x36)" complete "$user" 64x36
 check "  the user's .shadelab-partial-mine is intact" \
     test "$(cat "$user.shadelab-partial-mine/thesis.txt" 2>&1)" = "my thesis"
 
-echo "$passed passed, $failed failed"
-[ $failed -eq 0 ]
+finish

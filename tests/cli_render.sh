@@ -18,22 +18,7 @@ out="$work/out"
 log="$work/log.txt"
 all_files="color.exr aov.exr color.png scene.json timings.json"
 
-passed=0
-failed=0
-
-# check NAME COMMAND...: ok when COMMAND succeeds; otherwise the reason is its last output line.
-check() {
-    local name=$1
-    shift
-    local output
-    if output=$("$@" 2>&1); then
-        echo "ok - $name"
-        passed=$((passed + 1))
-    else
-        echo "not ok - $name: $(printf '%s\n' "$output" | tail -n 1)"
-        failed=$((failed + 1))
-    fi
-}
+. "$(dirname "$0")/cli_common.sh"  # check, finish
 
 # render ARGS...: shadelab render ARGS, output in $log; fails with the log's last line.
 render() {
@@ -241,5 +226,4 @@ fp32_bytes=$(python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["g
 check "timings: --gbuffer fp16 rendered fp16, fewer bytes a pixel than fp32" json "$dim/timings.json" \
     "d[\"gbuffer_precision\"] == \"fp16\" and d[\"gbuffer_bytes_per_pixel\"] < ${fp32_bytes:-0}"
 
-echo "$passed passed, $failed failed"
-[ $failed -eq 0 ]
+finish

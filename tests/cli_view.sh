@@ -21,21 +21,7 @@ compare="python3 $source_dir/tests/png_compare.py"
 
 work=$(mktemp -d "${TMPDIR:-/tmp}/shadelab_cli_view.XXXXXX") || exit 2
 trap 'rm -rf "$work"' EXIT
-passed=0
-failed=0
-
-check() {
-    local name=$1
-    shift
-    local output
-    if output=$("$@" 2>&1); then
-        echo "ok - $name"
-        passed=$((passed + 1))
-    else
-        echo "not ok - $name: $(printf '%s\n' "$output" | tail -n 1)"
-        failed=$((failed + 1))
-    fi
-}
+. "$(dirname "$0")/cli_common.sh"  # check, finish
 
 # view LOG ARGS...: shadelab view ARGS with validation on; fails on a non-zero exit or any
 # validation message (leaks at shutdown included: the layer reports them when the device goes).
@@ -73,9 +59,7 @@ check "without a display: one line, non-zero exit" no_display
 
 if [ -z "${DISPLAY:-}" ]; then
     echo "# no DISPLAY: the window tests need Xvfb (ctest runs this script under xvfb-run)"
-    echo "$passed passed, $failed failed"
-    [ $failed -eq 0 ]
-    exit
+    finish
 fi
 
 size=160x90
@@ -205,5 +189,4 @@ PY
 }
 check "50 resizes (1x1 and 0x0 among them) and 50 method switches: no validation message, no memory growth" resizes_and_switches
 
-echo "$passed passed, $failed failed"
-[ $failed -eq 0 ]
+finish

@@ -27,6 +27,7 @@
 #include "scene/camera.h"
 #include "scene/json_nesting.h"
 #include "scene/message_format.h"
+#include "scene/saturating.h"
 #include "scene/scene_file.h"
 
 namespace scene {
@@ -67,17 +68,6 @@ constexpr double max_radiance = 1e12;
 
 std::string indexed(std::string_view array, std::int64_t index) {
     return std::string(array) + "[" + std::to_string(index) + "]";
-}
-
-// Saturating arithmetic: a hostile offset or count sticks at the maximum and fails the bounds check
-// instead of wrapping around and passing it.
-std::uint64_t add_sat(std::uint64_t a, std::uint64_t b) {
-    std::uint64_t r;
-    return __builtin_add_overflow(a, b, &r) ? std::numeric_limits<std::uint64_t>::max() : r;
-}
-std::uint64_t mul_sat(std::uint64_t a, std::uint64_t b) {
-    std::uint64_t r;
-    return __builtin_mul_overflow(a, b, &r) ? std::numeric_limits<std::uint64_t>::max() : r;
 }
 
 // Bytes that `count` elements of `element_size`, `stride` apart, starting at `offset`, reach to.

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "scene/message_format.h"
+#include "scene/saturating.h"
 #include "scene/scene_file.h"
 #include "shared.h"
 
@@ -29,15 +30,6 @@ constexpr std::uint64_t bytes_per_texel = 16 + 16 + 8 + 8;
 // A pixel: the G-buffer (52 B), the lit image (16), their readbacks (64), the decoded G-buffer
 // (64) and colour (16), with room for the EXR channels written after the GPU images are freed.
 constexpr std::uint64_t bytes_per_pixel = 256;
-
-std::uint64_t mul_sat(std::uint64_t a, std::uint64_t b) {
-    std::uint64_t r;
-    return __builtin_mul_overflow(a, b, &r) ? std::numeric_limits<std::uint64_t>::max() : r;
-}
-std::uint64_t add_sat(std::uint64_t a, std::uint64_t b) {
-    std::uint64_t r;
-    return __builtin_add_overflow(a, b, &r) ? std::numeric_limits<std::uint64_t>::max() : r;
-}
 
 struct MeshSize {
     std::uint64_t vertices = 0, indices = 0;
