@@ -216,4 +216,10 @@ check "  output complete (64x36)" complete "$user" 64x36
 check "  the user's .shadelab-partial-mine is intact" \
     test "$(cat "$user.shadelab-partial-mine/thesis.txt" 2>&1)" = "my thesis"
 
+# A run killed between creating its staging folder and marking it leaves an empty, unmarked folder:
+# the next run removes it (an empty folder holds nothing of anyone's).
+mkdir "$user.shadelab-partial-99999-0badf00d"
+check "an empty unmarked staging folder of a killed run" render "$user" 64x36
+check "  is removed by the next run" test ! -e "$user.shadelab-partial-99999-0badf00d"
+
 finish

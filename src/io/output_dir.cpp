@@ -131,14 +131,19 @@ void recover(const fs::path& target) {
         }
     }
     const std::string staging_prefix = target.filename().string() + ".shadelab-partial-";
-    std::vector<fs::path> stale;
+    std::vector<fs::path> stale, empty;
     for (const fs::directory_entry& entry : fs::directory_iterator(target.parent_path(), ec)) {
         const fs::path& path = entry.path();
-        if (path.filename().string().starts_with(staging_prefix) && type_of(path) == fs::file_type::directory &&
-            has_marker(path) && !owner_alive(path))
+        if (!path.filename().string().starts_with(staging_prefix) || type_of(path) != fs::file_type::directory) continue;
+        std::error_code empty_ec;
+        if (has_marker(path) && !owner_alive(path))
             stale.push_back(path);
+        else if (!has_marker(path) && fs::is_empty(path, empty_ec))
+            empty.push_back(path);  // a run killed between creating its staging folder and marking it
     }
     for (const fs::path& path : stale) fs::remove_all(path, ec);  // best effort: they harm no one
+    // remove, not remove_all: an empty folder holds nothing of anyone's, and a full one stays.
+    for (const fs::path& path : empty) fs::remove(path, ec);
 }
 
 // The absolute --out, its parent created; never the folder we run in or one above it, which
