@@ -75,7 +75,9 @@ expect_failure() {
 }
 
 # bad NAME NEEDLE... -- RENDER_ARGS...
-# `shadelab render RENDER_ARGS --out $work/outN`, a fresh N per case, checked by expect_failure.
+# `shadelab render RENDER_ARGS --out $work/outN`, a fresh N per case, checked by expect_failure;
+# run through the command in render_prefix, if any (no_vulkan's).
+render_prefix=()
 bad() {
     local name=$1
     shift
@@ -87,7 +89,7 @@ bad() {
     shift
     case_no=$((case_no + 1))
     local out="$work/out$case_no"
-    expect_failure "$name" "$out" "${needles[@]}" -- "$shadelab" render "$@" --out "$out"
+    expect_failure "$name" "$out" "${needles[@]}" -- "${render_prefix[@]}" "$shadelab" render "$@" --out "$out"
 }
 
 # Scene files: the line names the file and the field.
@@ -150,18 +152,9 @@ expect_failure "bench --lights 16, (trailing comma)" "$work/out$case_no" --light
 # Bounded resources (docs/scene-format.md, "Limits"): refused before the device opens, so these
 # cases run without a Vulkan driver and fail in seconds.
 no_vulkan() {
-    local name=$1
-    shift
-    local needles=()
-    while [ $# -gt 0 ] && [ "$1" != "--" ]; do
-        needles+=("$1")
-        shift
-    done
-    shift
-    case_no=$((case_no + 1))
-    local out="$work/out$case_no"
-    expect_failure "$name" "$out" "${needles[@]}" -- \
-        env -u VK_INSTANCE_LAYERS VK_DRIVER_FILES=/nonexistent/icd.json "$shadelab" render "$@" --out "$out"
+    render_prefix=(env -u VK_INSTANCE_LAYERS VK_DRIVER_FILES=/nonexistent/icd.json)
+    bad "$@"
+    render_prefix=()
 }
 no_vulkan "endless scene file (/dev/zero)" /dev/zero "64 MiB" -- --scene /dev/zero
 gen='{"count": 1000000}'
