@@ -76,7 +76,13 @@ Mesh world_mesh(const Object& object) {
     const glm::dmat4 to_world = object_to_world(object);
     const glm::dmat3 normal_matrix = glm::transpose(glm::inverse(glm::dmat3(to_world)));
     for (auto& p : mesh.positions) p = glm::dvec3(to_world * glm::dvec4(p, 1.0));
-    for (auto& n : mesh.normals) n = glm::normalize(normal_matrix * n);
+    for (auto& n : mesh.normals) {
+        // A zero normal stays zero (docs/model.md: no direction to light, ambient only);
+        // glm::normalize would make it 0/0 = NaN and hand the GPU a NaN to interpolate.
+        const glm::dvec3 t = normal_matrix * n;
+        const double length = glm::length(t);
+        n = length > 0.0 && std::isfinite(length) ? t / length : glm::dvec3(0.0);
+    }
     return mesh;
 }
 
