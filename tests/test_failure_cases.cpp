@@ -472,9 +472,10 @@ TEST_F(FailureCases, FogStartEqualsEndIsAHardStepInEveryMethod) {
 // The small scene moved 10^4 and 10^6 units away (objects, lights and camera). The GPU works
 // camera-relative (the camera subtracted in double before the rounding to float), so the image is
 // the one at the origin: the same float inputs, up to the double rounding of the world positions
-// (1.2e-10 at 10^6, far below a float step of the camera-relative ones). In fp16 the G-buffer rounds
-// camera-relative positions to 11 bits (2^-9 at 4 to 8 units): a difference against fp32 of the same
-// size at every offset, and none against the model on the same G-buffer.
+// (1.2e-10 at 10^6, far below a float step of the camera-relative ones). In fp16 the G-buffer
+// rounds camera-relative positions to 11 bits (a spacing of 2^-8 at 4 to 8 units): a difference
+// against fp32 of the same size at every offset, and the model on the same G-buffer still within
+// the lighting tolerance.
 // Catches: positions or lights rounded to float in world space (10^6 has a float spacing of 0.0625).
 TEST_F(FailureCases, FarFromTheOriginInFp32AndFp16) {
     const scene::Scene origin = test_support::small_scene(64, 48);
@@ -538,7 +539,7 @@ TEST_F(FailureCases, FarFromTheOriginInFp32AndFp16) {
 // ---- intensities at the scene file's limits -------------------------------------------------------
 //
 // alpha = beta = gamma = 1e6, L_indirect = 1e12 and 1002 lights of 1e12 (the file's limits), one 0.1
-// above the floor: a peak near 1e22. The limits keep the worst case finite in float: at most 1e6
+// above the floor: a peak of about 1.6e20. The limits keep the worst case finite in float: at most 1e6
 // lights x 1e12 x 1e8 (1/r^2 at r = 1e-4) x 2e6 (beta + gamma) = 2e32 < 3.4e38.
 // Catches: an intermediate that overflows float (L * att squared, say) where the result does not.
 TEST_F(FailureCases, IntensitiesAtTheLimitsStayFinite) {
