@@ -29,7 +29,7 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
 # --- Shaders: compiled at build time, embedded as C arrays (no .spv is committed or loaded) ---
 set(SHADER_DIR ${CMAKE_SOURCE_DIR}/shaders)
-set(SHADER_HEADERS ${SHADER_DIR}/shared.h ${SHADER_DIR}/phong.glsl)  # included by the stages below
+set(SHADER_HEADERS ${SHADER_DIR}/shared.h ${SHADER_DIR}/phong.glsl ${SHADER_DIR}/light_tree.glsl)  # included by the stages below
 set(SHADER_OUT ${CMAKE_BINARY_DIR}/shaders)
 file(MAKE_DIRECTORY ${SHADER_OUT})
 set(EMBEDDED_SHADERS)
@@ -57,6 +57,9 @@ shader(tile_bounds_comp tile_bounds.comp GBUFFER_GEOMETRY_FORMAT=rgba32f)
 shader(tile_bounds_fp16_comp tile_bounds.comp GBUFFER_GEOMETRY_FORMAT=rgba16f)
 shader(cull_coarse_comp cull_coarse.comp)
 shader(cull_fine_comp cull_fine.comp)
+shader(tile_surface_comp tile_surface.comp GBUFFER_GEOMETRY_FORMAT=rgba32f)
+shader(tile_surface_fp16_comp tile_surface.comp GBUFFER_GEOMETRY_FORMAT=rgba16f)
+shader(light_cut_comp light_cut.comp)
 shader(lighting_comp lighting.comp GBUFFER_GEOMETRY_FORMAT=rgba32f)
 shader(lighting_fp16_comp lighting.comp GBUFFER_GEOMETRY_FORMAT=rgba16f)
 shader(present_comp present.comp)

@@ -71,6 +71,7 @@ using mat4 = glm::mat4;
 #define SPEC_AMBIENT 4          // 0 = alpha or L_indirect is zero: compiled out, 1 = evaluated
 #define SPEC_DIRECTIONAL 5      // 0 = no parallel lights: the light-type test is compiled out
 #define SPEC_TILED 6            // lighting pass: 0 = every pixel loops over all lights, 1 = over its tile's list
+                                // (the culling's, or the light tree's cut)
 #define SPEC_FORWARD_MODE 7     // forward pass: FORWARD_FLAT | FORWARD_GOURAUD | FORWARD_PHONG
 #define SPEC_ALBEDO_TEXTURE 8   // 0 = no object has a texture: rho is the material's, no sampling
 #define SPEC_COUNT 9
@@ -121,6 +122,7 @@ struct FrameParams {
     vec4 background;        // rgb
     uvec4 modes;            // x = SPECULAR_*, y = ATTENUATION_*, z = fog enabled (0/1), w = light count
     uvec4 extent;           // x = width, y = height
+    vec4 far_field;         // x = E, the light tree's relative error bound (deferred-tree)
 };
 
 // One light as two RGBA32F texels of a uniform texel buffer (lavapipe reads texel buffers faster
@@ -164,11 +166,63 @@ struct TileList {
     uvec4 list;  // x = offset, y = count, z = TILE_LIST_*; w: the culling's own bookkeeping
 };
 
+// The light tree (deferred-tree, docs/methods.md): a complete binary tree over the point lights,
+// node k's children 2k and 2k + 1, the root at 1, the leaves from `leaf_base` (a power of two) on,
+// one light each or empty. Four RGBA32F texels a node: the first two are a GpuLight, so that a node
+// the cut takes is copied into a tile's list as it is and shaded by phong.glsl like any light.
+struct GpuTreeNode {
+    vec4 position_range;  // xyz = intensity-weighted centroid of its lights; w = the light's range
+                          // (a leaf), 0 otherwise
+    vec4 color_type;      // rgb = summed L_i; w = LIGHT_POINT
+    vec4 lo_reach;        // xyz = lower corner of its lights' positions; w = TREE_REACH_* or,
+                          // when > 0, every light has a range and this is the longest
+    vec4 hi_count;        // xyz = upper corner; w = its lights (0: an empty leaf)
+};
+#define TREE_REACH_UNLIMITED 0.0  // every light reaches everywhere: the node may stand for them
+#define TREE_REACH_MIXED -1.0     // some lights have a range, some not: only ever refined
+// Lights a tile's cut may take (nodes, lights, and the parallel lights). A cut that needs more is
+// not taken: the tile is shaded with every light, exactly, and counted (tiles.overflow).
+#define CUT_CAPACITY 1024
+// Nodes one tile's search may visit (it walks three times: a first cut, the cut counted, then
+// copied): the loop limit holds.
+#define CUT_VISITS 16384
+// The level of the tree whose nodes give the lower bound of each pixel's radiance (32 nodes).
+#define CUT_BOUND_LEVEL 3
+// The bound is relative to each pixel's radiance, but at least to this fraction of the brightest
+// pixel's in its tile (docs/methods.md: the dark side of a terminator shares a tile with the lit one).
+#define CUT_DARK_FRACTION (1.0 / 1.0)
+
+// What the cut needs of one tile's surface (tile_surface.comp): boxes around its points, unit
+// normals, mirrored view directions (2 (n.v) n - v) and reflectances, and a lower bound of the
+// radiance of its pixels; an empty position box (lo > hi) marks a tile without surface, an empty
+// normal box one without direct light.
+struct TileSurface {
+    vec4 radiance_lo, radiance_hi;  // rgb: the least and the greatest of its pixels' lower bounds
+    vec4 lo, hi;                  // xyz, camera-relative positions
+    vec4 normal_lo, normal_hi;    // xyz
+    vec4 mirror_lo, mirror_hi;    // xyz
+    vec4 albedo_lo, albedo_hi;    // rgb = rho; w = shininess m
+    vec4 specular_lo, specular_hi;  // rgb = rho_s
+};
+
+// Push constant of both steps of the cut pass.
+struct TreeCut {
+    uvec4 tree;  // x = leaf_base, y = point lights (in the tree), z = lights in all (the parallel
+                 // ones follow the point lights in the light buffer)
+};
+
 #ifdef __cplusplus
+static_assert(sizeof(GpuTreeNode) == 64, "GpuTreeNode is four RGBA32F texels");
+static_assert(sizeof(TileSurface) == 192, "TileSurface");
+static_assert(sizeof(TreeCut) == 16, "TreeCut push constant");
+static_assert(3 * CUT_VISITS + CUT_CAPACITY + 256 < LLVMPIPE_LOOP_LIMIT, "the cut stays under the loop limit");
+static_assert(TILE_SIZE * TILE_SIZE * ((1 << CUT_BOUND_LEVEL) + 2) < LLVMPIPE_LOOP_LIMIT,
+              "the tile's lower bound stays under the loop limit");
+static_assert(CUT_CAPACITY <= LIGHTS_PER_DISPATCH, "a cut is lit in one dispatch");
 static_assert(sizeof(TileBounds) == 32 * CULL_SLICES, "TileBounds");
 static_assert(sizeof(TileList) == 16, "TileList");
 static_assert(sizeof(TileStats) == 16, "TileStats");
-static_assert(sizeof(FrameParams) == 64 + 8 * 16 + 16, "FrameParams layout must match std140");
+static_assert(sizeof(FrameParams) == 64 + 9 * 16 + 16, "FrameParams layout must match std140");
 static_assert(sizeof(GpuLight) == 32, "GpuLight is two RGBA32F texels");
 static_assert(sizeof(GpuMaterial) == 32, "GpuMaterial push constant");
 static_assert(sizeof(LightRange) == 16, "LightRange push constant");

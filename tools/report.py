@@ -35,9 +35,9 @@ DEFAULT_TARGET = 0.05
 
 # results.csv's columns as shadelab writes them; used only when DIR has no results.csv to copy.
 CANONICAL_CSV = [
-    "id", "method", "lights", "tessellation", "cutoff", "gbuffer_precision", "width", "height",
-    "gbuffer_ms", "culling_ms", "lighting_ms", "forward_ms", "total_ms", "total_ms_min", "total_ms_max",
-    "wall_ms", "rmse", "max_abs_error", "psnr_db", "non_finite", "gbuffer_max_error", "evaluations",
+    "id", "method", "lights", "tessellation", "cutoff", "tree_error", "gbuffer_precision", "width", "height",
+    "gbuffer_ms", "culling_ms", "light_cut_ms", "light_tree_build_ms", "lighting_ms", "forward_ms", "total_ms", "total_ms_min", "total_ms_max",
+    "wall_ms", "rmse", "rmse_vs_exact", "max_vs_exact", "max_relative_vs_exact", "max_abs_error", "psnr_db", "non_finite", "gbuffer_max_error", "evaluations",
     "in_range", "culling_efficiency", "evaluations_per_s", "ceiling_fraction", "mean_lights_per_tile", "coarse_list_tiles", "overflow_tiles", "lights_below_cutoff",
     "image", "error_map", "truth_image", "flip_mean", "flip_p99",
 ]

@@ -37,10 +37,11 @@ const char* const bench_help =
     "\n"
     "  --scene FILE         scene JSON; default: the embedded default scene\n"
     "  --methods LIST       comma-separated, from flat,gouraud,forward-phong,deferred-naive,\n"
-    "                       deferred,reference; default: all but reference\n"
+    "                       deferred,deferred-tree,reference; default: all but reference\n"
     "  --lights LIST        point-light counts; default 16,256,1024,4096\n"
     "  --tessellation LIST  tessellation of every object; default 8,16,32,64\n"
     "  --cutoff LIST        accuracy targets for the tiled method (deferred); default 0,0.001,0.01\n"
+    "  --error LIST         light tree bounds E for deferred-tree (at cutoff 0); default 0.05,0.2\n"
     "  --density D          instead of --cutoff: per light count, the cutoff that leaves about D\n"
     "                       lights in range of a surface point, for every method\n"
     "  --size WxH           default 320x180 (the default sweep: about 2 min 15 s on 2 cores)\n"
@@ -256,8 +257,8 @@ int run_bench(const std::vector<std::string>& args) {
         return compare(args[1], args[2]);
     }
     const Flags flags(args,
-                      {"scene", "methods", "lights", "tessellation", "cutoff", "density", "size", "frames", "device", "max-memory",
-                       "out"},
+                      {"scene", "methods", "lights", "tessellation", "cutoff", "error", "density", "size", "frames", "device",
+                       "max-memory", "out"},
                       {"quick", "no-report", "validate", "roofline"});
     bench::SweepOptions o = bench::default_sweep(flags.has("quick"));
     o.scene_file = flags.text("scene");
@@ -273,6 +274,7 @@ int run_bench(const std::vector<std::string>& args) {
     if (auto v = flags.text("lights")) o.lights = parse_list<int>("lights", *v, 0, 1000000);
     if (auto v = flags.text("tessellation")) o.tessellation = parse_list<int>("tessellation", *v, 3, 4096);
     if (auto v = flags.text("cutoff")) o.cutoffs = parse_list<double>("cutoff", *v, 0.0, 1e30);
+    if (auto v = flags.text("error")) o.tree_errors = parse_list<double>("error", *v, 0.0, 1.0);
     if (auto size = flags.size("size", scene::max_image_edge)) std::tie(o.width, o.height) = *size;
     o.density = flags.number("density", 0.01, 1e6);
     o.frames = int(flags.integer("frames", 1, 1000).value_or(o.frames));
@@ -315,6 +317,7 @@ int run_bench(const std::vector<std::string>& args) {
                              {"lights", o.lights},
                              {"tessellation", o.tessellation},
                              {"cutoff", o.cutoffs},
+                             {"tree_error", o.tree_errors},
                              {"density", o.density ? nlohmann::json(*o.density) : nlohmann::json(nullptr)},
                              {"quick", o.quick},
                              {"exposure", o.exposure > 0 ? nlohmann::json(o.exposure) : nlohmann::json("auto")},

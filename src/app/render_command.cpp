@@ -25,13 +25,16 @@ const char* const render_help =
     "\n"
     "  --scene FILE     scene JSON (docs/scene-format.md); default: the embedded default scene\n"
     "  --method M       deferred (G-buffer, tiled light culling, compute lighting) |\n"
-    "                   deferred-naive (every light at every pixel) | reference (the CPU\n"
+    "                   deferred-naive (every light at every pixel) | deferred-tree (a per-tile\n"
+    "                   cut of a light tree, within --error) | reference (the CPU\n"
     "                   double-precision model on the same G-buffer) | flat | gouraud |\n"
     "                   forward-phong (forward rendering, docs/methods.md); default: deferred\n"
     "  --size WxH       image size, overrides the scene's\n"
     "  --lights N       replace the scene's generated lights by N generated over its bounds\n"
     "  --cutoff E       accuracy target in radiance units: lights without a range stop where\n"
     "                   att(r) max(L_i) <= E (overrides the scene's attenuation.cutoff)\n"
+    "  --error E        deferred-tree's relative error bound per light tree node, 0..1\n"
+    "                   (overrides the scene's attenuation.tree_error; default 0.05)\n"
     "  --no-specialise  keep every lighting feature decided at run time (for measuring)\n"
     "  --gbuffer P      fp32 | fp16: precision of G-buffer positions and normals; default fp32;\n"
     "                   fp16 falls back to fp32 with a warning where the scene reaches more\n"
@@ -85,7 +88,8 @@ int run_render(const std::vector<std::string>& args) {
         return 0;
     }
     const Flags flags(args,
-                      {"scene", "method", "size", "lights", "cutoff", "frames", "exposure", "device", "gbuffer", "max-memory", "out"},
+                      {"scene", "method", "size", "lights", "cutoff", "error", "frames", "exposure", "device", "gbuffer", "max-memory",
+                       "out"},
                       {"validate", "no-specialise"});
     const render::Method method = [&] {
         const std::string name = flags.text("method").value_or("deferred");
@@ -103,6 +107,7 @@ int run_render(const std::vector<std::string>& args) {
     const auto size = flags.size("size", scene::max_image_edge);
     const auto light_count = flags.integer("lights", 0, 1000000);
     const auto cutoff = flags.number("cutoff", 0.0, 1e30);
+    const auto tree_error = flags.number("error", 0.0, 1.0);
     const scene::MemoryBudget budget = memory_budget(flags);
     const std::string out_path = flags.text("out").value_or("out");
     check_out_path(out_path);
@@ -113,8 +118,9 @@ int run_render(const std::vector<std::string>& args) {
     if (size) std::tie(scene.width, scene.height) = *size;
     if (light_count) scene::replace_lights(scene, int(*light_count));
     if (cutoff) scene.attenuation.cutoff = *cutoff;
+    if (tree_error) scene.attenuation.tree_error = *tree_error;
     const std::string size_field = size ? "--size" : scene.source + ": image";
-    scene::check_scene_budget(scene, budget, method == render::Method::deferred, size_field);
+    scene::check_scene_budget(scene, budget, render::method_passes(method).culling || render::method_passes(method).light_cut, size_field);
     const int below_cutoff = scene::prepare_lights(scene);  // so that scene.json lists what is rendered
     if (below_cutoff > 0)
         std::fprintf(stderr, "shadelab render: %d lights never exceed the cutoff and are left out\n", below_cutoff);

@@ -59,7 +59,27 @@ scene::Scene configured_scene(const scene::Scene& base, const Configuration& c) 
     scene::replace_lights(s, c.lights);
     for (scene::Object& o : s.objects) o.tessellation = c.tessellation;
     s.attenuation.cutoff = c.cutoff;
+    s.attenuation.tree_error = c.tree_error;
     return s;
+}
+
+// A frame's RGBA as one value per pixel, as the truth images are.
+std::vector<glm::dvec4> as_pixels(const std::vector<float>& rgba) {
+    std::vector<glm::dvec4> out(rgba.size() / 4);
+    for (size_t i = 0; i < out.size(); ++i) out[i] = glm::dvec4(rgba[4 * i], rgba[4 * i + 1], rgba[4 * i + 2], rgba[4 * i + 3]);
+    return out;
+}
+
+// max |frame - exact| / exact over covered pixels and channels, where exact is above 1e-6 of
+// its peak (below, the ratio measures the float rounding of a near-zero value, not the method).
+double max_relative_error(const std::vector<float>& rgba, const std::vector<glm::dvec4>& exact) {
+    double peak = 0, worst = 0;
+    for (const glm::dvec4& e : exact) peak = std::max({peak, e.r, e.g, e.b});
+    for (size_t i = 0; i < exact.size(); ++i)
+        for (int c = 0; c < 3; ++c)
+            if (exact[i].a > 0 && exact[i][c] > 1e-6 * peak)
+                worst = std::max(worst, std::abs(double(rgba[4 * i + c]) - exact[i][c]) / exact[i][c]);
+    return worst;
 }
 
 // Max error of the GPU lighting against the CPU model on the frame's own G-buffer, relative to the
@@ -154,6 +174,7 @@ SweepOptions default_sweep(bool quick) {
 std::string Configuration::id() const {
     std::string id = render::method_name(method) + "-l" + std::to_string(lights) + "-t" + std::to_string(tessellation) +
                      "-c" + number_text(cutoff);
+    if (method == render::Method::deferred_tree) id += "-e" + number_text(tree_error);
     if (gbuffer_fp16 || offset != 0.0) id += std::string(gbuffer_fp16 ? "-fp16" : "-fp32") + "-o" + number_text(offset);
     return id;
 }
@@ -164,9 +185,12 @@ std::vector<Configuration> configurations(const SweepOptions& o) {
         for (int t : o.tessellation)
             for (render::Method m : o.methods) {
                 if (o.density) {
-                    out.push_back({m, lights, t, -1.0});  // cutoff chosen per light count in run_sweep
+                    out.push_back({m, lights, t, -1.0, false, 0.0, o.tree_errors.front()});  // cutoff chosen per light count in run_sweep
                 } else if (m == render::Method::deferred) {
                     for (double c : o.cutoffs) out.push_back({m, lights, t, c});
+                } else if (m == render::Method::deferred_tree) {
+                    // Every light at full reach: the tree's far field stands in for the cutoff.
+                    for (double e : o.tree_errors) out.push_back({m, lights, t, 0.0, false, 0.0, e});
                 } else {
                     out.push_back({m, lights, t, 0.0});
                 }
@@ -202,6 +226,9 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
     std::map<std::tuple<int, double, int>, std::vector<glm::dvec4>> truths;  // by light count, offset (tessellation)
     std::map<std::tuple<int, double, int>, double> exposures;                // of the PNGs, PSNR and FLIP
     std::map<int, double> density_cutoffs;  // by light count
+    // deferred-naive at cutoff 0 (every light at full reach) by light count, tessellation and offset:
+    // the exact lighting on the same G-buffer, which the cutoff and the light tree approximate.
+    std::map<std::tuple<int, int, double>, std::vector<glm::dvec4>> exact_lighting;
     for (size_t k = 0; k < configs.size(); ++k) {
         Configuration c = configs[k];
         if (o.density) {
@@ -244,18 +271,26 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
         const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
         const ImageError e = compare_images(frame.color, truth, exposure);
+        const auto exact_key = std::tuple(c.lights, c.tessellation, c.offset);
+        if (c.method == render::Method::deferred_naive && c.cutoff == 0.0 && !c.gbuffer_fp16)
+            exact_lighting[exact_key] = as_pixels(frame.color);
+        const auto exact = exact_lighting.find(exact_key);
+        const bool against_exact = exact != exact_lighting.end() && render::method_passes(c.method).lighting &&
+                                   c.method != render::Method::deferred_naive && !c.gbuffer_fp16;
+        const ImageError lighting_error = against_exact ? compare_images(frame.color, exact->second, exposure) : ImageError{};
         const std::string image = "images/" + c.id() + ".png", error_map = "images/" + c.id() + "_error.png";
         io::write_png_preview(out_dir + "/" + image, o.width, o.height, frame.color, exposure);
         io::write_png_rgb8(out_dir + "/" + error_map, o.width, o.height, error_heat_map(frame.color, truth, e.peak));
 
         const render::LightingStats& st = frame.stats;
-        const bool gpu_lighting = c.method == render::Method::deferred || c.method == render::Method::deferred_naive;
+        const bool gpu_lighting = render::method_passes(c.method).lighting;
         nlohmann::json row = {
             {"id", c.id()},
             {"method", render::method_name(c.method)},
             {"lights", c.lights},
             {"tessellation", c.tessellation},
             {"cutoff", c.cutoff},
+            {"tree_error", c.method == render::Method::deferred_tree ? nlohmann::json(c.tree_error) : nlohmann::json(nullptr)},
             {"gbuffer_precision", render::is_deferred(c.method) ? nlohmann::json(frame.gbuffer_fp16 ? "fp16" : "fp32")
                                                                 : nlohmann::json(nullptr)},
             {"offset", c.offset},
@@ -264,12 +299,19 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
             {"height", o.height},
             {"gbuffer_ms", pass_json(frame, "gbuffer")},
             {"culling_ms", pass_json(frame, "culling")},
+            {"light_cut_ms", pass_json(frame, "light_cut")},
+            {"light_tree_build_ms", c.method == render::Method::deferred_tree ? nlohmann::json(frame.light_tree_build_ms)
+                                                                                : nlohmann::json(nullptr)},
             {"lighting_ms", pass_json(frame, "lighting")},
             {"forward_ms", pass_json(frame, "forward")},
             {"total_ms", {{"median", frame.total.median_ms}, {"min", frame.total.min_ms}, {"max", frame.total.max_ms}}},
             {"wall_ms", wall_ms},
             {"exposure", exposure},
             {"rmse", e.rmse},
+            {"rmse_vs_exact", against_exact ? nlohmann::json(lighting_error.rmse) : nlohmann::json(nullptr)},
+            {"max_vs_exact", against_exact ? nlohmann::json(lighting_error.max_abs) : nlohmann::json(nullptr)},
+            {"max_relative_vs_exact", against_exact ? nlohmann::json(max_relative_error(frame.color, exact->second))
+                                                    : nlohmann::json(nullptr)},
             {"max_abs_error", e.max_abs},
             {"psnr_db", std::isfinite(e.psnr_db) ? nlohmann::json(e.psnr_db) : nlohmann::json(nullptr)},
             {"non_finite", e.non_finite},
@@ -294,10 +336,10 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
 }
 
 std::vector<std::string> csv_columns() {
-    return {"id", "method", "lights", "tessellation", "cutoff", "gbuffer_precision", "offset", "gbuffer_bytes_per_pixel",
-            "width", "height",
-            "gbuffer_ms", "culling_ms", "lighting_ms", "forward_ms", "total_ms", "total_ms_min", "total_ms_max",
-            "wall_ms", "exposure", "rmse", "max_abs_error", "psnr_db", "non_finite", "gbuffer_max_error", "evaluations",
+    return {"id", "method", "lights", "tessellation", "cutoff", "tree_error", "gbuffer_precision", "offset",
+            "gbuffer_bytes_per_pixel", "width", "height",
+            "gbuffer_ms", "culling_ms", "light_cut_ms", "light_tree_build_ms", "lighting_ms", "forward_ms", "total_ms", "total_ms_min", "total_ms_max",
+            "wall_ms", "exposure", "rmse", "rmse_vs_exact", "max_vs_exact", "max_relative_vs_exact", "max_abs_error", "psnr_db", "non_finite", "gbuffer_max_error", "evaluations",
             "in_range", "culling_efficiency", "evaluations_per_s", "ceiling_fraction", "mean_lights_per_tile", "coarse_list_tiles", "overflow_tiles", "lights_below_cutoff",
             "image", "error_map", "truth_image", "flip_mean", "flip_p99"};
 }

@@ -23,6 +23,7 @@ struct SweepOptions {
     std::vector<int> lights;         // point lights generated over the scene's bounds
     std::vector<int> tessellation;   // applied to every object
     std::vector<double> cutoffs;     // swept for the tiled method only; the others run at cutoff 0
+    std::vector<double> tree_errors = {0.05, 0.2};  // the light tree's bound E, swept for deferred-tree
     // Instead of `cutoffs`: per light count, the cutoff that gives about this many lights in range
     // of a surface point on average (calibrated on ray-cast points), used by every method.
     std::optional<double> density;
@@ -48,7 +49,9 @@ struct Configuration {
     double cutoff;
     bool gbuffer_fp16 = false;
     double offset = 0.0;     // the whole scene moved by (offset, 0, offset)
-    std::string id() const;  // e.g. "deferred-l256-t32-c0.01", "deferred-l256-t32-c0-fp16-o10000"
+    double tree_error = 0.0; // deferred-tree's E
+    std::string id() const;  // e.g. "deferred-l256-t32-c0.01", "deferred-l256-t32-c0-fp16-o10000",
+                             // "deferred-tree-l4096-t32-c0-e0.05"
 };
 
 std::vector<Configuration> configurations(const SweepOptions& options);

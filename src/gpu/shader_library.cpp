@@ -5,6 +5,9 @@
 #include "gbuffer_frag.h"
 #include "cull_coarse_comp.h"
 #include "cull_fine_comp.h"
+#include "light_cut_comp.h"
+#include "tile_surface_comp.h"
+#include "tile_surface_fp16_comp.h"
 #include "tile_bounds_comp.h"
 #include "tile_bounds_fp16_comp.h"
 #include "forward_frag.h"
@@ -25,6 +28,9 @@ std::span<const uint32_t> tile_bounds_comp() { return shader_tile_bounds_comp; }
 std::span<const uint32_t> tile_bounds_fp16_comp() { return shader_tile_bounds_fp16_comp; }
 std::span<const uint32_t> cull_coarse_comp() { return shader_cull_coarse_comp; }
 std::span<const uint32_t> cull_fine_comp() { return shader_cull_fine_comp; }
+std::span<const uint32_t> tile_surface_comp() { return shader_tile_surface_comp; }
+std::span<const uint32_t> tile_surface_fp16_comp() { return shader_tile_surface_fp16_comp; }
+std::span<const uint32_t> light_cut_comp() { return shader_light_cut_comp; }
 std::span<const uint32_t> forward_vert() { return shader_forward_vert; }
 std::span<const uint32_t> forward_frag() { return shader_forward_frag; }
 std::span<const uint32_t> lighting_comp() { return shader_lighting_comp; }

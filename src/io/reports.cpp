@@ -50,7 +50,8 @@ nlohmann::json scene_report(const scene::Scene& s) {
                         {"kc", s.attenuation.kc},
                         {"kl", s.attenuation.kl},
                         {"kq", s.attenuation.kq},
-                        {"cutoff", s.attenuation.cutoff}};
+                        {"cutoff", s.attenuation.cutoff},
+                        {"tree_error", s.attenuation.tree_error}};
     j["fog"] = {{"enabled", s.fog.enabled}, {"start", s.fog.start}, {"end", s.fog.end}, {"color", vec(s.fog.color)}};
     j["background"] = vec(s.background);
     nlohmann::json objects = nlohmann::json::array();

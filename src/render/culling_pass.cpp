@@ -7,48 +7,25 @@
 #include "gpu/context.h"
 #include "gpu/shader_library.h"
 #include "gpu/vk_check.h"
-#include "render/specialisation.h"
+#include "render/compute_step.h"
 #include "shared.h"
 
 namespace render {
 
 namespace {
-
 constexpr VkShaderStageFlags compute = VK_SHADER_STAGE_COMPUTE_BIT;
-
-uint32_t groups(uint32_t items, uint32_t per_group) { return (items + per_group - 1) / per_group; }
-
-// Each step's writes, read by the next step (and finally by the lighting pass and the host).
-void written_for_compute(VkCommandBuffer cmd, std::initializer_list<const gpu::Buffer*> buffers,
-                         VkPipelineStageFlags2 extra_stage = VK_PIPELINE_STAGE_2_NONE,
-                         VkAccessFlags2 extra_access = VK_ACCESS_2_NONE) {
-    for (const gpu::Buffer* b : buffers)
-        gpu::buffer_barrier(cmd, b->buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                            VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | extra_stage,
-                            VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | extra_access);
-}
-
-gpu::Pipeline create_pipeline(const gpu::Context& ctx, std::span<const uint32_t> spirv,
-                              std::initializer_list<VkDescriptorType> bindings, uint32_t push_constant_size = 0) {
-    gpu::PipelineInterface iface;
-    uint32_t binding = 0;
-    for (VkDescriptorType type : bindings) iface.bindings.push_back({binding++, type, 1, compute, nullptr});
-    iface.push_constant_size = push_constant_size;
-    iface.push_constant_stages = push_constant_size ? compute : 0;
-    return gpu::create_compute_pipeline(ctx, spirv, iface, unspecialised());
-}
-
 }  // namespace
 
 VkExtent2D tile_grid(VkExtent2D image) { return {groups(image.width, TILE_SIZE), groups(image.height, TILE_SIZE)}; }
 
-TileLists create_tile_lists(const gpu::Context& ctx, VkExtent2D image, bool listed, uint32_t light_count,
+TileLists create_tile_lists(const gpu::Context& ctx, VkExtent2D image, TileListUse use, uint32_t light_count,
                             uint32_t pool_entries) {
+    const bool listed = use != TileListUse::unused, culled = use == TileListUse::culled;
     TileLists l;
     l.tiles = tile_grid(image);
     l.coarse_tiles = {groups(l.tiles.width, COARSE_TILE_TILES), groups(l.tiles.height, COARSE_TILE_TILES)};
     const VkDeviceSize tiles = listed ? VkDeviceSize(l.tiles.width) * l.tiles.height : 1;
-    const VkDeviceSize coarse = listed ? VkDeviceSize(l.coarse_tiles.width) * l.coarse_tiles.height : 1;
+    const VkDeviceSize coarse = culled ? VkDeviceSize(l.coarse_tiles.width) * l.coarse_tiles.height : 1;
     const VkPhysicalDeviceLimits& limits = ctx.properties.limits;
     const VkDeviceSize coarse_bytes = coarse * TILE_LIGHT_CAPACITY * sizeof(uint32_t);
     if (coarse_bytes > limits.maxStorageBufferRange || coarse * TILE_LIGHT_CAPACITY > limits.maxTexelBufferElements)
@@ -67,7 +44,8 @@ TileLists create_tile_lists(const gpu::Context& ctx, VkExtent2D image, bool list
 
     const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
     const VkBufferUsageFlags texels = storage | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
-    l.bounds = gpu::create_host_buffer(ctx, tiles * sizeof(shared::TileBounds), storage);
+    l.bounds = gpu::create_host_buffer(ctx, (culled ? tiles : 1) * sizeof(shared::TileBounds), storage);
+    l.surfaces = gpu::create_host_buffer(ctx, (use == TileListUse::cut ? tiles : 1) * sizeof(shared::TileSurface), storage);
     l.coarse_counts = gpu::create_host_buffer(ctx, coarse * sizeof(uint32_t), storage);
     l.coarse_indices = gpu::create_host_buffer(ctx, coarse_bytes, texels);
     l.coarse_index_view = gpu::create_texel_view(ctx, l.coarse_indices, VK_FORMAT_R32_UINT);
@@ -83,7 +61,7 @@ const gpu::Pipeline& CullingPass::bounds_pipeline(GBufferPrecision precision) {
     if (it != bounds_pipelines_.end()) return it->second;
     const auto spirv = precision == GBufferPrecision::fp32 ? gpu::shaders::tile_bounds_comp() : gpu::shaders::tile_bounds_fp16_comp();
     return bounds_pipelines_
-        .emplace(precision, create_pipeline(ctx_, spirv,
+        .emplace(precision, create_compute_step(ctx_, spirv,
                                             {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
                                              VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}))
         .first->second;
@@ -92,13 +70,13 @@ const gpu::Pipeline& CullingPass::bounds_pipeline(GBufferPrecision precision) {
 void CullingPass::record(VkCommandBuffer cmd, const GBuffer& g, const LightBuffer& lights,
                          const gpu::Buffer& frame_params, const TileLists& l) {
     if (!coarse_pipeline_)
-        coarse_pipeline_ = create_pipeline(ctx_, gpu::shaders::cull_coarse_comp(),
+        coarse_pipeline_ = create_compute_step(ctx_, gpu::shaders::cull_coarse_comp(),
                                            {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                             VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                             VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
                                            sizeof(shared::LightRange));
     if (!fine_pipeline_)
-        fine_pipeline_ = create_pipeline(ctx_, gpu::shaders::cull_fine_comp(),
+        fine_pipeline_ = create_compute_step(ctx_, gpu::shaders::cull_fine_comp(),
                                          {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                           VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                           VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,

@@ -27,14 +27,18 @@ struct TileLists {
     gpu::Buffer pool;                        // every tile's lights, two RGBA32F texels each
     gpu::BufferView pool_view;               // RGBA32F
     gpu::Buffer pool_used;                   // one uint: entries the tiles took this frame
+    gpu::Buffer surfaces;                    // TileSurface per tile (the light tree's cut)
     uint32_t pool_entries = 0;
 };
 
+// Who fills the lists: nobody (the all-lights method binds them but never reads them), the
+// culling pass, or the light tree's cut pass.
+enum class TileListUse { unused, culled, cut };
+
 VkExtent2D tile_grid(VkExtent2D image);
-// `listed` = false gives one-element buffers: the all-lights method binds but never reads them.
-// `pool_entries` sizes the pool (0: POOL_LIGHTS_PER_TILE per tile, or fewer when there are fewer
+// Buffers a use does not fill have one element. `pool_entries` sizes the pool (0: POOL_LIGHTS_PER_TILE per tile, or fewer when there are fewer
 // lights); the device's buffer limits bound it either way.
-TileLists create_tile_lists(const gpu::Context& ctx, VkExtent2D image, bool listed, uint32_t light_count,
+TileLists create_tile_lists(const gpu::Context& ctx, VkExtent2D image, TileListUse use, uint32_t light_count,
                             uint32_t pool_entries = 0);
 
 class CullingPass {

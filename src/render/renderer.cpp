@@ -14,6 +14,7 @@
 #include "render/forward_pass.h"
 #include "render/frame_params.h"
 #include "render/gbuffer_pass.h"
+#include "render/light_cut_pass.h"
 #include "render/lighting_pass.h"
 #include "render/view.h"
 #include "scene/camera.h"
@@ -78,16 +79,20 @@ std::vector<uint32_t> covered_pixels_per_tile(const GBufferContents& g, VkExtent
     return covered;
 }
 
-LightingStats read_stats(const gpu::Buffer& stats, const std::vector<uint32_t>& covered, const TileLists* lists) {
+// `lists`: the tile lists where the method fills them; `culled`: by the culling pass (which has coarse lists).
+LightingStats read_stats(const gpu::Buffer& stats, const std::vector<uint32_t>& covered, const TileLists* lists,
+                         bool culled) {
     LightingStats out;
     const size_t tile_count = covered.size();
     out.tiles = int(tile_count);
     const auto* per_tile = static_cast<const shared::TileStats*>(stats.mapped);
     const auto* listed = lists ? static_cast<const shared::TileList*>(lists->lists.mapped) : nullptr;
     if (lists) {
-        out.coarse_capacity = TILE_LIGHT_CAPACITY;
         out.pool_entries = lists->pool_entries;
         out.pool_used = *static_cast<const uint32_t*>(lists->pool_used.mapped);
+    }
+    if (lists && culled) {
+        out.coarse_capacity = TILE_LIGHT_CAPACITY;
         const auto* coarse = static_cast<const uint32_t*>(lists->coarse_counts.mapped);
         out.coarse_overflow_tiles = int(std::count_if(coarse, coarse + size_t(lists->coarse_tiles.width) * lists->coarse_tiles.height,
                                                       [](uint32_t n) { return n > TILE_LIGHT_CAPACITY; }));
@@ -119,6 +124,7 @@ LightingStats read_stats(const gpu::Buffer& stats, const std::vector<uint32_t>& 
 struct Renderer::Passes {
     GBufferPass gbuffer;
     CullingPass culling;
+    LightCutPass light_cut;
     LightingPass lighting;
     ForwardPass forward;
 };
@@ -132,12 +138,13 @@ struct MethodInfo {
 };
 
 constexpr MethodInfo method_table[] = {
-    {Method::deferred, "deferred", {true, true, true, -1}},
-    {Method::deferred_naive, "deferred-naive", {true, false, true, -1}},
-    {Method::reference, "reference", {true, false, false, -1}},
-    {Method::flat, "flat", {false, false, false, FORWARD_FLAT}},
-    {Method::gouraud, "gouraud", {false, false, false, FORWARD_GOURAUD}},
-    {Method::forward_phong, "forward-phong", {false, false, false, FORWARD_PHONG}},
+    {Method::deferred, "deferred", {true, true, false, true, -1}},
+    {Method::deferred_naive, "deferred-naive", {true, false, false, true, -1}},
+    {Method::deferred_tree, "deferred-tree", {true, false, true, true, -1}},
+    {Method::reference, "reference", {true, false, false, false, -1}},
+    {Method::flat, "flat", {false, false, false, false, FORWARD_FLAT}},
+    {Method::gouraud, "gouraud", {false, false, false, false, FORWARD_GOURAUD}},
+    {Method::forward_phong, "forward-phong", {false, false, false, false, FORWARD_PHONG}},
 };
 
 const MethodInfo& info(Method method) {
@@ -171,6 +178,7 @@ std::vector<std::string> pass_names(Method method) {
     std::vector<std::string> names;
     if (m.gbuffer) names.push_back("gbuffer");
     if (m.culling) names.push_back("culling");
+    if (m.light_cut) names.push_back("light_cut");
     if (m.lighting) names.push_back("lighting");
     if (m.forward_mode >= 0) names.push_back("forward");
     return names;
@@ -178,7 +186,7 @@ std::vector<std::string> pass_names(Method method) {
 
 Renderer::Renderer(const gpu::Context& ctx)
     : ctx_(ctx),
-      passes_(std::make_unique<Passes>(Passes{GBufferPass(ctx), CullingPass(ctx), LightingPass(ctx), ForwardPass(ctx)})) {}
+      passes_(std::make_unique<Passes>(Passes{GBufferPass(ctx), CullingPass(ctx), LightCutPass(ctx), LightingPass(ctx), ForwardPass(ctx)})) {}
 
 Renderer::~Renderer() = default;
 
@@ -186,7 +194,7 @@ void Renderer::record(VkCommandBuffer cmd, const GpuScene& g, const ViewTargets&
                       const FrameInputs& inputs, gpu::TimestampQueries& timestamps) {
     const MethodPasses m = method_passes(t.method);
     Specialisation spec = shading;
-    spec[SPEC_TILED] = m.culling;
+    spec[SPEC_TILED] = m.culling || m.light_cut;
     spec[SPEC_FORWARD_MODE] = m.forward_mode >= 0 ? uint32_t(m.forward_mode) : FORWARD_PHONG;
     const glm::vec4 empty(glm::vec3(g.scene.fog.enabled ? g.scene.fog.color : g.scene.background), 0.0f);
 
@@ -206,6 +214,9 @@ void Renderer::record(VkCommandBuffer cmd, const GpuScene& g, const ViewTargets&
     if (m.culling)
         timed(VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
               [&] { passes_->culling.record(cmd, *t.gbuffer, g.lights, inputs.params, *t.lists); });
+    if (m.light_cut)
+        timed(VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+              [&] { passes_->light_cut.record(cmd, *t.gbuffer, g.tree, g.lights, inputs.params, *t.lists); });
     if (m.lighting)
         timed(VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, [&] {
             passes_->lighting.record(cmd, spec, *t.gbuffer, g.lights, inputs.params, *t.lists, inputs.stats, *t.lit);
@@ -271,6 +282,7 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
     frame.height = s.height;
     frame.light_count = int(g.lights.count);
     frame.lights_below_cutoff = g.lights_below_cutoff;
+    frame.light_tree_build_ms = g.tree.build_ms;
     frame.frames = options.frames;
     frame.specialised = options.specialise;
     frame.gbuffer_fp16 = precision == GBufferPrecision::fp16;
@@ -294,7 +306,7 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
         std::memcpy(frame.color.data(), readbacks.back().buffer.mapped, pixels * 16);
         if (m.lighting)
             frame.stats = read_stats(inputs.stats, covered_pixels_per_tile(frame.gbuffer, targets.lists->tiles),
-                                     m.culling ? &*targets.lists : nullptr);
+                                     m.culling || m.light_cut ? &*targets.lists : nullptr, m.culling);
     } else {
         // The CPU model runs once: its wall time is reported as the "reference" pass.
         const auto start = std::chrono::steady_clock::now();

@@ -28,6 +28,7 @@ struct FrameInputs;
 enum class Method {
     deferred,        // G-buffer, tiled light culling, compute lighting over each tile's list
     deferred_naive,  // G-buffer, compute lighting over every light at every pixel
+    deferred_tree,   // G-buffer, a per-tile cut of the light tree within the error bound, compute lighting
     reference,       // G-buffer on the GPU, lighting by the CPU double-precision model
     flat,            // forward: the model per vertex, the first vertex's colour over each triangle
     gouraud,         // forward: the model per vertex, colours interpolated
@@ -41,11 +42,11 @@ bool is_deferred(Method method);  // has a G-buffer (and so a GBufferContents in
 
 // The passes a method runs, in this order.
 struct MethodPasses {
-    bool gbuffer, culling, lighting;  // deferred passes
+    bool gbuffer, culling, light_cut, lighting;  // deferred passes (culling and light_cut fill the tile lists)
     int forward_mode;                 // FORWARD_*, or -1: no forward pass
 };
 MethodPasses method_passes(Method method);
-std::vector<std::string> pass_names(Method method);  // "gbuffer", "culling", "lighting", "forward"
+std::vector<std::string> pass_names(Method method);  // "gbuffer", "culling", "light_cut", "lighting", "forward"
 
 // The G-buffer as the lighting pass read it, decoded to float (RGBA per pixel, row-major, top row first).
 // Positions are relative to `origin`, the camera: the GPU works camera-relative so that float
@@ -110,6 +111,7 @@ struct Frame {
     std::string gbuffer_fallback;         // why fp16 was requested but fp32 used; "" otherwise
     int gbuffer_bytes_per_pixel = 0;  // 0 for the forward methods
     LightingStats stats;           // GPU lighting methods only
+    double light_tree_build_ms = 0;  // host time of building the light tree (at upload)
     std::vector<float> color;      // RGBA linear radiance after fog; A = coverage
     GBufferContents gbuffer;       // empty vectors for the forward methods
     std::vector<PassTime> passes;  // in execution order

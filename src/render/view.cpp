@@ -16,6 +16,7 @@ GpuScene upload_scene(const gpu::Context& ctx, const scene::Scene& input, glm::d
     g.origin = origin;
     g.geometry = upload_geometry(ctx, g.scene, origin);
     g.lights = upload_lights(ctx, g.scene, origin);
+    g.tree = upload_light_tree(ctx, g.scene, origin);
     return g;
 }
 
@@ -29,7 +30,8 @@ ViewTargets create_view_targets(const gpu::Context& ctx, Method method, VkExtent
     if (m.gbuffer) t.gbuffer = create_gbuffer(ctx, extent, precision);
     if (m.lighting) {
         t.lit = create_lighting_output(ctx, extent);
-        t.lists = create_tile_lists(ctx, extent, m.culling, light_count, pool_entries);
+        const TileListUse use = m.culling ? TileListUse::culled : m.light_cut ? TileListUse::cut : TileListUse::unused;
+        t.lists = create_tile_lists(ctx, extent, use, light_count, pool_entries);
     }
     if (m.forward_mode >= 0) t.forward = create_forward_target(ctx, extent);
     return t;

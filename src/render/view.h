@@ -15,6 +15,7 @@
 #include "render/forward_pass.h"
 #include "render/gbuffer_pass.h"
 #include "render/light_buffer.h"
+#include "render/light_tree.h"
 #include "render/renderer.h"
 #include "render/scene_geometry.h"
 #include "render/specialisation.h"
@@ -27,6 +28,7 @@ struct GpuScene {
     glm::dvec3 origin{0.0};       // world position of the GPU's (0, 0, 0): the camera at upload
     SceneGeometry geometry;
     LightBuffer lights;
+    LightTree tree;  // of the point lights, for deferred-tree
 };
 // Prepares a copy of `input` (scene::prepare_lights) and uploads it relative to `origin`.
 GpuScene upload_scene(const gpu::Context& ctx, const scene::Scene& input, glm::dvec3 origin);

@@ -31,6 +31,8 @@ struct Attenuation {
     // smallest range beyond which att(r) * max(L_i) <= cutoff (scene::assign_light_ranges).
     // 0 = exact: every light reaches everywhere.
     double cutoff = 0.0;
+    // The light tree's bound E (method deferred-tree): per pixel, |approximate - exact| <= E x exact.
+    double tree_error = 0.05;
 };
 
 struct Fog {

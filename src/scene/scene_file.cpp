@@ -429,7 +429,7 @@ Shading read_shading(const Field& field) {
 }
 
 Attenuation read_attenuation(const Field& field) {
-    const Members o(field, {"model", "kc", "kl", "kq", "cutoff"});
+    const Members o(field, {"model", "kc", "kl", "kq", "cutoff", "tree_error"});
     Attenuation a;
     if (auto f = o.find("model"))
         a.model = f->choice<AttenuationModel>({{"none", AttenuationModel::none},
@@ -439,6 +439,7 @@ Attenuation read_attenuation(const Field& field) {
     if (auto f = o.find("kl")) a.kl = f->number(between(0.0, max_weight));
     if (auto f = o.find("kq")) a.kq = f->number(between(0.0, max_weight));
     if (auto f = o.find("cutoff")) a.cutoff = f->number(at_least(0.0));
+    if (auto f = o.find("tree_error")) a.tree_error = f->number(between(0.0, 1.0));
     // kc > 0 keeps 1/(kc + kl r + kq r^2) finite at r = 0 (and implies kc + kl + kq > 0).
     if (a.model == AttenuationModel::polynomial && !(a.kc >= min_kc))
         field.fail_at("kc", "must be >= 1e-06 for the polynomial model, so attenuation stays finite at r = 0 (got " +

@@ -1,0 +1,119 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// Light tree, step 2 of 2: per tile, a cut of the light tree (docs/methods.md, "deferred-tree"):
+// the nodes whose lights the lighting pass may take as one (summed colour at their centroid),
+// refined until the error they can make together is at most E times a lower bound of the
+// tile's radiance, at every point of the tile. Lights with a range are taken one by one (their
+// window exactly), or skipped where they cannot reach the tile; parallel lights are added as they are.
+// One invocation per tile walks the tree twice, depth first: counting, then, with room taken in
+// the list pool, copying the cut there, in the same order. A cut longer than CUT_CAPACITY, or one
+// that finds the pool full, is not taken: the tile is shaded with every light (TILE_LIST_ALL).
+#include "shared.h"
+#include "phong.glsl"
+#include "light_tree.glsl"
+
+layout(local_size_x = CULL_GROUP, local_size_y = CULL_GROUP) in;
+
+layout(set = 0, binding = 0) uniform FrameBlock { FrameParams frame; };
+layout(set = 0, binding = 1, std430) readonly buffer Surfaces { TileSurface tile_surface[]; };
+layout(set = 0, binding = 2) uniform samplerBuffer nodes;   // GpuTreeNode, four texels each
+layout(set = 0, binding = 3) uniform samplerBuffer lights;  // GpuLight, two texels each
+layout(set = 0, binding = 4, std430) buffer Lists { TileList tile_list[]; };
+layout(set = 0, binding = 5, std430) writeonly buffer ListPool { vec4 pool[]; };  // two texels per entry
+layout(set = 0, binding = 6, std430) buffer PoolUse { uint pool_used; };  // zeroed before the pass
+layout(push_constant) uniform CutBlock { TreeCut cut; };
+
+TileSurface t;
+
+// Takes `count` entries of the pool; false when fewer are left (as cull_fine.comp).
+bool allocate(uint count, out uint offset) {
+    uint entries = uint(pool.length()) / 2u;
+    offset = atomicAdd(pool_used, 0u);
+    while (true) {
+        if (count > entries - offset) return false;
+        uint seen = atomicCompSwap(pool_used, offset, offset + count);
+        if (seen == offset) return true;
+        offset = seen;
+    }
+}
+
+// Walks the tree depth first and takes the cut; with `copy`, writes it from pool entry `slot`.
+// Returns the entries taken, or CUT_CAPACITY + 1 where the cut outgrew the capacity or the walk
+// its visits. `budget`: the error a node may make, E x the tile's lower bound. `lower` receives
+// the sum of the least each taken node gives the tile: a lower bound of its radiance too, and a
+// tighter one the finer the cut. The same inputs take the same path: the copy walk takes what the
+// count walk counted.
+uint walk_tree(bool copy, uint slot, vec3 budget, out vec3 lower) {
+    lower = vec3(0.0);
+    if (cut.tree.y == 0u) return 0u;
+    uint stack[32];  // the tree's depth is below 32 at any light count a texel buffer holds
+    int top = 0;
+    stack[top++] = 1u;
+    uint taken = 0u, visits = 0u;
+    while (top > 0) {
+        if (++visits > CUT_VISITS) return CUT_CAPACITY + 1u;
+        uint k = stack[--top];
+        vec4 lo_reach = texelFetch(nodes, int(4u * k + 2u)), hi_count = texelFetch(nodes, int(4u * k + 3u));
+        if (hi_count.w == 0.0) continue;  // an empty leaf
+        // Lights that all end before the tile contribute exactly 0 here.
+        if (lo_reach.w > 0.0 && box_distance(t, lo_reach.xyz, hi_count.xyz) >= lo_reach.w) continue;
+        vec3 least, most;
+        radiance_bounds(t, lo_reach.xyz, hi_count.xyz, frame, least, most);
+        if (all(equal(most, vec3(0.0)))) continue;  // behind every normal of the tile: exactly 0
+        vec4 color_type = texelFetch(nodes, int(4u * k + 1u));
+        // A node of one light is that light. Otherwise the node stands for its lights where the
+        // error it can make, at most colour x (most - least), is at most E x the tile's lower bound.
+        bool take = hi_count.w == 1.0 ||
+                    (lo_reach.w == TREE_REACH_UNLIMITED && all(lessThanEqual(color_type.rgb * (most - least), budget)));
+        if (take) {
+            if (taken == CUT_CAPACITY) return CUT_CAPACITY + 1u;
+            if (copy) {
+                pool[2u * (slot + taken)] = texelFetch(nodes, int(4u * k));
+                pool[2u * (slot + taken) + 1u] = color_type;
+            }
+            ++taken;
+            if (lo_reach.w == TREE_REACH_UNLIMITED) lower += color_type.rgb * least;
+        } else if (k < cut.tree.x) {  // refine: the left child is walked first
+            stack[top++] = 2u * k + 1u;
+            stack[top++] = 2u * k;
+        }
+    }
+    return taken;
+}
+
+void main() {
+    uvec2 tiles = (frame.extent.xy + (TILE_SIZE - 1)) / TILE_SIZE;
+    uvec2 id = gl_GlobalInvocationID.xy;
+    if (id.x >= tiles.x || id.y >= tiles.y) return;
+    uint tile = id.y * tiles.x + id.x;
+    t = tile_surface[tile];
+    // Without surface nothing is shaded; without a usable normal, no light reaches the surface.
+    bool lit = all(lessThanEqual(t.lo.xyz, t.hi.xyz)) && all(lessThanEqual(t.normal_lo.xyz, t.normal_hi.xyz));
+    uint parallel = cut.tree.z - cut.tree.y;
+    uint taken = 0u;
+    vec3 lower = max(t.radiance_lo.rgb, float(CUT_DARK_FRACTION) * t.radiance_hi.rgb), cut_lower;
+    vec3 budget = frame.far_field.x * lower;
+    if (lit) {
+        // A first cut, from the pixels' lower bound; the lower bound its nodes give may be higher
+        // (the ambient term is in both): the cut taken is the one from the higher of the two.
+        walk_tree(false, 0u, budget, cut_lower);
+        cut_lower += spec_ambient ? frame.weights.x * t.albedo_lo.rgb * frame.ambient.rgb : vec3(0.0);
+        budget = frame.far_field.x * max(lower, cut_lower);
+        taken = walk_tree(false, 0u, budget, cut_lower);
+        taken = taken + parallel > CUT_CAPACITY ? CUT_CAPACITY + 1u : taken + parallel;
+    }
+    uint offset = 0u;
+    if (taken > CUT_CAPACITY || (taken > 0u && !allocate(taken, offset))) {
+        tile_list[tile].list = uvec4(0u, cut.tree.z, TILE_LIST_ALL, 0u);
+        return;
+    }
+    if (taken > 0u) {
+        uint point_nodes = walk_tree(true, offset, budget, cut_lower);
+        for (uint i = 0u; i < parallel; ++i) {
+            uint light = cut.tree.y + i;
+            pool[2u * (offset + point_nodes + i)] = texelFetch(lights, int(2u * light));
+            pool[2u * (offset + point_nodes + i) + 1u] = texelFetch(lights, int(2u * light + 1u));
+        }
+    }
+    tile_list[tile].list = uvec4(offset, taken, TILE_LIST_POOL, taken);
+}

@@ -1,0 +1,96 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// Light tree, step 1 of 2: what the cut needs of each tile's surface (TileSurface): boxes around
+// its points, unit normals, mirrored view directions and reflectances, and the least radiance
+// any of its pixels receives, bounded from below at each pixel by the nodes of one level of the
+// tree (CUT_BOUND_LEVEL) and the ambient term. One invocation per tile walks its pixels once.
+#include "shared.h"
+#include "phong.glsl"
+#include "light_tree.glsl"
+
+// rgba32f or rgba16f: the G-buffer precision this variant reads (CMakeLists.txt compiles both).
+#ifndef GBUFFER_GEOMETRY_FORMAT
+#error GBUFFER_GEOMETRY_FORMAT must be defined
+#endif
+
+layout(local_size_x = CULL_GROUP, local_size_y = CULL_GROUP) in;
+
+layout(set = 0, binding = 0) uniform FrameBlock { FrameParams frame; };
+layout(set = 0, binding = 1, GBUFFER_GEOMETRY_FORMAT) uniform readonly image2D g_position;
+layout(set = 0, binding = 2, GBUFFER_GEOMETRY_FORMAT) uniform readonly image2D g_normal;
+layout(set = 0, binding = 3, rgba16) uniform readonly image2D g_albedo;
+layout(set = 0, binding = 4, rgba16) uniform readonly image2D g_specular;
+layout(set = 0, binding = 5, std430) writeonly buffer Surfaces { TileSurface tile_surface[]; };
+layout(set = 0, binding = 6) uniform samplerBuffer nodes;  // GpuTreeNode, four texels each
+layout(push_constant) uniform CutBlock { TreeCut cut; };
+
+// At least what the pixel `p` receives: its ambient term and, from each node of one level of the
+// tree whose lights all reach everywhere, the least that light anywhere in its box gives.
+vec3 radiance_lower_bound(TileSurface p) {
+    vec3 total = spec_ambient ? frame.weights.x * p.albedo_lo.rgb * frame.ambient.rgb : vec3(0.0);
+    if (cut.tree.y == 0u) return total;
+    uint first = min(1u << CUT_BOUND_LEVEL, cut.tree.x);
+    for (uint k = first; k < 2u * first; ++k) {
+        vec4 lo_reach = texelFetch(nodes, int(4u * k + 2u)), hi_count = texelFetch(nodes, int(4u * k + 3u));
+        if (hi_count.w == 0.0 || lo_reach.w != TREE_REACH_UNLIMITED) continue;
+        vec3 least, most;
+        radiance_bounds(p, lo_reach.xyz, hi_count.xyz, frame, least, most);
+        total += texelFetch(nodes, int(4u * k + 1u)).rgb * least;
+    }
+    return total;
+}
+
+void main() {
+    uvec2 tiles = (frame.extent.xy + (TILE_SIZE - 1)) / TILE_SIZE;
+    uvec2 id = gl_GlobalInvocationID.xy;
+    if (id.x >= tiles.x || id.y >= tiles.y) return;
+    ivec2 first = ivec2(id) * TILE_SIZE;
+    ivec2 end = min(first + TILE_SIZE, ivec2(frame.extent.xy));
+
+    const vec4 empty_lo = vec4(3.0e38), empty_hi = vec4(-3.0e38);
+    TileSurface t;
+    t.radiance_lo = empty_lo;
+    t.radiance_hi = vec4(0.0);
+    t.lo = empty_lo; t.hi = empty_hi;
+    t.normal_lo = empty_lo; t.normal_hi = empty_hi;
+    t.mirror_lo = empty_lo; t.mirror_hi = empty_hi;
+    t.albedo_lo = empty_lo; t.albedo_hi = empty_hi;
+    t.specular_lo = empty_lo; t.specular_hi = empty_hi;
+    for (int y = first.y; y < end.y; ++y)
+        for (int x = first.x; x < end.x; ++x) {
+            ivec2 pixel = ivec2(x, y);
+            vec4 position = imageLoad(g_position, pixel);
+            if (position.w == 0.0) continue;
+            vec4 normal_m = imageLoad(g_normal, pixel);
+            // As the lighting pass reads them (lighting.comp's shade_pixel).
+            Surface s;
+            s.position = position.xyz;
+            s.normal = usable_normal(normal_m.xyz);
+            float d;
+            vec3 v = view_direction(s, frame, d);
+            // The pixel as a surface of one point.
+            TileSurface p;
+            p.lo = p.hi = vec4(position.xyz, 0.0);
+            p.albedo_lo = p.albedo_hi = vec4(imageLoad(g_albedo, pixel).rgb, normal_m.w);
+            p.specular_lo = p.specular_hi = vec4(imageLoad(g_specular, pixel).rgb, 0.0);
+            p.normal_lo = p.normal_hi = vec4(s.normal, 0.0);
+            p.mirror_lo = p.mirror_hi = vec4(2.0 * dot(s.normal, v) * s.normal - v, 0.0);
+            t.lo = min(t.lo, p.lo);
+            t.hi = max(t.hi, p.hi);
+            t.albedo_lo = min(t.albedo_lo, p.albedo_lo);
+            t.albedo_hi = max(t.albedo_hi, p.albedo_hi);
+            t.specular_lo = min(t.specular_lo, p.specular_lo);
+            t.specular_hi = max(t.specular_hi, p.specular_hi);
+            // A zero normal receives no direct light at all, from the cut or from every light: it
+            // constrains no bound.
+            if (s.normal == vec3(0.0)) continue;
+            t.normal_lo = min(t.normal_lo, p.normal_lo);
+            t.normal_hi = max(t.normal_hi, p.normal_hi);
+            t.mirror_lo = min(t.mirror_lo, p.mirror_lo);
+            t.mirror_hi = max(t.mirror_hi, p.mirror_hi);
+            vec3 radiance = radiance_lower_bound(p);
+            t.radiance_lo.rgb = min(t.radiance_lo.rgb, radiance);
+            t.radiance_hi.rgb = max(t.radiance_hi.rgb, radiance);
+        }
+    tile_surface[id.y * tiles.x + id.x] = t;
+}

@@ -1,0 +1,25 @@
+// What the compute steps of the culling and light cut passes share: a pipeline from a list of
+// descriptor types (binding k = the k-th type), and the barrier between one step and the next.
+#pragma once
+
+#include <initializer_list>
+#include <span>
+
+#include <vulkan/vulkan.h>
+
+#include "gpu/pipelines.h"
+#include "gpu/resources.h"
+
+namespace render {
+
+inline uint32_t groups(uint32_t items, uint32_t per_group) { return (items + per_group - 1) / per_group; }
+
+gpu::Pipeline create_compute_step(const gpu::Context& ctx, std::span<const uint32_t> spirv,
+                                  std::initializer_list<VkDescriptorType> bindings, uint32_t push_constant_size = 0);
+
+// The buffers a step wrote, made visible to the next compute step's reads (and `extra_*`).
+void written_for_compute(VkCommandBuffer cmd, std::initializer_list<const gpu::Buffer*> buffers,
+                         VkPipelineStageFlags2 extra_stage = VK_PIPELINE_STAGE_2_NONE,
+                         VkAccessFlags2 extra_access = VK_ACCESS_2_NONE);
+
+}  // namespace render

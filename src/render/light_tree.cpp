@@ -1,0 +1,112 @@
+#include "render/light_tree.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <numeric>
+#include <string>
+
+#include "gpu/context.h"
+#include "gpu/vk_check.h"
+
+namespace render {
+namespace {
+
+struct TreeBuilder {
+    const std::vector<glm::vec3>& position;  // float, camera-relative: what the GPU holds
+    const std::vector<scene::PointLight>& lights;
+    std::vector<uint32_t> order;             // light indices, permuted by the splits
+    std::vector<shared::GpuTreeNode> nodes;
+    uint32_t leaf_base;
+
+    // Node k holds order[first, last); its subtree has `slots` leaves (a power of two).
+    void build(uint32_t k, uint32_t first, uint32_t last, uint32_t slots) {
+        if (first == last) return;  // empty: the zero node (count 0)
+        if (slots > 1) {
+            glm::vec3 lo(3e38f), hi(-3e38f);
+            for (uint32_t i = first; i < last; ++i) {
+                lo = glm::min(lo, position[order[i]]);
+                hi = glm::max(hi, position[order[i]]);
+            }
+            const glm::vec3 extent = hi - lo;
+            const int axis = extent.x >= extent.y && extent.x >= extent.z ? 0 : extent.y >= extent.z ? 1 : 2;
+            // The first half takes ceil(n / 2), which fits in its slots / 2 since n <= slots; ties
+            // broken by index, so the tree is the same on every standard library.
+            const uint32_t middle = first + (last - first + 1) / 2;
+            std::nth_element(order.begin() + first, order.begin() + middle, order.begin() + last,
+                             [&](uint32_t a, uint32_t b) {
+                                 return position[a][axis] != position[b][axis] ? position[a][axis] < position[b][axis]
+                                                                               : a < b;
+                             });
+            build(2 * k, first, middle, slots / 2);
+            build(2 * k + 1, middle, last, slots / 2);
+        }
+        summarise(k, first, last);
+    }
+
+    void summarise(uint32_t k, uint32_t first, uint32_t last) {
+        glm::vec3 lo(3e38f), hi(-3e38f);
+        glm::dvec3 color(0.0), weighted(0.0), plain(0.0);
+        double weight = 0, reach = 0;
+        bool limited = false, unlimited = false;
+        for (uint32_t i = first; i < last; ++i) {
+            const uint32_t l = order[i];
+            lo = glm::min(lo, position[l]);
+            hi = glm::max(hi, position[l]);
+            color += lights[l].color;
+            const double w = lights[l].color.r + lights[l].color.g + lights[l].color.b;
+            weighted += w * glm::dvec3(position[l]);
+            plain += glm::dvec3(position[l]);
+            weight += w;
+            if (lights[l].range) reach = std::max(reach, *lights[l].range), limited = true;
+            else unlimited = true;
+        }
+        const uint32_t count = last - first;
+        // The centroid of the lights weighted by intensity (where it rounds out of the box, the
+        // nearest point of the box): the error bound holds wherever in the box it lies.
+        const glm::dvec3 centre = weight > 0 ? weighted / weight : plain / double(count);
+        const glm::vec3 representative = count == 1 ? position[order[first]] : glm::clamp(glm::vec3(centre), lo, hi);
+        const float range = count == 1 ? float(lights[order[first]].range.value_or(0.0)) : 0.0f;
+        const float reach_w = limited && unlimited ? float(TREE_REACH_MIXED)
+                              : limited            ? float(reach)
+                                                   : float(TREE_REACH_UNLIMITED);
+        nodes[k] = {glm::vec4(representative, range), glm::vec4(glm::vec3(color), float(LIGHT_POINT)),
+                    glm::vec4(lo, reach_w), glm::vec4(hi, float(count))};
+    }
+};
+
+}  // namespace
+
+LightTreeNodes build_light_tree(const std::vector<scene::PointLight>& lights, glm::dvec3 origin) {
+    LightTreeNodes out;
+    out.lights = uint32_t(lights.size());
+    while (out.leaf_base < out.lights) out.leaf_base *= 2;
+    std::vector<glm::vec3> position(lights.size());
+    for (size_t i = 0; i < lights.size(); ++i) position[i] = glm::vec3(lights[i].position - origin);
+    TreeBuilder b{position, lights, std::vector<uint32_t>(lights.size()),
+                  std::vector<shared::GpuTreeNode>(2 * size_t(out.leaf_base)), out.leaf_base};
+    std::iota(b.order.begin(), b.order.end(), 0u);
+    b.build(1, 0, out.lights, out.leaf_base);
+    out.nodes = std::move(b.nodes);
+    return out;
+}
+
+LightTree upload_light_tree(const gpu::Context& ctx, const scene::Scene& scene, glm::dvec3 origin) {
+    const auto start = std::chrono::steady_clock::now();
+    const LightTreeNodes tree = build_light_tree(scene.point_lights, origin);
+    LightTree out;
+    out.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    out.leaf_base = tree.leaf_base;
+    out.lights = tree.lights;
+    const uint64_t texels = 4 * uint64_t(tree.nodes.size());
+    if (texels > ctx.properties.limits.maxTexelBufferElements)
+        throw gpu::VulkanError("the light tree of " + std::to_string(tree.lights) + " lights exceeds what " +
+                               ctx.device_name() + " holds in one texel buffer; use fewer lights");
+    out.buffer = gpu::create_host_buffer(ctx, tree.nodes.size() * sizeof(shared::GpuTreeNode),
+                                         VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT);
+    std::memcpy(out.buffer.mapped, tree.nodes.data(), tree.nodes.size() * sizeof(shared::GpuTreeNode));
+    out.view = gpu::create_texel_view(ctx, out.buffer, VK_FORMAT_R32G32B32A32_SFLOAT);
+    return out;
+}
+
+}  // namespace render

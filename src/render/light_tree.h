@@ -1,0 +1,41 @@
+// The light tree of the deferred-tree method (docs/methods.md): a bounding-volume hierarchy over
+// the point lights, built on the host whenever the scene is uploaded, that the cut pass walks.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "gpu/resources.h"
+#include "scene/scene.h"
+#include "shared.h"
+
+namespace gpu {
+struct Context;
+}
+
+namespace render {
+
+// The tree as the GPU reads it: GpuTreeNode k at index k (index 0 unused), leaves from leaf_base.
+struct LightTreeNodes {
+    std::vector<shared::GpuTreeNode> nodes;
+    uint32_t leaf_base = 1;  // a power of two, at least the point light count
+    uint32_t lights = 0;     // point lights in the tree
+};
+
+// Splits the lights at the median of their box's longest axis, recursively, into a complete
+// binary tree (each half padded with empty leaves): balanced, so the depth is log2 of the light
+// count. Positions are relative to `origin` and rounded to float as upload_lights rounds them,
+// so a leaf is bit for bit the light the light buffer holds.
+LightTreeNodes build_light_tree(const std::vector<scene::PointLight>& lights, glm::dvec3 origin);
+
+struct LightTree {
+    gpu::Buffer buffer;
+    gpu::BufferView view;  // RGBA32F texels, four per node
+    uint32_t leaf_base = 1, lights = 0;
+    double build_ms = 0;   // host time of build_light_tree
+};
+LightTree upload_light_tree(const gpu::Context& ctx, const scene::Scene& scene, glm::dvec3 origin);
+
+}  // namespace render

@@ -1,0 +1,161 @@
+// The light tree (deferred-tree, docs/methods.md): its host build, and the cut's images against
+// the exact ones. The exact image is the CPU double model on the same G-buffer with every light at
+// full reach (what deferred-naive at cutoff 0 approximates in float), never the method itself.
+//
+// What must hold, per pixel: |tree - exact| <= E x exact + tolerance, where the tolerance is the
+// lighting pass's own (test_support::lighting_tolerance, relative to the peak) plus N x 2^-24 of
+// the pixel (the rounding of a float sum of N positive terms, which the cut sums in tree order).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include <gtest/gtest.h>
+
+#include "gpu_test_support.h"
+#include "render/light_tree.h"
+#include "render/renderer.h"
+#include "scene/lights.h"
+#include "shared.h"
+
+namespace {
+
+using test_support::gpu;
+
+class LightTree : public test_support::GpuTest {};
+
+// Checks the tree's invariants below node k and returns the lights it holds (indices into `lights`
+// found by position and colour).
+int check_subtree(const render::LightTreeNodes& t, uint32_t k, int depth, int& max_depth) {
+    const shared::GpuTreeNode& n = t.nodes[k];
+    const int count = int(n.hi_count.w);
+    max_depth = std::max(max_depth, depth);
+    if (k >= t.leaf_base) {
+        EXPECT_LE(count, 1) << "leaf " << k;
+        return count;
+    }
+    const shared::GpuTreeNode &a = t.nodes[2 * k], &b = t.nodes[2 * k + 1];
+    const int below = check_subtree(t, 2 * k, depth + 1, max_depth) + check_subtree(t, 2 * k + 1, depth + 1, max_depth);
+    EXPECT_EQ(count, below) << "node " << k;
+    if (count == 0) return 0;
+    for (const shared::GpuTreeNode* child : {&a, &b}) {
+        if (child->hi_count.w == 0) continue;
+        EXPECT_TRUE(glm::all(glm::lessThanEqual(glm::vec3(n.lo_reach), glm::vec3(child->lo_reach))) &&
+                    glm::all(glm::lessThanEqual(glm::vec3(child->hi_count), glm::vec3(n.hi_count))))
+            << "node " << k << "'s box holds its children's";
+    }
+    const glm::vec3 sum = glm::vec3(a.color_type) * (a.hi_count.w > 0 ? 1.0f : 0.0f) +
+                          glm::vec3(b.color_type) * (b.hi_count.w > 0 ? 1.0f : 0.0f);
+    EXPECT_NEAR(n.color_type.r, sum.r, 1e-5 * sum.r) << "node " << k << "'s colour is its children's sum";
+    const glm::vec3 rep(n.position_range);
+    EXPECT_TRUE(glm::all(glm::lessThanEqual(glm::vec3(n.lo_reach), rep)) &&
+                glm::all(glm::lessThanEqual(rep, glm::vec3(n.hi_count))))
+        << "node " << k << "'s representative lies in its box";
+    return count;
+}
+
+TEST_F(LightTree, BuildHoldsEveryLightOnceBalanced) {
+    for (int count : {0, 1, 2, 3, 5, 1000, 4097}) {
+        std::vector<scene::PointLight> lights;
+        for (int i = 0; i < count; ++i) {
+            const double u = std::sin(i * 12.9898) * 43758.5453;
+            lights.push_back({{u - std::floor(u), std::cos(i * 0.7) * 10, i * 0.01},
+                              {1.0 + i % 3, 0.5, 0.25},
+                              i % 7 == 0 ? std::optional<double>(2.0) : std::nullopt});
+        }
+        const render::LightTreeNodes t = render::build_light_tree(lights, {1.0, 2.0, 3.0});
+        ASSERT_GE(t.leaf_base, uint32_t(std::max(count, 1)));
+        ASSERT_LT(t.leaf_base, uint32_t(2 * std::max(count, 1)));
+        int depth = 0;
+        EXPECT_EQ(check_subtree(t, 1, 0, depth), count);
+        EXPECT_EQ(1u << depth, t.leaf_base) << "complete: every leaf at the same depth";
+        // Each light in exactly one leaf, bit for bit as upload_lights rounds it.
+        std::map<std::tuple<float, float, float>, int> seen;
+        for (uint32_t k = t.leaf_base; k < 2 * t.leaf_base; ++k)
+            if (t.nodes[k].hi_count.w == 1)
+                ++seen[{t.nodes[k].position_range.x, t.nodes[k].position_range.y, t.nodes[k].position_range.z}];
+        for (const scene::PointLight& l : lights) {
+            const glm::vec3 p(l.position - glm::dvec3(1.0, 2.0, 3.0));
+            EXPECT_EQ(seen[std::make_tuple(p.x, p.y, p.z)], 1);
+        }
+        if (count > 7) {
+            EXPECT_EQ(t.nodes[1].lo_reach.w, float(TREE_REACH_MIXED)) << "some lights have a range, some not";
+        }
+    }
+}
+
+struct BoundCheck {
+    double worst_excess = 0;  // max over pixels of (|tree - exact| - E exact - tolerance) / peak; <= 0 holds
+    double max_relative = 0;  // max |tree - exact| / exact where exact > 0
+    double rmse_over_peak = 0;
+    int pixels = 0, non_finite = 0;
+};
+
+BoundCheck check_bound(const render::Frame& tree, const scene::Scene& s, double error) {
+    scene::Scene exact_scene = s;
+    exact_scene.attenuation.cutoff = 0;
+    scene::prepare_lights(exact_scene);
+    const std::vector<glm::dvec4> exact = render::shade_reference(tree.gbuffer, exact_scene);
+    double peak = 0;
+    for (const glm::dvec4& e : exact) peak = std::max({peak, e.r, e.g, e.b});
+    const double tolerance = test_support::lighting_tolerance(s) * peak;
+    const double sum_rounding = double(exact_scene.point_lights.size() + 2) * std::ldexp(1.0, -24);
+    BoundCheck c;
+    double squares = 0;
+    for (size_t i = 0; i < exact.size(); ++i) {
+        for (int ch = 0; ch < 3; ++ch) c.non_finite += std::isfinite(tree.color[4 * i + ch]) ? 0 : 1;
+        if (exact[i].a == 0) continue;
+        ++c.pixels;
+        for (int ch = 0; ch < 3; ++ch) {
+            const double diff = std::abs(double(tree.color[4 * i + ch]) - exact[i][ch]);
+            squares += diff * diff;
+            const double allowed = (error + sum_rounding) * exact[i][ch] + tolerance;
+            c.worst_excess = std::max(c.worst_excess, (diff - allowed) / peak);
+            if (exact[i][ch] > 0) c.max_relative = std::max(c.max_relative, diff / exact[i][ch]);
+        }
+    }
+    c.rmse_over_peak = c.pixels ? std::sqrt(squares / (3.0 * c.pixels)) / peak : 0;
+    return c;
+}
+
+render::Frame render_tree(scene::Scene s, double error, uint32_t pool_entries = 0) {
+    s.attenuation.tree_error = error;
+    render::RenderOptions o{render::Method::deferred_tree};
+    o.pool_entries = pool_entries;
+    return gpu().renderer->render(s, o);
+}
+
+// Lights over the small scene: a dense cluster just above the floor, the rest spread over `spread`
+// units around it (most of them far away), all without range.
+scene::Scene stress_scene(int count, double spread, int width = 64, int height = 40) {
+    scene::Scene s = test_support::small_scene(width, height);
+    s.point_lights.clear();
+    for (int i = 0; i < count; ++i) {
+        const double u = std::sin(i * 12.9898 + 1.0) * 43758.5453, v = std::sin(i * 78.233) * 12345.678;
+        const double a = u - std::floor(u), b = v - std::floor(v);
+        const bool cluster = i % 4 == 0;
+        const glm::dvec3 p = cluster ? glm::dvec3(1.5 + 0.3 * a, 0.05 + 0.1 * b, 0.5 + 0.3 * std::cos(i))
+                                     : glm::dvec3((a - 0.5) * spread, 0.2 + b * spread * 0.1, std::sin(i * 3.1) * spread * 0.5);
+        s.point_lights.push_back({p, glm::dvec3(0.5 + a, 0.5 + b, 1.0) * (4.0 / count), std::nullopt});
+    }
+    return s;
+}
+
+TEST_F(LightTree, ErrorStaysWithinTheBoundOnStressScenes) {
+    for (int count : {1, 2, 3, 1000, 20000})
+        for (double spread : {10.0, 1e4}) {
+            const scene::Scene s = stress_scene(count, spread);
+            for (double error : {0.0, 0.02, 0.2}) {
+                const render::Frame f = render_tree(s, error);
+                const BoundCheck c = check_bound(f, s, error);
+                std::printf("%6d lights, spread %g, E %.2f: cut %.1f (max %d), overflow %d, max rel %.2e, rmse %.2e peak\n",
+                            count, spread, error, f.stats.mean_lights_per_tile, f.stats.max_lights_per_tile,
+                            f.stats.overflow_tiles, c.max_relative, c.rmse_over_peak);
+                EXPECT_EQ(c.non_finite, 0);
+                EXPECT_GT(c.pixels, 0);
+                EXPECT_LE(c.worst_excess, 0.0) << count << " lights, spread " << spread << ", E " << error;
+            }
+        }
+}
+
+}  // namespace
