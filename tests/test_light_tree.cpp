@@ -158,4 +158,91 @@ TEST_F(LightTree, ErrorStaysWithinTheBoundOnStressScenes) {
         }
 }
 
+// Per pixel, within N x 2^-24 of b plus `floor` (the same sum in another order).
+double max_order_difference(const render::Frame& a, const render::Frame& b, int terms) {
+    double worst = 0;
+    for (size_t i = 0; i < a.color.size(); ++i) {
+        const double allowed = terms * std::ldexp(1.0, -24) * std::abs(double(b.color[i])) + 1e-7;
+        worst = std::max(worst, std::abs(double(a.color[i]) - double(b.color[i])) / allowed);
+    }
+    return worst;  // <= 1 holds
+}
+
+TEST_F(LightTree, ZeroErrorIsTheExactImageAndOverflowIsExact) {
+    // E = 0 takes no node of two lights or more: the cut is the lights that reach the tile, summed
+    // in tree order. Beyond CUT_CAPACITY lights every tile's cut overflows and takes every light.
+    for (int count : {300, 2000}) {
+        scene::Scene s = stress_scene(count, 10.0, 37, 23);
+        const render::Frame naive = gpu().renderer->render(s, {render::Method::deferred_naive});
+        const render::Frame tree = render_tree(s, 0.0);
+        EXPECT_LE(max_order_difference(tree, naive, count), 1.0) << count << " lights";
+        if (count > CUT_CAPACITY) {
+            // Every tile but those facing away from some lights (skipped, as exactly 0).
+            EXPECT_GE(tree.stats.overflow_tiles, tree.stats.covered_tiles - 2);
+        } else {
+            EXPECT_EQ(tree.stats.overflow_tiles, 0);
+            EXPECT_EQ(tree.stats.max_lights_per_tile, count) << "every light faces some tile from above";
+        }
+    }
+}
+
+TEST_F(LightTree, FullPoolShadesEveryLight) {
+    const scene::Scene s = stress_scene(1000, 10.0, 37, 23);
+    const render::Frame tree = render_tree(s, 0.2, 50);
+    EXPECT_GT(tree.stats.overflow_tiles, 0) << "tiles that found the pool full";
+    EXPECT_LE(tree.stats.pool_used, 50u);
+    const BoundCheck c = check_bound(tree, s, 0.2);
+    EXPECT_EQ(c.non_finite, 0);
+    EXPECT_LE(c.worst_excess, 0.0);
+}
+
+TEST_F(LightTree, LightsWithARangeKeepTheirWindow) {
+    // Lights with a range are never stood for by a node: with only such lights, the cut at any E is
+    // the lights that reach the tile, exact up to the order of the sum.
+    scene::Scene s = stress_scene(500, 10.0, 37, 23);
+    for (size_t i = 0; i < s.point_lights.size(); ++i) s.point_lights[i].range = 1.0 + double(i % 5);
+    const render::Frame naive = gpu().renderer->render(s, {render::Method::deferred_naive});
+    const render::Frame tree = render_tree(s, 0.5);
+    EXPECT_LE(max_order_difference(tree, naive, 500), 1.0);
+    EXPECT_LT(tree.stats.mean_lights_per_tile, 500.0) << "lights out of reach of a tile are skipped";
+    // Half with a range, half without: the bound holds for the whole.
+    for (size_t i = 0; i < s.point_lights.size(); i += 2) s.point_lights[i].range.reset();
+    const render::Frame mixed = render_tree(s, 0.2);
+    const BoundCheck c = check_bound(mixed, s, 0.2);
+    EXPECT_LE(c.worst_excess, 0.0);
+}
+
+TEST_F(LightTree, EveryTermAndSizeWithinTheBound) {
+    // Fog, parallel lights, Blinn-Phong, polynomial attenuation; odd sizes and one pixel.
+    for (auto [width, height] : {std::pair{37, 23}, std::pair{1, 1}, std::pair{64, 40}}) {
+        scene::Scene s = stress_scene(3000, 30.0, width, height);
+        s.fog = {true, 2.0, 12.0, {0.3, 0.3, 0.35}};
+        s.directional_lights.push_back({glm::normalize(glm::dvec3(-1.0, -2.0, 0.5)), {0.4, 0.35, 0.3}});
+        for (auto specular : {scene::SpecularModel::phong, scene::SpecularModel::blinn_phong}) {
+            s.shading.specular = specular;
+            const render::Frame f = render_tree(s, 0.1);
+            const BoundCheck c = check_bound(f, s, 0.1);
+            EXPECT_EQ(c.non_finite, 0);
+            EXPECT_LE(c.worst_excess, 0.0) << width << "x" << height;
+        }
+        s.attenuation = {scene::AttenuationModel::polynomial, 1.0, 0.5, 0.25, 0.0, 0.1};
+        const render::Frame f = render_tree(s, 0.1);
+        EXPECT_LE(check_bound(f, s, 0.1).worst_excess, 0.0) << "polynomial, " << width << "x" << height;
+    }
+}
+
+TEST_F(LightTree, AtTheLoopLimit) {
+    // 65536 and 200000 lights: the walks, the lower bound and the lighting stay under llvmpipe's
+    // loop limit (a dropped range would show as a dark image far outside the bound).
+    for (int count : {65536, 200000}) {
+        const scene::Scene s = stress_scene(count, 30.0, 32, 20);
+        const render::Frame f = render_tree(s, 0.2);
+        const BoundCheck c = check_bound(f, s, 0.2);
+        std::printf("%d lights: cut %.1f, overflow %d, max rel %.2e\n", count, f.stats.mean_lights_per_tile,
+                    f.stats.overflow_tiles, c.max_relative);
+        EXPECT_EQ(c.non_finite, 0);
+        EXPECT_LE(c.worst_excess, 0.0) << count << " lights";
+    }
+}
+
 }  // namespace
