@@ -121,6 +121,7 @@ Image create_texture(const Context& ctx, int width, int height, const float* rgb
                              VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
                              VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL}});
     runner.submit_and_wait();
+    image.state.layout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;  // written and waited for: nothing pending
     return image;
 }
 

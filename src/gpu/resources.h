@@ -11,12 +11,24 @@ namespace gpu {
 
 struct Context;
 
+// Where the commands recorded so far left a resource, kept by gpu::hand_over (gpu/barriers.h):
+// recording state, so it travels with the resource and is mutable on a const one.
+struct ResourceState {
+    VkImageLayout layout = VK_IMAGE_LAYOUT_UNDEFINED;
+    VkPipelineStageFlags2 write_stages = VK_PIPELINE_STAGE_2_NONE;  // the last write, and any layout change since
+    VkAccessFlags2 write_access = VK_ACCESS_2_NONE;
+    VkPipelineStageFlags2 read_stages = VK_PIPELINE_STAGE_2_NONE;  // reads since then
+    VkPipelineStageFlags2 visible_stages = VK_PIPELINE_STAGE_2_NONE;  // where a barrier made the write visible
+    VkAccessFlags2 visible_access = VK_ACCESS_2_NONE;
+};
+
 struct Buffer {
     VkDevice device = VK_NULL_HANDLE;
     VkBuffer buffer = VK_NULL_HANDLE;
     VkDeviceMemory memory = VK_NULL_HANDLE;
     VkDeviceSize size = 0;
     void* mapped = nullptr;  // host-visible buffers stay mapped for their lifetime
+    mutable ResourceState state;
 
     Buffer() = default;
     Buffer(Buffer&& other) noexcept { swap(other); }
@@ -26,7 +38,7 @@ struct Buffer {
     ~Buffer();
     void swap(Buffer& o) noexcept {
         std::swap(device, o.device); std::swap(buffer, o.buffer); std::swap(memory, o.memory);
-        std::swap(size, o.size); std::swap(mapped, o.mapped);
+        std::swap(size, o.size); std::swap(mapped, o.mapped); std::swap(state, o.state);
     }
 };
 
@@ -56,6 +68,7 @@ struct Image {
     VkImageView view = VK_NULL_HANDLE;
     VkFormat format = VK_FORMAT_UNDEFINED;
     VkExtent2D extent{};
+    mutable ResourceState state;
 
     Image() = default;
     Image(Image&& other) noexcept { swap(other); }
@@ -66,6 +79,7 @@ struct Image {
     void swap(Image& o) noexcept {
         std::swap(device, o.device); std::swap(image, o.image); std::swap(memory, o.memory);
         std::swap(view, o.view); std::swap(format, o.format); std::swap(extent, o.extent);
+        std::swap(state, o.state);
     }
 };
 

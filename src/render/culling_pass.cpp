@@ -18,7 +18,7 @@ constexpr VkShaderStageFlags compute = VK_SHADER_STAGE_COMPUTE_BIT;
 
 uint32_t groups(uint32_t items, uint32_t per_group) { return (items + per_group - 1) / per_group; }
 
-// Each step's writes, read by the next step (and finally by the lighting pass and the host).
+// Each step's writes, read by the next step. (What the lighting pass and the host read, the frame hands over.)
 void written_for_compute(VkCommandBuffer cmd, std::initializer_list<const gpu::Buffer*> buffers,
                          VkPipelineStageFlags2 extra_stage = VK_PIPELINE_STAGE_2_NONE,
                          VkAccessFlags2 extra_access = VK_ACCESS_2_NONE) {
@@ -78,6 +78,16 @@ TileLists create_tile_lists(const gpu::Context& ctx, VkExtent2D image, bool list
     return l;
 }
 
+gpu::PassUses CullingPass::uses(const GBuffer& g, const TileLists& l) {
+    return {{{&g.position, gpu::use::compute_read}},
+            {{&l.bounds, gpu::use::compute_read_write},
+             {&l.coarse_counts, gpu::use::compute_read_write},
+             {&l.coarse_indices, gpu::use::compute_read_write},
+             {&l.lists, gpu::use::compute_read_write},
+             {&l.pool, gpu::use::compute_read_write},
+             {&l.pool_used, gpu::use::cleared_then_compute}}};
+}
+
 const gpu::Pipeline& CullingPass::bounds_pipeline(GBufferPrecision precision) {
     auto it = bounds_pipelines_.find(precision);
     if (it != bounds_pipelines_.end()) return it->second;
@@ -105,15 +115,7 @@ void CullingPass::record(VkCommandBuffer cmd, const GBuffer& g, const LightBuffe
                                           VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
                                          sizeof(shared::FineCullStep));
 
-    // The previous frame's steps and lighting pass read these: finish those reads before rewriting.
-    for (const gpu::Buffer* b : {&l.bounds, &l.coarse_counts, &l.coarse_indices, &l.lists, &l.pool})
-        gpu::buffer_barrier(cmd, b->buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_NONE,
-                            VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                            VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
     // The pool is handed out from zero each frame.
-    gpu::buffer_barrier(cmd, l.pool_used.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                        VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
-                        VK_ACCESS_2_TRANSFER_WRITE_BIT);
     vkCmdFillBuffer(cmd, l.pool_used.buffer, 0, VK_WHOLE_SIZE, 0);
     gpu::buffer_barrier(cmd, l.pool_used.buffer, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                         VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
@@ -146,8 +148,7 @@ void CullingPass::record(VkCommandBuffer cmd, const GBuffer& g, const LightBuffe
         vkCmdPushConstants(cmd, coarse_pipeline_->layout, compute, 0, sizeof(shared::LightRange), &ranges[r]);
         vkCmdDispatch(cmd, groups(l.coarse_tiles.width, CULL_GROUP), groups(l.coarse_tiles.height, CULL_GROUP), 1);
     }
-    written_for_compute(cmd, {&l.coarse_counts, &l.coarse_indices}, VK_PIPELINE_STAGE_2_HOST_BIT,
-                        VK_ACCESS_2_HOST_READ_BIT);  // the host counts the overflowed coarse lists
+    written_for_compute(cmd, {&l.coarse_counts, &l.coarse_indices});
 
     gpu::DescriptorWrites fine;
     fine.uniform_buffer(0, frame_params.buffer)
@@ -174,7 +175,6 @@ void CullingPass::record(VkCommandBuffer cmd, const GBuffer& g, const LightBuffe
         vkCmdPushConstants(cmd, fine_pipeline_->layout, compute, 0, sizeof(shared::FineCullStep), &steps[k]);
         vkCmdDispatch(cmd, l.coarse_tiles.width, l.coarse_tiles.height, 1);
     }
-    written_for_compute(cmd, {&l.lists, &l.pool, &l.pool_used}, VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
 }
 
 }  // namespace render

@@ -9,6 +9,7 @@
 
 #include <vulkan/vulkan.h>
 
+#include "gpu/barriers.h"
 #include "gpu/pipelines.h"
 #include "gpu/resources.h"
 #include "render/gbuffer_pass.h"
@@ -40,8 +41,10 @@ TileLists create_tile_lists(const gpu::Context& ctx, VkExtent2D image, bool list
 class CullingPass {
 public:
     explicit CullingPass(const gpu::Context& ctx) : ctx_(ctx) {}
-    // Expects the G-buffer in GENERAL, written; leaves the lists and the pool written for the
-    // compute stage and the host.
+    // What the pass needs handed over: the G-buffer's positions to read, every list buffer to
+    // write (the pool's counter zeroed first).
+    static gpu::PassUses uses(const GBuffer& gbuffer, const TileLists& lists);
+    // Expects uses(gbuffer, lists) handed over; leaves the lists and the pool written.
     void record(VkCommandBuffer cmd, const GBuffer& gbuffer, const LightBuffer& lights, const gpu::Buffer& frame_params,
                 const TileLists& lists);
 

@@ -16,6 +16,10 @@ ForwardTarget create_forward_target(const gpu::Context& ctx, VkExtent2D extent) 
             gpu::create_image(ctx, extent, forward_depth_format, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT)};
 }
 
+gpu::PassUses ForwardPass::uses(const ForwardTarget& target) {
+    return {{{&target.color, gpu::use::color_attachment_blend, true}, {&target.depth, gpu::use::depth_attachment, true}}, {}};
+}
+
 const gpu::Pipeline& ForwardPass::pipeline(const Specialisation& spec, bool accumulate) {
     const auto key = std::pair(spec, accumulate);
     auto it = pipelines_.find(key);
@@ -49,21 +53,6 @@ const gpu::Pipeline& ForwardPass::pipeline(const Specialisation& spec, bool accu
 void ForwardPass::record(VkCommandBuffer cmd, const Specialisation& spec, const ForwardTarget& target,
                          const SceneGeometry& geometry, const LightBuffer& lights, const gpu::Buffer& frame_params,
                          const glm::vec4& clear) {
-    const VkPipelineStageFlags2 depth_stages =
-        VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
-    // The previous frame's readback copied the colour image (or a compute pass read it): wait for
-    // those reads, then discard.
-    gpu::transition_images(
-        cmd, {{target.color.image, VK_IMAGE_ASPECT_COLOR_BIT,
-               VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-               VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_NONE,
-               VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,  // read: blending
-               VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL},
-              {target.depth.image, VK_IMAGE_ASPECT_DEPTH_BIT, depth_stages, depth_stages,
-               VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
-               VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
-               VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL}});
-
     gpu::begin_rendering(cmd, target.color.extent, {{target.color.view, {{clear.r, clear.g, clear.b, clear.a}}}},
                          target.depth.view);
     // Every triangle once per light range (llvmpipe's loop limit): the first range draws as
@@ -86,13 +75,6 @@ void ForwardPass::record(VkCommandBuffer cmd, const Specialisation& spec, const 
         }
     }
     vkCmdEndRendering(cmd);
-
-    gpu::transition_images(cmd, {{target.color.image, VK_IMAGE_ASPECT_COLOR_BIT,
-                                  VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                                  VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                                  VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
-                                  VK_ACCESS_2_TRANSFER_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
-                                  VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL}});
 }
 
 }  // namespace render

@@ -9,6 +9,7 @@
 
 #include <vulkan/vulkan.h>
 
+#include "gpu/barriers.h"
 #include "gpu/pipelines.h"
 #include "gpu/resources.h"
 #include "render/light_buffer.h"
@@ -28,8 +29,10 @@ ForwardTarget create_forward_target(const gpu::Context& ctx, VkExtent2D extent);
 class ForwardPass {
 public:
     explicit ForwardPass(const gpu::Context& ctx) : ctx_(ctx) {}
-    // `spec[SPEC_FORWARD_MODE]` picks the shading model. Clears to `clear` (background or fog
-    // colour, alpha 0); leaves the colour image in GENERAL, written, ready for a copy.
+    // What the pass needs handed over: colour (blended: read too) and depth attachments, cleared.
+    static gpu::PassUses uses(const ForwardTarget& target);
+    // `spec[SPEC_FORWARD_MODE]` picks the shading model. Expects uses(target) handed over. Clears
+    // to `clear` (background or fog colour, alpha 0); leaves the colour image written.
     void record(VkCommandBuffer cmd, const Specialisation& spec, const ForwardTarget& target,
                 const SceneGeometry& geometry, const LightBuffer& lights, const gpu::Buffer& frame_params,
                 const glm::vec4& clear);

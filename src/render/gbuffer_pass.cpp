@@ -43,6 +43,13 @@ GBuffer create_gbuffer(const gpu::Context& ctx, VkExtent2D extent, GBufferPrecis
     return g;
 }
 
+gpu::PassUses GBufferPass::uses(const GBuffer& g) {
+    gpu::PassUses uses;
+    for (const gpu::Image* image : g.color_images()) uses.images.push_back({image, gpu::use::color_attachment_write, true});
+    uses.images.push_back({&g.depth, gpu::use::depth_attachment, true});
+    return uses;
+}
+
 const gpu::Pipeline& GBufferPass::pipeline(GBufferPrecision precision, bool textured) {
     const auto key = std::pair(precision, textured);
     auto it = pipelines_.find(key);
@@ -69,23 +76,6 @@ const gpu::Pipeline& GBufferPass::pipeline(GBufferPrecision precision, bool text
 
 void GBufferPass::record(VkCommandBuffer cmd, const GBuffer& g, const SceneGeometry& geometry,
                          const gpu::Buffer& frame_params) {
-    // The previous frame read these images (lighting pass, readback copies): wait for those reads,
-    // then discard the old contents.
-    std::vector<gpu::ImageTransition> to_attachment;
-    for (const gpu::Image* image : g.color_images())
-        to_attachment.push_back({image->image, VK_IMAGE_ASPECT_COLOR_BIT,
-                                 VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_COPY_BIT,
-                                 VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_NONE,
-                                 VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-                                 VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL});
-    const VkPipelineStageFlags2 depth_stages =
-        VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
-    to_attachment.push_back({g.depth.image, VK_IMAGE_ASPECT_DEPTH_BIT, depth_stages, depth_stages,
-                             VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
-                             VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
-                             VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL});
-    gpu::transition_images(cmd, to_attachment);
-
     // Cleared to zero everywhere: coverage 0 marks the background.
     std::vector<gpu::ColorTarget> colors;
     for (const gpu::Image* image : g.color_images()) colors.push_back({image->view});
@@ -104,15 +94,6 @@ void GBufferPass::record(VkCommandBuffer cmd, const GBuffer& g, const SceneGeome
         vkCmdDrawIndexed(cmd, draw.index_count, 1, draw.first_index, 0, 0);
     }
     vkCmdEndRendering(cmd);
-
-    std::vector<gpu::ImageTransition> to_general;
-    for (const gpu::Image* image : g.color_images())
-        to_general.push_back({image->image, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                              VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_COPY_BIT,
-                              VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
-                              VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_TRANSFER_READ_BIT,
-                              VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL});
-    gpu::transition_images(cmd, to_general);
 }
 
 }  // namespace render

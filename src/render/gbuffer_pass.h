@@ -30,6 +30,7 @@
 
 #include <vulkan/vulkan.h>
 
+#include "gpu/barriers.h"
 #include "gpu/pipelines.h"
 #include "gpu/resources.h"
 #include "render/scene_geometry.h"
@@ -63,7 +64,10 @@ GBuffer create_gbuffer(const gpu::Context& ctx, VkExtent2D extent, GBufferPrecis
 class GBufferPass {
 public:
     explicit GBufferPass(const gpu::Context& ctx) : ctx_(ctx) {}
-    // Leaves the colour images in GENERAL layout, written, for the compute stage to read.
+    // What the pass needs handed over (gpu::hand_over): every image as an attachment, all of it
+    // overwritten (cleared).
+    static gpu::PassUses uses(const GBuffer& gbuffer);
+    // Expects uses(gbuffer) handed over; leaves the images written as attachments.
     void record(VkCommandBuffer cmd, const GBuffer& gbuffer, const SceneGeometry& geometry, const gpu::Buffer& frame_params);
 
 private:

@@ -14,6 +14,18 @@ gpu::Image create_lighting_output(const gpu::Context& ctx, VkExtent2D extent) {
                              VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
 }
 
+gpu::PassUses LightingPass::uses(const GBuffer& g, const TileLists& lists, const gpu::Buffer& stats,
+                                 const gpu::Image& output) {
+    gpu::PassUses uses;
+    for (const gpu::Image* image : g.color_images()) uses.images.push_back({image, gpu::use::compute_read});
+    uses.images.push_back({&output, gpu::use::compute_read_write, true});  // the first light range overwrites it
+    // The all-lights method binds the lists but never writes or reads them: no barrier follows.
+    for (const gpu::Buffer* b : {&lists.lists, &lists.pool, &lists.coarse_indices})
+        uses.buffers.push_back({b, gpu::use::compute_read});
+    uses.buffers.push_back({&stats, gpu::use::cleared_then_compute});
+    return uses;
+}
+
 const gpu::Pipeline& LightingPass::pipeline(const Specialisation& spec, GBufferPrecision precision) {
     const auto key = std::pair(spec, precision);
     auto it = pipelines_.find(key);
@@ -40,18 +52,7 @@ const gpu::Pipeline& LightingPass::pipeline(const Specialisation& spec, GBufferP
 void LightingPass::record(VkCommandBuffer cmd, const Specialisation& spec, const GBuffer& g, const LightBuffer& lights,
                           const gpu::Buffer& frame_params, const TileLists& lists, const gpu::Buffer& stats,
                           const gpu::Image& output) {
-    // The previous frame's readback copied `output` (or a viewer's compute pass read it): wait for
-    // those reads before overwriting.
-    gpu::transition_images(cmd, {{output.image, VK_IMAGE_ASPECT_COLOR_BIT,
-                                  VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                                  VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_NONE,
-                                  VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                                  VK_IMAGE_LAYOUT_UNDEFINED,
-                                  VK_IMAGE_LAYOUT_GENERAL}});
-
-    // The counters accumulate with atomics: zero them after the previous frame's pass.
-    gpu::buffer_barrier(cmd, stats.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                        VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+    // The counters accumulate with atomics: zeroed first.
     vkCmdFillBuffer(cmd, stats.buffer, 0, VK_WHOLE_SIZE, 0);
     gpu::buffer_barrier(cmd, stats.buffer, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                         VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
@@ -86,14 +87,6 @@ void LightingPass::record(VkCommandBuffer cmd, const Specialisation& spec, const
         vkCmdDispatch(cmd, tiles.width, tiles.height, 1);
     }
 
-    // Read next by a copy (readback) or a compute pass (the viewer's presentation).
-    gpu::transition_images(cmd, {{output.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                                  VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                                  VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                                  VK_ACCESS_2_TRANSFER_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
-                                  VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_GENERAL}});
-    gpu::buffer_barrier(cmd, stats.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                        VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
 }
 
 }  // namespace render

@@ -6,6 +6,7 @@
 
 #include <vulkan/vulkan.h>
 
+#include "gpu/barriers.h"
 #include "gpu/pipelines.h"
 #include "gpu/resources.h"
 #include "render/gbuffer_pass.h"
@@ -25,8 +26,11 @@ gpu::Image create_lighting_output(const gpu::Context& ctx, VkExtent2D extent);
 class LightingPass {
 public:
     explicit LightingPass(const gpu::Context& ctx) : ctx_(ctx) {}
-    // Expects the G-buffer (and, tiled, the lists) written; leaves `output` in GENERAL, written,
-    // ready for a copy, and `stats` (TileStats per tile) written for the host.
+    // What the pass needs handed over: the G-buffer and the lists to read, `output` to overwrite,
+    // `stats` to zero and count into.
+    static gpu::PassUses uses(const GBuffer& gbuffer, const TileLists& lists, const gpu::Buffer& stats,
+                              const gpu::Image& output);
+    // Expects uses(...) handed over; leaves `output` and `stats` (TileStats per tile) written.
     void record(VkCommandBuffer cmd, const Specialisation& spec, const GBuffer& gbuffer, const LightBuffer& lights,
                 const gpu::Buffer& frame_params, const TileLists& lists, const gpu::Buffer& stats,
                 const gpu::Image& output);

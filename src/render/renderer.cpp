@@ -8,6 +8,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/packing.hpp>
 
+#include "gpu/barriers.h"
 #include "gpu/commands.h"
 #include "gpu/context.h"
 #include "render/culling_pass.h"
@@ -38,13 +39,28 @@ struct Readback {
     size_t texel_bytes;
 };
 
-void record_readback(VkCommandBuffer cmd, const Readback& r) {
-    VkBufferImageCopy region{};
-    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-    region.imageExtent = {r.image->extent.width, r.image->extent.height, 1};
-    vkCmdCopyImageToBuffer(cmd, r.image->image, VK_IMAGE_LAYOUT_GENERAL, r.buffer.buffer, 1, &region);
-    gpu::buffer_barrier(cmd, r.buffer.buffer, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                        VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+// The copies of `readbacks` and, for the host, the statistics and lists (those a method wrote).
+void record_readbacks(VkCommandBuffer cmd, const std::vector<Readback>& readbacks, const ViewTargets& t,
+                      const FrameInputs& inputs) {
+    std::vector<gpu::ImageUse> sources;
+    std::vector<gpu::BufferUse> copies, host;
+    for (const Readback& r : readbacks) {
+        sources.push_back({r.image, gpu::use::copy_read});
+        copies.push_back({&r.buffer, gpu::use::copy_write});
+        host.push_back({&r.buffer, gpu::use::host_read});
+    }
+    gpu::hand_over(cmd, sources, copies);
+    for (const Readback& r : readbacks) {
+        VkBufferImageCopy region{};
+        region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        region.imageExtent = {r.image->extent.width, r.image->extent.height, 1};
+        vkCmdCopyImageToBuffer(cmd, r.image->image, VK_IMAGE_LAYOUT_GENERAL, r.buffer.buffer, 1, &region);
+    }
+    host.push_back({&inputs.stats, gpu::use::host_read});
+    if (t.lists)
+        for (const gpu::Buffer* b : {&t.lists->lists, &t.lists->coarse_counts, &t.lists->pool_used})
+            host.push_back({b, gpu::use::host_read});
+    gpu::hand_over(cmd, {}, host);
 }
 
 std::vector<glm::vec4> decode_float4(const Readback& r) {
@@ -200,18 +216,26 @@ void Renderer::record(VkCommandBuffer cmd, const GpuScene& g, const ViewTargets&
         record_pass();
         timestamps.write(cmd, end_stage, slot++);
     };
+    // Each pass gets what it declares handed over (gpu::hand_over), from wherever the pass
+    // before it, or the previous frame's consumers, left it: no pass assumes what comes next.
     if (m.gbuffer)
-        timed(VK_PIPELINE_STAGE_2_ALL_GRAPHICS_BIT,
-              [&] { passes_->gbuffer.record(cmd, *t.gbuffer, g.geometry, inputs.params); });
+        timed(VK_PIPELINE_STAGE_2_ALL_GRAPHICS_BIT, [&] {
+            gpu::hand_over(cmd, GBufferPass::uses(*t.gbuffer));
+            passes_->gbuffer.record(cmd, *t.gbuffer, g.geometry, inputs.params);
+        });
     if (m.culling)
-        timed(VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-              [&] { passes_->culling.record(cmd, *t.gbuffer, g.lights, inputs.params, *t.lists); });
+        timed(VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, [&] {
+            gpu::hand_over(cmd, CullingPass::uses(*t.gbuffer, *t.lists));
+            passes_->culling.record(cmd, *t.gbuffer, g.lights, inputs.params, *t.lists);
+        });
     if (m.lighting)
         timed(VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, [&] {
+            gpu::hand_over(cmd, LightingPass::uses(*t.gbuffer, *t.lists, inputs.stats, *t.lit));
             passes_->lighting.record(cmd, spec, *t.gbuffer, g.lights, inputs.params, *t.lists, inputs.stats, *t.lit);
         });
     if (m.forward_mode >= 0)
         timed(VK_PIPELINE_STAGE_2_ALL_GRAPHICS_BIT, [&] {
+            gpu::hand_over(cmd, ForwardPass::uses(*t.forward));
             passes_->forward.record(cmd, spec, *t.forward, g.geometry, g.lights, inputs.params, empty);
         });
 }
@@ -256,8 +280,7 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
     for (int f = 0; f < warmup + options.frames; ++f) {
         VkCommandBuffer cmd = runner.begin();
         record(cmd, g, targets, shading, inputs, timestamps);
-        if (f == warmup + options.frames - 1)
-            for (const Readback& r : readbacks) record_readback(cmd, r);
+        if (f == warmup + options.frames - 1) record_readbacks(cmd, readbacks, targets, inputs);
         runner.submit_and_wait();
         if (f < warmup) continue;
         const std::vector<double> t = timestamps.read_ms(uint32_t(names.size() + 1));

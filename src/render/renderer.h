@@ -129,9 +129,12 @@ public:
 
     // Records `targets.method`'s passes into `cmd`, a timestamp before the first (slot 0) and
     // after each (slot k + 1, pass_names order). `shading` as shading_specialisation gives it.
-    // Leaves targets.color() in GENERAL, written, ready for a copy or a compute read, the
-    // G-buffer likewise, and inputs.stats written for the host. Frames recorded one after the
-    // other on one queue may share the targets: each pass waits for the previous frame's reads.
+    // The barriers between passes are the frame's: each pass declares what it reads and writes
+    // (its uses()), and gpu::hand_over records what that needs after whatever came before. So
+    // targets.color(), the G-buffer and inputs.stats are left written, and whatever reads them
+    // next (a readback copy, the viewer's presentation, the host) asks gpu::hand_over for the
+    // state it needs. Frames recorded one after the other on one queue may share the targets:
+    // each pass waits for the previous frame's reads.
     void record(VkCommandBuffer cmd, const GpuScene& scene, const ViewTargets& targets, const Specialisation& shading,
                 const FrameInputs& inputs, gpu::TimestampQueries& timestamps);
 

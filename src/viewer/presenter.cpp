@@ -1,5 +1,6 @@
 #include "viewer/presenter.h"
 
+#include "gpu/barriers.h"
 #include "gpu/commands.h"
 #include "gpu/context.h"
 #include "gpu/shader_library.h"
@@ -57,11 +58,6 @@ bool Presenter::shows(int view, render::Method method) {
 void Presenter::record(VkCommandBuffer cmd, const render::ViewTargets& t, const render::ViewTargets* truth,
                        const gpu::Buffer& stats, const PresentSettings& settings, const Picture& picture,
                        const gpu::Buffer& log_luminance, VkImage swapchain_image, VkExtent2D swapchain_extent) {
-    // The previous frame's blit read the picture: wait for it, then overwrite.
-    gpu::transition_images(cmd, {{picture.image.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_BLIT_BIT,
-                                  VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_NONE,
-                                  VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-                                  VK_IMAGE_LAYOUT_GENERAL}});
     const VkExtent2D tiles = render::tile_grid(t.extent);
     const PresentConstants constants{{uint32_t(settings.view), tiles.width, 0, 0},
                                      {float(settings.exposure), float(settings.heat_top), float(settings.position_scale),
@@ -81,18 +77,24 @@ void Presenter::record(VkCommandBuffer cmd, const render::ViewTargets& t, const 
             .storage_buffer(2, stats.buffer)
             .storage_buffer(3, log_luminance.buffer)
             .storage_image(4, truth ? truth->color()->view : t.color()->view);
+    // What the dispatch reads, from whichever pass wrote it; the picture, overwritten.
+    std::vector<gpu::ImageUse> images{{&picture.image, gpu::use::compute_write, true}};
+    if (gbuffer_view)
+        for (const gpu::Image* image : t.gbuffer->color_images()) images.push_back({image, gpu::use::compute_read});
+    else
+        for (const gpu::Image* image : {t.color(), truth ? truth->color() : nullptr})
+            if (image) images.push_back({image, gpu::use::compute_read});
+    gpu::hand_over(cmd, images, {{&stats, gpu::use::compute_read}, {&log_luminance, gpu::use::compute_write}});
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
     gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p, writes);
     vkCmdPushConstants(cmd, p.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(constants), &constants);
     vkCmdDispatch(cmd, (t.extent.width + 7) / 8, (t.extent.height + 7) / 8, 1);
-    gpu::buffer_barrier(cmd, log_luminance.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                        VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+    // The host reads the statistics and the luminance samples once the frame's fence signals.
+    gpu::hand_over(cmd, {{&picture.image, gpu::use::blit_read}},
+                   {{&stats, gpu::use::host_read}, {&log_luminance, gpu::use::host_read}});
 
     gpu::transition_images(
-        cmd, {{picture.image.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-               VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
-               VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL},
-              // The acquire semaphore is waited on at the blit stage: the transition follows it.
+        cmd, {// The acquire semaphore is waited on at the blit stage: the transition follows it.
               {swapchain_image, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_BLIT_BIT, VK_PIPELINE_STAGE_2_BLIT_BIT,
                VK_ACCESS_2_NONE, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
                VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL}});

@@ -36,8 +36,10 @@ public:
     static uint32_t samples(uint32_t pixels) { return (pixels + 3) / 4; }
     gpu::Buffer create_log_luminance(VkExtent2D extent) const;
 
-    // Records the picture of `targets` (left by Renderer::record) and its blit to `swapchain_image`,
-    // which ends in TRANSFER_DST_OPTIMAL (the overlay draws next). `swapchain_image` starts in any
+    // Records the picture of `targets` (left by Renderer::record; what it reads is handed over
+    // by gpu::hand_over, from wherever the passes left it) and its blit to `swapchain_image`,
+    // which ends in TRANSFER_DST_OPTIMAL (the overlay draws next); `stats` and `log_luminance`
+    // are handed over to the host. `swapchain_image` starts in any
     // layout: its acquire semaphore is waited on at the blit stage. `truth`: deferred-naive's
     // targets of the same frame, for VIEW_DIFFERENCE (else null).
     void record(VkCommandBuffer cmd, const render::ViewTargets& targets, const render::ViewTargets* truth,

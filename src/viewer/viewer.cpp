@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "app/render_output.h"
+#include "gpu/barriers.h"
 #include "gpu/commands.h"
 #include "gpu/context.h"
 #include "gpu/swapchain.h"
@@ -677,17 +678,11 @@ void Viewer::record_reference(FrameSlot& slot, ViewEntry& view, const scene::Sce
     slot.timestamps->reset(slot.cmd);
     slot.timestamps->write(slot.cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, 0);
     const gpu::Image& image = *view.targets.lit;
-    gpu::transition_images(slot.cmd, {{image.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                                       VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                                       VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL}});
+    gpu::hand_over(slot.cmd, {{&image, gpu::use::copy_write, true}});
     VkBufferImageCopy region{};
     region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
     region.imageExtent = {image.extent.width, image.extent.height, 1};
     vkCmdCopyBufferToImage(slot.cmd, view.reference_upload.buffer, image.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
-    gpu::transition_images(slot.cmd, {{image.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
-                                       VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                                       VK_ACCESS_2_SHADER_STORAGE_READ_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                                       VK_IMAGE_LAYOUT_GENERAL}});
     slot.timestamps->write(slot.cmd, VK_PIPELINE_STAGE_2_COPY_BIT, 1);
 }
 

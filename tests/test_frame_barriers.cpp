@@ -1,0 +1,107 @@
+// The frame owns the barriers between passes (gpu/barriers.h): the passes declare what they use,
+// and a consumer the passes know nothing about asks for the state it needs. Synchronization
+// validation (on in every GPU test) checks the barriers; the images are checked bit for bit.
+#include <cstring>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "gpu/barriers.h"
+#include "gpu/commands.h"
+#include "gpu/context.h"
+#include "gpu_test_support.h"
+#include "render/specialisation.h"
+#include "render/view.h"
+
+namespace {
+
+using test_support::gpu;
+
+class FrameBarriers : public test_support::GpuTest {};
+
+constexpr VkFormat rgba32f = VK_FORMAT_R32G32B32A32_SFLOAT;
+
+// Catches: a tracker that records a barrier where none is needed (a read the last barrier already
+// made visible), or none where one is (a second reader in another stage, a write after reads, a
+// layout change), and a buffer's first write that waits for nothing.
+TEST_F(FrameBarriers, OnlyTheBarriersTheNextUseNeeds) {
+    const gpu::Context& ctx = *gpu().ctx;
+    const gpu::Image image = gpu::create_image(ctx, {8, 8}, rgba32f, VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
+    const gpu::Buffer buffer = gpu::create_host_buffer(ctx, 64, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+    gpu::CommandRunner runner(ctx);
+    VkCommandBuffer cmd = runner.begin();
+    EXPECT_EQ(gpu::hand_over(cmd, {{&image, gpu::use::compute_write, true}}), 1u);  // UNDEFINED -> GENERAL
+    EXPECT_EQ(image.state.layout, VK_IMAGE_LAYOUT_GENERAL);
+    EXPECT_EQ(gpu::hand_over(cmd, {{&image, gpu::use::compute_read}}), 1u);  // read after write
+    EXPECT_EQ(gpu::hand_over(cmd, {{&image, gpu::use::compute_read}}), 0u);  // already visible
+    EXPECT_EQ(gpu::hand_over(cmd, {{&image, gpu::use::copy_read}}), 1u);     // another stage
+    EXPECT_EQ(gpu::hand_over(cmd, {{&image, gpu::use::compute_read}}), 0u);
+    EXPECT_EQ(image.state.read_stages, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_COPY_BIT);
+    EXPECT_EQ(gpu::hand_over(cmd, {{&image, gpu::use::blit_read}}), 1u);  // a layout change
+    EXPECT_EQ(image.state.layout, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+    EXPECT_EQ(gpu::hand_over(cmd, {{&image, gpu::use::compute_write, true}}), 1u);  // waits for every read
+    EXPECT_EQ(image.state.write_stages, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
+    EXPECT_EQ(image.state.read_stages, VK_PIPELINE_STAGE_2_NONE);
+    EXPECT_EQ(gpu::hand_over(cmd, {}, {{&buffer, gpu::use::copy_write}}), 0u);  // nothing before it
+    EXPECT_EQ(gpu::hand_over(cmd, {}, {{&buffer, gpu::use::host_read}}), 1u);
+    runner.submit_and_wait();
+}
+
+// Catches: a pass whose entry barrier assumes who read its output last. A blit (a stage no pass
+// names) reads the lighting pass's output between two frames recorded into one command buffer:
+// the second frame's lighting pass must wait for it (sync validation reports a write-after-read
+// hazard otherwise), and both the blitted copy and the second frame equal Renderer::render.
+TEST_F(FrameBarriers, AConsumerNoPassKnowsOfBetweenTwoFrames) {
+    const gpu::Context& ctx = *gpu().ctx;
+    VkFormatProperties props;
+    vkGetPhysicalDeviceFormatProperties(ctx.physical_device, rgba32f, &props);
+    const VkFormatFeatureFlags blit = VK_FORMAT_FEATURE_BLIT_SRC_BIT | VK_FORMAT_FEATURE_BLIT_DST_BIT;
+    if ((props.optimalTilingFeatures & blit) != blit) GTEST_SKIP() << ctx.device_name() << " cannot blit RGBA32F";
+
+    const scene::Scene s = test_support::small_scene(40, 24);
+    const render::Frame expected = gpu().renderer->render(s, {render::Method::deferred});
+    const VkExtent2D extent{uint32_t(s.width), uint32_t(s.height)};
+    const render::GpuScene g = render::upload_scene(ctx, s, s.camera.position);
+    render::ViewTargets targets =
+        render::create_view_targets(ctx, render::Method::deferred, extent, render::GBufferPrecision::fp32, g.lights.count);
+    render::FrameInputs inputs = render::create_frame_inputs(ctx, extent);
+    render::write_frame_params(inputs, g.scene, g.lights.count, g.origin);
+    const render::Specialisation shading = render::shading_specialisation(g.scene, true);
+    gpu::TimestampQueries timestamps(ctx, 8);
+    // (create_image makes a view, which needs a view-able usage: storage.)
+    const gpu::Image blitted = gpu::create_image(ctx, extent, rgba32f,
+                                                 VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_STORAGE_BIT);
+    const size_t bytes = size_t(extent.width) * extent.height * 16;
+    const gpu::Buffer first = gpu::create_host_buffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+    const gpu::Buffer second = gpu::create_host_buffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+
+    gpu::CommandRunner runner(ctx);
+    VkCommandBuffer cmd = runner.begin();
+    gpu().renderer->record(cmd, g, targets, shading, inputs, timestamps);
+    const gpu::Image& lit = *targets.color();
+    const gpu::Access blit_write{VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL};
+    gpu::hand_over(cmd, {{&lit, gpu::use::blit_read}, {&blitted, blit_write, true}});
+    VkImageBlit region{};
+    region.srcSubresource = region.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    region.srcOffsets[1] = region.dstOffsets[1] = {int32_t(extent.width), int32_t(extent.height), 1};
+    vkCmdBlitImage(cmd, lit.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, blitted.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1,
+                   &region, VK_FILTER_NEAREST);
+    gpu().renderer->record(cmd, g, targets, shading, inputs, timestamps);
+
+    const gpu::Access copy_source{VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL};
+    gpu::hand_over(cmd, {{&blitted, copy_source}, {&lit, gpu::use::copy_read}},
+                   {{&first, gpu::use::copy_write}, {&second, gpu::use::copy_write}});
+    VkBufferImageCopy copy{};
+    copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    copy.imageExtent = {extent.width, extent.height, 1};
+    vkCmdCopyImageToBuffer(cmd, blitted.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, first.buffer, 1, &copy);
+    vkCmdCopyImageToBuffer(cmd, lit.image, VK_IMAGE_LAYOUT_GENERAL, second.buffer, 1, &copy);
+    gpu::hand_over(cmd, {}, {{&first, gpu::use::host_read}, {&second, gpu::use::host_read}});
+    runner.submit_and_wait();
+
+    ASSERT_EQ(expected.color.size() * sizeof(float), bytes);
+    EXPECT_EQ(std::memcmp(first.mapped, expected.color.data(), bytes), 0) << "the blitted first frame differs from render's";
+    EXPECT_EQ(std::memcmp(second.mapped, expected.color.data(), bytes), 0) << "the second frame differs from render's";
+}
+
+}  // namespace
