@@ -1,5 +1,6 @@
 // The frame owns the barriers between passes (gpu/barriers.h): the passes declare what they use,
-// and a consumer the passes know nothing about asks for the state it needs. Synchronization
+// and a consumer the passes know nothing about (a presentation target of the test's own, beside
+// the headless ReadbackTarget) asks for the state it needs. Synchronization
 // validation (on in every GPU test) checks the barriers; the images are checked bit for bit.
 #include <cstring>
 #include <vector>
@@ -10,6 +11,8 @@
 #include "gpu/commands.h"
 #include "gpu/context.h"
 #include "gpu_test_support.h"
+#include "render/presentation_target.h"
+#include "render/readback_target.h"
 #include "render/specialisation.h"
 #include "render/view.h"
 
@@ -47,11 +50,50 @@ TEST_F(FrameBarriers, OnlyTheBarriersTheNextUseNeeds) {
     runner.submit_and_wait();
 }
 
-// Catches: a pass whose entry barrier assumes who read its output last. A blit (a stage no pass
-// names) reads the lighting pass's output between two frames recorded into one command buffer:
-// the second frame's lighting pass must wait for it (sync validation reports a write-after-read
-// hazard otherwise), and both the blitted copy and the second frame equal Renderer::render.
-TEST_F(FrameBarriers, AConsumerNoPassKnowsOfBetweenTwoFrames) {
+// A presentation target no pass knows of: it blits the frame's colour image (a stage and a
+// layout no pass names) into an image of its own, and copies that to the host.
+class BlitTarget : public render::PresentationTarget {
+public:
+    BlitTarget(const gpu::Context& ctx, VkExtent2D extent)
+        : extent_(extent),
+          // (create_image makes a view, which needs a usage with views: storage.)
+          blitted_(gpu::create_image(ctx, extent, rgba32f,
+                                     VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_STORAGE_BIT)),
+          host_(gpu::create_host_buffer(ctx, VkDeviceSize(extent.width) * extent.height * 16, VK_BUFFER_USAGE_TRANSFER_DST_BIT)) {}
+
+    void record(VkCommandBuffer cmd, const render::FrameOutput& frame) override {
+        const gpu::Image& color = *frame.targets.color();
+        const gpu::Access blit_write{VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                                     VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL};
+        gpu::hand_over(cmd, {{&color, gpu::use::blit_read}, {&blitted_, blit_write, true}});
+        VkImageBlit region{};
+        region.srcSubresource = region.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        region.srcOffsets[1] = region.dstOffsets[1] = {int32_t(extent_.width), int32_t(extent_.height), 1};
+        vkCmdBlitImage(cmd, color.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, blitted_.image,
+                       VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region, VK_FILTER_NEAREST);
+        const gpu::Access copy_source{VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+                                      VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL};
+        gpu::hand_over(cmd, {{&blitted_, copy_source}}, {{&host_, gpu::use::copy_write}});
+        VkBufferImageCopy copy{};
+        copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        copy.imageExtent = {extent_.width, extent_.height, 1};
+        vkCmdCopyImageToBuffer(cmd, blitted_.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, host_.buffer, 1, &copy);
+        gpu::hand_over(cmd, {}, {{&host_, gpu::use::host_read}});
+    }
+    const gpu::Buffer& host() const { return host_; }
+
+private:
+    VkExtent2D extent_;
+    gpu::Image blitted_;
+    gpu::Buffer host_;
+};
+
+// Catches: a pass whose entry barrier assumes who read its output last, and a presentation
+// target that depends on which pass came before it. Two frames share the targets in one command
+// buffer: the first goes to BlitTarget, the second to the headless ReadbackTarget. The second
+// frame's lighting pass must wait for the blit (sync validation reports a write-after-read hazard
+// otherwise); both targets' images, and the readback's G-buffer, equal Renderer::render's bit for bit.
+TEST_F(FrameBarriers, TwoPresentationTargetsOneAfterTheOther) {
     const gpu::Context& ctx = *gpu().ctx;
     VkFormatProperties props;
     vkGetPhysicalDeviceFormatProperties(ctx.physical_device, rgba32f, &props);
@@ -62,46 +104,32 @@ TEST_F(FrameBarriers, AConsumerNoPassKnowsOfBetweenTwoFrames) {
     const render::Frame expected = gpu().renderer->render(s, {render::Method::deferred});
     const VkExtent2D extent{uint32_t(s.width), uint32_t(s.height)};
     const render::GpuScene g = render::upload_scene(ctx, s, s.camera.position);
-    render::ViewTargets targets =
+    const render::ViewTargets targets =
         render::create_view_targets(ctx, render::Method::deferred, extent, render::GBufferPrecision::fp32, g.lights.count);
     render::FrameInputs inputs = render::create_frame_inputs(ctx, extent);
     render::write_frame_params(inputs, g.scene, g.lights.count, g.origin);
     const render::Specialisation shading = render::shading_specialisation(g.scene, true);
     gpu::TimestampQueries timestamps(ctx, 8);
-    // (create_image makes a view, which needs a view-able usage: storage.)
-    const gpu::Image blitted = gpu::create_image(ctx, extent, rgba32f,
-                                                 VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_STORAGE_BIT);
-    const size_t bytes = size_t(extent.width) * extent.height * 16;
-    const gpu::Buffer first = gpu::create_host_buffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
-    const gpu::Buffer second = gpu::create_host_buffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+    BlitTarget blitted(ctx, extent);
+    render::ReadbackTarget readback(ctx, targets);
 
     gpu::CommandRunner runner(ctx);
     VkCommandBuffer cmd = runner.begin();
-    gpu().renderer->record(cmd, g, targets, shading, inputs, timestamps);
-    const gpu::Image& lit = *targets.color();
-    const gpu::Access blit_write{VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL};
-    gpu::hand_over(cmd, {{&lit, gpu::use::blit_read}, {&blitted, blit_write, true}});
-    VkImageBlit region{};
-    region.srcSubresource = region.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-    region.srcOffsets[1] = region.dstOffsets[1] = {int32_t(extent.width), int32_t(extent.height), 1};
-    vkCmdBlitImage(cmd, lit.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, blitted.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1,
-                   &region, VK_FILTER_NEAREST);
-    gpu().renderer->record(cmd, g, targets, shading, inputs, timestamps);
-
-    const gpu::Access copy_source{VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL};
-    gpu::hand_over(cmd, {{&blitted, copy_source}, {&lit, gpu::use::copy_read}},
-                   {{&first, gpu::use::copy_write}, {&second, gpu::use::copy_write}});
-    VkBufferImageCopy copy{};
-    copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-    copy.imageExtent = {extent.width, extent.height, 1};
-    vkCmdCopyImageToBuffer(cmd, blitted.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, first.buffer, 1, &copy);
-    vkCmdCopyImageToBuffer(cmd, lit.image, VK_IMAGE_LAYOUT_GENERAL, second.buffer, 1, &copy);
-    gpu::hand_over(cmd, {}, {{&first, gpu::use::host_read}, {&second, gpu::use::host_read}});
+    gpu().renderer->record(cmd, g, targets, shading, inputs, timestamps, blitted);
+    gpu().renderer->record(cmd, g, targets, shading, inputs, timestamps, readback);
     runner.submit_and_wait();
 
-    ASSERT_EQ(expected.color.size() * sizeof(float), bytes);
-    EXPECT_EQ(std::memcmp(first.mapped, expected.color.data(), bytes), 0) << "the blitted first frame differs from render's";
-    EXPECT_EQ(std::memcmp(second.mapped, expected.color.data(), bytes), 0) << "the second frame differs from render's";
+    const size_t bytes = expected.color.size() * sizeof(float);
+    ASSERT_EQ(blitted.host().size, bytes);
+    EXPECT_EQ(std::memcmp(blitted.host().mapped, expected.color.data(), bytes), 0) << "the blitted first frame differs from render's";
+    EXPECT_EQ(readback.color(), expected.color) << "the second frame differs from render's";
+    const auto same = [](const std::vector<glm::vec4>& a, const std::vector<glm::vec4>& b) {
+        return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(glm::vec4)) == 0;
+    };
+    EXPECT_TRUE(same(readback.position(), expected.gbuffer.position));
+    EXPECT_TRUE(same(readback.normal(), expected.gbuffer.normal));
+    EXPECT_TRUE(same(readback.albedo(), expected.gbuffer.albedo));
+    EXPECT_TRUE(same(readback.specular(), expected.gbuffer.specular));
 }
 
 }  // namespace

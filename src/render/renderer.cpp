@@ -2,13 +2,10 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstring>
 #include <stdexcept>
 
 #include <glm/gtc/matrix_transform.hpp>
-#include <glm/gtc/packing.hpp>
 
-#include "gpu/barriers.h"
 #include "gpu/commands.h"
 #include "gpu/context.h"
 #include "render/culling_pass.h"
@@ -16,6 +13,7 @@
 #include "render/frame_params.h"
 #include "render/gbuffer_pass.h"
 #include "render/lighting_pass.h"
+#include "render/readback_target.h"
 #include "render/view.h"
 #include "scene/camera.h"
 #include "scene/lights.h"
@@ -30,59 +28,6 @@ PassTime summarise(std::string name, std::vector<double> ms) {
     const size_t n = ms.size();
     const double median = n % 2 ? ms[n / 2] : 0.5 * (ms[n / 2 - 1] + ms[n / 2]);
     return {std::move(name), median, ms.front(), ms.back()};
-}
-
-// Host buffer to copy one image into, tightly packed.
-struct Readback {
-    const gpu::Image* image;
-    gpu::Buffer buffer;
-    size_t texel_bytes;
-};
-
-// The copies of `readbacks` and, for the host, the statistics and lists (those a method wrote).
-void record_readbacks(VkCommandBuffer cmd, const std::vector<Readback>& readbacks, const ViewTargets& t,
-                      const FrameInputs& inputs) {
-    std::vector<gpu::ImageUse> sources;
-    std::vector<gpu::BufferUse> copies, host;
-    for (const Readback& r : readbacks) {
-        sources.push_back({r.image, gpu::use::copy_read});
-        copies.push_back({&r.buffer, gpu::use::copy_write});
-        host.push_back({&r.buffer, gpu::use::host_read});
-    }
-    gpu::hand_over(cmd, sources, copies);
-    for (const Readback& r : readbacks) {
-        VkBufferImageCopy region{};
-        region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-        region.imageExtent = {r.image->extent.width, r.image->extent.height, 1};
-        vkCmdCopyImageToBuffer(cmd, r.image->image, VK_IMAGE_LAYOUT_GENERAL, r.buffer.buffer, 1, &region);
-    }
-    host.push_back({&inputs.stats, gpu::use::host_read});
-    if (t.lists)
-        for (const gpu::Buffer* b : {&t.lists->lists, &t.lists->coarse_counts, &t.lists->pool_used})
-            host.push_back({b, gpu::use::host_read});
-    gpu::hand_over(cmd, {}, host);
-}
-
-std::vector<glm::vec4> decode_float4(const Readback& r) {
-    std::vector<glm::vec4> out(r.buffer.size / sizeof(glm::vec4));
-    std::memcpy(out.data(), r.buffer.mapped, out.size() * sizeof(glm::vec4));
-    return out;
-}
-
-std::vector<glm::vec4> decode_half4(const Readback& r) {
-    const auto* texels = static_cast<const uint32_t*>(r.buffer.mapped);  // two halves per word
-    std::vector<glm::vec4> out(r.buffer.size / 8);
-    for (size_t i = 0; i < out.size(); ++i)
-        out[i] = glm::vec4(glm::unpackHalf2x16(texels[2 * i]), glm::unpackHalf2x16(texels[2 * i + 1]));
-    return out;
-}
-
-std::vector<glm::vec4> decode_unorm16(const Readback& r) {
-    const auto* texels = static_cast<const uint16_t*>(r.buffer.mapped);
-    std::vector<glm::vec4> out(r.buffer.size / 8);
-    for (size_t i = 0; i < out.size(); ++i)
-        out[i] = glm::vec4(texels[4 * i], texels[4 * i + 1], texels[4 * i + 2], texels[4 * i + 3]) / 65535.0f;
-    return out;
 }
 
 // Surface pixels per tile.
@@ -240,6 +185,12 @@ void Renderer::record(VkCommandBuffer cmd, const GpuScene& g, const ViewTargets&
         });
 }
 
+void Renderer::record(VkCommandBuffer cmd, const GpuScene& scene, const ViewTargets& targets, const Specialisation& shading,
+                      const FrameInputs& inputs, gpu::TimestampQueries& timestamps, PresentationTarget& to) {
+    record(cmd, scene, targets, shading, inputs, timestamps);
+    to.record(cmd, {targets, inputs});
+}
+
 Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) {
     if (options.frames < 1) throw std::invalid_argument("frames must be >= 1");
     const VkExtent2D extent{uint32_t(input.width), uint32_t(input.height)};
@@ -261,15 +212,7 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
     write_frame_params(inputs, s, g.lights.count, g.origin);
     const Specialisation shading = shading_specialisation(s, options.specialise);
 
-    const auto readback_of = [&](const gpu::Image& image, size_t texel_bytes) {
-        return Readback{&image, gpu::create_host_buffer(ctx_, pixels * texel_bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT),
-                        texel_bytes};
-    };
-    std::vector<Readback> readbacks;  // G-buffer images (if any), then the colour image (if any)
-    if (targets.gbuffer)
-        for (const gpu::Image* image : targets.gbuffer->color_images())
-            readbacks.push_back(readback_of(*image, image->format == VK_FORMAT_R32G32B32A32_SFLOAT ? 16 : 8));
-    if (targets.color()) readbacks.push_back(readback_of(*targets.color(), 16));
+    ReadbackTarget readback(ctx_, targets);  // the last frame's images go to the host
 
     const std::vector<std::string> names = pass_names(options.method);
     gpu::CommandRunner runner(ctx_);
@@ -279,8 +222,10 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
     const int warmup = std::max(options.warmup, 0);
     for (int f = 0; f < warmup + options.frames; ++f) {
         VkCommandBuffer cmd = runner.begin();
-        record(cmd, g, targets, shading, inputs, timestamps);
-        if (f == warmup + options.frames - 1) record_readbacks(cmd, readbacks, targets, inputs);
+        if (f == warmup + options.frames - 1)
+            record(cmd, g, targets, shading, inputs, timestamps, readback);
+        else
+            record(cmd, g, targets, shading, inputs, timestamps);
         runner.submit_and_wait();
         if (f < warmup) continue;
         const std::vector<double> t = timestamps.read_ms(uint32_t(names.size() + 1));
@@ -303,18 +248,17 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
     frame.gbuffer.height = s.height;
     frame.gbuffer.origin = g.origin;
     if (targets.gbuffer) {
-        const auto decode_geometry = precision == GBufferPrecision::fp32 ? decode_float4 : decode_half4;
-        frame.gbuffer.position = decode_geometry(readbacks[0]);
-        frame.gbuffer.normal = decode_geometry(readbacks[1]);
+        frame.gbuffer.position = readback.position();
+        frame.gbuffer.normal = readback.normal();
         frame.gbuffer_bytes_per_pixel = gbuffer_bytes_per_pixel(precision);
-        frame.gbuffer.albedo = decode_unorm16(readbacks[2]);
-        frame.gbuffer.specular = decode_unorm16(readbacks[3]);
+        frame.gbuffer.albedo = readback.albedo();
+        frame.gbuffer.specular = readback.specular();
     }
     for (size_t p = 0; p < names.size(); ++p) frame.passes.push_back(summarise(names[p], pass_ms[p]));
     frame.total = summarise("total", total_ms);
     frame.color.resize(pixels * 4);
     if (targets.color()) {
-        std::memcpy(frame.color.data(), readbacks.back().buffer.mapped, pixels * 16);
+        frame.color = readback.color();
         if (m.lighting)
             frame.stats = read_stats(inputs.stats, covered_pixels_per_tile(frame.gbuffer, targets.lists->tiles),
                                      m.culling ? &*targets.lists : nullptr);

@@ -24,6 +24,7 @@ namespace render {
 struct GpuScene;
 struct ViewTargets;
 struct FrameInputs;
+class PresentationTarget;
 
 enum class Method {
     deferred,        // G-buffer, tiled light culling, compute lighting over each tile's list
@@ -137,6 +138,10 @@ public:
     // each pass waits for the previous frame's reads.
     void record(VkCommandBuffer cmd, const GpuScene& scene, const ViewTargets& targets, const Specialisation& shading,
                 const FrameInputs& inputs, gpu::TimestampQueries& timestamps);
+    // The same, then the frame handed to its presentation target (render/presentation_target.h):
+    // the host readback that render() uses, or the viewer's swapchain.
+    void record(VkCommandBuffer cmd, const GpuScene& scene, const ViewTargets& targets, const Specialisation& shading,
+                const FrameInputs& inputs, gpu::TimestampQueries& timestamps, PresentationTarget& to);
 
 private:
     struct Passes;

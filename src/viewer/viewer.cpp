@@ -33,6 +33,7 @@
 #include "viewer/camera_controller.h"
 #include "viewer/overlay.h"
 #include "viewer/presenter.h"
+#include "viewer/swapchain_target.h"
 
 namespace viewer {
 namespace {
@@ -586,10 +587,7 @@ void Viewer::draw_frame() {
     begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     VK_CHECK(vkBeginCommandBuffer(slot.cmd, &begin));
     const render::Specialisation shading = render::shading_specialisation(frame_scene, true);
-    if (method_ == render::Method::reference)
-        record_reference(slot, *view, frame_scene);
-    else
-        renderer_->record(slot.cmd, *gpu_scene_, view->targets, shading, *slot.inputs, *slot.timestamps);
+    // The difference view's truth first: the frame's own passes then go straight to the window.
     if (difference) renderer_->record(slot.cmd, *gpu_scene_, *view->truth, shading, *slot.truth_inputs, *slot.truth_timestamps);
     slot.passes = method_ == render::Method::reference ? std::vector<std::string>{"upload"} : render::pass_names(method_);
     PresentSettings present;
@@ -599,8 +597,14 @@ void Viewer::draw_frame() {
     present.position_scale = 1.0 / std::max(glm::length(bounds_hi_ - bounds_lo_), 1e-6);
     for (const scene::Object& object : scene_.objects) present.max_shininess = std::max(present.max_shininess, object.material.shininess);
     const VkImage image = swapchain_->images()[index];
-    presenter_->record(slot.cmd, view->targets, difference ? &*view->truth : nullptr, slot.inputs->stats, present,
-                       view->picture, *slot.log_luminance, image, full);
+    SwapchainTarget window_target(*presenter_, present, view->picture, *slot.log_luminance,
+                                  difference ? &*view->truth : nullptr, image, full);
+    if (method_ == render::Method::reference) {
+        record_reference(slot, *view, frame_scene);
+        window_target.record(slot.cmd, {view->targets, *slot.inputs});
+    } else {
+        renderer_->record(slot.cmd, *gpu_scene_, view->targets, shading, *slot.inputs, *slot.timestamps, window_target);
+    }
     // A screenshot also keeps what the window shows: the picture, then the picture with the overlay.
     const bool capturing = !pending_screenshot_.empty() && swapchain_->readable();
     if (capturing) {

@@ -1,0 +1,92 @@
+#include "render/readback_target.h"
+
+#include <cstring>
+#include <stdexcept>
+
+#include <glm/gtc/packing.hpp>
+
+#include "gpu/barriers.h"
+#include "render/view.h"
+
+namespace render {
+namespace {
+
+size_t texel_bytes(VkFormat format) {
+    switch (format) {
+        case VK_FORMAT_R32G32B32A32_SFLOAT: return 16;
+        case VK_FORMAT_R16G16B16A16_SFLOAT:
+        case VK_FORMAT_R16G16B16A16_UNORM: return 8;
+        default: throw std::invalid_argument("readback: unexpected image format");
+    }
+}
+
+std::vector<glm::vec4> decode(const gpu::Image& image, const gpu::Buffer& b) {
+    const size_t pixels = size_t(image.extent.width) * image.extent.height;
+    std::vector<glm::vec4> out(pixels);
+    switch (image.format) {
+        case VK_FORMAT_R32G32B32A32_SFLOAT: std::memcpy(out.data(), b.mapped, pixels * sizeof(glm::vec4)); break;
+        case VK_FORMAT_R16G16B16A16_SFLOAT: {
+            const auto* texels = static_cast<const uint32_t*>(b.mapped);  // two halves per word
+            for (size_t i = 0; i < pixels; ++i)
+                out[i] = glm::vec4(glm::unpackHalf2x16(texels[2 * i]), glm::unpackHalf2x16(texels[2 * i + 1]));
+            break;
+        }
+        default: {  // R16G16B16A16_UNORM
+            const auto* texels = static_cast<const uint16_t*>(b.mapped);
+            for (size_t i = 0; i < pixels; ++i)
+                out[i] = glm::vec4(texels[4 * i], texels[4 * i + 1], texels[4 * i + 2], texels[4 * i + 3]) / 65535.0f;
+        }
+    }
+    return out;
+}
+
+}  // namespace
+
+ReadbackTarget::ReadbackTarget(const gpu::Context& ctx, const ViewTargets& targets) {
+    std::vector<const gpu::Image*> images;
+    if (targets.gbuffer) images = targets.gbuffer->color_images();
+    if (targets.color()) images.push_back(targets.color());
+    gbuffer_ = bool(targets.gbuffer);
+    color_ = targets.color() != nullptr;
+    for (const gpu::Image* image : images) {
+        const VkDeviceSize bytes = VkDeviceSize(image->extent.width) * image->extent.height * texel_bytes(image->format);
+        copies_.push_back({image, gpu::create_host_buffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT)});
+    }
+}
+
+void ReadbackTarget::record(VkCommandBuffer cmd, const FrameOutput& frame) {
+    std::vector<gpu::ImageUse> sources;
+    std::vector<gpu::BufferUse> destinations, host;
+    for (const Copy& c : copies_) {
+        sources.push_back({c.image, gpu::use::copy_read});
+        destinations.push_back({&c.buffer, gpu::use::copy_write});
+        host.push_back({&c.buffer, gpu::use::host_read});
+    }
+    gpu::hand_over(cmd, sources, destinations);
+    for (const Copy& c : copies_) {
+        VkBufferImageCopy region{};
+        region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        region.imageExtent = {c.image->extent.width, c.image->extent.height, 1};
+        vkCmdCopyImageToBuffer(cmd, c.image->image, VK_IMAGE_LAYOUT_GENERAL, c.buffer.buffer, 1, &region);
+    }
+    // The statistics and the lists, read where they are (host-visible), where a pass wrote them.
+    host.push_back({&frame.inputs.stats, gpu::use::host_read});
+    if (const auto& lists = frame.targets.lists)
+        for (const gpu::Buffer* b : {&lists->lists, &lists->coarse_counts, &lists->pool_used}) host.push_back({b, gpu::use::host_read});
+    gpu::hand_over(cmd, {}, host);
+}
+
+std::vector<glm::vec4> ReadbackTarget::position() const { return gbuffer_ ? decode(*copies_[0].image, copies_[0].buffer) : std::vector<glm::vec4>{}; }
+std::vector<glm::vec4> ReadbackTarget::normal() const { return gbuffer_ ? decode(*copies_[1].image, copies_[1].buffer) : std::vector<glm::vec4>{}; }
+std::vector<glm::vec4> ReadbackTarget::albedo() const { return gbuffer_ ? decode(*copies_[2].image, copies_[2].buffer) : std::vector<glm::vec4>{}; }
+std::vector<glm::vec4> ReadbackTarget::specular() const { return gbuffer_ ? decode(*copies_[3].image, copies_[3].buffer) : std::vector<glm::vec4>{}; }
+
+std::vector<float> ReadbackTarget::color() const {
+    if (!color_) return {};
+    const Copy& c = copies_.back();
+    std::vector<float> out(c.buffer.size / sizeof(float));
+    std::memcpy(out.data(), c.buffer.mapped, c.buffer.size);
+    return out;
+}
+
+}  // namespace render
