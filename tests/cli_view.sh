@@ -6,7 +6,8 @@
 #   and what the window presented equals color.png to 1/255;
 # - scripted input: an orbit by 90 degrees moves the camera where the rotation puts it (computed
 #   here from first principles) and the image equals `render` from there;
-# - every key, 50 resizes (1x1 and 0x0 among them) and 50 method switches: no validation message.
+# - every key, 50 resizes (1x1 and 0x0 among them) and 50 method switches: no validation message;
+# - a resize beyond the memory budget is refused with one line and the size kept.
 #
 # usage: cli_view.sh SHADELAB SOURCE_DIR
 set -u
@@ -151,6 +152,28 @@ budget_refuses() {
     grep -q "not changed: .*memory budget" "$work/budget.log" || { echo "no refusal: $(tail -n 1 "$work/budget.log")"; return 1; }
 }
 check "a key that would pass the memory budget is undone, with a message" budget_refuses
+
+# A resize whose targets would pass the memory budget is refused in one line and the window keeps
+# its size (1200x700 needs about 226 MiB, against 64 MiB); a resize within it (200x120) is taken.
+resize_beyond_budget() {
+    printf '2 resize 1200 700\n6 screenshot %s\n8 resize 200 120\n12 screenshot %s\n' "$work/kept" "$work/taken" >"$work/kept.txt"
+    view "$work/kept.log" --size $size --frames 14 --exposure 1 --max-memory 64M --script "$work/kept.txt" || return 1
+    local refusals
+    refusals=$(grep -c "^shadelab view: resize to 1200x700 refused, keeping 160x90: .*memory budget of 64 MiB" "$work/kept.log")
+    [ "$refusals" -eq 1 ] || { echo "expected one refusal line, got $refusals: $(head -n 3 "$work/kept.log")"; return 1; }
+    python3 - "$source_dir/tests/png_compare.py" "$work" <<'PY'
+import importlib.util, sys
+spec = importlib.util.spec_from_file_location("png_compare", sys.argv[1])
+png = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(png)
+for shot, size in (("kept", (160, 90)), ("taken", (200, 120))):
+    for name in ("presented.png", "color.png"):
+        w, h, _ = png.read_png(f"{sys.argv[2]}/{shot}/{name}")
+        if (w, h) != size:
+            sys.exit(f"{shot}/{name} is {w}x{h}, expected {size[0]}x{size[1]}")
+PY
+}
+check "a resize beyond the memory budget is refused in one line, the size kept; one within it is taken" resize_beyond_budget
 
 resizes_and_switches() {
     local f=0

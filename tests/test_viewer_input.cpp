@@ -1,12 +1,16 @@
 // The viewer's input without a window: the camera controller's motions checked from first
-// principles (hand-computed positions), and the script parser's errors (file and line named).
+// principles (hand-computed positions), the script parser's errors (file and line named), and
+// the budget a resize meets (viewer/view_limits.h).
 #include <cmath>
 #include <numbers>
 
 #include <gtest/gtest.h>
 
+#include "scene/default_scene.h"
+#include "scene/scene_budget.h"
 #include "viewer/camera_controller.h"
 #include "viewer/script.h"
+#include "viewer/view_limits.h"
 
 namespace {
 
@@ -109,6 +113,39 @@ TEST(ViewerScript, ErrorsNameFileAndLine) {
     EXPECT_EQ(message("0 drag right 1 1\n"), "s.txt:1: drag: the button is left or middle, not 'right'");
     EXPECT_EQ(message("0 resize 5\n"), "s.txt:1: resize: expected WIDTH HEIGHT, each 0..16384");
     EXPECT_EQ(message("0 key V extra\n"), "s.txt:1: unexpected 'extra' at the end of the line");
+}
+
+std::uint64_t estimated_bytes(scene::Scene s, int width, int height, bool light_lists) {
+    s.width = width;
+    s.height = height;
+    std::uint64_t total = 0;
+    for (const scene::MemoryNeed& n : scene::estimate_memory(s, light_lists, "--size")) total += n.bytes;
+    return total;
+}
+
+// Catches: a resize that is not checked against the memory budget (the view's targets at the new
+// size allocated anyway), one refused within the budget, and a refusal that does not say what is
+// kept. The budget lies between what the default scene needs at 160x90 and at 1200x700.
+TEST(ViewLimits, AResizeBeyondTheBudgetIsRefused) {
+    const scene::Scene s = scene::default_scene();
+    const std::uint64_t small = estimated_bytes(s, 160, 90, true), large = estimated_bytes(s, 1200, 700, true);
+    ASSERT_LT(small, large);
+    const scene::MemoryBudget budget{(small + large) / 2, "--max-memory (test)"};
+    const auto deferred = render::Method::deferred;
+    const std::string refused = viewer::resize_refusal(s, {160, 90}, {1200, 700}, deferred, budget);
+    EXPECT_EQ(refused.rfind("resize to 1200x700 refused, keeping 160x90: the window: the render needs about ", 0), 0u) << refused;
+    EXPECT_NE(refused.find("--max-memory (test)"), std::string::npos) << refused;
+    EXPECT_EQ(refused.find('\n'), std::string::npos) << "one line";
+    EXPECT_EQ(viewer::resize_refusal(s, {160, 90}, {200, 120}, deferred, budget), "");
+    // Exactly at the budget fits; one byte less does not.
+    const std::uint64_t at_200x120 = estimated_bytes(s, 200, 120, true);
+    EXPECT_EQ(viewer::resize_refusal(s, {160, 90}, {200, 120}, deferred, {at_200x120, "exact"}), "");
+    EXPECT_NE(viewer::resize_refusal(s, {160, 90}, {200, 120}, deferred, {at_200x120 - 1, "exact"}), "");
+    // The tile lists are the tiled method's only: without them the same size can fit.
+    const std::uint64_t naive = estimated_bytes(s, 1200, 700, false);
+    ASSERT_LT(naive, large);
+    EXPECT_EQ(viewer::resize_refusal(s, {160, 90}, {1200, 700}, render::Method::deferred_naive, {naive, "naive"}), "");
+    EXPECT_NE(viewer::resize_refusal(s, {160, 90}, {1200, 700}, deferred, {naive, "naive"}), "");
 }
 
 }  // namespace

@@ -34,6 +34,7 @@
 #include "viewer/overlay.h"
 #include "viewer/presenter.h"
 #include "viewer/swapchain_target.h"
+#include "viewer/view_limits.h"
 
 namespace viewer {
 namespace {
@@ -171,6 +172,13 @@ private:
     void write_screenshot(const std::string& dir);
     void recreate_swapchain();
     scene::Camera camera() const { return controller_.apply(scene_.camera); }
+    // The size the view renders at, full: the window's, or, where the window system kept a size
+    // the budget refused, the last one accepted (blitted up to the window).
+    VkExtent2D full_extent() const {
+        const VkExtent2D w = swapchain_->extent();
+        return w.width <= accepted_.width && w.height <= accepted_.height ? w : accepted_;
+    }
+    scene::Scene budget_scene() const;  // the current settings as render would get them
     std::string title() const;
 
     ViewerOptions o_;
@@ -199,6 +207,7 @@ private:
     double reference_ms_ = 0;   // the reference method's CPU shading, the last frame
     bool moving_ = false;
     bool minimised_ = false;
+    VkExtent2D accepted_{};  // the last window size within the memory budget
     int screenshots_ = 0;
     std::string pending_screenshot_;  // written after the next frame, with what that frame presented
     struct Capture {
@@ -234,6 +243,7 @@ Viewer::Viewer(const ViewerOptions& o)
     ctx_ = gpu::create_context(options);
     VkExtent2D fb = window_.framebuffer();
     swapchain_ = std::make_unique<gpu::Swapchain>(*ctx_, VkExtent2D{std::max(fb.width, 1u), std::max(fb.height, 1u)}, o.vsync);
+    accepted_ = swapchain_->extent();  // the command checked the scene's size against the budget
     renderer_ = std::make_unique<render::Renderer>(*ctx_);
     presenter_ = std::make_unique<Presenter>(*ctx_);
     overlay_ = std::make_unique<Overlay>(*ctx_, window_.handle, *swapchain_);
@@ -293,15 +303,19 @@ std::string Viewer::title() const {
            std::to_string(gpu_scene_ ? gpu_scene_->lights.count : 0) + " lights";
 }
 
+scene::Scene Viewer::budget_scene() const {
+    scene::Scene s = scene_;
+    if (lights_changed_) scene::replace_lights(s, light_count_);
+    return s;
+}
+
 // A setting changed: the scene's copy on the GPU is remade where lights or geometry changed;
 // the views where the method or precision changed. What frames in flight still use is retired.
 void Viewer::settings_changed(bool rebuild_scene) {
     FrameSlot& slot = slots_[frame_ % frames_in_flight];
     if (rebuild_scene) {
-        scene::Scene s = scene_;
-        if (lights_changed_) scene::replace_lights(s, light_count_);
         if (gpu_scene_) slot.retired.push_back(gpu_scene_);
-        gpu_scene_ = std::make_shared<render::GpuScene>(render::upload_scene(*ctx_, s, scene_.camera.position));
+        gpu_scene_ = std::make_shared<render::GpuScene>(render::upload_scene(*ctx_, budget_scene(), scene_.camera.position));
     }
     for (auto& [extent, entry] : views_) slot.retired.push_back(entry);
     views_.clear();
@@ -355,19 +369,13 @@ void Viewer::handle_key(int key) {
     text_.message.clear();
     const Change change = apply_key(key);
     if (change == Change::none) return;
-    try {
-        scene::Scene s = scene_;
-        if (lights_changed_) scene::replace_lights(s, light_count_);
-        const VkExtent2D full = swapchain_->extent();
-        s.width = int(full.width);
-        s.height = int(full.height);
-        scene::check_scene_budget(s, o_.budget, method_ == render::Method::deferred, "the window");
-    } catch (const std::exception& e) {
+    const std::string problem = budget_problem(budget_scene(), full_extent(), method_, o_.budget, "the window");
+    if (!problem.empty()) {
         scene_ = scene_before;
         light_count_ = lights_before;
         lights_changed_ = lights_changed_before;
         method_ = method_before;
-        text_.message = std::string("not changed: ") + e.what();
+        text_.message = "not changed: " + problem;
         std::fprintf(stderr, "shadelab view: %s\n", text_.message.c_str());
         return;
     }
@@ -471,7 +479,7 @@ void Viewer::collect(FrameSlot& slot) {
         text_.frame_ms += reference_ms_;
     }
     for (const auto& [name, ms] : text_.passes_ms) pass_history_[name].push_back(ms);
-    if (slot.extent.width == swapchain_->extent().width && slot.extent.height == swapchain_->extent().height)
+    if (slot.extent.width == full_extent().width && slot.extent.height == full_extent().height)
         full_frame_ms_ = text_.frame_ms;
 
     const bool lit_view = slot.view == VIEW_LIT || slot.view >= VIEW_EVALUATIONS;  // present.comp wrote the samples
@@ -499,7 +507,7 @@ void Viewer::collect(FrameSlot& slot) {
     char line[160];
     text_.lines.clear();
     std::snprintf(line, sizeof line, "view %s, %ux%u%s", view_name(slot.view), slot.extent.width, slot.extent.height,
-                  slot.extent.width < swapchain_->extent().width ? " (reduced while moving)" : "");
+                  slot.extent.width < full_extent().width ? " (reduced while moving)" : "");
     text_.lines.push_back(line);
     std::snprintf(line, sizeof line, "%u lights, cutoff %g, %s, fog %s, G-buffer %s", gpu_scene_->lights.count,
                   scene_.attenuation.cutoff, scene_.shading.specular == scene::SpecularModel::phong ? "Phong" : "Blinn-Phong",
@@ -524,10 +532,24 @@ void Viewer::collect(FrameSlot& slot) {
 }
 
 void Viewer::recreate_swapchain() {
-    const VkExtent2D fb = window_.framebuffer();
+    VkExtent2D fb = window_.framebuffer();
     if (fb.width == 0 || fb.height == 0) {  // minimised: run() remakes it when the window is back
         minimised_ = true;
         return;
+    }
+    // A size whose targets would not fit the memory budget is refused, as a key that would pass
+    // it is undone: the window goes back to the size it had. A window system that keeps the new
+    // size anyway gets the view at the old size, scaled up (full_extent).
+    if (fb.width != accepted_.width || fb.height != accepted_.height) {
+        const std::string refused = resize_refusal(budget_scene(), accepted_, fb, method_, o_.budget);
+        if (refused.empty()) {
+            accepted_ = fb;
+        } else {
+            text_.message = refused;
+            std::fprintf(stderr, "shadelab view: %s\n", refused.c_str());
+            glfwSetWindowSize(window_.handle, int(accepted_.width), int(accepted_.height));
+            fb = window_.framebuffer();
+        }
     }
     swapchain_->recreate(fb);
     overlay_->swapchain_recreated(*swapchain_);
@@ -555,7 +577,8 @@ void Viewer::draw_frame() {
 
     // While the camera moves on a slow device, a smaller view keeps input within a frame.
     scale_ = moving_ && full_frame_ms_ > 160 ? 4 : moving_ && full_frame_ms_ > 40 ? 2 : 1;
-    const VkExtent2D full = swapchain_->extent();
+    const VkExtent2D window = swapchain_->extent();
+    const VkExtent2D full = full_extent();
     const VkExtent2D extent{std::max(full.width / scale_, 1u), std::max(full.height / scale_, 1u)};
     const std::shared_ptr<ViewEntry> view = view_for(extent);
     if (!slot.inputs || slot.inputs_extent.width != extent.width || slot.inputs_extent.height != extent.height) {
@@ -598,7 +621,7 @@ void Viewer::draw_frame() {
     for (const scene::Object& object : scene_.objects) present.max_shininess = std::max(present.max_shininess, object.material.shininess);
     const VkImage image = swapchain_->images()[index];
     SwapchainTarget window_target(*presenter_, present, view->picture, *slot.log_luminance,
-                                  difference ? &*view->truth : nullptr, image, full);
+                                  difference ? &*view->truth : nullptr, image, window);
     if (method_ == render::Method::reference) {
         record_reference(slot, *view, frame_scene);
         window_target.record(slot.cmd, {view->targets, *slot.inputs});
@@ -608,13 +631,13 @@ void Viewer::draw_frame() {
     // A screenshot also keeps what the window shows: the picture, then the picture with the overlay.
     const bool capturing = !pending_screenshot_.empty() && swapchain_->readable();
     if (capturing) {
-        const VkDeviceSize bytes = VkDeviceSize(full.width) * full.height * 4;
+        const VkDeviceSize bytes = VkDeviceSize(window.width) * window.height * 4;
         capture_ = Capture{gpu::create_host_buffer(*ctx_, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT),
-                           gpu::create_host_buffer(*ctx_, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT), full};
+                           gpu::create_host_buffer(*ctx_, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT), window};
         record_capture(slot.cmd, image, capture_->picture, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_BLIT_BIT,
                        VK_ACCESS_2_TRANSFER_WRITE_BIT);
     }
-    overlay_->record(slot.cmd, index, full, text_);
+    overlay_->record(slot.cmd, index, window, text_);
     // The presentation's time: the tone map, the copy to the window and the overlay.
     slot.timestamps->write(slot.cmd, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, uint32_t(slot.passes.size() + 1));
     if (capturing)
@@ -705,10 +728,9 @@ void Viewer::screenshot(const std::string& dir) {
 
 void Viewer::write_screenshot(const std::string& dir) {
     VK_CHECK(vkDeviceWaitIdle(ctx_->device));
-    scene::Scene s = scene_;
-    if (lights_changed_) scene::replace_lights(s, light_count_);
+    scene::Scene s = budget_scene();
     s.camera = camera();
-    const VkExtent2D full = swapchain_->extent();
+    const VkExtent2D full = full_extent();
     s.width = int(full.width);
     s.height = int(full.height);
     std::vector<std::string> names = app::render_output_names;

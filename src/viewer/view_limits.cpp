@@ -1,0 +1,26 @@
+#include "viewer/view_limits.h"
+
+#include <exception>
+
+namespace viewer {
+
+std::string budget_problem(scene::Scene scene, VkExtent2D size, render::Method method, const scene::MemoryBudget& budget,
+                           const std::string& field) {
+    scene.width = int(size.width);
+    scene.height = int(size.height);
+    try {
+        scene::check_scene_budget(scene, budget, method == render::Method::deferred, field);
+    } catch (const std::exception& e) {
+        return e.what();
+    }
+    return "";
+}
+
+std::string resize_refusal(const scene::Scene& scene, VkExtent2D from, VkExtent2D to, render::Method method,
+                           const scene::MemoryBudget& budget) {
+    const auto size = [](VkExtent2D e) { return std::to_string(e.width) + "x" + std::to_string(e.height); };
+    const std::string problem = budget_problem(scene, to, method, budget, "the window");
+    if (problem.empty()) return "";
+    return "resize to " + size(to) + " refused, keeping " + size(from) + ": " + problem;
+}
+}  // namespace viewer
