@@ -7,7 +7,8 @@
 # - scripted input: an orbit by 90 degrees moves the camera where the rotation puts it (computed
 #   here from first principles) and the image equals `render` from there;
 # - every key, 50 resizes (1x1 and 0x0 among them) and 50 method switches: no validation message;
-# - a resize beyond the memory budget is refused with one line and the size kept.
+# - a resize beyond the memory budget is refused with one line and the size kept;
+# - a flight 1e5 units away: the window shows render's image from there (the GPU origin followed).
 #
 # usage: cli_view.sh SHADELAB SOURCE_DIR
 set -u
@@ -174,6 +175,51 @@ for shot, size in (("kept", (160, 90)), ("taken", (200, 120))):
 PY
 }
 check "a resize beyond the memory budget is refused in one line, the size kept; one within it is taken" resize_beyond_budget
+
+# The camera flies 99259 units along -z in 34 frames (F, the wheel 50 steps: 2.5 * 1.25^50 units a
+# second, W held for 34/60 s) to a group of objects there. Coordinates made relative to the
+# starting camera would be 1e5 in float there (steps of 2^-7 units): the viewer uploads the scene
+# again about the camera as it goes, and the window shows render's image from where it stopped.
+far_flight() {
+    python3 - "$work/far.json" <<'PY' || return 1
+import json, sys
+speed = 0.5 * 5.0 * 1.25 ** 50   # the fly speed: half the distance to the target, times 1.25 per wheel step
+zf = 5.0 - speed * 34 / 60 - 2.0  # 2 units ahead of where the flight ends
+def sphere(name, r, t, albedo, m):
+    return {"name": name, "type": "sphere", "radius": r, "tessellation": 48, "translation": t,
+            "material": {"albedo": albedo, "specular": [0.6, 0.6, 0.6], "shininess": m}}
+json.dump({
+    "image": {"width": 160, "height": 90},
+    "camera": {"position": [0, 0, 5], "target": [0, 0, 0], "up": [0, 1, 0], "fov_y": 40, "near": 0.05, "far": 100},
+    "objects": [
+        sphere("near", 1.0, [0, 0, 0], [0.8, 0.2, 0.1], 16),
+        sphere("far-a", 0.35, [-0.25, 0.0, zf], [0.2, 0.6, 0.9], 64),
+        sphere("far-b", 0.2, [0.35, -0.1, zf + 0.3], [0.9, 0.8, 0.2], 256),
+        {"name": "far-floor", "type": "plane", "size": 3, "tessellation": 8, "translation": [0, -0.35, zf],
+         "material": {"albedo": [0.6, 0.6, 0.6], "shininess": 8}},
+    ],
+    "lights": [
+        {"type": "point", "position": [0.8, 0.9, zf + 1.2], "color": [1, 0.9, 0.8], "intensity": 1.5},
+        {"type": "point", "position": [-0.9, 0.4, zf + 0.6], "color": [0.5, 0.7, 1], "intensity": 0.8},
+        {"type": "point", "position": [0, 1, 1.5], "color": [1, 1, 1], "intensity": 2},
+    ],
+}, open(sys.argv[1], "w"))
+PY
+    printf '1 key F\n2 wheel 50\n3 hold W 34\n40 screenshot %s\n' "$work/far" >"$work/far.txt"
+    view "$work/far.log" --scene "$work/far.json" --frames 42 --exposure 1 --script "$work/far.txt" || return 1
+    grep -q "uploaded again about the camera" "$work/far.log" || { echo "the origin never moved: $(tail -n 1 "$work/far.log")"; return 1; }
+    python3 - "$work/far/scene.json" <<'PY' || return 1
+import json, sys
+z = json.load(open(sys.argv[1]))["camera"]["position"][2]
+if not -1.0e5 < z < -0.99e5:
+    sys.exit(f"the camera ended at z = {z}, not about 1e5 units away")
+PY
+    render --scene "$work/far/scene.json" --exposure 1 --out "$work/far_render" || return 1
+    # What the window showed (the viewer's own frame) against render from that camera, to 1/255
+    # as the first check: without the new origin the silhouettes move (measured: 120/255).
+    $compare "$work/far/presented.png" "$work/far_render/color.png" 1
+}
+check "a flight 1e5 units away: the window shows render's image from there (the GPU origin follows the camera)" far_flight
 
 resizes_and_switches() {
     local f=0

@@ -1,6 +1,6 @@
 // The viewer's input without a window: the camera controller's motions checked from first
 // principles (hand-computed positions), the script parser's errors (file and line named), and
-// the budget a resize meets (viewer/view_limits.h).
+// the limits a resize and a flight meet (viewer/view_limits.h).
 #include <cmath>
 #include <numbers>
 
@@ -146,6 +146,25 @@ TEST(ViewLimits, AResizeBeyondTheBudgetIsRefused) {
     ASSERT_LT(naive, large);
     EXPECT_EQ(viewer::resize_refusal(s, {160, 90}, {1200, 700}, render::Method::deferred_naive, {naive, "naive"}), "");
     EXPECT_NE(viewer::resize_refusal(s, {160, 90}, {1200, 700}, deferred, {naive, "naive"}), "");
+}
+
+// Catches: a GPU origin that is never moved (coordinates of magnitude d + r round (1 + d / r)
+// times render's), one moved while orbiting (an upload per mouse drag), and a threshold other
+// than rebase_factor times the distance the camera looks at.
+TEST(ViewLimits, TheOriginFollowsTheCameraBeyondThreeTimesItsDistanceToTheTarget) {
+    const glm::dvec3 origin(0.0, 0.0, 5.0);
+    const auto camera = [](glm::dvec3 position, glm::dvec3 target) { return camera_at(position, target); };
+    EXPECT_FALSE(viewer::needs_rebase(camera(origin, {0, 0, 0}), origin));
+    // Orbiting about the target (r = 5) stays within 2r of where it started: never re-based.
+    EXPECT_FALSE(viewer::needs_rebase(camera({0, 0, -5}, {0, 0, 0}), origin));
+    EXPECT_FALSE(viewer::needs_rebase(camera({5, 0, 0}, {0, 0, 0}), origin));
+    // Flying (eye and target together, r = 5): up to 3r = 15 units kept, beyond re-based.
+    EXPECT_FALSE(viewer::needs_rebase(camera({0, 0, 5 - 15.0}, {0, 0, -15.0}), origin));
+    EXPECT_TRUE(viewer::needs_rebase(camera({0, 0, 5 - 15.001}, {0, 0, -15.001}), origin));
+    EXPECT_TRUE(viewer::needs_rebase(camera({0, 0, 5 - 1e5}, {0, 0, -1e5}), origin));
+    // Dollied in to r = 1 near where it started: 4 units away is past 3r.
+    EXPECT_TRUE(viewer::needs_rebase(camera({0, 0, 1}, {0, 0, 0}), origin));
+    EXPECT_EQ(viewer::rebase_factor, 3.0);
 }
 
 }  // namespace

@@ -23,4 +23,10 @@ std::string resize_refusal(const scene::Scene& scene, VkExtent2D from, VkExtent2
     if (problem.empty()) return "";
     return "resize to " + size(to) + " refused, keeping " + size(from) + ": " + problem;
 }
+
+bool needs_rebase(const scene::Camera& camera, glm::dvec3 origin) {
+    const double looking = glm::length(camera.target - camera.position);
+    return glm::length(camera.position - origin) > rebase_factor * looking;
+}
+
 }  // namespace viewer

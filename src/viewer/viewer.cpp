@@ -159,7 +159,7 @@ public:
     int run();
 
 private:
-    void settings_changed(bool rebuild_scene);
+    void settings_changed(bool rebuild_scene, bool remake_views = true);
     void handle_key(int key);
     enum class Change { none, views, scene };  // what a key changed: nothing, the views, the scene too
     Change apply_key(int key);
@@ -208,6 +208,7 @@ private:
     bool moving_ = false;
     bool minimised_ = false;
     VkExtent2D accepted_{};  // the last window size within the memory budget
+    int rebases_ = 0;        // times the GPU origin was moved to the camera (view_limits.h)
     int screenshots_ = 0;
     std::string pending_screenshot_;  // written after the next frame, with what that frame presented
     struct Capture {
@@ -309,14 +310,16 @@ scene::Scene Viewer::budget_scene() const {
     return s;
 }
 
-// A setting changed: the scene's copy on the GPU is remade where lights or geometry changed;
-// the views where the method or precision changed. What frames in flight still use is retired.
-void Viewer::settings_changed(bool rebuild_scene) {
+// A setting changed: the scene's copy on the GPU is remade where lights or geometry changed (or
+// the camera flew far from its origin), relative to where the camera is now; the views where the
+// method or precision changed. What frames in flight still use is retired.
+void Viewer::settings_changed(bool rebuild_scene, bool remake_views) {
     FrameSlot& slot = slots_[frame_ % frames_in_flight];
     if (rebuild_scene) {
         if (gpu_scene_) slot.retired.push_back(gpu_scene_);
-        gpu_scene_ = std::make_shared<render::GpuScene>(render::upload_scene(*ctx_, budget_scene(), scene_.camera.position));
+        gpu_scene_ = std::make_shared<render::GpuScene>(render::upload_scene(*ctx_, budget_scene(), camera().position));
     }
+    if (!remake_views) return;
     for (auto& [extent, entry] : views_) slot.retired.push_back(entry);
     views_.clear();
 }
@@ -573,6 +576,12 @@ void Viewer::draw_frame() {
         rendered_.assign(swapchain_->images().size(), VK_NULL_HANDLE);
         VkSemaphoreCreateInfo info{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
         for (VkSemaphore& r : rendered_) VK_CHECK(vkCreateSemaphore(ctx_->device, &info, nullptr, &r));
+    }
+
+    // Flown far from the origin the GPU's coordinates are relative to: made again about the camera.
+    if (needs_rebase(camera(), gpu_scene_->origin)) {
+        ++rebases_;
+        settings_changed(true, fp16_);  // the fp16 G-buffer's check (its positions' reach) is the origin's
     }
 
     // While the camera moves on a slow device, a smaller view keeps input within a frame.
@@ -838,6 +847,9 @@ int Viewer::run() {
         summary += item;
     }
     if (!summary.empty()) std::fprintf(stderr, "shadelab view: %d frames, median per pass: %s\n", frame_, summary.c_str());
+    if (rebases_ > 0)
+        std::fprintf(stderr, "shadelab view: the scene was uploaded again about the camera %d times, flown far from its origin\n",
+                     rebases_);
     const int errors = ctx_->validation->errors;
     if (errors > 0) {
         std::fprintf(stderr, "shadelab view: %d Vulkan validation errors\n", errors);
