@@ -89,11 +89,13 @@ private:
 };
 
 // Catches: a pass whose entry barrier assumes who read its output last, and a presentation
-// target that depends on which pass came before it. Two frames share the targets in one command
-// buffer: the first goes to BlitTarget, the second to the headless ReadbackTarget. The second
-// frame's lighting pass must wait for the blit (sync validation reports a write-after-read hazard
-// otherwise); both targets' images, and the readback's G-buffer, equal Renderer::render's bit for bit.
-TEST_F(FrameBarriers, TwoPresentationTargetsOneAfterTheOther) {
+// target that depends on which pass came before it. Three frames share the targets in one
+// command buffer: to BlitTarget, to the headless ReadbackTarget, to BlitTarget again. The second
+// frame's lighting pass must wait for the blit (a stage and layout no pass names), the third's
+// for the readback's copy (same layout as the lighting pass's, another stage): sync validation
+// reports a write-after-read hazard otherwise. Both targets' images, and the readback's
+// G-buffer, equal Renderer::render's bit for bit.
+TEST_F(FrameBarriers, TwoPresentationTargetsTakingTurns) {
     const gpu::Context& ctx = *gpu().ctx;
     VkFormatProperties props;
     vkGetPhysicalDeviceFormatProperties(ctx.physical_device, rgba32f, &props);
@@ -117,11 +119,12 @@ TEST_F(FrameBarriers, TwoPresentationTargetsOneAfterTheOther) {
     VkCommandBuffer cmd = runner.begin();
     gpu().renderer->record(cmd, g, targets, shading, inputs, timestamps, blitted);
     gpu().renderer->record(cmd, g, targets, shading, inputs, timestamps, readback);
+    gpu().renderer->record(cmd, g, targets, shading, inputs, timestamps, blitted);
     runner.submit_and_wait();
 
     const size_t bytes = expected.color.size() * sizeof(float);
     ASSERT_EQ(blitted.host().size, bytes);
-    EXPECT_EQ(std::memcmp(blitted.host().mapped, expected.color.data(), bytes), 0) << "the blitted first frame differs from render's";
+    EXPECT_EQ(std::memcmp(blitted.host().mapped, expected.color.data(), bytes), 0) << "the blitted frame differs from render's";
     EXPECT_EQ(readback.color(), expected.color) << "the second frame differs from render's";
     const auto same = [](const std::vector<glm::vec4>& a, const std::vector<glm::vec4>& b) {
         return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(glm::vec4)) == 0;
