@@ -39,7 +39,8 @@ struct ViewTargets {
     std::optional<gpu::Image> lit;       // the compute lighting's output
     std::optional<TileLists> lists;      // bound by both lighting methods, filled by the tiled one
     std::optional<ForwardTarget> forward;
-    // Image `record` leaves the method's linear radiance in (RGBA32F, GENERAL); null for `reference`.
+    // Image `record` leaves the method's linear radiance in (RGBA32F; a reader asks gpu::hand_over
+    // for the layout it needs); null for `reference`.
     const gpu::Image* color() const { return lit ? &*lit : forward ? &forward->color : nullptr; }
 };
 // Only what `method` uses is created. `pool_entries` as RenderOptions::pool_entries.
