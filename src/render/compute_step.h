@@ -17,7 +17,8 @@ inline uint32_t groups(uint32_t items, uint32_t per_group) { return (items + per
 gpu::Pipeline create_compute_step(const gpu::Context& ctx, std::span<const uint32_t> spirv,
                                   std::initializer_list<VkDescriptorType> bindings, uint32_t push_constant_size = 0);
 
-// The buffers a step wrote, made visible to the next compute step's reads (and `extra_*`).
+// The buffers a step wrote, made visible to the next compute step of the same pass (and
+// `extra_*`). What the passes after it read, the frame hands over (gpu::hand_over).
 void written_for_compute(VkCommandBuffer cmd, std::initializer_list<const gpu::Buffer*> buffers,
                          VkPipelineStageFlags2 extra_stage = VK_PIPELINE_STAGE_2_NONE,
                          VkAccessFlags2 extra_access = VK_ACCESS_2_NONE);

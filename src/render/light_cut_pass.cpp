@@ -7,6 +7,16 @@
 
 namespace render {
 
+gpu::PassUses LightCutPass::uses(const GBuffer& g, const TileLists& l) {
+    gpu::PassUses uses;
+    for (const gpu::Image* image : g.color_images()) uses.images.push_back({image, gpu::use::compute_read});
+    uses.buffers = {{&l.surfaces, gpu::use::compute_read_write},
+                    {&l.lists, gpu::use::compute_read_write},
+                    {&l.pool, gpu::use::compute_read_write},
+                    {&l.pool_used, gpu::use::cleared_then_compute}};
+    return uses;
+}
+
 const gpu::Pipeline& LightCutPass::surface_pipeline(GBufferPrecision precision) {
     auto it = surface_pipelines_.find(precision);
     if (it != surface_pipelines_.end()) return it->second;
@@ -30,14 +40,7 @@ void LightCutPass::record(VkCommandBuffer cmd, const GBuffer& g, const LightTree
                                              VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                              VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
                                             sizeof(shared::TreeCut));
-    // The previous frame's cut and lighting pass read these: finish those reads before rewriting.
-    for (const gpu::Buffer* b : {&l.surfaces, &l.lists, &l.pool})
-        gpu::buffer_barrier(cmd, b->buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_NONE,
-                            VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                            VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
-    gpu::buffer_barrier(cmd, l.pool_used.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                        VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
-                        VK_ACCESS_2_TRANSFER_WRITE_BIT);
+    // The pool is handed out from zero each frame.
     vkCmdFillBuffer(cmd, l.pool_used.buffer, 0, VK_WHOLE_SIZE, 0);
     gpu::buffer_barrier(cmd, l.pool_used.buffer, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                         VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
@@ -73,7 +76,6 @@ void LightCutPass::record(VkCommandBuffer cmd, const GBuffer& g, const LightTree
     bind(*cut_pipeline_, cut);
     vkCmdPushConstants(cmd, cut_pipeline_->layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
     vkCmdDispatch(cmd, groups(l.tiles.width, CULL_GROUP), groups(l.tiles.height, CULL_GROUP), 1);
-    written_for_compute(cmd, {&l.lists, &l.pool, &l.pool_used}, VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
 }
 
 }  // namespace render

@@ -9,6 +9,7 @@
 
 #include <vulkan/vulkan.h>
 
+#include "gpu/barriers.h"
 #include "gpu/pipelines.h"
 #include "gpu/resources.h"
 #include "render/culling_pass.h"
@@ -21,8 +22,9 @@ namespace render {
 class LightCutPass {
 public:
     explicit LightCutPass(const gpu::Context& ctx) : ctx_(ctx) {}
-    // Expects the G-buffer in GENERAL, written, and `lists` made with TileListUse::cut; leaves the
-    // lists and the pool written for the compute stage and the host.
+    static gpu::PassUses uses(const GBuffer& gbuffer, const TileLists& lists);
+    // Expects uses(gbuffer, lists) handed over, `lists` made with TileListUse::cut; leaves the
+    // lists and the pool written.
     void record(VkCommandBuffer cmd, const GBuffer& gbuffer, const LightTree& tree, const LightBuffer& lights,
                 const gpu::Buffer& frame_params, const TileLists& lists);
 

@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "app/render_output.h"
+#include "gpu/barriers.h"
 #include "gpu/commands.h"
 #include "gpu/context.h"
 #include "gpu/swapchain.h"
@@ -32,6 +33,8 @@
 #include "viewer/camera_controller.h"
 #include "viewer/overlay.h"
 #include "viewer/presenter.h"
+#include "viewer/swapchain_target.h"
+#include "viewer/view_limits.h"
 
 namespace viewer {
 namespace {
@@ -156,7 +159,7 @@ public:
     int run();
 
 private:
-    void settings_changed(bool rebuild_scene);
+    void settings_changed(bool rebuild_scene, bool remake_views = true);
     void handle_key(int key);
     enum class Change { none, views, scene };  // what a key changed: nothing, the views, the scene too
     Change apply_key(int key);
@@ -169,6 +172,13 @@ private:
     void write_screenshot(const std::string& dir);
     void recreate_swapchain();
     scene::Camera camera() const { return controller_.apply(scene_.camera); }
+    // The size the view renders at, full: the window's, or, where the window system kept a size
+    // the budget refused, the last one accepted (blitted up to the window).
+    VkExtent2D full_extent() const {
+        const VkExtent2D w = swapchain_->extent();
+        return w.width <= accepted_.width && w.height <= accepted_.height ? w : accepted_;
+    }
+    scene::Scene budget_scene() const;  // the current settings as render would get them
     std::string title() const;
 
     ViewerOptions o_;
@@ -197,6 +207,8 @@ private:
     double reference_ms_ = 0;   // the reference method's CPU shading, the last frame
     bool moving_ = false;
     bool minimised_ = false;
+    VkExtent2D accepted_{};  // the last window size within the memory budget
+    int rebases_ = 0;        // times the GPU origin was moved to the camera (view_limits.h)
     int screenshots_ = 0;
     std::string pending_screenshot_;  // written after the next frame, with what that frame presented
     struct Capture {
@@ -232,6 +244,7 @@ Viewer::Viewer(const ViewerOptions& o)
     ctx_ = gpu::create_context(options);
     VkExtent2D fb = window_.framebuffer();
     swapchain_ = std::make_unique<gpu::Swapchain>(*ctx_, VkExtent2D{std::max(fb.width, 1u), std::max(fb.height, 1u)}, o.vsync);
+    accepted_ = swapchain_->extent();  // the command checked the scene's size against the budget
     renderer_ = std::make_unique<render::Renderer>(*ctx_);
     presenter_ = std::make_unique<Presenter>(*ctx_);
     overlay_ = std::make_unique<Overlay>(*ctx_, window_.handle, *swapchain_);
@@ -291,16 +304,22 @@ std::string Viewer::title() const {
            std::to_string(gpu_scene_ ? gpu_scene_->lights.count : 0) + " lights";
 }
 
-// A setting changed: the scene's copy on the GPU is remade where lights or geometry changed;
-// the views where the method or precision changed. What frames in flight still use is retired.
-void Viewer::settings_changed(bool rebuild_scene) {
+scene::Scene Viewer::budget_scene() const {
+    scene::Scene s = scene_;
+    if (lights_changed_) scene::replace_lights(s, light_count_);
+    return s;
+}
+
+// A setting changed: the scene's copy on the GPU is remade where lights or geometry changed (or
+// the camera flew far from its origin), relative to where the camera is now; the views where the
+// method or precision changed. What frames in flight still use is retired.
+void Viewer::settings_changed(bool rebuild_scene, bool remake_views) {
     FrameSlot& slot = slots_[frame_ % frames_in_flight];
     if (rebuild_scene) {
-        scene::Scene s = scene_;
-        if (lights_changed_) scene::replace_lights(s, light_count_);
         if (gpu_scene_) slot.retired.push_back(gpu_scene_);
-        gpu_scene_ = std::make_shared<render::GpuScene>(render::upload_scene(*ctx_, s, scene_.camera.position));
+        gpu_scene_ = std::make_shared<render::GpuScene>(render::upload_scene(*ctx_, budget_scene(), camera().position));
     }
+    if (!remake_views) return;
     for (auto& [extent, entry] : views_) slot.retired.push_back(entry);
     views_.clear();
 }
@@ -353,19 +372,13 @@ void Viewer::handle_key(int key) {
     text_.message.clear();
     const Change change = apply_key(key);
     if (change == Change::none) return;
-    try {
-        scene::Scene s = scene_;
-        if (lights_changed_) scene::replace_lights(s, light_count_);
-        const VkExtent2D full = swapchain_->extent();
-        s.width = int(full.width);
-        s.height = int(full.height);
-        scene::check_scene_budget(s, o_.budget, method_ == render::Method::deferred, "the window");
-    } catch (const std::exception& e) {
+    const std::string problem = budget_problem(budget_scene(), full_extent(), method_, o_.budget, "the window");
+    if (!problem.empty()) {
         scene_ = scene_before;
         light_count_ = lights_before;
         lights_changed_ = lights_changed_before;
         method_ = method_before;
-        text_.message = std::string("not changed: ") + e.what();
+        text_.message = "not changed: " + problem;
         std::fprintf(stderr, "shadelab view: %s\n", text_.message.c_str());
         return;
     }
@@ -469,7 +482,7 @@ void Viewer::collect(FrameSlot& slot) {
         text_.frame_ms += reference_ms_;
     }
     for (const auto& [name, ms] : text_.passes_ms) pass_history_[name].push_back(ms);
-    if (slot.extent.width == swapchain_->extent().width && slot.extent.height == swapchain_->extent().height)
+    if (slot.extent.width == full_extent().width && slot.extent.height == full_extent().height)
         full_frame_ms_ = text_.frame_ms;
 
     const bool lit_view = slot.view == VIEW_LIT || slot.view >= VIEW_EVALUATIONS;  // present.comp wrote the samples
@@ -497,7 +510,7 @@ void Viewer::collect(FrameSlot& slot) {
     char line[160];
     text_.lines.clear();
     std::snprintf(line, sizeof line, "view %s, %ux%u%s", view_name(slot.view), slot.extent.width, slot.extent.height,
-                  slot.extent.width < swapchain_->extent().width ? " (reduced while moving)" : "");
+                  slot.extent.width < full_extent().width ? " (reduced while moving)" : "");
     text_.lines.push_back(line);
     std::snprintf(line, sizeof line, "%u lights, cutoff %g, %s, fog %s, G-buffer %s", gpu_scene_->lights.count,
                   scene_.attenuation.cutoff, scene_.shading.specular == scene::SpecularModel::phong ? "Phong" : "Blinn-Phong",
@@ -522,10 +535,24 @@ void Viewer::collect(FrameSlot& slot) {
 }
 
 void Viewer::recreate_swapchain() {
-    const VkExtent2D fb = window_.framebuffer();
+    VkExtent2D fb = window_.framebuffer();
     if (fb.width == 0 || fb.height == 0) {  // minimised: run() remakes it when the window is back
         minimised_ = true;
         return;
+    }
+    // A size whose targets would not fit the memory budget is refused, as a key that would pass
+    // it is undone: the window goes back to the size it had. A window system that keeps the new
+    // size anyway gets the view at the old size, scaled up (full_extent).
+    if (fb.width != accepted_.width || fb.height != accepted_.height) {
+        const std::string refused = resize_refusal(budget_scene(), accepted_, fb, method_, o_.budget);
+        if (refused.empty()) {
+            accepted_ = fb;
+        } else {
+            text_.message = refused;
+            std::fprintf(stderr, "shadelab view: %s\n", refused.c_str());
+            glfwSetWindowSize(window_.handle, int(accepted_.width), int(accepted_.height));
+            fb = window_.framebuffer();
+        }
     }
     swapchain_->recreate(fb);
     overlay_->swapchain_recreated(*swapchain_);
@@ -551,9 +578,16 @@ void Viewer::draw_frame() {
         for (VkSemaphore& r : rendered_) VK_CHECK(vkCreateSemaphore(ctx_->device, &info, nullptr, &r));
     }
 
+    // Flown far from the origin the GPU's coordinates are relative to: made again about the camera.
+    if (needs_rebase(camera(), gpu_scene_->origin)) {
+        ++rebases_;
+        settings_changed(true, fp16_);  // the fp16 G-buffer's check (its positions' reach) is the origin's
+    }
+
     // While the camera moves on a slow device, a smaller view keeps input within a frame.
     scale_ = moving_ && full_frame_ms_ > 160 ? 4 : moving_ && full_frame_ms_ > 40 ? 2 : 1;
-    const VkExtent2D full = swapchain_->extent();
+    const VkExtent2D window = swapchain_->extent();
+    const VkExtent2D full = full_extent();
     const VkExtent2D extent{std::max(full.width / scale_, 1u), std::max(full.height / scale_, 1u)};
     const std::shared_ptr<ViewEntry> view = view_for(extent);
     if (!slot.inputs || slot.inputs_extent.width != extent.width || slot.inputs_extent.height != extent.height) {
@@ -585,10 +619,7 @@ void Viewer::draw_frame() {
     begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     VK_CHECK(vkBeginCommandBuffer(slot.cmd, &begin));
     const render::Specialisation shading = render::shading_specialisation(frame_scene, true);
-    if (method_ == render::Method::reference)
-        record_reference(slot, *view, frame_scene);
-    else
-        renderer_->record(slot.cmd, *gpu_scene_, view->targets, shading, *slot.inputs, *slot.timestamps);
+    // The difference view's truth first: the frame's own passes then go straight to the window.
     if (difference) renderer_->record(slot.cmd, *gpu_scene_, *view->truth, shading, *slot.truth_inputs, *slot.truth_timestamps);
     slot.passes = method_ == render::Method::reference ? std::vector<std::string>{"upload"} : render::pass_names(method_);
     PresentSettings present;
@@ -598,18 +629,24 @@ void Viewer::draw_frame() {
     present.position_scale = 1.0 / std::max(glm::length(bounds_hi_ - bounds_lo_), 1e-6);
     for (const scene::Object& object : scene_.objects) present.max_shininess = std::max(present.max_shininess, object.material.shininess);
     const VkImage image = swapchain_->images()[index];
-    presenter_->record(slot.cmd, view->targets, difference ? &*view->truth : nullptr, slot.inputs->stats, present,
-                       view->picture, *slot.log_luminance, image, full);
+    SwapchainTarget window_target(*presenter_, present, view->picture, *slot.log_luminance,
+                                  difference ? &*view->truth : nullptr, image, window);
+    if (method_ == render::Method::reference) {
+        record_reference(slot, *view, frame_scene);
+        window_target.record(slot.cmd, {view->targets, *slot.inputs});
+    } else {
+        renderer_->record(slot.cmd, *gpu_scene_, view->targets, shading, *slot.inputs, *slot.timestamps, window_target);
+    }
     // A screenshot also keeps what the window shows: the picture, then the picture with the overlay.
     const bool capturing = !pending_screenshot_.empty() && swapchain_->readable();
     if (capturing) {
-        const VkDeviceSize bytes = VkDeviceSize(full.width) * full.height * 4;
+        const VkDeviceSize bytes = VkDeviceSize(window.width) * window.height * 4;
         capture_ = Capture{gpu::create_host_buffer(*ctx_, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT),
-                           gpu::create_host_buffer(*ctx_, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT), full};
+                           gpu::create_host_buffer(*ctx_, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT), window};
         record_capture(slot.cmd, image, capture_->picture, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_BLIT_BIT,
                        VK_ACCESS_2_TRANSFER_WRITE_BIT);
     }
-    overlay_->record(slot.cmd, index, full, text_);
+    overlay_->record(slot.cmd, index, window, text_);
     // The presentation's time: the tone map, the copy to the window and the overlay.
     slot.timestamps->write(slot.cmd, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, uint32_t(slot.passes.size() + 1));
     if (capturing)
@@ -677,17 +714,11 @@ void Viewer::record_reference(FrameSlot& slot, ViewEntry& view, const scene::Sce
     slot.timestamps->reset(slot.cmd);
     slot.timestamps->write(slot.cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, 0);
     const gpu::Image& image = *view.targets.lit;
-    gpu::transition_images(slot.cmd, {{image.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                                       VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                                       VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL}});
+    gpu::hand_over(slot.cmd, {{&image, gpu::use::copy_write, true}});
     VkBufferImageCopy region{};
     region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
     region.imageExtent = {image.extent.width, image.extent.height, 1};
     vkCmdCopyBufferToImage(slot.cmd, view.reference_upload.buffer, image.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
-    gpu::transition_images(slot.cmd, {{image.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
-                                       VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                                       VK_ACCESS_2_SHADER_STORAGE_READ_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                                       VK_IMAGE_LAYOUT_GENERAL}});
     slot.timestamps->write(slot.cmd, VK_PIPELINE_STAGE_2_COPY_BIT, 1);
 }
 
@@ -706,10 +737,9 @@ void Viewer::screenshot(const std::string& dir) {
 
 void Viewer::write_screenshot(const std::string& dir) {
     VK_CHECK(vkDeviceWaitIdle(ctx_->device));
-    scene::Scene s = scene_;
-    if (lights_changed_) scene::replace_lights(s, light_count_);
+    scene::Scene s = budget_scene();
     s.camera = camera();
-    const VkExtent2D full = swapchain_->extent();
+    const VkExtent2D full = full_extent();
     s.width = int(full.width);
     s.height = int(full.height);
     std::vector<std::string> names = app::render_output_names;
@@ -817,6 +847,9 @@ int Viewer::run() {
         summary += item;
     }
     if (!summary.empty()) std::fprintf(stderr, "shadelab view: %d frames, median per pass: %s\n", frame_, summary.c_str());
+    if (rebases_ > 0)
+        std::fprintf(stderr, "shadelab view: the scene was uploaded again about the camera %d times, flown far from its origin\n",
+                     rebases_);
     const int errors = ctx_->validation->errors;
     if (errors > 0) {
         std::fprintf(stderr, "shadelab view: %d Vulkan validation errors\n", errors);

@@ -1,0 +1,138 @@
+// The frame owns the barriers between passes (gpu/barriers.h): the passes declare what they use,
+// and a consumer the passes know nothing about (a presentation target of the test's own, beside
+// the headless ReadbackTarget) asks for the state it needs. Synchronization
+// validation (on in every GPU test) checks the barriers; the images are checked bit for bit.
+#include <cstring>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "gpu/barriers.h"
+#include "gpu/commands.h"
+#include "gpu/context.h"
+#include "gpu_test_support.h"
+#include "render/presentation_target.h"
+#include "render/readback_target.h"
+#include "render/specialisation.h"
+#include "render/view.h"
+
+namespace {
+
+using test_support::gpu;
+
+class FrameBarriers : public test_support::GpuTest {};
+
+constexpr VkFormat rgba32f = VK_FORMAT_R32G32B32A32_SFLOAT;
+
+// Catches: a tracker that records a barrier where none is needed (a read the last barrier already
+// made visible), or none where one is (a second reader in another stage, a write after reads, a
+// layout change), and a buffer's first write that waits for nothing.
+TEST_F(FrameBarriers, OnlyTheBarriersTheNextUseNeeds) {
+    const gpu::Context& ctx = *gpu().ctx;
+    const gpu::Image image = gpu::create_image(ctx, {8, 8}, rgba32f, VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
+    const gpu::Buffer buffer = gpu::create_host_buffer(ctx, 64, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+    gpu::CommandRunner runner(ctx);
+    VkCommandBuffer cmd = runner.begin();
+    EXPECT_EQ(gpu::hand_over(cmd, {{&image, gpu::use::compute_write, true}}), 1u);  // UNDEFINED -> GENERAL
+    EXPECT_EQ(image.state.layout, VK_IMAGE_LAYOUT_GENERAL);
+    EXPECT_EQ(gpu::hand_over(cmd, {{&image, gpu::use::compute_read}}), 1u);  // read after write
+    EXPECT_EQ(gpu::hand_over(cmd, {{&image, gpu::use::compute_read}}), 0u);  // already visible
+    EXPECT_EQ(gpu::hand_over(cmd, {{&image, gpu::use::copy_read}}), 1u);     // another stage
+    EXPECT_EQ(gpu::hand_over(cmd, {{&image, gpu::use::compute_read}}), 0u);
+    EXPECT_EQ(image.state.read_stages, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_COPY_BIT);
+    EXPECT_EQ(gpu::hand_over(cmd, {{&image, gpu::use::blit_read}}), 1u);  // a layout change
+    EXPECT_EQ(image.state.layout, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+    EXPECT_EQ(gpu::hand_over(cmd, {{&image, gpu::use::compute_write, true}}), 1u);  // waits for every read
+    EXPECT_EQ(image.state.write_stages, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
+    EXPECT_EQ(image.state.read_stages, VK_PIPELINE_STAGE_2_NONE);
+    EXPECT_EQ(gpu::hand_over(cmd, {}, {{&buffer, gpu::use::copy_write}}), 0u);  // nothing before it
+    EXPECT_EQ(gpu::hand_over(cmd, {}, {{&buffer, gpu::use::host_read}}), 1u);
+    runner.submit_and_wait();
+}
+
+// A presentation target no pass knows of: it blits the frame's colour image (a stage and a
+// layout no pass names) into an image of its own, and copies that to the host.
+class BlitTarget : public render::PresentationTarget {
+public:
+    BlitTarget(const gpu::Context& ctx, VkExtent2D extent)
+        : extent_(extent),
+          // (create_image makes a view, which needs a usage with views: storage.)
+          blitted_(gpu::create_image(ctx, extent, rgba32f,
+                                     VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_STORAGE_BIT)),
+          host_(gpu::create_host_buffer(ctx, VkDeviceSize(extent.width) * extent.height * 16, VK_BUFFER_USAGE_TRANSFER_DST_BIT)) {}
+
+    void record(VkCommandBuffer cmd, const render::FrameOutput& frame) override {
+        const gpu::Image& color = *frame.targets.color();
+        const gpu::Access blit_write{VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                                     VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL};
+        gpu::hand_over(cmd, {{&color, gpu::use::blit_read}, {&blitted_, blit_write, true}});
+        VkImageBlit region{};
+        region.srcSubresource = region.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        region.srcOffsets[1] = region.dstOffsets[1] = {int32_t(extent_.width), int32_t(extent_.height), 1};
+        vkCmdBlitImage(cmd, color.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, blitted_.image,
+                       VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region, VK_FILTER_NEAREST);
+        const gpu::Access copy_source{VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+                                      VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL};
+        gpu::hand_over(cmd, {{&blitted_, copy_source}}, {{&host_, gpu::use::copy_write}});
+        VkBufferImageCopy copy{};
+        copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        copy.imageExtent = {extent_.width, extent_.height, 1};
+        vkCmdCopyImageToBuffer(cmd, blitted_.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, host_.buffer, 1, &copy);
+        gpu::hand_over(cmd, {}, {{&host_, gpu::use::host_read}});
+    }
+    const gpu::Buffer& host() const { return host_; }
+
+private:
+    VkExtent2D extent_;
+    gpu::Image blitted_;
+    gpu::Buffer host_;
+};
+
+// Catches: a pass whose entry barrier assumes who read its output last, and a presentation
+// target that depends on which pass came before it. Three frames share the targets in one
+// command buffer: to BlitTarget, to the headless ReadbackTarget, to BlitTarget again. The second
+// frame's lighting pass must wait for the blit (a stage and layout no pass names), the third's
+// for the readback's copy (same layout as the lighting pass's, another stage): sync validation
+// reports a write-after-read hazard otherwise. Both targets' images, and the readback's
+// G-buffer, equal Renderer::render's bit for bit.
+TEST_F(FrameBarriers, TwoPresentationTargetsTakingTurns) {
+    const gpu::Context& ctx = *gpu().ctx;
+    VkFormatProperties props;
+    vkGetPhysicalDeviceFormatProperties(ctx.physical_device, rgba32f, &props);
+    const VkFormatFeatureFlags blit = VK_FORMAT_FEATURE_BLIT_SRC_BIT | VK_FORMAT_FEATURE_BLIT_DST_BIT;
+    if ((props.optimalTilingFeatures & blit) != blit) GTEST_SKIP() << ctx.device_name() << " cannot blit RGBA32F";
+
+    const scene::Scene s = test_support::small_scene(40, 24);
+    const render::Frame expected = gpu().renderer->render(s, {render::Method::deferred});
+    const VkExtent2D extent{uint32_t(s.width), uint32_t(s.height)};
+    const render::GpuScene g = render::upload_scene(ctx, s, s.camera.position);
+    const render::ViewTargets targets =
+        render::create_view_targets(ctx, render::Method::deferred, extent, render::GBufferPrecision::fp32, g.lights.count);
+    render::FrameInputs inputs = render::create_frame_inputs(ctx, extent);
+    render::write_frame_params(inputs, g.scene, g.lights.count, g.origin);
+    const render::Specialisation shading = render::shading_specialisation(g.scene, true);
+    gpu::TimestampQueries timestamps(ctx, 8);
+    BlitTarget blitted(ctx, extent);
+    render::ReadbackTarget readback(ctx, targets);
+
+    gpu::CommandRunner runner(ctx);
+    VkCommandBuffer cmd = runner.begin();
+    gpu().renderer->record(cmd, g, targets, shading, inputs, timestamps, blitted);
+    gpu().renderer->record(cmd, g, targets, shading, inputs, timestamps, readback);
+    gpu().renderer->record(cmd, g, targets, shading, inputs, timestamps, blitted);
+    runner.submit_and_wait();
+
+    const size_t bytes = expected.color.size() * sizeof(float);
+    ASSERT_EQ(blitted.host().size, bytes);
+    EXPECT_EQ(std::memcmp(blitted.host().mapped, expected.color.data(), bytes), 0) << "the blitted frame differs from render's";
+    EXPECT_EQ(readback.color(), expected.color) << "the second frame differs from render's";
+    const auto same = [](const std::vector<glm::vec4>& a, const std::vector<glm::vec4>& b) {
+        return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(glm::vec4)) == 0;
+    };
+    EXPECT_TRUE(same(readback.position(), expected.gbuffer.position));
+    EXPECT_TRUE(same(readback.normal(), expected.gbuffer.normal));
+    EXPECT_TRUE(same(readback.albedo(), expected.gbuffer.albedo));
+    EXPECT_TRUE(same(readback.specular(), expected.gbuffer.specular));
+}
+
+}  // namespace
