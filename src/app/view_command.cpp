@@ -17,7 +17,7 @@ namespace app {
 
 const char* const view_help =
     "usage: shadelab view [--scene FILE|.gltf|.glb] [--method M] [--size WxH] [--lights N] [--cutoff E]\n"
-    "                     [--gbuffer fp32|fp16] [--vsync on|off] [--exposure E|auto] [--validate]\n"
+    "                     [--error E] [--gbuffer fp32|fp16] [--vsync on|off] [--exposure E|auto] [--validate]\n"
     "                     [--device NAME] [--frames N] [--screenshot DIR] [--script FILE] [--max-memory SIZE]\n"
     "\n"
     "A window onto the same passes as `shadelab render` (needs a display: DISPLAY or WAYLAND_DISPLAY;\n"
@@ -40,7 +40,7 @@ int run_view(const std::vector<std::string>& args) {
         return 0;
     }
     const Flags flags(args,
-                      {"scene", "method", "size", "lights", "cutoff", "gbuffer", "vsync", "exposure", "device", "frames",
+                      {"scene", "method", "size", "lights", "cutoff", "error", "gbuffer", "vsync", "exposure", "device", "frames",
                        "screenshot", "script", "max-memory"},
                       {"validate"});
     viewer::ViewerOptions o;
@@ -69,6 +69,7 @@ int run_view(const std::vector<std::string>& args) {
     const auto size = flags.size("size", scene::max_image_edge);
     const auto lights = flags.integer("lights", 0, 1000000);
     const auto cutoff = flags.number("cutoff", 0.0, 1e30);
+    const auto tree_error = flags.number("error", 0.0, 1.0);
     const scene::MemoryBudget budget = memory_budget(flags);
     o.budget = budget;
     // Before anything opens: without a window system there is nothing to show.
@@ -81,7 +82,8 @@ int run_view(const std::vector<std::string>& args) {
     if (size) std::tie(o.scene.width, o.scene.height) = *size;
     if (lights) scene::replace_lights(o.scene, int(*lights));
     if (cutoff) o.scene.attenuation.cutoff = *cutoff;
-    scene::check_scene_budget(o.scene, budget, o.method == render::Method::deferred, size ? "--size" : o.scene.source + ": image");
+    if (tree_error) o.scene.attenuation.tree_error = *tree_error;
+    scene::check_scene_budget(o.scene, budget, render::method_passes(o.method).culling || render::method_passes(o.method).light_cut, size ? "--size" : o.scene.source + ": image");
     return viewer::run_viewer(o);
 }
 

@@ -388,8 +388,9 @@ void Viewer::handle_key(int key) {
 Viewer::Change Viewer::apply_key(int key) {
     static const render::Method methods[] = {render::Method::flat,           render::Method::gouraud,
                                              render::Method::forward_phong,  render::Method::deferred_naive,
-                                             render::Method::deferred,       render::Method::reference};
-    if (key >= GLFW_KEY_1 && key <= GLFW_KEY_6) {
+                                             render::Method::deferred,       render::Method::reference,
+                                             render::Method::deferred_tree};
+    if (key >= GLFW_KEY_1 && key <= GLFW_KEY_7) {
         method_ = methods[key - GLFW_KEY_1];
         if (!Presenter::shows(view_, method_)) view_ = VIEW_LIT;
         if (method_ == render::Method::reference) text_.message = "reference: the CPU model shades every frame (slow)";
