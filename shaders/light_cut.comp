@@ -2,12 +2,14 @@
 #extension GL_GOOGLE_include_directive : require
 // Light tree, step 2 of 2: per tile, a cut of the light tree (docs/methods.md, "deferred-tree"):
 // the nodes whose lights the lighting pass may take as one (summed colour at their centroid),
-// refined until the error they can make together is at most E times a lower bound of the
-// tile's radiance, at every point of the tile. Lights with a range are taken one by one (their
-// window exactly), or skipped where they cannot reach the tile; parallel lights are added as they are.
-// One invocation per tile walks the tree twice, depth first: counting, then, with room taken in
-// the list pool, copying the cut there, in the same order. A cut longer than CUT_CAPACITY, or one
-// that finds the pool full, is not taken: the tile is shaded with every light (TILE_LIST_ALL).
+// each refined until the error it can make at any point of the tile is at most E times a lower
+// bound of the radiance of the tile's brightest pixel. Lights with a range are taken one by one
+// (their window exactly), or skipped where they cannot reach the tile; parallel lights are added
+// as they are. One invocation per tile walks the tree three times, depth first: a first cut (for
+// a tighter lower bound), the cut counted, then, with room taken in the list pool, copied there in
+// the same order. A cut longer than CUT_CAPACITY, one whose walk visits more than CUT_VISITS
+// nodes, or one that finds the pool full, is not taken: the tile is shaded with every light
+// (TILE_LIST_ALL), exactly.
 #include "shared.h"
 #include "phong.glsl"
 #include "light_tree.glsl"
@@ -39,7 +41,7 @@ bool allocate(uint count, out uint offset) {
 
 // Walks the tree depth first and takes the cut; with `copy`, writes it from pool entry `slot`.
 // Returns the entries taken, or CUT_CAPACITY + 1 where the cut outgrew the capacity or the walk
-// its visits. `budget`: the error a node may make, E x the tile's lower bound. `lower` receives
+// its visits. `budget`: the error a node may make, E x the lower bound of the brightest pixel's radiance. `lower` receives
 // the sum of the least each taken node gives the tile: a lower bound of its radiance too, and a
 // tighter one the finer the cut. The same inputs take the same path: the copy walk takes what the
 // count walk counted.
@@ -91,11 +93,12 @@ void main() {
     bool lit = all(lessThanEqual(t.lo.xyz, t.hi.xyz)) && all(lessThanEqual(t.normal_lo.xyz, t.normal_hi.xyz));
     uint parallel = cut.tree.z - cut.tree.y;
     uint taken = 0u;
-    vec3 lower = max(t.radiance_lo.rgb, float(CUT_DARK_FRACTION) * t.radiance_hi.rgb), cut_lower;
+    vec3 lower = t.radiance.rgb, cut_lower;
     vec3 budget = frame.far_field.x * lower;
     if (lit) {
-        // A first cut, from the pixels' lower bound; the lower bound its nodes give may be higher
-        // (the ambient term is in both): the cut taken is the one from the higher of the two.
+        // A first cut, from the pixels' lower bound; the lower bound the first cut's nodes give
+        // every pixel may be higher (the ambient term is in both): the cut taken is the one from
+        // the higher of the two.
         walk_tree(false, 0u, budget, cut_lower);
         cut_lower += spec_ambient ? frame.weights.x * t.albedo_lo.rgb * frame.ambient.rgb : vec3(0.0);
         budget = frame.far_field.x * max(lower, cut_lower);

@@ -186,18 +186,15 @@ struct GpuTreeNode {
 // Nodes one tile's search may visit (it walks three times: a first cut, the cut counted, then
 // copied): the loop limit holds.
 #define CUT_VISITS 16384
-// The level of the tree whose nodes give the lower bound of each pixel's radiance (32 nodes).
+// The level of the tree whose nodes give the lower bound of each pixel's radiance (8 nodes).
 #define CUT_BOUND_LEVEL 3
-// The bound is relative to each pixel's radiance, but at least to this fraction of the brightest
-// pixel's in its tile (docs/methods.md: the dark side of a terminator shares a tile with the lit one).
-#define CUT_DARK_FRACTION (1.0 / 1.0)
 
 // What the cut needs of one tile's surface (tile_surface.comp): boxes around its points, unit
-// normals, mirrored view directions (2 (n.v) n - v) and reflectances, and a lower bound of the
-// radiance of its pixels; an empty position box (lo > hi) marks a tile without surface, an empty
-// normal box one without direct light.
+// normals, mirrored view directions (2 (n.v) n - v) and reflectances, and a lower bound of its
+// brightest pixel's radiance; an empty position box (lo > hi) marks a tile without surface, an
+// empty normal box one without direct light.
 struct TileSurface {
-    vec4 radiance_lo, radiance_hi;  // rgb: the least and the greatest of its pixels' lower bounds
+    vec4 radiance;                // rgb: the greatest of its pixels' lower bounds (the cut's reference)
     vec4 lo, hi;                  // xyz, camera-relative positions
     vec4 normal_lo, normal_hi;    // xyz
     vec4 mirror_lo, mirror_hi;    // xyz
@@ -213,7 +210,7 @@ struct TreeCut {
 
 #ifdef __cplusplus
 static_assert(sizeof(GpuTreeNode) == 64, "GpuTreeNode is four RGBA32F texels");
-static_assert(sizeof(TileSurface) == 192, "TileSurface");
+static_assert(sizeof(TileSurface) == 176, "TileSurface");
 static_assert(sizeof(TreeCut) == 16, "TreeCut push constant");
 static_assert(3 * CUT_VISITS + CUT_CAPACITY + 256 < LLVMPIPE_LOOP_LIMIT, "the cut stays under the loop limit");
 static_assert(TILE_SIZE * TILE_SIZE * ((1 << CUT_BOUND_LEVEL) + 2) < LLVMPIPE_LOOP_LIMIT,

@@ -1,9 +1,10 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 // Light tree, step 1 of 2: what the cut needs of each tile's surface (TileSurface): boxes around
-// its points, unit normals, mirrored view directions and reflectances, and the least radiance
-// any of its pixels receives, bounded from below at each pixel by the nodes of one level of the
-// tree (CUT_BOUND_LEVEL) and the ambient term. One invocation per tile walks its pixels once.
+// its points, unit normals, mirrored view directions and reflectances, and a lower bound of the
+// radiance its brightest pixel receives, bounded from below at each pixel by the nodes of one
+// level of the tree (CUT_BOUND_LEVEL) and the ambient term. One invocation per tile walks its
+// pixels once.
 #include "shared.h"
 #include "phong.glsl"
 #include "light_tree.glsl"
@@ -49,8 +50,7 @@ void main() {
 
     const vec4 empty_lo = vec4(3.0e38), empty_hi = vec4(-3.0e38);
     TileSurface t;
-    t.radiance_lo = empty_lo;
-    t.radiance_hi = vec4(0.0);
+    t.radiance = vec4(0.0);
     t.lo = empty_lo; t.hi = empty_hi;
     t.normal_lo = empty_lo; t.normal_hi = empty_hi;
     t.mirror_lo = empty_lo; t.mirror_hi = empty_hi;
@@ -88,9 +88,7 @@ void main() {
             t.normal_hi = max(t.normal_hi, p.normal_hi);
             t.mirror_lo = min(t.mirror_lo, p.mirror_lo);
             t.mirror_hi = max(t.mirror_hi, p.mirror_hi);
-            vec3 radiance = radiance_lower_bound(p);
-            t.radiance_lo.rgb = min(t.radiance_lo.rgb, radiance);
-            t.radiance_hi.rgb = max(t.radiance_hi.rgb, radiance);
+            t.radiance.rgb = max(t.radiance.rgb, radiance_lower_bound(p));
         }
     tile_surface[id.y * tiles.x + id.x] = t;
 }

@@ -32,7 +32,7 @@ struct Attenuation {
     // 0 = exact: every light reaches everywhere.
     double cutoff = 0.0;
     // The light tree's bound E (method deferred-tree): per pixel, |approximate - exact| <= E x exact.
-    double tree_error = 0.05;
+    double tree_error = 0.02;
 };
 
 struct Fog {
