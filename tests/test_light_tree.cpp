@@ -245,4 +245,52 @@ TEST_F(LightTree, AtTheLoopLimit) {
     }
 }
 
+TEST_F(LightTree, SeamsAndPoppingStayWithinTheBound) {
+    // Neighbouring tiles take different cuts (seams), and a moving camera changes the cuts
+    // (popping). Both are changes of the error, which each frame bounds: the error's jump across a
+    // tile border, and its change from one frame to the next, stay within E x (exact + exact').
+    const double error = 0.2;
+    scene::Scene s = stress_scene(3000, 30.0, 64, 40);
+    const glm::dvec3 target = s.camera.target, offset = s.camera.position - s.camera.target;
+    std::vector<double> previous_error, previous_exact;
+    double worst_seam = 0, worst_pop = 0, seam_jump = 0, inner_jump = 0, pop = 0, peak = 0;
+    for (int k = 0; k < 6; ++k) {
+        const double a = k * 2.0 * 3.14159265358979 / 180.0;
+        s.camera.position = target + glm::dvec3(std::cos(a) * offset.x + std::sin(a) * offset.z, offset.y,
+                                                -std::sin(a) * offset.x + std::cos(a) * offset.z);
+        const render::Frame tree = render_tree(s, error);
+        const render::Frame naive = gpu().renderer->render(s, {render::Method::deferred_naive});
+        std::vector<double> err(tree.color.size()), exact(tree.color.size());
+        for (size_t i = 0; i < err.size(); ++i) {
+            err[i] = double(tree.color[i]) - double(naive.color[i]);
+            exact[i] = naive.color[i];
+            if (i % 4 != 3) peak = std::max(peak, exact[i]);
+        }
+        const double tolerance = 1e-5;  // the float sums' order, well above their rounding here
+        for (int y = 0; y < s.height; ++y)
+            for (int x = 0; x + 1 < s.width; ++x)
+                for (int c = 0; c < 3; ++c) {
+                    const size_t i = 4 * (size_t(y) * s.width + x) + c, j = i + 4;
+                    if (naive.color[i - c + 3] == 0 || naive.color[j - c + 3] == 0) continue;
+                    const double jump = std::abs(err[i] - err[j]);
+                    const bool border = (x + 1) % TILE_SIZE == 0;
+                    (border ? seam_jump : inner_jump) = std::max(border ? seam_jump : inner_jump, jump);
+                    worst_seam = std::max(worst_seam, jump - error * (exact[i] + exact[j]) - tolerance);
+                }
+        if (!previous_error.empty())
+            for (size_t i = 0; i < err.size(); ++i) {
+                if (i % 4 == 3 || naive.color[i - i % 4 + 3] == 0) continue;
+                const double change = std::abs(err[i] - previous_error[i]);
+                pop = std::max(pop, change);
+                worst_pop = std::max(worst_pop, change - error * (exact[i] + previous_exact[i]) - tolerance);
+            }
+        previous_error = err;
+        previous_exact = exact;
+    }
+    std::printf("E %.2f: error jump across tile borders %.2e, inside tiles %.2e, frame to frame %.2e (of peak %.3f)\n",
+                error, seam_jump, inner_jump, pop, peak);
+    EXPECT_LE(worst_seam, 0.0);
+    EXPECT_LE(worst_pop, 0.0);
+}
+
 }  // namespace
