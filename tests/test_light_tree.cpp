@@ -238,8 +238,8 @@ TEST_F(LightTree, AtTheLoopLimit) {
         const scene::Scene s = stress_scene(count, 30.0, 32, 20);
         const render::Frame f = render_tree(s, 0.2);
         const BoundCheck c = check_bound(f, s, 0.2);
-        std::printf("%d lights: cut %.1f, overflow %d, max rel %.2e\n", count, f.stats.mean_lights_per_tile,
-                    f.stats.overflow_tiles, c.max_relative);
+        std::printf("%d lights: cut %.1f, overflow %d, max rel %.2e, tree built in %.1f ms\n", count,
+                    f.stats.mean_lights_per_tile, f.stats.overflow_tiles, c.max_relative, f.light_tree_build_ms);
         EXPECT_EQ(c.non_finite, 0);
         EXPECT_LE(c.worst_excess, 0.0) << count << " lights";
     }
