@@ -14,6 +14,8 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
+#include "bench/merge.h"
+#include "bench/result_columns.h"
 #include "bench/roofline.h"
 #include "bench/sweep.h"
 #include "gpu/context.h"
@@ -30,25 +32,34 @@ namespace app {
 const char* const bench_help =
     "usage: shadelab bench [flags]\n"
     "       shadelab bench --compare A/results.json B/results.json\n"
+    "       shadelab bench --merge DIR... [--out DIR] [--no-report]\n"
     "\n"
     "Renders every configuration of a sweep, times each pass with GPU timestamps (median of\n"
     "--frames after a warm-up) and measures its error against the ground truth: the CPU double\n"
-    "model on the exact analytic geometry, ray-cast at the pixel centres.\n"
+    "model on the exact analytic geometry, ray-cast at the pixel centres. The default sweep has\n"
+    "three scenes, each with its own size, lights and methods (README.md): the default scene,\n"
+    "assets/many_lights.json and assets/narrow_highlights.json (about 4 min on 2 cores); the\n"
+    "flags below replace that setting in every scene.\n"
     "\n"
-    "  --scene FILE         scene JSON; default: the embedded default scene\n"
+    "  --scene FILE         a sweep of this one scene (at the default scene's settings)\n"
+    "  --scenes LIST        of the default sweep's scenes, only these: default,many_lights,\n"
+    "                       narrow_highlights\n"
     "  --methods LIST       comma-separated, from flat,gouraud,forward-phong,deferred-naive,\n"
-    "                       deferred,deferred-tree,reference; default: all but reference\n"
-    "  --lights LIST        point-light counts; default 16,256,1024,4096\n"
-    "  --tessellation LIST  tessellation of every object; default 8,16,32,64\n"
-    "  --cutoff LIST        accuracy targets for the tiled method (deferred); default 0,0.001,0.01\n"
-    "  --error LIST         light tree bounds E for deferred-tree (at cutoff 0); default 0.05,0.2\n"
+    "                       deferred,deferred-tree,reference\n"
+    "  --lights LIST        point-light counts\n"
+    "  --tessellation LIST  tessellation of every object\n"
+    "  --cutoff LIST        accuracy targets for the tiled method (deferred)\n"
+    "  --error LIST         light tree bounds E for deferred-tree (at cutoff 0)\n"
     "  --density D          instead of --cutoff: per light count, the cutoff that leaves about D\n"
     "                       lights in range of a surface point, for every method\n"
-    "  --size WxH           default 320x180 (the default sweep: about 2 min 15 s on 2 cores)\n"
+    "  --size WxH           image size\n"
     "  --frames N           timed frames per configuration; default 3\n"
     "  --device NAME        Vulkan device whose name contains NAME\n"
     "  --out DIR            default: out/bench\n"
     "  --quick              a seconds-long sweep (tests)\n"
+    "  --shard K/N          only every N-th configuration, from the K-th (1 <= K <= N): run the N\n"
+    "                       shards anywhere, then join them with --merge\n"
+    "  --merge DIR...       join the shards' output folders into one (results, images, report)\n"
     "  --no-report          skip tools/report.py (FLIP, charts, report.html)\n"
     "  --roofline           instead of the sweep: the compute ceilings of the lighting pass on this\n"
     "                       device (the model with lights in registers, and an FMA loop) at --size\n"
@@ -217,26 +228,35 @@ void print_roofline(FILE* to, const gpu::Context& ctx, const bench::Roofline& r)
     std::fprintf(to, "  plain FMA loop:                  %8.2f ms  %7.3f G FMA/s\n", r.fma_ms, r.fma_per_s * 1e-9);
 }
 
-scene::Scene sweep_scene(const bench::SweepOptions& o) {
-    return o.scene_file ? scene::load_scene_file(*o.scene_file) : scene::default_scene();
+scene::Scene preset_scene(const bench::ScenePreset& p, const scene::MemoryBudget& budget = {}) {
+    return p.scene_file ? scene::load_scene_file(*p.scene_file, budget) : scene::default_scene();
 }
 
-// The sweep's largest configuration (most lights, finest tessellation) against the budget, before
-// the device opens: the sweep would meet it only after the smaller configurations ran.
+// Each scene's largest configuration (most lights, finest tessellation) against the budget,
+// before the device opens: the sweep would meet it only after the smaller configurations ran.
 void check_sweep_budget(const bench::SweepOptions& o, const scene::MemoryBudget& budget, bool size_given) {
-    scene::Scene s = o.scene_file ? scene::load_scene_file(*o.scene_file, budget) : scene::default_scene();
-    s.width = o.width;
-    s.height = o.height;
-    scene::replace_lights(s, *std::max_element(o.lights.begin(), o.lights.end()));
-    const int tessellation = *std::max_element(o.tessellation.begin(), o.tessellation.end());
-    for (scene::Object& object : s.objects) object.tessellation = tessellation;
-    const bool tiled = std::find(o.methods.begin(), o.methods.end(), render::Method::deferred) != o.methods.end();
-    scene::check_scene_budget(s, budget, tiled, size_given ? "--size" : s.source + ": image");
+    for (const bench::ScenePreset& p : o.scenes) {
+        scene::Scene s = preset_scene(p, budget);
+        s.width = p.width;
+        s.height = p.height;
+        scene::replace_lights(s, *std::max_element(p.lights.begin(), p.lights.end()));
+        const int tessellation = *std::max_element(p.tessellation.begin(), p.tessellation.end());
+        for (scene::Object& object : s.objects) object.tessellation = tessellation;
+        const bool tiled = std::find(p.methods.begin(), p.methods.end(), render::Method::deferred) != p.methods.end();
+        scene::check_scene_budget(s, budget, tiled, size_given ? "--size" : s.source + ": image");
+    }
+}
+
+bool has_compute_lighting(const bench::ScenePreset& p) {
+    return std::any_of(p.methods.begin(), p.methods.end(), [](render::Method m) {
+        return m == render::Method::deferred || m == render::Method::deferred_naive;
+    });
 }
 
 int roofline(const gpu::Context& ctx, const bench::SweepOptions& o, const std::string& out) {
-    const int lights = o.lights.front() > 0 ? o.lights.front() : 64;
-    const bench::Roofline r = bench::measure_roofline(ctx, sweep_scene(o), o.width, o.height, lights, o.frames);
+    const bench::ScenePreset& p = o.scenes.front();
+    const int lights = p.lights.front() > 0 ? p.lights.front() : 64;
+    const bench::Roofline r = bench::measure_roofline(ctx, preset_scene(p), p.width, p.height, lights, o.frames);
     print_roofline(stdout, ctx, r);
     std::filesystem::create_directories(out);
     nlohmann::json j = {{"device", ctx.device_name()}, {"driver", ctx.driver_info}};
@@ -245,105 +265,73 @@ int roofline(const gpu::Context& ctx, const bench::SweepOptions& o, const std::s
     return 0;
 }
 
-}  // namespace
+// "K/N" with 1 <= K <= N <= 100000.
+std::pair<int, int> parse_shard(const std::string& text) {
+    const auto slash = text.find('/');
+    const auto whole = [](const std::string& t, int& v) {
+        if (t.empty() || t.size() > 6 || !std::all_of(t.begin(), t.end(), [](char ch) { return ch >= '0' && ch <= '9'; }))
+            return false;
+        v = std::stoi(t);
+        return true;
+    };
+    int k = 0, n = 0;
+    if (slash == std::string::npos || !whole(text.substr(0, slash), k) || !whole(text.substr(slash + 1), n) || n > 100000)
+        throw CliError("--shard: '" + text + "' is not K/N (two whole numbers, e.g. 2/3)");
+    if (k < 1 || k > n) throw CliError("--shard: '" + text + "' needs 1 <= K <= N");
+    return {k, n};
+}
 
-int run_bench(const std::vector<std::string>& args) {
-    if (std::find(args.begin(), args.end(), "--help") != args.end()) {
-        std::fputs(bench_help, stdout);
-        return 0;
-    }
-    if (!args.empty() && args[0] == "--compare") {
-        if (args.size() != 3) throw CliError("--compare takes two results.json files");
-        return compare(args[1], args[2]);
-    }
-    const Flags flags(args,
-                      {"scene", "methods", "lights", "tessellation", "cutoff", "error", "density", "size", "frames", "device",
-                       "max-memory", "out"},
-                      {"quick", "no-report", "validate", "roofline"});
-    bench::SweepOptions o = bench::default_sweep(flags.has("quick"));
-    o.scene_file = flags.text("scene");
-    if (auto m = flags.text("methods")) {
-        o.methods.clear();
-        std::stringstream items(*m);
+// The flags that set one field of every scene preset.
+void apply_scene_flags(const Flags& flags, bench::SweepOptions& o) {
+    if (flags.has("scene") && flags.has("scenes")) throw CliError("--scene and --scenes: give one of them");
+    if (auto names = flags.text("scenes")) {
+        std::vector<bench::ScenePreset> kept;
+        std::string known;
+        for (const bench::ScenePreset& p : o.scenes) known += (known.empty() ? "" : ",") + p.name;
+        std::stringstream items(*names);
         for (std::string item; std::getline(items, item, ',');) {
-            auto method = render::parse_method(item);
-            if (!method) throw CliError("--methods: '" + item + "' is not one of " + render::method_names());
-            o.methods.push_back(*method);
+            const auto it = std::find_if(o.scenes.begin(), o.scenes.end(), [&](const auto& p) { return p.name == item; });
+            if (it == o.scenes.end()) throw CliError("--scenes: '" + item + "' is not one of " + known);
+            kept.push_back(*it);
         }
+        o.scenes = kept;
     }
-    if (auto v = flags.text("lights")) o.lights = parse_list<int>("lights", *v, 0, 1000000);
-    if (auto v = flags.text("tessellation")) o.tessellation = parse_list<int>("tessellation", *v, 3, 4096);
-    if (auto v = flags.text("cutoff")) o.cutoffs = parse_list<double>("cutoff", *v, 0.0, 1e30);
-    if (auto v = flags.text("error")) o.tree_errors = parse_list<double>("error", *v, 0.0, 1.0);
-    if (auto size = flags.size("size", scene::max_image_edge)) std::tie(o.width, o.height) = *size;
-    o.density = flags.number("density", 0.01, 1e6);
-    o.frames = int(flags.integer("frames", 1, 1000).value_or(o.frames));
-    const std::string out = flags.text("out").value_or("out/bench");
-    check_sweep_budget(o, memory_budget(flags), flags.has("size"));
+    if (auto file = flags.text("scene")) {
+        bench::ScenePreset p = o.scenes.front();  // the default scene's settings
+        p.scene_file = *file;
+        p.scene_label = *file;
+        p.name = std::filesystem::path(*file).stem().string();
+        if (p.name.empty()) p.name = "scene";
+        o.scenes = {p};
+    }
+    for (bench::ScenePreset& p : o.scenes) {
+        if (auto m = flags.text("methods")) {
+            p.methods.clear();
+            std::stringstream items(*m);
+            for (std::string item; std::getline(items, item, ',');) {
+                auto method = render::parse_method(item);
+                if (!method) throw CliError("--methods: '" + item + "' is not one of " + render::method_names());
+                p.methods.push_back(*method);
+            }
+        }
+        if (auto v = flags.text("lights")) p.lights = parse_list<int>("lights", *v, 0, 1000000);
+        if (auto v = flags.text("tessellation")) p.tessellation = parse_list<int>("tessellation", *v, 3, 4096);
+        if (auto v = flags.text("cutoff")) p.cutoffs = parse_list<double>("cutoff", *v, 0.0, 1e30);
+        if (auto v = flags.text("error")) p.tree_errors = parse_list<double>("error", *v, 0.0, 1.0);
+        if (auto size = flags.size("size", scene::max_image_edge)) std::tie(p.width, p.height) = *size;
+        if (auto d = flags.number("density", 0.01, 1e6)) p.density = d;
+        // A user's cutoffs apply to deferred only; a scene whose preset ran deferred at one cutoff
+        // (to compare the methods, not the cutoffs) takes the flag's too.
+    }
+}
 
-    if (flags.has("roofline")) {
-        auto ctx = gpu::create_context({flags.text("device").value_or(""), flags.has("validate")});
-        return roofline(*ctx, o, out);
-    }
-    // Results land in a staging folder that replaces `out` only when the sweep completed; claimed
-    // before the sweep so that a bad --out fails at once, and never a folder holding other files.
-    io::OutputDir staging(out, {"results.json", "results.csv", "images/", "charts/", "report.html", "roofline.json"});
-    auto ctx = gpu::create_context({flags.text("device").value_or(""), flags.has("validate")});
-    std::fprintf(stderr, "shadelab bench: %zu configurations at %dx%d on %s\n", bench::configurations(o).size(), o.width,
-                 o.height, ctx->device_name().c_str());
-    // The ceilings of the compute lighting, measured in the same run on the same device, so that
-    // each configuration's evaluations per second can be read against them. Measured first: after
-    // a sweep, lavapipe's timestamps around a lone compute dispatch came out near zero (the
-    // dispatch ran, its wall time was right), which the passes of a frame never showed.
-    std::optional<bench::Roofline> ceiling;
-    if (std::any_of(o.methods.begin(), o.methods.end(),
-                    [](render::Method m) { return m == render::Method::deferred || m == render::Method::deferred_naive; })) {
-        ceiling = bench::measure_roofline(*ctx, sweep_scene(o), o.width, o.height, ceiling_lights, o.frames);
-        print_roofline(stderr, *ctx, *ceiling);
-    }
-    ProgressBar bar(bench::configurations(o));
-    nlohmann::json rows = bench::run_sweep(o, *ctx, staging.file(""), [&](size_t k, size_t n, const bench::Configuration& c) {
-        bar.update(k, n, c.id());
-    });
-    bar.finish();
-    if (ceiling) bench::set_ceiling_fractions(rows, ceiling->phong_evaluations_per_s);
-    if (ctx->validation->errors > 0)
-        throw std::runtime_error(std::to_string(ctx->validation->errors.load()) + " Vulkan validation errors; nothing written");
-
-    nlohmann::json params = {{"scene", o.scene_file.value_or("<default scene>")},
-                             {"width", o.width},
-                             {"height", o.height},
-                             {"frames", o.frames},
-                             {"lights", o.lights},
-                             {"tessellation", o.tessellation},
-                             {"cutoff", o.cutoffs},
-                             {"tree_error", o.tree_errors},
-                             {"density", o.density ? nlohmann::json(*o.density) : nlohmann::json(nullptr)},
-                             {"quick", o.quick},
-                             {"exposure", o.exposure > 0 ? nlohmann::json(o.exposure) : nlohmann::json("auto")},
-                             {"error_target_flip", o.error_target_flip}};
-    nlohmann::json methods = nlohmann::json::array();
-    for (render::Method m : o.methods) methods.push_back(render::method_name(m));
-    params["methods"] = methods;
-    const std::string commit = run_text("git -C '" SHADELAB_SOURCE_DIR "' rev-parse --short HEAD 2>/dev/null");
-    nlohmann::json results = {{"shadelab_bench", 1},
-                              {"machine", {{"device", ctx->device_name()},
-                                           {"driver", ctx->driver_info},
-                                           {"cpu", cpu_name()},
-                                           {"commit", commit.empty() ? "unknown" : commit},
-                                           {"date", now_utc()}}},
-                              {"parameters", params},
-                              {"ceilings", ceiling ? roofline_json(*ceiling) : nlohmann::json(nullptr)},
-                              {"configurations", rows}};
+void write_results(const io::OutputDir& staging, const nlohmann::json& results) {
     io::write_json(staging.file("results.json"), results);
-    std::string csv;
-    for (const std::string& c : bench::csv_columns()) csv += (csv.empty() ? "" : ",") + c;
-    csv += '\n';
-    for (const auto& row : rows) csv += bench::csv_row(row) + '\n';
-    write_text(staging.file("results.csv"), csv);
-    staging.commit();
-    const std::string target = staging.target();
+    write_text(staging.file("results.csv"), bench::results_csv(results["configurations"]));
+}
 
+// tools/report.py on the finished folder, unless --no-report or the Python part is missing.
+void run_report(const Flags& flags, const std::string& out, const std::string& target) {
     const std::string python = SHADELAB_SOURCE_DIR "/tools/.venv/bin/python";
     const std::string report = SHADELAB_SOURCE_DIR "/tools/report.py";
     if (flags.has("no-report")) {
@@ -358,6 +346,110 @@ int run_bench(const std::vector<std::string>& args) {
         if (rc != 0) throw std::runtime_error("tools/report.py failed (exit " + std::to_string(rc) + ")");
         std::fprintf(stderr, "shadelab bench: report at %s/report.html\n", out.c_str());
     }
+}
+
+const std::vector<std::string> output_names = {"results.json", "results.csv", "images/", "charts/", "report.html",
+                                               "roofline.json"};
+
+// --merge DIR... [--out DIR] [--no-report]: the shards' rows and images into one output folder.
+int merge(const std::vector<std::string>& args) {
+    std::vector<std::string> dirs, rest;
+    size_t k = 1;
+    for (; k < args.size() && !args[k].starts_with("--"); ++k) dirs.push_back(args[k]);
+    rest.assign(args.begin() + long(k), args.end());
+    const Flags flags(rest, {"out"}, {"no-report"});
+    const nlohmann::json merged = bench::merge_shards(dirs);
+    const std::string out = flags.text("out").value_or("out/bench");
+    io::OutputDir staging(out, output_names);
+    std::filesystem::create_directories(staging.file("images"));
+    for (const std::string& dir : dirs)
+        for (const nlohmann::json& row : merged["configurations"])
+            for (const char* key : {"image", "error_map", "truth_image"}) {
+                const std::string rel = row.value(key, std::string());
+                const std::filesystem::path from = std::filesystem::path(dir) / rel, to = staging.file(rel);
+                if (!rel.empty() && std::filesystem::exists(from) && !std::filesystem::exists(to))
+                    std::filesystem::copy_file(from, to);
+            }
+    for (const nlohmann::json& row : merged["configurations"])
+        for (const char* key : {"image", "error_map", "truth_image"})
+            if (!std::filesystem::exists(staging.file(row.value(key, std::string()))))
+                throw std::runtime_error("--merge: " + row.value(key, std::string()) + " is in no shard's folder");
+    write_results(staging, merged);
+    staging.commit();
+    std::fprintf(stderr, "shadelab bench: merged %zu shards, %zu configurations\n", dirs.size(),
+                 merged["configurations"].size());
+    run_report(flags, out, staging.target());
+    return 0;
+}
+
+}  // namespace
+
+int run_bench(const std::vector<std::string>& args) {
+    if (std::find(args.begin(), args.end(), "--help") != args.end()) {
+        std::fputs(bench_help, stdout);
+        return 0;
+    }
+    if (!args.empty() && args[0] == "--compare") {
+        if (args.size() != 3) throw CliError("--compare takes two results.json files");
+        return compare(args[1], args[2]);
+    }
+    if (!args.empty() && args[0] == "--merge") return merge(args);
+    const Flags flags(args,
+                      {"scene", "scenes", "methods", "lights", "tessellation", "cutoff", "error", "density", "size", "frames",
+                       "device", "max-memory", "out", "shard"},
+                      {"quick", "no-report", "validate", "roofline"});
+    bench::SweepOptions o = bench::default_sweep(flags.has("quick"), SHADELAB_SOURCE_DIR "/assets");
+    apply_scene_flags(flags, o);
+    if (auto v = flags.text("shard")) std::tie(o.shard_index, o.shard_count) = parse_shard(*v);
+    o.frames = int(flags.integer("frames", 1, 1000).value_or(o.frames));
+    const std::string out = flags.text("out").value_or("out/bench");
+    check_sweep_budget(o, memory_budget(flags), flags.has("size"));
+
+    if (flags.has("roofline")) {
+        auto ctx = gpu::create_context({flags.text("device").value_or(""), flags.has("validate")});
+        return roofline(*ctx, o, out);
+    }
+    // Results land in a staging folder that replaces `out` only when the sweep completed; claimed
+    // before the sweep so that a bad --out fails at once, and never a folder holding other files.
+    io::OutputDir staging(out, output_names);
+    auto ctx = gpu::create_context({flags.text("device").value_or(""), flags.has("validate")});
+    const std::vector<bench::Configuration> configs = bench::shard_configurations(o);
+    std::fprintf(stderr, "shadelab bench: %zu configurations in %zu scenes%s on %s\n", configs.size(), o.scenes.size(),
+                 o.shard_count > 1 ? (", shard " + *flags.text("shard")).c_str() : "", ctx->device_name().c_str());
+    // The ceilings of the compute lighting, measured in the same run on the same device (at the
+    // first scene with the compute lighting, at its size), so that each configuration's
+    // evaluations per second can be read against them. Measured first: after a sweep, lavapipe's
+    // timestamps around a lone compute dispatch came out near zero (the dispatch ran, its wall time
+    // was right), which the passes of a frame never showed.
+    std::optional<bench::Roofline> ceiling;
+    const auto lit = std::find_if(o.scenes.begin(), o.scenes.end(), has_compute_lighting);
+    if (lit != o.scenes.end()) {
+        ceiling = bench::measure_roofline(*ctx, preset_scene(*lit), lit->width, lit->height, ceiling_lights, o.frames);
+        print_roofline(stderr, *ctx, *ceiling);
+    }
+    ProgressBar bar(configs);
+    nlohmann::json rows = bench::run_sweep(o, *ctx, staging.file(""), [&](size_t k, size_t n, const bench::Configuration& c) {
+        bar.update(k, n, bench::row_id(o, c));
+    });
+    bar.finish();
+    if (ceiling) bench::set_ceiling_fractions(rows, ceiling->phong_evaluations_per_s);
+    if (ctx->validation->errors > 0)
+        throw std::runtime_error(std::to_string(ctx->validation->errors.load()) + " Vulkan validation errors; nothing written");
+
+    const std::string commit = run_text("git -C '" SHADELAB_SOURCE_DIR "' rev-parse --short HEAD 2>/dev/null");
+    const nlohmann::json results = {{"shadelab_bench", 1},
+                                    {"machine", {{"device", ctx->device_name()},
+                                                 {"driver", ctx->driver_info},
+                                                 {"cpu", cpu_name()},
+                                                 {"commit", commit.empty() ? "unknown" : commit},
+                                                 {"date", now_utc()}}},
+                                    {"parameters", bench::sweep_parameters(o)},
+                                    {"ceilings", ceiling ? roofline_json(*ceiling) : nlohmann::json(nullptr)},
+                                    {"csv_columns", bench::csv_columns()},
+                                    {"configurations", rows}};
+    write_results(staging, results);
+    staging.commit();
+    run_report(flags, out, staging.target());
     return 0;
 }
 

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "bench/metrics.h"
+#include "bench/result_columns.h"
 #include "gpu/context.h"
 #include "io/image_files.h"
 #include "model/raycast.h"
@@ -52,11 +53,17 @@ void translate(scene::Scene& s, glm::dvec3 d) {
     s.camera.target += d;
 }
 
-// The scene of one configuration: its lights, tessellation, cutoff and placement.
-scene::Scene configured_scene(const scene::Scene& base, const Configuration& c) {
+// The scene of one configuration: its lights (of the preset's reach), tessellation, cutoff and placement.
+scene::Scene configured_scene(const scene::Scene& base, const Configuration& c, std::optional<double> light_range) {
     scene::Scene s = base;
     translate(s, glm::dvec3(c.offset, 0.0, c.offset));
     scene::replace_lights(s, c.lights);
+    if (light_range) {
+        // A range is part of the light (the window of docs/model.md): the truth has it too.
+        const size_t explicit_lights = s.point_lights.size();
+        scene::expand_light_generators(s);
+        for (size_t k = explicit_lights; k < s.point_lights.size(); ++k) s.point_lights[k].range = *light_range;
+    }
     for (scene::Object& o : s.objects) o.tessellation = c.tessellation;
     s.attenuation.cutoff = c.cutoff;
     s.attenuation.tree_error = c.tree_error;
@@ -152,22 +159,86 @@ double auto_exposure(const std::vector<glm::dvec4>& truth) {
 
 }  // namespace
 
-SweepOptions default_sweep(bool quick) {
-    SweepOptions o;
-    o.methods = {render::Method::flat, render::Method::gouraud, render::Method::forward_phong,
-                 render::Method::deferred_naive, render::Method::deferred};
-    o.quick = quick;
+namespace {
+
+using render::Method;
+
+ScenePreset default_scene_preset(bool quick) {
+    ScenePreset p;
+    p.name = "default";
+    p.scene_label = "<default scene>";
+    p.methods = {Method::flat,           Method::gouraud,  Method::forward_phong,
+                 Method::deferred_naive, Method::deferred, Method::deferred_tree};
+    p.precision_study = true;
     if (quick) {
-        o.lights = {16, 64};
-        o.tessellation = {6, 24};
-        o.cutoffs = {0.0, 0.01};
-        o.width = 96, o.height = 54;
-        o.frames = 1;
+        p.lights = {16, 64};
+        p.tessellation = {6, 24};
+        p.cutoffs = {0.0, 0.01};
+        p.width = 96, p.height = 54;
     } else {
-        o.lights = {16, 256, 1024, 4096};
-        o.tessellation = {8, 16, 32, 64};
-        o.cutoffs = {0.0, 0.001, 0.01};
+        // At 320x180 a sphere spans 40 pixels: per-vertex shading loses little here.
+        p.lights = {16, 256, 1024};
+        p.tessellation = {8, 16, 32};
+        p.cutoffs = {0.0, 0.001, 0.01};
     }
+    return p;
+}
+
+// Short ranges over a wide floor: the regime where tiled culling and the light tree pay.
+ScenePreset many_lights_preset(bool quick, const std::string& assets) {
+    ScenePreset p;
+    p.name = "many_lights";
+    p.scene_file = assets + "/many_lights.json";
+    p.scene_label = "assets/many_lights.json";
+    p.methods = {Method::gouraud, Method::deferred_naive, Method::deferred, Method::deferred_tree};
+    // Lights of a short reach: each tile lists tens of the thousands. Without one, the
+    // inverse-square tails of thousands of lights add up to most of the light, and no cutoff short
+    // enough to pay comes near the exact image (measured: FLIP 0.29 at cutoff 0.003).
+    p.light_range = 6.0;
+    p.cutoffs = {0.0};  // a light's own range wins over the cutoff's
+    if (quick) {
+        p.lights = {64};
+        p.tessellation = {6};
+        p.tree_errors = {0.05};
+        p.width = 96, p.height = 54;
+    } else {
+        p.lights = {1024, 4096};
+        p.tessellation = {16};
+        p.tree_errors = {0.01, 0.05, 0.2};
+        p.width = 480, p.height = 270;
+    }
+    return p;
+}
+
+// Highlights of m = 200 to 800 on large spheres, whose triangles span many pixels: where Gouraud
+// misses what no vertex samples.
+ScenePreset narrow_highlights_preset(bool quick, const std::string& assets) {
+    ScenePreset p;
+    p.name = "narrow_highlights";
+    p.scene_file = assets + "/narrow_highlights.json";
+    p.scene_label = "assets/narrow_highlights.json";
+    p.methods = {Method::gouraud, Method::forward_phong, Method::deferred};
+    p.cutoffs = {0.0};
+    if (quick) {
+        p.lights = {4};
+        p.tessellation = {8};
+        p.width = 96, p.height = 54;
+    } else {
+        p.lights = {16, 64};
+        p.tessellation = {8, 16, 32, 64};
+        p.width = 480, p.height = 270;
+    }
+    return p;
+}
+
+}  // namespace
+
+SweepOptions default_sweep(bool quick, const std::string& assets_dir) {
+    SweepOptions o;
+    o.quick = quick;
+    o.frames = quick ? 1 : 3;
+    o.scenes = {default_scene_preset(quick), many_lights_preset(quick, assets_dir),
+                narrow_highlights_preset(quick, assets_dir)};
     return o;
 }
 
@@ -179,75 +250,132 @@ std::string Configuration::id() const {
     return id;
 }
 
+std::string row_id(const SweepOptions& o, const Configuration& c) { return o.scenes[c.scene].name + "/" + c.id(); }
+
 std::vector<Configuration> configurations(const SweepOptions& o) {
     std::vector<Configuration> out;
-    for (int lights : o.lights)  // light count outermost: one ground truth per count
-        for (int t : o.tessellation)
-            for (render::Method m : o.methods) {
-                if (o.density) {
-                    out.push_back({m, lights, t, -1.0, false, 0.0, o.tree_errors.front()});  // cutoff chosen per light count in run_sweep
-                } else if (m == render::Method::deferred) {
-                    for (double c : o.cutoffs) out.push_back({m, lights, t, c});
-                } else if (m == render::Method::deferred_tree) {
-                    // Every light at full reach: the tree's far field stands in for the cutoff.
-                    for (double e : o.tree_errors) out.push_back({m, lights, t, 0.0, false, 0.0, e});
-                } else {
-                    out.push_back({m, lights, t, 0.0});
+    for (size_t k = 0; k < o.scenes.size(); ++k) {
+        const ScenePreset& p = o.scenes[k];
+        const size_t first = out.size();
+        for (int lights : p.lights)  // light count outermost: one ground truth per count
+            for (int t : p.tessellation)
+                for (render::Method m : p.methods) {
+                    if (p.density) {
+                        out.push_back({m, lights, t, -1.0, false, 0.0, p.tree_errors.front()});  // cutoff chosen per light count in run_sweep
+                    } else if (m == render::Method::deferred) {
+                        for (double c : p.cutoffs) out.push_back({m, lights, t, c});
+                    } else if (m == render::Method::deferred_tree) {
+                        // Every light at full reach: the tree's far field stands in for the cutoff.
+                        for (double e : p.tree_errors) out.push_back({m, lights, t, 0.0, false, 0.0, e});
+                    } else {
+                        out.push_back({m, lights, t, 0.0});
+                    }
                 }
-            }
-    const bool tiled = std::find(o.methods.begin(), o.methods.end(), render::Method::deferred) != o.methods.end();
-    if (o.precision_study && tiled && !o.density) {
-        const int lights = o.lights[std::min<size_t>(1, o.lights.size() - 1)];
-        const int t = o.tessellation[o.tessellation.size() / 2];
-        for (double offset : o.precision_offsets)
-            for (bool fp16 : {false, true})
-                if (fp16 || offset != 0.0)  // fp32 at the origin is in the main sweep already
-                    out.push_back({render::Method::deferred, lights, t, 0.0, fp16, offset});
+        const bool tiled = std::find(p.methods.begin(), p.methods.end(), render::Method::deferred) != p.methods.end();
+        if (p.precision_study && tiled && !p.density) {
+            const int lights = p.lights[std::min<size_t>(1, p.lights.size() - 1)];
+            const int t = p.tessellation[p.tessellation.size() / 2];
+            for (double offset : o.precision_offsets)
+                for (bool fp16 : {false, true})
+                    if (fp16 || offset != 0.0)  // fp32 at the origin is in the main sweep already
+                        out.push_back({render::Method::deferred, lights, t, 0.0, fp16, offset});
+        }
+        for (size_t i = first; i < out.size(); ++i) out[i].scene = k;
     }
+    for (size_t i = 0; i < out.size(); ++i) out[i].index = i;
     return out;
+}
+
+std::vector<Configuration> shard_configurations(const SweepOptions& o) {
+    std::vector<Configuration> out;
+    for (const Configuration& c : configurations(o))
+        if (c.index % size_t(o.shard_count) == size_t(o.shard_index - 1)) out.push_back(c);
+    return out;
+}
+
+nlohmann::json sweep_parameters(const SweepOptions& o) {
+    nlohmann::json scenes = nlohmann::json::array(), methods = nlohmann::json::array();
+    for (const ScenePreset& p : o.scenes) {
+        nlohmann::json m = nlohmann::json::array();
+        for (render::Method x : p.methods) {
+            m.push_back(render::method_name(x));
+            if (std::find(methods.begin(), methods.end(), render::method_name(x)) == methods.end())
+                methods.push_back(render::method_name(x));
+        }
+        scenes.push_back({{"name", p.name},
+                          {"scene", p.scene_label},
+                          {"width", p.width},
+                          {"height", p.height},
+                          {"methods", m},
+                          {"lights", p.lights},
+                          {"tessellation", p.tessellation},
+                          {"cutoff", p.cutoffs},
+                          {"tree_error", p.tree_errors},
+                          {"density", p.density ? nlohmann::json(*p.density) : nlohmann::json(nullptr)},
+                          {"light_range", p.light_range ? nlohmann::json(*p.light_range) : nlohmann::json(nullptr)},
+                          {"precision_study", p.precision_study}});
+    }
+    return {{"scenes", scenes},
+            {"methods", methods},
+            {"frames", o.frames},
+            {"precision_offsets", o.precision_offsets},
+            {"quick", o.quick},
+            {"exposure", o.exposure > 0 ? nlohmann::json(o.exposure) : nlohmann::json("auto")},
+            {"error_target_flip", o.error_target_flip},
+            {"sweep_size", configurations(o).size()},
+            {"shard", o.shard_count > 1 ? nlohmann::json({{"index", o.shard_index}, {"count", o.shard_count}})
+                                        : nlohmann::json(nullptr)}};
 }
 
 nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const std::string& out_dir,
                          const Progress& progress) {
-    const scene::Scene base = o.scene_file ? scene::load_scene_file(*o.scene_file) : scene::default_scene();
-    if (o.density && std::any_of(base.objects.begin(), base.objects.end(),
-                                 [](const scene::Object& ob) { return ob.kind == scene::MeshKind::triangles; }))
-        throw std::invalid_argument("--density calibrates on the exact surfaces of procedural objects; " + base.source +
-                                    " has triangle meshes: give --cutoff instead");
-    scene::Scene sized = base;
-    sized.width = o.width;
-    sized.height = o.height;
+    // Each scene once, at its preset's size.
+    std::vector<scene::Scene> bases;
+    for (const ScenePreset& p : o.scenes) {
+        scene::Scene base = p.scene_file ? scene::load_scene_file(*p.scene_file) : scene::default_scene();
+        if (p.density && std::any_of(base.objects.begin(), base.objects.end(),
+                                     [](const scene::Object& ob) { return ob.kind == scene::MeshKind::triangles; }))
+            throw std::invalid_argument("--density calibrates on the exact surfaces of procedural objects; " + base.source +
+                                        " has triangle meshes: give --cutoff instead");
+        base.width = p.width;
+        base.height = p.height;
+        bases.push_back(std::move(base));
+    }
     const std::filesystem::path images = std::filesystem::path(out_dir) / "images";
     std::filesystem::create_directories(images);
 
     render::Renderer renderer(ctx);
-    const std::vector<Configuration> configs = configurations(o);
+    const std::vector<Configuration> configs = shard_configurations(o);
     nlohmann::json rows = nlohmann::json::array();
-    std::map<std::tuple<int, double, int>, std::vector<glm::dvec4>> truths;  // by light count, offset (tessellation)
-    std::map<std::tuple<int, double, int>, double> exposures;                // of the PNGs, PSNR and FLIP
-    std::map<int, double> density_cutoffs;  // by light count
-    // deferred-naive at cutoff 0 (every light at full reach) by light count, tessellation and offset:
-    // the exact lighting on the same G-buffer, which the cutoff and the light tree approximate.
-    std::map<std::tuple<int, int, double>, std::vector<glm::dvec4>> exact_lighting;
+    // By scene, light count, offset (tessellation, for meshes).
+    std::map<std::tuple<size_t, int, double, int>, std::vector<glm::dvec4>> truths;
+    std::map<std::tuple<size_t, int, double, int>, double> exposures;  // of the PNGs, PSNR and FLIP
+    std::map<std::pair<size_t, int>, double> density_cutoffs;          // by scene and light count
+    // deferred-naive at cutoff 0 (every light at full reach) by scene, light count, tessellation and
+    // offset: the exact lighting on the same G-buffer, which the cutoff and the light tree approximate.
+    std::map<std::tuple<size_t, int, int, double>, std::vector<glm::dvec4>> exact_lighting;
     for (size_t k = 0; k < configs.size(); ++k) {
         Configuration c = configs[k];
-        if (o.density) {
-            if (!density_cutoffs.count(c.lights)) {
-                scene::Scene lit = configured_scene(sized, {c.method, c.lights, c.tessellation, 0.0});
+        const ScenePreset& preset = o.scenes[c.scene];
+        const scene::Scene& sized = bases[c.scene];
+        const std::string prefix = preset.name + "-";  // of its images: images/ holds files only
+        if (preset.density) {
+            if (!density_cutoffs.count({c.scene, c.lights})) {
+                scene::Scene lit = configured_scene(sized, {c.method, c.lights, c.tessellation, 0.0}, preset.light_range);
                 scene::expand_light_generators(lit);
-                density_cutoffs[c.lights] = cutoff_for_density(lit, *o.density);
+                density_cutoffs[{c.scene, c.lights}] = cutoff_for_density(lit, *preset.density);
             }
-            c.cutoff = density_cutoffs[c.lights];
+            c.cutoff = density_cutoffs[{c.scene, c.lights}];
         }
         progress(k, configs.size(), c);
-        const scene::Scene s = configured_scene(sized, c);
+        const scene::Scene s = configured_scene(sized, c, preset.light_range);
 
         const bool meshes = std::any_of(s.objects.begin(), s.objects.end(),
                                         [](const scene::Object& ob) { return ob.kind == scene::MeshKind::triangles; });
         // With meshes the truth comes from a G-buffer, whose procedural objects follow the
         // tessellation: one truth per tessellation then.
-        const auto truth_key = std::tuple(c.lights, c.offset, meshes ? c.tessellation : 0);
-        const std::string truth_image = "images/truth-l" + std::to_string(c.lights) +
+        const auto truth_key = std::tuple(c.scene, c.lights, c.offset, meshes ? c.tessellation : 0);
+        const std::string truth_image = "images/" + prefix + "truth-l" + std::to_string(c.lights) +
                                         (c.offset != 0.0 ? "-o" + number_text(c.offset) : "") +
                                         (meshes ? "-t" + std::to_string(c.tessellation) : "") + ".png";
         if (!truths.count(truth_key)) {
@@ -260,7 +388,7 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
             truths[truth_key] = meshes ? render::shade_reference(renderer.render(exact, {render::Method::deferred}).gbuffer, exact)
                                        : model::shade_exact(exact, model::raycast_scene(exact));
             exposures[truth_key] = o.exposure > 0.0 ? o.exposure : auto_exposure(truths[truth_key]);
-            io::write_png_rgb8(out_dir + "/" + truth_image, o.width, o.height,
+            io::write_png_rgb8(out_dir + "/" + truth_image, preset.width, preset.height,
                                tone_mapped(truths[truth_key], exposures[truth_key]));
         }
         const std::vector<glm::dvec4>& truth = truths[truth_key];
@@ -271,21 +399,34 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
         const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
         const ImageError e = compare_images(frame.color, truth, exposure);
-        const auto exact_key = std::tuple(c.lights, c.tessellation, c.offset);
-        if (c.method == render::Method::deferred_naive && c.cutoff == 0.0 && !c.gbuffer_fp16)
-            exact_lighting[exact_key] = as_pixels(frame.color);
+        const auto exact_key = std::tuple(c.scene, c.lights, c.tessellation, c.offset);
+        const bool naive_c0 = c.method == render::Method::deferred_naive && c.cutoff == 0.0 && !c.gbuffer_fp16;
+        if (naive_c0) exact_lighting[exact_key] = as_pixels(frame.color);
+        // Compared with the exact lighting where the sweep has it, so a shard computes it where
+        // another shard renders it: the rows do not depend on how the sweep was split.
+        const bool naive_in_sweep = std::find(preset.methods.begin(), preset.methods.end(), render::Method::deferred_naive) !=
+                                    preset.methods.end() && !preset.density;
+        const bool against_exact = naive_in_sweep && render::method_passes(c.method).lighting &&
+                                   c.method != render::Method::deferred_naive && !c.gbuffer_fp16 && c.offset == 0.0;
+        if (against_exact && !exact_lighting.count(exact_key)) {
+            Configuration naive = c;
+            naive.method = render::Method::deferred_naive;
+            naive.cutoff = 0.0;
+            naive.tree_error = 0.0;
+            exact_lighting[exact_key] = as_pixels(renderer.render(configured_scene(sized, naive, preset.light_range), {naive.method, 1, true, 0, false}).color);
+        }
         const auto exact = exact_lighting.find(exact_key);
-        const bool against_exact = exact != exact_lighting.end() && render::method_passes(c.method).lighting &&
-                                   c.method != render::Method::deferred_naive && !c.gbuffer_fp16;
         const ImageError lighting_error = against_exact ? compare_images(frame.color, exact->second, exposure) : ImageError{};
-        const std::string image = "images/" + c.id() + ".png", error_map = "images/" + c.id() + "_error.png";
-        io::write_png_preview(out_dir + "/" + image, o.width, o.height, frame.color, exposure);
-        io::write_png_rgb8(out_dir + "/" + error_map, o.width, o.height, error_heat_map(frame.color, truth, e.peak));
+        const std::string image = "images/" + prefix + c.id() + ".png", error_map = "images/" + prefix + c.id() + "_error.png";
+        io::write_png_preview(out_dir + "/" + image, preset.width, preset.height, frame.color, exposure);
+        io::write_png_rgb8(out_dir + "/" + error_map, preset.width, preset.height, error_heat_map(frame.color, truth, e.peak));
 
         const render::LightingStats& st = frame.stats;
         const bool gpu_lighting = render::method_passes(c.method).lighting;
         nlohmann::json row = {
-            {"id", c.id()},
+            {"id", row_id(o, c)},
+            {"index", c.index},
+            {"scene", preset.name},
             {"method", render::method_name(c.method)},
             {"lights", c.lights},
             {"tessellation", c.tessellation},
@@ -295,8 +436,8 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
                                                                 : nlohmann::json(nullptr)},
             {"offset", c.offset},
             {"gbuffer_bytes_per_pixel", frame.gbuffer_bytes_per_pixel},
-            {"width", o.width},
-            {"height", o.height},
+            {"width", preset.width},
+            {"height", preset.height},
             {"gbuffer_ms", pass_json(frame, "gbuffer")},
             {"culling_ms", pass_json(frame, "culling")},
             {"light_cut_ms", pass_json(frame, "light_cut")},
@@ -330,38 +471,16 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
             {"truth_image", truth_image},
             {"flip_mean", nullptr},
             {"flip_p99", nullptr}};
+        check_row(row);
         rows.push_back(row);
     }
     return rows;
-}
-
-std::vector<std::string> csv_columns() {
-    return {"id", "method", "lights", "tessellation", "cutoff", "tree_error", "gbuffer_precision", "offset",
-            "gbuffer_bytes_per_pixel", "width", "height",
-            "gbuffer_ms", "culling_ms", "light_cut_ms", "light_tree_build_ms", "lighting_ms", "forward_ms", "total_ms", "total_ms_min", "total_ms_max",
-            "wall_ms", "exposure", "rmse", "rmse_vs_exact", "max_vs_exact", "max_relative_vs_exact", "max_abs_error", "psnr_db", "non_finite", "gbuffer_max_error", "evaluations",
-            "in_range", "culling_efficiency", "evaluations_per_s", "ceiling_fraction", "mean_lights_per_tile", "coarse_list_tiles", "overflow_tiles", "lights_below_cutoff",
-            "image", "error_map", "truth_image", "flip_mean", "flip_p99"};
 }
 
 void set_ceiling_fractions(nlohmann::json& configurations, double ceiling_evaluations_per_s) {
     for (nlohmann::json& row : configurations)
         if (row["evaluations_per_s"].is_number() && ceiling_evaluations_per_s > 0.0)
             row["ceiling_fraction"] = row["evaluations_per_s"].get<double>() / ceiling_evaluations_per_s;
-}
-
-std::string csv_row(const nlohmann::json& row) {
-    std::string line;
-    for (const std::string& col : csv_columns()) {
-        if (!line.empty()) line += ',';
-        nlohmann::json v;
-        if (col == "total_ms_min" || col == "total_ms_max") v = row["total_ms"][col == "total_ms_min" ? "min" : "max"];
-        else if (col.ends_with("_ms") && row.contains(col) && row[col].is_object()) v = row[col]["median"];
-        else v = row.value(col, nlohmann::json(nullptr));
-        if (v.is_null()) continue;  // empty cell
-        line += v.is_string() ? v.get<std::string>() : v.dump();
-    }
-    return line;
 }
 
 }  // namespace bench

@@ -17,8 +17,12 @@ struct Context;
 
 namespace bench {
 
-struct SweepOptions {
+// One scene of a sweep, with the size, lights, tessellations and methods of the regime it is
+// there to show (the default sweep has one per regime; `--scene` makes a sweep of one).
+struct ScenePreset {
+    std::string name;                       // the rows' `scene` column and their ids' prefix
     std::optional<std::string> scene_file;  // none: the embedded default scene
+    std::string scene_label;                // the scene as results.json names it
     std::vector<render::Method> methods;
     std::vector<int> lights;         // point lights generated over the scene's bounds
     std::vector<int> tessellation;   // applied to every object
@@ -27,20 +31,30 @@ struct SweepOptions {
     // Instead of `cutoffs`: per light count, the cutoff that gives about this many lights in range
     // of a surface point on average (calibrated on ray-cast points), used by every method.
     std::optional<double> density;
+    // The generated lights' range (the window of docs/model.md), part of the scene and so of its
+    // truth; none: every light reaches everywhere, unless a cutoff stops it.
+    std::optional<double> light_range;
     // The G-buffer precision study: the tiled method at the second light count (or the only one),
     // the middle tessellation and cutoff 0, with positions and normals in fp32 and fp16, the scene
     // at the origin and moved `precision_offsets` away along x and z.
-    bool precision_study = true;
-    std::vector<double> precision_offsets = {0.0, 1e4};
+    bool precision_study = false;
     int width = 320, height = 180;
+};
+
+struct SweepOptions {
+    std::vector<ScenePreset> scenes;
+    std::vector<double> precision_offsets = {0.0, 1e4};
     int frames = 3;
     bool quick = false;
     double exposure = 0.0;           // tone mapping of PNGs, PSNR and FLIP; 0 = per light count, from the truth
     double error_target_flip = 0.05; // for the report's recommendation
+    // Run only every shard_count-th configuration, from the shard_index-th (1-based): --shard K/N.
+    int shard_index = 1, shard_count = 1;
 };
 
-// The default sweep (`shadelab bench` with no arguments), or the seconds-long one (--quick).
-SweepOptions default_sweep(bool quick);
+// The default sweep (`shadelab bench` with no arguments), or the seconds-long one (--quick):
+// the default scene, and `assets_dir`'s many_lights.json and narrow_highlights.json.
+SweepOptions default_sweep(bool quick, const std::string& assets_dir);
 
 struct Configuration {
     render::Method method;
@@ -50,11 +64,19 @@ struct Configuration {
     bool gbuffer_fp16 = false;
     double offset = 0.0;     // the whole scene moved by (offset, 0, offset)
     double tree_error = 0.0; // deferred-tree's E
-    std::string id() const;  // e.g. "deferred-l256-t32-c0.01", "deferred-l256-t32-c0-fp16-o10000",
-                             // "deferred-tree-l4096-t32-c0-e0.05"
+    size_t scene = 0;        // index into SweepOptions::scenes
+    size_t index = 0;        // position in the whole sweep (all shards)
+    // Within its scene, e.g. "deferred-l256-t32-c0.01", "deferred-l256-t32-c0-fp16-o10000",
+    // "deferred-tree-l4096-t32-c0-e0.05"; a row's id is "<scene>/" and this.
+    std::string id() const;
 };
 
+// Every configuration of the sweep, all shards, in order.
 std::vector<Configuration> configurations(const SweepOptions& options);
+// Those of the shard the options name.
+std::vector<Configuration> shard_configurations(const SweepOptions& options);
+// The row id: "<scene name>/<configuration id>".
+std::string row_id(const SweepOptions& options, const Configuration& c);
 
 // Called before each configuration: index, total, the configuration.
 using Progress = std::function<void(size_t, size_t, const Configuration&)>;
@@ -68,8 +90,7 @@ nlohmann::json run_sweep(const SweepOptions& options, const gpu::Context& ctx, c
 // the arithmetic ceiling measured on the same device (bench/roofline.h).
 void set_ceiling_fractions(nlohmann::json& configurations, double ceiling_evaluations_per_s);
 
-// The columns of results.csv, in order, and one row of them from a configuration's JSON.
-std::vector<std::string> csv_columns();
-std::string csv_row(const nlohmann::json& configuration);
+// results.json's "parameters": the scenes and every setting that decides the rows.
+nlohmann::json sweep_parameters(const SweepOptions& options);
 
 }  // namespace bench
