@@ -320,8 +320,6 @@ void apply_scene_flags(const Flags& flags, bench::SweepOptions& o) {
         if (auto v = flags.text("error")) p.tree_errors = parse_list<double>("error", *v, 0.0, 1.0);
         if (auto size = flags.size("size", scene::max_image_edge)) std::tie(p.width, p.height) = *size;
         if (auto d = flags.number("density", 0.01, 1e6)) p.density = d;
-        // A user's cutoffs apply to deferred only; a scene whose preset ran deferred at one cutoff
-        // (to compare the methods, not the cutoffs) takes the flag's too.
     }
 }
 
