@@ -33,14 +33,8 @@ PROG = "report"
 SCHEMA_VERSION = 1
 DEFAULT_TARGET = 0.05
 
-# results.csv's columns as shadelab writes them; used only when DIR has no results.csv to copy.
-CANONICAL_CSV = [
-    "id", "method", "lights", "tessellation", "cutoff", "tree_error", "gbuffer_precision", "width", "height",
-    "gbuffer_ms", "culling_ms", "light_cut_ms", "light_tree_build_ms", "lighting_ms", "forward_ms", "total_ms", "total_ms_min", "total_ms_max",
-    "wall_ms", "rmse", "rmse_vs_exact", "max_vs_exact", "max_relative_vs_exact", "max_abs_error", "psnr_db", "non_finite", "gbuffer_max_error", "evaluations",
-    "in_range", "culling_efficiency", "evaluations_per_s", "ceiling_fraction", "mean_lights_per_tile", "coarse_list_tiles", "overflow_tiles", "lights_below_cutoff",
-    "image", "error_map", "truth_image", "flip_mean", "flip_p99",
-]
+# results.csv's columns come from its own header, or from results.json's "csv_columns" (which
+# shadelab writes from the same table as the CSV): never from a copy kept here.
 FLIP_COLUMNS = ["flip_mean", "flip_p99"]
 
 
@@ -220,7 +214,7 @@ def csv_value(cfg: dict, column: str) -> str:
     return ""
 
 
-def rewrite_csv(out_dir: Path, configs: list[dict]) -> None:
+def rewrite_csv(out_dir: Path, configs: list[dict], schema) -> None:
     path = out_dir / "results.csv"
     header: list[str] = []
     old_rows: list[dict] = []
@@ -236,10 +230,12 @@ def rewrite_csv(out_dir: Path, configs: list[dict]) -> None:
     else:
         warn(f"{path}: missing; writing it from results.json")
     if not header:
-        keys = [k for c in configs for k in c if not k.startswith("_")]
-        derivable = {f"{k}_{sub}" for k in keys for sub in ("min", "max")}
-        header = [c for c in CANONICAL_CSV if c in keys or c in derivable or c in FLIP_COLUMNS]
-        header += [k for k in dict.fromkeys(keys) if k not in header and not isinstance(configs[0].get(k), dict)]
+        if isinstance(schema, list) and schema and all(isinstance(c, str) for c in schema):
+            header = list(schema)
+        else:
+            warn("results.json has no csv_columns; the CSV's columns follow the configurations' keys")
+            keys = [k for c in configs for k in c if not k.startswith("_")]
+            header = list(dict.fromkeys(keys))
     for column in FLIP_COLUMNS:
         if column not in header:
             header.append(column)
@@ -399,20 +395,37 @@ def sort_key(cfg: dict, methods: list[str]):
         return (x is None, x if x is not None else 0.0)
 
     m = method_of(cfg)
-    return (n(cfg.get("lights")), methods.index(m) if m in methods else len(methods), n(cfg.get("tessellation")),
+    return (scene_of(cfg), n(cfg.get("lights")), methods.index(m) if m in methods else len(methods), n(cfg.get("tessellation")),
             n(cfg.get("cutoff")), text(cfg.get("gbuffer_precision"), ""), cfg["_index"])
 
 
+def scene_of(cfg: dict) -> str:
+    return text(cfg.get("scene"), "")
+
+
+def scene_order(configs: list[dict]) -> list[str]:
+    return list(dict.fromkeys(scene_of(c) for c in configs))
+
+
+def group_key(cfg: dict) -> tuple:
+    """Rows are compared within a scene and a light count: each has its own truth and costs."""
+    return (scene_of(cfg), num(cfg.get("lights")))
+
+
 def light_groups(configs: list[dict]) -> list:
-    values = {num(c.get("lights")) for c in configs}
-    return sorted(v for v in values if v is not None) + ([None] if None in values else [])
+    order = scene_order(configs)
+    keys = {group_key(c) for c in configs}
+    return sorted(keys, key=lambda k: (order.index(k[0]), k[1] is None, k[1] or 0.0))
 
 
-def lights_label(lights) -> str:
+def lights_label(key) -> str:
+    scene, lights = key if isinstance(key, tuple) else ("", key)
     if lights is None:
-        return "unknown light count"
-    n = int(lights) if float(lights).is_integer() else lights
-    return f"{n} light" + ("" if n == 1 else "s")
+        label = "unknown light count"
+    else:
+        n = int(lights) if float(lights).is_integer() else lights
+        label = f"{n} light" + ("" if n == 1 else "s")
+    return f"{scene}, {label}" if scene else label
 
 
 def reference_precision(configs: list[dict]):
@@ -452,6 +465,71 @@ def describe(cfg: dict, configs: list[dict], with_method: bool = True) -> str:
     return (f"{m} at " if with_method else "") + ", ".join(parts)
 
 
+# The two approximations of the exact lighting, each a curve over its own parameter.
+CURVES = {"deferred": ("cutoff", "cutoff"), "deferred-tree": ("tree_error", "E")}
+
+
+def approximation_time(cfg: dict) -> float | None:
+    """What deferred and deferred-tree pay a frame: G-buffer + culling or light cut + lighting."""
+    if median(cfg, "lighting_ms") is None:
+        return None
+    return sum(v for v in (median(cfg, k) for k in ("gbuffer_ms", "culling_ms", "light_cut_ms", "lighting_ms"))
+               if v is not None)
+
+
+def curves(group: list[dict]) -> dict:
+    """(method, tessellation) -> [(parameter, cfg)] by parameter, for deferred and deferred-tree at
+    the origin with an fp32 G-buffer (the precision study is not a curve)."""
+    out: dict = {}
+    for c in group:
+        m = method_of(c)
+        if m not in CURVES or (num(c.get("offset")) or 0) != 0 or c.get("gbuffer_precision") not in ("fp32", None):
+            continue
+        v = num(c.get(CURVES[m][0]))
+        if v is not None:
+            out.setdefault((m, num(c.get("tessellation"))), []).append((v, c))
+    return {k: sorted(v, key=lambda p: p[0]) for k, v in out.items()}
+
+
+def approximation_recommendations(configs: list[dict]) -> list[str]:
+    """Per scene and light count with both curves: for each error target (the E values swept) on
+    the max relative error against the exact lighting, which of the two is cheaper."""
+    lines = []
+    for key in light_groups(configs):
+        group = [c for c in configs if group_key(c) == key]
+        rows = [c for pts in curves(group).values() for _, c in pts
+                if num(c.get("max_relative_vs_exact")) is not None and approximation_time(c) is not None]
+        tree = [c for c in rows if method_of(c) == "deferred-tree"]
+        cut = [c for c in rows if method_of(c) == "deferred"]
+        if not tree or not cut:
+            continue
+        for target in sorted({num(c.get("tree_error")) for c in tree} - {None}):
+            best = {}
+            for m, same in (("deferred-tree", tree), ("deferred", cut)):
+                ok = [c for c in same if c["max_relative_vs_exact"] <= target]
+                if ok:
+                    best[m] = min(ok, key=approximation_time)
+
+            def say(c):
+                m = method_of(c)
+                field, name = CURVES[m]
+                return (f"{m} at {name} {fmt_cutoff(c.get(field))} ({fmt(approximation_time(c))} ms, "
+                        f"measured {fmt(c.get('max_relative_vs_exact'))})")
+
+            head = f"max relative error <= {target:g} against the exact lighting at {lights_label(key)}:"
+            if len(best) == 2:
+                win, other = sorted(best.values(), key=approximation_time)
+                ratio = approximation_time(other) / max(approximation_time(win), 1e-9)
+                lines.append(f"{head} {say(win)}, {ratio:.1f}x faster than {say(other)}")
+            elif best:
+                only = next(iter(best.values()))
+                lines.append(f"{head} {say(only)}; no {'deferred' if method_of(only) != 'deferred' else 'deferred-tree'} "
+                             "configuration reaches it")
+            else:
+                lines.append(f"{head} neither deferred nor deferred-tree reaches it")
+    return lines
+
+
 def recommendations(data: dict, configs: list[dict]) -> list[str]:
     target = num(data["parameters"].get("error_target_flip"))
     if target is None:
@@ -459,7 +537,7 @@ def recommendations(data: dict, configs: list[dict]) -> list[str]:
         target = DEFAULT_TARGET
     lines = []
     for lights in light_groups(configs):
-        group = [c for c in configs if num(c.get("lights")) == lights]
+        group = [c for c in configs if group_key(c) == lights]
         head = f"FLIP <= {target:g} at {lights_label(lights)}:"
         with_flip = [c for c in group if num(c.get("flip_mean")) is not None]
         if not with_flip:
@@ -624,7 +702,7 @@ def chart_time_vs_error(plt, out_dir: Path, data: dict, configs: list[dict], met
     fronts = {}
     skipped = 0
     for ax, lights in zip(axes, groups):
-        group = [c for c in configs if num(c.get("lights")) == lights]
+        group = [c for c in configs if group_key(c) == lights]
         points = [(median(c, "total_ms"), num(c.get(metric)), c) for c in group]
         skipped += sum(1 for t, e, _ in points if t is None or e is None)
         points = [p for p in points if p[0] is not None and p[1] is not None]
@@ -638,6 +716,16 @@ def chart_time_vs_error(plt, out_dir: Path, data: dict, configs: list[dict], met
                 st = method_style(methods, m)
                 ax.scatter([p[0] for p in pts], [p[1] for p in pts], s=28, color=st["color"], marker=st["marker"],
                            label=m, zorder=3, alpha=0.9)
+        # deferred over its cutoff, deferred-tree over E: one line each (per tessellation).
+        for (m, _), pts in curves(group).items():
+            xy = [(median(c, "total_ms"), num(c.get(metric)), v) for v, c in pts]
+            xy = [p for p in xy if p[0] is not None and p[1] is not None]
+            if len(xy) > 1:
+                ax.plot([p[0] for p in xy], [p[1] for p in xy], color=method_style(methods, m)["color"], lw=0.8,
+                        alpha=0.7, zorder=2)
+                for x, y, v in xy:
+                    ax.annotate(f"{CURVES[m][1]} {v:g}", (x, y), fontsize=6, color="0.3", xytext=(3, 3),
+                                textcoords="offset points")
         front = pareto(points)
         fronts[lights] = [c for _, _, c in front]
         ax.plot([p[0] for p in front], [p[1] for p in front], color="black", lw=1, ls="--", zorder=2,
@@ -656,39 +744,46 @@ def chart_time_vs_error(plt, out_dir: Path, data: dict, configs: list[dict], met
 
 
 def chart_lighting_vs_lights(plt, out_dir: Path, configs: list[dict], methods: list[str]) -> dict:
-    fig, axes = panel_grid(plt, 1, width=6.4, height=4.2)
-    ax = axes[0]
-    xs, ys, tess_used, precisions = [], [], set(), set()
-    for m in methods:
-        same = [c for c in configs if method_of(c) == m and lighting_time(c) is not None
-                and num(c.get("lights")) is not None]
-        if not same:
+    scenes = scene_order(configs)
+    fig, axes = panel_grid(plt, len(scenes), width=6.4 if len(scenes) == 1 else 4.6,
+                           height=4.2 if len(scenes) == 1 else 3.5)
+    tess_used, precisions = set(), set()
+    for ax, scene in zip(axes, scenes):
+        xs, ys = [], []
+        if scene:
+            ax.set_title(scene)
+        for m in methods:
+            same = [c for c in configs if scene_of(c) == scene and method_of(c) == m and lighting_time(c) is not None
+                    and num(c.get("lights")) is not None and (num(c.get("offset")) or 0) == 0]
+            if not same:
+                continue
+            prec = reference_precision(same)
+            same = [c for c in same if str(c.get("gbuffer_precision")) == str(prec)]
+            if prec not in (None, "None"):
+                precisions.add(text(prec))
+            # one line per cutoff for deferred, per E for deferred-tree
+            field, name = CURVES.get(m, ("cutoff", "cutoff"))
+            values = sorted({num(c.get(field)) for c in same}, key=lambda v: (v is None, v or 0.0))
+            st = line_style(methods, m)
+            for k, value in enumerate(values):
+                series = {}
+                for c in same:
+                    if num(c.get(field)) != value:
+                        continue
+                    lights = num(c.get("lights"))
+                    t = num(c.get("tessellation"))
+                    best = series.get(lights)
+                    if best is None or (t or -1) > (num(best.get("tessellation")) or -1):
+                        series[lights] = c  # the finest tessellation at each light count
+                pts = sorted((lights, lighting_time(c)) for lights, c in series.items())
+                tess_used.update(text(c.get("tessellation")) for c in series.values())
+                label = m if len(values) == 1 and not value else f"{m}, {name} {fmt_cutoff(value)}"
+                ax.plot([p[0] for p in pts], [p[1] for p in pts], ls=LINESTYLES[k % len(LINESTYLES)], label=label, **st)
+                xs += [p[0] for p in pts]
+                ys += [p[1] for p in pts]
+        if not xs:
+            no_data(ax, "no configuration has a lighting or forward pass time")
             continue
-        prec = reference_precision(same)
-        same = [c for c in same if str(c.get("gbuffer_precision")) == str(prec)]
-        if prec not in (None, "None"):
-            precisions.add(text(prec))
-        cutoffs = sorted({num(c.get("cutoff")) for c in same}, key=lambda v: (v is None, v or 0.0))
-        st = line_style(methods, m)
-        for k, cut in enumerate(cutoffs):
-            series = {}
-            for c in same:
-                if num(c.get("cutoff")) != cut:
-                    continue
-                lights = num(c.get("lights"))
-                t = num(c.get("tessellation"))
-                best = series.get(lights)
-                if best is None or (t or -1) > (num(best.get("tessellation")) or -1):
-                    series[lights] = c  # the finest tessellation at each light count
-            pts = sorted((lights, lighting_time(c)) for lights, c in series.items())
-            tess_used.update(text(c.get("tessellation")) for c in series.values())
-            label = m if len(cutoffs) == 1 and not cut else f"{m}, cutoff {fmt_cutoff(cut)}"
-            ax.plot([p[0] for p in pts], [p[1] for p in pts], ls=LINESTYLES[k % len(LINESTYLES)], label=label, **st)
-            xs += [p[0] for p in pts]
-            ys += [p[1] for p in pts]
-    if not xs:
-        no_data(ax, "no configuration has a lighting or forward pass time")
-    else:
         set_scale(ax, "x", xs, base=2, ticks=xs)
         set_scale(ax, "y", ys)
         ax.set_xlabel("point lights")
@@ -696,8 +791,57 @@ def chart_lighting_vs_lights(plt, out_dir: Path, configs: list[dict], methods: l
     detail = f"tessellation {next(iter(tess_used))}" if len(tess_used) == 1 else "finest tessellation of each series"
     prec_note = f"; {', '.join(sorted(precisions))} G-buffer" if precisions else ""
     suptitle(fig, f"Lighting time against light count ({detail}{prec_note}; "
-             "one line per cutoff for methods run at several)")
+             "one line per cutoff for deferred, per E for deferred-tree)")
     files = finish(plt, fig, out_dir, "lighting_vs_lights", collect_legend(axes))
+    return {"files": files}
+
+
+def chart_tree_vs_cutoff(plt, out_dir: Path, configs: list[dict], methods: list[str]) -> dict | None:
+    """deferred over cutoff and deferred-tree over E, against the exact lighting on the same
+    G-buffer: time (G-buffer + culling or light cut + lighting) against RMSE (top) and max
+    relative error (bottom), one column per scene and light count that has both."""
+    keys = []
+    for key in light_groups(configs):
+        methods_here = {m for (m, _) in curves([c for c in configs if group_key(c) == key])}
+        if "deferred-tree" in methods_here:
+            keys.append(key)
+    if not keys:
+        return None
+    fig, axes = plt.subplots(2, len(keys), figsize=(4.6 * len(keys), 7.0 + 0.9), squeeze=False, layout="constrained")
+    for col, key in enumerate(keys):
+        group = [c for c in configs if group_key(c) == key]
+        for row, (field, label) in enumerate((("rmse_vs_exact", "RMSE against the exact lighting"),
+                                              ("max_relative_vs_exact", "max relative error against the exact lighting"))):
+            ax = axes[row][col]
+            xs, ys = [], []
+            for (m, t), pts in sorted(curves(group).items(), key=lambda kv: (methods.index(kv[0][0]) if kv[0][0] in methods else 99, kv[0][1] or 0)):
+                xy = [(approximation_time(c), num(c.get(field)), v) for v, c in pts]
+                xy = [p for p in xy if p[0] is not None and p[1] is not None]
+                if not xy:
+                    continue
+                st = method_style(methods, m)
+                name = CURVES[m][1]
+                ax.plot([p[0] for p in xy], [p[1] for p in xy], color=st["color"], marker=st["marker"], lw=1.2,
+                        label=f"{m} over {name}")
+                for x, y, v in xy:
+                    ax.annotate(f"{name} {v:g}", (x, y), fontsize=6.5, color="0.3", xytext=(3, 3), textcoords="offset points")
+                xs += [p[0] for p in xy]
+                ys += [p[1] for p in xy]
+            if row == 0:
+                ax.set_title(lights_label(key))
+            if not xs:
+                no_data(ax, f"no configuration has {field}")
+                continue
+            # a zero error (cutoff 0 is exact) cannot sit on a log axis: floor it for the scale
+            set_scale(ax, "x", xs)
+            positive = [y for y in ys if y > 0]
+            if positive and max(positive) / min(positive) >= 10:
+                ax.set_yscale("symlog", linthresh=min(positive))
+            ax.set_xlabel("G-buffer + culling or light cut + lighting, median (ms)")
+            ax.set_ylabel(label)
+    suptitle(fig, "deferred over its cutoff and deferred-tree over E, against deferred-naive at cutoff 0 on the same "
+             "G-buffer (lower left is better)")
+    files = finish(plt, fig, out_dir, "tree_vs_cutoff", collect_legend(list(axes.flat)))
     return {"files": files}
 
 
@@ -706,7 +850,7 @@ def chart_error_vs_tessellation(plt, out_dir: Path, configs: list[dict], methods
     fig, axes = panel_grid(plt, len(groups))
     cut_note = set()
     for ax, lights in zip(axes, groups):
-        group = [c for c in configs if num(c.get("lights")) == lights]
+        group = [c for c in configs if group_key(c) == lights]
         ax.set_title(lights_label(lights))
         xs, ys = [], []
         for m in methods:
@@ -716,9 +860,13 @@ def chart_error_vs_tessellation(plt, out_dir: Path, configs: list[dict], methods
                 continue
             prec = reference_precision(same)
             same = [c for c in same if str(c.get("gbuffer_precision")) == str(prec)]
+            same = [c for c in same if (num(c.get("offset")) or 0) == 0]
             cut = min((num(c.get("cutoff")) for c in same), key=lambda v: (v is None, v or 0.0))
             cut_note.add(fmt_cutoff(cut))
             same = [c for c in same if num(c.get("cutoff")) == cut]
+            if m == "deferred-tree":  # its lowest E, as the others' lowest cutoff
+                e = min(num(c.get("tree_error")) or 0.0 for c in same)
+                same = [c for c in same if (num(c.get("tree_error")) or 0.0) == e]
             pts = sorted((num(c.get("tessellation")), num(c.get("rmse"))) for c in same)
             ax.plot([p[0] for p in pts], [p[1] for p in pts], label=m, **line_style(methods, m))
             xs += [p[0] for p in pts]
@@ -757,6 +905,7 @@ img.chart{max-width:100%;border:1px solid #eee}
 .examples{display:flex;flex-wrap:wrap;gap:12px;align-items:flex-start}
 .examples figure{margin:0}
 .examples img{width:320px;image-rendering:pixelated;border:1px solid #ddd}
+.gallery img{width:192px}.gallery figure{max-width:200px}img.scale{width:420px;vertical-align:middle}
 .missing{width:320px;height:180px;display:flex;align-items:center;justify-content:center;background:#f4f4f4;color:#999;border:1px dashed #ccc}
 ul.rec li{margin:.3em 0}
 code{background:#f4f4f4;padding:0 3px}
@@ -819,19 +968,24 @@ def img_or_missing(out_dir: Path, rel, caption: str) -> str:
 
 TABLE_COLUMNS = [
     # header, value getter, numeric, formatter
+    ("scene", lambda c: c.get("scene"), False),
     ("method", lambda c: method_of(c), False),
     ("lights", lambda c: c.get("lights"), True),
     ("tessellation", lambda c: c.get("tessellation"), True),
     ("cutoff", lambda c: c.get("cutoff"), True),
+    ("E", lambda c: c.get("tree_error"), True),
     ("G-buffer", lambda c: c.get("gbuffer_precision"), False),
     ("total ms", lambda c: median(c, "total_ms"), True),
     ("G-buffer ms", lambda c: median(c, "gbuffer_ms"), True),
     ("culling ms", lambda c: median(c, "culling_ms"), True),
+    ("light cut ms", lambda c: median(c, "light_cut_ms"), True),
     ("lighting ms", lambda c: median(c, "lighting_ms"), True),
     ("forward ms", lambda c: median(c, "forward_ms"), True),
     ("wall ms", lambda c: num(c.get("wall_ms")), True),
     ("RMSE", lambda c: c.get("rmse"), True),
     ("max abs error", lambda c: c.get("max_abs_error"), True),
+    ("RMSE vs exact lighting", lambda c: c.get("rmse_vs_exact"), True),
+    ("max rel. vs exact lighting", lambda c: c.get("max_relative_vs_exact"), True),
     ("PSNR dB", lambda c: c.get("psnr_db"), True),
     ("FLIP mean", lambda c: c.get("flip_mean"), True),
     ("FLIP p99", lambda c: c.get("flip_p99"), True),
@@ -858,7 +1012,7 @@ def results_table(configs: list[dict], methods: list[str], target: float, pareto
                 cls = "n" + (" na" if x is None else "")
                 if header == "FLIP mean" and x is not None and x <= target:
                     cls += " ok"
-                shown = fmt(v) if header != "cutoff" else fmt_cutoff(v)
+                shown = fmt(v) if header not in ("cutoff", "E") else fmt_cutoff(v)
                 cells.append(f'<td class="{cls}" data-v="{"" if x is None else repr(x)}">{esc(shown)}</td>')
             else:
                 label = text(v)
@@ -866,12 +1020,155 @@ def results_table(configs: list[dict], methods: list[str], target: float, pareto
                     label += " \u2605"
                 cells.append(f'<td title="{esc(c["_id"])}">{esc(label)}</td>' if header == "method"
                              else f'<td class="{"na" if v is None else ""}">{esc(label)}</td>')
-        lights = num(c.get("lights"))
+        lights = group_key(c)
         cls = ' class="group"' if lights != previous and previous != "start" else ""
         previous = lights
         body.append(f"<tr{cls}>{''.join(cells)}</tr>")
     return (f'<div class="scroll"><table class="results"><thead><tr>{head}</tr></thead>'
             f'<tbody>{"".join(body)}</tbody></table></div>')
+
+
+# ----------------------------------------------------------------------------------------------
+# Where methods fail: per scene, crops of the exact image beside each method's
+
+
+def heat_colours(x):
+    """The error maps' ramp (src/bench/metrics.cpp), x in [0, 1] = log10(error) from -6 to 0."""
+    import numpy as np
+
+    x = np.clip(np.asarray(x, dtype=np.float64), 0.0, 1.0)
+    blue = np.where(x < 0.35, 3.0 * x, np.where(x > 0.75, 4.0 * (x - 0.75), 1.05 - 3.0 * (x - 0.35)))
+    return np.clip(np.stack([1.6 * x - 0.3, 2.0 * x - 1.0, blue], axis=-1), 0.0, 1.0)
+
+
+def error_scale(plt, out_dir: Path) -> str:
+    """charts/error_scale.png: the error maps' colour bar, 1e-6 to 1 of the truth's peak."""
+    import numpy as np
+
+    fig, ax = plt.subplots(figsize=(4.2, 0.75), layout="constrained")
+    ax.imshow(heat_colours(np.linspace(0, 1, 256))[None, :, :], aspect="auto", extent=(-6, 0, 0, 1))
+    ax.set_yticks([])
+    ax.set_xticks(range(-6, 1))
+    ax.set_xticklabels([f"1e{k}" if k else "1" for k in range(-6, 1)])
+    ax.set_xlabel("|image - exact| / peak of the exact image (max over RGB)", fontsize=7)
+    ax.grid(False)
+    (out_dir / "charts").mkdir(exist_ok=True)
+    fig.savefig(out_dir / "charts" / "error_scale.png")
+    plt.close(fig)
+    return "charts/error_scale.png"
+
+
+def image_error(cfg: dict) -> float:
+    """FLIP mean where computed, else RMSE: how a gallery case ranks its methods."""
+    v = num(cfg.get("flip_mean"))
+    return v if v is not None else (num(cfg.get("rmse")) or 0.0)
+
+
+def gallery_cases(configs: list[dict], methods: list[str]) -> list[tuple]:
+    """Per scene, at its most lights, each method at its coarsest approximation (the largest
+    cutoff, the largest E), at the tessellation where the worst method's error is the largest
+    multiple of the best's: where one method fails while another does not."""
+    cases = []
+    for scene in scene_order(configs):
+        rows = [c for c in configs if scene_of(c) == scene and (num(c.get("offset")) or 0) == 0
+                and c.get("gbuffer_precision") in ("fp32", None) and isinstance(c.get("image"), str)]
+        lights = max((num(c.get("lights")) for c in rows if num(c.get("lights")) is not None), default=None)
+        rows = [c for c in rows if num(c.get("lights")) == lights]
+        best_case = None
+        for tess in sorted({num(c.get("tessellation")) for c in rows} - {None}):
+            picked = []
+            for m in methods:
+                same = [c for c in rows if method_of(c) == m and num(c.get("tessellation")) == tess]
+                if same:
+                    field = CURVES.get(m, ("cutoff",))[0]
+                    picked.append(max(same, key=lambda c: num(c.get(field)) or 0.0))
+            if not picked:
+                continue
+            errors = [image_error(c) for c in picked]
+            score = max(errors) / max(min(errors), 1e-9)
+            if best_case is None or score > best_case[0]:
+                best_case = (score, tess, picked)
+        if best_case:
+            cases.append((scene, lights, best_case[1], best_case[2]))
+    return cases
+
+
+def save_crop(out_dir: Path, image, box, name: str) -> str:
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    y0, x0, size = box
+    crop = image[y0:y0 + size, x0:x0 + size]
+    zoom = max(1, 192 // size)  # nearest-neighbour, so pixels and facets stay visible
+    crop = np.repeat(np.repeat(crop, zoom, axis=0), zoom, axis=1)
+    rel = f"images/gallery-{safe_name(name)}.png"
+    plt.imsave(out_dir / rel, np.clip(crop, 0, 1))
+    return rel
+
+
+def failure_gallery(plt, out_dir: Path, configs: list[dict], methods: list[str]) -> str:
+    import numpy as np
+
+    sections = []
+    for stale in (out_dir / "images").glob("gallery-*.png"):  # a rerun's cases may differ
+        stale.unlink(missing_ok=True)
+    scale = error_scale(plt, out_dir)
+    for scene, lights, tess, picked in gallery_cases(configs, methods):
+        truth_path = resolve(out_dir, picked[0].get("truth_image"))
+        truth = load_rgb(truth_path) if truth_path and truth_path.is_file() else None
+        if truth is None:
+            warn(f"gallery {scene}: no exact image; left out")
+            continue
+        h, w = truth.shape[:2]
+        size = max(8, min(h, w) // 3)
+        images = {}
+        for c in picked:
+            p = resolve(out_dir, c.get("image"))
+            img = load_rgb(p) if p and p.is_file() else None
+            if img is not None and img.shape == truth.shape:
+                images[c["_id"]] = img
+        if not images:
+            continue
+        # The crop: where the worst method (by FLIP, else RMSE) differs most from the exact image
+        # beyond what the best one does (the tessellated silhouette, say, is every method's).
+        shown = [c for c in picked if c["_id"] in images]
+        worst, best = max(shown, key=image_error), min(shown, key=image_error)
+        diff = np.clip(np.abs(images[worst["_id"]] - truth).max(axis=2) - np.abs(images[best["_id"]] - truth).max(axis=2),
+                       0.0, None)
+        box_sums = np.pad(diff, ((1, 0), (1, 0))).cumsum(0).cumsum(1)
+        window = box_sums[size:, size:] - box_sums[:-size, size:] - box_sums[size:, :-size] + box_sums[:-size, :-size]
+        y0, x0 = np.unravel_index(int(np.argmax(window)), window.shape)
+        box = (int(y0), int(x0), size)
+        where = truth.copy()
+        where[y0:y0 + size, [x0, min(w - 1, x0 + size - 1)]] = (0.2, 1.0, 0.2)
+        where[[y0, min(h - 1, y0 + size - 1)], x0:x0 + size] = (0.2, 1.0, 0.2)
+        rel_where = f"images/gallery-{safe_name(scene or 'scene')}-where.png"
+        plt.imsave(out_dir / rel_where, where)
+        cells = [img_or_missing(out_dir, rel_where, f"exact image, the crop framed ({w}x{h})"),
+                 img_or_missing(out_dir, save_crop(out_dir, truth, box, f"{scene}-exact"), "exact (crop)")]
+        for c in picked:
+            if c["_id"] not in images:
+                continue
+            m = method_of(c)
+            field, name = CURVES.get(m, (None, None))
+            detail = f", {name} {fmt_cutoff(c.get(field))}" if field and (num(c.get(field)) or 0) != 0 else ""
+            figures = (f"{m}{detail}: FLIP {fmt(c.get('flip_mean'))}, RMSE {fmt(c.get('rmse'))}, "
+                       f"max {fmt(c.get('max_abs_error'))} of the peak")
+            if num(c.get("max_relative_vs_exact")) is not None:
+                figures += f", max relative vs exact lighting {fmt(c.get('max_relative_vs_exact'))}"
+            crop = save_crop(out_dir, images[c["_id"]], box, f"{c['_id']}-crop")
+            cells.append(img_or_missing(out_dir, crop, figures))
+            err_path = resolve(out_dir, c.get("error_map"))
+            err = load_rgb(err_path) if err_path and err_path.is_file() else None
+            if err is not None and err.shape == truth.shape:
+                cells.append(img_or_missing(out_dir, save_crop(out_dir, err, box, f"{c['_id']}-errcrop"),
+                                            f"{m}{detail}: error map (crop)"))
+        sections.append(f"<h3>{esc(scene or 'scene')}: {esc(lights_label((scene, lights)))}, tessellation "
+                        f"{esc(fmt(tess))}</h3><div class=\"examples gallery\">{''.join(cells)}</div>")
+    if not sections:
+        return "<p>No case to show (images missing?).</p>"
+    return (f'<p>Error maps: <img class="scale" src="{href(out_dir, scale)}" alt="error scale"></p>'
+            + "".join(sections))
 
 
 def example_for(configs: list[dict], method: str) -> dict | None:
@@ -888,7 +1185,7 @@ def example_for(configs: list[dict], method: str) -> dict | None:
 
 
 def write_html(out_dir: Path, data: dict, configs: list[dict], methods: list[str], charts: dict, recs: list[str],
-               flip_params: dict) -> Path:
+               flip_params: dict, gallery: str, approx: list[str]) -> Path:
     target = num(data["parameters"].get("error_target_flip"))
     target = DEFAULT_TARGET if target is None else target
     tve = charts.get("time_vs_error", {})
@@ -946,6 +1243,9 @@ Report generated {generated} from <a href="results.json">results.json</a> (also 
 <p>Per light count, the cheapest configuration (by median total frame time) whose FLIP mean is at most
 parameters.error_target_flip = {target:g}.</p>
 <ul class="rec">{"".join(f"<li>{esc(r)}</li>" for r in recs)}</ul>
+<p>deferred (over its cutoff) or deferred-tree (over E), by the error target on the max relative error against
+deferred-naive at cutoff 0 on the same G-buffer; time = G-buffer + culling or light cut + lighting:</p>
+<ul class="rec">{"".join(f"<li>{esc(r)}</li>" for r in approx) or "<li>no scene has both deferred and deferred-tree</li>"}</ul>
 <h2>Charts</h2>
 {figure("time_vs_error", f"Median total frame time against {esc(metric_name)}, one panel per light count. "
         "Circled points joined by the dashed line are the Pareto front: no other configuration at that light count is "
@@ -956,6 +1256,15 @@ parameters.error_target_flip = {target:g}.</p>
         "For deferred, the culling pass is not included (see the table).")}
 {figure("error_vs_tessellation", "RMSE relative to the peak of the ground truth against tessellation, one panel per "
         "light count; each method at its lowest cutoff, so the error is the geometry's (and the method's), not the cutoff's.")}
+{figure("tree_vs_cutoff", "deferred over its cutoff and deferred-tree over its bound E at equal light counts: "
+        "G-buffer + culling (or light cut) + lighting time against the error relative to deferred-naive at cutoff 0 "
+        "on the same G-buffer (RMSE on top, max relative error below).") if "tree_vs_cutoff" in charts else ""}
+<h2>Where methods fail</h2>
+<p>Per scene, at its most lights, each method at its coarsest approximation (largest cutoff, largest E), at the
+tessellation where the worst method's error is the largest multiple of the best's: a crop of the exact image beside
+each method's, where the worst differs most from the exact image beyond the best, with the error map of the same crop
+and the figures of the whole image.</p>
+{gallery}
 <h2>All configurations</h2>
 <p>Sorted by light count, method, tessellation, cutoff; click a column header to sort by it.
 Times are medians of GPU timestamps in ms (wall ms: host time of the whole render); errors are relative to the peak of
@@ -998,7 +1307,7 @@ def run(out_dir: Path) -> int:
     flip_params = compute_flip(out_dir, configs)
     try:
         save_results(out_dir, data)
-        rewrite_csv(out_dir, configs)
+        rewrite_csv(out_dir, configs, data.get("csv_columns"))
     except OSError as e:
         raise ReportError(f"{out_dir}: cannot write results ({e})") from None
 
@@ -1006,16 +1315,26 @@ def run(out_dir: Path) -> int:
     charts = {}
     for name, draw in (("time_vs_error", lambda: chart_time_vs_error(plt, out_dir, data, configs, methods)),
                        ("lighting_vs_lights", lambda: chart_lighting_vs_lights(plt, out_dir, configs, methods)),
-                       ("error_vs_tessellation", lambda: chart_error_vs_tessellation(plt, out_dir, configs, methods))):
+                       ("error_vs_tessellation", lambda: chart_error_vs_tessellation(plt, out_dir, configs, methods)),
+                       ("tree_vs_cutoff", lambda: chart_tree_vs_cutoff(plt, out_dir, configs, methods))):
         try:
-            charts[name] = draw()
+            drawn = draw()
+            if drawn:
+                charts[name] = drawn
         except Exception as e:  # a chart must not cost the rest of the report
             plt.close("all")
             warn(f"chart {name} failed: {e.__class__.__name__}: {e}")
 
     recs = recommendations(data, configs)
-    page = write_html(out_dir, data, configs, methods, charts, recs, flip_params)
-    for line in recs:
+    approx = approximation_recommendations(configs)
+    try:
+        gallery = failure_gallery(plt, out_dir, configs, methods)
+    except Exception as e:  # the gallery must not cost the rest of the report
+        plt.close("all")
+        warn(f"gallery failed: {e.__class__.__name__}: {e}")
+        gallery = "<p>The gallery could not be drawn (see the warnings of report.py).</p>"
+    page = write_html(out_dir, data, configs, methods, charts, recs, flip_params, gallery, approx)
+    for line in recs + approx:
         print(line)
     print(f"report: {page.resolve()}")
     return 0
