@@ -38,7 +38,11 @@ add_test(NAME cli_output_faults
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_output_faults.sh $<TARGET_FILE:shadelab>)
 add_test(NAME cli_bench_quick
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bench.sh $<TARGET_FILE:shadelab>)
-set_tests_properties(cli_bad_input cli_render_default cli_output_faults cli_bench_quick PROPERTIES ENVIRONMENT "${LAVAPIPE_ENV}")
+# A sweep in 3 shards merges to the table of the sweep in one; bad --shard and --merge input.
+add_test(NAME cli_bench_shards
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bench_shards.sh $<TARGET_FILE:shadelab>)
+set_tests_properties(cli_bad_input cli_render_default cli_output_faults cli_bench_quick cli_bench_shards
+                     PROPERTIES ENVIRONMENT "${LAVAPIPE_ENV}")
 
 # The viewer in a real window: Xvfb at depth 24 (a surface needs it to have formats).
 find_program(XVFB_RUN xvfb-run)

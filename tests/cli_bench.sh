@@ -38,8 +38,14 @@ for r in rows:
     check(f"{r['id']}: image written", os.path.getsize(os.path.join(out, r["image"])) > 0)
 ceilings = results.get("ceilings") or {}
 check("ceilings measured", ceilings.get("phong_evaluations_per_s", 0) > 0 and ceilings.get("fma_per_s", 0) > 0, str(ceilings))
+check("the default quick sweep has its three scenes", {c["scene"] for c in configs} == {"default", "many_lights", "narrow_highlights"},
+      str({c["scene"] for c in configs}))
+check("results.json lists the CSV's columns", results.get("csv_columns") == list(rows[0].keys()), str(results.get("csv_columns")))
 for c in configs:
-    if c["method"].startswith("deferred"):
+    if c["method"] == "deferred-tree":
+        check(f"{c['id']}: within its bound E of the exact lighting", c["max_relative_vs_exact"] is not None
+              and c["max_relative_vs_exact"] <= c["tree_error"], repr(c["max_relative_vs_exact"]))
+    if c["method"] in ("deferred", "deferred-naive"):
         check(f"{c['id']}: lighting matches the model on its G-buffer (<= 1e-4 of peak)",
               c["gbuffer_max_error"] <= 1e-4, str(c["gbuffer_max_error"]))
         ratio = c["ceiling_fraction"]
@@ -49,10 +55,11 @@ for c in configs:
 # Discretisation: against exact geometry the error falls as the spheres get finer.
 by = {}
 for c in configs:
-    if c["cutoff"] == 0 and c["offset"] == 0 and c["gbuffer_precision"] in ("fp32", None): by.setdefault((c["method"], c["lights"]), []).append((c["tessellation"], c["rmse"]))
-for (method, lights), pts in sorted(by.items()):
+    if c["cutoff"] == 0 and c["offset"] == 0 and c["gbuffer_precision"] in ("fp32", None) and c["tree_error"] in (None, 0.05):
+        by.setdefault((c["scene"], c["method"], c["lights"]), []).append((c["tessellation"], c["rmse"]))
+for (scene, method, lights), pts in sorted(by.items()):
     pts.sort()
-    check(f"{method} at {lights} lights: rmse falls with tessellation {pts}", all(b[1] < a[1] for a, b in zip(pts, pts[1:])))
+    check(f"{scene}: {method} at {lights} lights: rmse falls with tessellation {pts}", all(b[1] < a[1] for a, b in zip(pts, pts[1:])))
 print(f"{passed} passed, {failed} failed")
 sys.exit(1 if failed else 0)
 PY
