@@ -837,6 +837,7 @@ def chart_tree_vs_cutoff(plt, out_dir: Path, configs: list[dict], methods: list[
             positive = [y for y in ys if y > 0]
             if positive and max(positive) / min(positive) >= 10:
                 ax.set_yscale("symlog", linthresh=min(positive))
+            ax.set_ylim(bottom=0)
             ax.set_xlabel("G-buffer + culling or light cut + lighting, median (ms)")
             ax.set_ylabel(label)
     suptitle(fig, "deferred over its cutoff and deferred-tree over E, against deferred-naive at cutoff 0 on the same "
