@@ -7,10 +7,12 @@ DIR is what `shadelab bench` wrote (results.json, results.csv, images/). This sc
   1. computes FLIP (LDR, default pixels per degree) of every configuration's image against its
      ground truth, writes flip_mean / flip_p99 back into results.json and results.csv and the FLIP
      map to images/<id>_flip.png;
-  2. draws charts/time_vs_error, charts/lighting_vs_lights and charts/error_vs_tessellation
-     (PNG and SVG);
-  3. writes report.html (relative links only) and prints, on stdout, one recommendation per light
-     count and the path of report.html.
+  2. draws charts/time_vs_error, charts/lighting_vs_lights, charts/error_vs_tessellation and,
+     where a scene runs deferred-tree, charts/tree_vs_cutoff (PNG and SVG);
+  3. writes the "Where methods fail" gallery's crops (images/gallery-*.png) and report.html
+     (relative links only) and prints, on stdout, one recommendation per scene and light count,
+     which of deferred and deferred-tree meets each error target cheaper, and the path of
+     report.html.
 docs/bench-results.md describes every field. Warnings go to stderr; a missing or malformed
 results.json is a one-line error and exit status 1.
 """
