@@ -1,6 +1,9 @@
 #include "gpu/pipelines.h"
 
+#include <algorithm>
+
 #include "gpu/context.h"
+#include "gpu/spirv_reflect.h"
 #include "gpu/vk_check.h"
 
 namespace gpu {
@@ -25,12 +28,40 @@ VkSpecializationInfo specialization_info(std::span<const uint32_t> values, std::
     return {uint32_t(entries.size()), entries.data(), values.size_bytes(), values.data()};
 }
 
-void create_layouts(const Context& ctx, const PipelineInterface& iface, Pipeline& p) {
+std::string binding_label(const Pipeline& p, size_t k) {
+    const std::string name = k < p.binding_names.size() ? " (" + p.binding_names[k] + ")" : "";
+    return "pipeline " + p.name + ": binding " + std::to_string(p.bindings[k].binding) + name;
+}
+
+struct Stage {
+    VkShaderStageFlagBits stage;
+    std::span<const uint32_t> spirv;
+};
+
+// The set layout and pipeline layout of `iface`, after checking its bindings against the stages'
+// SPIR-V; bindings without stages get those whose SPIR-V declares them.
+void create_layouts(const Context& ctx, const PipelineInterface& iface, std::initializer_list<Stage> stages, Pipeline& p) {
+    std::vector<NamedBinding> named;
+    for (size_t k = 0; k < iface.bindings.size(); ++k)
+        named.push_back({iface.bindings[k], k < iface.binding_names.size() ? iface.binding_names[k] : ""});
+    std::vector<std::span<const uint32_t>> spirv;
+    for (const Stage& s : stages) spirv.push_back(s.spirv);
+    check_interface(iface.name, spirv, named);
+
     p.device = ctx.device;
+    p.name = iface.name;
+    p.bindings = iface.bindings;
+    p.binding_names = iface.binding_names;
+    for (VkDescriptorSetLayoutBinding& b : p.bindings) {
+        if (b.stageFlags) continue;
+        for (const Stage& s : stages)
+            for (const ShaderBinding& sb : reflect_bindings(s.spirv))
+                if (sb.set == 0 && sb.binding == b.binding) b.stageFlags |= s.stage;
+    }
     VkDescriptorSetLayoutCreateInfo set_info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
     set_info.flags = VK_DESCRIPTOR_SET_LAYOUT_CREATE_PUSH_DESCRIPTOR_BIT_KHR;
-    set_info.bindingCount = uint32_t(iface.bindings.size());
-    set_info.pBindings = iface.bindings.data();
+    set_info.bindingCount = uint32_t(p.bindings.size());
+    set_info.pBindings = p.bindings.data();
     VK_CHECK(vkCreateDescriptorSetLayout(ctx.device, &set_info, nullptr, &p.set_layout));
 
     VkPushConstantRange range{iface.push_constant_stages, 0, iface.push_constant_size};
@@ -42,6 +73,17 @@ void create_layouts(const Context& ctx, const PipelineInterface& iface, Pipeline
     VK_CHECK(vkCreatePipelineLayout(ctx.device, &layout_info, nullptr, &p.layout));
 }
 
+bool fits(Descriptor::Kind kind, VkDescriptorType type) {
+    switch (type) {
+    case VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER:
+    case VK_DESCRIPTOR_TYPE_STORAGE_BUFFER: return kind == Descriptor::Kind::buffer;
+    case VK_DESCRIPTOR_TYPE_STORAGE_IMAGE: return kind == Descriptor::Kind::image;
+    case VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER: return kind == Descriptor::Kind::texel_buffer;
+    case VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER: return kind == Descriptor::Kind::sampled_image;
+    default: return false;
+    }
+}
+
 }  // namespace
 
 Pipeline::~Pipeline() {
@@ -50,10 +92,23 @@ Pipeline::~Pipeline() {
     if (set_layout) vkDestroyDescriptorSetLayout(device, set_layout, nullptr);
 }
 
+PipelineInterface pass_interface(std::string name, std::span<const Binding> table, uint32_t push_constant_size,
+                                 VkShaderStageFlags push_constant_stages) {
+    PipelineInterface iface;
+    iface.name = std::move(name);
+    for (uint32_t k = 0; k < table.size(); ++k) {
+        iface.bindings.push_back({k, table[k].type, 1, 0, nullptr});
+        iface.binding_names.emplace_back(table[k].name);
+    }
+    iface.push_constant_size = push_constant_size;
+    iface.push_constant_stages = push_constant_stages;
+    return iface;
+}
+
 Pipeline create_compute_pipeline(const Context& ctx, std::span<const uint32_t> spirv, const PipelineInterface& iface,
                                  std::span<const uint32_t> specialization) {
     Pipeline p;
-    create_layouts(ctx, iface, p);
+    create_layouts(ctx, iface, {{VK_SHADER_STAGE_COMPUTE_BIT, spirv}}, p);
     ShaderModule module(ctx.device, spirv);
 
     std::vector<VkSpecializationMapEntry> entries;
@@ -72,7 +127,8 @@ Pipeline create_compute_pipeline(const Context& ctx, std::span<const uint32_t> s
 
 Pipeline create_graphics_pipeline(const Context& ctx, const GraphicsPipelineDesc& desc, const PipelineInterface& iface) {
     Pipeline p;
-    create_layouts(ctx, iface, p);
+    create_layouts(ctx, iface, {{VK_SHADER_STAGE_VERTEX_BIT, desc.vertex_spirv}, {VK_SHADER_STAGE_FRAGMENT_BIT, desc.fragment_spirv}},
+                   p);
     ShaderModule vs(ctx.device, desc.vertex_spirv), fs(ctx.device, desc.fragment_spirv);
 
     VkPipelineShaderStageCreateInfo stages[2] = {{VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO},
@@ -192,9 +248,42 @@ DescriptorWrites& DescriptorWrites::sampled_image(uint32_t binding, VkSampler sa
     return *this;
 }
 
+DescriptorWrites descriptors_in_order(const Pipeline& pipeline, std::initializer_list<Descriptor> descriptors, uint32_t first) {
+    DescriptorWrites writes;
+    uint32_t binding = first;
+    for (const Descriptor& d : descriptors) {
+        const auto it = std::find_if(pipeline.bindings.begin(), pipeline.bindings.end(),
+                                     [&](const VkDescriptorSetLayoutBinding& b) { return b.binding == binding; });
+        if (it == pipeline.bindings.end())
+            throw InterfaceError("pipeline " + pipeline.name + ": binding " + std::to_string(binding) +
+                                 " is written, but its layout has no such binding");
+        const size_t k = size_t(it - pipeline.bindings.begin());
+        if (!fits(d.kind, it->descriptorType))
+            throw InterfaceError(binding_label(pipeline, k) + " is " + descriptor_type_name(it->descriptorType) +
+                                 "; the descriptor written to it is not");
+        switch (it->descriptorType) {
+        case VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER: writes.uniform_buffer(binding, d.buffer); break;
+        case VK_DESCRIPTOR_TYPE_STORAGE_BUFFER: writes.storage_buffer(binding, d.buffer); break;
+        case VK_DESCRIPTOR_TYPE_STORAGE_IMAGE: writes.storage_image(binding, d.view); break;
+        case VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER: writes.texel_buffer(binding, d.texel_view); break;
+        default: writes.sampled_image(binding, d.sampler, d.view); break;
+        }
+        ++binding;
+    }
+    return writes;
+}
+
 void push_descriptors(const Context& ctx, VkCommandBuffer cmd, VkPipelineBindPoint bind_point, const Pipeline& pipeline,
                       const DescriptorWrites& writes) {
     const auto& w = writes.writes();
+    for (const VkWriteDescriptorSet& write : w) {
+        const auto it = std::find_if(pipeline.bindings.begin(), pipeline.bindings.end(),
+                                     [&](const VkDescriptorSetLayoutBinding& b) { return b.binding == write.dstBinding; });
+        if (it == pipeline.bindings.end() || it->descriptorType != write.descriptorType)
+            throw InterfaceError("pipeline " + pipeline.name + ": binding " + std::to_string(write.dstBinding) + " is written as " +
+                                 descriptor_type_name(write.descriptorType) + ", but its layout has " +
+                                 (it == pipeline.bindings.end() ? "no such binding" : descriptor_type_name(it->descriptorType)));
+    }
     ctx.cmd_push_descriptor_set(cmd, bind_point, pipeline.layout, 0, uint32_t(w.size()), w.data());
 }
 

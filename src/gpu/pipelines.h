@@ -4,7 +4,9 @@
 
 #include <cstdint>
 #include <deque>
+#include <initializer_list>
 #include <span>
+#include <string>
 #include <vector>
 
 #include <vulkan/vulkan.h>
@@ -18,6 +20,9 @@ struct Pipeline {
     VkPipeline pipeline = VK_NULL_HANDLE;
     VkPipelineLayout layout = VK_NULL_HANDLE;
     VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
+    std::string name;                                   // the pass, for errors
+    std::vector<VkDescriptorSetLayoutBinding> bindings;  // set 0, as its layout has them
+    std::vector<std::string> binding_names;              // parallel to `bindings`; may be empty
 
     Pipeline() = default;
     Pipeline(Pipeline&& o) noexcept { swap(o); }
@@ -28,15 +33,33 @@ struct Pipeline {
     void swap(Pipeline& o) noexcept {
         std::swap(device, o.device); std::swap(pipeline, o.pipeline);
         std::swap(layout, o.layout); std::swap(set_layout, o.set_layout);
+        std::swap(name, o.name); std::swap(bindings, o.bindings); std::swap(binding_names, o.binding_names);
     }
 };
 
-// What a shader reads: set 0's bindings (pushed) and one push-constant range.
+// One entry of a pass's binding table: binding k of set 0 is the table's k-th entry. The table is
+// the C++ side's one list of what a pass binds: its set layout is made from it, its descriptors are
+// pushed in its order (descriptors_in_order), and pipeline creation checks it against the SPIR-V.
+struct Binding {
+    VkDescriptorType type;
+    const char* name;  // as in the shader, for errors
+};
+
+// What a shader reads: set 0's bindings (pushed) and one push-constant range. A binding whose
+// stageFlags are 0 takes the stages whose SPIR-V declares it. Pipeline creation throws
+// InterfaceError (gpu/spirv_reflect.h), naming `name` and the binding, where the bindings and the
+// shaders' differ.
 struct PipelineInterface {
+    std::string name;  // the pass
     std::vector<VkDescriptorSetLayoutBinding> bindings;
+    std::vector<std::string> binding_names;  // parallel to `bindings`; may be empty
     uint32_t push_constant_size = 0;
     VkShaderStageFlags push_constant_stages = 0;
 };
+
+// The interface of a pass from its binding table; stages from the SPIR-V.
+PipelineInterface pass_interface(std::string name, std::span<const Binding> table, uint32_t push_constant_size = 0,
+                                 VkShaderStageFlags push_constant_stages = 0);
 
 // Specialization constants with ids 0, 1, 2, ... in order, each a 32-bit value.
 Pipeline create_compute_pipeline(const Context& ctx, std::span<const uint32_t> spirv, const PipelineInterface& iface,
@@ -81,7 +104,27 @@ private:
     std::deque<VkBufferView> views_;
 };
 
-// Pushes set 0 for `pipeline` (VK_KHR_push_descriptor).
+// A resource for one binding, its descriptor type taken from the pipeline's layout.
+struct Descriptor {
+    enum class Kind { buffer, image, texel_buffer, sampled_image } kind;
+    VkBuffer buffer = VK_NULL_HANDLE;
+    VkImageView view = VK_NULL_HANDLE;
+    VkBufferView texel_view = VK_NULL_HANDLE;
+    VkSampler sampler = VK_NULL_HANDLE;
+    Descriptor(VkBuffer b) : kind(Kind::buffer), buffer(b) {}
+    Descriptor(VkImageView v) : kind(Kind::image), view(v) {}
+    Descriptor(VkBufferView t) : kind(Kind::texel_buffer), texel_view(t) {}
+    Descriptor(VkSampler s, VkImageView v) : kind(Kind::sampled_image), view(v), sampler(s) {}
+};
+
+// Writes of bindings first, first + 1, ... of `pipeline`'s set 0, one descriptor each, typed by
+// its layout. Throws InterfaceError naming the pass and the binding where a descriptor does not
+// fit its binding's type or the layout has no such binding.
+DescriptorWrites descriptors_in_order(const Pipeline& pipeline, std::initializer_list<Descriptor> descriptors,
+                                      uint32_t first = 0);
+
+// Pushes set 0 for `pipeline` (VK_KHR_push_descriptor). Throws InterfaceError where a write's
+// binding or type is not the layout's.
 void push_descriptors(const Context& ctx, VkCommandBuffer cmd, VkPipelineBindPoint bind_point, const Pipeline& pipeline,
                       const DescriptorWrites& writes);
 

@@ -1,5 +1,6 @@
-// What the compute steps of the culling and light cut passes share: a pipeline from a list of
-// descriptor types (binding k = the k-th type), and the barrier between one step and the next.
+// What the compute steps of the culling and light cut passes share: a pipeline from the step's
+// binding table (binding k = the k-th entry; checked against the SPIR-V), and the barrier between
+// one step and the next.
 #pragma once
 
 #include <initializer_list>
@@ -14,8 +15,12 @@ namespace render {
 
 inline uint32_t groups(uint32_t items, uint32_t per_group) { return (items + per_group - 1) / per_group; }
 
-gpu::Pipeline create_compute_step(const gpu::Context& ctx, std::span<const uint32_t> spirv,
-                                  std::initializer_list<VkDescriptorType> bindings, uint32_t push_constant_size = 0);
+gpu::Pipeline create_compute_step(const gpu::Context& ctx, const char* name, std::span<const uint32_t> spirv,
+                                  std::span<const gpu::Binding> bindings, uint32_t push_constant_size = 0);
+
+// Binds `pipeline` and pushes `descriptors` to its bindings 0, 1, 2, ...
+void bind_compute_step(const gpu::Context& ctx, VkCommandBuffer cmd, const gpu::Pipeline& pipeline,
+                       std::initializer_list<gpu::Descriptor> descriptors);
 
 // The buffers a step wrote, made visible to the next compute step of the same pass (and
 // `extra_*`). What the passes after it read, the frame hands over (gpu::hand_over).

@@ -14,6 +14,16 @@ namespace render {
 
 namespace {
 constexpr VkShaderStageFlags compute = VK_SHADER_STAGE_COMPUTE_BIT;
+
+// Each step's bindings, in binding order (shaders/tile_bounds.comp, cull_coarse.comp, cull_fine.comp).
+constexpr VkDescriptorType uniform = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, storage = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                           texels = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, image = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
+constexpr gpu::Binding bounds_bindings[] = {{uniform, "FrameBlock"}, {image, "g_position"}, {storage, "Bounds"}};
+constexpr gpu::Binding coarse_bindings[] = {
+    {uniform, "FrameBlock"}, {storage, "Bounds"}, {texels, "lights"}, {storage, "CoarseCounts"}, {storage, "CoarseLights"}};
+constexpr gpu::Binding fine_bindings[] = {{uniform, "FrameBlock"}, {storage, "Bounds"},   {texels, "lights"},
+                                          {storage, "CoarseCounts"}, {texels, "coarse_light"}, {storage, "Lists"},
+                                          {storage, "ListPool"},     {storage, "PoolUse"}};
 }  // namespace
 
 VkExtent2D tile_grid(VkExtent2D image) { return {groups(image.width, TILE_SIZE), groups(image.height, TILE_SIZE)}; }
@@ -70,28 +80,17 @@ const gpu::Pipeline& CullingPass::bounds_pipeline(GBufferPrecision precision) {
     auto it = bounds_pipelines_.find(precision);
     if (it != bounds_pipelines_.end()) return it->second;
     const auto spirv = precision == GBufferPrecision::fp32 ? gpu::shaders::tile_bounds_comp() : gpu::shaders::tile_bounds_fp16_comp();
-    return bounds_pipelines_
-        .emplace(precision, create_compute_step(ctx_, spirv,
-                                            {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
-                                             VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}))
-        .first->second;
+    return bounds_pipelines_.emplace(precision, create_compute_step(ctx_, "tile_bounds", spirv, bounds_bindings)).first->second;
 }
 
 void CullingPass::record(VkCommandBuffer cmd, const GBuffer& g, const LightBuffer& lights,
                          const gpu::Buffer& frame_params, const TileLists& l) {
     if (!coarse_pipeline_)
-        coarse_pipeline_ = create_compute_step(ctx_, gpu::shaders::cull_coarse_comp(),
-                                           {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                                            VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                                            VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-                                           sizeof(shared::LightRange));
+        coarse_pipeline_ = create_compute_step(ctx_, "cull_coarse", gpu::shaders::cull_coarse_comp(), coarse_bindings,
+                                               sizeof(shared::LightRange));
     if (!fine_pipeline_)
-        fine_pipeline_ = create_compute_step(ctx_, gpu::shaders::cull_fine_comp(),
-                                         {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                                          VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                                          VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                                          VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-                                         sizeof(shared::FineCullStep));
+        fine_pipeline_ = create_compute_step(ctx_, "cull_fine", gpu::shaders::cull_fine_comp(), fine_bindings,
+                                             sizeof(shared::FineCullStep));
 
     // The pool is handed out from zero each frame.
     vkCmdFillBuffer(cmd, l.pool_used.buffer, 0, VK_WHOLE_SIZE, 0);
@@ -99,26 +98,14 @@ void CullingPass::record(VkCommandBuffer cmd, const GBuffer& g, const LightBuffe
                         VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                         VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
 
-    const auto bind = [&](const gpu::Pipeline& pipeline, const gpu::DescriptorWrites& writes) {
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.pipeline);
-        gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline, writes);
-    };
-
-    gpu::DescriptorWrites bounds;
-    bounds.uniform_buffer(0, frame_params.buffer).storage_image(1, g.position.view).storage_buffer(2, l.bounds.buffer);
-    bind(bounds_pipeline(g.precision), bounds);
+    bind_compute_step(ctx_, cmd, bounds_pipeline(g.precision), {frame_params.buffer, g.position.view, l.bounds.buffer});
     vkCmdDispatch(cmd, groups(l.tiles.width, CULL_GROUP), groups(l.tiles.height, CULL_GROUP), 1);
     written_for_compute(cmd, {&l.bounds});
 
-    gpu::DescriptorWrites coarse;
-    coarse.uniform_buffer(0, frame_params.buffer)
-        .storage_buffer(1, l.bounds.buffer)
-        .texel_buffer(2, lights.view.view)
-        .storage_buffer(3, l.coarse_counts.buffer)
-        .storage_buffer(4, l.coarse_indices.buffer);
     // The lights in bounded ranges (llvmpipe's loop limit), each appending to the lists in order.
     const std::vector<shared::LightRange> ranges = light_ranges(lights.count);
-    bind(*coarse_pipeline_, coarse);
+    bind_compute_step(ctx_, cmd, *coarse_pipeline_,
+                      {frame_params.buffer, l.bounds.buffer, lights.view.view, l.coarse_counts.buffer, l.coarse_indices.buffer});
     for (size_t r = 0; r < ranges.size(); ++r) {
         if (r > 0)
             written_for_compute(cmd, {&l.coarse_counts, &l.coarse_indices}, VK_PIPELINE_STAGE_2_NONE,
@@ -128,15 +115,6 @@ void CullingPass::record(VkCommandBuffer cmd, const GBuffer& g, const LightBuffe
     }
     written_for_compute(cmd, {&l.coarse_counts, &l.coarse_indices});
 
-    gpu::DescriptorWrites fine;
-    fine.uniform_buffer(0, frame_params.buffer)
-        .storage_buffer(1, l.bounds.buffer)
-        .texel_buffer(2, lights.view.view)
-        .storage_buffer(3, l.coarse_counts.buffer)
-        .texel_buffer(4, l.coarse_index_view.view)
-        .storage_buffer(5, l.lists.buffer)
-        .storage_buffer(6, l.pool.buffer)
-        .storage_buffer(7, l.pool_used.buffer);
     // One dispatch counts and copies; where the candidates take more than one range, every range
     // counts, then every range copies.
     std::vector<shared::FineCullStep> steps;
@@ -145,7 +123,9 @@ void CullingPass::record(VkCommandBuffer cmd, const GBuffer& g, const LightBuffe
         for (shared::FineCullStep& step : steps) step.phase.x = CULL_COUNT;
         for (const shared::LightRange& range : ranges) steps.push_back({range, {CULL_COPY, 0, 0, 0}});
     }
-    bind(*fine_pipeline_, fine);
+    bind_compute_step(ctx_, cmd, *fine_pipeline_,
+                      {frame_params.buffer, l.bounds.buffer, lights.view.view, l.coarse_counts.buffer,
+                       l.coarse_index_view.view, l.lists.buffer, l.pool.buffer, l.pool_used.buffer});
     for (size_t k = 0; k < steps.size(); ++k) {
         if (k > 0)
             written_for_compute(cmd, {&l.lists, &l.pool, &l.pool_used}, VK_PIPELINE_STAGE_2_NONE,

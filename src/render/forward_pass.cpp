@@ -8,6 +8,15 @@
 #include "gpu/vk_check.h"
 
 namespace render {
+namespace {
+
+// shaders/forward.vert and forward.frag's bindings, in binding order; the texture is pushed per draw.
+constexpr gpu::Binding forward_bindings[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, "FrameBlock"},
+                                             {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, "lights"},
+                                             {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, "albedo_texture"}};
+constexpr uint32_t texture_binding = 2;
+
+}  // namespace
 
 ForwardTarget create_forward_target(const gpu::Context& ctx, VkExtent2D extent) {
     return {gpu::create_image(ctx, extent, forward_color_format,
@@ -24,13 +33,8 @@ const gpu::Pipeline& ForwardPass::pipeline(const Specialisation& spec, bool accu
     const auto key = std::pair(spec, accumulate);
     auto it = pipelines_.find(key);
     if (it != pipelines_.end()) return it->second;
-    gpu::PipelineInterface iface;
-    const VkShaderStageFlags stages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
-    iface.bindings = {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, stages, nullptr},
-                      {1, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1, stages, nullptr},
-                      {2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, stages, nullptr}};
-    iface.push_constant_size = sizeof(shared::ForwardDraw);
-    iface.push_constant_stages = stages;
+    const gpu::PipelineInterface iface = gpu::pass_interface(
+        "forward", forward_bindings, sizeof(shared::ForwardDraw), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT);
     gpu::GraphicsPipelineDesc desc;
     desc.vertex_spirv = gpu::shaders::forward_vert();
     desc.fragment_spirv = gpu::shaders::forward_frag();
@@ -62,12 +66,13 @@ void ForwardPass::record(VkCommandBuffer cmd, const Specialisation& spec, const 
         const gpu::Pipeline& p = pipeline(spec, r > 0);
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.pipeline);
         gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p,
-                              gpu::DescriptorWrites().uniform_buffer(0, frame_params.buffer).texel_buffer(1, lights.view.view));
+                              gpu::descriptors_in_order(p, {frame_params.buffer, lights.view.view}));
         VkDeviceSize offset = 0;
         vkCmdBindVertexBuffers(cmd, 0, 1, &geometry.vertices.buffer, &offset);
         vkCmdBindIndexBuffer(cmd, geometry.indices.buffer, 0, VK_INDEX_TYPE_UINT32);
         for (const SceneGeometry::Draw& draw : geometry.draws) {
-            gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p, texture_write(geometry, draw, 2));
+            gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p,
+                                  gpu::descriptors_in_order(p, {texture_descriptor(geometry, draw)}, texture_binding));
             const shared::ForwardDraw constants{draw.material, ranges[r]};
             vkCmdPushConstants(cmd, p.layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                                sizeof(constants), &constants);

@@ -10,6 +10,11 @@
 namespace render {
 namespace {
 
+// shaders/gbuffer.vert and gbuffer.frag's bindings, in binding order; the texture is pushed per draw.
+constexpr gpu::Binding gbuffer_bindings[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, "FrameBlock"},
+                                             {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, "albedo_texture"}};
+constexpr uint32_t texture_binding = 1;
+
 constexpr VkImageUsageFlags gbuffer_color_usage =
     VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
 
@@ -54,11 +59,8 @@ const gpu::Pipeline& GBufferPass::pipeline(GBufferPrecision precision, bool text
     const auto key = std::pair(precision, textured);
     auto it = pipelines_.find(key);
     if (it != pipelines_.end()) return it->second;
-    gpu::PipelineInterface iface;
-    iface.bindings = {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT, nullptr},
-                      {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}};
-    iface.push_constant_size = sizeof(shared::GpuMaterial);
-    iface.push_constant_stages = VK_SHADER_STAGE_FRAGMENT_BIT;
+    const gpu::PipelineInterface iface =
+        gpu::pass_interface("gbuffer", gbuffer_bindings, sizeof(shared::GpuMaterial), VK_SHADER_STAGE_FRAGMENT_BIT);
     Specialisation spec = unspecialised();
     spec[SPEC_ALBEDO_TEXTURE] = textured;
 
@@ -84,12 +86,13 @@ void GBufferPass::record(VkCommandBuffer cmd, const GBuffer& g, const SceneGeome
     const gpu::Pipeline& pipeline = this->pipeline(g.precision, geometry.textured);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline.pipeline);
     gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline,
-                          gpu::DescriptorWrites().uniform_buffer(0, frame_params.buffer));
+                          gpu::descriptors_in_order(pipeline, {frame_params.buffer}));
     VkDeviceSize offset = 0;
     vkCmdBindVertexBuffers(cmd, 0, 1, &geometry.vertices.buffer, &offset);
     vkCmdBindIndexBuffer(cmd, geometry.indices.buffer, 0, VK_INDEX_TYPE_UINT32);
     for (const SceneGeometry::Draw& draw : geometry.draws) {
-        gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline, texture_write(geometry, draw, 1));
+        gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline,
+                              gpu::descriptors_in_order(pipeline, {texture_descriptor(geometry, draw)}, texture_binding));
         vkCmdPushConstants(cmd, pipeline.layout, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(draw.material), &draw.material);
         vkCmdDrawIndexed(cmd, draw.index_count, 1, draw.first_index, 0, 0);
     }

@@ -6,6 +6,19 @@
 #include "shared.h"
 
 namespace render {
+namespace {
+
+// Each step's bindings, in binding order (shaders/tile_surface.comp, light_cut.comp).
+constexpr VkDescriptorType uniform = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, storage = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                           texels = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, image = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
+constexpr gpu::Binding surface_bindings[] = {{uniform, "FrameBlock"}, {image, "g_position"}, {image, "g_normal"},
+                                             {image, "g_albedo"},     {image, "g_specular"}, {storage, "Surfaces"},
+                                             {texels, "nodes"}};
+constexpr gpu::Binding cut_bindings[] = {{uniform, "FrameBlock"}, {storage, "Surfaces"}, {texels, "nodes"},
+                                         {texels, "lights"},      {storage, "Lists"},    {storage, "ListPool"},
+                                         {storage, "PoolUse"}};
+
+}  // namespace
 
 gpu::PassUses LightCutPass::uses(const GBuffer& g, const TileLists& l) {
     gpu::PassUses uses;
@@ -22,23 +35,15 @@ const gpu::Pipeline& LightCutPass::surface_pipeline(GBufferPrecision precision) 
     if (it != surface_pipelines_.end()) return it->second;
     const auto spirv =
         precision == GBufferPrecision::fp32 ? gpu::shaders::tile_surface_comp() : gpu::shaders::tile_surface_fp16_comp();
-    const VkDescriptorType image = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
     return surface_pipelines_
-        .emplace(precision, create_compute_step(ctx_, spirv,
-                                                {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, image, image, image, image,
-                                                 VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER},
-                                                sizeof(shared::TreeCut)))
+        .emplace(precision, create_compute_step(ctx_, "tile_surface", spirv, surface_bindings, sizeof(shared::TreeCut)))
         .first->second;
 }
 
 void LightCutPass::record(VkCommandBuffer cmd, const GBuffer& g, const LightTree& tree, const LightBuffer& lights,
                           const gpu::Buffer& frame_params, const TileLists& l) {
     if (!cut_pipeline_)
-        cut_pipeline_ = create_compute_step(ctx_, gpu::shaders::light_cut_comp(),
-                                            {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                                             VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
-                                             VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                                             VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+        cut_pipeline_ = create_compute_step(ctx_, "light_cut", gpu::shaders::light_cut_comp(), cut_bindings,
                                             sizeof(shared::TreeCut));
     // The pool is handed out from zero each frame.
     vkCmdFillBuffer(cmd, l.pool_used.buffer, 0, VK_WHOLE_SIZE, 0);
@@ -46,34 +51,18 @@ void LightCutPass::record(VkCommandBuffer cmd, const GBuffer& g, const LightTree
                         VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                         VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
 
-    const auto bind = [&](const gpu::Pipeline& pipeline, const gpu::DescriptorWrites& writes) {
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.pipeline);
-        gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline, writes);
-    };
-    gpu::DescriptorWrites surfaces;
-    surfaces.uniform_buffer(0, frame_params.buffer)
-        .storage_image(1, g.position.view)
-        .storage_image(2, g.normal.view)
-        .storage_image(3, g.albedo.view)
-        .storage_image(4, g.specular.view)
-        .storage_buffer(5, l.surfaces.buffer)
-        .texel_buffer(6, tree.view.view);
     const shared::TreeCut push{{tree.leaf_base, tree.lights, lights.count, 0u}};
     const gpu::Pipeline& surface = surface_pipeline(g.precision);
-    bind(surface, surfaces);
+    bind_compute_step(ctx_, cmd, surface,
+                      {frame_params.buffer, g.position.view, g.normal.view, g.albedo.view, g.specular.view,
+                       l.surfaces.buffer, tree.view.view});
     vkCmdPushConstants(cmd, surface.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
     vkCmdDispatch(cmd, groups(l.tiles.width, CULL_GROUP), groups(l.tiles.height, CULL_GROUP), 1);
     written_for_compute(cmd, {&l.surfaces});
 
-    gpu::DescriptorWrites cut;
-    cut.uniform_buffer(0, frame_params.buffer)
-        .storage_buffer(1, l.surfaces.buffer)
-        .texel_buffer(2, tree.view.view)
-        .texel_buffer(3, lights.view.view)
-        .storage_buffer(4, l.lists.buffer)
-        .storage_buffer(5, l.pool.buffer)
-        .storage_buffer(6, l.pool_used.buffer);
-    bind(*cut_pipeline_, cut);
+    bind_compute_step(ctx_, cmd, *cut_pipeline_,
+                      {frame_params.buffer, l.surfaces.buffer, tree.view.view, lights.view.view, l.lists.buffer,
+                       l.pool.buffer, l.pool_used.buffer});
     vkCmdPushConstants(cmd, cut_pipeline_->layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
     vkCmdDispatch(cmd, groups(l.tiles.width, CULL_GROUP), groups(l.tiles.height, CULL_GROUP), 1);
 }

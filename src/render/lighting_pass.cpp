@@ -8,6 +8,17 @@
 #include "render/culling_pass.h"
 
 namespace render {
+namespace {
+
+// shaders/lighting.comp's bindings, in binding order.
+constexpr VkDescriptorType image = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, texels = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
+                           storage = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+constexpr gpu::Binding lighting_bindings[] = {
+    {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, "FrameBlock"}, {image, "g_position"}, {image, "g_normal"}, {image, "g_albedo"},
+    {image, "g_specular"}, {texels, "lights"}, {image, "out_color"}, {storage, "Lists"}, {texels, "pool"},
+    {storage, "Stats"}, {texels, "coarse_light"}};
+
+}  // namespace
 
 gpu::Image create_lighting_output(const gpu::Context& ctx, VkExtent2D extent) {
     return gpu::create_image(ctx, extent, lighting_output_format,
@@ -30,21 +41,8 @@ const gpu::Pipeline& LightingPass::pipeline(const Specialisation& spec, GBufferP
     const auto key = std::pair(spec, precision);
     auto it = pipelines_.find(key);
     if (it != pipelines_.end()) return it->second;
-    gpu::PipelineInterface iface;
-    const VkShaderStageFlags cs = VK_SHADER_STAGE_COMPUTE_BIT;
-    iface.bindings = {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, cs, nullptr},
-                      {1, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, cs, nullptr},
-                      {2, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, cs, nullptr},
-                      {3, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, cs, nullptr},
-                      {4, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, cs, nullptr},
-                      {5, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1, cs, nullptr},
-                      {6, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, cs, nullptr},
-                      {7, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, nullptr},
-                      {8, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1, cs, nullptr},
-                      {9, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, nullptr},
-                      {10, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1, cs, nullptr}};
-    iface.push_constant_size = sizeof(shared::LightRange);
-    iface.push_constant_stages = cs;
+    const gpu::PipelineInterface iface =
+        gpu::pass_interface("lighting", lighting_bindings, sizeof(shared::LightRange), VK_SHADER_STAGE_COMPUTE_BIT);
     const auto spirv = precision == GBufferPrecision::fp32 ? gpu::shaders::lighting_comp() : gpu::shaders::lighting_fp16_comp();
     return pipelines_.emplace(key, gpu::create_compute_pipeline(ctx_, spirv, iface, spec)).first->second;
 }
@@ -58,21 +56,12 @@ void LightingPass::record(VkCommandBuffer cmd, const Specialisation& spec, const
                         VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                         VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
 
-    gpu::DescriptorWrites writes;
-    writes.uniform_buffer(0, frame_params.buffer)
-        .storage_image(1, g.position.view)
-        .storage_image(2, g.normal.view)
-        .storage_image(3, g.albedo.view)
-        .storage_image(4, g.specular.view)
-        .texel_buffer(5, lights.view.view)
-        .storage_image(6, output.view)
-        .storage_buffer(7, lists.lists.buffer)
-        .texel_buffer(8, lists.pool_view.view)
-        .storage_buffer(9, stats.buffer)
-        .texel_buffer(10, lists.coarse_index_view.view);
     const gpu::Pipeline& p = pipeline(spec, g.precision);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
-    gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p, writes);
+    gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p,
+                          gpu::descriptors_in_order(p, {frame_params.buffer, g.position.view, g.normal.view, g.albedo.view,
+                                                        g.specular.view, lights.view.view, output.view, lists.lists.buffer,
+                                                        lists.pool_view.view, stats.buffer, lists.coarse_index_view.view}));
     const VkExtent2D tiles = tile_grid(output.extent);
     // No list is longer than the light count: that many entries, a bounded range per dispatch,
     // each adding to the sum the one before left in `output`.

@@ -51,10 +51,8 @@ SceneGeometry upload_geometry(const gpu::Context& ctx, const scene::Scene& scene
     return geometry;
 }
 
-gpu::DescriptorWrites texture_write(const SceneGeometry& geometry, const SceneGeometry::Draw& draw, uint32_t binding) {
-    gpu::DescriptorWrites writes;
-    writes.sampled_image(binding, geometry.sampler.sampler, geometry.textures[draw.texture].view);
-    return writes;
+gpu::Descriptor texture_descriptor(const SceneGeometry& geometry, const SceneGeometry::Draw& draw) {
+    return {geometry.sampler.sampler, geometry.textures[draw.texture].view};
 }
 
 }  // namespace render

@@ -47,7 +47,7 @@ struct SceneGeometry {
 // Vertices relative to `origin` (the camera), subtracted in double before the rounding to float.
 SceneGeometry upload_geometry(const gpu::Context& ctx, const scene::Scene& scene, glm::dvec3 origin);
 
-// The push-descriptor write binding `draw`'s albedo texture at `binding`.
-gpu::DescriptorWrites texture_write(const SceneGeometry& geometry, const SceneGeometry::Draw& draw, uint32_t binding);
+// `draw`'s albedo texture with the scene's sampler, for a combined image sampler binding.
+gpu::Descriptor texture_descriptor(const SceneGeometry& geometry, const SceneGeometry::Draw& draw);
 
 }  // namespace render
