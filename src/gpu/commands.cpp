@@ -9,19 +9,14 @@ CommandRunner::CommandRunner(const Context& context) : ctx(&context) {
     VkCommandPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     pool_info.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
     pool_info.queueFamilyIndex = ctx->queue_family;
-    VK_CHECK(vkCreateCommandPool(ctx->device, &pool_info, nullptr, &pool));
+    VK_CHECK(vkCreateCommandPool(ctx->device, &pool_info, nullptr, pool.replace(ctx->device)));
     VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
     alloc.commandPool = pool;
     alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
     alloc.commandBufferCount = 1;
     VK_CHECK(vkAllocateCommandBuffers(ctx->device, &alloc, &cmd));
     VkFenceCreateInfo fence_info{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-    VK_CHECK(vkCreateFence(ctx->device, &fence_info, nullptr, &fence));
-}
-
-CommandRunner::~CommandRunner() {
-    if (fence) vkDestroyFence(ctx->device, fence, nullptr);
-    if (pool) vkDestroyCommandPool(ctx->device, pool, nullptr);
+    VK_CHECK(vkCreateFence(ctx->device, &fence_info, nullptr, fence.replace(ctx->device)));
 }
 
 VkCommandBuffer CommandRunner::begin() {
@@ -40,8 +35,8 @@ void CommandRunner::submit_and_wait() {
     submit.commandBufferInfoCount = 1;
     submit.pCommandBufferInfos = &cmd_info;
     VK_CHECK(vkQueueSubmit2(ctx->queue, 1, &submit, fence));
-    VK_CHECK(vkWaitForFences(ctx->device, 1, &fence, VK_TRUE, UINT64_MAX));
-    VK_CHECK(vkResetFences(ctx->device, 1, &fence));
+    VK_CHECK(vkWaitForFences(ctx->device, 1, fence.ptr(), VK_TRUE, UINT64_MAX));
+    VK_CHECK(vkResetFences(ctx->device, 1, fence.ptr()));
 }
 
 void transition_images(VkCommandBuffer cmd, const std::vector<ImageTransition>& transitions) {
@@ -126,11 +121,7 @@ TimestampQueries::TimestampQueries(const Context& ctx, uint32_t count) : device(
     VkQueryPoolCreateInfo info{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
     info.queryType = VK_QUERY_TYPE_TIMESTAMP;
     info.queryCount = capacity;
-    VK_CHECK(vkCreateQueryPool(device, &info, nullptr, &pool));
-}
-
-TimestampQueries::~TimestampQueries() {
-    if (pool) vkDestroyQueryPool(device, pool, nullptr);
+    VK_CHECK(vkCreateQueryPool(device, &info, nullptr, pool.replace(device)));
 }
 
 void TimestampQueries::reset(VkCommandBuffer cmd) { vkCmdResetQueryPool(cmd, pool, 0, capacity); }

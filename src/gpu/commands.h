@@ -6,6 +6,8 @@
 
 #include <vulkan/vulkan.h>
 
+#include "gpu/handle.h"
+
 namespace gpu {
 
 struct Context;
@@ -14,14 +16,11 @@ struct Context;
 // shadelab renders offline, one frame at a time, so there is nothing to overlap.
 struct CommandRunner {
     const Context* ctx = nullptr;
-    VkCommandPool pool = VK_NULL_HANDLE;
+    Handle<VkCommandPool, vkDestroyCommandPool> pool;  // frees `cmd`
     VkCommandBuffer cmd = VK_NULL_HANDLE;
-    VkFence fence = VK_NULL_HANDLE;
+    Handle<VkFence, vkDestroyFence> fence;
 
     explicit CommandRunner(const Context& ctx);
-    CommandRunner(const CommandRunner&) = delete;
-    CommandRunner& operator=(const CommandRunner&) = delete;
-    ~CommandRunner();
 
     VkCommandBuffer begin();
     void submit_and_wait();
@@ -55,15 +54,12 @@ void buffer_barrier(VkCommandBuffer cmd, VkBuffer buffer, VkPipelineStageFlags2 
 // Timestamp slots written at the boundaries of the passes of one frame.
 struct TimestampQueries {
     VkDevice device = VK_NULL_HANDLE;
-    VkQueryPool pool = VK_NULL_HANDLE;
+    Handle<VkQueryPool, vkDestroyQueryPool> pool;
     uint32_t capacity = 0;
     double period_ns = 1.0;
     uint64_t valid_mask = ~0ull;  // timestampValidBits may be fewer than 64
 
     TimestampQueries(const Context& ctx, uint32_t capacity);
-    TimestampQueries(const TimestampQueries&) = delete;
-    TimestampQueries& operator=(const TimestampQueries&) = delete;
-    ~TimestampQueries();
 
     void reset(VkCommandBuffer cmd);
     void write(VkCommandBuffer cmd, VkPipelineStageFlags2 stage, uint32_t slot);

@@ -9,17 +9,16 @@
 namespace gpu {
 namespace {
 
-struct ShaderModule {
-    VkDevice device;
-    VkShaderModule module = VK_NULL_HANDLE;
-    ShaderModule(VkDevice d, std::span<const uint32_t> spirv) : device(d) {
-        VkShaderModuleCreateInfo info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
-        info.codeSize = spirv.size_bytes();
-        info.pCode = spirv.data();
-        VK_CHECK(vkCreateShaderModule(device, &info, nullptr, &module));
-    }
-    ~ShaderModule() { vkDestroyShaderModule(device, module, nullptr); }
-};
+using ShaderModule = Handle<VkShaderModule, vkDestroyShaderModule>;
+
+ShaderModule create_shader_module(VkDevice device, std::span<const uint32_t> spirv) {
+    VkShaderModuleCreateInfo info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+    info.codeSize = spirv.size_bytes();
+    info.pCode = spirv.data();
+    ShaderModule module;
+    VK_CHECK(vkCreateShaderModule(device, &info, nullptr, module.replace(device)));
+    return module;
+}
 
 // Specialization constants with ids 0, 1, 2, ... in order, each a 32-bit value; `entries` backs `info`.
 VkSpecializationInfo specialization_info(std::span<const uint32_t> values, std::vector<VkSpecializationMapEntry>& entries) {
@@ -48,7 +47,6 @@ void create_layouts(const Context& ctx, const PipelineInterface& iface, std::ini
     for (const Stage& s : stages) spirv.push_back(s.spirv);
     check_interface(iface.name, spirv, named);
 
-    p.device = ctx.device;
     p.name = iface.name;
     p.bindings = iface.bindings;
     p.binding_names = iface.binding_names;
@@ -62,15 +60,15 @@ void create_layouts(const Context& ctx, const PipelineInterface& iface, std::ini
     set_info.flags = VK_DESCRIPTOR_SET_LAYOUT_CREATE_PUSH_DESCRIPTOR_BIT_KHR;
     set_info.bindingCount = uint32_t(p.bindings.size());
     set_info.pBindings = p.bindings.data();
-    VK_CHECK(vkCreateDescriptorSetLayout(ctx.device, &set_info, nullptr, &p.set_layout));
+    VK_CHECK(vkCreateDescriptorSetLayout(ctx.device, &set_info, nullptr, p.set_layout.replace(ctx.device)));
 
     VkPushConstantRange range{iface.push_constant_stages, 0, iface.push_constant_size};
     VkPipelineLayoutCreateInfo layout_info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
     layout_info.setLayoutCount = 1;
-    layout_info.pSetLayouts = &p.set_layout;
+    layout_info.pSetLayouts = p.set_layout.ptr();
     layout_info.pushConstantRangeCount = iface.push_constant_size ? 1 : 0;
     layout_info.pPushConstantRanges = &range;
-    VK_CHECK(vkCreatePipelineLayout(ctx.device, &layout_info, nullptr, &p.layout));
+    VK_CHECK(vkCreatePipelineLayout(ctx.device, &layout_info, nullptr, p.layout.replace(ctx.device)));
 }
 
 bool fits(Descriptor::Kind kind, VkDescriptorType type) {
@@ -85,12 +83,6 @@ bool fits(Descriptor::Kind kind, VkDescriptorType type) {
 }
 
 }  // namespace
-
-Pipeline::~Pipeline() {
-    if (pipeline) vkDestroyPipeline(device, pipeline, nullptr);
-    if (layout) vkDestroyPipelineLayout(device, layout, nullptr);
-    if (set_layout) vkDestroyDescriptorSetLayout(device, set_layout, nullptr);
-}
 
 PipelineInterface pass_interface(std::string name, std::span<const Binding> table, uint32_t push_constant_size,
                                  VkShaderStageFlags push_constant_stages) {
@@ -109,7 +101,7 @@ Pipeline create_compute_pipeline(const Context& ctx, std::span<const uint32_t> s
                                  std::span<const uint32_t> specialization) {
     Pipeline p;
     create_layouts(ctx, iface, {{VK_SHADER_STAGE_COMPUTE_BIT, spirv}}, p);
-    ShaderModule module(ctx.device, spirv);
+    const ShaderModule module = create_shader_module(ctx.device, spirv);
 
     std::vector<VkSpecializationMapEntry> entries;
     const VkSpecializationInfo spec = specialization_info(specialization, entries);
@@ -117,11 +109,11 @@ Pipeline create_compute_pipeline(const Context& ctx, std::span<const uint32_t> s
     VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
     info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
     info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-    info.stage.module = module.module;
+    info.stage.module = module;
     info.stage.pName = "main";
     info.stage.pSpecializationInfo = entries.empty() ? nullptr : &spec;
     info.layout = p.layout;
-    VK_CHECK(vkCreateComputePipelines(ctx.device, VK_NULL_HANDLE, 1, &info, nullptr, &p.pipeline));
+    VK_CHECK(vkCreateComputePipelines(ctx.device, VK_NULL_HANDLE, 1, &info, nullptr, p.pipeline.replace(ctx.device)));
     return p;
 }
 
@@ -129,15 +121,16 @@ Pipeline create_graphics_pipeline(const Context& ctx, const GraphicsPipelineDesc
     Pipeline p;
     create_layouts(ctx, iface, {{VK_SHADER_STAGE_VERTEX_BIT, desc.vertex_spirv}, {VK_SHADER_STAGE_FRAGMENT_BIT, desc.fragment_spirv}},
                    p);
-    ShaderModule vs(ctx.device, desc.vertex_spirv), fs(ctx.device, desc.fragment_spirv);
+    const ShaderModule vs = create_shader_module(ctx.device, desc.vertex_spirv),
+                       fs = create_shader_module(ctx.device, desc.fragment_spirv);
 
     VkPipelineShaderStageCreateInfo stages[2] = {{VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO},
                                                  {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO}};
     stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
-    stages[0].module = vs.module;
+    stages[0].module = vs;
     stages[0].pName = "main";
     stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
-    stages[1].module = fs.module;
+    stages[1].module = fs;
     stages[1].pName = "main";
     std::vector<VkSpecializationMapEntry> entries;
     const VkSpecializationInfo spec = specialization_info(desc.specialization, entries);
@@ -209,7 +202,7 @@ Pipeline create_graphics_pipeline(const Context& ctx, const GraphicsPipelineDesc
     info.pColorBlendState = &color_blend;
     info.pDynamicState = &dynamic;
     info.layout = p.layout;
-    VK_CHECK(vkCreateGraphicsPipelines(ctx.device, VK_NULL_HANDLE, 1, &info, nullptr, &p.pipeline));
+    VK_CHECK(vkCreateGraphicsPipelines(ctx.device, VK_NULL_HANDLE, 1, &info, nullptr, p.pipeline.replace(ctx.device)));
     return p;
 }
 

@@ -11,30 +11,20 @@
 
 #include <vulkan/vulkan.h>
 
+#include "gpu/handle.h"
+
 namespace gpu {
 
 struct Context;
 
+// Members die in reverse order: the pipeline, its layout, then the set layout.
 struct Pipeline {
-    VkDevice device = VK_NULL_HANDLE;
-    VkPipeline pipeline = VK_NULL_HANDLE;
-    VkPipelineLayout layout = VK_NULL_HANDLE;
-    VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
+    Handle<VkDescriptorSetLayout, vkDestroyDescriptorSetLayout> set_layout;
+    Handle<VkPipelineLayout, vkDestroyPipelineLayout> layout;
+    Handle<VkPipeline, vkDestroyPipeline> pipeline;
     std::string name;                                   // the pass, for errors
     std::vector<VkDescriptorSetLayoutBinding> bindings;  // set 0, as its layout has them
     std::vector<std::string> binding_names;              // parallel to `bindings`; may be empty
-
-    Pipeline() = default;
-    Pipeline(Pipeline&& o) noexcept { swap(o); }
-    Pipeline& operator=(Pipeline&& o) noexcept { swap(o); return *this; }
-    Pipeline(const Pipeline&) = delete;
-    Pipeline& operator=(const Pipeline&) = delete;
-    ~Pipeline();
-    void swap(Pipeline& o) noexcept {
-        std::swap(device, o.device); std::swap(pipeline, o.pipeline);
-        std::swap(layout, o.layout); std::swap(set_layout, o.set_layout);
-        std::swap(name, o.name); std::swap(bindings, o.bindings); std::swap(binding_names, o.binding_names);
-    }
 };
 
 // One entry of a pass's binding table: binding k of set 0 is the table's k-th entry. The table is
@@ -115,6 +105,8 @@ struct Descriptor {
     Descriptor(VkImageView v) : kind(Kind::image), view(v) {}
     Descriptor(VkBufferView t) : kind(Kind::texel_buffer), texel_view(t) {}
     Descriptor(VkSampler s, VkImageView v) : kind(Kind::sampled_image), view(v), sampler(s) {}
+    template <typename T, void (*destroy)(VkDevice, T, const VkAllocationCallbacks*)>
+    Descriptor(const Handle<T, destroy>& handle) : Descriptor(T(handle)) {}
 };
 
 // Writes of bindings first, first + 1, ... of `pipeline`'s set 0, one descriptor each, typed by

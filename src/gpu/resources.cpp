@@ -19,13 +19,14 @@ std::optional<uint32_t> find_memory_type(const Context& ctx, uint32_t type_bits,
     return std::nullopt;
 }
 
-VkDeviceMemory allocate(const Context& ctx, const VkMemoryRequirements& req, std::optional<uint32_t> type) {
+Handle<VkDeviceMemory, vkFreeMemory> allocate(const Context& ctx, const VkMemoryRequirements& req,
+                                              std::optional<uint32_t> type) {
     if (!type) throw VulkanError("device " + ctx.device_name() + " has no suitable memory type");
     VkMemoryAllocateInfo info{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
     info.allocationSize = req.size;
     info.memoryTypeIndex = *type;
-    VkDeviceMemory memory = VK_NULL_HANDLE;
-    VK_CHECK(vkAllocateMemory(ctx.device, &info, nullptr, &memory));
+    Handle<VkDeviceMemory, vkFreeMemory> memory;
+    VK_CHECK(vkAllocateMemory(ctx.device, &info, nullptr, memory.replace(ctx.device)));
     return memory;
 }
 
@@ -39,20 +40,14 @@ VkImageAspectFlags aspect_of(VkFormat format) {
 
 }  // namespace
 
-Buffer::~Buffer() {
-    if (buffer) vkDestroyBuffer(device, buffer, nullptr);
-    if (memory) vkFreeMemory(device, memory, nullptr);  // unmaps implicitly
-}
-
 Buffer create_host_buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage) {
     Buffer b;
-    b.device = ctx.device;
     b.size = size;
     VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
     info.size = size;
     info.usage = usage;
     info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
-    VK_CHECK(vkCreateBuffer(ctx.device, &info, nullptr, &b.buffer));
+    VK_CHECK(vkCreateBuffer(ctx.device, &info, nullptr, b.buffer.replace(ctx.device)));
     VkMemoryRequirements req;
     vkGetBufferMemoryRequirements(ctx.device, b.buffer, &req);
     // Prefer memory that is both device-local and mappable (lavapipe's only kind, a GPU's BAR):
@@ -65,34 +60,24 @@ Buffer create_host_buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFl
     return b;
 }
 
-BufferView::~BufferView() {
-    if (view) vkDestroyBufferView(device, view, nullptr);
-}
-
 BufferView create_texel_view(const Context& ctx, const Buffer& buffer, VkFormat format) {
     BufferView v;
-    v.device = ctx.device;
     VkBufferViewCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
     info.buffer = buffer.buffer;
     info.format = format;
     info.range = VK_WHOLE_SIZE;
-    VK_CHECK(vkCreateBufferView(ctx.device, &info, nullptr, &v.view));
+    VK_CHECK(vkCreateBufferView(ctx.device, &info, nullptr, v.view.replace(ctx.device)));
     return v;
-}
-
-Sampler::~Sampler() {
-    if (sampler) vkDestroySampler(device, sampler, nullptr);
 }
 
 Sampler create_linear_sampler(const Context& ctx) {
     Sampler s;
-    s.device = ctx.device;
     VkSamplerCreateInfo info{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
     info.magFilter = info.minFilter = VK_FILTER_LINEAR;
     info.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
     info.addressModeU = info.addressModeV = info.addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT;
     info.maxLod = 0.0f;
-    VK_CHECK(vkCreateSampler(ctx.device, &info, nullptr, &s.sampler));
+    VK_CHECK(vkCreateSampler(ctx.device, &info, nullptr, s.sampler.replace(ctx.device)));
     return s;
 }
 
@@ -125,12 +110,6 @@ Image create_texture(const Context& ctx, int width, int height, const float* rgb
     return image;
 }
 
-Image::~Image() {
-    if (view) vkDestroyImageView(device, view, nullptr);
-    if (image) vkDestroyImage(device, image, nullptr);
-    if (memory) vkFreeMemory(device, memory, nullptr);
-}
-
 Image create_image(const Context& ctx, VkExtent2D extent, VkFormat format, VkImageUsageFlags usage) {
     VkImageFormatProperties limits;
     VkResult supported = vkGetPhysicalDeviceImageFormatProperties(
@@ -145,7 +124,6 @@ Image create_image(const Context& ctx, VkExtent2D extent, VkFormat format, VkIma
                           std::to_string(limits.maxExtent.height));
 
     Image img;
-    img.device = ctx.device;
     img.format = format;
     img.extent = extent;
     VkImageCreateInfo info{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
@@ -158,7 +136,7 @@ Image create_image(const Context& ctx, VkExtent2D extent, VkFormat format, VkIma
     info.tiling = VK_IMAGE_TILING_OPTIMAL;
     info.usage = usage;
     info.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-    VK_CHECK(vkCreateImage(ctx.device, &info, nullptr, &img.image));
+    VK_CHECK(vkCreateImage(ctx.device, &info, nullptr, img.image.replace(ctx.device)));
     VkMemoryRequirements req;
     vkGetImageMemoryRequirements(ctx.device, img.image, &req);
     img.memory = allocate(ctx, req, find_memory_type(ctx, req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT));
@@ -169,7 +147,7 @@ Image create_image(const Context& ctx, VkExtent2D extent, VkFormat format, VkIma
     view.viewType = VK_IMAGE_VIEW_TYPE_2D;
     view.format = format;
     view.subresourceRange = {aspect_of(format), 0, 1, 0, 1};
-    VK_CHECK(vkCreateImageView(ctx.device, &view, nullptr, &img.view));
+    VK_CHECK(vkCreateImageView(ctx.device, &view, nullptr, img.view.replace(ctx.device)));
     return img;
 }
 

@@ -3,9 +3,10 @@
 #pragma once
 
 #include <cstddef>
-#include <utility>
 
 #include <vulkan/vulkan.h>
+
+#include "gpu/handle.h"
 
 namespace gpu {
 
@@ -22,24 +23,13 @@ struct ResourceState {
     VkAccessFlags2 visible_access = VK_ACCESS_2_NONE;
 };
 
+// Members die in reverse order: the buffer before its memory (freeing it unmaps it).
 struct Buffer {
-    VkDevice device = VK_NULL_HANDLE;
-    VkBuffer buffer = VK_NULL_HANDLE;
-    VkDeviceMemory memory = VK_NULL_HANDLE;
+    Handle<VkDeviceMemory, vkFreeMemory> memory;
+    Handle<VkBuffer, vkDestroyBuffer> buffer;
     VkDeviceSize size = 0;
     void* mapped = nullptr;  // host-visible buffers stay mapped for their lifetime
     mutable ResourceState state;
-
-    Buffer() = default;
-    Buffer(Buffer&& other) noexcept { swap(other); }
-    Buffer& operator=(Buffer&& other) noexcept { swap(other); return *this; }
-    Buffer(const Buffer&) = delete;
-    Buffer& operator=(const Buffer&) = delete;
-    ~Buffer();
-    void swap(Buffer& o) noexcept {
-        std::swap(device, o.device); std::swap(buffer, o.buffer); std::swap(memory, o.memory);
-        std::swap(size, o.size); std::swap(mapped, o.mapped); std::swap(state, o.state);
-    }
 };
 
 // Host-visible and coherent: used for uploads, uniforms and readback, which on lavapipe (and for
@@ -48,39 +38,19 @@ Buffer create_host_buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFl
 
 // A typed view of a buffer, for a uniform texel buffer.
 struct BufferView {
-    VkDevice device = VK_NULL_HANDLE;
-    VkBufferView view = VK_NULL_HANDLE;
-
-    BufferView() = default;
-    BufferView(BufferView&& o) noexcept { std::swap(device, o.device); std::swap(view, o.view); }
-    BufferView& operator=(BufferView&& o) noexcept { std::swap(device, o.device); std::swap(view, o.view); return *this; }
-    BufferView(const BufferView&) = delete;
-    BufferView& operator=(const BufferView&) = delete;
-    ~BufferView();
+    Handle<VkBufferView, vkDestroyBufferView> view;
 };
 
 BufferView create_texel_view(const Context& ctx, const Buffer& buffer, VkFormat format);
 
+// Members die in reverse order: the view, then the image, then its memory.
 struct Image {
-    VkDevice device = VK_NULL_HANDLE;
-    VkImage image = VK_NULL_HANDLE;
-    VkDeviceMemory memory = VK_NULL_HANDLE;
-    VkImageView view = VK_NULL_HANDLE;
+    Handle<VkDeviceMemory, vkFreeMemory> memory;
+    Handle<VkImage, vkDestroyImage> image;
+    Handle<VkImageView, vkDestroyImageView> view;
     VkFormat format = VK_FORMAT_UNDEFINED;
     VkExtent2D extent{};
     mutable ResourceState state;
-
-    Image() = default;
-    Image(Image&& other) noexcept { swap(other); }
-    Image& operator=(Image&& other) noexcept { swap(other); return *this; }
-    Image(const Image&) = delete;
-    Image& operator=(const Image&) = delete;
-    ~Image();
-    void swap(Image& o) noexcept {
-        std::swap(device, o.device); std::swap(image, o.image); std::swap(memory, o.memory);
-        std::swap(view, o.view); std::swap(format, o.format); std::swap(extent, o.extent);
-        std::swap(state, o.state);
-    }
 };
 
 // A 2D device-local image with one mip level and a view of all of it. Throws if the device
@@ -89,15 +59,7 @@ Image create_image(const Context& ctx, VkExtent2D extent, VkFormat format, VkIma
 
 // A sampler: linear filtering, repeat addressing (glTF's default wrap), no mipmaps.
 struct Sampler {
-    VkDevice device = VK_NULL_HANDLE;
-    VkSampler sampler = VK_NULL_HANDLE;
-
-    Sampler() = default;
-    Sampler(Sampler&& o) noexcept { std::swap(device, o.device); std::swap(sampler, o.sampler); }
-    Sampler& operator=(Sampler&& o) noexcept { std::swap(device, o.device); std::swap(sampler, o.sampler); return *this; }
-    Sampler(const Sampler&) = delete;
-    Sampler& operator=(const Sampler&) = delete;
-    ~Sampler();
+    Handle<VkSampler, vkDestroySampler> sampler;
 };
 
 Sampler create_linear_sampler(const Context& ctx);

@@ -68,7 +68,7 @@ void ForwardPass::record(VkCommandBuffer cmd, const Specialisation& spec, const 
         gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p,
                               gpu::descriptors_in_order(p, {frame_params.buffer, lights.view.view}));
         VkDeviceSize offset = 0;
-        vkCmdBindVertexBuffers(cmd, 0, 1, &geometry.vertices.buffer, &offset);
+        vkCmdBindVertexBuffers(cmd, 0, 1, geometry.vertices.buffer.ptr(), &offset);
         vkCmdBindIndexBuffer(cmd, geometry.indices.buffer, 0, VK_INDEX_TYPE_UINT32);
         for (const SceneGeometry::Draw& draw : geometry.draws) {
             gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p,
