@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "render/reference_shading.h"
 #include "scene/lights.h"
 #include "scene/meshes.h"
 

@@ -6,6 +6,7 @@
 
 #include "gpu_test_support.h"
 #include "model/phong.h"
+#include "render/reference_shading.h"
 #include "scene/lights.h"
 #include "shared.h"
 

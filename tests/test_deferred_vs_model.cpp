@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include "gpu_test_support.h"
+#include "render/reference_shading.h"
 
 namespace {
 

@@ -21,6 +21,7 @@
 #include "gpu_test_support.h"
 #include "model/phong.h"
 #include "model/raycast.h"
+#include "render/reference_shading.h"
 #include "scene/lights.h"
 #include "scene/meshes.h"
 #include "scene/scene_file.h"

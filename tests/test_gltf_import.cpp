@@ -19,7 +19,7 @@
 
 #include "scene/camera.h"
 #include "scene/gltf_import.h"
-#include "scene/scene_file.h"
+#include "scene/scene_error.h"
 
 namespace {
 

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "gpu_test_support.h"
+#include "render/reference_shading.h"
 #include "scene/lights.h"
 
 namespace {

@@ -21,6 +21,7 @@
 #include "gpu_test_support.h"
 #include "model/phong.h"
 #include "render/light_buffer.h"
+#include "render/reference_shading.h"
 #include "render/renderer.h"
 #include "scene/lights.h"
 #include "shared.h"

@@ -14,6 +14,7 @@
 
 #include "gpu_test_support.h"
 #include "render/light_tree.h"
+#include "render/reference_shading.h"
 #include "render/renderer.h"
 #include "scene/lights.h"
 #include "shared.h"

@@ -1,9 +1,9 @@
-// timings.json (io::timings_report) from a frame whose numbers are all different, so that any
+// timings.json (render::timings_report) from a frame whose numbers are all different, so that any
 // field read from the wrong place shows.
 #include <gtest/gtest.h>
 
-#include "io/reports.h"
 #include "render/renderer.h"
+#include "render/reports.h"
 
 namespace {
 
@@ -23,7 +23,7 @@ render::Frame frame_with_distinct_numbers() {
 
 // Catches: passes_ms or total_ms taken from the slowest (or fastest) frame instead of the median.
 TEST(TimingsReport, PassesAndTotalAreTheMedians) {
-    const nlohmann::json j = io::timings_report(frame_with_distinct_numbers(), {"dev", "drv", 0, 0, true});
+    const nlohmann::json j = render::timings_report(frame_with_distinct_numbers(), {"dev", "drv", 0, 0, true});
     EXPECT_EQ(j["passes_ms"]["gbuffer"], 1.0);
     EXPECT_EQ(j["passes_ms"]["culling"], 2.0);
     EXPECT_EQ(j["passes_ms"]["lighting"], 3.0);
@@ -37,7 +37,7 @@ TEST(TimingsReport, PassesAndTotalAreTheMedians) {
 // Catches: the culling efficiency upside down (in range / evaluated is at most 1), and the
 // G-buffer precision labels swapped.
 TEST(TimingsReport, EfficiencyAndPrecision) {
-    const nlohmann::json j = io::timings_report(frame_with_distinct_numbers(), {"dev", "drv", 0, 0, true});
+    const nlohmann::json j = render::timings_report(frame_with_distinct_numbers(), {"dev", "drv", 0, 0, true});
     EXPECT_DOUBLE_EQ(j["culling_efficiency"].get<double>(), 0.25);
     EXPECT_EQ(j["light_pixel_evaluations"], 200);
     EXPECT_EQ(j["light_pixel_pairs_in_range"], 50);

@@ -18,7 +18,7 @@
 #include "bench/sweep.h"
 #include "gpu/context.h"
 #include "io/output_dir.h"
-#include "io/reports.h"
+#include "io/json_file.h"
 #include "scene/default_scene.h"
 #include "scene/lights.h"
 #include "scene/message_format.h"

@@ -10,7 +10,6 @@
 #include "gpu/context.h"
 #include "io/image_files.h"
 #include "io/output_dir.h"
-#include "io/reports.h"
 #include "render/renderer.h"
 #include "scene/default_scene.h"
 #include "scene/lights.h"

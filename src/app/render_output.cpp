@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "io/image_files.h"
+#include "io/json_file.h"
 
 namespace app {
 
@@ -42,7 +43,7 @@ void write_aov_exr(const std::string& path, const render::GBufferContents& g) {
 
 }  // namespace
 
-io::RunInfo run_info(const gpu::Context& ctx, bool validated) {
+render::RunInfo run_info(const gpu::Context& ctx, bool validated) {
     return {ctx.device_name(), ctx.driver_info, ctx.validation->errors, ctx.validation->warnings, validated};
 }
 
@@ -51,7 +52,7 @@ double png_exposure(const render::Frame& frame, std::optional<double> exposure) 
 }
 
 void write_render_output(io::OutputDir& out, const scene::Scene& scene, const render::Frame& frame,
-                         const io::RunInfo& run, double exposure) {
+                         const render::RunInfo& run, double exposure) {
     const auto bad = std::count_if(frame.color.begin(), frame.color.end(), [](float v) { return !std::isfinite(v); });
     if (bad > 0)
         throw std::runtime_error(scene.source + ": " + std::to_string(bad) + " NaN/Inf values in the rendered image; nothing written");
@@ -60,8 +61,8 @@ void write_render_output(io::OutputDir& out, const scene::Scene& scene, const re
     write_color_exr(out.file("color.exr"), frame);
     if (render::is_deferred(frame.method)) write_aov_exr(out.file("aov.exr"), frame.gbuffer);
     io::write_png_preview(out.file("color.png"), frame.width, frame.height, frame.color, exposure);
-    io::write_json(out.file("scene.json"), io::scene_report(scene));
-    io::write_json(out.file("timings.json"), io::timings_report(frame, run));
+    io::write_json(out.file("scene.json"), render::scene_report(scene));
+    io::write_json(out.file("timings.json"), render::timings_report(frame, run));
     out.commit();
 }
 

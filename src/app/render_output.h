@@ -8,15 +8,15 @@
 
 #include "gpu/context.h"
 #include "io/output_dir.h"
-#include "io/reports.h"
 #include "render/renderer.h"
+#include "render/reports.h"
 #include "scene/scene.h"
 
 namespace app {
 
 extern const std::vector<std::string> render_output_names;
 
-io::RunInfo run_info(const gpu::Context& ctx, bool validated);
+render::RunInfo run_info(const gpu::Context& ctx, bool validated);
 
 // color.png's exposure: `exposure`, or where it is none, auto exposure from the image
 // (io::auto_exposure), as `render --exposure auto` and the viewer's E key choose.
@@ -25,6 +25,6 @@ double png_exposure(const render::Frame& frame, std::optional<double> exposure);
 // Writes `frame` of `scene` (prepared: lights as rendered) into `out` and commits it. Nothing is
 // written when the image holds NaN/Inf or the device reported validation errors.
 void write_render_output(io::OutputDir& out, const scene::Scene& scene, const render::Frame& frame,
-                         const io::RunInfo& run, double exposure);
+                         const render::RunInfo& run, double exposure);
 
 }  // namespace app

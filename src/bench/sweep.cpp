@@ -13,6 +13,7 @@
 #include "gpu/context.h"
 #include "io/image_files.h"
 #include "model/raycast.h"
+#include "render/reference_shading.h"
 #include "scene/default_scene.h"
 #include "scene/lights.h"
 #include "scene/scene_file.h"

@@ -15,6 +15,7 @@
 #include "render/light_cut_pass.h"
 #include "render/lighting_pass.h"
 #include "render/readback_target.h"
+#include "render/reference_shading.h"
 #include "render/view.h"
 #include "scene/camera.h"
 #include "scene/lights.h"

@@ -11,6 +11,7 @@
 #include <glm/glm.hpp>
 #include <vulkan/vulkan.h>
 
+#include "render/gbuffer_contents.h"
 #include "render/specialisation.h"
 #include "scene/scene.h"
 
@@ -48,20 +49,6 @@ struct MethodPasses {
 };
 MethodPasses method_passes(Method method);
 std::vector<std::string> pass_names(Method method);  // "gbuffer", "culling", "light_cut", "lighting", "forward"
-
-// The G-buffer as the lighting pass read it, decoded to float (RGBA per pixel, row-major, top row first).
-// Positions are relative to `origin`, the camera: the GPU works camera-relative so that float
-// keeps its precision where the camera looks, however far the scene is from the world origin.
-struct GBufferContents {
-    int width = 0, height = 0;
-    glm::dvec3 origin{0.0};           // world position of the G-buffer's (0, 0, 0)
-    std::vector<glm::vec4> position;  // xyz relative to origin, w = coverage
-    std::vector<glm::vec4> normal;    // xyz, w = shininess
-    std::vector<glm::vec4> albedo;    // rgb
-    std::vector<glm::vec4> specular;  // rgb
-
-    glm::dvec3 world_position(size_t pixel) const { return origin + glm::dvec3(position[pixel]); }
-};
 
 struct PassTime {
     std::string name;  // gbuffer, lighting, reference, ...
@@ -150,10 +137,5 @@ private:
     const gpu::Context& ctx_;
     std::unique_ptr<Passes> passes_;
 };
-
-// The CPU model applied to every pixel of a G-buffer, in double precision: RGBA per pixel
-// (A = coverage). Lights are taken as they are (generators must be expanded; ranges are honoured
-// where set). Uses every hardware thread.
-std::vector<glm::dvec4> shade_reference(const GBufferContents& gbuffer, const scene::Scene& scene);
 
 }  // namespace render

@@ -1,6 +1,6 @@
 #include "scene/json_nesting.h"
 
-#include "scene/scene_file.h"
+#include "scene/scene_error.h"
 
 namespace scene {
 

@@ -8,7 +8,7 @@
 
 #include "scene/message_format.h"
 #include "scene/saturating.h"
-#include "scene/scene_file.h"
+#include "scene/scene_error.h"
 #include "shared.h"
 
 namespace scene {

@@ -1,20 +1,14 @@
 // Scene files: JSON text -> scene::Scene, validated. The format is described in docs/scene-format.md.
 #pragma once
 
-#include <stdexcept>
 #include <string>
 #include <string_view>
 
 #include "scene/scene.h"
 #include "scene/scene_budget.h"
+#include "scene/scene_error.h"
 
 namespace scene {
-
-// Bad scene input. what() is one line: "FILE: FIELD: problem" (or "FILE: line L, column C: problem"
-// for JSON syntax errors), ready to print as it is.
-struct SceneError : std::runtime_error {
-    using std::runtime_error::runtime_error;
-};
 
 // Parses scene JSON text. `source` names the file in every error message and becomes Scene::source.
 // A glTF file it names is read within `budget` (scene_budget.h).

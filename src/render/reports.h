@@ -1,4 +1,5 @@
 // JSON reports of a render: scene.json (every parameter used) and timings.json (per-pass GPU times).
+// Written by the app (app/render_output.cpp) through io::write_json.
 #pragma once
 
 #include <string>
@@ -8,7 +9,7 @@
 #include "render/renderer.h"
 #include "scene/scene.h"
 
-namespace io {
+namespace render {
 
 // `scene` as rendered: generators expanded, so every light is listed with L_i after intensity.
 nlohmann::json scene_report(const scene::Scene& scene);
@@ -19,9 +20,6 @@ struct RunInfo {
     bool validated = false;
 };
 
-nlohmann::json timings_report(const render::Frame& frame, const RunInfo& run);
+nlohmann::json timings_report(const Frame& frame, const RunInfo& run);
 
-// Writes `json` indented; throws IoError naming the path on failure.
-void write_json(const std::string& path, const nlohmann::json& json);
-
-}  // namespace io
+}  // namespace render

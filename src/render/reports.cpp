@@ -1,13 +1,11 @@
-#include "io/reports.h"
+#include "render/reports.h"
 
 #include <algorithm>
-#include <fstream>
 
-#include "io/image_files.h"
 #include "scene/camera.h"
 #include "shared.h"
 
-namespace io {
+namespace render {
 namespace {
 
 nlohmann::json vec(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
@@ -90,15 +88,15 @@ nlohmann::json scene_report(const scene::Scene& s) {
     return j;
 }
 
-nlohmann::json timings_report(const render::Frame& frame, const RunInfo& run) {
+nlohmann::json timings_report(const Frame& frame, const RunInfo& run) {
     nlohmann::json passes = nlohmann::json::object(), detail = nlohmann::json::array();
-    for (const render::PassTime& p : frame.passes) {
+    for (const PassTime& p : frame.passes) {
         passes[p.name] = p.median_ms;
         detail.push_back({{"name", p.name}, {"median_ms", p.median_ms}, {"min_ms", p.min_ms}, {"max_ms", p.max_ms}});
     }
     nlohmann::json j = {{"device", run.device},
                         {"driver", run.driver},
-                        {"method", render::method_name(frame.method)},
+                        {"method", method_name(frame.method)},
                         {"width", frame.width},
                         {"height", frame.height},
                         {"lights", frame.light_count},
@@ -114,9 +112,9 @@ nlohmann::json timings_report(const render::Frame& frame, const RunInfo& run) {
     j["lights_below_cutoff"] = frame.lights_below_cutoff;
     j["specialised"] = frame.specialised;
     const bool lighting_pass = std::any_of(frame.passes.begin(), frame.passes.end(),
-                                           [](const render::PassTime& p) { return p.name == "lighting"; });
+                                           [](const PassTime& p) { return p.name == "lighting"; });
     if (lighting_pass) {  // the compute lighting's counters
-        const render::LightingStats& st = frame.stats;
+        const LightingStats& st = frame.stats;
         j["covered_pixels"] = st.covered_pixels;
         j["light_pixel_evaluations"] = st.evaluated;
         j["light_pixel_pairs_in_range"] = st.in_range;
@@ -139,11 +137,4 @@ nlohmann::json timings_report(const render::Frame& frame, const RunInfo& run) {
     return j;
 }
 
-void write_json(const std::string& path, const nlohmann::json& json) {
-    std::ofstream out(path);
-    out << json.dump(2) << '\n';
-    out.close();
-    if (!out) throw IoError(path + ": cannot write");
-}
-
-}  // namespace io
+}  // namespace render
