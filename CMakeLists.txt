@@ -84,7 +84,13 @@ target_include_directories(shadelab_core PUBLIC src shaders PRIVATE ${SHADER_OUT
 target_link_libraries(shadelab_core PUBLIC Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json OpenEXR::OpenEXR
                       PRIVATE PkgConfig::STB TinyGLTF::TinyGLTF)
 # {VK_STRUCTURE_TYPE_...} zero-fills the rest of a Vulkan struct on purpose.
-set(SHADELAB_WARNINGS -Wall -Wextra -Wno-missing-field-initializers)
+# -Wshadow: a name that hides a member or an outer variable reads as the one it hides.
+# -Wconversion: narrowing that may change a value (double to float, 64- to 32-bit integers, large
+# integers to floating point) is written out: the GPU path is judged against a double-precision
+# model, and a silent double-to-float is a precision bug. Its sign part (-Wsign-conversion) is left
+# out: about a hundred warnings, nearly all int pixel indices into size_t containers, whose casts
+# would hide more than they show.
+set(SHADELAB_WARNINGS -Wall -Wextra -Wshadow -Wconversion -Wno-missing-field-initializers)
 # tools/build.sh (and so CI) turns warnings into errors: the build stays warning-free.
 option(SHADELAB_WERROR "Treat compiler warnings as errors" OFF)
 if(SHADELAB_WERROR)

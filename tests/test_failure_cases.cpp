@@ -706,8 +706,8 @@ TEST_F(FailureCases, GrazingFloorLoosensTheTileDepthBounds) {
         const double px = double(tiled.stats.covered_pixels);
         std::printf("%s: %.0f px; per pixel %.1f lights in range, %.1f evaluated by the tiles (all lights: %d): "
                     "efficiency %.3f; %.1f lights per tile (max %d)\n",
-                    view == 0 ? "grazing floor" : "floor from above", px, tiled.stats.in_range / px,
-                    tiled.stats.evaluated / px, tiled.light_count, efficiency[view], tiled.stats.mean_lights_per_tile,
+                    view == 0 ? "grazing floor" : "floor from above", px, double(tiled.stats.in_range) / px,
+                    double(tiled.stats.evaluated) / px, tiled.light_count, efficiency[view], tiled.stats.mean_lights_per_tile,
                     tiled.stats.max_lights_per_tile);
         EXPECT_GT(px, 5000);
         EXPECT_EQ(tiled.stats.overflow_tiles, 0);

@@ -34,9 +34,9 @@ ImageError compare_images(std::span<const float> rgba, const std::vector<glm::dv
         }
     }
     const double scale = e.peak > 0 ? 1.0 / e.peak : 1.0;
-    e.rmse = counted ? std::sqrt(sum_sq / counted) * scale : 0.0;
+    e.rmse = counted ? std::sqrt(sum_sq / double(counted)) * scale : 0.0;
     e.max_abs *= scale;
-    const double mse_mapped = counted ? sum_sq_mapped / counted : 0.0;
+    const double mse_mapped = counted ? sum_sq_mapped / double(counted) : 0.0;
     e.psnr_db = mse_mapped > 0 ? 10.0 * std::log10(1.0 / mse_mapped) : std::numeric_limits<double>::infinity();
     return e;
 }

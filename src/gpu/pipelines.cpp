@@ -20,8 +20,8 @@ ShaderModule create_shader_module(VkDevice device, std::span<const uint32_t> spi
     return module;
 }
 
-// Specialization constants with ids 0, 1, 2, ... in order, each a 32-bit value; `entries` backs `info`.
-VkSpecializationInfo specialization_info(std::span<const uint32_t> values, std::vector<VkSpecializationMapEntry>& entries) {
+// Specialisation constants with ids 0, 1, 2, ... in order, each a 32-bit value; `entries` backs `info`.
+VkSpecializationInfo specialisation_info(std::span<const uint32_t> values, std::vector<VkSpecializationMapEntry>& entries) {
     entries.clear();
     for (uint32_t i = 0; i < values.size(); ++i) entries.push_back({i, uint32_t(i * sizeof(uint32_t)), sizeof(uint32_t)});
     return {uint32_t(entries.size()), entries.data(), values.size_bytes(), values.data()};
@@ -73,12 +73,12 @@ void create_layouts(const Context& ctx, const PipelineInterface& iface, std::ini
 
 bool fits(Descriptor::Kind kind, VkDescriptorType type) {
     switch (type) {
-    case VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER:
-    case VK_DESCRIPTOR_TYPE_STORAGE_BUFFER: return kind == Descriptor::Kind::buffer;
-    case VK_DESCRIPTOR_TYPE_STORAGE_IMAGE: return kind == Descriptor::Kind::image;
-    case VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER: return kind == Descriptor::Kind::texel_buffer;
-    case VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER: return kind == Descriptor::Kind::sampled_image;
-    default: return false;
+        case VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER:
+        case VK_DESCRIPTOR_TYPE_STORAGE_BUFFER: return kind == Descriptor::Kind::buffer;
+        case VK_DESCRIPTOR_TYPE_STORAGE_IMAGE: return kind == Descriptor::Kind::image;
+        case VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER: return kind == Descriptor::Kind::texel_buffer;
+        case VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER: return kind == Descriptor::Kind::sampled_image;
+        default: return false;
     }
 }
 
@@ -98,13 +98,13 @@ PipelineInterface pass_interface(std::string name, std::span<const Binding> tabl
 }
 
 Pipeline create_compute_pipeline(const Context& ctx, std::span<const uint32_t> spirv, const PipelineInterface& iface,
-                                 std::span<const uint32_t> specialization) {
+                                 std::span<const uint32_t> specialisation) {
     Pipeline p;
     create_layouts(ctx, iface, {{VK_SHADER_STAGE_COMPUTE_BIT, spirv}}, p);
     const ShaderModule module = create_shader_module(ctx.device, spirv);
 
     std::vector<VkSpecializationMapEntry> entries;
-    const VkSpecializationInfo spec = specialization_info(specialization, entries);
+    const VkSpecializationInfo spec = specialisation_info(specialisation, entries);
 
     VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
     info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
@@ -133,7 +133,7 @@ Pipeline create_graphics_pipeline(const Context& ctx, const GraphicsPipelineDesc
     stages[1].module = fs;
     stages[1].pName = "main";
     std::vector<VkSpecializationMapEntry> entries;
-    const VkSpecializationInfo spec = specialization_info(desc.specialization, entries);
+    const VkSpecializationInfo spec = specialisation_info(desc.specialisation, entries);
     if (!entries.empty()) stages[0].pSpecializationInfo = stages[1].pSpecializationInfo = &spec;
 
     VkVertexInputBindingDescription binding{0, desc.vertex_stride, VK_VERTEX_INPUT_RATE_VERTEX};
@@ -255,11 +255,11 @@ DescriptorWrites descriptors_in_order(const Pipeline& pipeline, std::initializer
             throw InterfaceError(binding_label(pipeline, k) + " is " + descriptor_type_name(it->descriptorType) +
                                  "; the descriptor written to it is not");
         switch (it->descriptorType) {
-        case VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER: writes.uniform_buffer(binding, d.buffer); break;
-        case VK_DESCRIPTOR_TYPE_STORAGE_BUFFER: writes.storage_buffer(binding, d.buffer); break;
-        case VK_DESCRIPTOR_TYPE_STORAGE_IMAGE: writes.storage_image(binding, d.view); break;
-        case VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER: writes.texel_buffer(binding, d.texel_view); break;
-        default: writes.sampled_image(binding, d.sampler, d.view); break;
+            case VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER: writes.uniform_buffer(binding, d.buffer); break;
+            case VK_DESCRIPTOR_TYPE_STORAGE_BUFFER: writes.storage_buffer(binding, d.buffer); break;
+            case VK_DESCRIPTOR_TYPE_STORAGE_IMAGE: writes.storage_image(binding, d.view); break;
+            case VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER: writes.texel_buffer(binding, d.texel_view); break;
+            default: writes.sampled_image(binding, d.sampler, d.view); break;
         }
         ++binding;
     }

@@ -51,9 +51,9 @@ struct PipelineInterface {
 PipelineInterface pass_interface(std::string name, std::span<const Binding> table, uint32_t push_constant_size = 0,
                                  VkShaderStageFlags push_constant_stages = 0);
 
-// Specialization constants with ids 0, 1, 2, ... in order, each a 32-bit value.
+// Specialisation constants with ids 0, 1, 2, ... in order, each a 32-bit value.
 Pipeline create_compute_pipeline(const Context& ctx, std::span<const uint32_t> spirv, const PipelineInterface& iface,
-                                 std::span<const uint32_t> specialization = {});
+                                 std::span<const uint32_t> specialisation = {});
 
 struct GraphicsPipelineDesc {
     std::span<const uint32_t> vertex_spirv, fragment_spirv;
@@ -61,7 +61,7 @@ struct GraphicsPipelineDesc {
     uint32_t vertex_stride = 0;
     std::vector<VkFormat> color_formats;
     VkFormat depth_format = VK_FORMAT_UNDEFINED;
-    std::span<const uint32_t> specialization;  // ids 0, 1, 2, ..., for both stages
+    std::span<const uint32_t> specialisation;  // ids 0, 1, 2, ..., for both stages
     // Adds its colour (not alpha) to the attachments where the depth equals the stored one, and
     // writes no depth: a later draw of the same triangles with more of a sum (light ranges).
     bool accumulate = false;

@@ -68,15 +68,15 @@ std::string describe(uint32_t binding, const std::string& name) {
 
 const char* descriptor_type_name(VkDescriptorType type) {
     switch (type) {
-    case VK_DESCRIPTOR_TYPE_SAMPLER: return "a sampler";
-    case VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER: return "a combined image sampler";
-    case VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE: return "a sampled image";
-    case VK_DESCRIPTOR_TYPE_STORAGE_IMAGE: return "a storage image";
-    case VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER: return "a uniform texel buffer";
-    case VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER: return "a storage texel buffer";
-    case VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER: return "a uniform buffer";
-    case VK_DESCRIPTOR_TYPE_STORAGE_BUFFER: return "a storage buffer";
-    default: return "a descriptor of another type";
+        case VK_DESCRIPTOR_TYPE_SAMPLER: return "a sampler";
+        case VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER: return "a combined image sampler";
+        case VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE: return "a sampled image";
+        case VK_DESCRIPTOR_TYPE_STORAGE_IMAGE: return "a storage image";
+        case VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER: return "a uniform texel buffer";
+        case VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER: return "a storage texel buffer";
+        case VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER: return "a uniform buffer";
+        case VK_DESCRIPTOR_TYPE_STORAGE_BUFFER: return "a storage buffer";
+        default: return "a descriptor of another type";
     }
 }
 

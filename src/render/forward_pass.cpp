@@ -42,7 +42,7 @@ const gpu::Pipeline& ForwardPass::pipeline(const Specialisation& spec, bool accu
     desc.vertex_stride = sizeof(Vertex);
     desc.color_formats = {forward_color_format};
     desc.depth_format = forward_depth_format;
-    desc.specialization = spec;
+    desc.specialisation = spec;
     desc.accumulate = accumulate;
     if (accumulate) {  // blending an RGBA32F attachment is optional in Vulkan; lavapipe and GPUs we know have it
         VkFormatProperties props;

@@ -72,7 +72,7 @@ const gpu::Pipeline& GBufferPass::pipeline(GBufferPrecision precision, bool text
     desc.depth_format = gbuffer_depth_format;
     const VkFormat geometry = gbuffer_geometry_format(precision);
     desc.color_formats = {geometry, geometry, gbuffer_albedo_format, gbuffer_specular_format};
-    desc.specialization = spec;
+    desc.specialisation = spec;
     return pipelines_.emplace(key, gpu::create_graphics_pipeline(ctx_, desc, iface)).first->second;
 }
 
