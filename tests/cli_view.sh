@@ -108,6 +108,17 @@ reference_method() {
 }
 check "the reference method (key 6): the window shows render --method reference's image" reference_method
 
+# Key 7: deferred-tree, its light tree built when the method is first chosen; the window's image is
+# render --method deferred-tree's, and its screenshot's scene.json reproduces it with the same E.
+tree_method() {
+    printf '1 key 7\n4 screenshot %s\n' "$work/tree" >"$work/tree.txt"
+    view "$work/tree.log" --size $size --frames 6 --exposure 1 --error 0.1 --script "$work/tree.txt" || return 1
+    render --method deferred-tree --error 0.1 --size $size --exposure 1 --out "$work/tree_render" || return 1
+    $compare "$work/tree/presented.png" "$work/tree_render/color.png" 1 || return 1
+    grep -q '"tree_error": 0.1' "$work/tree/scene.json" || { echo "scene.json lacks tree_error 0.1"; return 1; }
+}
+check "deferred-tree (key 7): the window shows render --method deferred-tree's image" tree_method
+
 # The difference view of deferred against deferred-naive, every light at full reach: the tiled
 # method equals the naive one bit for bit, so every covered pixel shows the heat map's bottom.
 difference_view() {
@@ -133,7 +144,7 @@ check "the difference view: deferred against deferred-naive is zero everywhere" 
 every_key() {
     local f=0
     {
-        for k in 6 1 2 3 4 5; do echo "$((f++)) key $k"; done  # ends on deferred, which has every view
+        for k in 6 7 1 2 3 4 5; do echo "$((f++)) key $k"; done  # ends on deferred, which has every view
         for v in 1 2 3 4 5 6 7 8 9; do echo "$((f++)) key V"; done
         echo "$((f++)) key F"; echo "$((f++)) hold W 3"; f=$((f + 3)); echo "$((f++)) drag left 10 5"
         echo "$((f++)) wheel 2"; echo "$((f++)) key F"; echo "$((f++)) drag middle 5 5"; echo "$((f++)) drag left 4 4 shift"

@@ -185,7 +185,8 @@ void Renderer::record(VkCommandBuffer cmd, const GpuScene& g, const ViewTargets&
     if (m.light_cut)
         timed(VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, [&] {
             gpu::hand_over(cmd, LightCutPass::uses(*t.gbuffer, *t.lists));
-            passes_->light_cut.record(cmd, *t.gbuffer, g.tree, g.lights, inputs.params, *t.lists);
+            if (!g.tree) throw std::logic_error("deferred-tree recorded without the scene's light tree (add_light_tree)");
+            passes_->light_cut.record(cmd, *t.gbuffer, *g.tree, g.lights, inputs.params, *t.lists);
         });
     if (m.lighting)
         timed(VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, [&] {
@@ -214,7 +215,8 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
     scene::check_image_size(input.width, input.height, input.source + ": image");
     const MethodPasses m = method_passes(options.method);
 
-    const GpuScene g = upload_scene(ctx_, input, input.camera.position);
+    GpuScene g = upload_scene(ctx_, input, input.camera.position);
+    if (m.light_cut) add_light_tree(ctx_, g);
     const scene::Scene& s = g.scene;
     // fp16 saturates silently beyond its range: decided here, before anything is rendered.
     const std::string fp16_problem = m.gbuffer && options.gbuffer_fp16 ? fp16_gbuffer_problem(g.geometry) : "";
@@ -253,7 +255,7 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
     frame.height = s.height;
     frame.light_count = int(g.lights.count);
     frame.lights_below_cutoff = g.lights_below_cutoff;
-    frame.light_tree_build_ms = g.tree.build_ms;
+    frame.light_tree_build_ms = g.tree ? g.tree->build_ms : 0.0;
     frame.frames = options.frames;
     frame.specialised = options.specialise;
     frame.gbuffer_fp16 = precision == GBufferPrecision::fp16;

@@ -16,8 +16,11 @@ GpuScene upload_scene(const gpu::Context& ctx, const scene::Scene& input, glm::d
     g.origin = origin;
     g.geometry = upload_geometry(ctx, g.scene, origin);
     g.lights = upload_lights(ctx, g.scene, origin);
-    g.tree = upload_light_tree(ctx, g.scene, origin);
     return g;
+}
+
+void add_light_tree(const gpu::Context& ctx, GpuScene& g) {
+    if (!g.tree) g.tree = upload_light_tree(ctx, g.scene, g.origin);
 }
 
 ViewTargets create_view_targets(const gpu::Context& ctx, Method method, VkExtent2D extent, GBufferPrecision precision,

@@ -28,10 +28,14 @@ struct GpuScene {
     glm::dvec3 origin{0.0};       // world position of the GPU's (0, 0, 0): the camera at upload
     SceneGeometry geometry;
     LightBuffer lights;
-    LightTree tree;  // of the point lights, for deferred-tree
+    // Of the point lights, for deferred-tree: built by add_light_tree when a method first needs it
+    // (other methods do not pay for it: 37 ms at 65536 lights).
+    std::optional<LightTree> tree;
 };
 // Prepares a copy of `input` (scene::prepare_lights) and uploads it relative to `origin`.
 GpuScene upload_scene(const gpu::Context& ctx, const scene::Scene& input, glm::dvec3 origin);
+// Builds and uploads g.tree unless it is there already.
+void add_light_tree(const gpu::Context& ctx, GpuScene& g);
 
 struct ViewTargets {
     Method method = Method::deferred;

@@ -319,6 +319,7 @@ void Viewer::settings_changed(bool rebuild_scene, bool remake_views) {
         if (gpu_scene_) slot.retired.push_back(gpu_scene_);
         gpu_scene_ = std::make_shared<render::GpuScene>(render::upload_scene(*ctx_, budget_scene(), camera().position));
     }
+    if (render::method_passes(method_).light_cut) render::add_light_tree(*ctx_, *gpu_scene_);
     if (!remake_views) return;
     for (auto& [extent, entry] : views_) slot.retired.push_back(entry);
     views_.clear();
