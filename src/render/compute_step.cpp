@@ -18,6 +18,13 @@ void bind_compute_step(const gpu::Context& ctx, VkCommandBuffer cmd, const gpu::
     gpu::push_descriptors(ctx, cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline, gpu::descriptors_in_order(pipeline, descriptors));
 }
 
+void zero_for_compute(VkCommandBuffer cmd, const gpu::Buffer& counter) {
+    vkCmdFillBuffer(cmd, counter.buffer, 0, VK_WHOLE_SIZE, 0);
+    gpu::buffer_barrier(cmd, counter.buffer, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                        VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+}
+
 void written_for_compute(VkCommandBuffer cmd, std::initializer_list<const gpu::Buffer*> buffers,
                          VkPipelineStageFlags2 extra_stage, VkAccessFlags2 extra_access) {
     for (const gpu::Buffer* b : buffers)

@@ -22,6 +22,9 @@ gpu::Pipeline create_compute_step(const gpu::Context& ctx, const char* name, std
 void bind_compute_step(const gpu::Context& ctx, VkCommandBuffer cmd, const gpu::Pipeline& pipeline,
                        std::initializer_list<gpu::Descriptor> descriptors);
 
+// Zeroes a counter the pass's steps then read and write (its use: gpu::use::cleared_then_compute).
+void zero_for_compute(VkCommandBuffer cmd, const gpu::Buffer& counter);
+
 // The buffers a step wrote, made visible to the next compute step of the same pass (and
 // `extra_*`). What the passes after it read, the frame hands over (gpu::hand_over).
 void written_for_compute(VkCommandBuffer cmd, std::initializer_list<const gpu::Buffer*> buffers,

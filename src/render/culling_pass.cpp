@@ -92,11 +92,7 @@ void CullingPass::record(VkCommandBuffer cmd, const GBuffer& g, const LightBuffe
         fine_pipeline_ = create_compute_step(ctx_, "cull_fine", gpu::shaders::cull_fine_comp(), fine_bindings,
                                              sizeof(shared::FineCullStep));
 
-    // The pool is handed out from zero each frame.
-    vkCmdFillBuffer(cmd, l.pool_used.buffer, 0, VK_WHOLE_SIZE, 0);
-    gpu::buffer_barrier(cmd, l.pool_used.buffer, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                        VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+    zero_for_compute(cmd, l.pool_used);  // the pool is handed out from zero each frame
 
     bind_compute_step(ctx_, cmd, bounds_pipeline(g.precision), {frame_params.buffer, g.position.view, l.bounds.buffer});
     vkCmdDispatch(cmd, groups(l.tiles.width, CULL_GROUP), groups(l.tiles.height, CULL_GROUP), 1);

@@ -45,11 +45,7 @@ void LightCutPass::record(VkCommandBuffer cmd, const GBuffer& g, const LightTree
     if (!cut_pipeline_)
         cut_pipeline_ = create_compute_step(ctx_, "light_cut", gpu::shaders::light_cut_comp(), cut_bindings,
                                             sizeof(shared::TreeCut));
-    // The pool is handed out from zero each frame.
-    vkCmdFillBuffer(cmd, l.pool_used.buffer, 0, VK_WHOLE_SIZE, 0);
-    gpu::buffer_barrier(cmd, l.pool_used.buffer, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                        VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+    zero_for_compute(cmd, l.pool_used);  // the pool is handed out from zero each frame
 
     const shared::TreeCut push{{tree.leaf_base, tree.lights, lights.count, 0u}};
     const gpu::Pipeline& surface = surface_pipeline(g.precision);
