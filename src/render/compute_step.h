@@ -1,4 +1,4 @@
-// What the compute steps of the culling and light cut passes share: a pipeline from the step's
+// What the compute steps of the culling, light cut and lighting passes share: a pipeline from the step's
 // binding table (binding k = the k-th entry; checked against the SPIR-V), and the barrier between
 // one step and the next.
 #pragma once
@@ -22,7 +22,7 @@ gpu::Pipeline create_compute_step(const gpu::Context& ctx, const char* name, std
 void bind_compute_step(const gpu::Context& ctx, VkCommandBuffer cmd, const gpu::Pipeline& pipeline,
                        std::initializer_list<gpu::Descriptor> descriptors);
 
-// Zeroes a counter the pass's steps then read and write (its use: gpu::use::cleared_then_compute).
+// Zeroes counters the pass's dispatches then read and write (its use: gpu::use::cleared_then_compute).
 void zero_for_compute(VkCommandBuffer cmd, const gpu::Buffer& counter);
 
 // The buffers a step wrote, made visible to the next compute step of the same pass (and

@@ -5,6 +5,7 @@
 #include "gpu/commands.h"
 #include "gpu/context.h"
 #include "gpu/shader_library.h"
+#include "render/compute_step.h"
 #include "render/culling_pass.h"
 
 namespace render {
@@ -50,11 +51,7 @@ const gpu::Pipeline& LightingPass::pipeline(const Specialisation& spec, GBufferP
 void LightingPass::record(VkCommandBuffer cmd, const Specialisation& spec, const GBuffer& g, const LightBuffer& lights,
                           const gpu::Buffer& frame_params, const TileLists& lists, const gpu::Buffer& stats,
                           const gpu::Image& output) {
-    // The counters accumulate with atomics: zeroed first.
-    vkCmdFillBuffer(cmd, stats.buffer, 0, VK_WHOLE_SIZE, 0);
-    gpu::buffer_barrier(cmd, stats.buffer, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                        VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+    zero_for_compute(cmd, stats);  // the counters accumulate with atomics
 
     const gpu::Pipeline& p = pipeline(spec, g.precision);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
