@@ -222,4 +222,12 @@ mkdir "$user.shadelab-partial-99999-0badf00d"
 check "an empty unmarked staging folder of a killed run" render "$user" 64x36
 check "  is removed by the next run" test ! -e "$user.shadelab-partial-99999-0badf00d"
 
+# A killed run's marked staging folder whose pid now names a live process (the kernel reuses pids
+# and thread ids): the lock, not the pid, says its run is dead, and the next run removes it.
+mkdir "$user.shadelab-partial-$$-0badcafe"
+echo "pid $$" >"$user.shadelab-partial-$$-0badcafe/.shadelab-output"
+echo "half an image" >"$user.shadelab-partial-$$-0badcafe/color.exr"
+check "a killed run's staging folder whose pid is alive again" render "$user" 64x36
+check "  is removed by the next run" test ! -e "$user.shadelab-partial-$$-0badcafe"
+
 finish

@@ -1,7 +1,6 @@
 #include "io/output_dir.h"
 
 #include <fcntl.h>
-#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -73,15 +72,6 @@ void write_marker(const fs::path& dir) {
     if (!ok) fail(path, "cannot write", error);
 }
 
-// Whether the run named in `dir`'s marker is alive; an unreadable marker counts as alive.
-bool owner_alive(const fs::path& dir) {
-    std::ifstream marker(dir / marker_name);
-    std::string word;
-    long pid = 0;
-    if (!(marker >> word >> pid) || word != "pid" || pid <= 0) return true;
-    return ::kill(pid_t(pid), 0) == 0 || errno == EPERM;
-}
-
 bool holds_files_only(const fs::path& dir) {
     std::error_code ec;
     for (const fs::directory_entry& entry : fs::directory_iterator(dir, ec))
@@ -114,7 +104,9 @@ void check_replaceable(const fs::path& target, const std::vector<std::string>& o
 }
 
 // Leftovers of killed runs, told from a user's folders of the same names by the marker. Called
-// with the lock held, so no live run is writing any of them.
+// with the lock held, which every run holds from before it creates its staging folder until after
+// it deletes it: so a marked staging folder is a dead run's. (The pid in the marker is not asked:
+// the kernel gives a dead run's pid to the next process or thread, and a test ran into that.)
 void recover(const fs::path& target) {
     std::error_code ec;
     const fs::path old = sibling(target, ".shadelab-old");
@@ -136,7 +128,7 @@ void recover(const fs::path& target) {
         const fs::path& path = entry.path();
         if (!path.filename().string().starts_with(staging_prefix) || type_of(path) != fs::file_type::directory) continue;
         std::error_code empty_ec;
-        if (has_marker(path) && !owner_alive(path))
+        if (has_marker(path))
             stale.push_back(path);
         else if (!has_marker(path) && fs::is_empty(path, empty_ec))
             empty.push_back(path);  // a run killed between creating its staging folder and marking it
