@@ -8,11 +8,10 @@
 // as they are. One invocation per tile walks the tree three times, depth first: a first cut (for
 // a tighter lower bound), the cut counted, then, with room taken in the list pool, copied there in
 // the same order. A cut longer than CUT_CAPACITY, one whose walk visits more than CUT_VISITS
-// nodes, or one that finds the pool full, is not taken: the tile is shaded with every light
-// (TILE_LIST_ALL), exactly.
+// nodes, or one that finds the pool full, is not taken: each pixel of the tile takes a cut of its
+// own instead (TILE_LIST_TREE), or at E = 0 the tile is shaded with every light (TILE_LIST_ALL).
 #include "shared.h"
 #include "phong.glsl"
-#include "light_tree.glsl"
 
 layout(local_size_x = CULL_GROUP, local_size_y = CULL_GROUP) in;
 
@@ -24,6 +23,8 @@ layout(set = 0, binding = 4, std430) buffer Lists { TileList tile_list[]; };
 layout(set = 0, binding = 5, std430) writeonly buffer ListPool { vec4 pool[]; };  // two texels per entry
 layout(set = 0, binding = 6, std430) buffer PoolUse { uint pool_used; };  // zeroed before the pass
 layout(push_constant) uniform CutBlock { TreeCut cut; };
+
+#include "light_tree.glsl"
 
 TileSurface t;
 
@@ -48,37 +49,26 @@ bool allocate(uint count, out uint offset) {
 uint walk_tree(bool copy, uint slot, vec3 budget, out vec3 lower) {
     lower = vec3(0.0);
     if (cut.tree.y == 0u) return 0u;
-    uint stack[32];  // the tree's depth is below 32 at any light count a texel buffer holds
-    int top = 0;
-    stack[top++] = 1u;
     uint taken = 0u, visits = 0u;
-    while (top > 0) {
+    for (uint k = 1u; k != 0u;) {
         if (++visits > CUT_VISITS) return CUT_CAPACITY + 1u;
-        uint k = stack[--top];
-        vec4 lo_reach = texelFetch(nodes, int(4u * k + 2u)), hi_count = texelFetch(nodes, int(4u * k + 3u));
-        if (hi_count.w == 0.0) continue;  // an empty leaf
-        // Lights that all end before the tile contribute exactly 0 here.
-        if (lo_reach.w > 0.0 && box_distance(t, lo_reach.xyz, hi_count.xyz) >= lo_reach.w) continue;
-        vec3 least, most;
-        radiance_bounds(t, lo_reach.xyz, hi_count.xyz, frame, least, most);
-        if (all(equal(most, vec3(0.0)))) continue;  // behind every normal of the tile: exactly 0
-        vec4 color_type = texelFetch(nodes, int(4u * k + 1u));
-        // A node of one light is that light. Otherwise the node stands for its lights where the
-        // error it can make, at most colour x (most - least), is at most E x the tile's lower bound.
-        bool take = hi_count.w == 1.0 ||
-                    (lo_reach.w == TREE_REACH_UNLIMITED && all(lessThanEqual(color_type.rgb * (most - least), budget)));
-        if (take) {
+        vec4 color_type;
+        vec3 least;
+        uint judged = judge_node(t, k, budget, frame, color_type, least);
+        if (judged == NODE_REFINE) {  // the left child is walked first
+            k = 2u * k;
+            continue;
+        }
+        if (judged == NODE_TAKE) {
             if (taken == CUT_CAPACITY) return CUT_CAPACITY + 1u;
             if (copy) {
                 pool[2u * (slot + taken)] = texelFetch(nodes, int(4u * k));
                 pool[2u * (slot + taken) + 1u] = color_type;
             }
             ++taken;
-            if (lo_reach.w == TREE_REACH_UNLIMITED) lower += color_type.rgb * least;
-        } else if (k < cut.tree.x) {  // refine: the left child is walked first
-            stack[top++] = 2u * k + 1u;
-            stack[top++] = 2u * k;
+            lower += color_type.rgb * least;
         }
+        k = next_after_subtree(k);
     }
     return taken;
 }
@@ -107,7 +97,11 @@ void main() {
     }
     uint offset = 0u;
     if (taken > CUT_CAPACITY || (taken > 0u && !allocate(taken, offset))) {
-        tile_list[tile].list = uvec4(0u, cut.tree.z, TILE_LIST_ALL, 0u);
+        // Each pixel of the tile then takes a cut of its own (lighting.comp), which its own
+        // position bounds far tighter than the tile's boxes. At E = 0 that cut is every light one
+        // by one, in more steps than the plain loop over them: the tile takes every light.
+        uint kind = frame.far_field.x > 0.0 ? TILE_LIST_TREE : TILE_LIST_ALL;
+        tile_list[tile].list = uvec4(0u, cut.tree.z, kind, 0u);
         return;
     }
     if (taken > 0u) {

@@ -1,6 +1,8 @@
-// Bounds of what the lights in a box give a tile's surface (TileSurface), for the light tree's
-// cut (light_cut.comp) and its lower bound of each pixel's radiance (tile_surface.comp).
-// Include after shared.h and phong.glsl.
+// Bounds of what the lights in a box give a surface (TileSurface: a tile's boxes, or one pixel as
+// a surface of one point), and the decision of the tree's walks built on them: for the tiles' cuts
+// (light_cut.comp), the pixels' lower bounds (tile_surface.comp) and the pixels' own cuts where a
+// tile's did not fit (lighting.comp). Include after shared.h and phong.glsl, and after declaring
+// `nodes`, the tree (GpuTreeNode, four texels each, in a samplerBuffer).
 
 // The least and greatest dot(u, d) over u in [u_lo, u_hi] and d in [d_lo, d_hi] (per axis, the
 // extremes of a product of two intervals lie at their ends).
@@ -43,4 +45,68 @@ void radiance_bounds(TileSurface t, vec3 lo, vec3 hi, FrameParams frame, out vec
            (beta * t.albedo_hi.rgb + gamma * t.specular_hi.rgb * bounded_power(s.y, t.albedo_lo.w));
     least = distance_attenuation(d_max, frame) * cosine.x *
             (beta * t.albedo_lo.rgb + gamma * t.specular_lo.rgb * bounded_power(s.x, t.albedo_hi.w));
+}
+
+// The pixel as a surface of one point, read as the lighting pass reads it (lighting.comp's
+// shade_pixel): every box is the pixel's own value.
+TileSurface pixel_surface(Surface s, vec3 v) {
+    TileSurface p;
+    p.radiance = vec4(0.0);
+    p.lo = p.hi = vec4(s.position, 0.0);
+    p.albedo_lo = p.albedo_hi = vec4(s.albedo, s.shininess);
+    p.specular_lo = p.specular_hi = vec4(s.specular, 0.0);
+    p.normal_lo = p.normal_hi = vec4(s.normal, 0.0);
+    p.mirror_lo = p.mirror_hi = vec4(2.0 * dot(s.normal, v) * s.normal - v, 0.0);
+    return p;
+}
+
+// At least what the pixel `p` receives: its ambient term and, from each node of one level of the
+// tree (CUT_BOUND_LEVEL) whose lights all reach everywhere, the least that a light anywhere in its
+// box gives. `tree`: TreeCut.tree.
+vec3 radiance_lower_bound(TileSurface p, uvec4 tree, uint level, FrameParams frame) {
+    vec3 total = spec_ambient ? frame.weights.x * p.albedo_lo.rgb * frame.ambient.rgb : vec3(0.0);
+    if (tree.y == 0u) return total;
+    uint first = min(1u << level, tree.x);
+    for (uint k = first; k < 2u * first; ++k) {
+        vec4 lo_reach = texelFetch(nodes, int(4u * k + 2u)), hi_count = texelFetch(nodes, int(4u * k + 3u));
+        if (hi_count.w == 0.0 || lo_reach.w != TREE_REACH_UNLIMITED) continue;
+        vec3 least, most;
+        radiance_bounds(p, lo_reach.xyz, hi_count.xyz, frame, least, most);
+        total += texelFetch(nodes, int(4u * k + 1u)).rgb * least;
+    }
+    return total;
+}
+
+// What a walk of the tree does with node k over the surface t (depth first, from the root):
+#define NODE_SKIP 0u    // nothing of it reaches t (empty, out of every light's reach, or behind
+                        // every normal): exactly 0
+#define NODE_TAKE 1u    // one light, or lights it may stand for: its error, at most colour x
+                        // (most - least), is at most `budget` in every channel
+#define NODE_REFINE 2u  // walk its children instead
+// `color_type` receives its second texel, `least` the least per unit of colour it gives t.
+uint judge_node(TileSurface t, uint k, vec3 budget, FrameParams frame, out vec4 color_type, out vec3 least) {
+    color_type = vec4(0.0);
+    least = vec3(0.0);
+    vec4 lo_reach = texelFetch(nodes, int(4u * k + 2u)), hi_count = texelFetch(nodes, int(4u * k + 3u));
+    if (hi_count.w == 0.0) return NODE_SKIP;  // an empty leaf
+    // Lights that all end before the surface contribute exactly 0 there.
+    if (lo_reach.w > 0.0 && box_distance(t, lo_reach.xyz, hi_count.xyz) >= lo_reach.w) return NODE_SKIP;
+    vec3 most;
+    radiance_bounds(t, lo_reach.xyz, hi_count.xyz, frame, least, most);
+    if (all(equal(most, vec3(0.0)))) return NODE_SKIP;
+    color_type = texelFetch(nodes, int(4u * k + 1u));
+    // Lights with a range keep their window: a node stands only for lights that reach everywhere.
+    if (lo_reach.w != TREE_REACH_UNLIMITED) least = vec3(0.0);
+    bool take = hi_count.w == 1.0 ||
+                (lo_reach.w == TREE_REACH_UNLIMITED && all(lessThanEqual(color_type.rgb * (most - least), budget)));
+    return take ? NODE_TAKE : NODE_REFINE;  // a node of more than one light is never a leaf
+}
+
+// The node a depth-first walk visits after node k, whose subtree it has done with (taken or
+// skipped), or 0 when the walk is over: up past every right child (an odd index), then to the right
+// sibling. A complete tree needs no stack for this (llvmpipe keeps an indexed array in memory,
+// per lane). A node it refines is followed by its left child, 2k.
+uint next_after_subtree(uint k) {
+    k >>= uint(findLSB(~k));
+    return k == 0u ? 0u : k + 1u;
 }

@@ -2,7 +2,8 @@
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_arithmetic : require
 // Lighting pass: reads the G-buffer and evaluates the model (phong.glsl) per pixel, over every
-// light (deferred-naive) or over the tile's list from the culling pass (deferred, SPEC_TILED).
+// light (deferred-naive) or over the tile's list from the culling pass (deferred, SPEC_TILED) or
+// the light cut pass (deferred-tree), where a pixel may also walk the light tree itself.
 #include "shared.h"
 #include "phong.glsl"
 
@@ -28,7 +29,50 @@ layout(set = 0, binding = 7, std430) readonly buffer Lists { TileList tile_list[
 layout(set = 0, binding = 8) uniform samplerBuffer pool;
 layout(set = 0, binding = 9, std430) buffer Stats { TileStats tile_stats[]; };  // zeroed before the pass
 layout(set = 0, binding = 10) uniform usamplerBuffer coarse_light;  // where the pool was full
-layout(push_constant) uniform RangeBlock { LightRange range; };
+layout(set = 0, binding = 11) uniform samplerBuffer nodes;  // the light tree (deferred-tree)
+layout(push_constant) uniform StepBlock {
+    LightRange range;
+    TreeCut cut;  // deferred-tree: the tree's shape, for the pixels' own cuts; zero otherwise
+};
+
+#include "light_tree.glsl"
+
+// Where a tile's cut did not fit (TILE_LIST_TREE), its pixel takes a cut of its own, as the light
+// cut pass takes a tile's (light_cut.comp), with the pixel for the tile's surface, and shades it as
+// it walks: each node it takes makes an error of at most E x a lower bound of the pixel's radiance,
+// from the nodes of level OWN_CUT_BOUND_LEVEL. Then the parallel lights (after the point lights in
+// the light buffer), one by one; as many of those as a tile's cut holds at most, so that every loop
+// of the pixel stays under llvmpipe's limit (shared.h). False, with nothing added, where the walk
+// visits more than CUT_VISITS nodes, or there are more parallel lights: the pixel is then shaded
+// with every light.
+bool shade_own_cut(Surface s, vec3 v, inout vec3 radiance, inout uint evaluated, inout uint reached) {
+    if (cut.tree.z - cut.tree.y > CUT_CAPACITY) return false;
+    TileSurface p = pixel_surface(s, v);
+    vec3 budget = frame.far_field.x * radiance_lower_bound(p, cut.tree, OWN_CUT_BOUND_LEVEL, frame);
+    vec3 sum = vec3(0.0);
+    uint taken = 0u, in_range = 0u, visits = 0u;
+    for (uint k = cut.tree.y > 0u ? 1u : 0u; k != 0u;) {
+        if (++visits > CUT_VISITS) return false;
+        vec4 color_type;
+        vec3 least;
+        uint judged = judge_node(p, k, budget, frame, color_type, least);
+        if (judged == NODE_REFINE) {  // the left child is walked first
+            k = 2u * k;
+            continue;
+        }
+        if (judged == NODE_TAKE) {
+            sum += shade_light(s, v, texelFetch(nodes, int(4u * k)), color_type, frame, in_range);
+            ++taken;
+        }
+        k = next_after_subtree(k);
+    }
+    for (uint i = cut.tree.y; i < cut.tree.z; ++i)
+        sum += shade_light(s, v, texelFetch(lights, int(2u * i)), texelFetch(lights, int(2u * i + 1u)), frame, in_range);
+    radiance += sum;
+    evaluated += taken + cut.tree.z - cut.tree.y;
+    reached += in_range;
+    return true;
+}
 
 // Adds entries [range.x, range.y) of the pixel's list: its tile's (pool or coarse list), or every light.
 void shade_range(Surface s, vec3 v, uint tile, inout vec3 radiance, inout uint evaluated, inout uint reached) {
@@ -44,14 +88,19 @@ void shade_range(Surface s, vec3 v, uint tile, inout vec3 radiance, inout uint e
             int i = int(texelFetch(coarse_light, int(list.x + k)).x);
             radiance += shade_light(s, v, texelFetch(lights, 2 * i), texelFetch(lights, 2 * i + 1), frame, reached);
         }
-    } else {  // all lights: the naive method, or a tile whose lists overflowed (exact either way)
+    } else {  // all lights: the naive method, or a tile (or a pixel's own cut) that overflowed; exact
         for (uint i = range.range.x; i < end; ++i)
             radiance += shade_light(s, v, texelFetch(lights, int(2u * i)), texelFetch(lights, int(2u * i + 1u)), frame, reached);
     }
     evaluated += end > range.range.x ? end - range.range.x : 0u;
 }
 
-vec4 shade_pixel(vec4 position, ivec2 pixel, uint tile, inout uint evaluated, inout uint reached) {
+// Between the light ranges of one frame, a pixel's alpha in `out_color` says whether it took its
+// own cut in the first range (which is then all of its light): the later ranges add nothing.
+// The last range writes the coverage back.
+#define ALPHA_OWN_CUT_TAKEN 2.0
+
+vec4 shade_pixel(vec4 position, ivec2 pixel, uint tile, inout uint evaluated, inout uint reached, inout uint all_lights) {
     if (position.w == 0.0) return vec4(frame.modes.z != 0u ? frame.fog_color.rgb : frame.background.rgb, 0.0);
     vec4 normal_m = imageLoad(g_normal, pixel);
     Surface s;
@@ -63,27 +112,35 @@ vec4 shade_pixel(vec4 position, ivec2 pixel, uint tile, inout uint evaluated, in
 
     float d;
     vec3 v = view_direction(s, frame, d);
+    bool first = range.range.z != 0u, last = range.range.w != 0u;
     // The sum runs on from the previous range's, in the same order as one loop over the list would.
-    vec3 radiance = range.range.z != 0u ? shade_ambient(s, frame) : imageLoad(out_color, pixel).rgb;
-    shade_range(s, v, tile, radiance, evaluated, reached);
-    return vec4(range.range.w != 0u ? apply_fog(radiance, d, frame) : radiance, position.w);
+    vec4 previous = first ? vec4(0.0) : imageLoad(out_color, pixel);
+    vec3 radiance = first ? shade_ambient(s, frame) : previous.rgb;
+    bool own_cut = spec_tiled && tile_list[tile].list.z == TILE_LIST_TREE;
+    bool own_cut_taken = own_cut && (first ? shade_own_cut(s, v, radiance, evaluated, reached)
+                                           : previous.a == ALPHA_OWN_CUT_TAKEN);
+    if (!own_cut_taken) shade_range(s, v, tile, radiance, evaluated, reached);
+    all_lights += own_cut && first && !own_cut_taken ? 1u : 0u;
+    float alpha = !last && own_cut_taken ? ALPHA_OWN_CUT_TAKEN : position.w;
+    return vec4(last ? apply_fog(radiance, d, frame) : radiance, alpha);
 }
 
 void main() {
     uint tile = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
-    uint evaluated = 0u, reached = 0u, covered = 0u;
+    uint evaluated = 0u, reached = 0u, covered = 0u, all_lights = 0u;
     ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
     if (pixel.x < int(frame.extent.x) && pixel.y < int(frame.extent.y)) {
         vec4 position = imageLoad(g_position, pixel);
-        imageStore(out_color, pixel, shade_pixel(position, pixel, tile, evaluated, reached));
+        imageStore(out_color, pixel, shade_pixel(position, pixel, tile, evaluated, reached, all_lights));
         covered = position.w != 0.0 && range.range.z != 0u ? 1u : 0u;  // once, on the first range
     }
     // Counts per tile: summed in the subgroup, then one atomic per subgroup (no barrier, which
     // lavapipe would pay for at every invocation).
-    uint e = subgroupAdd(evaluated), r = subgroupAdd(reached), c = subgroupAdd(covered);
+    uint e = subgroupAdd(evaluated), r = subgroupAdd(reached), c = subgroupAdd(covered), a = subgroupAdd(all_lights);
     if (subgroupElect()) {
         atomicAdd(tile_stats[tile].counts.x, e);
         atomicAdd(tile_stats[tile].counts.y, r);
         atomicAdd(tile_stats[tile].counts.z, c);
+        atomicAdd(tile_stats[tile].counts.w, a);
     }
 }

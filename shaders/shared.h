@@ -46,6 +46,9 @@ using mat4 = glm::mat4;
 #define TILE_LIST_POOL 0u    // `count` lights from entry `offset` of the pool
 #define TILE_LIST_COARSE 1u  // `count` light indices from entry `offset` of the coarse lists
 #define TILE_LIST_ALL 2u     // every light
+#define TILE_LIST_TREE 3u    // deferred-tree, a tile whose cut did not fit: each pixel takes a cut
+                             // of its own (lighting.comp), or where that does not fit either
+                             // every light (`count`, from 0)
 // llvmpipe (lavapipe) stops a shader invocation's loops after this many iterations in total,
 // shared by every loop of the shader (LP_MAX_TGSI_LOOP_ITERATIONS in gallivm), without a word:
 // the lights after that are silently dropped. No invocation may come near it on any input.
@@ -150,7 +153,8 @@ struct ForwardDraw {
 // Per-workgroup counters of the lighting pass: light–pixel evaluations and, of those, pairs
 // where the pixel lies within the light's range; and the pixels with a surface.
 struct TileStats {
-    uvec4 counts;  // x = evaluated, y = in range, z = covered pixels
+    uvec4 counts;  // x = evaluated, y = in range, z = covered pixels, w = pixels whose own cut
+                   // (TILE_LIST_TREE) did not fit: shaded with every light
 };
 
 // The boxes of one tile's surface points (camera-relative), one per depth slice; an empty slice has
@@ -186,8 +190,13 @@ struct GpuTreeNode {
 // Nodes one tile's search may visit (it walks three times: a first cut, the cut counted, then
 // copied): the loop limit holds.
 #define CUT_VISITS 16384
-// The level of the tree whose nodes give the lower bound of each pixel's radiance (8 nodes).
+// The level of the tree whose nodes give the lower bound of each pixel's radiance (8 nodes) for the
+// tiles' cuts, whose first walk tightens it further.
 #define CUT_BOUND_LEVEL 3
+// The same for a pixel's own cut (TILE_LIST_TREE), walked once (128 nodes): on many_lights at 4096
+// lights, E = 0.02, 640x360, `render --frames 3` took 6.8, 4.7, 4.7 and 4.8 s of CPU with levels 5,
+// 7, 8 and 9, and 8.0 s with two walks from level 3 as a tile's.
+#define OWN_CUT_BOUND_LEVEL 7
 
 // What the cut needs of one tile's surface (tile_surface.comp): boxes around its points, unit
 // normals, mirrored view directions (2 (n.v) n - v) and reflectances, and a lower bound of its
@@ -202,10 +211,16 @@ struct TileSurface {
     vec4 specular_lo, specular_hi;  // rgb = rho_s
 };
 
-// Push constant of both steps of the cut pass.
+// Push constant of both steps of the cut pass, and part of the lighting pass's.
 struct TreeCut {
     uvec4 tree;  // x = leaf_base, y = point lights (in the tree), z = lights in all (the parallel
                  // ones follow the point lights in the light buffer)
+};
+
+// Push constant of one dispatch of the lighting pass.
+struct LightingStep {
+    LightRange range;
+    TreeCut cut;  // deferred-tree's tree, for the pixels' own cuts; zero for the other methods
 };
 
 #ifdef __cplusplus
@@ -216,6 +231,10 @@ static_assert(3 * CUT_VISITS + CUT_CAPACITY + 256 < LLVMPIPE_LOOP_LIMIT, "the cu
 static_assert(TILE_SIZE * TILE_SIZE * ((1 << CUT_BOUND_LEVEL) + 2) < LLVMPIPE_LOOP_LIMIT,
               "the tile's lower bound stays under the loop limit");
 static_assert(CUT_CAPACITY <= LIGHTS_PER_DISPATCH, "a cut is lit in one dispatch");
+static_assert((1 << OWN_CUT_BOUND_LEVEL) + CUT_VISITS + CUT_CAPACITY + LIGHTS_PER_DISPATCH < LLVMPIPE_LOOP_LIMIT,
+              "a pixel's own cut (its lower bound, the walk, the parallel lights) and the fallback to "
+              "every light of the first range stay under the loop limit");
+static_assert(sizeof(LightingStep) == 32, "LightingStep push constant");
 static_assert(sizeof(TileBounds) == 32 * CULL_SLICES, "TileBounds");
 static_assert(sizeof(TileList) == 16, "TileList");
 static_assert(sizeof(TileStats) == 16, "TileStats");

@@ -7,7 +7,6 @@
 // pixels once.
 #include "shared.h"
 #include "phong.glsl"
-#include "light_tree.glsl"
 
 // rgba32f or rgba16f: the G-buffer precision this variant reads (CMakeLists.txt compiles both).
 #ifndef GBUFFER_GEOMETRY_FORMAT
@@ -25,21 +24,7 @@ layout(set = 0, binding = 5, std430) writeonly buffer Surfaces { TileSurface til
 layout(set = 0, binding = 6) uniform samplerBuffer nodes;  // GpuTreeNode, four texels each
 layout(push_constant) uniform CutBlock { TreeCut cut; };
 
-// At least what the pixel `p` receives: its ambient term and, from each node of one level of the
-// tree whose lights all reach everywhere, the least that light anywhere in its box gives.
-vec3 radiance_lower_bound(TileSurface p) {
-    vec3 total = spec_ambient ? frame.weights.x * p.albedo_lo.rgb * frame.ambient.rgb : vec3(0.0);
-    if (cut.tree.y == 0u) return total;
-    uint first = min(1u << CUT_BOUND_LEVEL, cut.tree.x);
-    for (uint k = first; k < 2u * first; ++k) {
-        vec4 lo_reach = texelFetch(nodes, int(4u * k + 2u)), hi_count = texelFetch(nodes, int(4u * k + 3u));
-        if (hi_count.w == 0.0 || lo_reach.w != TREE_REACH_UNLIMITED) continue;
-        vec3 least, most;
-        radiance_bounds(p, lo_reach.xyz, hi_count.xyz, frame, least, most);
-        total += texelFetch(nodes, int(4u * k + 1u)).rgb * least;
-    }
-    return total;
-}
+#include "light_tree.glsl"
 
 void main() {
     uvec2 tiles = (frame.extent.xy + (TILE_SIZE - 1)) / TILE_SIZE;
@@ -62,19 +47,14 @@ void main() {
             vec4 position = imageLoad(g_position, pixel);
             if (position.w == 0.0) continue;
             vec4 normal_m = imageLoad(g_normal, pixel);
-            // As the lighting pass reads them (lighting.comp's shade_pixel).
-            Surface s;
+            Surface s;  // as the lighting pass reads it (lighting.comp's shade_pixel)
             s.position = position.xyz;
             s.normal = usable_normal(normal_m.xyz);
+            s.albedo = imageLoad(g_albedo, pixel).rgb;
+            s.specular = imageLoad(g_specular, pixel).rgb;
+            s.shininess = normal_m.w;
             float d;
-            vec3 v = view_direction(s, frame, d);
-            // The pixel as a surface of one point.
-            TileSurface p;
-            p.lo = p.hi = vec4(position.xyz, 0.0);
-            p.albedo_lo = p.albedo_hi = vec4(imageLoad(g_albedo, pixel).rgb, normal_m.w);
-            p.specular_lo = p.specular_hi = vec4(imageLoad(g_specular, pixel).rgb, 0.0);
-            p.normal_lo = p.normal_hi = vec4(s.normal, 0.0);
-            p.mirror_lo = p.mirror_hi = vec4(2.0 * dot(s.normal, v) * s.normal - v, 0.0);
+            TileSurface p = pixel_surface(s, view_direction(s, frame, d));
             t.lo = min(t.lo, p.lo);
             t.hi = max(t.hi, p.hi);
             t.albedo_lo = min(t.albedo_lo, p.albedo_lo);
@@ -88,7 +68,7 @@ void main() {
             t.normal_hi = max(t.normal_hi, p.normal_hi);
             t.mirror_lo = min(t.mirror_lo, p.mirror_lo);
             t.mirror_hi = max(t.mirror_hi, p.mirror_hi);
-            t.radiance.rgb = max(t.radiance.rgb, radiance_lower_bound(p));
+            t.radiance.rgb = max(t.radiance.rgb, radiance_lower_bound(p, cut.tree, CUT_BOUND_LEVEL, frame));
         }
     tile_surface[id.y * tiles.x + id.x] = t;
 }

@@ -41,6 +41,10 @@ add_test(NAME cli_bench_quick
 # A sweep in 3 shards merges to the table of the sweep in one; bad --shard and --merge input.
 add_test(NAME cli_bench_shards
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bench_shards.sh $<TARGET_FILE:shadelab>)
+# Every planted bug of tools/mutants.txt still finds its original line, once: the mutation audit
+# (tools/mutate.sh, not part of CI) keeps up with the code it mutates.
+add_test(NAME mutants_apply
+         COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/mutate.py check ${CMAKE_SOURCE_DIR}/tools/mutants.txt ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli_bad_input cli_render_default cli_output_faults cli_bench_quick cli_bench_shards
                      PROPERTIES ENVIRONMENT "${LAVAPIPE_ENV}")
 

@@ -149,9 +149,10 @@ TEST_F(LightTree, ErrorStaysWithinTheBoundOnStressScenes) {
             for (double error : {0.0, 0.02, 0.2}) {
                 const render::Frame f = render_tree(s, error);
                 const BoundCheck c = check_bound(f, s, error);
-                std::printf("%6d lights, spread %g, E %.2f: cut %.1f (max %d), overflow %d, max rel %.2e, rmse %.2e peak\n",
+                std::printf("%6d lights, spread %g, E %.2f: cut %.1f (max %d), overflow %d, own cuts %d, max rel %.2e, "
+                            "rmse %.2e peak\n",
                             count, spread, error, f.stats.mean_lights_per_tile, f.stats.max_lights_per_tile,
-                            f.stats.overflow_tiles, c.max_relative, c.rmse_over_peak);
+                            f.stats.overflow_tiles, f.stats.own_cut_tiles, c.max_relative, c.rmse_over_peak);
                 EXPECT_EQ(c.non_finite, 0);
                 EXPECT_GT(c.pixels, 0);
                 EXPECT_LE(c.worst_excess, 0.0) << count << " lights, spread " << spread << ", E " << error;
@@ -187,12 +188,31 @@ TEST_F(LightTree, ZeroErrorIsTheExactImageAndOverflowIsExact) {
     }
 }
 
-TEST_F(LightTree, FullPoolShadesEveryLight) {
+TEST_F(LightTree, AFullPoolSendsThePixelsToCutsOfTheirOwn) {
     const scene::Scene s = stress_scene(1000, 10.0, 37, 23);
     const render::Frame tree = render_tree(s, 0.2, 50);
-    EXPECT_GT(tree.stats.overflow_tiles, 0) << "tiles that found the pool full";
+    EXPECT_GT(tree.stats.own_cut_tiles, 0) << "tiles that found the pool full";
+    EXPECT_EQ(tree.stats.overflow_tiles, 0);
+    EXPECT_EQ(tree.stats.all_lights_pixels, 0u);
     EXPECT_LE(tree.stats.pool_used, 50u);
     const BoundCheck c = check_bound(tree, s, 0.2);
+    EXPECT_EQ(c.non_finite, 0);
+    EXPECT_LE(c.worst_excess, 0.0);
+}
+
+TEST_F(LightTree, APixelWhoseOwnCutDoesNotFitTakesEveryLight) {
+    // A bound so tight that nodes are refined to single lights: no tile's cut fits, and most
+    // pixels' own walks do not either (2 x 20000 visits > CUT_VISITS; those facing away from many
+    // lights skip them and fit). Two light ranges (20000 > LIGHTS_PER_DISPATCH): the pixels that
+    // walked in vain take every light over both, those that took their own cut nothing more in the
+    // second. Exact either way.
+    const double error = 1e-7;
+    const scene::Scene s = stress_scene(20000, 10.0, 37, 23);
+    const render::Frame tree = render_tree(s, error);
+    EXPECT_EQ(tree.stats.own_cut_tiles, tree.stats.covered_tiles);
+    EXPECT_GT(tree.stats.all_lights_pixels, tree.stats.covered_pixels / 2);
+    EXPECT_LT(tree.stats.all_lights_pixels, tree.stats.covered_pixels) << "some pixels took their own cut";
+    const BoundCheck c = check_bound(tree, s, error);
     EXPECT_EQ(c.non_finite, 0);
     EXPECT_LE(c.worst_excess, 0.0);
 }
@@ -239,10 +259,13 @@ TEST_F(LightTree, AtTheLoopLimit) {
         const scene::Scene s = stress_scene(count, 30.0, 32, 20);
         const render::Frame f = render_tree(s, 0.2);
         const BoundCheck c = check_bound(f, s, 0.2);
-        std::printf("%d lights: cut %.1f, overflow %d, max rel %.2e, tree built in %.1f ms\n", count,
-                    f.stats.mean_lights_per_tile, f.stats.overflow_tiles, c.max_relative, f.light_tree_build_ms);
+        std::printf("%d lights: cut %.1f, overflow %d, own cuts %d (every light: %llu pixels), max rel %.2e, "
+                    "tree built in %.1f ms\n",
+                    count, f.stats.mean_lights_per_tile, f.stats.overflow_tiles, f.stats.own_cut_tiles,
+                    static_cast<unsigned long long>(f.stats.all_lights_pixels), c.max_relative, f.light_tree_build_ms);
         EXPECT_EQ(c.non_finite, 0);
         EXPECT_LE(c.worst_excess, 0.0) << count << " lights";
+        EXPECT_GT(f.stats.own_cut_tiles, 0) << "pixels' own cuts over several light ranges";
     }
 }
 

@@ -39,7 +39,7 @@ TEST(PipelineInterface, ReflectsTheLightingShadersBindings) {
     const std::vector<gpu::ShaderBinding> b = gpu::reflect_bindings(gpu::shaders::lighting_comp());
     const std::vector<VkDescriptorType> expected = {
         uniform, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
-        VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, texels, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, storage, texels, storage, texels};
+        VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, texels, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, storage, texels, storage, texels, texels};
     ASSERT_EQ(b.size(), expected.size());
     for (const gpu::ShaderBinding& s : b) {
         EXPECT_EQ(s.set, 0u);

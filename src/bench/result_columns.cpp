@@ -45,7 +45,8 @@ const std::vector<Column>& result_columns() {
         {"in_range", "in_range", value}, {"culling_efficiency", "culling_efficiency", value},
         {"evaluations_per_s", "evaluations_per_s", value}, {"ceiling_fraction", "ceiling_fraction", value},
         {"mean_lights_per_tile", "mean_lights_per_tile", value}, {"coarse_list_tiles", "coarse_list_tiles", value},
-        {"overflow_tiles", "overflow_tiles", value}, {"lights_below_cutoff", "lights_below_cutoff", value},
+        {"overflow_tiles", "overflow_tiles", value}, {"own_cut_tiles", "own_cut_tiles", value},
+        {"all_lights_pixels", "all_lights_pixels", value}, {"lights_below_cutoff", "lights_below_cutoff", value},
         {"image", "image", value}, {"error_map", "error_map", value}, {"truth_image", "truth_image", value},
         {"flip_mean", "flip_mean", value}, {"flip_p99", "flip_p99", value}};
     return table;

@@ -466,6 +466,8 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
             {"mean_lights_per_tile", st.mean_lights_per_tile},
             {"coarse_list_tiles", st.coarse_list_tiles},
             {"overflow_tiles", st.overflow_tiles},
+            {"own_cut_tiles", st.own_cut_tiles},
+            {"all_lights_pixels", st.all_lights_pixels},
             {"lights_below_cutoff", frame.lights_below_cutoff},
             {"image", image},
             {"error_map", error_map},

@@ -47,7 +47,7 @@ void LightCutPass::record(VkCommandBuffer cmd, const GBuffer& g, const LightTree
                                             sizeof(shared::TreeCut));
     zero_for_compute(cmd, l.pool_used);  // the pool is handed out from zero each frame
 
-    const shared::TreeCut push{{tree.leaf_base, tree.lights, lights.count, 0u}};
+    const shared::TreeCut push{{tree.leaf_base, tree.lights, lights.count, 0u}};  // as the lighting pass's
     const gpu::Pipeline& surface = surface_pipeline(g.precision);
     bind_compute_step(ctx_, cmd, surface,
                       {frame_params.buffer, g.position.view, g.normal.view, g.albedo.view, g.specular.view,

@@ -7,6 +7,7 @@
 #include "gpu/shader_library.h"
 #include "render/compute_step.h"
 #include "render/culling_pass.h"
+#include "render/light_tree.h"
 
 namespace render {
 namespace {
@@ -17,7 +18,7 @@ constexpr VkDescriptorType image = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, texels = VK
 constexpr gpu::Binding lighting_bindings[] = {
     {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, "FrameBlock"}, {image, "g_position"}, {image, "g_normal"}, {image, "g_albedo"},
     {image, "g_specular"}, {texels, "lights"}, {image, "out_color"}, {storage, "Lists"}, {texels, "pool"},
-    {storage, "Stats"}, {texels, "coarse_light"}};
+    {storage, "Stats"}, {texels, "coarse_light"}, {texels, "nodes"}};
 
 }  // namespace
 
@@ -43,14 +44,14 @@ const gpu::Pipeline& LightingPass::pipeline(const Specialisation& spec, GBufferP
     auto it = pipelines_.find(key);
     if (it != pipelines_.end()) return it->second;
     const gpu::PipelineInterface iface =
-        gpu::pass_interface("lighting", lighting_bindings, sizeof(shared::LightRange), VK_SHADER_STAGE_COMPUTE_BIT);
+        gpu::pass_interface("lighting", lighting_bindings, sizeof(shared::LightingStep), VK_SHADER_STAGE_COMPUTE_BIT);
     const auto spirv = precision == GBufferPrecision::fp32 ? gpu::shaders::lighting_comp() : gpu::shaders::lighting_fp16_comp();
     return pipelines_.emplace(key, gpu::create_compute_pipeline(ctx_, spirv, iface, spec)).first->second;
 }
 
 void LightingPass::record(VkCommandBuffer cmd, const Specialisation& spec, const GBuffer& g, const LightBuffer& lights,
-                          const gpu::Buffer& frame_params, const TileLists& lists, const gpu::Buffer& stats,
-                          const gpu::Image& output) {
+                          const gpu::Buffer& frame_params, const TileLists& lists, const LightTree* tree,
+                          const gpu::Buffer& stats, const gpu::Image& output) {
     zero_for_compute(cmd, stats);  // the counters accumulate with atomics
 
     const gpu::Pipeline& p = pipeline(spec, g.precision);
@@ -58,7 +59,9 @@ void LightingPass::record(VkCommandBuffer cmd, const Specialisation& spec, const
     gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p,
                           gpu::descriptors_in_order(p, {frame_params.buffer, g.position.view, g.normal.view, g.albedo.view,
                                                         g.specular.view, lights.view.view, output.view, lists.lists.buffer,
-                                                        lists.pool_view.view, stats.buffer, lists.coarse_index_view.view}));
+                                                        lists.pool_view.view, stats.buffer, lists.coarse_index_view.view,
+                                                        // without a tree no pixel walks one: any texels will do
+                                                        tree ? tree->view.view : lights.view.view}));
     const VkExtent2D tiles = tile_grid(output.extent);
     // No list is longer than the light count: that many entries, a bounded range per dispatch,
     // each adding to the sum the one before left in `output`.
@@ -69,7 +72,9 @@ void LightingPass::record(VkCommandBuffer cmd, const Specialisation& spec, const
                                           VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                                           VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                                           VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_GENERAL}});
-        vkCmdPushConstants(cmd, p.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(shared::LightRange), &ranges[r]);
+        const shared::LightingStep step{ranges[r], {tree ? glm::uvec4(tree->leaf_base, tree->lights, lights.count, 0u)
+                                                         : glm::uvec4(0u)}};
+        vkCmdPushConstants(cmd, p.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof step, &step);
         vkCmdDispatch(cmd, tiles.width, tiles.height, 1);
     }
 

@@ -1,5 +1,7 @@
 // Lighting pass (compute): reads the G-buffer and evaluates shaders/phong.glsl per pixel, over
-// every light (deferred-naive) or over its tile's list from the culling pass (deferred).
+// every light (deferred-naive), over its tile's list from the culling pass (deferred) or the light
+// cut pass (deferred-tree), or over a cut of the light tree of its own (deferred-tree, where the
+// tile's did not fit).
 #pragma once
 
 #include <map>
@@ -18,6 +20,7 @@
 namespace render {
 
 struct TileLists;
+struct LightTree;
 
 inline constexpr VkFormat lighting_output_format = VK_FORMAT_R32G32B32A32_SFLOAT;
 
@@ -31,9 +34,10 @@ public:
     static gpu::PassUses uses(const GBuffer& gbuffer, const TileLists& lists, const gpu::Buffer& stats,
                               const gpu::Image& output);
     // Expects uses(...) handed over; leaves `output` and `stats` (TileStats per tile) written.
+    // `tree`: deferred-tree's, whose tiles' lists may send their pixels to walk it; else null.
     void record(VkCommandBuffer cmd, const Specialisation& spec, const GBuffer& gbuffer, const LightBuffer& lights,
-                const gpu::Buffer& frame_params, const TileLists& lists, const gpu::Buffer& stats,
-                const gpu::Image& output);
+                const gpu::Buffer& frame_params, const TileLists& lists, const LightTree* tree,
+                const gpu::Buffer& stats, const gpu::Image& output);
 
 private:
     const gpu::Pipeline& pipeline(const Specialisation& spec, GBufferPrecision precision);

@@ -63,6 +63,7 @@ LightingStats read_stats(const gpu::Buffer& stats, const std::vector<uint32_t>& 
     for (size_t t = 0; t < tile_count; ++t) {
         out.evaluated += per_tile[t].counts.x;
         out.in_range += per_tile[t].counts.y;
+        out.all_lights_pixels += per_tile[t].counts.w;
         if (covered[t] == 0) continue;
         out.covered_pixels += covered[t];
         ++out.covered_tiles;
@@ -70,13 +71,15 @@ LightingStats read_stats(const gpu::Buffer& stats, const std::vector<uint32_t>& 
         const glm::uvec4 list = listed[t].list;
         if (list.z == TILE_LIST_ALL) {
             ++out.overflow_tiles;
+        } else if (list.z == TILE_LIST_TREE) {
+            ++out.own_cut_tiles;
         } else {
             out.coarse_list_tiles += list.z == TILE_LIST_COARSE ? 1 : 0;
             out.max_lights_per_tile = std::max(out.max_lights_per_tile, int(list.y));
             listed_sum += list.y;
         }
     }
-    const int counted = out.covered_tiles - out.overflow_tiles;
+    const int counted = out.covered_tiles - out.overflow_tiles - out.own_cut_tiles;
     out.mean_lights_per_tile = counted > 0 ? listed_sum / counted : 0.0;
     return out;
 }
@@ -191,7 +194,8 @@ void Renderer::record(VkCommandBuffer cmd, const GpuScene& g, const ViewTargets&
     if (m.lighting)
         timed(VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, [&] {
             gpu::hand_over(cmd, LightingPass::uses(*t.gbuffer, *t.lists, inputs.stats, *t.lit));
-            passes_->lighting.record(cmd, spec, *t.gbuffer, g.lights, inputs.params, *t.lists, inputs.stats, *t.lit);
+            passes_->lighting.record(cmd, spec, *t.gbuffer, g.lights, inputs.params, *t.lists,
+                                     m.light_cut ? &*g.tree : nullptr, inputs.stats, *t.lit);
         });
     if (m.forward_mode >= 0)
         timed(VK_PIPELINE_STAGE_2_ALL_GRAPHICS_BIT, [&] {

@@ -68,7 +68,12 @@ struct LightingStats {
     int coarse_list_tiles = 0;         // covered tiles that found the pool full: shaded with their
                                        // coarse tile's list
     int overflow_tiles = 0;            // covered tiles shaded with every light: the pool was full
-                                       // and their coarse list had overflowed
+                                       // and their coarse list had overflowed (deferred), or their
+                                       // cut did not fit at E = 0 (deferred-tree)
+    int own_cut_tiles = 0;             // deferred-tree: covered tiles whose cut did not fit, where
+                                       // each pixel took a cut of its own
+    std::uint64_t all_lights_pixels = 0;  // pixels of those whose own cut did not fit either:
+                                          // shaded with every light
     std::uint64_t pool_entries = 0;    // lights the pool of all tiles' lists holds
     std::uint64_t pool_used = 0;       // entries the tiles took
 };

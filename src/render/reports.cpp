@@ -130,7 +130,9 @@ nlohmann::json timings_report(const Frame& frame, const RunInfo& run) {
                       {"coarse_list_fallback", st.coarse_list_tiles},
                       {"pool_entries", st.pool_entries},
                       {"pool_used", st.pool_used},
-                      {"overflow", st.overflow_tiles}};
+                      {"overflow", st.overflow_tiles},
+                      {"own_cut", st.own_cut_tiles}};
+        j["all_lights_pixels"] = st.all_lights_pixels;
     }
     if (run.validated)
         j["validation"] = {{"errors", run.validation_errors}, {"warnings", run.validation_warnings}};
