@@ -60,9 +60,9 @@ TileSurface pixel_surface(Surface s, vec3 v) {
     return p;
 }
 
-// At least what the pixel `p` receives: its ambient term and, from each node of one level of the
-// tree (CUT_BOUND_LEVEL) whose lights all reach everywhere, the least that a light anywhere in its
-// box gives. `tree`: TreeCut.tree.
+// At least what the pixel `p` receives: its ambient term and, from each node of the tree's level
+// `level` whose lights all reach everywhere, the least that a light anywhere in its box gives.
+// `tree`: TreeCut.tree.
 vec3 radiance_lower_bound(TileSurface p, uvec4 tree, uint level, FrameParams frame) {
     vec3 total = spec_ambient ? frame.weights.x * p.albedo_lo.rgb * frame.ambient.rgb : vec3(0.0);
     if (tree.y == 0u) return total;
@@ -83,7 +83,8 @@ vec3 radiance_lower_bound(TileSurface p, uvec4 tree, uint level, FrameParams fra
 #define NODE_TAKE 1u    // one light, or lights it may stand for: its error, at most colour x
                         // (most - least), is at most `budget` in every channel
 #define NODE_REFINE 2u  // walk its children instead
-// `color_type` receives its second texel, `least` the least per unit of colour it gives t.
+// `color_type` receives its second texel, `least` the least per unit of colour it gives t (0 where
+// its lights have a range: no lower bound counts on them).
 uint judge_node(TileSurface t, uint k, vec3 budget, FrameParams frame, out vec4 color_type, out vec3 least) {
     color_type = vec4(0.0);
     least = vec3(0.0);

@@ -31,8 +31,9 @@ struct Attenuation {
     // smallest range beyond which att(r) * max(L_i) <= cutoff (scene::assign_light_ranges).
     // 0 = exact: every light reaches everywhere.
     double cutoff = 0.0;
-    // The light tree's bound E (method deferred-tree): per pixel, |approximate - exact| <= E x exact.
-    double tree_error = 0.02;
+    // The light tree's bound E (method deferred-tree): a node of the tree shaded as one light errs
+    // by at most E x a lower bound of the radiance where it is shaded (docs/methods.md).
+    double tree_error = 0.01;
 };
 
 struct Fog {
