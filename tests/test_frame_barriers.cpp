@@ -30,7 +30,7 @@ constexpr VkFormat rgba32f = VK_FORMAT_R32G32B32A32_SFLOAT;
 TEST_F(FrameBarriers, OnlyTheBarriersTheNextUseNeeds) {
     const gpu::Context& ctx = *gpu().ctx;
     const gpu::Image image = gpu::create_image(ctx, {8, 8}, rgba32f, VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
-    const gpu::Buffer buffer = gpu::create_host_buffer(ctx, 64, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+    const gpu::Buffer buffer = gpu::create_buffer(ctx, 64, VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::BufferMemory::readback);
     gpu::CommandRunner runner(ctx);
     VkCommandBuffer cmd = runner.begin();
     EXPECT_EQ(gpu::hand_over(cmd, {{&image, gpu::use::compute_write, true}}), 1u);  // UNDEFINED -> GENERAL
@@ -59,7 +59,8 @@ public:
           // (create_image makes a view, which needs a usage with views: storage.)
           blitted_(gpu::create_image(ctx, extent, rgba32f,
                                      VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_STORAGE_BIT)),
-          host_(gpu::create_host_buffer(ctx, VkDeviceSize(extent.width) * extent.height * 16, VK_BUFFER_USAGE_TRANSFER_DST_BIT)) {}
+          host_(gpu::create_buffer(ctx, VkDeviceSize(extent.width) * extent.height * 16, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                  gpu::BufferMemory::readback)) {}
 
     void record(VkCommandBuffer cmd, const render::FrameOutput& frame) override {
         const gpu::Image& color = *frame.targets.color();

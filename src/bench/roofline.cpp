@@ -25,9 +25,11 @@ double time_dispatch(const gpu::Context& ctx, std::span<const uint32_t> spirv, c
     iface.bindings = {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr},
                       {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr}};
     const gpu::Pipeline pipeline = gpu::create_compute_pipeline(ctx, spirv, iface, spec);
-    gpu::Buffer frame = gpu::create_host_buffer(ctx, sizeof(params), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+    gpu::Buffer frame = gpu::create_buffer(ctx, sizeof(params), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, gpu::BufferMemory::uniform);
     std::memcpy(frame.mapped, &params, sizeof(params));
-    const gpu::Buffer sink = gpu::create_host_buffer(ctx, VkDeviceSize(width) * height * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    // Written by every pixel, never read: device-local, or the ceiling would include the bus.
+    const gpu::Buffer sink = gpu::create_buffer(ctx, VkDeviceSize(width) * height * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                                                gpu::BufferMemory::gpu_only);
 
     gpu::DescriptorWrites writes;
     writes.uniform_buffer(0, frame.buffer).storage_buffer(1, sink.buffer);

@@ -12,11 +12,38 @@
 namespace gpu {
 namespace {
 
-std::optional<uint32_t> find_memory_type(const Context& ctx, uint32_t type_bits, VkMemoryPropertyFlags wanted) {
-    const auto& mem = ctx.memory_properties;
-    for (uint32_t i = 0; i < mem.memoryTypeCount; ++i)
-        if ((type_bits & (1u << i)) && (mem.memoryTypes[i].propertyFlags & wanted) == wanted) return i;
-    return std::nullopt;
+// What a kind of memory must have, should have, and should rather not have (BufferMemory).
+struct MemoryWish {
+    VkMemoryPropertyFlags required, preferred, avoided;
+};
+
+constexpr VkMemoryPropertyFlags host_coherent = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+constexpr MemoryWish device_local{0, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT};
+
+MemoryWish wish(BufferMemory memory) {
+    switch (memory) {
+        case BufferMemory::gpu_only: return device_local;
+        case BufferMemory::uniform: return {host_coherent, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, 0};
+        case BufferMemory::staging: return {host_coherent, 0, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT};
+        case BufferMemory::readback: return {host_coherent, VK_MEMORY_PROPERTY_HOST_CACHED_BIT, 0};
+    }
+    return {host_coherent, 0, 0};
+}
+
+// Of the types `type_bits` allows that have every required property, the best: the preferred
+// properties and none of the avoided, else the preferred ones, else none of the avoided, else any;
+// among equals the first (drivers list their fastest first).
+std::optional<uint32_t> find_memory_type(const VkPhysicalDeviceMemoryProperties& mem, uint32_t type_bits,
+                                         const MemoryWish& w) {
+    std::optional<uint32_t> best;
+    int best_score = -1;
+    for (uint32_t i = 0; i < mem.memoryTypeCount; ++i) {
+        const VkMemoryPropertyFlags flags = mem.memoryTypes[i].propertyFlags;
+        if (!(type_bits & (1u << i)) || (flags & w.required) != w.required) continue;
+        const int score = ((flags & w.preferred) == w.preferred ? 2 : 0) + ((flags & w.avoided) == 0 ? 1 : 0);
+        if (score > best_score) best = i, best_score = score;
+    }
+    return best;
 }
 
 Handle<VkDeviceMemory, vkFreeMemory> allocate(const Context& ctx, const VkMemoryRequirements& req,
@@ -40,7 +67,12 @@ VkImageAspectFlags aspect_of(VkFormat format) {
 
 }  // namespace
 
-Buffer create_host_buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage) {
+std::optional<uint32_t> choose_memory_type(const VkPhysicalDeviceMemoryProperties& properties, uint32_t type_bits,
+                                           BufferMemory memory) {
+    return find_memory_type(properties, type_bits, wish(memory));
+}
+
+Buffer create_buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, BufferMemory memory) {
     Buffer b;
     b.size = size;
     VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
@@ -50,14 +82,23 @@ Buffer create_host_buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFl
     VK_CHECK(vkCreateBuffer(ctx.device, &info, nullptr, b.buffer.replace(ctx.device)));
     VkMemoryRequirements req;
     vkGetBufferMemoryRequirements(ctx.device, b.buffer, &req);
-    // Prefer memory that is both device-local and mappable (lavapipe's only kind, a GPU's BAR):
-    // the lighting pass reads the light buffer for every pixel.
-    const VkMemoryPropertyFlags host = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
-    auto type = find_memory_type(ctx, req.memoryTypeBits, host | VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-    b.memory = allocate(ctx, req, type ? type : find_memory_type(ctx, req.memoryTypeBits, host));
+    b.memory = allocate(ctx, req, choose_memory_type(ctx.memory_properties, req.memoryTypeBits, memory));
     VK_CHECK(vkBindBufferMemory(ctx.device, b.buffer, b.memory, 0));
-    VK_CHECK(vkMapMemory(ctx.device, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped));
+    if (memory != BufferMemory::gpu_only) VK_CHECK(vkMapMemory(ctx.device, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped));
     return b;
+}
+
+Buffer upload_staged(const Context& ctx, const Buffer& staging, VkBufferUsageFlags usage,
+                     VkPipelineStageFlags2 reader_stages, VkAccessFlags2 reader_access) {
+    Buffer b = create_buffer(ctx, staging.size, usage | VK_BUFFER_USAGE_TRANSFER_DST_BIT, BufferMemory::gpu_only);
+    CommandRunner runner(ctx);
+    VkCommandBuffer cmd = runner.begin();
+    const VkBufferCopy region{0, 0, staging.size};
+    vkCmdCopyBuffer(cmd, staging.buffer, b.buffer, 1, &region);
+    // The barrier's second scope reaches every command submitted later on the queue: the readers.
+    buffer_barrier(cmd, b.buffer, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, reader_stages, reader_access);
+    runner.submit_and_wait();
+    return b;  // written and waited for: nothing pending (its state stays the initial one)
 }
 
 BufferView create_texel_view(const Context& ctx, const Buffer& buffer, VkFormat format) {
@@ -87,7 +128,7 @@ Image create_texture(const Context& ctx, int width, int height, const float* rgb
     Image image = create_image(ctx, {uint32_t(width), uint32_t(height)}, VK_FORMAT_R16G16B16A16_SFLOAT,
                                VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
     const size_t texels = size_t(width) * height;
-    Buffer staging = create_host_buffer(ctx, texels * 8, VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
+    Buffer staging = create_buffer(ctx, texels * 8, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, BufferMemory::staging);
     auto* halves = static_cast<uint64_t*>(staging.mapped);  // four halves per texel
     for (size_t i = 0; i < texels; ++i)
         halves[i] = glm::packHalf4x16(glm::vec4(rgba[4 * i], rgba[4 * i + 1], rgba[4 * i + 2], rgba[4 * i + 3]));
@@ -139,7 +180,7 @@ Image create_image(const Context& ctx, VkExtent2D extent, VkFormat format, VkIma
     VK_CHECK(vkCreateImage(ctx.device, &info, nullptr, img.image.replace(ctx.device)));
     VkMemoryRequirements req;
     vkGetImageMemoryRequirements(ctx.device, img.image, &req);
-    img.memory = allocate(ctx, req, find_memory_type(ctx, req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT));
+    img.memory = allocate(ctx, req, find_memory_type(ctx.memory_properties, req.memoryTypeBits, device_local));  // as gpu_only
     VK_CHECK(vkBindImageMemory(ctx.device, img.image, img.memory, 0));
 
     VkImageViewCreateInfo view{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};

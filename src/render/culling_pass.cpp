@@ -52,17 +52,24 @@ TileLists create_tile_lists(const gpu::Context& ctx, VkExtent2D image, TileListU
     if (!listed) entries = 1;
     l.pool_entries = uint32_t(entries);
 
-    const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+    // All device-local: the passes write and read them per tile and per pixel (the pool is the
+    // largest buffer of a render, ~118 MB at 1280x720). The host sees only what the statistics
+    // need (lists, coarse counts, pool use), copied out by the readback (ReadbackTarget): hence
+    // their TRANSFER_SRC.
+    const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, read_back = VK_BUFFER_USAGE_TRANSFER_SRC_BIT;
     const VkBufferUsageFlags texels = storage | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
-    l.bounds = gpu::create_host_buffer(ctx, (culled ? tiles : 1) * sizeof(shared::TileBounds), storage);
-    l.surfaces = gpu::create_host_buffer(ctx, (use == TileListUse::cut ? tiles : 1) * sizeof(shared::TileSurface), storage);
-    l.coarse_counts = gpu::create_host_buffer(ctx, coarse * sizeof(uint32_t), storage);
-    l.coarse_indices = gpu::create_host_buffer(ctx, coarse_bytes, texels);
+    const auto device_buffer = [&](VkDeviceSize bytes, VkBufferUsageFlags usage) {
+        return gpu::create_buffer(ctx, bytes, usage, gpu::BufferMemory::gpu_only);
+    };
+    l.bounds = device_buffer((culled ? tiles : 1) * sizeof(shared::TileBounds), storage);
+    l.surfaces = device_buffer((use == TileListUse::cut ? tiles : 1) * sizeof(shared::TileSurface), storage);
+    l.coarse_counts = device_buffer(coarse * sizeof(uint32_t), storage | read_back);
+    l.coarse_indices = device_buffer(coarse_bytes, texels);
     l.coarse_index_view = gpu::create_texel_view(ctx, l.coarse_indices, VK_FORMAT_R32_UINT);
-    l.lists = gpu::create_host_buffer(ctx, tiles * sizeof(shared::TileList), storage);
-    l.pool = gpu::create_host_buffer(ctx, entries * sizeof(shared::GpuLight), texels);
+    l.lists = device_buffer(tiles * sizeof(shared::TileList), storage | read_back);
+    l.pool = device_buffer(entries * sizeof(shared::GpuLight), texels);
     l.pool_view = gpu::create_texel_view(ctx, l.pool, VK_FORMAT_R32G32B32A32_SFLOAT);
-    l.pool_used = gpu::create_host_buffer(ctx, sizeof(uint32_t), storage | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+    l.pool_used = device_buffer(sizeof(uint32_t), storage | VK_BUFFER_USAGE_TRANSFER_DST_BIT | read_back);
     return l;
 }
 

@@ -1,6 +1,5 @@
 #include "render/light_buffer.h"
 
-#include <cstring>
 #include <string>
 #include <vector>
 
@@ -34,10 +33,13 @@ LightBuffer upload_lights(const gpu::Context& ctx, const scene::Scene& scene, gl
     LightBuffer out;
     out.count = uint32_t(lights.size());
     // One spare element: Vulkan forbids empty buffers, and the shader never reads past `count`.
-    out.buffer = gpu::create_host_buffer(ctx, (lights.size() + 1) * sizeof(shared::GpuLight),
-                                         VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT);
-    // An empty vector's data() may be null, and memcpy from null is undefined even for 0 bytes.
-    if (!lights.empty()) std::memcpy(out.buffer.mapped, lights.data(), lights.size() * sizeof(shared::GpuLight));
+    lights.push_back({});
+    // Written once, read for every pixel (and vertex) by the culling, cut, lighting and forward
+    // passes: device-local, through staging.
+    out.buffer = gpu::upload_buffer(ctx, std::move(lights), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
+                                    VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT |
+                                        VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                                    VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
     out.view = gpu::create_texel_view(ctx, out.buffer, VK_FORMAT_R32G32B32A32_SFLOAT);
     return out;
 }

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstring>
 #include <numeric>
 #include <string>
 
@@ -93,7 +92,7 @@ LightTreeNodes build_light_tree(const std::vector<scene::PointLight>& lights, gl
 
 LightTree upload_light_tree(const gpu::Context& ctx, const scene::Scene& scene, glm::dvec3 origin) {
     const auto start = std::chrono::steady_clock::now();
-    const LightTreeNodes tree = build_light_tree(scene.point_lights, origin);
+    LightTreeNodes tree = build_light_tree(scene.point_lights, origin);
     LightTree out;
     out.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     out.leaf_base = tree.leaf_base;
@@ -102,9 +101,9 @@ LightTree upload_light_tree(const gpu::Context& ctx, const scene::Scene& scene, 
     if (texels > ctx.properties.limits.maxTexelBufferElements)
         throw gpu::VulkanError("the light tree of " + std::to_string(tree.lights) + " lights exceeds what " +
                                ctx.device_name() + " holds in one texel buffer; use fewer lights");
-    out.buffer = gpu::create_host_buffer(ctx, tree.nodes.size() * sizeof(shared::GpuTreeNode),
-                                         VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT);
-    std::memcpy(out.buffer.mapped, tree.nodes.data(), tree.nodes.size() * sizeof(shared::GpuTreeNode));
+    // Written once, walked by the cut pass for every tile: device-local, through staging.
+    out.buffer = gpu::upload_buffer(ctx, std::move(tree.nodes), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
+                                    VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
     out.view = gpu::create_texel_view(ctx, out.buffer, VK_FORMAT_R32G32B32A32_SFLOAT);
     return out;
 }

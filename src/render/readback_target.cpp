@@ -50,29 +50,42 @@ ReadbackTarget::ReadbackTarget(const gpu::Context& ctx, const ViewTargets& targe
     color_ = targets.color() != nullptr;
     for (const gpu::Image* image : images) {
         const VkDeviceSize bytes = VkDeviceSize(image->extent.width) * image->extent.height * texel_bytes(image->format);
-        copies_.push_back({image, gpu::create_host_buffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT)});
+        copies_.push_back({image, gpu::create_buffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::BufferMemory::readback)});
     }
+    const MethodPasses m = method_passes(targets.method);
+    if (!targets.lists || !(m.culling || m.light_cut)) return;
+    std::vector<const gpu::Buffer*> sources{&targets.lists->lists, &targets.lists->pool_used};
+    if (m.culling) sources.push_back(&targets.lists->coarse_counts);
+    for (const gpu::Buffer* b : sources)
+        list_copies_.push_back({b, gpu::create_buffer(ctx, b->size, VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::BufferMemory::readback)});
 }
 
 void ReadbackTarget::record(VkCommandBuffer cmd, const FrameOutput& frame) {
     std::vector<gpu::ImageUse> sources;
-    std::vector<gpu::BufferUse> destinations, host;
+    std::vector<gpu::BufferUse> buffers, host;  // what the copies read and write; what the host reads
     for (const Copy& c : copies_) {
         sources.push_back({c.image, gpu::use::copy_read});
-        destinations.push_back({&c.buffer, gpu::use::copy_write});
+        buffers.push_back({&c.buffer, gpu::use::copy_write});
         host.push_back({&c.buffer, gpu::use::host_read});
     }
-    gpu::hand_over(cmd, sources, destinations);
+    for (const BufferCopy& c : list_copies_) {
+        buffers.push_back({c.source, gpu::use::copy_read});
+        buffers.push_back({&c.buffer, gpu::use::copy_write});
+        host.push_back({&c.buffer, gpu::use::host_read});
+    }
+    gpu::hand_over(cmd, sources, buffers);
     for (const Copy& c : copies_) {
         VkBufferImageCopy region{};
         region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
         region.imageExtent = {c.image->extent.width, c.image->extent.height, 1};
         vkCmdCopyImageToBuffer(cmd, c.image->image, VK_IMAGE_LAYOUT_GENERAL, c.buffer.buffer, 1, &region);
     }
-    // The statistics and the lists, read where they are (host-visible), where a pass wrote them.
+    for (const BufferCopy& c : list_copies_) {
+        const VkBufferCopy region{0, 0, c.buffer.size};
+        vkCmdCopyBuffer(cmd, c.source->buffer, c.buffer.buffer, 1, &region);
+    }
+    // The statistics are read where the lighting pass wrote them (a readback buffer).
     host.push_back({&frame.inputs.stats, gpu::use::host_read});
-    if (const auto& lists = frame.targets.lists)
-        for (const gpu::Buffer* b : {&lists->lists, &lists->coarse_counts, &lists->pool_used}) host.push_back({b, gpu::use::host_read});
     gpu::hand_over(cmd, {}, host);
 }
 
@@ -80,6 +93,27 @@ std::vector<glm::vec4> ReadbackTarget::position() const { return gbuffer_ ? deco
 std::vector<glm::vec4> ReadbackTarget::normal() const { return gbuffer_ ? decode(*copies_[1].image, copies_[1].buffer) : std::vector<glm::vec4>{}; }
 std::vector<glm::vec4> ReadbackTarget::albedo() const { return gbuffer_ ? decode(*copies_[2].image, copies_[2].buffer) : std::vector<glm::vec4>{}; }
 std::vector<glm::vec4> ReadbackTarget::specular() const { return gbuffer_ ? decode(*copies_[3].image, copies_[3].buffer) : std::vector<glm::vec4>{}; }
+
+std::vector<shared::TileList> ReadbackTarget::tile_lists() const {
+    if (list_copies_.empty()) return {};
+    const gpu::Buffer& b = list_copies_[0].buffer;
+    std::vector<shared::TileList> out(b.size / sizeof(shared::TileList));
+    std::memcpy(out.data(), b.mapped, out.size() * sizeof(shared::TileList));
+    return out;
+}
+
+uint32_t ReadbackTarget::pool_used() const {
+    if (list_copies_.empty()) return 0;
+    return *static_cast<const uint32_t*>(list_copies_[1].buffer.mapped);
+}
+
+std::vector<uint32_t> ReadbackTarget::coarse_counts() const {
+    if (list_copies_.size() < 3) return {};
+    const gpu::Buffer& b = list_copies_[2].buffer;
+    std::vector<uint32_t> out(b.size / sizeof(uint32_t));
+    std::memcpy(out.data(), b.mapped, out.size() * sizeof(uint32_t));
+    return out;
+}
 
 std::vector<float> ReadbackTarget::color() const {
     if (!color_) return {};

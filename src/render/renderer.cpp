@@ -41,23 +41,24 @@ std::vector<uint32_t> covered_pixels_per_tile(const GBufferContents& g, VkExtent
     return covered;
 }
 
-// `lists`: the tile lists where the method fills them; `culled`: by the culling pass (which has coarse lists).
+// `lists`: the tile lists where the method fills them, whose copies `readback` holds; `culled`: by
+// the culling pass (which has coarse lists).
 LightingStats read_stats(const gpu::Buffer& stats, const std::vector<uint32_t>& covered, const TileLists* lists,
-                         bool culled) {
+                         bool culled, const ReadbackTarget& readback) {
     LightingStats out;
     const size_t tile_count = covered.size();
     out.tiles = int(tile_count);
     const auto* per_tile = static_cast<const shared::TileStats*>(stats.mapped);
-    const auto* listed = lists ? static_cast<const shared::TileList*>(lists->lists.mapped) : nullptr;
+    const std::vector<shared::TileList> listed = lists ? readback.tile_lists() : std::vector<shared::TileList>{};
     if (lists) {
         out.pool_entries = lists->pool_entries;
-        out.pool_used = *static_cast<const uint32_t*>(lists->pool_used.mapped);
+        out.pool_used = readback.pool_used();
     }
     if (lists && culled) {
         out.coarse_capacity = TILE_LIGHT_CAPACITY;
-        const auto* coarse = static_cast<const uint32_t*>(lists->coarse_counts.mapped);
-        out.coarse_overflow_tiles = int(std::count_if(coarse, coarse + size_t(lists->coarse_tiles.width) * lists->coarse_tiles.height,
-                                                      [](uint32_t n) { return n > TILE_LIGHT_CAPACITY; }));
+        const std::vector<uint32_t> coarse = readback.coarse_counts();
+        out.coarse_overflow_tiles =
+            int(std::count_if(coarse.begin(), coarse.end(), [](uint32_t n) { return n > TILE_LIGHT_CAPACITY; }));
     }
     double listed_sum = 0;
     for (size_t t = 0; t < tile_count; ++t) {
@@ -66,7 +67,7 @@ LightingStats read_stats(const gpu::Buffer& stats, const std::vector<uint32_t>& 
         if (covered[t] == 0) continue;
         out.covered_pixels += covered[t];
         ++out.covered_tiles;
-        if (!listed) continue;
+        if (listed.empty()) continue;
         const glm::uvec4 list = listed[t].list;
         if (list.z == TILE_LIST_ALL) {
             ++out.overflow_tiles;
@@ -278,7 +279,7 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
         frame.color = readback.color();
         if (m.lighting)
             frame.stats = read_stats(inputs.stats, covered_pixels_per_tile(frame.gbuffer, targets.lists->tiles),
-                                     m.culling || m.light_cut ? &*targets.lists : nullptr, m.culling);
+                                     m.culling || m.light_cut ? &*targets.lists : nullptr, m.culling, readback);
     } else {
         // The CPU model runs once: its wall time is reported as the "reference" pass.
         const auto start = std::chrono::steady_clock::now();

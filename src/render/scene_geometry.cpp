@@ -1,7 +1,6 @@
 #include "render/scene_geometry.h"
 
 #include <algorithm>
-#include <cstring>
 
 #include "scene/meshes.h"
 
@@ -41,13 +40,13 @@ SceneGeometry upload_geometry(const gpu::Context& ctx, const scene::Scene& scene
         geometry.draws.push_back(draw);
     }
     // Vulkan forbids zero-sized buffers; an empty scene still gets one (unused) element.
-    geometry.vertices = gpu::create_host_buffer(ctx, std::max<size_t>(1, vertices.size()) * sizeof(Vertex),
-                                                VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
-    geometry.indices = gpu::create_host_buffer(ctx, std::max<size_t>(1, indices.size()) * sizeof(uint32_t),
-                                               VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
-    // An empty vector's data() may be null, and memcpy from null is undefined even for 0 bytes.
-    if (!vertices.empty()) std::memcpy(geometry.vertices.mapped, vertices.data(), vertices.size() * sizeof(Vertex));
-    if (!indices.empty()) std::memcpy(geometry.indices.mapped, indices.data(), indices.size() * sizeof(uint32_t));
+    if (vertices.empty()) vertices.push_back({});
+    if (indices.empty()) indices.push_back(0);
+    // Written once, read by every draw of the G-buffer and forward passes: device-local, through staging.
+    geometry.vertices = gpu::upload_buffer(ctx, std::move(vertices), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
+                                           VK_PIPELINE_STAGE_2_VERTEX_ATTRIBUTE_INPUT_BIT, VK_ACCESS_2_VERTEX_ATTRIBUTE_READ_BIT);
+    geometry.indices = gpu::upload_buffer(ctx, std::move(indices), VK_BUFFER_USAGE_INDEX_BUFFER_BIT,
+                                          VK_PIPELINE_STAGE_2_INDEX_INPUT_BIT, VK_ACCESS_2_INDEX_READ_BIT);
     return geometry;
 }
 

@@ -42,8 +42,9 @@ Presenter::Picture Presenter::create_picture(VkExtent2D extent) const {
 }
 
 gpu::Buffer Presenter::create_log_luminance(VkExtent2D extent) const {
-    return gpu::create_host_buffer(ctx_, VkDeviceSize(samples(extent.width)) * samples(extent.height) * sizeof(float),
-                                   VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    // A sixteenth of the pixels, read by the host after every frame: read back where it is written.
+    return gpu::create_buffer(ctx_, VkDeviceSize(samples(extent.width)) * samples(extent.height) * sizeof(float),
+                              VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, gpu::BufferMemory::readback);
 }
 
 bool Presenter::shows(int view, render::Method method) {

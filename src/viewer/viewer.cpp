@@ -343,8 +343,9 @@ std::shared_ptr<ViewEntry> Viewer::view_for(VkExtent2D extent) {
             t.lit = gpu::create_image(*ctx_, extent, render::lighting_output_format,
                                       VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
             entry = std::make_shared<ViewEntry>(ViewEntry{std::move(t), presenter_->create_picture(extent), std::nullopt,
-                                                          gpu::create_host_buffer(*ctx_, VkDeviceSize(extent.width) * extent.height * 16,
-                                                                                  VK_BUFFER_USAGE_TRANSFER_SRC_BIT)});
+                                                          gpu::create_buffer(*ctx_, VkDeviceSize(extent.width) * extent.height * 16,
+                                                                             VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                                                                             gpu::BufferMemory::staging)});
         } else {
             entry = std::make_shared<ViewEntry>(ViewEntry{
                 render::create_view_targets(*ctx_, method_, extent, precision, gpu_scene_->lights.count),
@@ -643,8 +644,9 @@ void Viewer::draw_frame() {
     const bool capturing = !pending_screenshot_.empty() && swapchain_->readable();
     if (capturing) {
         const VkDeviceSize bytes = VkDeviceSize(window.width) * window.height * 4;
-        capture_ = Capture{gpu::create_host_buffer(*ctx_, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT),
-                           gpu::create_host_buffer(*ctx_, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT), window};
+        capture_ = Capture{gpu::create_buffer(*ctx_, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::BufferMemory::readback),
+                           gpu::create_buffer(*ctx_, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::BufferMemory::readback),
+                           window};
         record_capture(slot.cmd, image, capture_->picture, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_BLIT_BIT,
                        VK_ACCESS_2_TRANSFER_WRITE_BIT);
     }
