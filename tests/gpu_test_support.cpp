@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "render/reference_shading.h"
-#include "scene/lights.h"
 #include "scene/meshes.h"
 
 namespace test_support {
@@ -19,10 +18,8 @@ Gpu& gpu() {
     return instance;
 }
 
-Comparison compare_with_model(const render::Frame& frame, const scene::Scene& input) {
-    scene::Scene s = input;
-    scene::prepare_lights(s);  // the lights exactly as the renderer uploads them, ranges included
-    return compare_with_reference(frame.color, render::shade_reference(frame.gbuffer, s));
+Comparison compare_with_model(const render::Frame& frame, const scene::PreparedScene& scene) {
+    return compare_with_reference(frame.color, render::shade_reference(frame.gbuffer, scene.scene()));
 }
 
 Comparison compare_with_reference(const std::vector<float>& color, const std::vector<glm::dvec4>& reference) {

@@ -12,6 +12,7 @@
 
 #include "gpu/context.h"
 #include "render/renderer.h"
+#include "scene/prepared_scene.h"
 #include "scene/scene.h"
 
 namespace test_support {
@@ -31,8 +32,8 @@ protected:
     }
 };
 
-// Error of a frame's RGB against the model (with the same lights and ranges the renderer used),
-// relative to the peak of the reference image.
+// Error of a frame's RGB against the model on its G-buffer, with the lights and ranges of `scene`,
+// the prepared scene the frame was rendered from, relative to the peak of the reference image.
 struct Comparison {
     double max_abs_error = 0;       // max over pixels and channels, absolute
     double peak = 0;                // max reference RGB value
@@ -41,7 +42,7 @@ struct Comparison {
     int non_finite = 0;             // NaN/Inf channels in the GPU image
     int covered_pixels = 0;
 };
-Comparison compare_with_model(const render::Frame& frame, const scene::Scene& scene);
+Comparison compare_with_model(const render::Frame& frame, const scene::PreparedScene& scene);
 // The same against a given reference image (RGBA per pixel, as render::shade_reference returns).
 Comparison compare_with_reference(const std::vector<float>& color, const std::vector<glm::dvec4>& reference);
 

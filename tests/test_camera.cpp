@@ -95,7 +95,7 @@ class CameraRaster : public test_support::GpuTest {};
 // rounding and interpolation stay under 1e-4 (a pixel here is 1.5 units wide).
 TEST_F(CameraRaster, GBufferPositionsByHand) {
     const scene::Scene s = square_facing_camera();
-    const render::Frame frame = test_support::gpu().renderer->render(s, {render::Method::deferred});
+    const render::Frame frame = test_support::gpu().renderer->render(scene::prepare(s), {render::Method::deferred});
     for (int y = 0; y < s.height; ++y) {
         for (int x = 0; x < s.width; ++x) {
             const size_t i = size_t(y) * s.width + x;

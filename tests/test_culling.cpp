@@ -29,7 +29,7 @@ scene::LightGenerator lights_over_floor(int count, std::uint64_t seed = 5) {
     return g;
 }
 
-render::Frame render_with(const scene::Scene& s, render::Method method) { return gpu().renderer->render(s, {method}); }
+render::Frame render_with(const scene::PreparedScene& s, render::Method method) { return gpu().renderer->render(s, {method}); }
 
 // Max |a - b| over RGB; a NaN or Inf anywhere makes it infinite (std::max would skip a NaN).
 double max_difference(const render::Frame& a, const render::Frame& b, double& peak) {
@@ -48,8 +48,9 @@ TEST_F(Culling, ZeroCutoffTiledEqualsNaive) {
     scene::Scene s = small_scene(80, 56);
     s.light_generators = {lights_over_floor(300)};
     s.attenuation.cutoff = 0.0;  // every range unlimited: every tile lists every light, in order
-    const render::Frame tiled = render_with(s, render::Method::deferred);
-    const render::Frame naive = render_with(s, render::Method::deferred_naive);
+    const scene::PreparedScene prepared = scene::prepare(s);
+    const render::Frame tiled = render_with(prepared, render::Method::deferred);
+    const render::Frame naive = render_with(prepared, render::Method::deferred_naive);
     double peak = 0.0;
     const double diff = max_difference(tiled, naive, peak);
     std::printf("tiled vs naive: max difference %.3g of peak %.4g\n", diff, peak);
@@ -68,11 +69,12 @@ TEST_F(Culling, TiledEqualsNaiveWithRangesOverThousandsOfLights) {
     scene::Scene s = small_scene(192, 128);
     s.light_generators = {lights_over_floor(3000, 11)};
     s.attenuation.cutoff = 1.0;
-    const render::Frame naive = render_with(s, render::Method::deferred_naive);
+    const scene::PreparedScene prepared = scene::prepare(s);
+    const render::Frame naive = render_with(prepared, render::Method::deferred_naive);
     for (std::uint32_t pool : {0u, 600u}) {
         render::RenderOptions options{render::Method::deferred};
         options.pool_entries = pool;
-        const render::Frame tiled = gpu().renderer->render(s, options);
+        const render::Frame tiled = gpu().renderer->render(prepared, options);
         std::printf("pool %u: %d of %d tiles from coarse lists, %.1f lights per tile (at most %d)\n", pool,
                     tiled.stats.coarse_list_tiles, tiled.stats.covered_tiles, tiled.stats.mean_lights_per_tile,
                     tiled.stats.max_lights_per_tile);
@@ -96,8 +98,9 @@ TEST_F(Culling, TiledEqualsNaiveAtSizesThatAreNotMultiplesOfTheTiles) {
         if (width == 1) s.camera.target = {0.0, 1.0, 0.0};  // the single pixel sees the sphere
         s.light_generators = {lights_over_floor(500, 3)};
         s.attenuation.cutoff = 0.5;
-        const render::Frame tiled = render_with(s, render::Method::deferred);
-        const render::Frame naive = render_with(s, render::Method::deferred_naive);
+        const scene::PreparedScene prepared = scene::prepare(s);
+        const render::Frame tiled = render_with(prepared, render::Method::deferred);
+        const render::Frame naive = render_with(prepared, render::Method::deferred_naive);
         EXPECT_EQ(tiled.stats.in_range, naive.stats.in_range) << width << "x" << height;
         EXPECT_LT(tiled.stats.evaluated, naive.stats.evaluated) << width << "x" << height;  // it did cull
         EXPECT_GT(tiled.stats.covered_pixels, 0u) << width << "x" << height;
@@ -129,7 +132,7 @@ void expect_within_cutoff_bound(int light_count, double cutoff, int width = 64, 
     s.light_generators = {lights_over_floor(light_count)};
     s.attenuation.cutoff = cutoff;
     ASSERT_EQ(s.attenuation.model, scene::AttenuationModel::inverse_square);
-    const render::Frame tiled = render_with(s, render::Method::deferred);
+    const render::Frame tiled = render_with(scene::prepare(s), render::Method::deferred);
 
     scene::Scene exact = s;
     exact.attenuation.cutoff = 0.0;
@@ -197,10 +200,11 @@ TEST_F(Culling, TileWithMoreLightsThanItsListIsExact) {
     pile.intensity_min = pile.intensity_max = 0.002;
     s.light_generators = {pile};
     s.attenuation.cutoff = 1e-5;  // ranges of about 14: every tile near the pile is reached by all
+    const scene::PreparedScene prepared = scene::prepare(s);
     for (std::uint32_t pool : {200000u, 4000u}) {
         render::RenderOptions options{render::Method::deferred};
         options.pool_entries = pool;
-        const render::Frame tiled = gpu().renderer->render(s, options);
+        const render::Frame tiled = gpu().renderer->render(prepared, options);
         EXPECT_GT(tiled.stats.coarse_overflow_tiles, 0);
         if (pool == 200000u) {
             EXPECT_EQ(tiled.stats.overflow_tiles, 0);  // every list fitted
@@ -209,7 +213,7 @@ TEST_F(Culling, TileWithMoreLightsThanItsListIsExact) {
             EXPECT_GT(tiled.stats.overflow_tiles, 0);
             EXPECT_LE(tiled.stats.pool_used, pool);
         }
-        const test_support::Comparison c = compare_with_model(tiled, s);
+        const test_support::Comparison c = compare_with_model(tiled, prepared);
         EXPECT_EQ(c.non_finite, 0);
         EXPECT_LE(c.max_relative_error, 1e-4);
     }
@@ -220,8 +224,9 @@ TEST_F(Culling, CameraInsideALightAndALightBehindTheCamera) {
     s.attenuation.cutoff = 0.05;
     s.point_lights = {{s.camera.position + glm::dvec3(0.1, 0.0, 0.0), {3.0, 3.0, 3.0}, std::nullopt},  // around the camera
                       {s.camera.position + glm::dvec3(0.0, 0.5, 2.0), {2.0, 1.0, 0.5}, std::nullopt}};  // behind it
-    const render::Frame tiled = render_with(s, render::Method::deferred);
-    const test_support::Comparison c = compare_with_model(tiled, s);
+    const scene::PreparedScene prepared = scene::prepare(s);
+    const render::Frame tiled = render_with(prepared, render::Method::deferred);
+    const test_support::Comparison c = compare_with_model(tiled, prepared);
     EXPECT_EQ(c.non_finite, 0);
     EXPECT_GT(c.peak, 0.0);
     EXPECT_LE(c.max_relative_error, 1e-4);
@@ -231,14 +236,15 @@ TEST_F(Culling, LightExactlyOnASurfacePoint) {
     // r = 0 exactly: the light is placed at a position read back from the G-buffer, so one pixel
     // shades a light at zero distance (inverse-square, capped at MIN_LIGHT_DISTANCE: finite).
     scene::Scene s = small_scene(32, 24);
-    const render::Frame first = render_with(s, render::Method::deferred);
+    const render::Frame first = render_with(scene::prepare(s), render::Method::deferred);
     const size_t centre = size_t(12) * 32 + 16;
     ASSERT_EQ(first.gbuffer.position[centre].w, 1.0f);
     const glm::dvec3 on_surface = first.gbuffer.world_position(centre);  // exact: origin + a float, in double
     s.point_lights = {{on_surface, {1e-3, 1e-3, 1e-3}, std::nullopt}};
+    const scene::PreparedScene prepared = scene::prepare(s);
     for (render::Method method : {render::Method::deferred, render::Method::deferred_naive}) {
-        const render::Frame frame = render_with(s, method);
-        const test_support::Comparison c = compare_with_model(frame, s);
+        const render::Frame frame = render_with(prepared, method);
+        const test_support::Comparison c = compare_with_model(frame, prepared);
         EXPECT_EQ(c.non_finite, 0);
         // The pixel at r = 0 is the peak: 1e-3 * 1e8 * (beta rho + gamma rho_s) on the sphere or floor.
         EXPECT_GT(c.peak, 1e4);
@@ -297,7 +303,7 @@ TEST_F(Culling, LightsNeverAboveTheCutoffAreRemovedAndCounted) {
     s.attenuation = {scene::AttenuationModel::polynomial, 1.0, 0.0, 1.0, 0.5};
     s.point_lights = {{{0.0, 2.0, 0.0}, {0.4, 0.4, 0.4}, std::nullopt},   // 0.4 / 1 < 0.5 everywhere
                       {{1.0, 2.0, 0.0}, {2.0, 2.0, 2.0}, std::nullopt}};  // reaches sqrt(3)
-    const render::Frame frame = render_with(s, render::Method::deferred);
+    const render::Frame frame = render_with(scene::prepare(s), render::Method::deferred);
     EXPECT_EQ(frame.lights_below_cutoff, 1);
     EXPECT_EQ(frame.light_count, 1);
 }

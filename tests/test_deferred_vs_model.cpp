@@ -28,11 +28,12 @@ using test_support::small_scene;
 
 // Both GPU lighting methods, tiled and all-lights, against the model; `options` sets the rest.
 void expect_matches_model(const scene::Scene& scene, render::RenderOptions options = {}) {
+    const scene::PreparedScene prepared = scene::prepare(scene);
     for (render::Method method : {render::Method::deferred, render::Method::deferred_naive}) {
         SCOPED_TRACE(render::method_name(method));
         options.method = method;
-        const render::Frame frame = gpu().renderer->render(scene, options);
-        const test_support::Comparison c = compare_with_model(frame, scene);
+        const render::Frame frame = gpu().renderer->render(prepared, options);
+        const test_support::Comparison c = compare_with_model(frame, prepared);
         std::printf("%s: max abs error %.3g, peak %.4g, relative %.3g, covered %d px\n",
                     render::method_name(method).c_str(), c.max_abs_error, c.peak, c.max_relative_error, c.covered_pixels);
         EXPECT_EQ(c.non_finite, 0);
@@ -142,9 +143,10 @@ TEST_F(DeferredVsModel, LightTouchingTheFloorStaysFinite) {
     scene::Scene s = small_scene();
     const glm::dvec3 light(0.7, 1e-6, 1.6);
     s.point_lights = {{light, {1.0, 1.0, 1.0}, std::nullopt}};
+    const scene::PreparedScene prepared = scene::prepare(s);
     for (render::Method method : {render::Method::deferred, render::Method::deferred_naive}) {
-        const render::Frame frame = gpu().renderer->render(s, {method});
-        const std::vector<glm::dvec4> reference = render::shade_reference(frame.gbuffer, s);
+        const render::Frame frame = gpu().renderer->render(prepared, {method});
+        const std::vector<glm::dvec4> reference = render::shade_reference(frame.gbuffer, prepared.scene());
         double peak = 0, err = 0;
         int non_finite = 0, near_light = 0;
         for (size_t i = 0; i < reference.size(); ++i) {
@@ -178,7 +180,7 @@ TEST_F(DeferredVsModel, EmptySceneIsAllBackground) {
     s.objects.clear();
     s.background = {0.25, 0.5, 0.75};
     auto& g = gpu();
-    const render::Frame frame = g.renderer->render(s, {render::Method::deferred});
+    const render::Frame frame = g.renderer->render(scene::prepare(s), {render::Method::deferred});
     for (size_t i = 0; i < frame.color.size(); i += 4) {
         ASSERT_EQ(frame.color[i], 0.25f);
         ASSERT_EQ(frame.color[i + 1], 0.5f);
@@ -195,7 +197,7 @@ TEST_F(DeferredVsModel, OddSizesAndOnePixel) {
 }
 
 TEST_F(DeferredVsModel, ReferenceMethodUsesTheSameGBuffer) {
-    const scene::Scene s = small_scene();
+    const scene::PreparedScene s = scene::prepare(small_scene());
     auto& g = gpu();
     const render::Frame deferred = g.renderer->render(s, {render::Method::deferred});
     const render::Frame reference = g.renderer->render(s, {render::Method::reference});
@@ -214,7 +216,7 @@ TEST_F(DeferredVsModel, ReferenceMethodUsesTheSameGBuffer) {
 TEST_F(DeferredVsModel, TimingsArePositiveMediansThatSumToTheTotal) {
     auto& g = gpu();
     const auto start = std::chrono::steady_clock::now();
-    const render::Frame f = g.renderer->render(small_scene(), {render::Method::deferred, 2, true, 1});
+    const render::Frame f = g.renderer->render(scene::prepare(small_scene()), {render::Method::deferred, 2, true, 1});
     const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     ASSERT_EQ(f.passes.size(), 3u);  // gbuffer, culling, lighting
     double sum = 0.0;
@@ -244,7 +246,7 @@ TEST_F(DeferredVsModel, SpecialisedForColouredSpecularAndAmbient) {
 // Stored as UNORM16, each value is within half a step, 0.5 / 65535, of the material's.
 TEST_F(DeferredVsModel, GBufferHoldsTheMaterialsToTheirQuantisation) {
     const scene::Scene s = small_scene();
-    const render::Frame f = gpu().renderer->render(s, {render::Method::deferred});
+    const render::Frame f = gpu().renderer->render(scene::prepare(s), {render::Method::deferred});
     const double step = 0.5 / 65535.0 + 1e-7;  // + the float decode
     int covered = 0;
     for (size_t i = 0; i < f.gbuffer.albedo.size(); ++i) {
@@ -268,7 +270,7 @@ TEST_F(DeferredVsModel, GBufferHoldsTheMaterialsToTheirQuantisation) {
 // Catches: --gbuffer fp16 rendering fp32 after all (every test above would still pass). Half
 // precision holds every stored coordinate exactly as a half; fp32 positions of this scene do not.
 TEST_F(DeferredVsModel, HalfPrecisionGBufferHoldsHalves) {
-    const scene::Scene s = small_scene();
+    const scene::PreparedScene s = scene::prepare(small_scene());
     render::RenderOptions half{render::Method::deferred};
     half.gbuffer_fp16 = true;
     const render::Frame f16 = gpu().renderer->render(s, half);

@@ -39,13 +39,14 @@ constexpr double forward_tolerance = 1e-4;
 constexpr Method every_method[] = {Method::flat, Method::gouraud, Method::forward_phong, Method::deferred_naive,
                                    Method::deferred};
 
-scene::Scene load(const std::string& name) {
-    scene::Scene s = scene::load_scene_file(std::string(SHADELAB_TEST_SCENES) + "/" + name);
-    scene::prepare_lights(s);  // as the renderer uploads them: the model then sees the same lights
-    return s;
+scene::Scene load_file(const std::string& name) {
+    return scene::load_scene_file(std::string(SHADELAB_TEST_SCENES) + "/" + name);
 }
 
-render::Frame render_with(const scene::Scene& s, Method method, bool fp16 = false) {
+// Prepared as the renderer takes it: the model then sees the same lights.
+scene::PreparedScene load(const std::string& name) { return scene::prepare(load_file(name)); }
+
+render::Frame render_with(const scene::PreparedScene& s, Method method, bool fp16 = false) {
     render::RenderOptions o{method};
     o.gbuffer_fp16 = fp16;
     return gpu().renderer->render(s, o);
@@ -177,10 +178,11 @@ std::vector<double> luminances(const std::vector<dvec3>& image) {
 // (the diagonal splits a quad's rows: about 11 px) times Phong's: the jump the eye sees as Mach bands.
 // Catches: flat interpolating (no jumps), Gouraud not interpolating (jumps), the wrong provoking vertex.
 TEST_F(FailureCases, MachBandsAndFlatFacetsOnAFloor) {
-    const scene::Scene s = load("failure_mach_bands.json");
-    const render::Frame deferred = render_with(s, Method::deferred_naive);
-    const render::Frame flat = render_with(s, Method::flat), gouraud = render_with(s, Method::gouraud),
-                        phong = render_with(s, Method::forward_phong);
+    const scene::PreparedScene prepared = load("failure_mach_bands.json");
+    const scene::Scene& s = prepared.scene();
+    const render::Frame deferred = render_with(prepared, Method::deferred_naive);
+    const render::Frame flat = render_with(prepared, Method::flat), gouraud = render_with(prepared, Method::gouraud),
+                        phong = render_with(prepared, Method::forward_phong);
     const PerVertexImage flat_expected = per_vertex_image(deferred.gbuffer, s, true, 1e-4);
     const PerVertexImage gouraud_expected = per_vertex_image(deferred.gbuffer, s, false, 1e-4);
     const std::vector<dvec3> model = model_image(deferred.gbuffer, s);
@@ -248,9 +250,10 @@ TEST_F(FailureCases, MachBandsAndFlatFacetsOnAFloor) {
 // light past it (Gouraud, by up to a triangle) or leaves a lit part dark (flat).
 // Catches: specular without the n.l > 0 test, or n.l clamped after the specular term is added.
 TEST_F(FailureCases, NothingPastTheTerminatorPerPixelAndLightLeaksPerVertex) {
-    const scene::Scene s = load("failure_terminator.json");
+    const scene::PreparedScene prepared = load("failure_terminator.json");
+    const scene::Scene& s = prepared.scene();
     const dvec3 light = s.point_lights[0].position;
-    const render::Frame naive = render_with(s, Method::deferred_naive);
+    const render::Frame naive = render_with(prepared, Method::deferred_naive);
     const std::vector<dvec3> model = model_image(naive.gbuffer, s);
     const scene::Material& mat = s.objects[0].material;
     const dvec3 ambient = s.shading.alpha * mat.albedo * s.shading.ambient;
@@ -262,7 +265,7 @@ TEST_F(FailureCases, NothingPastTheTerminatorPerPixelAndLightLeaksPerVertex) {
     relative_error(naive, model, &peak);
     for (Method m : {Method::deferred_naive, Method::deferred, Method::forward_phong}) {
         SCOPED_TRACE(render::method_name(m));
-        const render::Frame f = m == Method::deferred_naive ? naive : render_with(s, m);
+        const render::Frame f = m == Method::deferred_naive ? naive : render_with(prepared, m);
         EXPECT_EQ(non_finite(f), 0);
         EXPECT_LE(relative_error(f, model), m == Method::forward_phong ? forward_tolerance : test_support::lighting_tolerance(s));
         double beyond = 0, just_inside = 0;
@@ -289,7 +292,7 @@ TEST_F(FailureCases, NothingPastTheTerminatorPerPixelAndLightLeaksPerVertex) {
     }
     for (bool flat : {true, false}) {
         SCOPED_TRACE(flat ? "flat" : "gouraud");
-        const render::Frame f = render_with(s, flat ? Method::flat : Method::gouraud);
+        const render::Frame f = render_with(prepared, flat ? Method::flat : Method::gouraud);
         const PerVertexImage expected = per_vertex_image(naive.gbuffer, s, flat, 0.02);
         EXPECT_EQ(non_finite(f), 0);
         EXPECT_LE(relative_error(f, expected.color), forward_tolerance);
@@ -317,15 +320,17 @@ TEST_F(FailureCases, NothingPastTheTerminatorPerPixelAndLightLeaksPerVertex) {
 // alpha L_indirect 0.5/65535 = 2.4e-7 of it; 3e-7 adds float rounding.
 // Catches: |n.l| instead of max(n.l, 0) (two-sided lighting), a NaN from r = 0 or n.l = 0.
 TEST_F(FailureCases, LightInsideTheSphereAndInTheFloor) {
-    const scene::Scene all = load("failure_light_inside.json");
+    const scene::Scene all = load_file("failure_light_inside.json");
     constexpr double ambient_tolerance = 3e-7;
     for (int part : {0, 1}) {
-        scene::Scene s = all;
-        if (part == 0) s.point_lights = {all.point_lights[0]};
-        else s.point_lights = {all.point_lights[1], all.point_lights[2]};
+        scene::Scene lights = all;
+        if (part == 0) lights.point_lights = {all.point_lights[0]};
+        else lights.point_lights = {all.point_lights[1], all.point_lights[2]};
+        const scene::PreparedScene prepared = scene::prepare(lights);
+        const scene::Scene& s = prepared.scene();
         const int dark_object = part == 0 ? 1 : 0;  // the sphere, then the floor
         SCOPED_TRACE(part == 0 ? "light inside the sphere" : "lights in and under the floor");
-        const render::Frame naive = render_with(s, Method::deferred_naive);
+        const render::Frame naive = render_with(prepared, Method::deferred_naive);
         const std::vector<dvec3> model = model_image(naive.gbuffer, s);
         // Told apart by their albedo in green: 0.3 on the sphere, 0.6 on the floor.
         const auto on_dark_object = [&](size_t i) {
@@ -342,7 +347,7 @@ TEST_F(FailureCases, LightInsideTheSphereAndInTheFloor) {
         EXPECT_GT(lit_peak, 10.0 * luminance(ambient));  // the other object is lit
         for (Method m : every_method) {
             SCOPED_TRACE(render::method_name(m));
-            const render::Frame f = m == Method::deferred_naive ? naive : render_with(s, m);
+            const render::Frame f = m == Method::deferred_naive ? naive : render_with(prepared, m);
             EXPECT_EQ(non_finite(f), 0);
             double dark_error = 0;
             for (size_t i = 0; i < model.size(); ++i)
@@ -382,9 +387,9 @@ TEST_F(FailureCases, ZeroAndOppositeVertexNormals) {
     };
     s.objects = {quad(-2.1, 0.0, 0.0), quad(0.1, 1.0, -1.0)};
     s.point_lights = {{{0.0, 2.0, 0.5}, {4.0, 4.0, 4.0}, std::nullopt}};
-    scene::prepare_lights(s);
-    const render::Frame naive = render_with(s, Method::deferred_naive);
-    const std::vector<dvec3> model = model_image(naive.gbuffer, s);
+    const scene::PreparedScene prepared = scene::prepare(s);
+    const render::Frame naive = render_with(prepared, Method::deferred_naive);
+    const std::vector<dvec3> model = model_image(naive.gbuffer, prepared.scene());
     const dvec3 ambient = s.shading.alpha * s.objects[0].material.albedo * s.shading.ambient;
     int zero_quad = 0, lit = 0, dark = 0;
     for (size_t i = 0; i < model.size(); ++i) {
@@ -399,7 +404,7 @@ TEST_F(FailureCases, ZeroAndOppositeVertexNormals) {
     ASSERT_GT(dark, 100);
     for (Method m : every_method) {
         SCOPED_TRACE(render::method_name(m));
-        const render::Frame f = m == Method::deferred_naive ? naive : render_with(s, m);
+        const render::Frame f = m == Method::deferred_naive ? naive : render_with(prepared, m);
         EXPECT_EQ(non_finite(f), 0);
         double zero_error = 0, dark_error = 0, per_pixel_error = 0, peak = 0;
         for (size_t i = 0; i < model.size(); ++i) {
@@ -430,15 +435,17 @@ TEST_F(FailureCases, ZeroAndOppositeVertexNormals) {
 // are left out: the float distance may round to either side.
 // Catches: the 0/0 (NaN) of the formula, the step applied per vertex in flat or Gouraud.
 TEST_F(FailureCases, FogStartEqualsEndIsAHardStepInEveryMethod) {
-    const scene::Scene s = load("failure_fog_step.json");
-    scene::Scene clear = s;
-    clear.fog.enabled = false;
-    const render::Frame naive = render_with(s, Method::deferred_naive);
+    scene::Scene file = load_file("failure_fog_step.json");
+    const scene::PreparedScene prepared = scene::prepare(file);
+    const scene::Scene& s = prepared.scene();
+    file.fog.enabled = false;
+    const scene::PreparedScene clear = scene::prepare(file);
+    const render::Frame naive = render_with(prepared, Method::deferred_naive);
     const std::vector<dvec3> model = model_image(naive.gbuffer, s);
     int fogged = 0, near = 0;
     for (Method m : every_method) {
         SCOPED_TRACE(render::method_name(m));
-        const render::Frame f = m == Method::deferred_naive ? naive : render_with(s, m);
+        const render::Frame f = m == Method::deferred_naive ? naive : render_with(prepared, m);
         const render::Frame without = render_with(clear, m);
         EXPECT_EQ(non_finite(f), 0);
         fogged = near = 0;
@@ -493,10 +500,11 @@ TEST_F(FailureCases, FarFromTheOriginInFp32AndFp16) {
         render::Frame frames[2];
         for (bool fp16 : {false, true}) {
             SCOPED_TRACE(fp16 ? "fp16" : "fp32");
-            frames[fp16] = render_with(s, Method::deferred, fp16);
+            const scene::PreparedScene prepared = scene::prepare(s);
+            frames[fp16] = render_with(prepared, Method::deferred, fp16);
             const render::Frame& f = frames[fp16];
             EXPECT_EQ(f.gbuffer_fp16, fp16);
-            const test_support::Comparison c = test_support::compare_with_model(f, s);
+            const test_support::Comparison c = test_support::compare_with_model(f, prepared);
             EXPECT_EQ(c.non_finite, 0);
             EXPECT_GT(c.covered_pixels, 1000);
             EXPECT_LE(c.max_relative_error, test_support::lighting_tolerance(s));
@@ -544,12 +552,13 @@ TEST_F(FailureCases, FarFromTheOriginInFp32AndFp16) {
 // lights x 1e12 x 1e8 (1/r^2 at r = 1e-4) x 2e6 (beta + gamma) = 2e32 < 3.4e38.
 // Catches: an intermediate that overflows float (L * att squared, say) where the result does not.
 TEST_F(FailureCases, IntensitiesAtTheLimitsStayFinite) {
-    const scene::Scene s = load("failure_intensity_limit.json");
-    const render::Frame naive = render_with(s, Method::deferred_naive);
+    const scene::PreparedScene prepared = load("failure_intensity_limit.json");
+    const scene::Scene& s = prepared.scene();
+    const render::Frame naive = render_with(prepared, Method::deferred_naive);
     const std::vector<dvec3> model = model_image(naive.gbuffer, s);
     for (Method m : every_method) {
         SCOPED_TRACE(render::method_name(m));
-        const render::Frame f = m == Method::deferred_naive ? naive : render_with(s, m);
+        const render::Frame f = m == Method::deferred_naive ? naive : render_with(prepared, m);
         EXPECT_EQ(non_finite(f), 0);
         double peak = 0;
         const double err = relative_error(f, model, &peak);
@@ -575,18 +584,19 @@ TEST_F(FailureCases, OnePixelPrimeSizesAndTheWidestImage) {
     };
     for (Size size : {Size{1, 1, 10.0}, Size{31, 17, 45.0}, Size{127, 61, 45.0}, Size{16384, 4, 0.02}}) {
         SCOPED_TRACE(std::to_string(size.w) + "x" + std::to_string(size.h));
-        scene::Scene s = test_support::small_scene(size.w, size.h);
-        s.camera.target = {0.0, 1.0, 0.0};  // the centre sees the sphere
-        s.camera.fov_y_deg = size.fov;
-        scene::prepare_lights(s);
-        const render::Frame naive = render_with(s, Method::deferred_naive);
+        scene::Scene input = test_support::small_scene(size.w, size.h);
+        input.camera.target = {0.0, 1.0, 0.0};  // the centre sees the sphere
+        input.camera.fov_y_deg = size.fov;
+        const scene::PreparedScene prepared = scene::prepare(input);
+        const scene::Scene& s = prepared.scene();
+        const render::Frame naive = render_with(prepared, Method::deferred_naive);
         const std::vector<dvec3> model = model_image(naive.gbuffer, s);
         int covered = 0;
         for (const dvec3& c : model) covered += std::isnan(c.x) ? 0 : 1;
         EXPECT_GT(covered, 0);
         for (Method m : every_method) {
             SCOPED_TRACE(render::method_name(m));
-            const render::Frame f = m == Method::deferred_naive ? naive : render_with(s, m);
+            const render::Frame f = m == Method::deferred_naive ? naive : render_with(prepared, m);
             ASSERT_EQ(f.color.size(), size_t(4) * size.w * size.h);
             EXPECT_EQ(non_finite(f), 0);
             int coverage_mismatch = 0;
@@ -611,7 +621,7 @@ TEST_F(FailureCases, NoLightsIsAmbientOnlyInEveryMethod) {
     const dvec3 floor_ambient = s.shading.alpha * s.objects[0].material.albedo * s.shading.ambient;
     for (Method m : every_method) {
         SCOPED_TRACE(render::method_name(m));
-        const render::Frame f = render_with(s, m);
+        const render::Frame f = render_with(scene::prepare(s), m);
         int covered = 0;
         double err = 0;
         for (size_t i = 0; i < f.color.size() / 4; ++i) {
@@ -682,19 +692,22 @@ TileWork predicted_tile_work(const render::GBufferContents& g, const scene::Scen
 
 // Catches: a tile box that leaves out points (lights dropped: the images differ).
 TEST_F(FailureCases, GrazingFloorLoosensTheTileDepthBounds) {
-    const scene::Scene grazing = load("failure_grazing_floor.json");
-    scene::Scene top = grazing;
-    top.camera.position = {0.0, 8.0, -7.5};
-    top.camera.target = {0.0, 0.0, -7.5};
-    top.camera.up = {0.0, 0.0, -1.0};
+    const scene::PreparedScene grazing = load("failure_grazing_floor.json");
+    scene::PreparedScene top = grazing;
+    scene::Camera above = grazing.scene().camera;
+    above.position = {0.0, 8.0, -7.5};
+    above.target = {0.0, 0.0, -7.5};
+    above.up = {0.0, 0.0, -1.0};
+    top.set_view(above, grazing.scene().width, grazing.scene().height);
     double efficiency[2] = {0, 0};
     int max_per_tile[2] = {0, 0};
     for (int view : {0, 1}) {
         SCOPED_TRACE(view == 0 ? "grazing" : "from above");
-        const scene::Scene& s = view == 0 ? grazing : top;
-        const render::Frame tiled = render_with(s, Method::deferred), naive = render_with(s, Method::deferred_naive);
+        const scene::PreparedScene& prepared = view == 0 ? grazing : top;
+        const scene::Scene& s = prepared.scene();
+        const render::Frame tiled = render_with(prepared, Method::deferred), naive = render_with(prepared, Method::deferred_naive);
         EXPECT_EQ(tiled.color, naive.color);
-        const test_support::Comparison c = test_support::compare_with_model(tiled, s);
+        const test_support::Comparison c = test_support::compare_with_model(tiled, prepared);
         EXPECT_EQ(c.non_finite, 0);
         EXPECT_LE(c.max_relative_error, test_support::lighting_tolerance(s) + 2000 * std::ldexp(1.0, -24));
         efficiency[view] = double(tiled.stats.in_range) / double(tiled.stats.evaluated);
@@ -735,8 +748,8 @@ TEST_F(FailureCases, GrazingFloorLoosensTheTileDepthBounds) {
 // G-buffer) must be the window's.
 // Catches: tiles that flicker (the tiled image leaving the naive one), a range cut without the window.
 TEST_F(FailureCases, TemporalStabilityAlongACameraPath) {
-    scene::Scene s = test_support::small_scene(64, 40);
-    s.objects[1].tessellation = 12;
+    scene::Scene input = test_support::small_scene(64, 40);
+    input.objects[1].tessellation = 12;
     scene::LightGenerator g;
     g.count = 60;
     g.seed = 11;
@@ -744,12 +757,15 @@ TEST_F(FailureCases, TemporalStabilityAlongACameraPath) {
     g.bounds_max = {4.0, 2.5, 4.0};
     g.intensity_min = 0.1;
     g.intensity_max = 0.3;
-    s.light_generators = {g};
-    s.attenuation.cutoff = 0.02;
-    scene::prepare_lights(s);
-    scene::Scene exact = s;
-    for (scene::PointLight& l : exact.point_lights) l.range.reset();
-    exact.attenuation.cutoff = 0.0;  // else the renderer gives the lights their ranges again
+    input.light_generators = {g};
+    input.attenuation.cutoff = 0.02;
+    scene::PreparedScene prepared = scene::prepare(input);
+    const scene::Scene& s = prepared.scene();
+    scene::Scene unlimited = s;  // the same lights at full reach
+    for (scene::PointLight& l : unlimited.point_lights) l.range.reset();
+    unlimited.attenuation.cutoff = 0.0;  // else preparing gives the lights their ranges again
+    scene::PreparedScene exact_prepared = scene::prepare(unlimited);
+    const scene::Scene& exact = exact_prepared.scene();
     const dvec3 target = s.camera.target, offset = s.camera.position - s.camera.target;
 
     constexpr int n_frames = 8, n_methods = 5;
@@ -770,14 +786,17 @@ TEST_F(FailureCases, TemporalStabilityAlongACameraPath) {
         const double a = k * 1.5 * std::numbers::pi / 180.0;
         const dvec3 position = target + dvec3(std::cos(a) * offset.x + std::sin(a) * offset.z, offset.y,
                                               -std::sin(a) * offset.x + std::cos(a) * offset.z);
-        s.camera.position = exact.camera.position = position;
+        scene::Camera camera = s.camera;
+        camera.position = position;
+        prepared.set_view(camera, s.width, s.height);
+        exact_prepared.set_view(camera, s.width, s.height);
         const std::vector<model::RayHit> hits = model::raycast_scene(exact);
         const std::vector<glm::dvec4> truth = model::shade_exact(exact, hits);
         render::Frame frames[n_methods];
-        for (int m = 0; m < n_methods; ++m) frames[m] = render_with(s, every_method[m]);
+        for (int m = 0; m < n_methods; ++m) frames[m] = render_with(prepared, every_method[m]);
         const render::Frame& naive = frames[3];
         EXPECT_EQ(frames[4].color, naive.color) << "frame " << k;  // no tile flicker
-        const render::Frame naive_full = render_with(exact, Method::deferred_naive);
+        const render::Frame naive_full = render_with(exact_prepared, Method::deferred_naive);
         const size_t n = truth.size();
         std::vector<char> valid(n);
         std::vector<dvec3> err[n_methods], hard(n), win(n), gpu_c(n);

@@ -21,7 +21,7 @@ using test_support::small_scene;
 
 class Forward : public test_support::GpuTest {};
 
-render::Frame render_with(const scene::Scene& s, render::Method method) { return gpu().renderer->render(s, {method}); }
+render::Frame render_with(const scene::PreparedScene& s, render::Method method) { return gpu().renderer->render(s, {method}); }
 
 // Max |a - b| over pixels covered in both, relative to the peak of b.
 double relative_difference_where_both_cover(const render::Frame& a, const render::Frame& b, int& both) {
@@ -53,7 +53,8 @@ TEST_F(Forward, PerFragmentPhongAgreesWithDeferred) {
     many.light_generators = {g};
     many.shading.specular = scene::SpecularModel::blinn_phong;
     many.directional_lights.push_back({glm::normalize(glm::dvec3(-1, -2, -1)), {0.5, 0.5, 0.5}});
-    for (const scene::Scene& s : {small_scene(80, 56), with_fog, many}) {
+    for (const scene::Scene& input : {small_scene(80, 56), with_fog, many}) {
+        const scene::PreparedScene s = scene::prepare(input);
         int both = 0;
         const double d = relative_difference_where_both_cover(render_with(s, render::Method::forward_phong),
                                                               render_with(s, render::Method::deferred), both);
@@ -67,20 +68,21 @@ TEST_F(Forward, PerFragmentPhongAgreesWithDeferred) {
 // vertices. Checked on the pixels of a coarse sphere: each pixel's triangle is found from the
 // surface point the G-buffer recorded there (well inside a triangle, away from its edges).
 TEST_F(Forward, FlatAndGouraudEqualThePerVertexModel) {
-    scene::Scene s = small_scene(96, 64);
-    s.objects = {s.objects[1]};  // the sphere alone
-    s.objects[0].tessellation = 8;
-    s.objects[0].material.shininess = 16.0;
-    scene::prepare_lights(s);
+    scene::Scene input = small_scene(96, 64);
+    input.objects = {input.objects[1]};  // the sphere alone
+    input.objects[0].tessellation = 8;
+    input.objects[0].material.shininess = 16.0;
+    const scene::PreparedScene prepared = scene::prepare(input);
+    const scene::Scene& s = prepared.scene();
     const FloatMesh mesh = gpu_mesh(s.objects[0], s.camera.position);
     const auto vertex_model = [&](uint32_t v) {
         const model::Surface surf{mesh.positions[v], mesh.normals[v], s.objects[0].material.albedo,
                                   s.objects[0].material.specular, s.objects[0].material.shininess};
         return model::shade(surf, s);  // no fog in this scene: per-vertex = per-fragment here
     };
-    const render::Frame deferred = render_with(s, render::Method::deferred);
-    const render::Frame flat = render_with(s, render::Method::flat);
-    const render::Frame gouraud = render_with(s, render::Method::gouraud);
+    const render::Frame deferred = render_with(prepared, render::Method::deferred);
+    const render::Frame flat = render_with(prepared, render::Method::flat);
+    const render::Frame gouraud = render_with(prepared, render::Method::gouraud);
 
     double peak = 0, flat_err = 0, gouraud_err = 0;
     int checked = 0;
@@ -149,7 +151,7 @@ TEST_F(Forward, GouraudMissesAHighlightInsideATriangleAndRecovers) {
     // worst case at every level), while the vertex spacing shrinks from 45 to 1.7 degrees.
     std::vector<double> ratios;
     for (int t : {8, 24, 72, 216}) {
-        const scene::Scene s = highlight_between_vertices(t);
+        const scene::PreparedScene s = scene::prepare(highlight_between_vertices(t));
         const double phong = peak_luminance(render_with(s, render::Method::forward_phong));
         const double gouraud = peak_luminance(render_with(s, render::Method::gouraud));
         ratios.push_back(gouraud / phong);
@@ -185,8 +187,9 @@ TEST_F(Forward, FlatAndGouraudConvergeWithTessellation) {
     const std::vector<glm::dvec4> exact = model::shade_exact(s, model::raycast_scene(s));
     for (int t : levels) {
         s.objects[0].tessellation = t;
-        flat.push_back(rmse_against_exact(render_with(s, render::Method::flat), exact));
-        gouraud.push_back(rmse_against_exact(render_with(s, render::Method::gouraud), exact));
+        const scene::PreparedScene prepared = scene::prepare(s);
+        flat.push_back(rmse_against_exact(render_with(prepared, render::Method::flat), exact));
+        gouraud.push_back(rmse_against_exact(render_with(prepared, render::Method::gouraud), exact));
     }
     // Observed order between successive levels: log2(e(t) / e(2t)).
     for (size_t k = 0; k < levels.size(); ++k) {

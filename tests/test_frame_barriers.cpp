@@ -103,15 +103,16 @@ TEST_F(FrameBarriers, TwoPresentationTargetsTakingTurns) {
     const VkFormatFeatureFlags blit = VK_FORMAT_FEATURE_BLIT_SRC_BIT | VK_FORMAT_FEATURE_BLIT_DST_BIT;
     if ((props.optimalTilingFeatures & blit) != blit) GTEST_SKIP() << ctx.device_name() << " cannot blit RGBA32F";
 
-    const scene::Scene s = test_support::small_scene(40, 24);
-    const render::Frame expected = gpu().renderer->render(s, {render::Method::deferred});
+    const scene::PreparedScene prepared = scene::prepare(test_support::small_scene(40, 24));
+    const scene::Scene& s = prepared.scene();
+    const render::Frame expected = gpu().renderer->render(prepared, {render::Method::deferred});
     const VkExtent2D extent{uint32_t(s.width), uint32_t(s.height)};
-    const render::GpuScene g = render::upload_scene(ctx, s, s.camera.position);
+    const render::GpuScene g = render::upload_scene(ctx, prepared, s.camera.position);
     const render::ViewTargets targets =
         render::create_view_targets(ctx, render::Method::deferred, extent, render::GBufferPrecision::fp32, g.lights.count);
     render::FrameInputs inputs = render::create_frame_inputs(ctx, extent);
-    render::write_frame_params(inputs, g.scene, g.lights.count, g.origin);
-    const render::Specialisation shading = render::shading_specialisation(g.scene, true);
+    render::write_frame_params(inputs, g.scene(), g.lights.count, g.origin);
+    const render::Specialisation shading = render::shading_specialisation(g.scene(), true);
     gpu::TimestampQueries timestamps(ctx, 8);
     BlitTarget blitted(ctx, extent);
     render::ReadbackTarget readback(ctx, targets);

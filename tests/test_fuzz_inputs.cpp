@@ -367,7 +367,7 @@ TEST_F(FuzzInputs, SampleOfLoadedMutantsRendersFinitePixels) {
         scene::Scene s = loaded_scene;
         s.width = s.height = 16;
         const render::Method method = methods[renders++ % std::size(methods)];
-        const render::Frame frame = test_support::gpu().renderer->render(s, {method});
+        const render::Frame frame = test_support::gpu().renderer->render(scene::prepare(s), {method});
         const auto bad = std::find_if(frame.color.begin(), frame.color.end(), [](float x) { return !std::isfinite(x); });
         EXPECT_EQ(bad, frame.color.end()) << what << ": " << render::method_name(method) << " rendered a non-finite value";
     });

@@ -43,7 +43,7 @@ double max_relative_difference(const render::Frame& a, const render::Frame& b) {
 
 TEST_F(GBufferPrecision, SceneBeyondHalfFloatRangeFallsBackToFp32) {
     // Every surface point is more than 65504 from the camera: in fp16 all positions saturate.
-    const scene::Scene s = far_sphere(70000.0);
+    const scene::PreparedScene s = scene::prepare(far_sphere(70000.0));
     render::RenderOptions fp16;
     fp16.gbuffer_fp16 = true;
     for (render::Method method : {render::Method::deferred, render::Method::deferred_naive}) {
@@ -63,17 +63,17 @@ TEST_F(GBufferPrecision, TheLimitIsHalfTheLargestHalfFloat) {
     // The farthest vertex decides: the sphere's far side is 6000 beyond its near side.
     render::RenderOptions fp16;
     fp16.gbuffer_fp16 = true;
-    const render::Frame inside = gpu().renderer->render(far_sphere(32000.0 - 6000.0), fp16);
+    const render::Frame inside = gpu().renderer->render(scene::prepare(far_sphere(32000.0 - 6000.0)), fp16);
     EXPECT_TRUE(inside.gbuffer_fp16);
     EXPECT_EQ(inside.gbuffer_fallback, "");
-    const render::Frame beyond = gpu().renderer->render(far_sphere(33500.0 - 6000.0), fp16);
+    const render::Frame beyond = gpu().renderer->render(scene::prepare(far_sphere(33500.0 - 6000.0)), fp16);
     EXPECT_FALSE(beyond.gbuffer_fp16);
     EXPECT_NE(beyond.gbuffer_fallback, "");
 
-    const render::Frame near = gpu().renderer->render(test_support::small_scene(), fp16);
+    const render::Frame near = gpu().renderer->render(scene::prepare(test_support::small_scene()), fp16);
     EXPECT_TRUE(near.gbuffer_fp16);
     EXPECT_EQ(near.gbuffer_fallback, "");
-    const render::Frame forward = gpu().renderer->render(far_sphere(70000.0), {render::Method::forward_phong});
+    const render::Frame forward = gpu().renderer->render(scene::prepare(far_sphere(70000.0)), {render::Method::forward_phong});
     EXPECT_EQ(forward.gbuffer_fallback, "");  // no G-buffer, nothing to fall back from
 }
 

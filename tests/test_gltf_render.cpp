@@ -24,8 +24,9 @@ TEST_F(GltfRender, TexturedQuadMatchesTheModelAndForwardPhong) {
     ASSERT_EQ(s.objects.size(), 1u);
     ASSERT_EQ(s.textures.size(), 1u);
     ASSERT_EQ(s.point_lights.size(), 1u);
-    const render::Frame deferred = gpu().renderer->render(s, {render::Method::deferred});
-    const test_support::Comparison c = compare_with_model(deferred, s);
+    const scene::PreparedScene prepared = scene::prepare(s);
+    const render::Frame deferred = gpu().renderer->render(prepared, {render::Method::deferred});
+    const test_support::Comparison c = compare_with_model(deferred, prepared);
     EXPECT_EQ(c.non_finite, 0);
     EXPECT_GT(c.covered_pixels, 96 * 72 / 5);
     EXPECT_LE(c.max_relative_error, 1e-4);
@@ -41,7 +42,7 @@ TEST_F(GltfRender, TexturedQuadMatchesTheModelAndForwardPhong) {
     EXPECT_GT(max_green, 0.8f);
 
     // Forward per-fragment Phong samples the same texture at the same coordinates.
-    const render::Frame forward = gpu().renderer->render(s, {render::Method::forward_phong});
+    const render::Frame forward = gpu().renderer->render(prepared, {render::Method::forward_phong});
     double diff = 0, peak = 0;
     for (size_t i = 0; i < forward.color.size(); i += 4) {
         if (forward.color[i + 3] == 0 || deferred.color[i + 3] == 0) continue;
@@ -60,8 +61,9 @@ TEST_F(GltfRender, BareBinaryFileGetsACameraAndLights) {
     s.height = 48;
     EXPECT_TRUE(s.point_lights.empty());
     EXPECT_FALSE(s.directional_lights.empty());  // the default key and fill lights
-    const render::Frame frame = gpu().renderer->render(s, {render::Method::deferred});
-    const test_support::Comparison c = compare_with_model(frame, s);
+    const scene::PreparedScene prepared = scene::prepare(s);
+    const render::Frame frame = gpu().renderer->render(prepared, {render::Method::deferred});
+    const test_support::Comparison c = compare_with_model(frame, prepared);
     EXPECT_EQ(c.non_finite, 0);
     EXPECT_GT(c.covered_pixels, 64 * 48 / 10);  // the framing camera sees the quad
     EXPECT_GT(c.peak, 0.05);                     // and the default lights light it
@@ -73,11 +75,12 @@ TEST_F(GltfRender, SceneFileAddsLightsAndFogToAGltfFile) {
     EXPECT_EQ(s.objects.size(), 1u);
     EXPECT_EQ(s.point_lights.size(), 1u);  // from the glTF file; the generator adds 20 at render time
     EXPECT_TRUE(s.fog.enabled);
+    const scene::PreparedScene prepared = scene::prepare(s);
     for (render::Method method : {render::Method::deferred, render::Method::gouraud}) {
-        const render::Frame frame = gpu().renderer->render(s, {method});
+        const render::Frame frame = gpu().renderer->render(prepared, {method});
         EXPECT_EQ(frame.light_count, 21);
         if (method == render::Method::deferred) {
-            EXPECT_LE(compare_with_model(frame, s).max_relative_error, 1e-4);
+            EXPECT_LE(compare_with_model(frame, prepared).max_relative_error, 1e-4);
         }
         for (float v : frame.color) ASSERT_TRUE(std::isfinite(v));
     }

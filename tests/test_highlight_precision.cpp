@@ -84,10 +84,10 @@ scene::Scene zoomed_sphere(double m, scene::SpecularModel specular) {
 // Every per-pixel GPU path against the model on the deferred G-buffer. Forward Phong rasterises
 // the same triangles with the same interpolation, so the G-buffer holds its surface points too.
 void expect_highlight_matches_model(const scene::Scene& input) {
-    scene::Scene s = input;
-    scene::prepare_lights(s);
+    const scene::PreparedScene prepared = scene::prepare(input);
+    const scene::Scene& s = prepared.scene();
     const double tolerance = test_support::lighting_tolerance(s);
-    const render::Frame naive = gpu().renderer->render(s, {render::Method::deferred_naive});
+    const render::Frame naive = gpu().renderer->render(prepared, {render::Method::deferred_naive});
     const std::vector<glm::dvec4> reference = render::shade_reference(naive.gbuffer, s);
     double peak = 0.0;
     for (const glm::dvec4& p : reference) peak = std::max({peak, p.r, p.g, p.b});
@@ -96,7 +96,7 @@ void expect_highlight_matches_model(const scene::Scene& input) {
     EXPECT_GT(highlight_pixels, 20);
     for (render::Method method : {render::Method::deferred_naive, render::Method::deferred, render::Method::forward_phong}) {
         SCOPED_TRACE(render::method_name(method));
-        const render::Frame frame = method == render::Method::deferred_naive ? naive : gpu().renderer->render(s, {method});
+        const render::Frame frame = method == render::Method::deferred_naive ? naive : gpu().renderer->render(prepared, {method});
         const test_support::Comparison c = test_support::compare_with_reference(frame.color, reference);
         std::printf("m %g %s %s: relative %.3g (tolerance %.3g), %d px above half the peak\n",
                     s.objects[0].material.shininess,

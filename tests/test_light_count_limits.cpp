@@ -116,10 +116,9 @@ std::vector<glm::dvec3> per_vertex_model(const render::GBufferContents& g, const
 }
 
 void expect_every_method_matches_model(int count, double cutoff, bool fog = false) {
-    const scene::Scene s = scene_with_lights(count, cutoff, fog);
-    scene::Scene prepared = s;
-    scene::prepare_lights(prepared);
-    const double lighting_tolerance = test_support::lighting_tolerance(s) + sum_rounding(count);
+    const scene::PreparedScene s = scene::prepare(scene_with_lights(count, cutoff, fog));
+    const scene::Scene& prepared = s.scene();
+    const double lighting_tolerance = test_support::lighting_tolerance(prepared) + sum_rounding(count);
     const double forward_tolerance = 1e-4 + sum_rounding(count);
 
     const render::Frame naive = gpu().renderer->render(s, {render::Method::deferred_naive});
@@ -178,7 +177,7 @@ TEST_F(LightCountLimits, EveryMethodAt70000LightsWithRangesAndFog) { expect_ever
 // overflowed) walked twice, with the per-light loop over the tile's slice boxes. Catches a walk
 // that passes the loop limit (lights dropped: the tiled image leaves the naive one).
 TEST_F(LightCountLimits, OneDispatchCountsAndCopiesSixteenThousandCandidates) {
-    const scene::Scene s = scene_with_lights(int(LIGHTS_PER_DISPATCH), 1e-6);
+    const scene::PreparedScene s = scene::prepare(scene_with_lights(int(LIGHTS_PER_DISPATCH), 1e-6));
     const render::Frame naive = gpu().renderer->render(s, {render::Method::deferred_naive});
     render::RenderOptions tiled{render::Method::deferred};
     tiled.pool_entries = uint32_t(naive.stats.tiles) * LIGHTS_PER_DISPATCH;

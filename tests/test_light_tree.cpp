@@ -93,9 +93,10 @@ struct BoundCheck {
 };
 
 BoundCheck check_bound(const render::Frame& tree, const scene::Scene& s, double error) {
-    scene::Scene exact_scene = s;
-    exact_scene.attenuation.cutoff = 0;
-    scene::prepare_lights(exact_scene);
+    scene::Scene unlimited = s;
+    unlimited.attenuation.cutoff = 0;
+    const scene::PreparedScene prepared = scene::prepare(unlimited);
+    const scene::Scene& exact_scene = prepared.scene();
     const std::vector<glm::dvec4> exact = render::shade_reference(tree.gbuffer, exact_scene);
     double peak = 0;
     for (const glm::dvec4& e : exact) peak = std::max({peak, e.r, e.g, e.b});
@@ -123,7 +124,7 @@ render::Frame render_tree(scene::Scene s, double error, uint32_t pool_entries = 
     s.attenuation.tree_error = error;
     render::RenderOptions o{render::Method::deferred_tree};
     o.pool_entries = pool_entries;
-    return gpu().renderer->render(s, o);
+    return gpu().renderer->render(scene::prepare(std::move(s)), o);
 }
 
 // Lights over the small scene: a dense cluster just above the floor, the rest spread over `spread`
@@ -174,7 +175,7 @@ TEST_F(LightTree, ZeroErrorIsTheExactImageAndOverflowIsExact) {
     // in tree order. Beyond CUT_CAPACITY lights every tile's cut overflows and takes every light.
     for (int count : {300, 2000}) {
         scene::Scene s = stress_scene(count, 10.0, 37, 23);
-        const render::Frame naive = gpu().renderer->render(s, {render::Method::deferred_naive});
+        const render::Frame naive = gpu().renderer->render(scene::prepare(s), {render::Method::deferred_naive});
         const render::Frame tree = render_tree(s, 0.0);
         EXPECT_LE(max_order_difference(tree, naive, count), 1.0) << count << " lights";
         if (count > CUT_CAPACITY) {
@@ -202,7 +203,7 @@ TEST_F(LightTree, LightsWithARangeKeepTheirWindow) {
     // the lights that reach the tile, exact up to the order of the sum.
     scene::Scene s = stress_scene(500, 10.0, 37, 23);
     for (size_t i = 0; i < s.point_lights.size(); ++i) s.point_lights[i].range = 1.0 + double(i % 5);
-    const render::Frame naive = gpu().renderer->render(s, {render::Method::deferred_naive});
+    const render::Frame naive = gpu().renderer->render(scene::prepare(s), {render::Method::deferred_naive});
     const render::Frame tree = render_tree(s, 0.5);
     EXPECT_LE(max_order_difference(tree, naive, 500), 1.0);
     EXPECT_LT(tree.stats.mean_lights_per_tile, 500.0) << "lights out of reach of a tile are skipped";
@@ -260,7 +261,7 @@ TEST_F(LightTree, SeamsAndPoppingStayWithinTheBound) {
         s.camera.position = target + glm::dvec3(std::cos(a) * offset.x + std::sin(a) * offset.z, offset.y,
                                                 -std::sin(a) * offset.x + std::cos(a) * offset.z);
         const render::Frame tree = render_tree(s, error);
-        const render::Frame naive = gpu().renderer->render(s, {render::Method::deferred_naive});
+        const render::Frame naive = gpu().renderer->render(scene::prepare(s), {render::Method::deferred_naive});
         std::vector<double> err(tree.color.size()), exact(tree.color.size());
         for (size_t i = 0; i < err.size(); ++i) {
             err[i] = double(tree.color[i]) - double(naive.color[i]);

@@ -329,7 +329,7 @@ TEST_F(RaycastVsRaster, GBufferPositionsMatchTheExactSurfaces) {
         }
     }
     ASSERT_NE(ball, nullptr);
-    const render::Frame frame = test_support::gpu().renderer->render(s, {render::Method::deferred});
+    const render::Frame frame = test_support::gpu().renderer->render(scene::prepare(s), {render::Method::deferred});
     const std::vector<model::RayHit> hits = model::raycast_scene(s);
     ASSERT_EQ(frame.gbuffer.position.size(), hits.size());
 

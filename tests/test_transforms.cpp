@@ -62,7 +62,7 @@ TEST_F(TransformsGpu, NonUniformScaleGBufferNormalsMatchTheExactSurface) {
             const dvec3 na = m.normals[m.indices[t + a]], nb = m.normals[m.indices[t + (a + 1) % 3]];
             cone = std::max(cone, std::acos(std::clamp(glm::dot(na, nb), -1.0, 1.0)));
         }
-    const render::Frame frame = gpu().renderer->render(s, {render::Method::deferred});
+    const render::Frame frame = gpu().renderer->render(scene::prepare(s), {render::Method::deferred});
     const std::vector<model::RayHit> hits = model::raycast_scene(s);
     int compared = 0;
     double worst = 0.0;
@@ -101,7 +101,7 @@ scene::Scene far_scene() {
 // 1e-5 (a few ulps through rasterisation), as at the origin (test_raycast.cpp).
 TEST_F(TransformsGpu, FarFromTheOriginFloorPositionsMatchTheExactSurface) {
     const scene::Scene s = far_scene();
-    const render::Frame frame = gpu().renderer->render(s, {render::Method::deferred});
+    const render::Frame frame = gpu().renderer->render(scene::prepare(s), {render::Method::deferred});
     const std::vector<model::RayHit> hits = model::raycast_scene(s);
     const dvec3 floor_albedo = s.objects[0].material.albedo;
     int compared = 0;
@@ -125,10 +125,11 @@ double tolerance(const scene::Scene& scene) {  // as in test_deferred_vs_model.c
 }
 
 void expect_both_lighting_methods_match_model(const scene::Scene& s) {
+    const scene::PreparedScene prepared = scene::prepare(s);
     for (render::Method method : {render::Method::deferred, render::Method::deferred_naive}) {
         SCOPED_TRACE(render::method_name(method));
-        const render::Frame frame = gpu().renderer->render(s, {method});
-        const test_support::Comparison c = test_support::compare_with_model(frame, s);
+        const render::Frame frame = gpu().renderer->render(prepared, {method});
+        const test_support::Comparison c = test_support::compare_with_model(frame, prepared);
         std::printf("%s: relative error %.3g (tolerance %.3g)\n", render::method_name(method).c_str(),
                     c.max_relative_error, tolerance(s));
         EXPECT_EQ(c.non_finite, 0);

@@ -14,6 +14,7 @@
 #include "scene/default_scene.h"
 #include "scene/lights.h"
 #include "scene/message_format.h"
+#include "scene/prepared_scene.h"
 #include "scene/scene_budget.h"
 #include "scene/scene_file.h"
 
@@ -111,18 +112,21 @@ int run_render(const std::vector<std::string>& args) {
     const std::string out_path = flags.text("out").value_or("out");
     check_out_path(out_path);
 
-    scene::Scene scene = flags.has("scene") ? scene::load_scene_file(*flags.text("scene"), budget) : scene::default_scene();
-    for (const std::string& w : scene.warnings)
+    scene::Scene loaded = flags.has("scene") ? scene::load_scene_file(*flags.text("scene"), budget) : scene::default_scene();
+    for (const std::string& w : loaded.warnings)
         std::fprintf(stderr, "shadelab render: warning: %s\n", scene::printable(w).c_str());
-    if (size) std::tie(scene.width, scene.height) = *size;
-    if (light_count) scene::replace_lights(scene, int(*light_count));
-    if (cutoff) scene.attenuation.cutoff = *cutoff;
-    if (tree_error) scene.attenuation.tree_error = *tree_error;
-    const std::string size_field = size ? "--size" : scene.source + ": image";
-    scene::check_scene_budget(scene, budget, render::method_passes(method).culling || render::method_passes(method).light_cut, size_field);
-    const int below_cutoff = scene::prepare_lights(scene);  // so that scene.json lists what is rendered
-    if (below_cutoff > 0)
-        std::fprintf(stderr, "shadelab render: %d lights never exceed the cutoff and are left out\n", below_cutoff);
+    if (size) std::tie(loaded.width, loaded.height) = *size;
+    if (light_count) scene::replace_lights(loaded, int(*light_count));
+    if (cutoff) loaded.attenuation.cutoff = *cutoff;
+    if (tree_error) loaded.attenuation.tree_error = *tree_error;
+    const std::string size_field = size ? "--size" : loaded.source + ": image";
+    scene::check_scene_budget(loaded, budget, render::method_passes(method).culling || render::method_passes(method).light_cut, size_field);
+    // Prepared here, so that scene.json lists what is rendered.
+    const scene::PreparedScene prepared = scene::prepare(std::move(loaded));
+    const scene::Scene& scene = prepared.scene();
+    if (prepared.lights_below_cutoff() > 0)
+        std::fprintf(stderr, "shadelab render: %d lights never exceed the cutoff and are left out\n",
+                     prepared.lights_below_cutoff());
 
     // Claim the output folder before the (possibly long) render, so a bad --out fails fast.
     io::OutputDir out(out_path, render_output_names);
@@ -135,8 +139,8 @@ int run_render(const std::vector<std::string>& args) {
                  render::method_name(method).c_str(), ctx->device_name().c_str());
 
     render::Renderer renderer(*ctx);
-    render::Frame frame = renderer.render(scene, {method, frames, !flags.has("no-specialise"), frames > 1 ? 1 : 0, precision == "fp16"});
-    frame.lights_below_cutoff = below_cutoff;
+    const render::Frame frame =
+        renderer.render(prepared, {method, frames, !flags.has("no-specialise"), frames > 1 ? 1 : 0, precision == "fp16"});
     if (!frame.gbuffer_fallback.empty())
         std::fprintf(stderr, "shadelab render: warning: --gbuffer fp16: %s; rendering with fp32\n", frame.gbuffer_fallback.c_str());
 

@@ -17,6 +17,7 @@
 #include "render/reference_shading.h"
 #include "scene/default_scene.h"
 #include "scene/lights.h"
+#include "scene/prepared_scene.h"
 #include "scene/scene_file.h"
 
 namespace bench {
@@ -91,10 +92,9 @@ double max_relative_error(const std::vector<float>& rgba, const std::vector<glm:
 }
 
 // Max error of the GPU lighting against the CPU model on the frame's own G-buffer, relative to the
-// peak, on at most `samples` evenly strided pixels (the model over every light is costly).
-double gbuffer_error(const render::Frame& frame, const scene::Scene& scene, size_t samples) {
-    scene::Scene s = scene;
-    scene::prepare_lights(s);
+// peak, on at most `samples` evenly strided pixels (the model over every light is costly). `s`: the
+// scene the frame rendered, prepared (the lights and ranges the renderer used).
+double gbuffer_error(const render::Frame& frame, const scene::Scene& s, size_t samples) {
     const size_t pixels = frame.gbuffer.position.size();
     const size_t stride = std::max<size_t>(1, pixels / samples);
     render::GBufferContents sub{int((pixels + stride - 1) / stride), 1, frame.gbuffer.origin, {}, {}, {}, {}};
@@ -369,9 +369,10 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
             c.cutoff = density_cutoffs[{c.scene, c.lights}];
         }
         progress(k, configs.size(), c);
-        const scene::Scene s = configured_scene(sized, c, preset.light_range);
+        const scene::Scene configured = configured_scene(sized, c, preset.light_range);
+        const scene::PreparedScene prepared = scene::prepare(configured);
 
-        const bool meshes = std::any_of(s.objects.begin(), s.objects.end(),
+        const bool meshes = std::any_of(configured.objects.begin(), configured.objects.end(),
                                         [](const scene::Object& ob) { return ob.kind == scene::MeshKind::triangles; });
         // With meshes the truth comes from a G-buffer, whose procedural objects follow the
         // tessellation: one truth per tessellation then.
@@ -383,10 +384,10 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
             // Exact geometry, every light, no cutoff: what every method approximates. Triangle meshes
             // (glTF) have no exact surface beyond their triangles: there the truth is the model on
             // the G-buffer, which leaves the lighting's own error.
-            scene::Scene exact = s;
+            scene::Scene exact = configured;  // its lights' ranges not yet assigned
             exact.attenuation.cutoff = 0.0;
             scene::expand_light_generators(exact);
-            truths[truth_key] = meshes ? render::shade_reference(renderer.render(exact, {render::Method::deferred}).gbuffer, exact)
+            truths[truth_key] = meshes ? render::shade_reference(renderer.render(scene::prepare(exact), {render::Method::deferred}).gbuffer, exact)
                                        : model::shade_exact(exact, model::raycast_scene(exact));
             exposures[truth_key] = o.exposure > 0.0 ? o.exposure : auto_exposure(truths[truth_key]);
             io::write_png_rgb8(out_dir + "/" + truth_image, preset.width, preset.height,
@@ -396,7 +397,7 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
         const double exposure = exposures[truth_key];
 
         const auto start = std::chrono::steady_clock::now();
-        const render::Frame frame = renderer.render(s, {c.method, o.frames, true, 1, c.gbuffer_fp16});
+        const render::Frame frame = renderer.render(prepared, {c.method, o.frames, true, 1, c.gbuffer_fp16});
         const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
         const ImageError e = compare_images(frame.color, truth, exposure);
@@ -414,7 +415,8 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
             naive.method = render::Method::deferred_naive;
             naive.cutoff = 0.0;
             naive.tree_error = 0.0;
-            exact_lighting[exact_key] = as_pixels(renderer.render(configured_scene(sized, naive, preset.light_range), {naive.method, 1, true, 0, false}).color);
+            exact_lighting[exact_key] = as_pixels(
+                renderer.render(scene::prepare(configured_scene(sized, naive, preset.light_range)), {naive.method, 1, true, 0, false}).color);
         }
         const auto exact = exact_lighting.find(exact_key);
         const ImageError lighting_error = against_exact ? compare_images(frame.color, exact->second, exposure) : ImageError{};
@@ -457,7 +459,7 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
             {"max_abs_error", e.max_abs},
             {"psnr_db", std::isfinite(e.psnr_db) ? nlohmann::json(e.psnr_db) : nlohmann::json(nullptr)},
             {"non_finite", e.non_finite},
-            {"gbuffer_max_error", gpu_lighting ? nlohmann::json(gbuffer_error(frame, s, 4096)) : nlohmann::json(nullptr)},
+            {"gbuffer_max_error", gpu_lighting ? nlohmann::json(gbuffer_error(frame, prepared.scene(), 4096)) : nlohmann::json(nullptr)},
             {"evaluations", st.evaluated},
             {"in_range", st.in_range},
             {"culling_efficiency", st.evaluated ? nlohmann::json(double(st.in_range) / double(st.evaluated)) : nlohmann::json(nullptr)},

@@ -18,7 +18,6 @@
 #include "render/reference_shading.h"
 #include "render/view.h"
 #include "scene/camera.h"
-#include "scene/lights.h"
 #include "scene/scene_budget.h"
 #include "shared.h"
 
@@ -159,7 +158,7 @@ void Renderer::record(VkCommandBuffer cmd, const GpuScene& g, const ViewTargets&
     Specialisation spec = shading;
     spec[SPEC_TILED] = m.culling || m.light_cut;
     spec[SPEC_FORWARD_MODE] = m.forward_mode >= 0 ? uint32_t(m.forward_mode) : FORWARD_PHONG;
-    const glm::vec4 empty(glm::vec3(g.scene.fog.enabled ? g.scene.fog.color : g.scene.background), 0.0f);
+    const glm::vec4 empty(glm::vec3(g.scene().fog.enabled ? g.scene().fog.color : g.scene().background), 0.0f);
 
     // Timestamps mark the boundaries: slot 0 before the first pass, slot k + 1 when pass k's last
     // stage has finished, so a pass's time never includes the tail of the one before it (which a
@@ -207,7 +206,8 @@ void Renderer::record(VkCommandBuffer cmd, const GpuScene& scene, const ViewTarg
     to.record(cmd, {targets, inputs});
 }
 
-Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) {
+Frame Renderer::render(const scene::PreparedScene& prepared, const RenderOptions& options) {
+    const scene::Scene& input = prepared.scene();
     if (options.frames < 1) throw std::invalid_argument("frames must be >= 1");
     const VkExtent2D extent{uint32_t(input.width), uint32_t(input.height)};
     const size_t pixels = size_t(extent.width) * extent.height;
@@ -216,9 +216,9 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
     scene::check_image_size(input.width, input.height, input.source + ": image");
     const MethodPasses m = method_passes(options.method);
 
-    GpuScene g = upload_scene(ctx_, input, input.camera.position);
+    GpuScene g = upload_scene(ctx_, prepared, input.camera.position);
     if (m.light_cut) add_light_tree(ctx_, g);
-    const scene::Scene& s = g.scene;
+    const scene::Scene& s = g.scene();
     // fp16 saturates silently beyond its range: decided here, before anything is rendered.
     const std::string fp16_problem = m.gbuffer && options.gbuffer_fp16 ? fp16_gbuffer_problem(g.geometry) : "";
     const GBufferPrecision precision =
@@ -255,7 +255,7 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
     frame.width = s.width;
     frame.height = s.height;
     frame.light_count = int(g.lights.count);
-    frame.lights_below_cutoff = g.lights_below_cutoff;
+    frame.lights_below_cutoff = prepared.lights_below_cutoff();
     frame.light_tree_build_ms = g.tree ? g.tree->build_ms : 0.0;
     frame.frames = options.frames;
     frame.specialised = options.specialise;

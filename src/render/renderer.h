@@ -13,6 +13,7 @@
 
 #include "render/gbuffer_contents.h"
 #include "render/specialisation.h"
+#include "scene/prepared_scene.h"
 #include "scene/scene.h"
 
 namespace gpu {
@@ -113,9 +114,9 @@ public:
     Renderer(const Renderer&) = delete;
     Renderer& operator=(const Renderer&) = delete;
 
-    // `scene` may still hold light generators and lights without ranges: a copy is prepared
-    // (scene::prepare_lights) before upload.
-    Frame render(const scene::Scene& scene, const RenderOptions& options);
+    // Uploads `scene` (its lights as scene::prepare left them), renders it, and reads the last
+    // frame back; the frame's lights_below_cutoff is the scene's.
+    Frame render(const scene::PreparedScene& scene, const RenderOptions& options);
 
     // Records `targets.method`'s passes into `cmd`, a timestamp before the first (slot 0) and
     // after each (slot k + 1, pass_names order). `shading` as shading_specialisation gives it.

@@ -4,23 +4,18 @@
 
 #include "render/frame_params.h"
 #include "render/lighting_pass.h"
-#include "scene/lights.h"
 #include "shared.h"
 
 namespace render {
 
-GpuScene upload_scene(const gpu::Context& ctx, const scene::Scene& input, glm::dvec3 origin) {
-    GpuScene g;
-    g.scene = input;
-    g.lights_below_cutoff = scene::prepare_lights(g.scene);
-    g.origin = origin;
-    g.geometry = upload_geometry(ctx, g.scene, origin);
-    g.lights = upload_lights(ctx, g.scene, origin);
-    return g;
+GpuScene upload_scene(const gpu::Context& ctx, scene::PreparedScene scene, glm::dvec3 origin) {
+    SceneGeometry geometry = upload_geometry(ctx, scene.scene(), origin);
+    LightBuffer lights = upload_lights(ctx, scene.scene(), origin);
+    return {std::move(scene), origin, std::move(geometry), std::move(lights), std::nullopt};
 }
 
 void add_light_tree(const gpu::Context& ctx, GpuScene& g) {
-    if (!g.tree) g.tree = upload_light_tree(ctx, g.scene, g.origin);
+    if (!g.tree) g.tree = upload_light_tree(ctx, g.scene(), g.origin);
 }
 
 ViewTargets create_view_targets(const gpu::Context& ctx, Method method, VkExtent2D extent, GBufferPrecision precision,

@@ -19,21 +19,23 @@
 #include "render/renderer.h"
 #include "render/scene_geometry.h"
 #include "render/specialisation.h"
+#include "scene/prepared_scene.h"
 
 namespace render {
 
 struct GpuScene {
-    scene::Scene scene;           // prepared: generators expanded, ranges assigned
-    int lights_below_cutoff = 0;  // lights the cutoff removed
-    glm::dvec3 origin{0.0};       // world position of the GPU's (0, 0, 0): the camera at upload
+    scene::PreparedScene prepared;  // what was uploaded
+    glm::dvec3 origin{0.0};         // world position of the GPU's (0, 0, 0): the camera at upload
     SceneGeometry geometry;
     LightBuffer lights;
     // Of the point lights, for deferred-tree: built by add_light_tree when a method first needs it
     // (other methods do not pay for it: 37 ms at 65536 lights).
     std::optional<LightTree> tree;
+
+    const scene::Scene& scene() const { return prepared.scene(); }
 };
-// Prepares a copy of `input` (scene::prepare_lights) and uploads it relative to `origin`.
-GpuScene upload_scene(const gpu::Context& ctx, const scene::Scene& input, glm::dvec3 origin);
+// Uploads `scene` relative to `origin`.
+GpuScene upload_scene(const gpu::Context& ctx, scene::PreparedScene scene, glm::dvec3 origin);
 // Builds and uploads g.tree unless it is there already.
 void add_light_tree(const gpu::Context& ctx, GpuScene& g);
 

@@ -76,11 +76,6 @@ int assign_light_ranges(Scene& scene) {
     return int(before - scene.point_lights.size());
 }
 
-int prepare_lights(Scene& scene) {
-    expand_light_generators(scene);
-    return assign_light_ranges(scene);
-}
-
 void replace_lights(Scene& scene, int count) {
     LightGenerator g;
     g.count = count;

@@ -26,11 +26,8 @@ inline constexpr double min_light_range = 1e-4;
 
 // Gives every point light without a range its cutoff_range (scene.attenuation.cutoff) and removes
 // the lights whose range is below min_light_range: they reach nothing. Returns how many were removed.
+// With expand_light_generators, what scene::prepare does (scene/prepared_scene.h).
 int assign_light_ranges(Scene& scene);
-
-// What the renderer needs before upload: generators expanded, ranges assigned.
-// Returns the number of lights removed as below the cutoff everywhere.
-int prepare_lights(Scene& scene);
 
 // Replaces the scene's light generators by one generator of `count` lights over the bounds of its
 // objects (the --lights flag). Explicit point lights and directional lights stay.

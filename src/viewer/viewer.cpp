@@ -28,6 +28,7 @@
 #include "render/view.h"
 #include "scene/lights.h"
 #include "scene/meshes.h"
+#include "scene/prepared_scene.h"
 #include "scene/scene_budget.h"
 #include "shared.h"
 #include "viewer/camera_controller.h"
@@ -317,7 +318,7 @@ void Viewer::settings_changed(bool rebuild_scene, bool remake_views) {
     FrameSlot& slot = slots_[frame_ % frames_in_flight];
     if (rebuild_scene) {
         if (gpu_scene_) slot.retired.push_back(gpu_scene_);
-        gpu_scene_ = std::make_shared<render::GpuScene>(render::upload_scene(*ctx_, budget_scene(), camera().position));
+        gpu_scene_ = std::make_shared<render::GpuScene>(render::upload_scene(*ctx_, scene::prepare(budget_scene()), camera().position));
     }
     if (render::method_passes(method_).light_cut) render::add_light_tree(*ctx_, *gpu_scene_);
     if (!remake_views) return;
@@ -707,10 +708,8 @@ void Viewer::record_capture(VkCommandBuffer cmd, VkImage image, const gpu::Buffe
 // The reference method: the CPU model shades the frame now (seconds at full size; while the camera
 // moves the view is smaller), and `slot.cmd` uploads the image where the presentation reads it.
 void Viewer::record_reference(FrameSlot& slot, ViewEntry& view, const scene::Scene& frame_scene) {
-    scene::Scene s = gpu_scene_->scene;  // prepared: the lights the other methods shade
-    s.camera = frame_scene.camera;
-    s.width = frame_scene.width;
-    s.height = frame_scene.height;
+    scene::PreparedScene s = gpu_scene_->prepared;  // the lights the other methods shade
+    s.set_view(frame_scene.camera, frame_scene.width, frame_scene.height);
     const render::Frame frame = renderer_->render(s, {render::Method::reference, 1, true, 0, fp16_});
     std::memcpy(view.reference_upload.mapped, frame.color.data(), frame.color.size() * sizeof(float));
     reference_ms_ = frame.passes.back().median_ms;
@@ -761,10 +760,9 @@ void Viewer::write_screenshot(const std::string& dir) {
         }
         capture_.reset();
     }
-    render::Frame frame = renderer_->render(s, {method_, 1, true, 0, fp16_});
-    scene::Scene prepared = s;
-    frame.lights_below_cutoff = scene::prepare_lights(prepared);
-    app::write_render_output(out, prepared, frame, app::run_info(*ctx_, o_.validate),
+    const scene::PreparedScene prepared = scene::prepare(s);
+    const render::Frame frame = renderer_->render(prepared, {method_, 1, true, 0, fp16_});
+    app::write_render_output(out, prepared.scene(), frame, app::run_info(*ctx_, o_.validate),
                              auto_exposure_ ? io::auto_exposure(frame.color) : exposure_);
     text_.message = "wrote " + dir;
     std::fprintf(stderr, "shadelab view: wrote %s\n", dir.c_str());

@@ -1,0 +1,34 @@
+// A scene with its lights prepared, the form every renderer entry point takes.
+#pragma once
+
+#include <utility>
+
+#include "scene/scene.h"
+
+namespace scene {
+
+// The scene with its lights as the renderer uploads them and the CPU model must see them: light
+// generators expanded, every point light without a range given its cutoff range, the lights that
+// reach nothing removed (assign_light_ranges), and how many those were. prepare() is the only way
+// to make one, and the renderer takes nothing else: a scene cannot be rendered unprepared or be
+// prepared twice (which would count no removed lights the second time), and the count goes
+// wherever the scene goes (the GPU scene, the frame, timings.json).
+class PreparedScene {
+public:
+    const Scene& scene() const { return scene_; }
+    int lights_below_cutoff() const { return lights_below_cutoff_; }
+
+    // Preparation reads the lights and the attenuation, nothing else: the scene seen from another
+    // camera at another size is still prepared (the viewer's views, a camera path).
+    void set_view(const Camera& camera, int width, int height);
+
+private:
+    friend PreparedScene prepare(Scene scene);
+    PreparedScene(Scene scene, int lights_below_cutoff) : scene_(std::move(scene)), lights_below_cutoff_(lights_below_cutoff) {}
+    Scene scene_;
+    int lights_below_cutoff_ = 0;
+};
+
+PreparedScene prepare(Scene scene);
+
+}  // namespace scene
