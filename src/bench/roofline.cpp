@@ -18,21 +18,24 @@ namespace {
 
 constexpr int fma_chains = 8, fma_steps = 32;  // as in shaders/roofline_fma.comp
 
-// Median milliseconds of `frames` dispatches (after one warm-up) of `spirv` over width x height.
-double time_dispatch(const gpu::Context& ctx, std::span<const uint32_t> spirv, const render::Specialisation& spec,
-                     const shared::FrameParams& params, int width, int height, int frames) {
-    gpu::PipelineInterface iface;
-    iface.bindings = {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr},
-                      {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr}};
-    const gpu::Pipeline pipeline = gpu::create_compute_pipeline(ctx, spirv, iface, spec);
+// The bindings of shaders/roofline_phong.comp and roofline_fma.comp, in binding order (checked
+// against their SPIR-V when the pipeline is made).
+constexpr gpu::Binding roofline_bindings[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, "FrameBlock"},
+                                              {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "Sink"}};
+
+// Median milliseconds of `frames` dispatches (after one warm-up) of `spirv` (the shader `name`)
+// over width x height.
+double time_dispatch(const gpu::Context& ctx, const char* name, std::span<const uint32_t> spirv,
+                     const render::Specialisation& spec, const shared::FrameParams& params, int width, int height,
+                     int frames) {
+    const gpu::Pipeline pipeline = gpu::create_compute_pipeline(ctx, spirv, gpu::pass_interface(name, roofline_bindings), spec);
     gpu::Buffer frame = gpu::create_buffer(ctx, sizeof(params), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, gpu::BufferMemory::uniform);
     std::memcpy(frame.mapped, &params, sizeof(params));
     // Written by every pixel, never read: device-local, or the ceiling would include the bus.
     const gpu::Buffer sink = gpu::create_buffer(ctx, VkDeviceSize(width) * height * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                                                 gpu::BufferMemory::gpu_only);
 
-    gpu::DescriptorWrites writes;
-    writes.uniform_buffer(0, frame.buffer).storage_buffer(1, sink.buffer);
+    const gpu::DescriptorWrites writes = gpu::descriptors_in_order(pipeline, {frame.buffer, sink.buffer});
     gpu::CommandRunner runner(ctx);
     gpu::TimestampQueries timestamps(ctx, 2);
     std::vector<double> ms;
@@ -73,11 +76,11 @@ Roofline measure_roofline(const gpu::Context& ctx, const scene::Scene& input, in
     const render::Specialisation spec = render::shading_specialisation(s, true);
 
     Roofline r{width, height, lights, frames};
-    r.phong_ms = time_dispatch(ctx, gpu::shaders::roofline_phong_comp(), spec, params, width, height, frames);
+    r.phong_ms = time_dispatch(ctx, "roofline_phong", gpu::shaders::roofline_phong_comp(), spec, params, width, height, frames);
     r.phong_evaluations_per_s = double(width) * height * lights / (r.phong_ms * 1e-3);
     // The FMA loop runs `lights` rounds of fma_steps x fma_chains per pixel.
     params.weights = glm::vec4(0.999f, 1e-4f, 0.0f, 0.0f);
-    r.fma_ms = time_dispatch(ctx, gpu::shaders::roofline_fma_comp(), spec, params, width, height, frames);
+    r.fma_ms = time_dispatch(ctx, "roofline_fma", gpu::shaders::roofline_fma_comp(), spec, params, width, height, frames);
     r.fma_per_s = double(width) * height * lights * fma_steps * fma_chains / (r.fma_ms * 1e-3);
     return r;
 }

@@ -14,27 +14,32 @@ struct PresentConstants {
     glm::vec4 params;
 };
 
-gpu::Pipeline compute_pipeline(const gpu::Context& ctx, std::span<const uint32_t> spirv,
-                               std::initializer_list<VkDescriptorType> bindings, std::span<const uint32_t> spec = {}) {
-    gpu::PipelineInterface iface;
-    uint32_t binding = 0;
-    for (VkDescriptorType type : bindings) iface.bindings.push_back({binding++, type, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
-    iface.push_constant_size = sizeof(PresentConstants);
-    iface.push_constant_stages = VK_SHADER_STAGE_COMPUTE_BIT;
+// The bindings of shaders/present.comp and present_gbuffer.comp, in binding order (checked
+// against their SPIR-V when the pipelines are made).
+constexpr VkDescriptorType image = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, buffer = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+constexpr gpu::Binding present_bindings[] = {
+    {image, "radiance"}, {image, "display"}, {buffer, "Stats"}, {buffer, "LogLuminance"}, {image, "truth"}};
+constexpr gpu::Binding present_gbuffer_bindings[] = {
+    {image, "g_position"}, {image, "g_normal"}, {image, "g_albedo"}, {image, "g_specular"}, {image, "display"}};
+
+gpu::Pipeline compute_pipeline(const gpu::Context& ctx, const char* name, std::span<const uint32_t> spirv,
+                               std::span<const gpu::Binding> bindings, std::span<const uint32_t> spec = {}) {
+    const gpu::PipelineInterface iface =
+        gpu::pass_interface(name, bindings, sizeof(PresentConstants), VK_SHADER_STAGE_COMPUTE_BIT);
     return gpu::create_compute_pipeline(ctx, spirv, iface, spec);
 }
 
 }  // namespace
 
 Presenter::Presenter(const gpu::Context& ctx) : ctx_(ctx) {
-    const VkDescriptorType image = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, buffer = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
     const uint32_t lit = 0, statistics = 1;
-    lit_ = compute_pipeline(ctx, gpu::shaders::present_comp(), {image, image, buffer, buffer, image}, {&lit, 1});
-    statistics_ = compute_pipeline(ctx, gpu::shaders::present_comp(), {image, image, buffer, buffer, image}, {&statistics, 1});
-    gbuffer_.emplace(render::GBufferPrecision::fp32,
-                     compute_pipeline(ctx, gpu::shaders::present_gbuffer_comp(), {image, image, image, image, image}));
-    gbuffer_.emplace(render::GBufferPrecision::fp16,
-                     compute_pipeline(ctx, gpu::shaders::present_gbuffer_fp16_comp(), {image, image, image, image, image}));
+    lit_ = compute_pipeline(ctx, "present", gpu::shaders::present_comp(), present_bindings, {&lit, 1});
+    statistics_ = compute_pipeline(ctx, "present", gpu::shaders::present_comp(), present_bindings, {&statistics, 1});
+    gbuffer_.emplace(render::GBufferPrecision::fp32, compute_pipeline(ctx, "present_gbuffer", gpu::shaders::present_gbuffer_comp(),
+                                                                      present_gbuffer_bindings));
+    gbuffer_.emplace(render::GBufferPrecision::fp16, compute_pipeline(ctx, "present_gbuffer",
+                                                                      gpu::shaders::present_gbuffer_fp16_comp(),
+                                                                      present_gbuffer_bindings));
 }
 
 Presenter::Picture Presenter::create_picture(VkExtent2D extent) const {
@@ -65,19 +70,12 @@ void Presenter::record(VkCommandBuffer cmd, const render::ViewTargets& t, const 
                                       float(settings.max_shininess)}};
     const bool gbuffer_view = settings.view >= VIEW_POSITION && settings.view <= VIEW_SHININESS;
     const gpu::Pipeline& p = gbuffer_view ? gbuffer_.at(t.precision) : settings.view == VIEW_LIT ? lit_ : statistics_;
-    gpu::DescriptorWrites writes;
-    if (gbuffer_view)
-        writes.storage_image(0, t.gbuffer->position.view)
-            .storage_image(1, t.gbuffer->normal.view)
-            .storage_image(2, t.gbuffer->albedo.view)
-            .storage_image(3, t.gbuffer->specular.view)
-            .storage_image(4, picture.image.view);
-    else
-        writes.storage_image(0, t.color()->view)
-            .storage_image(1, picture.image.view)
-            .storage_buffer(2, stats.buffer)
-            .storage_buffer(3, log_luminance.buffer)
-            .storage_image(4, truth ? truth->color()->view : t.color()->view);
+    // In the order of the binding tables above.
+    const gpu::DescriptorWrites writes =
+        gbuffer_view ? gpu::descriptors_in_order(p, {t.gbuffer->position.view, t.gbuffer->normal.view, t.gbuffer->albedo.view,
+                                                     t.gbuffer->specular.view, picture.image.view})
+                     : gpu::descriptors_in_order(p, {t.color()->view, picture.image.view, stats.buffer, log_luminance.buffer,
+                                                     truth ? truth->color()->view : t.color()->view});
     // What the dispatch reads, from whichever pass wrote it; the picture, overwritten.
     std::vector<gpu::ImageUse> images{{&picture.image, gpu::use::compute_write, true}};
     if (gbuffer_view)
