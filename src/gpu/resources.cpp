@@ -32,7 +32,7 @@ MemoryWish wish(BufferMemory memory) {
 
 // Of the types `type_bits` allows that have every required property, the best: the preferred
 // properties and none of the avoided, else the preferred ones, else none of the avoided, else any;
-// among equals the first (drivers list their fastest first).
+// among equals the first (of types with the same properties, Vulkan lists the faster first).
 std::optional<uint32_t> find_memory_type(const VkPhysicalDeviceMemoryProperties& mem, uint32_t type_bits,
                                          const MemoryWish& w) {
     std::optional<uint32_t> best;

@@ -40,6 +40,14 @@ std::vector<glm::vec4> decode(const gpu::Image& image, const gpu::Buffer& b) {
     return out;
 }
 
+// A readback buffer's contents as `T`s.
+template <typename T>
+std::vector<T> elements(const gpu::Buffer& b) {
+    std::vector<T> out(b.size / sizeof(T));
+    std::memcpy(out.data(), b.mapped, out.size() * sizeof(T));
+    return out;
+}
+
 }  // namespace
 
 ReadbackTarget::ReadbackTarget(const gpu::Context& ctx, const ViewTargets& targets) {
@@ -94,33 +102,18 @@ std::vector<glm::vec4> ReadbackTarget::normal() const { return gbuffer_ ? decode
 std::vector<glm::vec4> ReadbackTarget::albedo() const { return gbuffer_ ? decode(*copies_[2].image, copies_[2].buffer) : std::vector<glm::vec4>{}; }
 std::vector<glm::vec4> ReadbackTarget::specular() const { return gbuffer_ ? decode(*copies_[3].image, copies_[3].buffer) : std::vector<glm::vec4>{}; }
 
+std::vector<float> ReadbackTarget::color() const { return color_ ? elements<float>(copies_.back().buffer) : std::vector<float>{}; }
+
 std::vector<shared::TileList> ReadbackTarget::tile_lists() const {
-    if (list_copies_.empty()) return {};
-    const gpu::Buffer& b = list_copies_[0].buffer;
-    std::vector<shared::TileList> out(b.size / sizeof(shared::TileList));
-    std::memcpy(out.data(), b.mapped, out.size() * sizeof(shared::TileList));
-    return out;
+    return list_copies_.empty() ? std::vector<shared::TileList>{} : elements<shared::TileList>(list_copies_[0].buffer);
 }
 
 uint32_t ReadbackTarget::pool_used() const {
-    if (list_copies_.empty()) return 0;
-    return *static_cast<const uint32_t*>(list_copies_[1].buffer.mapped);
+    return list_copies_.empty() ? 0 : *static_cast<const uint32_t*>(list_copies_[1].buffer.mapped);
 }
 
 std::vector<uint32_t> ReadbackTarget::coarse_counts() const {
-    if (list_copies_.size() < 3) return {};
-    const gpu::Buffer& b = list_copies_[2].buffer;
-    std::vector<uint32_t> out(b.size / sizeof(uint32_t));
-    std::memcpy(out.data(), b.mapped, out.size() * sizeof(uint32_t));
-    return out;
-}
-
-std::vector<float> ReadbackTarget::color() const {
-    if (!color_) return {};
-    const Copy& c = copies_.back();
-    std::vector<float> out(c.buffer.size / sizeof(float));
-    std::memcpy(out.data(), c.buffer.mapped, c.buffer.size);
-    return out;
+    return list_copies_.size() < 3 ? std::vector<uint32_t>{} : elements<uint32_t>(list_copies_[2].buffer);
 }
 
 }  // namespace render

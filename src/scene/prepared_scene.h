@@ -10,9 +10,9 @@ namespace scene {
 // The scene with its lights as the renderer uploads them and the CPU model must see them: light
 // generators expanded, every point light without a range given its cutoff range, the lights that
 // reach nothing removed (assign_light_ranges), and how many those were. prepare() is the only way
-// to make one, and the renderer takes nothing else: a scene cannot be rendered unprepared or be
-// prepared twice (which would count no removed lights the second time), and the count goes
-// wherever the scene goes (the GPU scene, the frame, timings.json).
+// to make one, and the renderer takes nothing else and prepares nothing itself: no scene reaches it
+// unprepared, none is prepared again on the way (which would count no removed lights the second
+// time), and the count goes wherever the scene goes (the GPU scene, the frame, timings.json).
 class PreparedScene {
 public:
     const Scene& scene() const { return scene_; }
