@@ -369,8 +369,7 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
             c.cutoff = density_cutoffs[{c.scene, c.lights}];
         }
         progress(k, configs.size(), c);
-        const scene::Scene configured = configured_scene(sized, c, preset.light_range);
-        const scene::PreparedScene prepared = scene::prepare(configured);
+        scene::Scene configured = configured_scene(sized, c, preset.light_range);
 
         const bool meshes = std::any_of(configured.objects.begin(), configured.objects.end(),
                                         [](const scene::Object& ob) { return ob.kind == scene::MeshKind::triangles; });
@@ -395,6 +394,8 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
         }
         const std::vector<glm::dvec4>& truth = truths[truth_key];
         const double exposure = exposures[truth_key];
+        // Moved, not copied: the lights are held once here and once by the renderer, as before.
+        const scene::PreparedScene prepared = scene::prepare(std::move(configured));
 
         const auto start = std::chrono::steady_clock::now();
         const render::Frame frame = renderer.render(prepared, {c.method, o.frames, true, 1, c.gbuffer_fp16});
