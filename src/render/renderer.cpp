@@ -18,7 +18,6 @@
 #include "render/reference_shading.h"
 #include "render/view.h"
 #include "scene/camera.h"
-#include "scene/lights.h"
 #include "scene/scene_budget.h"
 #include "shared.h"
 
@@ -41,23 +40,24 @@ std::vector<uint32_t> covered_pixels_per_tile(const GBufferContents& g, VkExtent
     return covered;
 }
 
-// `lists`: the tile lists where the method fills them; `culled`: by the culling pass (which has coarse lists).
+// `lists`: the tile lists where the method fills them, whose copies `readback` holds; `culled`: by
+// the culling pass (which has coarse lists).
 LightingStats read_stats(const gpu::Buffer& stats, const std::vector<uint32_t>& covered, const TileLists* lists,
-                         bool culled) {
+                         bool culled, const ReadbackTarget& readback) {
     LightingStats out;
     const size_t tile_count = covered.size();
     out.tiles = int(tile_count);
     const auto* per_tile = static_cast<const shared::TileStats*>(stats.mapped);
-    const auto* listed = lists ? static_cast<const shared::TileList*>(lists->lists.mapped) : nullptr;
+    const std::vector<shared::TileList> listed = lists ? readback.tile_lists() : std::vector<shared::TileList>{};
     if (lists) {
         out.pool_entries = lists->pool_entries;
-        out.pool_used = *static_cast<const uint32_t*>(lists->pool_used.mapped);
+        out.pool_used = readback.pool_used();
     }
     if (lists && culled) {
         out.coarse_capacity = TILE_LIGHT_CAPACITY;
-        const auto* coarse = static_cast<const uint32_t*>(lists->coarse_counts.mapped);
-        out.coarse_overflow_tiles = int(std::count_if(coarse, coarse + size_t(lists->coarse_tiles.width) * lists->coarse_tiles.height,
-                                                      [](uint32_t n) { return n > TILE_LIGHT_CAPACITY; }));
+        const std::vector<uint32_t> coarse = readback.coarse_counts();
+        out.coarse_overflow_tiles =
+            int(std::count_if(coarse.begin(), coarse.end(), [](uint32_t n) { return n > TILE_LIGHT_CAPACITY; }));
     }
     double listed_sum = 0;
     for (size_t t = 0; t < tile_count; ++t) {
@@ -67,7 +67,7 @@ LightingStats read_stats(const gpu::Buffer& stats, const std::vector<uint32_t>& 
         if (covered[t] == 0) continue;
         out.covered_pixels += covered[t];
         ++out.covered_tiles;
-        if (!listed) continue;
+        if (listed.empty()) continue;
         const glm::uvec4 list = listed[t].list;
         if (list.z == TILE_LIST_ALL) {
             ++out.overflow_tiles;
@@ -161,7 +161,7 @@ void Renderer::record(VkCommandBuffer cmd, const GpuScene& g, const ViewTargets&
     Specialisation spec = shading;
     spec[SPEC_TILED] = m.culling || m.light_cut;
     spec[SPEC_FORWARD_MODE] = m.forward_mode >= 0 ? uint32_t(m.forward_mode) : FORWARD_PHONG;
-    const glm::vec4 empty(glm::vec3(g.scene.fog.enabled ? g.scene.fog.color : g.scene.background), 0.0f);
+    const glm::vec4 empty(glm::vec3(g.scene().fog.enabled ? g.scene().fog.color : g.scene().background), 0.0f);
 
     // Timestamps mark the boundaries: slot 0 before the first pass, slot k + 1 when pass k's last
     // stage has finished, so a pass's time never includes the tail of the one before it (which a
@@ -210,7 +210,8 @@ void Renderer::record(VkCommandBuffer cmd, const GpuScene& scene, const ViewTarg
     to.record(cmd, {targets, inputs});
 }
 
-Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) {
+Frame Renderer::render(const scene::PreparedScene& prepared, const RenderOptions& options) {
+    const scene::Scene& input = prepared.scene();
     if (options.frames < 1) throw std::invalid_argument("frames must be >= 1");
     const VkExtent2D extent{uint32_t(input.width), uint32_t(input.height)};
     const size_t pixels = size_t(extent.width) * extent.height;
@@ -219,9 +220,9 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
     scene::check_image_size(input.width, input.height, input.source + ": image");
     const MethodPasses m = method_passes(options.method);
 
-    GpuScene g = upload_scene(ctx_, input, input.camera.position);
+    GpuScene g = upload_scene(ctx_, prepared, input.camera.position);
     if (m.light_cut) add_light_tree(ctx_, g);
-    const scene::Scene& s = g.scene;
+    const scene::Scene& s = g.scene();
     // fp16 saturates silently beyond its range: decided here, before anything is rendered.
     const std::string fp16_problem = m.gbuffer && options.gbuffer_fp16 ? fp16_gbuffer_problem(g.geometry) : "";
     const GBufferPrecision precision =
@@ -258,7 +259,7 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
     frame.width = s.width;
     frame.height = s.height;
     frame.light_count = int(g.lights.count);
-    frame.lights_below_cutoff = g.lights_below_cutoff;
+    frame.lights_below_cutoff = prepared.lights_below_cutoff();
     frame.light_tree_build_ms = g.tree ? g.tree->build_ms : 0.0;
     frame.frames = options.frames;
     frame.specialised = options.specialise;
@@ -282,7 +283,7 @@ Frame Renderer::render(const scene::Scene& input, const RenderOptions& options) 
         frame.color = readback.color();
         if (m.lighting)
             frame.stats = read_stats(inputs.stats, covered_pixels_per_tile(frame.gbuffer, targets.lists->tiles),
-                                     m.culling || m.light_cut ? &*targets.lists : nullptr, m.culling);
+                                     m.culling || m.light_cut ? &*targets.lists : nullptr, m.culling, readback);
     } else {
         // The CPU model runs once: its wall time is reported as the "reference" pass.
         const auto start = std::chrono::steady_clock::now();

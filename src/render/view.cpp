@@ -4,23 +4,18 @@
 
 #include "render/frame_params.h"
 #include "render/lighting_pass.h"
-#include "scene/lights.h"
 #include "shared.h"
 
 namespace render {
 
-GpuScene upload_scene(const gpu::Context& ctx, const scene::Scene& input, glm::dvec3 origin) {
-    GpuScene g;
-    g.scene = input;
-    g.lights_below_cutoff = scene::prepare_lights(g.scene);
-    g.origin = origin;
-    g.geometry = upload_geometry(ctx, g.scene, origin);
-    g.lights = upload_lights(ctx, g.scene, origin);
-    return g;
+GpuScene upload_scene(const gpu::Context& ctx, scene::PreparedScene scene, glm::dvec3 origin) {
+    SceneGeometry geometry = upload_geometry(ctx, scene.scene(), origin);
+    LightBuffer lights = upload_lights(ctx, scene.scene(), origin);
+    return {std::move(scene), origin, std::move(geometry), std::move(lights), std::nullopt};
 }
 
 void add_light_tree(const gpu::Context& ctx, GpuScene& g) {
-    if (!g.tree) g.tree = upload_light_tree(ctx, g.scene, g.origin);
+    if (!g.tree) g.tree = upload_light_tree(ctx, g.scene(), g.origin);
 }
 
 ViewTargets create_view_targets(const gpu::Context& ctx, Method method, VkExtent2D extent, GBufferPrecision precision,
@@ -42,9 +37,12 @@ ViewTargets create_view_targets(const gpu::Context& ctx, Method method, VkExtent
 
 FrameInputs create_frame_inputs(const gpu::Context& ctx, VkExtent2D extent) {
     const VkExtent2D tiles = tile_grid(extent);
-    return {gpu::create_host_buffer(ctx, sizeof(shared::FrameParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT),
-            gpu::create_host_buffer(ctx, VkDeviceSize(tiles.width) * tiles.height * sizeof(shared::TileStats),
-                                    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT)};
+    // The parameters: a few hundred bytes the host writes before each frame. The statistics: the
+    // host reads them after every frame (the viewer's overlay), and the lighting pass writes them
+    // with one atomic per subgroup, not per pixel, so they are read back where they are written.
+    return {gpu::create_buffer(ctx, sizeof(shared::FrameParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, gpu::BufferMemory::uniform),
+            gpu::create_buffer(ctx, VkDeviceSize(tiles.width) * tiles.height * sizeof(shared::TileStats),
+                               VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::BufferMemory::readback)};
 }
 
 void write_frame_params(FrameInputs& inputs, const scene::Scene& scene, uint32_t light_count, glm::dvec3 origin) {
