@@ -71,7 +71,8 @@ TEST_F(BufferUpload, WhatTheHostWroteReachesTheDeviceBuffer) {
     EXPECT_EQ(uploaded.mapped, nullptr);  // gpu_only: the host never maps it
     ASSERT_EQ(uploaded.size, expected.size() * sizeof(uint32_t));
 
-    const gpu::Buffer back = gpu::create_buffer(ctx, uploaded.size, VK_BUFFER_USAGE_TRANSFER_DST_BIT, BufferMemory::readback);
+    const gpu::Buffer back =
+        gpu::create_buffer(ctx, uploaded.size, VK_BUFFER_USAGE_TRANSFER_DST_BIT, BufferMemory::readback);
     gpu::CommandRunner runner(ctx);
     VkCommandBuffer cmd = runner.begin();
     const VkBufferCopy region{0, 0, uploaded.size};

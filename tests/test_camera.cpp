@@ -100,8 +100,7 @@ TEST_F(CameraRaster, GBufferPositionsByHand) {
         for (int x = 0; x < s.width; ++x) {
             const size_t i = size_t(y) * s.width + x;
             ASSERT_EQ(frame.gbuffer.position[i].w, 1.0f) << x << "," << y;
-            EXPECT_NEAR(glm::length(frame.gbuffer.world_position(i) - expected_hit(s, x, y)), 0.0, 1e-4)
-                << x << "," << y;
+            EXPECT_NEAR(glm::length(frame.gbuffer.world_position(i) - expected_hit(s, x, y)), 0.0, 1e-4) << x << "," << y;
         }
     }
 }

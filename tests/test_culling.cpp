@@ -29,7 +29,9 @@ scene::LightGenerator lights_over_floor(int count, std::uint64_t seed = 5) {
     return g;
 }
 
-render::Frame render_with(const scene::PreparedScene& s, render::Method method) { return gpu().renderer->render(s, {method}); }
+render::Frame render_with(const scene::PreparedScene& s, render::Method method) {
+    return gpu().renderer->render(s, {method});
+}
 
 // Max |a - b| over RGB; a NaN or Inf anywhere makes it infinite (std::max would skip a NaN).
 double max_difference(const render::Frame& a, const render::Frame& b, double& peak) {
@@ -80,8 +82,10 @@ TEST_F(Culling, TiledEqualsNaiveWithRangesOverThousandsOfLights) {
                     tiled.stats.max_lights_per_tile);
         EXPECT_EQ(tiled.stats.coarse_overflow_tiles, 0);
         EXPECT_EQ(tiled.stats.overflow_tiles, 0);
-        if (pool == 0) EXPECT_EQ(tiled.stats.coarse_list_tiles, 0);
-        else EXPECT_GT(tiled.stats.coarse_list_tiles, tiled.stats.covered_tiles / 2);
+        if (pool == 0)
+            EXPECT_EQ(tiled.stats.coarse_list_tiles, 0);
+        else
+            EXPECT_GT(tiled.stats.coarse_list_tiles, tiled.stats.covered_tiles / 2);
         EXPECT_LT(tiled.stats.evaluated, naive.stats.evaluated / 4);  // it did cull
         EXPECT_EQ(tiled.stats.in_range, naive.stats.in_range);        // and kept every light in range
         size_t differing = 0;
@@ -158,7 +162,8 @@ void expect_within_cutoff_bound(int light_count, double cutoff, int width = 64, 
         for (const scene::PointLight& light : windowed.point_lights) {
             const double r = glm::length(light.position - p);
             const double peak_color = std::max({light.color.r, light.color.g, light.color.b});
-            const double b = peak_color * model::attenuation(s.attenuation, r) * (1.0 - model::range_window(r, light.range));
+            const double b =
+                peak_color * model::attenuation(s.attenuation, r) * (1.0 - model::range_window(r, light.range));
             worst_light_bound = std::max(worst_light_bound, b / cutoff);
             bound += b;
         }
@@ -175,12 +180,13 @@ void expect_within_cutoff_bound(int light_count, double cutoff, int width = 64, 
             worst_error = std::max(worst_error, error);
         }
     }
-    std::printf("%d lights, cutoff %g: against the windowed model %.2f of the tolerance; against the exact "
-                "one %.3g, the largest bound %.1f x (factor x cutoff); culling efficiency %.2f, %.1f lights "
-                "per covered tile\n",
-                light_count, cutoff, worst_windowed, worst_error, worst_sum,
-                double(tiled.stats.in_range) / double(std::max<std::uint64_t>(tiled.stats.evaluated, 1)),
-                tiled.stats.mean_lights_per_tile);
+    std::printf(
+        "%d lights, cutoff %g: against the windowed model %.2f of the tolerance; against the exact "
+        "one %.3g, the largest bound %.1f x (factor x cutoff); culling efficiency %.2f, %.1f lights "
+        "per covered tile\n",
+        light_count, cutoff, worst_windowed, worst_error, worst_sum,
+        double(tiled.stats.in_range) / double(std::max<std::uint64_t>(tiled.stats.evaluated, 1)),
+        tiled.stats.mean_lights_per_tile);
     // The window's own promise, over every light and pixel seen: b_i <= 1.09 eps.
     EXPECT_LE(worst_light_bound, 1.09);
     EXPECT_LT(tiled.stats.evaluated, uint64_t(light_count) * tiled.stats.covered_pixels);  // it did cull
@@ -222,7 +228,7 @@ TEST_F(Culling, TileWithMoreLightsThanItsListIsExact) {
 TEST_F(Culling, CameraInsideALightAndALightBehindTheCamera) {
     scene::Scene s = small_scene();
     s.attenuation.cutoff = 0.05;
-    s.point_lights = {{s.camera.position + glm::dvec3(0.1, 0.0, 0.0), {3.0, 3.0, 3.0}, std::nullopt},  // around the camera
+    s.point_lights = {{s.camera.position + glm::dvec3(0.1, 0.0, 0.0), {3.0, 3.0, 3.0}, std::nullopt},   // around the camera
                       {s.camera.position + glm::dvec3(0.0, 0.5, 2.0), {2.0, 1.0, 0.5}, std::nullopt}};  // behind it
     const scene::PreparedScene prepared = scene::prepare(s);
     const render::Frame tiled = render_with(prepared, render::Method::deferred);

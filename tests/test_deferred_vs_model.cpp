@@ -261,8 +261,8 @@ TEST_F(DeferredVsModel, GBufferHoldsTheMaterialsToTheirQuantisation) {
             }
             matched = matched || same;
         }
-        ASSERT_TRUE(matched) << "pixel " << i << ": albedo " << f.gbuffer.albedo[i].r << " " << f.gbuffer.albedo[i].g
-                             << " " << f.gbuffer.albedo[i].b;
+        ASSERT_TRUE(matched) << "pixel " << i << ": albedo " << f.gbuffer.albedo[i].r << " " << f.gbuffer.albedo[i].g << " "
+                             << f.gbuffer.albedo[i].b;
     }
     EXPECT_GT(covered, 0);
 }

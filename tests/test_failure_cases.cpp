@@ -71,18 +71,16 @@ struct PerVertexImage {
     std::vector<dvec3> color;
     std::vector<int> triangle;
 };
-PerVertexImage per_vertex_image(const render::GBufferContents& g, const scene::Scene& prepared, bool flat,
-                                double margin) {
+PerVertexImage per_vertex_image(const render::GBufferContents& g, const scene::Scene& prepared, bool flat, double margin) {
     PerVertexImage out{std::vector<dvec3>(g.position.size(), dvec3(NAN)), std::vector<int>(g.position.size(), -1)};
     int first_triangle = 0;
     for (const scene::Object& object : prepared.objects) {
         const test_support::FloatMesh mesh = test_support::gpu_mesh(object, prepared.camera.position);
         std::vector<dvec3> at_vertex(mesh.positions.size());
         for (size_t v = 0; v < mesh.positions.size(); ++v)
-            at_vertex[v] = model::radiance_before_fog(
-                {mesh.positions[v], mesh.normals[v], object.material.albedo, object.material.specular,
-                 object.material.shininess},
-                prepared);
+            at_vertex[v] = model::radiance_before_fog({mesh.positions[v], mesh.normals[v], object.material.albedo,
+                                                       object.material.specular, object.material.shininess},
+                                                      prepared);
         for (size_t i = 0; i < g.position.size(); ++i) {
             if (g.position[i].w == 0.0f || out.triangle[i] >= 0) continue;
             const dvec3 p = g.world_position(i);
@@ -90,7 +88,8 @@ PerVertexImage per_vertex_image(const render::GBufferContents& g, const scene::S
                 const uint32_t a = mesh.indices[t], b = mesh.indices[t + 1], c = mesh.indices[t + 2];
                 const dvec3 w = test_support::barycentric(p, mesh.positions[a], mesh.positions[b], mesh.positions[c]);
                 if (std::min({w.x, w.y, w.z}) < -margin) continue;
-                const dvec3 n = glm::normalize(glm::cross(mesh.positions[b] - mesh.positions[a], mesh.positions[c] - mesh.positions[a]));
+                const dvec3 n = glm::normalize(
+                    glm::cross(mesh.positions[b] - mesh.positions[a], mesh.positions[c] - mesh.positions[a]));
                 if (std::abs(glm::dot(p - mesh.positions[a], n)) > 1e-5) continue;  // not on this triangle's plane
                 out.triangle[i] = first_triangle + int(t / 3);
                 if (std::min({w.x, w.y, w.z}) < margin) break;  // on an edge: which side is rounding's choice
@@ -204,7 +203,8 @@ TEST_F(FailureCases, MachBandsAndFlatFacetsOnAFloor) {
     const int w = s.width, h = s.height;
     const double lpeak = luminance(dvec3(peak));
     const auto rel = [&](Differences d) {
-        return Differences{d.first_inside / lpeak, d.first_across / lpeak, d.second_inside / lpeak, d.second_across / lpeak};
+        return Differences{d.first_inside / lpeak, d.first_across / lpeak, d.second_inside / lpeak,
+                           d.second_across / lpeak};
     };
     const Differences f_gpu = rel(differences(luminances(flat), w, h, tri, valid));
     const Differences f_pred = rel(differences(luminances(flat_expected.color), w, h, tri, valid));
@@ -267,7 +267,8 @@ TEST_F(FailureCases, NothingPastTheTerminatorPerPixelAndLightLeaksPerVertex) {
         SCOPED_TRACE(render::method_name(m));
         const render::Frame f = m == Method::deferred_naive ? naive : render_with(prepared, m);
         EXPECT_EQ(non_finite(f), 0);
-        EXPECT_LE(relative_error(f, model), m == Method::forward_phong ? forward_tolerance : test_support::lighting_tolerance(s));
+        EXPECT_LE(relative_error(f, model),
+                  m == Method::forward_phong ? forward_tolerance : test_support::lighting_tolerance(s));
         double beyond = 0, just_inside = 0;
         int dark = 0;
         for (size_t i = 0; i < model.size(); ++i) {
@@ -287,7 +288,8 @@ TEST_F(FailureCases, NothingPastTheTerminatorPerPixelAndLightLeaksPerVertex) {
         EXPECT_LE(beyond, 1e-6 * peak);  // only the rounding of the ambient term
         // C0 at the terminator: each term is at most n.l * att * L * (beta rho + gamma rho_s).
         const double r_min = glm::length(light) - 1.0;
-        const double bound = 0.02 * s.point_lights[0].color.r / (r_min * r_min) * (s.shading.beta * mat.albedo.r + s.shading.gamma);
+        const double bound =
+            0.02 * s.point_lights[0].color.r / (r_min * r_min) * (s.shading.beta * mat.albedo.r + s.shading.gamma);
         EXPECT_LE(just_inside, bound);
     }
     for (bool flat : {true, false}) {
@@ -324,8 +326,10 @@ TEST_F(FailureCases, LightInsideTheSphereAndInTheFloor) {
     constexpr double ambient_tolerance = 3e-7;
     for (int part : {0, 1}) {
         scene::Scene lights = all;
-        if (part == 0) lights.point_lights = {all.point_lights[0]};
-        else lights.point_lights = {all.point_lights[1], all.point_lights[2]};
+        if (part == 0)
+            lights.point_lights = {all.point_lights[0]};
+        else
+            lights.point_lights = {all.point_lights[1], all.point_lights[2]};
         const scene::PreparedScene prepared = scene::prepare(lights);
         const scene::Scene& s = prepared.scene();
         const int dark_object = part == 0 ? 1 : 0;  // the sphere, then the floor
@@ -340,8 +344,10 @@ TEST_F(FailureCases, LightInsideTheSphereAndInTheFloor) {
         int dark_pixels = 0;
         double lit_peak = 0;
         for (size_t i = 0; i < model.size(); ++i) {
-            if (on_dark_object(i)) ++dark_pixels;
-            else if (!std::isnan(model[i].x)) lit_peak = std::max(lit_peak, luminance(model[i]));
+            if (on_dark_object(i))
+                ++dark_pixels;
+            else if (!std::isnan(model[i].x))
+                lit_peak = std::max(lit_peak, luminance(model[i]));
         }
         ASSERT_GT(dark_pixels, 300);
         EXPECT_GT(lit_peak, 10.0 * luminance(ambient));  // the other object is lit
@@ -352,11 +358,13 @@ TEST_F(FailureCases, LightInsideTheSphereAndInTheFloor) {
             double dark_error = 0;
             for (size_t i = 0; i < model.size(); ++i)
                 if (on_dark_object(i)) dark_error = std::max(dark_error, glm::length(rgb(f, i) - ambient));
-            std::printf("%s, %s: %d px at %.3g from their ambient term\n", part == 0 ? "inside the sphere" : "in/under the floor",
-                        render::method_name(m).c_str(), dark_pixels, dark_error);
+            std::printf("%s, %s: %d px at %.3g from their ambient term\n",
+                        part == 0 ? "inside the sphere" : "in/under the floor", render::method_name(m).c_str(), dark_pixels,
+                        dark_error);
             EXPECT_LE(dark_error, ambient_tolerance);
             if (m == Method::deferred_naive || m == Method::deferred || m == Method::forward_phong) {
-                EXPECT_LE(relative_error(f, model), m == Method::forward_phong ? forward_tolerance : test_support::lighting_tolerance(s));
+                EXPECT_LE(relative_error(f, model),
+                          m == Method::forward_phong ? forward_tolerance : test_support::lighting_tolerance(s));
             }
         }
     }
@@ -413,8 +421,10 @@ TEST_F(FailureCases, ZeroAndOppositeVertexNormals) {
             peak = std::max({peak, model[i].r, model[i].g, model[i].b});
             if (x < 0) zero_error = std::max(zero_error, glm::length(rgb(f, i) - ambient));
             // Per pixel, away from the midline x = 1.1, where the sign of a normal of length ~1e-7 is rounding's.
-            if (x > 1.2 && m != Method::gouraud && m != Method::flat) dark_error = std::max(dark_error, glm::length(rgb(f, i) - ambient));
-            if (x > 0 && std::abs(x - 1.1) > 1e-3) per_pixel_error = std::max(per_pixel_error, glm::length(rgb(f, i) - model[i]));
+            if (x > 1.2 && m != Method::gouraud && m != Method::flat)
+                dark_error = std::max(dark_error, glm::length(rgb(f, i) - ambient));
+            if (x > 0 && std::abs(x - 1.1) > 1e-3)
+                per_pixel_error = std::max(per_pixel_error, glm::length(rgb(f, i) - model[i]));
         }
         std::printf("%s: zero normals %.3g from ambient; beyond the normals' zero %.3g; per pixel %.3g of the peak\n",
                     render::method_name(m).c_str(), zero_error, dark_error, per_pixel_error / peak);
@@ -469,7 +479,9 @@ TEST_F(FailureCases, FogStartEqualsEndIsAHardStepInEveryMethod) {
                     render::method_name(m).c_str(), fogged, fog_error, near, clear_error);
         EXPECT_EQ(fog_error, 0.0);
         EXPECT_EQ(clear_error, 0.0);
-        if (m == Method::deferred_naive || m == Method::deferred) { EXPECT_LE(relative_error(f, model), test_support::lighting_tolerance(s)); }
+        if (m == Method::deferred_naive || m == Method::deferred) {
+            EXPECT_LE(relative_error(f, model), test_support::lighting_tolerance(s));
+        }
     }
     EXPECT_GT(fogged, 500);
     EXPECT_GT(near, 500);
@@ -527,7 +539,7 @@ TEST_F(FailureCases, FarFromTheOriginInFp32AndFp16) {
         std::printf("offset %g: fp16 G-buffer against fp32: %.3g of the peak\n", offset, diff / peak);
         EXPECT_NEAR(diff / peak, fp16_vs_fp32_at_origin, 1e-6);
         EXPECT_GT(diff / peak, 1e-4);  // fp16 is visible: the test tells the two apart
-        if (offset == 1e6) {  // and fp32 positions lie on the exact surfaces, as at the origin
+        if (offset == 1e6) {           // and fp32 positions lie on the exact surfaces, as at the origin
             const std::vector<model::RayHit> hits = model::raycast_scene(s);
             double gap = 0;
             int compared = 0;
@@ -566,8 +578,12 @@ TEST_F(FailureCases, IntensitiesAtTheLimitsStayFinite) {
         EXPECT_GT(peak, 1e20);
         // 1002 lights: + N 2^-24 for the float sum, as in test_light_count_limits.cpp.
         const double sum = 1002 * std::ldexp(1.0, -24);
-        if (m == Method::deferred_naive || m == Method::deferred) { EXPECT_LE(err, test_support::lighting_tolerance(s) + sum); }
-        if (m == Method::forward_phong) { EXPECT_LE(err, forward_tolerance + sum); }
+        if (m == Method::deferred_naive || m == Method::deferred) {
+            EXPECT_LE(err, test_support::lighting_tolerance(s) + sum);
+        }
+        if (m == Method::forward_phong) {
+            EXPECT_LE(err, forward_tolerance + sum);
+        }
     }
 }
 
@@ -600,7 +616,8 @@ TEST_F(FailureCases, OnePixelPrimeSizesAndTheWidestImage) {
             ASSERT_EQ(f.color.size(), size_t(4) * size.w * size.h);
             EXPECT_EQ(non_finite(f), 0);
             int coverage_mismatch = 0;
-            for (size_t i = 0; i < model.size(); ++i) coverage_mismatch += (f.color[4 * i + 3] > 0) != !std::isnan(model[i].x);
+            for (size_t i = 0; i < model.size(); ++i)
+                coverage_mismatch += (f.color[4 * i + 3] > 0) != !std::isnan(model[i].x);
             EXPECT_EQ(coverage_mismatch, 0);
             if (m == Method::flat || m == Method::gouraud) continue;
             const double err = relative_error(f, model);
@@ -660,7 +677,8 @@ TileWork predicted_tile_work(const render::GBufferContents& g, const scene::Scen
             std::vector<dvec3> points;
             for (int y = ty * TILE_SIZE; y < std::min(g.height, (ty + 1) * TILE_SIZE); ++y)
                 for (int x = tx * TILE_SIZE; x < std::min(g.width, (tx + 1) * TILE_SIZE); ++x)
-                    if (g.position[size_t(y) * g.width + x].w != 0.0f) points.push_back(dvec3(g.position[size_t(y) * g.width + x]));
+                    if (g.position[size_t(y) * g.width + x].w != 0.0f)
+                        points.push_back(dvec3(g.position[size_t(y) * g.width + x]));
             if (points.empty()) continue;
             double near = INFINITY, far = -INFINITY;
             for (const dvec3& p : points) {
@@ -670,7 +688,8 @@ TileWork predicted_tile_work(const render::GBufferContents& g, const scene::Scen
             dvec3 lo[CULL_SLICES], hi[CULL_SLICES];
             for (int k = 0; k < CULL_SLICES; ++k) lo[k] = dvec3(INFINITY), hi[k] = dvec3(-INFINITY);
             for (const dvec3& p : points) {
-                const int k = int(std::clamp((glm::length(p) - near) * CULL_SLICES / std::max(far - near, 1e-30), 0.0, CULL_SLICES - 1.0));
+                const int k = int(std::clamp((glm::length(p) - near) * CULL_SLICES / std::max(far - near, 1e-30), 0.0,
+                                             CULL_SLICES - 1.0));
                 lo[k] = glm::min(lo[k], p);
                 hi[k] = glm::max(hi[k], p);
             }
@@ -705,29 +724,32 @@ TEST_F(FailureCases, GrazingFloorLoosensTheTileDepthBounds) {
         SCOPED_TRACE(view == 0 ? "grazing" : "from above");
         const scene::PreparedScene& prepared = view == 0 ? grazing : top;
         const scene::Scene& s = prepared.scene();
-        const render::Frame tiled = render_with(prepared, Method::deferred), naive = render_with(prepared, Method::deferred_naive);
+        const render::Frame tiled = render_with(prepared, Method::deferred),
+                            naive = render_with(prepared, Method::deferred_naive);
         EXPECT_EQ(tiled.color, naive.color);
         const test_support::Comparison c = test_support::compare_with_model(tiled, prepared);
         EXPECT_EQ(c.non_finite, 0);
         EXPECT_LE(c.max_relative_error, test_support::lighting_tolerance(s) + 2000 * std::ldexp(1.0, -24));
         efficiency[view] = double(tiled.stats.in_range) / double(tiled.stats.evaluated);
         const TileWork predicted = predicted_tile_work(tiled.gbuffer, s);
-        std::printf("predicted: %.0f evaluations, %.0f in range; measured %llu, %llu\n", predicted.evaluated, predicted.in_range,
-                    (unsigned long long)tiled.stats.evaluated, (unsigned long long)tiled.stats.in_range);
+        std::printf("predicted: %.0f evaluations, %.0f in range; measured %llu, %llu\n", predicted.evaluated,
+                    predicted.in_range, (unsigned long long)tiled.stats.evaluated,
+                    (unsigned long long)tiled.stats.in_range);
         EXPECT_NEAR(double(tiled.stats.evaluated), predicted.evaluated, 0.01 * predicted.evaluated);
         EXPECT_NEAR(double(tiled.stats.in_range), predicted.in_range, 0.01 * predicted.in_range);
         const double px = double(tiled.stats.covered_pixels);
-        std::printf("%s: %.0f px; per pixel %.1f lights in range, %.1f evaluated by the tiles (all lights: %d): "
-                    "efficiency %.3f; %.1f lights per tile (max %d)\n",
-                    view == 0 ? "grazing floor" : "floor from above", px, double(tiled.stats.in_range) / px,
-                    double(tiled.stats.evaluated) / px, tiled.light_count, efficiency[view], tiled.stats.mean_lights_per_tile,
-                    tiled.stats.max_lights_per_tile);
+        std::printf(
+            "%s: %.0f px; per pixel %.1f lights in range, %.1f evaluated by the tiles (all lights: %d): "
+            "efficiency %.3f; %.1f lights per tile (max %d)\n",
+            view == 0 ? "grazing floor" : "floor from above", px, double(tiled.stats.in_range) / px,
+            double(tiled.stats.evaluated) / px, tiled.light_count, efficiency[view], tiled.stats.mean_lights_per_tile,
+            tiled.stats.max_lights_per_tile);
         EXPECT_GT(px, 5000);
         EXPECT_EQ(tiled.stats.overflow_tiles, 0);
         max_per_tile[view] = tiled.stats.max_lights_per_tile;
     }
-    std::printf("efficiency grazing / from above %.2f; most lights in a tile %d against %d\n", efficiency[0] / efficiency[1],
-                max_per_tile[0], max_per_tile[1]);
+    std::printf("efficiency grazing / from above %.2f; most lights in a tile %d against %d\n",
+                efficiency[0] / efficiency[1], max_per_tile[0], max_per_tile[1]);
     EXPECT_LT(efficiency[0], efficiency[1]);  // the failure: loose boxes where the floor grazes
     EXPECT_GT(max_per_tile[0], max_per_tile[1]);
 }
@@ -816,7 +838,8 @@ TEST_F(FailureCases, TemporalStabilityAlongACameraPath) {
             for (const scene::PointLight& l : s.point_lights) {
                 const dvec3 to_light = l.position - surf.position;
                 const double r = glm::length(to_light);
-                const dvec3 c = model::direct(surf, nrm, v, to_light / r, model::attenuation(s.attenuation, r) * l.color, s.shading);
+                const dvec3 c =
+                    model::direct(surf, nrm, v, to_light / r, model::attenuation(s.attenuation, r) * l.color, s.shading);
                 if (l.range && r >= *l.range) hard[i] -= c;
                 win[i] -= (1.0 - model::range_window(r, l.range)) * c;
             }
@@ -848,7 +871,7 @@ TEST_F(FailureCases, TemporalStabilityAlongACameraPath) {
     print("cutoff error, window (GPU)", gpu_cut);
     std::printf("GPU cutoff error against the window's, max %.3g of the peak\n", cut_mismatch / peak);
     EXPECT_GT(tracks[0].count, 1500);
-    EXPECT_GT(tracks[0].max_change, tracks[1].max_change);  // flat > Gouraud
+    EXPECT_GT(tracks[0].max_change, tracks[1].max_change);                          // flat > Gouraud
     for (int m : {2, 3, 4}) EXPECT_GT(tracks[1].max_change, tracks[m].max_change);  // Gouraud > per pixel
     EXPECT_LE(cut_mismatch / peak, 4 * test_support::lighting_tolerance(s));
     EXPECT_GT(hard_cut.max_change, 2.0 * window.max_change);  // the window removes the pop
@@ -876,7 +899,8 @@ TEST(FailureCasesMesh, ZeroVertexNormalsStayZeroInWorldSpace) {
     ASSERT_EQ(world.normals.size(), 3u);
     EXPECT_EQ(world.normals[0], dvec3(0.0));
     for (int v : {1, 2}) {
-        EXPECT_TRUE(std::isfinite(world.normals[v].x) && std::isfinite(world.normals[v].y) && std::isfinite(world.normals[v].z));
+        EXPECT_TRUE(std::isfinite(world.normals[v].x) && std::isfinite(world.normals[v].y) &&
+                    std::isfinite(world.normals[v].z));
         EXPECT_NEAR(glm::length(world.normals[v]), 1.0, 1e-12);
     }
 }

@@ -21,7 +21,9 @@ using test_support::small_scene;
 
 class Forward : public test_support::GpuTest {};
 
-render::Frame render_with(const scene::PreparedScene& s, render::Method method) { return gpu().renderer->render(s, {method}); }
+render::Frame render_with(const scene::PreparedScene& s, render::Method method) {
+    return gpu().renderer->render(s, {method});
+}
 
 // Max |a - b| over pixels covered in both, relative to the peak of b.
 double relative_difference_where_both_cover(const render::Frame& a, const render::Frame& b, int& both) {
@@ -93,7 +95,8 @@ TEST_F(Forward, FlatAndGouraudEqualThePerVertexModel) {
             const uint32_t a = mesh.indices[t], b = mesh.indices[t + 1], c = mesh.indices[t + 2];
             const glm::dvec3 w = barycentric(p, mesh.positions[a], mesh.positions[b], mesh.positions[c]);
             if (std::min({w.x, w.y, w.z}) < 0.02) continue;  // outside, or too near an edge to be sure
-            const glm::dvec3 n = glm::normalize(glm::cross(mesh.positions[b] - mesh.positions[a], mesh.positions[c] - mesh.positions[a]));
+            const glm::dvec3 n =
+                glm::normalize(glm::cross(mesh.positions[b] - mesh.positions[a], mesh.positions[c] - mesh.positions[a]));
             if (std::abs(glm::dot(p - mesh.positions[a], n)) > 1e-5) continue;  // p is not on this triangle's plane
             const glm::dvec3 ca = vertex_model(a), cb = vertex_model(b), cc = vertex_model(c);
             const glm::dvec3 expected_gouraud = w.x * ca + w.y * cb + w.z * cc;
@@ -107,7 +110,8 @@ TEST_F(Forward, FlatAndGouraudEqualThePerVertexModel) {
             break;
         }
     }
-    std::printf("flat %.3g, gouraud %.3g of peak %.3g over %d pixels\n", flat_err / peak, gouraud_err / peak, peak, checked);
+    std::printf("flat %.3g, gouraud %.3g of peak %.3g over %d pixels\n", flat_err / peak, gouraud_err / peak, peak,
+                checked);
     EXPECT_GT(checked, 500);
     EXPECT_LE(flat_err / peak, 1e-4);
     EXPECT_LE(gouraud_err / peak, 1e-4);
@@ -195,7 +199,8 @@ TEST_F(Forward, FlatAndGouraudConvergeWithTessellation) {
     for (size_t k = 0; k < levels.size(); ++k) {
         std::printf("tessellation %3d: flat %.3e, gouraud %.3e", levels[k], flat[k], gouraud[k]);
         if (k > 0)
-            std::printf("   orders: flat %.2f, gouraud %.2f", std::log2(flat[k - 1] / flat[k]), std::log2(gouraud[k - 1] / gouraud[k]));
+            std::printf("   orders: flat %.2f, gouraud %.2f", std::log2(flat[k - 1] / flat[k]),
+                        std::log2(gouraud[k - 1] / gouraud[k]));
         std::printf("\n");
     }
     for (size_t k = 1; k < levels.size(); ++k) {

@@ -29,7 +29,8 @@ constexpr VkFormat rgba32f = VK_FORMAT_R32G32B32A32_SFLOAT;
 // layout change), and a buffer's first write that waits for nothing.
 TEST_F(FrameBarriers, OnlyTheBarriersTheNextUseNeeds) {
     const gpu::Context& ctx = *gpu().ctx;
-    const gpu::Image image = gpu::create_image(ctx, {8, 8}, rgba32f, VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
+    const gpu::Image image =
+        gpu::create_image(ctx, {8, 8}, rgba32f, VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
     const gpu::Buffer buffer = gpu::create_buffer(ctx, 64, VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::BufferMemory::readback);
     gpu::CommandRunner runner(ctx);
     VkCommandBuffer cmd = runner.begin();
@@ -57,10 +58,11 @@ public:
     BlitTarget(const gpu::Context& ctx, VkExtent2D extent)
         : extent_(extent),
           // (create_image makes a view, which needs a usage with views: storage.)
-          blitted_(gpu::create_image(ctx, extent, rgba32f,
-                                     VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_STORAGE_BIT)),
+          blitted_(gpu::create_image(
+              ctx, extent, rgba32f,
+              VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_STORAGE_BIT)),
           host_(gpu::create_buffer(ctx, VkDeviceSize(extent.width) * extent.height * 16, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                                  gpu::BufferMemory::readback)) {}
+                                   gpu::BufferMemory::readback)) {}
 
     void record(VkCommandBuffer cmd, const render::FrameOutput& frame) override {
         const gpu::Image& color = *frame.targets.color();
@@ -126,7 +128,8 @@ TEST_F(FrameBarriers, TwoPresentationTargetsTakingTurns) {
 
     const size_t bytes = expected.color.size() * sizeof(float);
     ASSERT_EQ(blitted.host().size, bytes);
-    EXPECT_EQ(std::memcmp(blitted.host().mapped, expected.color.data(), bytes), 0) << "the blitted frame differs from render's";
+    EXPECT_EQ(std::memcmp(blitted.host().mapped, expected.color.data(), bytes), 0)
+        << "the blitted frame differs from render's";
     EXPECT_EQ(readback.color(), expected.color) << "the second frame differs from render's";
     const auto same = [](const std::vector<glm::vec4>& a, const std::vector<glm::vec4>& b) {
         return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(glm::vec4)) == 0;

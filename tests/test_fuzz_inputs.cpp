@@ -111,10 +111,37 @@ std::size_t pick(Rng& rng, std::size_t n) { return n == 0 ? 0 : std::size_t(rng(
 // Numbers a validator must reject or survive: overflow, signed zero, NaN/Infinity text (not JSON),
 // integer limits, counts that would allocate gigabytes.
 const char* const extremes[] = {
-    "1e308", "-1e308", "1e999", "-1e999", "5e-324", "-0", "-0.0", "NaN", "nan", "Infinity", "-Infinity",
-    "0", "1", "-1", "0.5", "2147483647", "2147483648", "-2147483649", "4294967295", "4294967296",
-    "9223372036854775807", "18446744073709551615", "18446744073709551616", "-9223372036854775809",
-    "1000000", "1e9", "65535", "16384", "16385", "1e-320", "3.4e38",
+    "1e308",
+    "-1e308",
+    "1e999",
+    "-1e999",
+    "5e-324",
+    "-0",
+    "-0.0",
+    "NaN",
+    "nan",
+    "Infinity",
+    "-Infinity",
+    "0",
+    "1",
+    "-1",
+    "0.5",
+    "2147483647",
+    "2147483648",
+    "-2147483649",
+    "4294967295",
+    "4294967296",
+    "9223372036854775807",
+    "18446744073709551615",
+    "18446744073709551616",
+    "-9223372036854775809",
+    "1000000",
+    "1e9",
+    "65535",
+    "16384",
+    "16385",
+    "1e-320",
+    "3.4e38",
 };
 
 bool is_number_char(unsigned char c) { return std::isdigit(c) || c == '-' || c == '+' || c == '.' || c == 'e' || c == 'E'; }
@@ -195,8 +222,7 @@ void mutate(Rng& rng, std::vector<unsigned char>& b, std::string& log) {
             if (objects.empty()) break;
             const std::size_t object = objects[pick(rng, objects.size())];
             const std::size_t depth = rng() % 2 ? 20000 : 255;
-            replace(b, object + 1, object + 1,
-                    "\"extras\": " + std::string(depth, '[') + std::string(depth, ']') + ", ");
+            replace(b, object + 1, object + 1, "\"extras\": " + std::string(depth, '[') + std::string(depth, ']') + ", ");
             log += " extras@" + std::to_string(object) + "x" + std::to_string(depth);
             break;
         }
@@ -352,9 +378,9 @@ TEST_F(FuzzInputs, MutatedFilesLoadOrFailWithASceneError) {
 TEST_F(FuzzInputs, SampleOfLoadedMutantsRendersFinitePixels) {
     const int max_renders = std::max(6, case_count() / 50);
     int renders = 0, skipped = 0;
-    const render::Method methods[] = {render::Method::deferred,       render::Method::deferred_naive,
-                                      render::Method::reference,      render::Method::flat,
-                                      render::Method::gouraud,        render::Method::forward_phong};
+    const render::Method methods[] = {render::Method::deferred,  render::Method::deferred_naive,
+                                      render::Method::reference, render::Method::flat,
+                                      render::Method::gouraud,   render::Method::forward_phong};
     const Counts n = run(case_count(), [&](const scene::Scene& loaded_scene, const std::string& what) {
         if (renders >= max_renders) return;
         // A mutated count can ask for a million lights: valid, but minutes of lavapipe time, not a test.
@@ -374,8 +400,8 @@ TEST_F(FuzzInputs, SampleOfLoadedMutantsRendersFinitePixels) {
     if (renders > 0) {
         EXPECT_EQ(test_support::gpu().ctx->validation->errors, 0) << "Vulkan validation errors";
     }
-    std::printf("fuzz: %d mutated files tried, %d loaded, %d rendered at 16x16 (%d skipped: over 4096 lights)\n",
-                n.tried, n.loaded, renders, skipped);
+    std::printf("fuzz: %d mutated files tried, %d loaded, %d rendered at 16x16 (%d skipped: over 4096 lights)\n", n.tried,
+                n.loaded, renders, skipped);
     EXPECT_GT(renders, 0);
 }
 

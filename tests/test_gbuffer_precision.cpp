@@ -73,7 +73,8 @@ TEST_F(GBufferPrecision, TheLimitIsHalfTheLargestHalfFloat) {
     const render::Frame near = gpu().renderer->render(scene::prepare(test_support::small_scene()), fp16);
     EXPECT_TRUE(near.gbuffer_fp16);
     EXPECT_EQ(near.gbuffer_fallback, "");
-    const render::Frame forward = gpu().renderer->render(scene::prepare(far_sphere(70000.0)), {render::Method::forward_phong});
+    const render::Frame forward =
+        gpu().renderer->render(scene::prepare(far_sphere(70000.0)), {render::Method::forward_phong});
     EXPECT_EQ(forward.gbuffer_fallback, "");  // no G-buffer, nothing to fall back from
 }
 

@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
+#include <stb/stb_image_write.h>
 #include <glm/glm.hpp>
 #include <nlohmann/json.hpp>
-#include <stb/stb_image_write.h>
 
 #include "scene/camera.h"
 #include "scene/gltf_import.h"
@@ -44,7 +44,8 @@ std::string base64(const std::vector<unsigned char>& bytes) {
     static const char* alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     std::string out;
     for (std::size_t i = 0; i < bytes.size(); i += 3) {
-        const std::uint32_t n = (std::uint32_t(bytes[i]) << 16) | (i + 1 < bytes.size() ? std::uint32_t(bytes[i + 1]) << 8 : 0) |
+        const std::uint32_t n = (std::uint32_t(bytes[i]) << 16) |
+                                (i + 1 < bytes.size() ? std::uint32_t(bytes[i + 1]) << 8 : 0) |
                                 (i + 2 < bytes.size() ? std::uint32_t(bytes[i + 2]) : 0);
         out += alphabet[(n >> 18) & 63];
         out += alphabet[(n >> 12) & 63];
@@ -342,7 +343,8 @@ TEST_F(GltfImportTest, NormalizedIntegerTexcoords) {
     // Vertex attributes are 4-byte aligned, so two-byte elements get byteStride 4.
     const int view8 = b.view(std::vector<std::uint8_t>{0, 255, 0, 0, 51, 102, 0, 0, 255, 0, 0, 0}, 4);
     const int uv8 = b.accessor(view8, UBYTE, 3, "VEC2", 0, true);
-    const int uv16 = b.accessor(b.view(std::vector<std::uint16_t>{0, 65535, 13107, 26214, 65535, 0}), USHORT, 3, "VEC2", 0, true);
+    const int uv16 =
+        b.accessor(b.view(std::vector<std::uint16_t>{0, 65535, 13107, 26214, 65535, 0}), USHORT, 3, "VEC2", 0, true);
     b.single_mesh({{{"attributes", {{"POSITION", position}, {"TEXCOORD_0", uv8}}}},
                    {{"attributes", {{"POSITION", position}, {"TEXCOORD_0", uv16}}}}});
     const scene::GltfImport g = scene::import_gltf(write(b));
@@ -369,7 +371,8 @@ TEST_F(GltfImportTest, NonTriangleModesSkippedStripsAndFansTriangulated) {
     b.single_mesh({lines, strip, fan});
     const std::string path = write(b);
     const scene::GltfImport g = scene::import_gltf(path);
-    EXPECT_TRUE(has_warning(g, path + ": meshes[0].primitives[0]: skipped: mode 1 (lines) is not triangles")) << all_warnings(g);
+    EXPECT_TRUE(has_warning(g, path + ": meshes[0].primitives[0]: skipped: mode 1 (lines) is not triangles"))
+        << all_warnings(g);
     ASSERT_EQ(g.objects.size(), 2u);
     EXPECT_EQ(g.objects[0].mesh->indices, (std::vector<std::uint32_t>{0, 1, 2, 1, 3, 2}));  // strip keeps its winding
     EXPECT_EQ(g.objects[1].mesh->indices, (std::vector<std::uint32_t>{1, 2, 0, 2, 3, 0}));  // fan around vertex 0
@@ -391,19 +394,32 @@ TEST_F(GltfImportTest, MissingNormalsAreTheFaceNormalOfAFlatQuad) {
 TEST_F(GltfImportTest, BaseColorFactorAndSrgbTexture) {
     // Row 0: (0, 10, 64, 255) (128, 188, 255, 128); row 1: (255, 0, 0, 0) (254, 254, 254, 255).
     const std::vector<unsigned char> pixels = {0, 10, 64, 255, 128, 188, 255, 128, 255, 0, 0, 0, 254, 254, 254, 255};
-    const std::vector<float> expected = {0.0f, 0.003035269835488375f, 0.05126945837404324f, 1.0f,
-                                         0.21586050011389926f, 0.5028864580325687f, 1.0f, 0.5019607843137255f,
-                                         1.0f, 0.0f, 0.0f, 0.0f,
-                                         0.9911020971138298f, 0.9911020971138298f, 0.9911020971138298f, 1.0f};
+    const std::vector<float> expected = {0.0f,
+                                         0.003035269835488375f,
+                                         0.05126945837404324f,
+                                         1.0f,
+                                         0.21586050011389926f,
+                                         0.5028864580325687f,
+                                         1.0f,
+                                         0.5019607843137255f,
+                                         1.0f,
+                                         0.0f,
+                                         0.0f,
+                                         0.0f,
+                                         0.9911020971138298f,
+                                         0.9911020971138298f,
+                                         0.9911020971138298f,
+                                         1.0f};
     const std::vector<unsigned char> png = png_2x2(pixels);
     for (const Form form : {Form::data_uri, Form::glb}) {
         GltfBuilder b;
         Json prim = b.primitive(quad, quad_indices);
         prim["attributes"]["TEXCOORD_0"] = b.vec2s({0, 1, 1, 1, 1, 0, 0, 0});
         prim["material"] = 0;
-        b.push("materials",
-               {{"pbrMetallicRoughness", {{"baseColorFactor", {0.5, 2.0, -1.0, 1.0}}, {"metallicFactor", 0.0},
-                                          {"baseColorTexture", {{"index", 0}}}}}});
+        b.push("materials", {{"pbrMetallicRoughness",
+                              {{"baseColorFactor", {0.5, 2.0, -1.0, 1.0}},
+                               {"metallicFactor", 0.0},
+                               {"baseColorTexture", {{"index", 0}}}}}});
         b.push("textures", {{"source", 0}});
         if (form == Form::glb)
             b.push("images", {{"bufferView", b.view(png)}, {"mimeType", "image/png"}});
@@ -467,7 +483,8 @@ TEST_F(GltfImportTest, RoughnessMapsToShininessAndExtrasWin) {
 TEST_F(GltfImportTest, LightColourTimesIntensityBeyondTheSceneLimitFails) {
     GltfBuilder b;
     b.doc["extensionsUsed"] = {"KHR_lights_punctual"};
-    b.doc["extensions"]["KHR_lights_punctual"]["lights"] = {{{"type", "point"}, {"color", {1e308, 0.9, 0.8}}, {"intensity", 6}}};
+    b.doc["extensions"]["KHR_lights_punctual"]["lights"] = {
+        {{"type", "point"}, {"color", {1e308, 0.9, 0.8}}, {"intensity", 6}}};
     b.scene({b.node({{"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}})});
     EXPECT_TRUE(fails_with(write(b), "KHR_lights_punctual.lights[0]", "color * intensity must be <= 1e+12"));
 }
@@ -527,13 +544,15 @@ TEST_F(GltfImportTest, PunctualLights) {
     ASSERT_EQ(g.directional_lights.size(), 1u);
     expect_near(g.directional_lights[0].direction, {0, -1, 0});
     expect_near(g.directional_lights[0].color, {3, 3, 3});
-    EXPECT_TRUE(has_warning(g, path + ": KHR_lights_punctual.lights[2]: spot light imported as a point light (cone ignored)"))
+    EXPECT_TRUE(
+        has_warning(g, path + ": KHR_lights_punctual.lights[2]: spot light imported as a point light (cone ignored)"))
         << all_warnings(g);
 }
 
 TEST_F(GltfImportTest, FirstPerspectiveCamera) {
     GltfBuilder b;
-    b.push("cameras", {{"type", "orthographic"}, {"orthographic", {{"xmag", 1}, {"ymag", 1}, {"znear", 0.1}, {"zfar", 10}}}});
+    b.push("cameras",
+           {{"type", "orthographic"}, {"orthographic", {{"xmag", 1}, {"ymag", 1}, {"znear", 0.1}, {"zfar", 10}}}});
     b.push("cameras", {{"type", "perspective"}, {"perspective", {{"yfov", 0.8}, {"znear", 0.5}}}});  // infinite far
     b.push("cameras", {{"type", "perspective"}, {"perspective", {{"yfov", 0.3}, {"znear", 1.0}, {"zfar", 50.0}}}});
     const double h = std::sqrt(0.5);
@@ -550,8 +569,8 @@ TEST_F(GltfImportTest, FirstPerspectiveCamera) {
     EXPECT_NEAR(g.camera->fov_y_deg, 0.8 * 180.0 / M_PI, 1e-12);
     EXPECT_EQ(g.camera->near_plane, 0.5);
     EXPECT_EQ(g.camera->far_plane, 1000.0);
-    EXPECT_TRUE(
-        has_warning(g, path + ": cameras[0]: skipped: only perspective cameras are imported (this one is \"orthographic\")"))
+    EXPECT_TRUE(has_warning(
+        g, path + ": cameras[0]: skipped: only perspective cameras are imported (this one is \"orthographic\")"))
         << all_warnings(g);
 }
 
@@ -591,7 +610,8 @@ TEST_F(GltfImportTest, ZeroLengthAndNanNormalsRecomputedWithWarning) {
     b.single_mesh({prim});
     const std::string path = write(b);
     const scene::GltfImport g = scene::import_gltf(path);
-    EXPECT_TRUE(has_warning(g, path + ": meshes[0].primitives[0]: recomputed 2 zero-length or non-finite normals from the faces"))
+    EXPECT_TRUE(
+        has_warning(g, path + ": meshes[0].primitives[0]: recomputed 2 zero-length or non-finite normals from the faces"))
         << all_warnings(g);
     ASSERT_EQ(g.objects.size(), 1u);
     for (const auto& n : g.objects[0].mesh->normals) expect_near(n, {0, 0, 1});  // (0, 0, 2) normalised
@@ -755,9 +775,10 @@ TEST_F(GltfImportTest, NearPlaneThatDropsTheSceneWarns) {
     b.scene({0});
     const std::string path = write(b);
     const scene::GltfImport g = scene::import_gltf(path);
-    EXPECT_TRUE(has_warning(g, path + ": cameras[0]: perspective.znear: near 1e-07 with far 100 draws nothing beyond about 3.36 "
-                                      "from the camera (the float depth buffer rounds it to the far plane); a near of at "
-                                      "least 2.98e-06 avoids it"))
+    EXPECT_TRUE(
+        has_warning(g, path + ": cameras[0]: perspective.znear: near 1e-07 with far 100 draws nothing beyond about 3.36 "
+                              "from the camera (the float depth buffer rounds it to the far plane); a near of at "
+                              "least 2.98e-06 avoids it"))
         << all_warnings(g);
 }
 
@@ -782,13 +803,14 @@ TEST_F(GltfImportTest, CoordinatesHaveTheSceneFileLimits) {
 TEST_F(GltfImportTest, NoSceneAndUnreachableCycleWarn) {
     GltfBuilder b;
     const int mesh = b.mesh({b.primitive({0, 0, 0, 1, 0, 0, 0, 1, 0})});
-    b.node({{"mesh", mesh}});         // a root: imported
-    b.node({{"children", {2}}});      // 1 -> 2 -> 1: no root reaches them
+    b.node({{"mesh", mesh}});     // a root: imported
+    b.node({{"children", {2}}});  // 1 -> 2 -> 1: no root reaches them
     b.node({{"children", {1}}, {"mesh", mesh}});
     const std::string path = write(b);
     const scene::GltfImport g = scene::import_gltf(path);
     EXPECT_EQ(g.objects.size(), 1u);
-    EXPECT_TRUE(has_warning(g, path + ": scenes: the file has no scene; imported every node without a parent")) << all_warnings(g);
+    EXPECT_TRUE(has_warning(g, path + ": scenes: the file has no scene; imported every node without a parent"))
+        << all_warnings(g);
     EXPECT_TRUE(has_warning(g, path + ": nodes[1]: not imported, nor any node of its cycle: the nodes are each other's "
                                       "children, so none is a root"))
         << all_warnings(g);
@@ -803,8 +825,9 @@ TEST_F(GltfImportTest, AccessorsAreDecodedWithinTheMemoryBudget) {
         scene::import_gltf(path, budget);
         FAIL() << "expected a SceneError";
     } catch (const scene::SceneError& e) {
-        EXPECT_EQ(std::string(e.what()), path + ": accessors[0]: count 1048576 would take about 48 MiB decoded, more than "
-                                                "the memory budget of 16 MiB (--max-memory 16M)");
+        EXPECT_EQ(std::string(e.what()), path +
+                                             ": accessors[0]: count 1048576 would take about 48 MiB decoded, more than "
+                                             "the memory budget of 16 MiB (--max-memory 16M)");
     }
     EXPECT_NO_THROW(scene::import_gltf(path));  // within the default budget (zeros: no triangles, a warning)
 }

@@ -66,7 +66,7 @@ TEST_F(GltfRender, BareBinaryFileGetsACameraAndLights) {
     const test_support::Comparison c = compare_with_model(frame, prepared);
     EXPECT_EQ(c.non_finite, 0);
     EXPECT_GT(c.covered_pixels, 64 * 48 / 10);  // the framing camera sees the quad
-    EXPECT_GT(c.peak, 0.05);                     // and the default lights light it
+    EXPECT_GT(c.peak, 0.05);                    // and the default lights light it
     EXPECT_LE(c.max_relative_error, 1e-4);
 }
 

@@ -94,9 +94,11 @@ void expect_highlight_matches_model(const scene::Scene& input) {
     int highlight_pixels = 0;  // where s^m > 1/2, roughly: the highlight is resolved
     for (const glm::dvec4& p : reference) highlight_pixels += std::max({p.r, p.g, p.b}) > 0.5 * peak ? 1 : 0;
     EXPECT_GT(highlight_pixels, 20);
-    for (render::Method method : {render::Method::deferred_naive, render::Method::deferred, render::Method::forward_phong}) {
+    for (render::Method method :
+         {render::Method::deferred_naive, render::Method::deferred, render::Method::forward_phong}) {
         SCOPED_TRACE(render::method_name(method));
-        const render::Frame frame = method == render::Method::deferred_naive ? naive : gpu().renderer->render(prepared, {method});
+        const render::Frame frame =
+            method == render::Method::deferred_naive ? naive : gpu().renderer->render(prepared, {method});
         const test_support::Comparison c = test_support::compare_with_reference(frame.color, reference);
         std::printf("m %g %s %s: relative %.3g (tolerance %.3g), %d px above half the peak\n",
                     s.objects[0].material.shininess,

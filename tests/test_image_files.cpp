@@ -245,16 +245,16 @@ TEST_F(ImageFilesTest, PngPixelsAreToneMappedAndNonFiniteIsMagenta) {
     // Top row: 0.25*2 = 0.5 linear, above-one clamps, negative clamps, alpha ignored.
     // Bottom row: NaN, +Inf and -Inf each turn the whole pixel magenta.
     const std::vector<float> rgba = {
-        0.25f, 0.0f, 1.0f, 0.0f,   4.0f, -3.0f, 0.001f, 0.5f,  0.0f, 0.0f, 0.0f, 1.0f,
-        nan,   0.0f, 0.0f, 1.0f,   0.2f, inf,   0.2f, 1.0f,    0.2f, 0.2f, -inf, 1.0f,
+        0.25f, 0.0f, 1.0f, 0.0f, 4.0f, -3.0f, 0.001f, 0.5f, 0.0f, 0.0f, 0.0f, 1.0f,
+        nan,   0.0f, 0.0f, 1.0f, 0.2f, inf,   0.2f,   1.0f, 0.2f, 0.2f, -inf, 1.0f,
     };
     const std::string file = path("pixels.png");
     io::write_png_preview(file, 3, 2, rgba, 2.0);
 
     const std::vector<char> bytes = read_bytes(file);
     int width = 0, height = 0, components = 0;
-    stbi_uc* decoded = stbi_load_from_memory(reinterpret_cast<const stbi_uc*>(bytes.data()),
-                                             static_cast<int>(bytes.size()), &width, &height, &components, 0);
+    stbi_uc* decoded = stbi_load_from_memory(reinterpret_cast<const stbi_uc*>(bytes.data()), static_cast<int>(bytes.size()),
+                                             &width, &height, &components, 0);
     ASSERT_NE(decoded, nullptr);
     const std::vector<int> pixels(decoded, decoded + static_cast<std::size_t>(width) * height * components);
     stbi_image_free(decoded);
@@ -264,8 +264,7 @@ TEST_F(ImageFilesTest, PngPixelsAreToneMappedAndNonFiniteIsMagenta) {
 
     const auto byte = [](double linear) { return static_cast<int>(std::lround(srgb_formula(linear) * 255.0)); };
     const std::vector<int> expected = {
-        byte(0.5), 0,   255, 255, 0, byte(0.002), 0, 0, 0,
-        255,       0,   255, 255, 0, 255,         255, 0, 255,
+        byte(0.5), 0, 255, 255, 0, byte(0.002), 0, 0, 0, 255, 0, 255, 255, 0, 255, 255, 0, 255,
     };
     EXPECT_EQ(pixels, expected);
     EXPECT_EQ(byte(0.5), 188);

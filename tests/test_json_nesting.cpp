@@ -27,9 +27,7 @@ std::string gltf_with_extras(const std::string& extras) {
 }
 
 // Column of the bracket that opens level max_json_depth + 1 in gltf_with_extras(nested_arrays(n)).
-std::size_t first_too_deep_column() {
-    return gltf_with_extras("").size() - 1 + scene::max_json_depth;
-}
+std::size_t first_too_deep_column() { return gltf_with_extras("").size() - 1 + scene::max_json_depth; }
 
 std::string glb_with_json(std::string json) {
     while (json.size() % 4 != 0) json += ' ';

@@ -101,10 +101,11 @@ std::vector<glm::dvec3> per_vertex_model(const render::GBufferContents& g, const
                 const uint32_t a = mesh.indices[t], b = mesh.indices[t + 1], c = mesh.indices[t + 2];
                 const glm::dvec3 w = test_support::barycentric(p, mesh.positions[a], mesh.positions[b], mesh.positions[c]);
                 if (std::min({w.x, w.y, w.z}) < 0.02) continue;  // outside, or too near an edge to be sure
-                const glm::dvec3 n = glm::normalize(glm::cross(mesh.positions[b] - mesh.positions[a],
-                                                               mesh.positions[c] - mesh.positions[a]));
+                const glm::dvec3 n = glm::normalize(
+                    glm::cross(mesh.positions[b] - mesh.positions[a], mesh.positions[c] - mesh.positions[a]));
                 if (std::abs(glm::dot(p - mesh.positions[a], n)) > 1e-5) continue;  // not on this triangle
-                const glm::dvec3 radiance = flat ? at_vertex[a] : w.x * at_vertex[a] + w.y * at_vertex[b] + w.z * at_vertex[c];
+                const glm::dvec3 radiance =
+                    flat ? at_vertex[a] : w.x * at_vertex[a] + w.y * at_vertex[b] + w.z * at_vertex[c];
                 // Fog per fragment, at the pixel's own distance (forward.frag).
                 const double f = model::fog_visibility(prepared.fog, glm::length(p - prepared.camera.position));
                 out[i] = prepared.fog.enabled ? f * radiance + (1.0 - f) * prepared.fog.color : radiance;
@@ -141,13 +142,13 @@ void expect_every_method_matches_model(int count, double cutoff, bool fog = fals
         {"forward-phong", gpu().renderer->render(s, {render::Method::forward_phong}), exact, forward_tolerance},
         {"flat", gpu().renderer->render(s, {render::Method::flat}), per_vertex_model(naive.gbuffer, prepared, true),
          forward_tolerance},
-        {"gouraud", gpu().renderer->render(s, {render::Method::gouraud}),
-         per_vertex_model(naive.gbuffer, prepared, false), forward_tolerance},
+        {"gouraud", gpu().renderer->render(s, {render::Method::gouraud}), per_vertex_model(naive.gbuffer, prepared, false),
+         forward_tolerance},
     };
     for (const Case& c : cases) {
         const Error e = error_against(c.frame, c.expected);
-        std::printf("%d lights, cutoff %g, %s: %.3g of the peak over %d pixels (tolerance %.3g)\n", count, cutoff,
-                    c.name, e.relative, e.compared, c.tolerance);
+        std::printf("%d lights, cutoff %g, %s: %.3g of the peak over %d pixels (tolerance %.3g)\n", count, cutoff, c.name,
+                    e.relative, e.compared, c.tolerance);
         EXPECT_EQ(e.non_finite, 0) << c.name;
         EXPECT_GT(e.compared, 100) << c.name;
         EXPECT_LE(e.relative, c.tolerance) << c.name;

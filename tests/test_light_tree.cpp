@@ -136,8 +136,9 @@ scene::Scene stress_scene(int count, double spread, int width = 64, int height =
         const double u = std::sin(i * 12.9898 + 1.0) * 43758.5453, v = std::sin(i * 78.233) * 12345.678;
         const double a = u - std::floor(u), b = v - std::floor(v);
         const bool cluster = i % 4 == 0;
-        const glm::dvec3 p = cluster ? glm::dvec3(1.5 + 0.3 * a, 0.05 + 0.1 * b, 0.5 + 0.3 * std::cos(i))
-                                     : glm::dvec3((a - 0.5) * spread, 0.2 + b * spread * 0.1, std::sin(i * 3.1) * spread * 0.5);
+        const glm::dvec3 p = cluster
+                                 ? glm::dvec3(1.5 + 0.3 * a, 0.05 + 0.1 * b, 0.5 + 0.3 * std::cos(i))
+                                 : glm::dvec3((a - 0.5) * spread, 0.2 + b * spread * 0.1, std::sin(i * 3.1) * spread * 0.5);
         s.point_lights.push_back({p, glm::dvec3(0.5 + a, 0.5 + b, 1.0) * (4.0 / count), std::nullopt});
     }
     return s;
@@ -150,10 +151,11 @@ TEST_F(LightTree, ErrorStaysWithinTheBoundOnStressScenes) {
             for (double error : {0.0, 0.02, 0.2}) {
                 const render::Frame f = render_tree(s, error);
                 const BoundCheck c = check_bound(f, s, error);
-                std::printf("%6d lights, spread %g, E %.2f: cut %.1f (max %d), overflow %d, own cuts %d, max rel %.2e, "
-                            "rmse %.2e peak\n",
-                            count, spread, error, f.stats.mean_lights_per_tile, f.stats.max_lights_per_tile,
-                            f.stats.overflow_tiles, f.stats.own_cut_tiles, c.max_relative, c.rmse_over_peak);
+                std::printf(
+                    "%6d lights, spread %g, E %.2f: cut %.1f (max %d), overflow %d, own cuts %d, max rel %.2e, "
+                    "rmse %.2e peak\n",
+                    count, spread, error, f.stats.mean_lights_per_tile, f.stats.max_lights_per_tile, f.stats.overflow_tiles,
+                    f.stats.own_cut_tiles, c.max_relative, c.rmse_over_peak);
                 EXPECT_EQ(c.non_finite, 0);
                 EXPECT_GT(c.pixels, 0);
                 EXPECT_LE(c.worst_excess, 0.0) << count << " lights, spread " << spread << ", E " << error;
@@ -260,10 +262,11 @@ TEST_F(LightTree, AtTheLoopLimit) {
         const scene::Scene s = stress_scene(count, 30.0, 32, 20);
         const render::Frame f = render_tree(s, 0.2);
         const BoundCheck c = check_bound(f, s, 0.2);
-        std::printf("%d lights: cut %.1f, overflow %d, own cuts %d (every light: %llu pixels), max rel %.2e, "
-                    "tree built in %.1f ms\n",
-                    count, f.stats.mean_lights_per_tile, f.stats.overflow_tiles, f.stats.own_cut_tiles,
-                    static_cast<unsigned long long>(f.stats.all_lights_pixels), c.max_relative, f.light_tree_build_ms);
+        std::printf(
+            "%d lights: cut %.1f, overflow %d, own cuts %d (every light: %llu pixels), max rel %.2e, "
+            "tree built in %.1f ms\n",
+            count, f.stats.mean_lights_per_tile, f.stats.overflow_tiles, f.stats.own_cut_tiles,
+            static_cast<unsigned long long>(f.stats.all_lights_pixels), c.max_relative, f.light_tree_build_ms);
         EXPECT_EQ(c.non_finite, 0);
         EXPECT_LE(c.worst_excess, 0.0) << count << " lights";
         EXPECT_GT(f.stats.own_cut_tiles, 0) << "pixels' own cuts over several light ranges";

@@ -54,7 +54,7 @@ TEST(Metrics, NonFiniteChannelsAreCountedApart) {
     const bench::ImageError e = bench::compare_images(bad, truth, 1.0);
     EXPECT_EQ(e.non_finite, 2);
     EXPECT_NEAR(e.rmse, std::sqrt(0.2 / 4.0) / 2.0, 1e-6);  // four finite channels remain
-    EXPECT_TRUE(std::isinf(e.psnr_db));  // both differing channels exceed 1: tone-mapped they agree
+    EXPECT_TRUE(std::isinf(e.psnr_db));                     // both differing channels exceed 1: tone-mapped they agree
 }
 
 }  // namespace

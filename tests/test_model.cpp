@@ -65,7 +65,7 @@ TEST(Model, ReflectionVector) {
     const dvec3 n(0, 1, 0), l = glm::normalize(dvec3(1, 1, 0));
     const dvec3 r = model::reflection(l, n);
     expect_near(r, glm::normalize(dvec3(-1, 1, 0)));
-    EXPECT_NEAR(glm::length(r), 1.0, 1e-15);  // r is normalised when l and n are
+    EXPECT_NEAR(glm::length(r), 1.0, 1e-15);             // r is normalised when l and n are
     EXPECT_NEAR(glm::dot(r, n), glm::dot(l, n), 1e-15);  // equal angles on both sides
 }
 

@@ -37,9 +37,18 @@ std::string check_message(const std::vector<gpu::Binding>& table) {
 
 TEST(PipelineInterface, ReflectsTheLightingShadersBindings) {
     const std::vector<gpu::ShaderBinding> b = gpu::reflect_bindings(gpu::shaders::lighting_comp());
-    const std::vector<VkDescriptorType> expected = {
-        uniform, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
-        VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, texels, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, storage, texels, storage, texels, texels};
+    const std::vector<VkDescriptorType> expected = {uniform,
+                                                    VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
+                                                    VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
+                                                    VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
+                                                    VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
+                                                    texels,
+                                                    VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
+                                                    storage,
+                                                    texels,
+                                                    storage,
+                                                    texels,
+                                                    texels};
     ASSERT_EQ(b.size(), expected.size());
     for (const gpu::ShaderBinding& s : b) {
         EXPECT_EQ(s.set, 0u);
@@ -58,8 +67,9 @@ TEST(PipelineInterface, TheTableTheCullingPassUsesMatches) { EXPECT_EQ(check_mes
 TEST(PipelineInterface, FiresOnABindingTheShaderLacks) {
     std::vector<gpu::Binding> more = coarse;
     more.push_back({storage, "Extra"});
-    EXPECT_EQ(check_message(more),
-              "pipeline cull_coarse: binding 5 (Extra) is a storage buffer on the C++ side, but the shader has no binding 5");
+    EXPECT_EQ(
+        check_message(more),
+        "pipeline cull_coarse: binding 5 (Extra) is a storage buffer on the C++ side, but the shader has no binding 5");
 }
 
 TEST(PipelineInterface, FiresOnABindingTheCppSideMisses) {
@@ -72,8 +82,9 @@ TEST(PipelineInterface, FiresOnABindingTheCppSideMisses) {
 TEST(PipelineInterface, FiresOnATypeOrNameThatDiffers) {
     std::vector<gpu::Binding> wrong = coarse;
     wrong[2].type = storage;
-    EXPECT_EQ(check_message(wrong), "pipeline cull_coarse: binding 2 (lights) is a storage buffer on the C++ side, but a "
-                                    "uniform texel buffer (lights) in the shader");
+    EXPECT_EQ(check_message(wrong),
+              "pipeline cull_coarse: binding 2 (lights) is a storage buffer on the C++ side, but a "
+              "uniform texel buffer (lights) in the shader");
     std::vector<gpu::Binding> swapped = coarse;
     std::swap(swapped[3].name, swapped[4].name);  // same types: only the names tell
     EXPECT_EQ(check_message(swapped), "pipeline cull_coarse: binding 3 (CoarseLights) is CoarseCounts in the shader");
@@ -91,18 +102,20 @@ TEST_F(PipelineInterfaceGpu, PipelineCreationFailsLoudly) {
     std::vector<gpu::Binding> fewer = coarse;
     fewer.pop_back();
     try {
-        gpu::create_compute_pipeline(*gpu().ctx, gpu::shaders::cull_coarse_comp(), gpu::pass_interface("cull_coarse", fewer));
+        gpu::create_compute_pipeline(*gpu().ctx, gpu::shaders::cull_coarse_comp(),
+                                     gpu::pass_interface("cull_coarse", fewer));
         FAIL() << "no InterfaceError";
     } catch (const gpu::InterfaceError& e) {
-        EXPECT_NE(std::string(e.what()).find("pipeline cull_coarse: the shader's binding 4 (CoarseLights)"), std::string::npos)
+        EXPECT_NE(std::string(e.what()).find("pipeline cull_coarse: the shader's binding 4 (CoarseLights)"),
+                  std::string::npos)
             << e.what();
     }
 }
 
 TEST_F(PipelineInterfaceGpu, DescriptorsAreCheckedAgainstTheLayout) {
-    const gpu::Pipeline p = gpu::create_compute_pipeline(*gpu().ctx, gpu::shaders::cull_coarse_comp(),
-                                                         gpu::pass_interface("cull_coarse", coarse, sizeof(shared::LightRange),
-                                                                             VK_SHADER_STAGE_COMPUTE_BIT));
+    const gpu::Pipeline p = gpu::create_compute_pipeline(
+        *gpu().ctx, gpu::shaders::cull_coarse_comp(),
+        gpu::pass_interface("cull_coarse", coarse, sizeof(shared::LightRange), VK_SHADER_STAGE_COMPUTE_BIT));
     const VkBuffer buffer = VK_NULL_HANDLE;
     const VkBufferView view = VK_NULL_HANDLE;
     EXPECT_NO_THROW(gpu::descriptors_in_order(p, {buffer, buffer, view, buffer, buffer}));
@@ -110,8 +123,9 @@ TEST_F(PipelineInterfaceGpu, DescriptorsAreCheckedAgainstTheLayout) {
         gpu::descriptors_in_order(p, {buffer, buffer, buffer});
         FAIL() << "no InterfaceError";
     } catch (const gpu::InterfaceError& e) {
-        EXPECT_STREQ(e.what(), "pipeline cull_coarse: binding 2 (lights) is a uniform texel buffer; the descriptor written "
-                               "to it is not");
+        EXPECT_STREQ(e.what(),
+                     "pipeline cull_coarse: binding 2 (lights) is a uniform texel buffer; the descriptor written "
+                     "to it is not");
     }
     EXPECT_THROW(gpu::descriptors_in_order(p, {buffer}, 5), gpu::InterfaceError);
 }

@@ -375,12 +375,13 @@ TEST_F(RaycastVsRaster, GBufferPositionsMatchTheExactSurfaces) {
     }
     const double sphere_mean = sphere_pixels > 0 ? sphere_sum / sphere_pixels : 0.0;
     const int pixels = s.width * s.height;
-    std::printf("raster vs exact (%dx%d, %d segments): %d px both covered, %d coverage + %d object mismatches (%.3f%%)\n"
-                "  sphere: %d px, mean gap %.3g, max gap %.3g, max radial %.3g (chord r(1-cos(pi/n)) %.3g, "
-                "radial bound %.3g)\n  plane: %d px, max gap %.3g\n",
-                s.width, s.height, segments, both, coverage_mismatch, object_mismatch,
-                100.0 * (coverage_mismatch + object_mismatch) / pixels, sphere_pixels, sphere_mean, sphere_max,
-                radial_max, chord, radial_bound, plane_pixels, plane_max);
+    std::printf(
+        "raster vs exact (%dx%d, %d segments): %d px both covered, %d coverage + %d object mismatches (%.3f%%)\n"
+        "  sphere: %d px, mean gap %.3g, max gap %.3g, max radial %.3g (chord r(1-cos(pi/n)) %.3g, "
+        "radial bound %.3g)\n  plane: %d px, max gap %.3g\n",
+        s.width, s.height, segments, both, coverage_mismatch, object_mismatch,
+        100.0 * (coverage_mismatch + object_mismatch) / pixels, sphere_pixels, sphere_mean, sphere_max, radial_max, chord,
+        radial_bound, plane_pixels, plane_max);
 
     EXPECT_GT(sphere_pixels, pixels / 20);
     EXPECT_GT(plane_pixels, pixels / 20);

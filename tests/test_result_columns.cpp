@@ -42,7 +42,7 @@ TEST(ResultColumns, PassTimesFlattenAndCellsAreQuoted) {
     const std::string line = csv.substr(csv.find('\n') + 1);
     EXPECT_EQ(line.rfind("\"a,b\",", 0), 0u) << line;
     EXPECT_NE(line.find("\"say \"\"hi\"\"\""), std::string::npos) << line;
-    EXPECT_NE(line.find(",1.5,"), std::string::npos) << line;    // lighting_ms: the median
+    EXPECT_NE(line.find(",1.5,"), std::string::npos) << line;          // lighting_ms: the median
     EXPECT_NE(line.find(",2.5,2.0,3.0,"), std::string::npos) << line;  // total_ms, its min and max
     EXPECT_EQ(std::count(line.begin(), line.end(), ','), long(bench::csv_columns().size()) - 1 + 1);  // one comma quoted
 }

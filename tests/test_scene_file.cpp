@@ -213,8 +213,7 @@ TEST(SceneFile, LoadsFromDisk) {
 
 TEST(SceneFileError, MalformedJsonGivesLineAndColumn) {
     // The '}' after the stray comma is on line 3, column 23.
-    EXPECT_TRUE(reports("{\n  \"objects\": [\n    {\"type\": \"sphere\",}\n  ]\n}", "line 3, column 23",
-                        "unexpected '}'"));
+    EXPECT_TRUE(reports("{\n  \"objects\": [\n    {\"type\": \"sphere\",}\n  ]\n}", "line 3, column 23", "unexpected '}'"));
     // A bad literal is reported where the parser gave up on it: the '}' after "tru".
     EXPECT_TRUE(reports("{\"image\": {\"width\": tru}}", "line 1, column 24", "invalid literal"));
     EXPECT_TRUE(reports("{\"image\":", "line 1, column 10", "unexpected end of input"));
@@ -232,9 +231,7 @@ TEST(SceneFileError, TopLevelMustBeObject) {
     EXPECT_EQ(msg, file + ": the top level must be a JSON object (got array)");
 }
 
-TEST(SceneFileError, UnknownTopLevelKey) {
-    EXPECT_TRUE(reports(R"({"objetcs": []})", "objetcs", "unknown key"));
-}
+TEST(SceneFileError, UnknownTopLevelKey) { EXPECT_TRUE(reports(R"({"objetcs": []})", "objetcs", "unknown key")); }
 
 TEST(SceneFileError, UnknownNestedKey) {
     EXPECT_TRUE(reports(R"({"objects": [{"type": "sphere"}, {"type": "plane", "material": {"shinyness": 4}}]})",
@@ -281,16 +278,16 @@ TEST(SceneFileError, NonIntegerWidth) {
 }
 
 TEST(SceneFileError, InfiniteNumber) {
-    EXPECT_TRUE(reports(R"({"objects": [{"type": "sphere", "radius": 1e999}]})", "objects[0].radius",
+    EXPECT_TRUE(
+        reports(R"({"objects": [{"type": "sphere", "radius": 1e999}]})", "objects[0].radius", "must be a finite number"));
+    EXPECT_TRUE(reports(R"({"lights": [{"type": "point", "position": [0, -1e400, 0]}]})", "lights[0].position[1]",
                         "must be a finite number"));
-    EXPECT_TRUE(reports(R"({"lights": [{"type": "point", "position": [0, -1e400, 0]}]})",
-                        "lights[0].position[1]", "must be a finite number"));
 }
 
 TEST(SceneFileError, MissingRequiredType) {
     EXPECT_TRUE(reports(R"({"objects": [{"radius": 2}]})", "objects[0].type", "is required"));
-    EXPECT_TRUE(reports(R"({"lights": [{"type": "point", "position": [0,0,0]}, {"color": [1,1,1]}]})",
-                        "lights[1].type", "is required"));
+    EXPECT_TRUE(reports(R"({"lights": [{"type": "point", "position": [0,0,0]}, {"color": [1,1,1]}]})", "lights[1].type",
+                        "is required"));
 }
 
 TEST(SceneFileError, MissingLightPlacement) {
@@ -313,17 +310,15 @@ TEST(SceneFileError, ZeroDirection) {
 TEST(SceneFileError, KeyForTheOtherKind) {
     EXPECT_TRUE(reports(R"({"objects": [{"type": "plane", "radius": 1}]})", "objects[0].radius", "only spheres"));
     EXPECT_TRUE(reports(R"({"objects": [{"type": "sphere", "size": 1}]})", "objects[0].size", "only planes"));
-    EXPECT_TRUE(reports(R"({"lights": [{"type": "directional", "direction": [0,-1,0], "range": 2}]})",
-                        "lights[0].range", "only point lights"));
+    EXPECT_TRUE(reports(R"({"lights": [{"type": "directional", "direction": [0,-1,0], "range": 2}]})", "lights[0].range",
+                        "only point lights"));
     EXPECT_TRUE(reports(R"({"lights": [{"type": "point", "position": [0,1,0], "direction": [0,-1,0]}]})",
                         "lights[0].direction", "only directional lights"));
 }
 
 TEST(SceneFileError, TessellationRange) {
-    EXPECT_TRUE(reports(R"({"objects": [{"type": "sphere", "tessellation": 2}]})", "objects[0].tessellation",
-                        "[3, 4096]"));
-    EXPECT_TRUE(reports(R"({"objects": [{"type": "plane", "tessellation": 0}]})", "objects[0].tessellation",
-                        "[1, 4096]"));
+    EXPECT_TRUE(reports(R"({"objects": [{"type": "sphere", "tessellation": 2}]})", "objects[0].tessellation", "[3, 4096]"));
+    EXPECT_TRUE(reports(R"({"objects": [{"type": "plane", "tessellation": 0}]})", "objects[0].tessellation", "[1, 4096]"));
 }
 
 TEST(SceneFileError, BadCamera) {
@@ -356,8 +351,8 @@ TEST(SceneFileError, ValuesThatOverflowFloatOnTheGpu) {
 }
 
 TEST(SceneFileError, GeneratorMinAboveMax) {
-    EXPECT_TRUE(reports(R"({"light_generators": [{"bounds": {"min": [0, 4, 0]}}]})",
-                        "light_generators[0].bounds.max", "must be >= min"));
+    EXPECT_TRUE(reports(R"({"light_generators": [{"bounds": {"min": [0, 4, 0]}}]})", "light_generators[0].bounds.max",
+                        "must be >= min"));
     EXPECT_TRUE(reports(R"({"light_generators": [{"intensity_min": 2, "intensity_max": 1}]})",
                         "light_generators[0].intensity_max", "must be >= intensity_min"));
     EXPECT_TRUE(reports(R"({"light_generators": [{"count": -1}]})", "light_generators[0].count", "[0, 1000000]"));
@@ -406,8 +401,10 @@ TEST(SceneFileError, EndlessFileFailsFast) {
 TEST(SceneFile, NearPlaneThatDropsTheSceneWarns) {
     const scene::Scene s = scene::parse_scene_json(R"({"camera": {"near": 1e-7, "far": 100}})", file);
     ASSERT_EQ(s.warnings.size(), 1u);
-    EXPECT_EQ(s.warnings[0], file + ": camera.near: near 1e-07 with far 100 draws nothing beyond about 3.36 from the camera "
-                                    "(the float depth buffer rounds it to the far plane); a near of at least 2.98e-06 avoids it");
+    EXPECT_EQ(s.warnings[0],
+              file +
+                  ": camera.near: near 1e-07 with far 100 draws nothing beyond about 3.36 from the camera "
+                  "(the float depth buffer rounds it to the far plane); a near of at least 2.98e-06 avoids it");
     EXPECT_TRUE(scene::parse_scene_json(R"({"camera": {"near": 0.01, "far": 1000}})", file).warnings.empty());
 }
 
@@ -418,7 +415,8 @@ TEST(SceneBudget, ImageSizeHasOneLimitForFileAndFlag) {
         scene::check_image_size(8192, 4096, "--size");
         FAIL() << "expected a SceneError";
     } catch (const scene::SceneError& e) {
-        EXPECT_EQ(std::string(e.what()), "--size: 8192x4096 is 33554432 pixels, more than the 16777216 (4096x4096) an image may have");
+        EXPECT_EQ(std::string(e.what()),
+                  "--size: 8192x4096 is 33554432 pixels, more than the 16777216 (4096x4096) an image may have");
     }
     try {
         scene::check_image_size(16385, 1, "a.json: image");
@@ -440,8 +438,10 @@ TEST(SceneBudget, TwentyFineSpheresAreRefusedNamingTheField) {
     } catch (const scene::SceneError& e) {
         const std::string msg = e.what();
         EXPECT_EQ(msg.rfind(file + ": objects[0].tessellation: the render needs about ", 0), 0u) << msg;
-        EXPECT_NE(msg.find("more than the memory budget of 8 GiB (--max-memory 8G); the largest part: 20 objects, 167895060 vertices"),
-                  std::string::npos)
+        EXPECT_NE(
+            msg.find(
+                "more than the memory budget of 8 GiB (--max-memory 8G); the largest part: 20 objects, 167895060 vertices"),
+            std::string::npos)
             << msg;
     }
     // The same scene at tessellation 32 fits easily.
@@ -452,13 +452,14 @@ TEST(SceneBudget, TwentyFineSpheresAreRefusedNamingTheField) {
 
 TEST(SceneBudget, EstimateCountsGeneratedLightsAndTheListPool) {
     const scene::Scene s = scene::parse_scene_json(R"({"image": {"width": 4096, "height": 4096},
-                                                "light_generators": [{"count": 1000000}]})", file);
+                                                "light_generators": [{"count": 1000000}]})",
+                                                   file);
     const auto needs = scene::estimate_memory(s, true, "--size");
     ASSERT_EQ(needs.size(), 5u);
     EXPECT_EQ(needs[0].field, file + ": light_generators");
     EXPECT_EQ(needs[0].what, "1000000 lights");
-    EXPECT_EQ(needs[3].bytes, 4096ull * 4096 * 256);                    // the image and its copies
-    EXPECT_EQ(needs[4].bytes, 512ull * 512 * 256 * 32);                 // 256 lights per 8x8 tile, 32 bytes each
+    EXPECT_EQ(needs[3].bytes, 4096ull * 4096 * 256);                   // the image and its copies
+    EXPECT_EQ(needs[4].bytes, 512ull * 512 * 256 * 32);                // 256 lights per 8x8 tile, 32 bytes each
     EXPECT_EQ(scene::estimate_memory(s, false, "--size").size(), 4u);  // no lists without the tiled method
 }
 
@@ -480,9 +481,11 @@ TEST(MessageFormat, NumbersReadAsGiven) {
 }
 
 TEST(MessageFormat, RawBytesAreEscaped) {
-    EXPECT_EQ(scene::printable("a\x01" "b\nc"), "a\\x01b\\x0Ac");
-    EXPECT_EQ(scene::printable("\xff\xfe"), "\\xFF\\xFE");             // not UTF-8
+    EXPECT_EQ(scene::printable("a\x01"
+                               "b\nc"),
+              "a\\x01b\\x0Ac");
+    EXPECT_EQ(scene::printable("\xff\xfe"), "\\xFF\\xFE");                  // not UTF-8
     EXPECT_EQ(scene::printable("\xc3\xa9t\xc3\xa9"), "\xc3\xa9t\xc3\xa9");  // valid UTF-8 is kept
-    EXPECT_EQ(scene::printable("\xed\xa0\x80"), "\\xED\\xA0\\x80");      // a UTF-16 surrogate is not UTF-8
-    EXPECT_EQ(scene::printable("\xc2\x85"), "\\xC2\\x85");              // U+0085, a C1 control
+    EXPECT_EQ(scene::printable("\xed\xa0\x80"), "\\xED\\xA0\\x80");         // a UTF-16 surrogate is not UTF-8
+    EXPECT_EQ(scene::printable("\xc2\x85"), "\\xC2\\x85");                  // U+0085, a C1 control
 }

@@ -130,8 +130,8 @@ void expect_both_lighting_methods_match_model(const scene::Scene& s) {
         SCOPED_TRACE(render::method_name(method));
         const render::Frame frame = gpu().renderer->render(prepared, {method});
         const test_support::Comparison c = test_support::compare_with_model(frame, prepared);
-        std::printf("%s: relative error %.3g (tolerance %.3g)\n", render::method_name(method).c_str(),
-                    c.max_relative_error, tolerance(s));
+        std::printf("%s: relative error %.3g (tolerance %.3g)\n", render::method_name(method).c_str(), c.max_relative_error,
+                    tolerance(s));
         EXPECT_EQ(c.non_finite, 0);
         EXPECT_GT(c.covered_pixels, 0);
         EXPECT_LE(c.max_relative_error, tolerance(s));

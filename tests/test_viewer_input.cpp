@@ -78,9 +78,10 @@ TEST(CameraController, DollyAndFly) {
 
 // Catches: events applied out of frame order, or a field read into the wrong place.
 TEST(ViewerScript, ParsesEveryEventInFrameOrder) {
-    const auto events = viewer::parse_script("# comment\n3 key V\n1 drag middle 4 -2 shift\n2 resize 0 0\n"
-                                             "5 hold W 10\n6 wheel -1.5\n7 screenshot out/dir\n",
-                                             "s.txt");
+    const auto events = viewer::parse_script(
+        "# comment\n3 key V\n1 drag middle 4 -2 shift\n2 resize 0 0\n"
+        "5 hold W 10\n6 wheel -1.5\n7 screenshot out/dir\n",
+        "s.txt");
     ASSERT_EQ(events.size(), 6u);
     using Kind = viewer::ScriptEvent::Kind;
     EXPECT_EQ(events[0].frame, 1);
@@ -133,7 +134,8 @@ TEST(ViewLimits, AResizeBeyondTheBudgetIsRefused) {
     const scene::MemoryBudget budget{(small + large) / 2, "--max-memory (test)"};
     const auto deferred = render::Method::deferred;
     const std::string refused = viewer::resize_refusal(s, {160, 90}, {1200, 700}, deferred, budget);
-    EXPECT_EQ(refused.rfind("resize to 1200x700 refused, keeping 160x90: the window: the render needs about ", 0), 0u) << refused;
+    EXPECT_EQ(refused.rfind("resize to 1200x700 refused, keeping 160x90: the window: the render needs about ", 0), 0u)
+        << refused;
     EXPECT_NE(refused.find("--max-memory (test)"), std::string::npos) << refused;
     EXPECT_EQ(refused.find('\n'), std::string::npos) << "one line";
     EXPECT_EQ(viewer::resize_refusal(s, {160, 90}, {200, 120}, deferred, budget), "");

@@ -11,6 +11,7 @@ packages=(
   libopenexr-dev                                             # EXR output
   libglfw3-dev libimgui-dev                                  # the viewer: window, overlay
   libgtest-dev python3 xvfb xauth                            # tests (python3 reads JSON in the CLI tests; the viewer's under Xvfb)
+  clang-format                                               # tools/test.sh checks the C++ against .clang-format
 )
 
 missing=()

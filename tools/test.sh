@@ -5,6 +5,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/build.sh
+# One style for the C++ (.clang-format, clang-format 14 of Debian 12): a file it would change fails
+# the run, naming the lines.
+find src tests -name '*.cpp' -o -name '*.h' | sort | xargs clang-format --dry-run --Werror
 # -O1, as ASan's documentation recommends (usable speed, accurate stack traces); asserts stay on.
 [ -f build-asan/build.ninja ] || cmake -S . -B build-asan -G Ninja -DSHADELAB_SANITIZE=ON \
   -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" >/dev/null

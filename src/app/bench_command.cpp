@@ -1,4 +1,5 @@
 // shadelab bench: the offline benchmark of many lights, speed against accuracy.
+#include <unistd.h>
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -10,7 +11,6 @@
 #include <optional>
 #include <sstream>
 #include <type_traits>
-#include <unistd.h>
 
 #include "app/cli.h"
 #include "app/commands.h"
@@ -19,8 +19,8 @@
 #include "bench/roofline.h"
 #include "bench/sweep.h"
 #include "gpu/context.h"
-#include "io/output_dir.h"
 #include "io/json_file.h"
+#include "io/output_dir.h"
 #include "scene/default_scene.h"
 #include "scene/lights.h"
 #include "scene/message_format.h"
@@ -80,8 +80,10 @@ constexpr int ceiling_lights = 32;
 // A list bound as people write it: 1000000 for counts, 1e+30 for numbers (not 1000000000000000019884...).
 template <typename T>
 std::string bound_text(T bound) {
-    if constexpr (std::is_integral_v<T>) return std::to_string(bound);
-    else return scene::format_number(bound);
+    if constexpr (std::is_integral_v<T>)
+        return std::to_string(bound);
+    else
+        return scene::format_number(bound);
 }
 
 template <typename T>
@@ -129,8 +131,10 @@ std::string run_text(const std::string& command) {
 std::string format_duration(double seconds) {
     const int s = int(std::lround(seconds));
     char text[32];
-    if (s >= 60) std::snprintf(text, sizeof(text), "%dm%02ds", s / 60, s % 60);
-    else std::snprintf(text, sizeof(text), "%ds", s);
+    if (s >= 60)
+        std::snprintf(text, sizeof(text), "%dm%02ds", s / 60, s % 60);
+    else
+        std::snprintf(text, sizeof(text), "%ds", s);
     return text;
 }
 
@@ -200,9 +204,8 @@ int compare(const std::string& a_path, const std::string& b_path) {
         std::printf("%-36s %12.3f %12.3f %8.3fx %12.3g %12.3g\n", row.value("id", "").c_str(), ta, tb, tb / ta,
                     it->second.value("rmse", NAN), row.value("rmse", NAN));
     }
-    std::printf("%d configurations in both (A: %s on %s; B: %s on %s)\n", matched,
-                machine(a, "commit").c_str(), machine(a, "device").c_str(), machine(b, "commit").c_str(),
-                machine(b, "device").c_str());
+    std::printf("%d configurations in both (A: %s on %s; B: %s on %s)\n", matched, machine(a, "commit").c_str(),
+                machine(a, "device").c_str(), machine(b, "commit").c_str(), machine(b, "device").c_str());
     return matched > 0 ? 0 : 1;
 }
 
@@ -214,9 +217,8 @@ void write_text(const std::string& path, const std::string& text) {
 }
 
 nlohmann::json roofline_json(const bench::Roofline& r) {
-    return {{"width", r.width},   {"height", r.height},
-            {"lights", r.lights}, {"frames", r.frames},
-            {"phong_ms", r.phong_ms}, {"phong_evaluations_per_s", r.phong_evaluations_per_s},
+    return {{"width", r.width},   {"height", r.height},      {"lights", r.lights},
+            {"frames", r.frames}, {"phong_ms", r.phong_ms},  {"phong_evaluations_per_s", r.phong_evaluations_per_s},
             {"fma_ms", r.fma_ms}, {"fma_per_s", r.fma_per_s}};
 }
 
@@ -346,8 +348,8 @@ void run_report(const Flags& flags, const std::string& out, const std::string& t
     }
 }
 
-const std::vector<std::string> output_names = {"results.json", "results.csv", "images/", "charts/", "report.html",
-                                               "roofline.json"};
+const std::vector<std::string> output_names = {"results.json", "results.csv", "images/",
+                                               "charts/",      "report.html", "roofline.json"};
 
 // --merge DIR... [--out DIR] [--no-report]: the shards' rows and images into one output folder.
 int merge(const std::vector<std::string>& args) {
@@ -393,8 +395,8 @@ int run_bench(const std::vector<std::string>& args) {
     }
     if (!args.empty() && args[0] == "--merge") return merge(args);
     const Flags flags(args,
-                      {"scene", "scenes", "methods", "lights", "tessellation", "cutoff", "error", "density", "size", "frames",
-                       "device", "max-memory", "out", "shard"},
+                      {"scene", "scenes", "methods", "lights", "tessellation", "cutoff", "error", "density", "size",
+                       "frames", "device", "max-memory", "out", "shard"},
                       {"quick", "no-report", "validate", "roofline"});
     bench::SweepOptions o = bench::default_sweep(flags.has("quick"), SHADELAB_SOURCE_DIR "/assets");
     apply_scene_flags(flags, o);
@@ -426,21 +428,23 @@ int run_bench(const std::vector<std::string>& args) {
         print_roofline(stderr, *ctx, *ceiling);
     }
     ProgressBar bar(configs);
-    nlohmann::json rows = bench::run_sweep(o, *ctx, staging.file(""), [&](size_t k, size_t n, const bench::Configuration& c) {
-        bar.update(k, n, bench::row_id(o, c));
-    });
+    nlohmann::json rows =
+        bench::run_sweep(o, *ctx, staging.file(""),
+                         [&](size_t k, size_t n, const bench::Configuration& c) { bar.update(k, n, bench::row_id(o, c)); });
     bar.finish();
     if (ceiling) bench::set_ceiling_fractions(rows, ceiling->phong_evaluations_per_s);
     if (ctx->validation->errors > 0)
-        throw std::runtime_error(std::to_string(ctx->validation->errors.load()) + " Vulkan validation errors; nothing written");
+        throw std::runtime_error(std::to_string(ctx->validation->errors.load()) +
+                                 " Vulkan validation errors; nothing written");
 
     const std::string commit = run_text("git -C '" SHADELAB_SOURCE_DIR "' rev-parse --short HEAD 2>/dev/null");
     const nlohmann::json results = {{"shadelab_bench", 1},
-                                    {"machine", {{"device", ctx->device_name()},
-                                                 {"driver", ctx->driver_info},
-                                                 {"cpu", cpu_name()},
-                                                 {"commit", commit.empty() ? "unknown" : commit},
-                                                 {"date", now_utc()}}},
+                                    {"machine",
+                                     {{"device", ctx->device_name()},
+                                      {"driver", ctx->driver_info},
+                                      {"cpu", cpu_name()},
+                                      {"commit", commit.empty() ? "unknown" : commit},
+                                      {"date", now_utc()}}},
                                     {"parameters", bench::sweep_parameters(o)},
                                     {"ceilings", ceiling ? roofline_json(*ceiling) : nlohmann::json(nullptr)},
                                     {"csv_columns", bench::csv_columns()},

@@ -55,8 +55,8 @@ std::optional<long long> Flags::integer(const std::string& name, long long lo, l
     if (value->empty() || starts_with_space(*value) || *end != '\0' || errno == ERANGE)
         throw CliError("--" + name + ": '" + *value + "' is not an integer");
     if (v < lo || v > hi)
-        throw CliError("--" + name + ": " + *value + " is out of range [" + std::to_string(lo) + ", " +
-                       std::to_string(hi) + "]");
+        throw CliError("--" + name + ": " + *value + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                       "]");
     return v;
 }
 
@@ -81,8 +81,8 @@ std::optional<std::pair<int, int>> Flags::size(const std::string& name, int max_
         char* end = nullptr;
         const long v = std::strtol(part.c_str(), &end, 10);
         if (part.empty() || starts_with_space(part) || *end != '\0' || v < 1 || v > max_edge)
-            throw CliError("--" + name + ": '" + *value + "' is not WxH with W and H in [1, " +
-                           std::to_string(max_edge) + "]");
+            throw CliError("--" + name + ": '" + *value + "' is not WxH with W and H in [1, " + std::to_string(max_edge) +
+                           "]");
         return int(v);
     };
     if (x == std::string::npos) throw CliError("--" + name + ": '" + *value + "' is not WxH (e.g. 1280x720)");
@@ -95,13 +95,16 @@ std::optional<std::uint64_t> Flags::bytes(const std::string& name) const {
     char* end = nullptr;
     const double v = std::strtod(value->c_str(), &end);
     std::string unit(end);
-    if (unit.ends_with("iB")) unit.erase(unit.size() - 2);
-    else if (unit.ends_with("B")) unit.erase(unit.size() - 1);
+    if (unit.ends_with("iB"))
+        unit.erase(unit.size() - 2);
+    else if (unit.ends_with("B"))
+        unit.erase(unit.size() - 1);
     static const std::string units = "KMGT";
     const std::size_t power = unit.empty() ? 0 : unit.size() == 1 ? units.find(char(std::toupper(unit[0]))) + 1 : 0;
     const double bytes = v * std::pow(1024.0, double(power));
     if (end == value->c_str() || (!unit.empty() && power == 0) || !std::isfinite(v) || v <= 0.0 || !(bytes < 0x1p64))
-        throw CliError("--" + name + ": '" + *value + "' is not a size in bytes (e.g. 2G, 512M; K, M, G, T are powers of 1024)");
+        throw CliError("--" + name + ": '" + *value +
+                       "' is not a size in bytes (e.g. 2G, 512M; K, M, G, T are powers of 1024)");
     return std::uint64_t(bytes);
 }
 

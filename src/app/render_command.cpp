@@ -73,7 +73,8 @@ void check_device_limits(const scene::Scene& scene, const gpu::Context& ctx, con
     const uint32_t max_edge = ctx.properties.limits.maxImageDimension2D;
     const auto too_large = [&](int w, int h) { return uint32_t(w) > max_edge || uint32_t(h) > max_edge; };
     const auto size = [](int w, int h) { return std::to_string(w) + "x" + std::to_string(h); };
-    const std::string allows = " is larger than the " + std::to_string(max_edge) + " per edge that " + ctx.device_name() + " allows";
+    const std::string allows =
+        " is larger than the " + std::to_string(max_edge) + " per edge that " + ctx.device_name() + " allows";
     if (too_large(scene.width, scene.height)) throw CliError(size_field + ": " + size(scene.width, scene.height) + allows);
     for (const scene::Texture& t : scene.textures)
         if (too_large(t.width, t.height))
@@ -88,8 +89,8 @@ int run_render(const std::vector<std::string>& args) {
         return 0;
     }
     const Flags flags(args,
-                      {"scene", "method", "size", "lights", "cutoff", "error", "frames", "exposure", "device", "gbuffer", "max-memory",
-                       "out"},
+                      {"scene", "method", "size", "lights", "cutoff", "error", "frames", "exposure", "device", "gbuffer",
+                       "max-memory", "out"},
                       {"validate", "no-specialise"});
     const render::Method method = [&] {
         const std::string name = flags.text("method").value_or("deferred");
@@ -112,7 +113,8 @@ int run_render(const std::vector<std::string>& args) {
     const std::string out_path = flags.text("out").value_or("out");
     check_out_path(out_path);
 
-    scene::Scene loaded = flags.has("scene") ? scene::load_scene_file(*flags.text("scene"), budget) : scene::default_scene();
+    scene::Scene loaded =
+        flags.has("scene") ? scene::load_scene_file(*flags.text("scene"), budget) : scene::default_scene();
     for (const std::string& w : loaded.warnings)
         std::fprintf(stderr, "shadelab render: warning: %s\n", scene::printable(w).c_str());
     if (size) std::tie(loaded.width, loaded.height) = *size;
@@ -120,7 +122,8 @@ int run_render(const std::vector<std::string>& args) {
     if (cutoff) loaded.attenuation.cutoff = *cutoff;
     if (tree_error) loaded.attenuation.tree_error = *tree_error;
     const std::string size_field = size ? "--size" : loaded.source + ": image";
-    scene::check_scene_budget(loaded, budget, render::method_passes(method).culling || render::method_passes(method).light_cut, size_field);
+    scene::check_scene_budget(loaded, budget,
+                              render::method_passes(method).culling || render::method_passes(method).light_cut, size_field);
     // Prepared here, so that scene.json lists what is rendered.
     const scene::PreparedScene prepared = scene::prepare(std::move(loaded));
     const scene::Scene& scene = prepared.scene();
@@ -134,15 +137,16 @@ int run_render(const std::vector<std::string>& args) {
     const bool validate = flags.has("validate");
     auto ctx = gpu::create_context({flags.text("device").value_or(""), validate});
     check_device_limits(scene, *ctx, size_field);
-    std::fprintf(stderr, "shadelab render: %s, %dx%d, %zu lights, %s on %s\n", scene::printable(scene.source).c_str(), scene.width,
-                 scene.height, scene.point_lights.size() + scene.directional_lights.size(),
+    std::fprintf(stderr, "shadelab render: %s, %dx%d, %zu lights, %s on %s\n", scene::printable(scene.source).c_str(),
+                 scene.width, scene.height, scene.point_lights.size() + scene.directional_lights.size(),
                  render::method_name(method).c_str(), ctx->device_name().c_str());
 
     render::Renderer renderer(*ctx);
     const render::Frame frame =
         renderer.render(prepared, {method, frames, !flags.has("no-specialise"), frames > 1 ? 1 : 0, precision == "fp16"});
     if (!frame.gbuffer_fallback.empty())
-        std::fprintf(stderr, "shadelab render: warning: --gbuffer fp16: %s; rendering with fp32\n", frame.gbuffer_fallback.c_str());
+        std::fprintf(stderr, "shadelab render: warning: --gbuffer fp16: %s; rendering with fp32\n",
+                     frame.gbuffer_fallback.c_str());
 
     write_render_output(out, scene, frame, run_info(*ctx, validate), png_exposure(frame, exposure));
 

@@ -55,7 +55,8 @@ void write_render_output(io::OutputDir& out, const scene::Scene& scene, const re
                          const render::RunInfo& run, double exposure) {
     const auto bad = std::count_if(frame.color.begin(), frame.color.end(), [](float v) { return !std::isfinite(v); });
     if (bad > 0)
-        throw std::runtime_error(scene.source + ": " + std::to_string(bad) + " NaN/Inf values in the rendered image; nothing written");
+        throw std::runtime_error(scene.source + ": " + std::to_string(bad) +
+                                 " NaN/Inf values in the rendered image; nothing written");
     if (run.validation_errors > 0)
         throw std::runtime_error(std::to_string(run.validation_errors) + " Vulkan validation errors; nothing written");
     write_color_exr(out.file("color.exr"), frame);

@@ -40,8 +40,8 @@ int run_view(const std::vector<std::string>& args) {
         return 0;
     }
     const Flags flags(args,
-                      {"scene", "method", "size", "lights", "cutoff", "error", "gbuffer", "vsync", "exposure", "device", "frames",
-                       "screenshot", "script", "max-memory"},
+                      {"scene", "method", "size", "lights", "cutoff", "error", "gbuffer", "vsync", "exposure", "device",
+                       "frames", "screenshot", "script", "max-memory"},
                       {"validate"});
     viewer::ViewerOptions o;
     const std::string method = flags.text("method").value_or("deferred");
@@ -74,7 +74,8 @@ int run_view(const std::vector<std::string>& args) {
     o.budget = budget;
     // Before anything opens: without a window system there is nothing to show.
     if (!viewer::has_display())
-        throw std::runtime_error("needs a display (DISPLAY or WAYLAND_DISPLAY is not set); `shadelab render` works headless");
+        throw std::runtime_error(
+            "needs a display (DISPLAY or WAYLAND_DISPLAY is not set); `shadelab render` works headless");
 
     o.scene = flags.has("scene") ? scene::load_scene_file(*flags.text("scene"), budget) : scene::default_scene();
     for (const std::string& w : o.scene.warnings)
@@ -83,7 +84,9 @@ int run_view(const std::vector<std::string>& args) {
     if (lights) scene::replace_lights(o.scene, int(*lights));
     if (cutoff) o.scene.attenuation.cutoff = *cutoff;
     if (tree_error) o.scene.attenuation.tree_error = *tree_error;
-    scene::check_scene_budget(o.scene, budget, render::method_passes(o.method).culling || render::method_passes(o.method).light_cut, size ? "--size" : o.scene.source + ": image");
+    scene::check_scene_budget(o.scene, budget,
+                              render::method_passes(o.method).culling || render::method_passes(o.method).light_cut,
+                              size ? "--size" : o.scene.source + ": image");
     return viewer::run_viewer(o);
 }
 

@@ -53,23 +53,27 @@ nlohmann::json merge_shards(const std::vector<std::string>& dirs) {
                     throw std::runtime_error(path + ": parameters." + key + " differs from " + first_path +
                                              ": not a shard of the same sweep");
             if (params.size() != merged["parameters"].size())
-                throw std::runtime_error(path + ": parameters differ from " + first_path + ": not a shard of the same sweep");
+                throw std::runtime_error(path + ": parameters differ from " + first_path +
+                                         ": not a shard of the same sweep");
         }
         merged["shards_count"] = count;
-        if (seen.count(index)) throw std::runtime_error(path + ": shard " + std::to_string(index) + " also given as " + seen[index]);
+        if (seen.count(index))
+            throw std::runtime_error(path + ": shard " + std::to_string(index) + " also given as " + seen[index]);
         seen[index] = path;
         shards.push_back({{"shard", std::to_string(index) + "/" + std::to_string(count)}, {"machine", j["machine"]}});
         for (const nlohmann::json& row : j["configurations"]) {
             const size_t k = row.value("index", size_t(-1));
             if (k == size_t(-1) || k % size_t(count) != size_t(index - 1))
                 throw std::runtime_error(path + ": configuration " + row.value("id", std::string("?")) +
-                                         " does not belong to shard " + std::to_string(index) + "/" + std::to_string(count));
+                                         " does not belong to shard " + std::to_string(index) + "/" +
+                                         std::to_string(count));
             rows[k] = row;
         }
     }
     const int count = merged["shards_count"];
     for (int k = 1; k <= count; ++k)
-        if (!seen.count(k)) throw std::runtime_error("--merge: shard " + std::to_string(k) + "/" + std::to_string(count) + " missing");
+        if (!seen.count(k))
+            throw std::runtime_error("--merge: shard " + std::to_string(k) + "/" + std::to_string(count) + " missing");
     const size_t total = merged["parameters"].value("sweep_size", size_t(0));
     if (rows.size() != total)
         throw std::runtime_error("--merge: the shards hold " + std::to_string(rows.size()) + " of the sweep's " +

@@ -10,11 +10,11 @@
 namespace bench {
 
 struct ImageError {
-    double peak = 0;          // max RGB value of the truth
-    double rmse = 0;          // RMS of the RGB differences, relative to the peak
-    double max_abs = 0;       // max RGB difference, relative to the peak
-    double psnr_db = 0;       // of the tone-mapped images (exposure, clamp, sRGB), peak 1; inf if equal
-    int non_finite = 0;       // NaN/Inf channels in the frame (not counted in the other metrics)
+    double peak = 0;     // max RGB value of the truth
+    double rmse = 0;     // RMS of the RGB differences, relative to the peak
+    double max_abs = 0;  // max RGB difference, relative to the peak
+    double psnr_db = 0;  // of the tone-mapped images (exposure, clamp, sRGB), peak 1; inf if equal
+    int non_finite = 0;  // NaN/Inf channels in the frame (not counted in the other metrics)
 };
 
 // `rgba`: the frame, interleaved float RGBA; `truth`: one RGBA value per pixel.

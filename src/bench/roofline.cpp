@@ -28,8 +28,10 @@ constexpr gpu::Binding roofline_bindings[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER
 double time_dispatch(const gpu::Context& ctx, const char* name, std::span<const uint32_t> spirv,
                      const render::Specialisation& spec, const shared::FrameParams& params, int width, int height,
                      int frames) {
-    const gpu::Pipeline pipeline = gpu::create_compute_pipeline(ctx, spirv, gpu::pass_interface(name, roofline_bindings), spec);
-    gpu::Buffer frame = gpu::create_buffer(ctx, sizeof(params), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, gpu::BufferMemory::uniform);
+    const gpu::Pipeline pipeline =
+        gpu::create_compute_pipeline(ctx, spirv, gpu::pass_interface(name, roofline_bindings), spec);
+    gpu::Buffer frame =
+        gpu::create_buffer(ctx, sizeof(params), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, gpu::BufferMemory::uniform);
     std::memcpy(frame.mapped, &params, sizeof(params));
     // Written by every pixel, never read: device-local, or the ceiling would include the bus.
     const gpu::Buffer sink = gpu::create_buffer(ctx, VkDeviceSize(width) * height * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
@@ -76,7 +78,8 @@ Roofline measure_roofline(const gpu::Context& ctx, const scene::Scene& input, in
     const render::Specialisation spec = render::shading_specialisation(s, true);
 
     Roofline r{width, height, lights, frames};
-    r.phong_ms = time_dispatch(ctx, "roofline_phong", gpu::shaders::roofline_phong_comp(), spec, params, width, height, frames);
+    r.phong_ms =
+        time_dispatch(ctx, "roofline_phong", gpu::shaders::roofline_phong_comp(), spec, params, width, height, frames);
     r.phong_evaluations_per_s = double(width) * height * lights / (r.phong_ms * 1e-3);
     // The FMA loop runs `lights` rounds of fma_steps x fma_chains per pixel.
     params.weights = glm::vec4(0.999f, 1e-4f, 0.0f, 0.0f);

@@ -12,10 +12,10 @@ namespace bench {
 
 struct Roofline {
     int width = 0, height = 0, lights = 0, frames = 0;
-    double phong_ms = 0;           // median of one dispatch over width x height pixels x lights
+    double phong_ms = 0;  // median of one dispatch over width x height pixels x lights
     double phong_evaluations_per_s = 0;
     double fma_ms = 0;
-    double fma_per_s = 0;          // multiply-adds per second
+    double fma_per_s = 0;  // multiply-adds per second
 };
 
 // `scene` chooses the specialisation (the model's features) so the ceiling matches what the

@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
-#include <tuple>
 #include <sstream>
+#include <tuple>
 
 #include "bench/metrics.h"
 #include "bench/result_columns.h"
@@ -47,8 +47,10 @@ nlohmann::json evaluations_per_s(const render::Frame& frame) {
 // objects' bounds in replace_lights).
 void translate(scene::Scene& s, glm::dvec3 d) {
     for (scene::Object& o : s.objects) {
-        if (o.matrix) (*o.matrix)[3] += glm::dvec4(d, 0.0);
-        else o.translation += d;
+        if (o.matrix)
+            (*o.matrix)[3] += glm::dvec4(d, 0.0);
+        else
+            o.translation += d;
     }
     for (scene::PointLight& l : s.point_lights) l.position += d;
     s.camera.position += d;
@@ -75,7 +77,8 @@ scene::Scene configured_scene(const scene::Scene& base, const Configuration& c, 
 // A frame's RGBA as one value per pixel, as the truth images are.
 std::vector<glm::dvec4> as_pixels(const std::vector<float>& rgba) {
     std::vector<glm::dvec4> out(rgba.size() / 4);
-    for (size_t i = 0; i < out.size(); ++i) out[i] = glm::dvec4(rgba[4 * i], rgba[4 * i + 1], rgba[4 * i + 2], rgba[4 * i + 3]);
+    for (size_t i = 0; i < out.size(); ++i)
+        out[i] = glm::dvec4(rgba[4 * i], rgba[4 * i + 1], rgba[4 * i + 2], rgba[4 * i + 3]);
     return out;
 }
 
@@ -262,7 +265,8 @@ std::vector<Configuration> configurations(const SweepOptions& o) {
             for (int t : p.tessellation)
                 for (render::Method m : p.methods) {
                     if (p.density) {
-                        out.push_back({m, lights, t, -1.0, false, 0.0, p.tree_errors.front()});  // cutoff chosen per light count in run_sweep
+                        out.push_back({m, lights, t, -1.0, false, 0.0,
+                                       p.tree_errors.front()});  // cutoff chosen per light count in run_sweep
                     } else if (m == render::Method::deferred) {
                         for (double c : p.cutoffs) out.push_back({m, lights, t, c});
                     } else if (m == render::Method::deferred_tree) {
@@ -386,8 +390,10 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
             scene::Scene exact = configured;  // its lights' ranges not yet assigned
             exact.attenuation.cutoff = 0.0;
             scene::expand_light_generators(exact);
-            truths[truth_key] = meshes ? render::shade_reference(renderer.render(scene::prepare(exact), {render::Method::deferred}).gbuffer, exact)
-                                       : model::shade_exact(exact, model::raycast_scene(exact));
+            truths[truth_key] = meshes
+                                    ? render::shade_reference(
+                                          renderer.render(scene::prepare(exact), {render::Method::deferred}).gbuffer, exact)
+                                    : model::shade_exact(exact, model::raycast_scene(exact));
             exposures[truth_key] = o.exposure > 0.0 ? o.exposure : auto_exposure(truths[truth_key]);
             io::write_png_rgb8(out_dir + "/" + truth_image, preset.width, preset.height,
                                tone_mapped(truths[truth_key], exposures[truth_key]));
@@ -407,8 +413,9 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
         if (naive_c0) exact_lighting[exact_key] = as_pixels(frame.color);
         // Compared with the exact lighting where the sweep has it, so a shard computes it where
         // another shard renders it: the rows do not depend on how the sweep was split.
-        const bool naive_in_sweep = std::find(preset.methods.begin(), preset.methods.end(), render::Method::deferred_naive) !=
-                                    preset.methods.end() && !preset.density;
+        const bool naive_in_sweep = std::find(preset.methods.begin(), preset.methods.end(),
+                                              render::Method::deferred_naive) != preset.methods.end() &&
+                                    !preset.density;
         const bool against_exact = naive_in_sweep && render::method_passes(c.method).lighting &&
                                    c.method != render::Method::deferred_naive && !c.gbuffer_fp16 && c.offset == 0.0;
         if (against_exact && !exact_lighting.count(exact_key)) {
@@ -416,14 +423,20 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
             naive.method = render::Method::deferred_naive;
             naive.cutoff = 0.0;
             naive.tree_error = 0.0;
-            exact_lighting[exact_key] = as_pixels(
-                renderer.render(scene::prepare(configured_scene(sized, naive, preset.light_range)), {naive.method, 1, true, 0, false}).color);
+            exact_lighting[exact_key] =
+                as_pixels(renderer
+                              .render(scene::prepare(configured_scene(sized, naive, preset.light_range)),
+                                      {naive.method, 1, true, 0, false})
+                              .color);
         }
         const auto exact = exact_lighting.find(exact_key);
-        const ImageError lighting_error = against_exact ? compare_images(frame.color, exact->second, exposure) : ImageError{};
-        const std::string image = "images/" + prefix + c.id() + ".png", error_map = "images/" + prefix + c.id() + "_error.png";
+        const ImageError lighting_error =
+            against_exact ? compare_images(frame.color, exact->second, exposure) : ImageError{};
+        const std::string image = "images/" + prefix + c.id() + ".png",
+                          error_map = "images/" + prefix + c.id() + "_error.png";
         io::write_png_preview(out_dir + "/" + image, preset.width, preset.height, frame.color, exposure);
-        io::write_png_rgb8(out_dir + "/" + error_map, preset.width, preset.height, error_heat_map(frame.color, truth, e.peak));
+        io::write_png_rgb8(out_dir + "/" + error_map, preset.width, preset.height,
+                           error_heat_map(frame.color, truth, e.peak));
 
         const render::LightingStats& st = frame.stats;
         const bool gpu_lighting = render::method_passes(c.method).lighting;
@@ -435,7 +448,8 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
             {"lights", c.lights},
             {"tessellation", c.tessellation},
             {"cutoff", c.cutoff},
-            {"tree_error", c.method == render::Method::deferred_tree ? nlohmann::json(c.tree_error) : nlohmann::json(nullptr)},
+            {"tree_error",
+             c.method == render::Method::deferred_tree ? nlohmann::json(c.tree_error) : nlohmann::json(nullptr)},
             {"gbuffer_precision", render::is_deferred(c.method) ? nlohmann::json(frame.gbuffer_fp16 ? "fp16" : "fp32")
                                                                 : nlohmann::json(nullptr)},
             {"offset", c.offset},
@@ -446,7 +460,7 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
             {"culling_ms", pass_json(frame, "culling")},
             {"light_cut_ms", pass_json(frame, "light_cut")},
             {"light_tree_build_ms", c.method == render::Method::deferred_tree ? nlohmann::json(frame.light_tree_build_ms)
-                                                                                : nlohmann::json(nullptr)},
+                                                                              : nlohmann::json(nullptr)},
             {"lighting_ms", pass_json(frame, "lighting")},
             {"forward_ms", pass_json(frame, "forward")},
             {"total_ms", {{"median", frame.total.median_ms}, {"min", frame.total.min_ms}, {"max", frame.total.max_ms}}},
@@ -455,15 +469,17 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
             {"rmse", e.rmse},
             {"rmse_vs_exact", against_exact ? nlohmann::json(lighting_error.rmse) : nlohmann::json(nullptr)},
             {"max_vs_exact", against_exact ? nlohmann::json(lighting_error.max_abs) : nlohmann::json(nullptr)},
-            {"max_relative_vs_exact", against_exact ? nlohmann::json(max_relative_error(frame.color, exact->second))
-                                                    : nlohmann::json(nullptr)},
+            {"max_relative_vs_exact",
+             against_exact ? nlohmann::json(max_relative_error(frame.color, exact->second)) : nlohmann::json(nullptr)},
             {"max_abs_error", e.max_abs},
             {"psnr_db", std::isfinite(e.psnr_db) ? nlohmann::json(e.psnr_db) : nlohmann::json(nullptr)},
             {"non_finite", e.non_finite},
-            {"gbuffer_max_error", gpu_lighting ? nlohmann::json(gbuffer_error(frame, prepared.scene(), 4096)) : nlohmann::json(nullptr)},
+            {"gbuffer_max_error",
+             gpu_lighting ? nlohmann::json(gbuffer_error(frame, prepared.scene(), 4096)) : nlohmann::json(nullptr)},
             {"evaluations", st.evaluated},
             {"in_range", st.in_range},
-            {"culling_efficiency", st.evaluated ? nlohmann::json(double(st.in_range) / double(st.evaluated)) : nlohmann::json(nullptr)},
+            {"culling_efficiency",
+             st.evaluated ? nlohmann::json(double(st.in_range) / double(st.evaluated)) : nlohmann::json(nullptr)},
             {"evaluations_per_s", evaluations_per_s(frame)},
             {"ceiling_fraction", nullptr},  // set_ceiling_fractions, once the ceiling is measured
             {"mean_lights_per_tile", st.mean_lights_per_tile},

@@ -24,9 +24,9 @@ struct ScenePreset {
     std::optional<std::string> scene_file;  // none: the embedded default scene
     std::string scene_label;                // the scene as results.json names it
     std::vector<render::Method> methods;
-    std::vector<int> lights;         // point lights generated over the scene's bounds
-    std::vector<int> tessellation;   // applied to every object
-    std::vector<double> cutoffs;     // swept for the tiled method only; the others run at cutoff 0
+    std::vector<int> lights;                        // point lights generated over the scene's bounds
+    std::vector<int> tessellation;                  // applied to every object
+    std::vector<double> cutoffs;                    // swept for the tiled method only; the others run at cutoff 0
     std::vector<double> tree_errors = {0.05, 0.2};  // the light tree's bound E, swept for deferred-tree
     // Instead of `cutoffs`: per light count, the cutoff that gives about this many lights in range
     // of a surface point on average (calibrated on ray-cast points), used by every method.
@@ -46,8 +46,8 @@ struct SweepOptions {
     std::vector<double> precision_offsets = {0.0, 1e4};
     int frames = 3;
     bool quick = false;
-    double exposure = 0.0;           // tone mapping of PNGs, PSNR and FLIP; 0 = per light count, from the truth
-    double error_target_flip = 0.05; // for the report's recommendation
+    double exposure = 0.0;            // tone mapping of PNGs, PSNR and FLIP; 0 = per light count, from the truth
+    double error_target_flip = 0.05;  // for the report's recommendation
     // Run only every shard_count-th configuration, from the shard_index-th (1-based): --shard K/N.
     int shard_index = 1, shard_count = 1;
 };
@@ -62,10 +62,10 @@ struct Configuration {
     int tessellation;
     double cutoff;
     bool gbuffer_fp16 = false;
-    double offset = 0.0;     // the whole scene moved by (offset, 0, offset)
-    double tree_error = 0.0; // deferred-tree's E
-    size_t scene = 0;        // index into SweepOptions::scenes
-    size_t index = 0;        // position in the whole sweep (all shards)
+    double offset = 0.0;      // the whole scene moved by (offset, 0, offset)
+    double tree_error = 0.0;  // deferred-tree's E
+    size_t scene = 0;         // index into SweepOptions::scenes
+    size_t index = 0;         // position in the whole sweep (all shards)
     // Within its scene, e.g. "deferred-l256-t32-c0.01", "deferred-l256-t32-c0-fp16-o10000",
     // "deferred-tree-l4096-t32-c0-e0.05"; a row's id is "<scene>/" and this.
     std::string id() const;

@@ -132,11 +132,10 @@ void TimestampQueries::write(VkCommandBuffer cmd, VkPipelineStageFlags2 stage, u
 
 std::vector<double> TimestampQueries::read_ms(uint32_t count) const {
     std::vector<uint64_t> ticks(count);
-    VK_CHECK(vkGetQueryPoolResults(device, pool, 0, count, ticks.size() * sizeof(uint64_t), ticks.data(),
-                                   sizeof(uint64_t), VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+    VK_CHECK(vkGetQueryPoolResults(device, pool, 0, count, ticks.size() * sizeof(uint64_t), ticks.data(), sizeof(uint64_t),
+                                   VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
     std::vector<double> ms(count);
-    for (uint32_t k = 0; k < count; ++k)
-        ms[k] = double((ticks[k] - ticks[0]) & valid_mask) * period_ns * 1e-6;
+    for (uint32_t k = 0; k < count; ++k) ms[k] = double((ticks[k] - ticks[0]) & valid_mask) * period_ns * 1e-6;
     return ms;
 }
 

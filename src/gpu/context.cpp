@@ -13,8 +13,7 @@ namespace {
 
 VKAPI_ATTR VkBool32 VKAPI_CALL on_validation_message(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
                                                      VkDebugUtilsMessageTypeFlagsEXT,
-                                                     const VkDebugUtilsMessengerCallbackDataEXT* data,
-                                                     void* user) {
+                                                     const VkDebugUtilsMessengerCallbackDataEXT* data, void* user) {
     auto* counts = static_cast<ValidationCounts*>(user);
     const bool is_error = severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
     (is_error ? counts->errors : counts->warnings)++;
@@ -170,8 +169,7 @@ std::unique_ptr<Context> create_context(const ContextOptions& options) {
     for (VkPhysicalDevice candidate : devices) {
         VkPhysicalDeviceProperties props;
         vkGetPhysicalDeviceProperties(candidate, &props);
-        if (!options.device_name.empty() &&
-            lower(props.deviceName).find(lower(options.device_name)) == std::string::npos) {
+        if (!options.device_name.empty() && lower(props.deviceName).find(lower(options.device_name)) == std::string::npos) {
             rejected += std::string(rejected.empty() ? "" : ", ") + props.deviceName;
             continue;
         }
@@ -189,7 +187,8 @@ std::unique_ptr<Context> create_context(const ContextOptions& options) {
         }
     }
     if (!ctx->physical_device) {
-        std::string wanted = options.device_name.empty() ? "a suitable Vulkan device" : "device '" + options.device_name + "'";
+        std::string wanted =
+            options.device_name.empty() ? "a suitable Vulkan device" : "device '" + options.device_name + "'";
         throw VulkanError("no " + wanted + "; found: " + (rejected.empty() ? "none" : rejected));
     }
     vkGetPhysicalDeviceMemoryProperties(ctx->physical_device, &ctx->memory_properties);
@@ -220,8 +219,8 @@ std::unique_ptr<Context> create_context(const ContextOptions& options) {
     device_info.ppEnabledExtensionNames = device_extensions.data();
     VK_CHECK(vkCreateDevice(ctx->physical_device, &device_info, nullptr, &ctx->device));
     vkGetDeviceQueue(ctx->device, ctx->queue_family, 0, &ctx->queue);
-    ctx->cmd_push_descriptor_set = reinterpret_cast<PFN_vkCmdPushDescriptorSetKHR>(
-        vkGetDeviceProcAddr(ctx->device, "vkCmdPushDescriptorSetKHR"));
+    ctx->cmd_push_descriptor_set =
+        reinterpret_cast<PFN_vkCmdPushDescriptorSetKHR>(vkGetDeviceProcAddr(ctx->device, "vkCmdPushDescriptorSetKHR"));
     return ctx;
 }
 

@@ -119,7 +119,8 @@ Pipeline create_compute_pipeline(const Context& ctx, std::span<const uint32_t> s
 
 Pipeline create_graphics_pipeline(const Context& ctx, const GraphicsPipelineDesc& desc, const PipelineInterface& iface) {
     Pipeline p;
-    create_layouts(ctx, iface, {{VK_SHADER_STAGE_VERTEX_BIT, desc.vertex_spirv}, {VK_SHADER_STAGE_FRAGMENT_BIT, desc.fragment_spirv}},
+    create_layouts(ctx, iface,
+                   {{VK_SHADER_STAGE_VERTEX_BIT, desc.vertex_spirv}, {VK_SHADER_STAGE_FRAGMENT_BIT, desc.fragment_spirv}},
                    p);
     const ShaderModule vs = create_shader_module(ctx.device, desc.vertex_spirv),
                        fs = create_shader_module(ctx.device, desc.fragment_spirv);
@@ -167,8 +168,8 @@ Pipeline create_graphics_pipeline(const Context& ctx, const GraphicsPipelineDesc
 
     std::vector<VkPipelineColorBlendAttachmentState> blend(desc.color_formats.size());
     for (auto& b : blend) {
-        b.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT |
-                           VK_COLOR_COMPONENT_A_BIT;
+        b.colorWriteMask =
+            VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
         if (!desc.accumulate) continue;
         b.blendEnable = VK_TRUE;
         b.srcColorBlendFactor = b.dstColorBlendFactor = VK_BLEND_FACTOR_ONE;
@@ -215,12 +216,14 @@ VkWriteDescriptorSet& DescriptorWrites::add(uint32_t binding, VkDescriptorType t
 }
 
 DescriptorWrites& DescriptorWrites::uniform_buffer(uint32_t binding, VkBuffer buffer) {
-    add(binding, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER).pBufferInfo = &buffers_.emplace_back(VkDescriptorBufferInfo{buffer, 0, VK_WHOLE_SIZE});
+    add(binding, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER).pBufferInfo =
+        &buffers_.emplace_back(VkDescriptorBufferInfo{buffer, 0, VK_WHOLE_SIZE});
     return *this;
 }
 
 DescriptorWrites& DescriptorWrites::storage_buffer(uint32_t binding, VkBuffer buffer) {
-    add(binding, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER).pBufferInfo = &buffers_.emplace_back(VkDescriptorBufferInfo{buffer, 0, VK_WHOLE_SIZE});
+    add(binding, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER).pBufferInfo =
+        &buffers_.emplace_back(VkDescriptorBufferInfo{buffer, 0, VK_WHOLE_SIZE});
     return *this;
 }
 
@@ -241,7 +244,8 @@ DescriptorWrites& DescriptorWrites::sampled_image(uint32_t binding, VkSampler sa
     return *this;
 }
 
-DescriptorWrites descriptors_in_order(const Pipeline& pipeline, std::initializer_list<Descriptor> descriptors, uint32_t first) {
+DescriptorWrites descriptors_in_order(const Pipeline& pipeline, std::initializer_list<Descriptor> descriptors,
+                                      uint32_t first) {
     DescriptorWrites writes;
     uint32_t binding = first;
     for (const Descriptor& d : descriptors) {
@@ -273,9 +277,10 @@ void push_descriptors(const Context& ctx, VkCommandBuffer cmd, VkPipelineBindPoi
         const auto it = std::find_if(pipeline.bindings.begin(), pipeline.bindings.end(),
                                      [&](const VkDescriptorSetLayoutBinding& b) { return b.binding == write.dstBinding; });
         if (it == pipeline.bindings.end() || it->descriptorType != write.descriptorType)
-            throw InterfaceError("pipeline " + pipeline.name + ": binding " + std::to_string(write.dstBinding) + " is written as " +
-                                 descriptor_type_name(write.descriptorType) + ", but its layout has " +
-                                 (it == pipeline.bindings.end() ? "no such binding" : descriptor_type_name(it->descriptorType)));
+            throw InterfaceError(
+                "pipeline " + pipeline.name + ": binding " + std::to_string(write.dstBinding) + " is written as " +
+                descriptor_type_name(write.descriptorType) + ", but its layout has " +
+                (it == pipeline.bindings.end() ? "no such binding" : descriptor_type_name(it->descriptorType)));
     }
     ctx.cmd_push_descriptor_set(cmd, bind_point, pipeline.layout, 0, uint32_t(w.size()), w.data());
 }

@@ -22,7 +22,7 @@ struct Pipeline {
     Handle<VkDescriptorSetLayout, vkDestroyDescriptorSetLayout> set_layout;
     Handle<VkPipelineLayout, vkDestroyPipelineLayout> layout;
     Handle<VkPipeline, vkDestroyPipeline> pipeline;
-    std::string name;                                   // the pass, for errors
+    std::string name;                                    // the pass, for errors
     std::vector<VkDescriptorSetLayoutBinding> bindings;  // set 0, as its layout has them
     std::vector<std::string> binding_names;              // parallel to `bindings`; may be empty
 };

@@ -96,7 +96,8 @@ Buffer upload_staged(const Context& ctx, const Buffer& staging, VkBufferUsageFla
     const VkBufferCopy region{0, 0, staging.size};
     vkCmdCopyBuffer(cmd, staging.buffer, b.buffer, 1, &region);
     // The barrier's second scope reaches every command submitted later on the queue: the readers.
-    buffer_barrier(cmd, b.buffer, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, reader_stages, reader_access);
+    buffer_barrier(cmd, b.buffer, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, reader_stages,
+                   reader_access);
     runner.submit_and_wait();
     return b;  // written and waited for: nothing pending (its state stays the initial one)
 }
@@ -153,11 +154,11 @@ Image create_texture(const Context& ctx, int width, int height, const float* rgb
 
 Image create_image(const Context& ctx, VkExtent2D extent, VkFormat format, VkImageUsageFlags usage) {
     VkImageFormatProperties limits;
-    VkResult supported = vkGetPhysicalDeviceImageFormatProperties(
-        ctx.physical_device, format, VK_IMAGE_TYPE_2D, VK_IMAGE_TILING_OPTIMAL, usage, 0, &limits);
+    VkResult supported = vkGetPhysicalDeviceImageFormatProperties(ctx.physical_device, format, VK_IMAGE_TYPE_2D,
+                                                                  VK_IMAGE_TILING_OPTIMAL, usage, 0, &limits);
     if (supported == VK_ERROR_FORMAT_NOT_SUPPORTED)
-        throw VulkanError("device " + ctx.device_name() + " does not support image format " +
-                          std::to_string(format) + " with usage " + std::to_string(usage));
+        throw VulkanError("device " + ctx.device_name() + " does not support image format " + std::to_string(format) +
+                          " with usage " + std::to_string(usage));
     VK_CHECK(supported);
     if (extent.width > limits.maxExtent.width || extent.height > limits.maxExtent.height)
         throw VulkanError("image size " + std::to_string(extent.width) + "x" + std::to_string(extent.height) +
@@ -180,7 +181,8 @@ Image create_image(const Context& ctx, VkExtent2D extent, VkFormat format, VkIma
     VK_CHECK(vkCreateImage(ctx.device, &info, nullptr, img.image.replace(ctx.device)));
     VkMemoryRequirements req;
     vkGetImageMemoryRequirements(ctx.device, img.image, &req);
-    img.memory = allocate(ctx, req, find_memory_type(ctx.memory_properties, req.memoryTypeBits, device_local));  // as gpu_only
+    img.memory =
+        allocate(ctx, req, find_memory_type(ctx.memory_properties, req.memoryTypeBits, device_local));  // as gpu_only
     VK_CHECK(vkBindImageMemory(ctx.device, img.image, img.memory, 0));
 
     VkImageViewCreateInfo view{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};

@@ -21,7 +21,7 @@ struct ResourceState {
     VkImageLayout layout = VK_IMAGE_LAYOUT_UNDEFINED;
     VkPipelineStageFlags2 write_stages = VK_PIPELINE_STAGE_2_NONE;  // the last write, and any layout change since
     VkAccessFlags2 write_access = VK_ACCESS_2_NONE;
-    VkPipelineStageFlags2 read_stages = VK_PIPELINE_STAGE_2_NONE;  // reads since then
+    VkPipelineStageFlags2 read_stages = VK_PIPELINE_STAGE_2_NONE;     // reads since then
     VkPipelineStageFlags2 visible_stages = VK_PIPELINE_STAGE_2_NONE;  // where a barrier made the write visible
     VkAccessFlags2 visible_access = VK_ACCESS_2_NONE;
 };

@@ -8,9 +8,9 @@ namespace {
 
 // The few SPIR-V enumerants the reflection reads (SPIR-V specification, section 3).
 constexpr uint32_t spirv_magic = 0x07230203;
-constexpr uint32_t op_name = 5, op_decorate = 71, op_type_image = 25, op_type_sampler = 26,
-                   op_type_sampled_image = 27, op_type_array = 28, op_type_runtime_array = 29,
-                   op_type_struct = 30, op_type_pointer = 32, op_variable = 59;
+constexpr uint32_t op_name = 5, op_decorate = 71, op_type_image = 25, op_type_sampler = 26, op_type_sampled_image = 27,
+                   op_type_array = 28, op_type_runtime_array = 29, op_type_struct = 30, op_type_pointer = 32,
+                   op_variable = 59;
 constexpr uint32_t decoration_block = 2, decoration_buffer_block = 3, decoration_binding = 33,
                    decoration_descriptor_set = 34;
 constexpr uint32_t storage_uniform_constant = 0, storage_uniform = 2, storage_storage_buffer = 12;
@@ -151,14 +151,14 @@ void check_interface(const std::string& pipeline, std::span<const std::span<cons
                                  " on the C++ side, but the shader has no binding " + std::to_string(binding));
         if (it->second.type != l.binding.descriptorType)
             throw InterfaceError(who + describe(binding, l.name) + " is " + descriptor_type_name(l.binding.descriptorType) +
-                                 " on the C++ side, but " + descriptor_type_name(it->second.type) + " (" +
-                                 it->second.name + ") in the shader");
+                                 " on the C++ side, but " + descriptor_type_name(it->second.type) + " (" + it->second.name +
+                                 ") in the shader");
         if (!l.name.empty() && l.name != it->second.name)
             throw InterfaceError(who + describe(binding, l.name) + " is " + it->second.name + " in the shader");
     }
     for (const auto& [binding, b] : shader) {
-        const bool bound = std::any_of(layout.begin(), layout.end(),
-                                       [&](const NamedBinding& l) { return l.binding.binding == binding; });
+        const bool bound =
+            std::any_of(layout.begin(), layout.end(), [&](const NamedBinding& l) { return l.binding.binding == binding; });
         if (!bound)
             throw InterfaceError(who + "the shader's " + describe(binding, b.name) + ", " + descriptor_type_name(b.type) +
                                  ", is missing on the C++ side");

@@ -6,7 +6,8 @@ namespace gpu {
 
 const char* result_name(VkResult result) {
     switch (result) {
-#define SHADELAB_RESULT(name) case name: return #name;
+#define SHADELAB_RESULT(name) \
+    case name: return #name;
         SHADELAB_RESULT(VK_SUCCESS)
         SHADELAB_RESULT(VK_NOT_READY)
         SHADELAB_RESULT(VK_TIMEOUT)

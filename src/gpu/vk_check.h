@@ -18,9 +18,8 @@ const char* result_name(VkResult result);
 
 }  // namespace gpu
 
-#define VK_CHECK(call)                                                        \
-    do {                                                                      \
-        VkResult vk_check_result_ = (call);                                   \
-        if (vk_check_result_ != VK_SUCCESS)                                   \
-            ::gpu::throw_vulkan_error(vk_check_result_, #call, __FILE__, __LINE__); \
+#define VK_CHECK(call)                                                                                              \
+    do {                                                                                                            \
+        VkResult vk_check_result_ = (call);                                                                         \
+        if (vk_check_result_ != VK_SUCCESS) ::gpu::throw_vulkan_error(vk_check_result_, #call, __FILE__, __LINE__); \
     } while (0)

@@ -26,7 +26,8 @@ FolderLock::FolderLock(std::filesystem::path lock_file, const std::string& folde
                               "); wait for it to end or choose another --out");
             throw IoError(path_.string() + ": cannot lock: " + std::strerror(error));
         }
-        struct stat held {}, named {};
+        struct stat held {
+        }, named{};
         if (::fstat(fd, &held) == 0 && ::stat(path_.c_str(), &named) == 0 && held.st_dev == named.st_dev &&
             held.st_ino == named.st_ino) {
             fd_ = fd;

@@ -10,9 +10,9 @@
 #include <stb/stb_image_write.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <climits>
 #include <cmath>
-#include <cerrno>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -81,8 +81,8 @@ void write_exr(const std::string& path, int width, int height, const std::vector
         const std::size_t row_bytes = sizeof(float) * static_cast<std::size_t>(width);
         for (const ExrChannel& channel : channels) {
             header.channels().insert(channel.name, Imf::Channel(Imf::FLOAT));
-            frame_buffer.insert(channel.name, Imf::Slice::Make(Imf::FLOAT, channel.values.data(),
-                                                               header.dataWindow(), sizeof(float), row_bytes));
+            frame_buffer.insert(channel.name, Imf::Slice::Make(Imf::FLOAT, channel.values.data(), header.dataWindow(),
+                                                               sizeof(float), row_bytes));
         }
         {
             // The offset table is written by the destructor, which swallows errors; hence the check below.
@@ -180,7 +180,8 @@ void write_png_rgb8(const std::string& path, int width, int height, std::span<co
         auto* bytes = static_cast<std::vector<char>*>(context);
         bytes->insert(bytes->end(), static_cast<char*>(data), static_cast<char*>(data) + size);
     };
-    if (stbi_write_png_to_func(append, &encoded, width, height, 3, const_cast<std::uint8_t*>(rgb.data()), width * 3) == 0 || encoded.empty()) {
+    if (stbi_write_png_to_func(append, &encoded, width, height, 3, const_cast<std::uint8_t*>(rgb.data()), width * 3) == 0 ||
+        encoded.empty()) {
         throw IoError("cannot encode PNG " + quoted(path));
     }
 
@@ -193,7 +194,8 @@ void write_png_rgb8(const std::string& path, int width, int height, std::span<co
         if (!file) {
             const int error = errno;  // streams do not report why; errno from open/write usually does
             discard_temp(temp);
-            throw IoError("cannot write PNG " + quoted(path) + (error != 0 ? ": " + std::string(std::strerror(error)) : ""));
+            throw IoError("cannot write PNG " + quoted(path) +
+                          (error != 0 ? ": " + std::string(std::strerror(error)) : ""));
         }
     }
     commit_temp(temp, path);
@@ -202,8 +204,8 @@ void write_png_rgb8(const std::string& path, int width, int height, std::span<co
 void write_png_preview(const std::string& path, int width, int height, std::span<const float> rgba, double exposure) {
     const std::size_t pixels = pixel_count("write_png_preview", path, width, height);
     if (rgba.size() != pixels * 4) {
-        throw IoError("write_png_preview " + quoted(path) + ": " + std::to_string(rgba.size()) +
-                      " floats, expected " + std::to_string(pixels * 4) + " (RGBA)");
+        throw IoError("write_png_preview " + quoted(path) + ": " + std::to_string(rgba.size()) + " floats, expected " +
+                      std::to_string(pixels * 4) + " (RGBA)");
     }
     if (!std::isfinite(exposure) || exposure <= 0.0) {
         throw IoError("write_png_preview " + quoted(path) + ": exposure must be finite and positive");

@@ -230,8 +230,7 @@ void OutputDir::commit() {
     // The new output is in place: what follows only tidies up, so its errors do not fail the run.
     try {
         sync_path(target_.parent_path());
-    } catch (const IoError&) {
-    }
+    } catch (const IoError&) {}
     if (replacing) fs::remove_all(old, ec);
 }
 

@@ -15,10 +15,10 @@ using glm::dvec3;
 
 struct Surface {
     dvec3 position;
-    dvec3 normal;     // need not be unit length: normalised here; zero length = no direct light
-    dvec3 albedo;     // rho
-    dvec3 specular;   // rho_s
-    double shininess; // m >= 0
+    dvec3 normal;      // need not be unit length: normalised here; zero length = no direct light
+    dvec3 albedo;      // rho
+    dvec3 specular;    // rho_s
+    double shininess;  // m >= 0
 };
 
 // Same value as shaders/shared.h MIN_LIGHT_DISTANCE: how close a light may come before 1/r^2 is capped.

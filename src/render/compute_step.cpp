@@ -7,15 +7,16 @@ namespace render {
 
 gpu::Pipeline create_compute_step(const gpu::Context& ctx, const char* name, std::span<const uint32_t> spirv,
                                   std::span<const gpu::Binding> bindings, uint32_t push_constant_size) {
-    const gpu::PipelineInterface iface = gpu::pass_interface(
-        name, bindings, push_constant_size, push_constant_size ? VK_SHADER_STAGE_COMPUTE_BIT : 0);
+    const gpu::PipelineInterface iface =
+        gpu::pass_interface(name, bindings, push_constant_size, push_constant_size ? VK_SHADER_STAGE_COMPUTE_BIT : 0);
     return gpu::create_compute_pipeline(ctx, spirv, iface, unspecialised());
 }
 
 void bind_compute_step(const gpu::Context& ctx, VkCommandBuffer cmd, const gpu::Pipeline& pipeline,
                        std::initializer_list<gpu::Descriptor> descriptors) {
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.pipeline);
-    gpu::push_descriptors(ctx, cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline, gpu::descriptors_in_order(pipeline, descriptors));
+    gpu::push_descriptors(ctx, cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline,
+                          gpu::descriptors_in_order(pipeline, descriptors));
 }
 
 void zero_for_compute(VkCommandBuffer cmd, const gpu::Buffer& counter) {

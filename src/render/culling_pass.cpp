@@ -21,7 +21,7 @@ constexpr VkDescriptorType uniform = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, storage 
 constexpr gpu::Binding bounds_bindings[] = {{uniform, "FrameBlock"}, {image, "g_position"}, {storage, "Bounds"}};
 constexpr gpu::Binding coarse_bindings[] = {
     {uniform, "FrameBlock"}, {storage, "Bounds"}, {texels, "lights"}, {storage, "CoarseCounts"}, {storage, "CoarseLights"}};
-constexpr gpu::Binding fine_bindings[] = {{uniform, "FrameBlock"}, {storage, "Bounds"},   {texels, "lights"},
+constexpr gpu::Binding fine_bindings[] = {{uniform, "FrameBlock"},   {storage, "Bounds"},      {texels, "lights"},
                                           {storage, "CoarseCounts"}, {texels, "coarse_light"}, {storage, "Lists"},
                                           {storage, "ListPool"},     {storage, "PoolUse"}};
 }  // namespace
@@ -45,8 +45,8 @@ TileLists create_tile_lists(const gpu::Context& ctx, VkExtent2D image, TileListU
     // The pool: POOL_LIGHTS_PER_TILE per tile on average (no more than every tile listing every
     // light), or `pool_entries`; at most what one storage buffer and one texel buffer may hold. A
     // tile that finds it full is shaded with its coarse tile's list instead.
-    VkDeviceSize entries = pool_entries > 0 ? pool_entries
-                                            : tiles * std::min<uint32_t>(std::max(light_count, 1u), POOL_LIGHTS_PER_TILE);
+    VkDeviceSize entries =
+        pool_entries > 0 ? pool_entries : tiles * std::min<uint32_t>(std::max(light_count, 1u), POOL_LIGHTS_PER_TILE);
     entries = std::min<VkDeviceSize>({entries, limits.maxStorageBufferRange / sizeof(shared::GpuLight),
                                       limits.maxTexelBufferElements / 2, 0x7FFFFFFFu / 2});
     if (!listed) entries = 1;
@@ -86,12 +86,14 @@ gpu::PassUses CullingPass::uses(const GBuffer& g, const TileLists& l) {
 const gpu::Pipeline& CullingPass::bounds_pipeline(GBufferPrecision precision) {
     auto it = bounds_pipelines_.find(precision);
     if (it != bounds_pipelines_.end()) return it->second;
-    const auto spirv = precision == GBufferPrecision::fp32 ? gpu::shaders::tile_bounds_comp() : gpu::shaders::tile_bounds_fp16_comp();
-    return bounds_pipelines_.emplace(precision, create_compute_step(ctx_, "tile_bounds", spirv, bounds_bindings)).first->second;
+    const auto spirv =
+        precision == GBufferPrecision::fp32 ? gpu::shaders::tile_bounds_comp() : gpu::shaders::tile_bounds_fp16_comp();
+    return bounds_pipelines_.emplace(precision, create_compute_step(ctx_, "tile_bounds", spirv, bounds_bindings))
+        .first->second;
 }
 
-void CullingPass::record(VkCommandBuffer cmd, const GBuffer& g, const LightBuffer& lights,
-                         const gpu::Buffer& frame_params, const TileLists& l) {
+void CullingPass::record(VkCommandBuffer cmd, const GBuffer& g, const LightBuffer& lights, const gpu::Buffer& frame_params,
+                         const TileLists& l) {
     if (!coarse_pipeline_)
         coarse_pipeline_ = create_compute_step(ctx_, "cull_coarse", gpu::shaders::cull_coarse_comp(), coarse_bindings,
                                                sizeof(shared::LightRange));
@@ -107,8 +109,9 @@ void CullingPass::record(VkCommandBuffer cmd, const GBuffer& g, const LightBuffe
 
     // The lights in bounded ranges (llvmpipe's loop limit), each appending to the lists in order.
     const std::vector<shared::LightRange> ranges = light_ranges(lights.count);
-    bind_compute_step(ctx_, cmd, *coarse_pipeline_,
-                      {frame_params.buffer, l.bounds.buffer, lights.view.view, l.coarse_counts.buffer, l.coarse_indices.buffer});
+    bind_compute_step(
+        ctx_, cmd, *coarse_pipeline_,
+        {frame_params.buffer, l.bounds.buffer, lights.view.view, l.coarse_counts.buffer, l.coarse_indices.buffer});
     for (size_t r = 0; r < ranges.size(); ++r) {
         if (r > 0)
             written_for_compute(cmd, {&l.coarse_counts, &l.coarse_indices}, VK_PIPELINE_STAGE_2_NONE,

@@ -20,15 +20,15 @@ namespace render {
 // What the culling pass writes and the lighting pass reads.
 struct TileLists {
     VkExtent2D tiles{}, coarse_tiles{};
-    gpu::Buffer bounds;                      // TileBounds per tile
-    gpu::Buffer coarse_counts;               // per coarse tile; > TILE_LIGHT_CAPACITY: overflowed
-    gpu::Buffer coarse_indices;              // TILE_LIGHT_CAPACITY light indices per coarse tile
-    gpu::BufferView coarse_index_view;       // R32_UINT
-    gpu::Buffer lists;                       // TileList per tile
-    gpu::Buffer pool;                        // every tile's lights, two RGBA32F texels each
-    gpu::BufferView pool_view;               // RGBA32F
-    gpu::Buffer pool_used;                   // one uint: entries the tiles took this frame
-    gpu::Buffer surfaces;                    // TileSurface per tile (the light tree's cut)
+    gpu::Buffer bounds;                 // TileBounds per tile
+    gpu::Buffer coarse_counts;          // per coarse tile; > TILE_LIGHT_CAPACITY: overflowed
+    gpu::Buffer coarse_indices;         // TILE_LIGHT_CAPACITY light indices per coarse tile
+    gpu::BufferView coarse_index_view;  // R32_UINT
+    gpu::Buffer lists;                  // TileList per tile
+    gpu::Buffer pool;                   // every tile's lights, two RGBA32F texels each
+    gpu::BufferView pool_view;          // RGBA32F
+    gpu::Buffer pool_used;              // one uint: entries the tiles took this frame
+    gpu::Buffer surfaces;               // TileSurface per tile (the light tree's cut)
     uint32_t pool_entries = 0;
 };
 

@@ -26,15 +26,16 @@ ForwardTarget create_forward_target(const gpu::Context& ctx, VkExtent2D extent) 
 }
 
 gpu::PassUses ForwardPass::uses(const ForwardTarget& target) {
-    return {{{&target.color, gpu::use::color_attachment_blend, true}, {&target.depth, gpu::use::depth_attachment, true}}, {}};
+    return {{{&target.color, gpu::use::color_attachment_blend, true}, {&target.depth, gpu::use::depth_attachment, true}},
+            {}};
 }
 
 const gpu::Pipeline& ForwardPass::pipeline(const Specialisation& spec, bool accumulate) {
     const auto key = std::pair(spec, accumulate);
     auto it = pipelines_.find(key);
     if (it != pipelines_.end()) return it->second;
-    const gpu::PipelineInterface iface = gpu::pass_interface(
-        "forward", forward_bindings, sizeof(shared::ForwardDraw), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT);
+    const gpu::PipelineInterface iface = gpu::pass_interface("forward", forward_bindings, sizeof(shared::ForwardDraw),
+                                                             VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT);
     gpu::GraphicsPipelineDesc desc;
     desc.vertex_spirv = gpu::shaders::forward_vert();
     desc.fragment_spirv = gpu::shaders::forward_frag();
@@ -48,7 +49,8 @@ const gpu::Pipeline& ForwardPass::pipeline(const Specialisation& spec, bool accu
         VkFormatProperties props;
         vkGetPhysicalDeviceFormatProperties(ctx_.physical_device, forward_color_format, &props);
         if (!(props.optimalTilingFeatures & VK_FORMAT_FEATURE_COLOR_ATTACHMENT_BLEND_BIT))
-            throw gpu::VulkanError(ctx_.device_name() + " cannot blend RGBA32F attachments, which the forward methods need past " +
+            throw gpu::VulkanError(ctx_.device_name() +
+                                   " cannot blend RGBA32F attachments, which the forward methods need past " +
                                    std::to_string(LIGHTS_PER_DISPATCH) + " lights; use a deferred method");
     }
     return pipelines_.emplace(key, gpu::create_graphics_pipeline(ctx_, desc, iface)).first->second;

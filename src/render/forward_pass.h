@@ -13,8 +13,8 @@
 #include "gpu/pipelines.h"
 #include "gpu/resources.h"
 #include "render/light_buffer.h"
-#include "render/specialisation.h"
 #include "render/scene_geometry.h"
+#include "render/specialisation.h"
 
 namespace render {
 
@@ -33,9 +33,8 @@ public:
     static gpu::PassUses uses(const ForwardTarget& target);
     // `spec[SPEC_FORWARD_MODE]` picks the shading model. Expects uses(target) handed over. Clears
     // to `clear` (background or fog colour, alpha 0); leaves the colour image written.
-    void record(VkCommandBuffer cmd, const Specialisation& spec, const ForwardTarget& target,
-                const SceneGeometry& geometry, const LightBuffer& lights, const gpu::Buffer& frame_params,
-                const glm::vec4& clear);
+    void record(VkCommandBuffer cmd, const Specialisation& spec, const ForwardTarget& target, const SceneGeometry& geometry,
+                const LightBuffer& lights, const gpu::Buffer& frame_params, const glm::vec4& clear);
 
 private:
     // `accumulate`: the pipeline of the second and later light ranges (GraphicsPipelineDesc).

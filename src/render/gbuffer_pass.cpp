@@ -32,7 +32,8 @@ int gbuffer_bytes_per_pixel(GBufferPrecision precision) {
 std::string fp16_gbuffer_problem(const SceneGeometry& geometry) {
     if (geometry.max_vertex_distance <= fp16_distance_limit) return "";
     char line[160];
-    std::snprintf(line, sizeof line, "the scene reaches %.6g units from the camera, beyond the %.6g (65504 / 2) that fp16 positions hold",
+    std::snprintf(line, sizeof line,
+                  "the scene reaches %.6g units from the camera, beyond the %.6g (65504 / 2) that fp16 positions hold",
                   geometry.max_vertex_distance, fp16_distance_limit);
     return line;
 }

@@ -68,7 +68,8 @@ public:
     // overwritten (cleared).
     static gpu::PassUses uses(const GBuffer& gbuffer);
     // Expects uses(gbuffer) handed over; leaves the images written as attachments.
-    void record(VkCommandBuffer cmd, const GBuffer& gbuffer, const SceneGeometry& geometry, const gpu::Buffer& frame_params);
+    void record(VkCommandBuffer cmd, const GBuffer& gbuffer, const SceneGeometry& geometry,
+                const gpu::Buffer& frame_params);
 
 private:
     const gpu::Pipeline& pipeline(GBufferPrecision precision, bool textured);

@@ -43,8 +43,8 @@ const gpu::Pipeline& LightCutPass::surface_pipeline(GBufferPrecision precision) 
 void LightCutPass::record(VkCommandBuffer cmd, const GBuffer& g, const LightTree& tree, const LightBuffer& lights,
                           const gpu::Buffer& frame_params, const TileLists& l) {
     if (!cut_pipeline_)
-        cut_pipeline_ = create_compute_step(ctx_, "light_cut", gpu::shaders::light_cut_comp(), cut_bindings,
-                                            sizeof(shared::TreeCut));
+        cut_pipeline_ =
+            create_compute_step(ctx_, "light_cut", gpu::shaders::light_cut_comp(), cut_bindings, sizeof(shared::TreeCut));
     zero_for_compute(cmd, l.pool_used);  // the pool is handed out from zero each frame
 
     const shared::TreeCut push{{tree.leaf_base, tree.lights, lights.count, 0u}};  // as the lighting pass's

@@ -14,7 +14,7 @@ namespace {
 struct TreeBuilder {
     const std::vector<glm::vec3>& position;  // float, camera-relative: what the GPU holds
     const std::vector<scene::PointLight>& lights;
-    std::vector<uint32_t> order;             // light indices, permuted by the splits
+    std::vector<uint32_t> order;  // light indices, permuted by the splits
     std::vector<shared::GpuTreeNode> nodes;
     uint32_t leaf_base;
 
@@ -32,11 +32,10 @@ struct TreeBuilder {
             // The first half takes ceil(n / 2), which fits in its slots / 2 since n <= slots; ties
             // broken by index, so the tree is the same on every standard library.
             const uint32_t middle = first + (last - first + 1) / 2;
-            std::nth_element(order.begin() + first, order.begin() + middle, order.begin() + last,
-                             [&](uint32_t a, uint32_t b) {
-                                 return position[a][axis] != position[b][axis] ? position[a][axis] < position[b][axis]
-                                                                               : a < b;
-                             });
+            std::nth_element(
+                order.begin() + first, order.begin() + middle, order.begin() + last, [&](uint32_t a, uint32_t b) {
+                    return position[a][axis] != position[b][axis] ? position[a][axis] < position[b][axis] : a < b;
+                });
             build(2 * k, first, middle, slots / 2);
             build(2 * k + 1, middle, last, slots / 2);
         }
@@ -57,8 +56,10 @@ struct TreeBuilder {
             weighted += w * glm::dvec3(position[l]);
             plain += glm::dvec3(position[l]);
             weight += w;
-            if (lights[l].range) reach = std::max(reach, *lights[l].range), limited = true;
-            else unlimited = true;
+            if (lights[l].range)
+                reach = std::max(reach, *lights[l].range), limited = true;
+            else
+                unlimited = true;
         }
         const uint32_t count = last - first;
         // The centroid of the lights weighted by intensity (where it rounds out of the box, the

@@ -34,7 +34,7 @@ struct LightTree {
     gpu::Buffer buffer;
     gpu::BufferView view;  // RGBA32F texels, four per node
     uint32_t leaf_base = 1, lights = 0;
-    double build_ms = 0;   // host time of build_light_tree
+    double build_ms = 0;  // host time of build_light_tree
 };
 LightTree upload_light_tree(const gpu::Context& ctx, const scene::Scene& scene, glm::dvec3 origin);
 

@@ -15,10 +15,18 @@ namespace {
 // shaders/lighting.comp's bindings, in binding order.
 constexpr VkDescriptorType image = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, texels = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
                            storage = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-constexpr gpu::Binding lighting_bindings[] = {
-    {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, "FrameBlock"}, {image, "g_position"}, {image, "g_normal"}, {image, "g_albedo"},
-    {image, "g_specular"}, {texels, "lights"}, {image, "out_color"}, {storage, "Lists"}, {texels, "pool"},
-    {storage, "Stats"}, {texels, "coarse_light"}, {texels, "nodes"}};
+constexpr gpu::Binding lighting_bindings[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, "FrameBlock"},
+                                              {image, "g_position"},
+                                              {image, "g_normal"},
+                                              {image, "g_albedo"},
+                                              {image, "g_specular"},
+                                              {texels, "lights"},
+                                              {image, "out_color"},
+                                              {storage, "Lists"},
+                                              {texels, "pool"},
+                                              {storage, "Stats"},
+                                              {texels, "coarse_light"},
+                                              {texels, "nodes"}};
 
 }  // namespace
 
@@ -45,7 +53,8 @@ const gpu::Pipeline& LightingPass::pipeline(const Specialisation& spec, GBufferP
     if (it != pipelines_.end()) return it->second;
     const gpu::PipelineInterface iface =
         gpu::pass_interface("lighting", lighting_bindings, sizeof(shared::LightingStep), VK_SHADER_STAGE_COMPUTE_BIT);
-    const auto spirv = precision == GBufferPrecision::fp32 ? gpu::shaders::lighting_comp() : gpu::shaders::lighting_fp16_comp();
+    const auto spirv =
+        precision == GBufferPrecision::fp32 ? gpu::shaders::lighting_comp() : gpu::shaders::lighting_fp16_comp();
     return pipelines_.emplace(key, gpu::create_compute_pipeline(ctx_, spirv, iface, spec)).first->second;
 }
 
@@ -72,12 +81,11 @@ void LightingPass::record(VkCommandBuffer cmd, const Specialisation& spec, const
                                           VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                                           VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                                           VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_GENERAL}});
-        const shared::LightingStep step{ranges[r], {tree ? glm::uvec4(tree->leaf_base, tree->lights, lights.count, 0u)
-                                                         : glm::uvec4(0u)}};
+        const shared::LightingStep step{
+            ranges[r], {tree ? glm::uvec4(tree->leaf_base, tree->lights, lights.count, 0u) : glm::uvec4(0u)}};
         vkCmdPushConstants(cmd, p.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof step, &step);
         vkCmdDispatch(cmd, tiles.width, tiles.height, 1);
     }
-
 }
 
 }  // namespace render

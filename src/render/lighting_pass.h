@@ -36,8 +36,8 @@ public:
     // Expects uses(...) handed over; leaves `output` and `stats` (TileStats per tile) written.
     // `tree`: deferred-tree's, whose tiles' lists may send their pixels to walk it; else null.
     void record(VkCommandBuffer cmd, const Specialisation& spec, const GBuffer& gbuffer, const LightBuffer& lights,
-                const gpu::Buffer& frame_params, const TileLists& lists, const LightTree* tree,
-                const gpu::Buffer& stats, const gpu::Image& output);
+                const gpu::Buffer& frame_params, const TileLists& lists, const LightTree* tree, const gpu::Buffer& stats,
+                const gpu::Image& output);
 
 private:
     const gpu::Pipeline& pipeline(const Specialisation& spec, GBufferPrecision precision);

@@ -58,14 +58,16 @@ ReadbackTarget::ReadbackTarget(const gpu::Context& ctx, const ViewTargets& targe
     color_ = targets.color() != nullptr;
     for (const gpu::Image* image : images) {
         const VkDeviceSize bytes = VkDeviceSize(image->extent.width) * image->extent.height * texel_bytes(image->format);
-        copies_.push_back({image, gpu::create_buffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::BufferMemory::readback)});
+        copies_.push_back(
+            {image, gpu::create_buffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::BufferMemory::readback)});
     }
     const MethodPasses m = method_passes(targets.method);
     if (!targets.lists || !(m.culling || m.light_cut)) return;
     std::vector<const gpu::Buffer*> sources{&targets.lists->lists, &targets.lists->pool_used};
     if (m.culling) sources.push_back(&targets.lists->coarse_counts);
     for (const gpu::Buffer* b : sources)
-        list_copies_.push_back({b, gpu::create_buffer(ctx, b->size, VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::BufferMemory::readback)});
+        list_copies_.push_back(
+            {b, gpu::create_buffer(ctx, b->size, VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::BufferMemory::readback)});
 }
 
 void ReadbackTarget::record(VkCommandBuffer cmd, const FrameOutput& frame) {
@@ -97,12 +99,22 @@ void ReadbackTarget::record(VkCommandBuffer cmd, const FrameOutput& frame) {
     gpu::hand_over(cmd, {}, host);
 }
 
-std::vector<glm::vec4> ReadbackTarget::position() const { return gbuffer_ ? decode(*copies_[0].image, copies_[0].buffer) : std::vector<glm::vec4>{}; }
-std::vector<glm::vec4> ReadbackTarget::normal() const { return gbuffer_ ? decode(*copies_[1].image, copies_[1].buffer) : std::vector<glm::vec4>{}; }
-std::vector<glm::vec4> ReadbackTarget::albedo() const { return gbuffer_ ? decode(*copies_[2].image, copies_[2].buffer) : std::vector<glm::vec4>{}; }
-std::vector<glm::vec4> ReadbackTarget::specular() const { return gbuffer_ ? decode(*copies_[3].image, copies_[3].buffer) : std::vector<glm::vec4>{}; }
+std::vector<glm::vec4> ReadbackTarget::position() const {
+    return gbuffer_ ? decode(*copies_[0].image, copies_[0].buffer) : std::vector<glm::vec4>{};
+}
+std::vector<glm::vec4> ReadbackTarget::normal() const {
+    return gbuffer_ ? decode(*copies_[1].image, copies_[1].buffer) : std::vector<glm::vec4>{};
+}
+std::vector<glm::vec4> ReadbackTarget::albedo() const {
+    return gbuffer_ ? decode(*copies_[2].image, copies_[2].buffer) : std::vector<glm::vec4>{};
+}
+std::vector<glm::vec4> ReadbackTarget::specular() const {
+    return gbuffer_ ? decode(*copies_[3].image, copies_[3].buffer) : std::vector<glm::vec4>{};
+}
 
-std::vector<float> ReadbackTarget::color() const { return color_ ? elements<float>(copies_.back().buffer) : std::vector<float>{}; }
+std::vector<float> ReadbackTarget::color() const {
+    return color_ ? elements<float>(copies_.back().buffer) : std::vector<float>{};
+}
 
 std::vector<shared::TileList> ReadbackTarget::tile_lists() const {
     return list_copies_.empty() ? std::vector<shared::TileList>{} : elements<shared::TileList>(list_copies_[0].buffer);

@@ -1,7 +1,7 @@
 // The reference method: the CPU double-precision model on the decoded G-buffer.
+#include "render/reference_shading.h"
 #include "model/parallel_rows.h"
 #include "model/phong.h"
-#include "render/reference_shading.h"
 
 namespace render {
 

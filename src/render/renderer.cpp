@@ -151,7 +151,8 @@ std::vector<std::string> pass_names(Method method) {
 
 Renderer::Renderer(const gpu::Context& ctx)
     : ctx_(ctx),
-      passes_(std::make_unique<Passes>(Passes{GBufferPass(ctx), CullingPass(ctx), LightCutPass(ctx), LightingPass(ctx), ForwardPass(ctx)})) {}
+      passes_(std::make_unique<Passes>(
+          Passes{GBufferPass(ctx), CullingPass(ctx), LightCutPass(ctx), LightingPass(ctx), ForwardPass(ctx)})) {}
 
 Renderer::~Renderer() = default;
 
@@ -227,8 +228,8 @@ Frame Renderer::render(const scene::PreparedScene& prepared, const RenderOptions
     const std::string fp16_problem = m.gbuffer && options.gbuffer_fp16 ? fp16_gbuffer_problem(g.geometry) : "";
     const GBufferPrecision precision =
         options.gbuffer_fp16 && fp16_problem.empty() ? GBufferPrecision::fp16 : GBufferPrecision::fp32;
-    const ViewTargets targets = create_view_targets(ctx_, options.method, extent, precision, g.lights.count,
-                                                    options.pool_entries);
+    const ViewTargets targets =
+        create_view_targets(ctx_, options.method, extent, precision, g.lights.count, options.pool_entries);
     FrameInputs inputs = create_frame_inputs(ctx_, extent);
     write_frame_params(inputs, s, g.lights.count, g.origin);
     const Specialisation shading = shading_specialisation(s, options.specialise);

@@ -8,8 +8,8 @@
 #include <string_view>
 #include <vector>
 
-#include <glm/glm.hpp>
 #include <vulkan/vulkan.h>
+#include <glm/glm.hpp>
 
 #include "render/gbuffer_contents.h"
 #include "render/specialisation.h"
@@ -40,13 +40,13 @@ enum class Method {
 
 std::optional<Method> parse_method(std::string_view name);
 std::string method_name(Method method);
-std::string method_names();  // "deferred|deferred-naive|...", for --help and errors
+std::string method_names();       // "deferred|deferred-naive|...", for --help and errors
 bool is_deferred(Method method);  // has a G-buffer (and so a GBufferContents in its Frame)
 
 // The passes a method runs, in this order.
 struct MethodPasses {
     bool gbuffer, culling, light_cut, lighting;  // deferred passes (culling and light_cut fill the tile lists)
-    int forward_mode;                 // FORWARD_*, or -1: no forward pass
+    int forward_mode;                            // FORWARD_*, or -1: no forward pass
 };
 MethodPasses method_passes(Method method);
 std::vector<std::string> pass_names(Method method);  // "gbuffer", "culling", "light_cut", "lighting", "forward"
@@ -58,31 +58,31 @@ struct PassTime {
 
 // What the lighting pass did, from its counters and the culling pass's lists.
 struct LightingStats {
-    std::uint64_t evaluated = 0;  // light–pixel evaluations
-    std::uint64_t in_range = 0;   // of those, pairs where the pixel lies within the light's range
-    std::uint64_t covered_pixels = 0;  // pixels with a surface
-    int tiles = 0, covered_tiles = 0;  // covered: holding at least one surface pixel
-    double mean_lights_per_tile = 0;   // lights a covered tile was shaded with (tiled method), over
-    int max_lights_per_tile = 0;       // the tiles not shaded with every light
-    int coarse_capacity = 0;           // lights a coarse tile's list holds
-    int coarse_overflow_tiles = 0;     // coarse tiles reached by more: their tiles tested every light
-    int coarse_list_tiles = 0;         // covered tiles that found the pool full: shaded with their
-                                       // coarse tile's list
-    int overflow_tiles = 0;            // covered tiles shaded with every light: the pool was full
-                                       // and their coarse list had overflowed (deferred), or their
-                                       // cut did not fit at E = 0 (deferred-tree)
-    int own_cut_tiles = 0;             // deferred-tree: covered tiles whose cut did not fit, where
-                                       // each pixel took a cut of its own
+    std::uint64_t evaluated = 0;          // light–pixel evaluations
+    std::uint64_t in_range = 0;           // of those, pairs where the pixel lies within the light's range
+    std::uint64_t covered_pixels = 0;     // pixels with a surface
+    int tiles = 0, covered_tiles = 0;     // covered: holding at least one surface pixel
+    double mean_lights_per_tile = 0;      // lights a covered tile was shaded with (tiled method), over
+    int max_lights_per_tile = 0;          // the tiles not shaded with every light
+    int coarse_capacity = 0;              // lights a coarse tile's list holds
+    int coarse_overflow_tiles = 0;        // coarse tiles reached by more: their tiles tested every light
+    int coarse_list_tiles = 0;            // covered tiles that found the pool full: shaded with their
+                                          // coarse tile's list
+    int overflow_tiles = 0;               // covered tiles shaded with every light: the pool was full
+                                          // and their coarse list had overflowed (deferred), or their
+                                          // cut did not fit at E = 0 (deferred-tree)
+    int own_cut_tiles = 0;                // deferred-tree: covered tiles whose cut did not fit, where
+                                          // each pixel took a cut of its own
     std::uint64_t all_lights_pixels = 0;  // pixels of those whose own cut did not fit either:
                                           // shaded with every light
-    std::uint64_t pool_entries = 0;    // lights the pool of all tiles' lists holds
-    std::uint64_t pool_used = 0;       // entries the tiles took
+    std::uint64_t pool_entries = 0;       // lights the pool of all tiles' lists holds
+    std::uint64_t pool_used = 0;          // entries the tiles took
 };
 
 struct RenderOptions {
     Method method = Method::deferred;
-    int frames = 1;            // timed frames
-    bool specialise = true;    // compile unused features out of the lighting pass
+    int frames = 1;          // timed frames
+    bool specialise = true;  // compile unused features out of the lighting pass
     // Untimed frames first: pipelines compile at their first use (lavapipe: at the first
     // dispatch), which would otherwise land in the first frame's timings.
     int warmup = 0;
@@ -96,20 +96,20 @@ struct RenderOptions {
 struct Frame {
     Method method = Method::deferred;
     int width = 0, height = 0;
-    int light_count = 0;           // lights uploaded (after the cutoff removed the negligible ones)
-    int lights_below_cutoff = 0;   // lights removed: below the cutoff everywhere
-    int frames = 0;                // timed frames
+    int light_count = 0;          // lights uploaded (after the cutoff removed the negligible ones)
+    int lights_below_cutoff = 0;  // lights removed: below the cutoff everywhere
+    int frames = 0;               // timed frames
     bool specialised = true;
     bool gbuffer_fp16 = false;            // the precision used
     bool gbuffer_fp16_requested = false;  // RenderOptions::gbuffer_fp16
     std::string gbuffer_fallback;         // why fp16 was requested but fp32 used; "" otherwise
-    int gbuffer_bytes_per_pixel = 0;  // 0 for the forward methods
-    LightingStats stats;           // GPU lighting methods only
-    double light_tree_build_ms = 0;  // host time of building the light tree (at upload)
-    std::vector<float> color;      // RGBA linear radiance after fog; A = coverage
-    GBufferContents gbuffer;       // empty vectors for the forward methods
-    std::vector<PassTime> passes;  // in execution order
-    PassTime total;                // first pass start to last pass end
+    int gbuffer_bytes_per_pixel = 0;      // 0 for the forward methods
+    LightingStats stats;                  // GPU lighting methods only
+    double light_tree_build_ms = 0;       // host time of building the light tree (at upload)
+    std::vector<float> color;             // RGBA linear radiance after fog; A = coverage
+    GBufferContents gbuffer;              // empty vectors for the forward methods
+    std::vector<PassTime> passes;         // in execution order
+    PassTime total;                       // first pass start to last pass end
 };
 
 class Renderer {

@@ -54,16 +54,19 @@ nlohmann::json scene_report(const scene::Scene& s) {
     j["background"] = vec(s.background);
     nlohmann::json objects = nlohmann::json::array();
     for (const scene::Object& o : s.objects) {
-        const char* type = o.kind == scene::MeshKind::sphere ? "sphere" : o.kind == scene::MeshKind::plane ? "plane" : "triangles";
+        const char* type = o.kind == scene::MeshKind::sphere  ? "sphere"
+                           : o.kind == scene::MeshKind::plane ? "plane"
+                                                              : "triangles";
         nlohmann::json obj = {{"name", o.name},
                               {"type", type},
                               {"tessellation", o.tessellation},
                               {"translation", vec(o.translation)},
                               {"rotation", vec(o.rotation_deg)},
                               {"scale", vec(o.scale)},
-                              {"material", {{"albedo", vec(o.material.albedo)},
-                                            {"specular", vec(o.material.specular)},
-                                            {"shininess", o.material.shininess}}}};
+                              {"material",
+                               {{"albedo", vec(o.material.albedo)},
+                                {"specular", vec(o.material.specular)},
+                                {"shininess", o.material.shininess}}}};
         if (o.kind == scene::MeshKind::sphere) obj["radius"] = o.radius;
         if (o.kind == scene::MeshKind::plane) obj["size"] = o.size;
         if (o.mesh) obj["triangles"] = o.mesh->indices.size() / 3;
@@ -78,11 +81,12 @@ nlohmann::json scene_report(const scene::Scene& s) {
                           {"color", vec(l.color)},
                           {"range", l.range ? nlohmann::json(*l.range) : nlohmann::json(nullptr)}});
     for (const scene::DirectionalLight& l : s.directional_lights)
-        lights.push_back({{"type", "directional"}, {"direction", vec(l.direction)}, {"color", vec(l.color)},
-                          {"range", nullptr}});
+        lights.push_back(
+            {{"type", "directional"}, {"direction", vec(l.direction)}, {"color", vec(l.color)}, {"range", nullptr}});
     j["lights"] = lights;
     nlohmann::json textures = nlohmann::json::array();
-    for (const scene::Texture& t : s.textures) textures.push_back({{"name", t.name}, {"width", t.width}, {"height", t.height}});
+    for (const scene::Texture& t : s.textures)
+        textures.push_back({{"name", t.name}, {"width", t.width}, {"height", t.height}});
     j["textures"] = textures;
     j["warnings"] = s.warnings;
     return j;
@@ -111,8 +115,8 @@ nlohmann::json timings_report(const Frame& frame, const RunInfo& run) {
                                                                             : nlohmann::json(frame.gbuffer_fallback)}};
     j["lights_below_cutoff"] = frame.lights_below_cutoff;
     j["specialised"] = frame.specialised;
-    const bool lighting_pass = std::any_of(frame.passes.begin(), frame.passes.end(),
-                                           [](const PassTime& p) { return p.name == "lighting"; });
+    const bool lighting_pass =
+        std::any_of(frame.passes.begin(), frame.passes.end(), [](const PassTime& p) { return p.name == "lighting"; });
     if (lighting_pass) {  // the compute lighting's counters
         const LightingStats& st = frame.stats;
         j["covered_pixels"] = st.covered_pixels;
@@ -134,8 +138,7 @@ nlohmann::json timings_report(const Frame& frame, const RunInfo& run) {
                       {"own_cut", st.own_cut_tiles}};
         j["all_lights_pixels"] = st.all_lights_pixels;
     }
-    if (run.validated)
-        j["validation"] = {{"errors", run.validation_errors}, {"warnings", run.validation_warnings}};
+    if (run.validated) j["validation"] = {{"errors", run.validation_errors}, {"warnings", run.validation_warnings}};
     return j;
 }
 

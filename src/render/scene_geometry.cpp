@@ -18,7 +18,8 @@ SceneGeometry upload_geometry(const gpu::Context& ctx, const scene::Scene& scene
     SceneGeometry geometry;
     const float white[4] = {1.0f, 1.0f, 1.0f, 1.0f};
     geometry.textures.push_back(gpu::create_texture(ctx, 1, 1, white));
-    for (const scene::Texture& t : scene.textures) geometry.textures.push_back(gpu::create_texture(ctx, t.width, t.height, t.rgba.data()));
+    for (const scene::Texture& t : scene.textures)
+        geometry.textures.push_back(gpu::create_texture(ctx, t.width, t.height, t.rgba.data()));
     geometry.sampler = gpu::create_linear_sampler(ctx);
     for (const scene::Object& object : scene.objects) {
         const scene::Mesh mesh = scene::world_mesh(object);
@@ -31,7 +32,9 @@ SceneGeometry upload_geometry(const gpu::Context& ctx, const scene::Scene& scene
         }
         const bool has_texture = object.albedo_texture >= 0 && size_t(object.albedo_texture) < scene.textures.size();
         geometry.textured |= has_texture;
-        SceneGeometry::Draw draw{uint32_t(indices.size()), uint32_t(mesh.indices.size()), {},
+        SceneGeometry::Draw draw{uint32_t(indices.size()),
+                                 uint32_t(mesh.indices.size()),
+                                 {},
                                  has_texture ? uint32_t(object.albedo_texture + 1) : 0u};
         for (uint32_t index : mesh.indices) indices.push_back(base + index);
         const scene::Material& m = object.material;
@@ -43,8 +46,9 @@ SceneGeometry upload_geometry(const gpu::Context& ctx, const scene::Scene& scene
     if (vertices.empty()) vertices.push_back({});
     if (indices.empty()) indices.push_back(0);
     // Written once, read by every draw of the G-buffer and forward passes: device-local, through staging.
-    geometry.vertices = gpu::upload_buffer(ctx, std::move(vertices), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
-                                           VK_PIPELINE_STAGE_2_VERTEX_ATTRIBUTE_INPUT_BIT, VK_ACCESS_2_VERTEX_ATTRIBUTE_READ_BIT);
+    geometry.vertices =
+        gpu::upload_buffer(ctx, std::move(vertices), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
+                           VK_PIPELINE_STAGE_2_VERTEX_ATTRIBUTE_INPUT_BIT, VK_ACCESS_2_VERTEX_ATTRIBUTE_READ_BIT);
     geometry.indices = gpu::upload_buffer(ctx, std::move(indices), VK_BUFFER_USAGE_INDEX_BUFFER_BIT,
                                           VK_PIPELINE_STAGE_2_INDEX_INPUT_BIT, VK_ACCESS_2_INDEX_READ_BIT);
     return geometry;

@@ -25,7 +25,8 @@ Specialisation shading_specialisation(const scene::Scene& s, bool specialise) {
     }
     spec[SPEC_FOG] = s.fog.enabled;
     bool any_specular = false;
-    for (const scene::Object& o : s.objects) any_specular |= glm::any(glm::greaterThan(o.material.specular, glm::dvec3(0.0)));
+    for (const scene::Object& o : s.objects)
+        any_specular |= glm::any(glm::greaterThan(o.material.specular, glm::dvec3(0.0)));
     spec[SPEC_SPECULAR_TERM] = s.shading.gamma > 0.0 && any_specular;
     spec[SPEC_AMBIENT] = s.shading.alpha > 0.0 && glm::any(glm::greaterThan(s.shading.ambient, glm::dvec3(0.0)));
     spec[SPEC_DIRECTIONAL] = !s.directional_lights.empty();

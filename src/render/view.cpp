@@ -40,9 +40,11 @@ FrameInputs create_frame_inputs(const gpu::Context& ctx, VkExtent2D extent) {
     // The parameters: a few hundred bytes the host writes before each frame. The statistics: the
     // host reads them after every frame (the viewer's overlay), and the lighting pass writes them
     // with one atomic per subgroup, not per pixel, so they are read back where they are written.
-    return {gpu::create_buffer(ctx, sizeof(shared::FrameParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, gpu::BufferMemory::uniform),
+    return {gpu::create_buffer(ctx, sizeof(shared::FrameParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                               gpu::BufferMemory::uniform),
             gpu::create_buffer(ctx, VkDeviceSize(tiles.width) * tiles.height * sizeof(shared::TileStats),
-                               VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::BufferMemory::readback)};
+                               VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                               gpu::BufferMemory::readback)};
 }
 
 void write_frame_params(FrameInputs& inputs, const scene::Scene& scene, uint32_t light_count, glm::dvec3 origin) {

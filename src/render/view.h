@@ -7,8 +7,8 @@
 
 #include <optional>
 
-#include <glm/glm.hpp>
 #include <vulkan/vulkan.h>
+#include <glm/glm.hpp>
 
 #include "gpu/resources.h"
 #include "render/culling_pass.h"
@@ -43,9 +43,9 @@ struct ViewTargets {
     Method method = Method::deferred;
     VkExtent2D extent{};
     GBufferPrecision precision = GBufferPrecision::fp32;
-    std::optional<GBuffer> gbuffer;      // deferred methods
-    std::optional<gpu::Image> lit;       // the compute lighting's output
-    std::optional<TileLists> lists;      // bound by both lighting methods, filled by the tiled one
+    std::optional<GBuffer> gbuffer;  // deferred methods
+    std::optional<gpu::Image> lit;   // the compute lighting's output
+    std::optional<TileLists> lists;  // bound by both lighting methods, filled by the tiled one
     std::optional<ForwardTarget> forward;
     // Image `record` leaves the method's linear radiance in (RGBA32F; a reader asks gpu::hand_over
     // for the layout it needs); null for `reference`.

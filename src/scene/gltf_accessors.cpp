@@ -78,9 +78,8 @@ bool format_allowed(Semantic s, const tinygltf::Accessor& a) {
         case Semantic::normal: return a.type == TINYGLTF_TYPE_VEC3 && c == TINYGLTF_COMPONENT_TYPE_FLOAT;
         case Semantic::texcoord:
             return a.type == TINYGLTF_TYPE_VEC2 &&
-                   (c == TINYGLTF_COMPONENT_TYPE_FLOAT ||
-                    (a.normalized &&
-                     (c == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE || c == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT)));
+                   (c == TINYGLTF_COMPONENT_TYPE_FLOAT || (a.normalized && (c == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
+                                                                            c == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT)));
         case Semantic::indices:
             return a.type == TINYGLTF_TYPE_SCALAR && !a.normalized &&
                    (c == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE || c == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ||
@@ -175,20 +174,20 @@ const unsigned char* Importer::view_bytes(int view_index, std::uint64_t offset, 
 // Reads an accessor used as `semantic` by `user` (e.g. "meshes[0].primitives[1]").
 AccessorValues Importer::read_accessor(int index, Semantic semantic, const std::string& user) const {
     if (index < 0 || std::size_t(index) >= model_.accessors.size())
-        fail(user, std::string(semantic_name(semantic)) + " refers to " + indexed("accessors", index) +
-                       ", which does not exist");
+        fail(user,
+             std::string(semantic_name(semantic)) + " refers to " + indexed("accessors", index) + ", which does not exist");
     const tinygltf::Accessor& a = model_.accessors[std::size_t(index)];
     const std::string name = indexed("accessors", index);
     if (!format_allowed(semantic, a))
-        fail(name, std::string(semantic_name(semantic)) + " must be " + format_rule(semantic) + ", not " + type_name(a.type) +
-                       " of " + (a.normalized ? "normalized " : "") + component_name(a.componentType));
+        fail(name, std::string(semantic_name(semantic)) + " must be " + format_rule(semantic) + ", not " +
+                       type_name(a.type) + " of " + (a.normalized ? "normalized " : "") + component_name(a.componentType));
 
     // Decoded to doubles, then copied into the mesh: a count the file need not back with bytes
     // (no bufferView) or a large buffer of floats grows several times over.
     const std::uint64_t decoded = mul_sat(mul_sat(a.count, std::uint64_t(component_count(a.type))), 2 * sizeof(double));
     if (decoded > budget_.bytes)
-        fail(name, "count " + std::to_string(a.count) + " would take about " + format_bytes(decoded) + " decoded, more than " +
-                       describe(budget_));
+        fail(name, "count " + std::to_string(a.count) + " would take about " + format_bytes(decoded) +
+                       " decoded, more than " + describe(budget_));
 
     AccessorValues out;
     out.count = a.count;
@@ -199,9 +198,9 @@ AccessorValues Importer::read_accessor(int index, Semantic semantic, const std::
     if (a.bufferView >= 0) {
         const tinygltf::BufferView& view = checked_view(a.bufferView, name);
         if (view.byteStride != 0 && (view.byteStride < element_size || view.byteStride > 252))
-            fail(indexed("bufferViews", a.bufferView),
-                 "byteStride " + std::to_string(view.byteStride) + " does not fit " + name + " (elements of " +
-                     std::to_string(element_size) + " bytes; at most 252)");
+            fail(indexed("bufferViews", a.bufferView), "byteStride " + std::to_string(view.byteStride) + " does not fit " +
+                                                           name + " (elements of " + std::to_string(element_size) +
+                                                           " bytes; at most 252)");
         const std::size_t stride = view.byteStride != 0 ? view.byteStride : element_size;
         const unsigned char* base = view_bytes(a.bufferView, a.byteOffset, stride, a.count, element_size, name);
         out.values.resize(a.count * std::size_t(out.components));
@@ -233,10 +232,10 @@ void Importer::apply_sparse(const tinygltf::Accessor& a, const std::string& name
     if (sparse.indices.byteOffset < 0 || sparse.values.byteOffset < 0) fail(name, "a sparse byteOffset is negative");
     const std::size_t n = std::size_t(sparse.count);
     const std::size_t index_size = component_bytes(index_type);
-    const unsigned char* indices = view_bytes(sparse.indices.bufferView, std::uint64_t(sparse.indices.byteOffset), index_size,
-                                              n, index_size, name + ".sparse.indices");
-    const unsigned char* values = view_bytes(sparse.values.bufferView, std::uint64_t(sparse.values.byteOffset), element_size,
-                                             n, element_size, name + ".sparse.values");
+    const unsigned char* indices = view_bytes(sparse.indices.bufferView, std::uint64_t(sparse.indices.byteOffset),
+                                              index_size, n, index_size, name + ".sparse.indices");
+    const unsigned char* values = view_bytes(sparse.values.bufferView, std::uint64_t(sparse.values.byteOffset),
+                                             element_size, n, element_size, name + ".sparse.values");
     for (std::size_t k = 0; k < n; ++k) {
         const auto target = static_cast<std::uint64_t>(read_component(indices + k * index_size, index_type, false));
         if (target >= a.count)

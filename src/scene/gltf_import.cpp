@@ -102,7 +102,8 @@ GlbChunks check_glb(const std::string& path, const std::vector<unsigned char>& b
     const std::uint64_t json_end = 20 + std::uint64_t(u32(12));
     if (json_end > length)
         fail(path, "GLB",
-             "truncated: the JSON chunk needs " + std::to_string(json_end) + " bytes, the file has " + std::to_string(length));
+             "truncated: the JSON chunk needs " + std::to_string(json_end) + " bytes, the file has " +
+                 std::to_string(length));
 
     GlbChunks chunks;
     chunks.json = std::string_view(reinterpret_cast<const char*>(bytes.data()) + 20, u32(12));
@@ -112,7 +113,8 @@ GlbChunks check_glb(const std::string& path, const std::vector<unsigned char>& b
     if (u32(json_end + 4) == 0x004E4942u) {  // "BIN\0"
         if (bin_end > length)
             fail(path, "GLB",
-                 "truncated: the BIN chunk needs " + std::to_string(bin_end) + " bytes, the file has " + std::to_string(length));
+                 "truncated: the BIN chunk needs " + std::to_string(bin_end) + " bytes, the file has " +
+                     std::to_string(length));
         chunks.bin_size = u32(json_end);
     }
     return chunks;
@@ -167,7 +169,8 @@ void preflight(const std::string& path, std::string_view text, const fs::path& b
         const std::size_t column = nl == std::string_view::npos ? pos + 1 : pos - nl;
         std::string reason = e.what();
         if (const std::size_t c = reason.find("column "); c != std::string::npos)
-            if (const std::size_t colon = reason.find(": ", c); colon != std::string::npos) reason = reason.substr(colon + 2);
+            if (const std::size_t colon = reason.find(": ", c); colon != std::string::npos)
+                reason = reason.substr(colon + 2);
         if (pos >= text.size()) reason += " (truncated file?)";
         fail(path, "line " + std::to_string(line) + ", column " + std::to_string(column), "invalid JSON: " + reason);
     }
@@ -207,8 +210,9 @@ void preflight(const std::string& path, std::string_view text, const fs::path& b
             const auto size = fs::file_size(file, ec);
             if (ec) fail(path, element, "cannot open '" + u + "' (" + ec.message() + ")");
             if (size != *length)
-                fail(path, element, "'" + u + "' has " + std::to_string(size) + " bytes, byteLength says " +
-                                        std::to_string(*length) + (size < *length ? " (truncated?)" : ""));
+                fail(path, element,
+                     "'" + u + "' has " + std::to_string(size) + " bytes, byteLength says " + std::to_string(*length) +
+                         (size < *length ? " (truncated?)" : ""));
         } else if (glb && i == 0) {
             if (!bin_size) fail(path, element, "has no uri and the GLB has no BIN chunk");
             if (*length > *bin_size)
@@ -222,7 +226,8 @@ void preflight(const std::string& path, std::string_view text, const fs::path& b
 
     for (std::size_t i = 0; i < images.size(); ++i) {
         const auto view_index = images[i].is_object() ? unsigned_field(images[i], "bufferView") : std::nullopt;
-        if (!view_index || *view_index >= views.size() || !views[*view_index].is_object()) continue;  // tinygltf reports these
+        if (!view_index || *view_index >= views.size() || !views[*view_index].is_object())
+            continue;  // tinygltf reports these
         const Json& view = views[*view_index];
         const auto buffer = unsigned_field(view, "buffer");
         const auto length = unsigned_field(view, "byteLength");
@@ -231,8 +236,9 @@ void preflight(const std::string& path, std::string_view text, const fs::path& b
         const std::uint64_t needs = add_sat(unsigned_field(view, "byteOffset").value_or(0), *length);
         if (buffer_length && needs > *buffer_length)
             fail(path, indexed("images", std::int64_t(i)),
-                 indexed("bufferViews", std::int64_t(*view_index)) + " overruns " + indexed("buffers", std::int64_t(*buffer)) +
-                     " (needs " + std::to_string(needs) + " bytes, has " + std::to_string(*buffer_length) + ")");
+                 indexed("bufferViews", std::int64_t(*view_index)) + " overruns " +
+                     indexed("buffers", std::int64_t(*buffer)) + " (needs " + std::to_string(needs) + " bytes, has " +
+                     std::to_string(*buffer_length) + ")");
     }
 }
 

@@ -54,12 +54,12 @@
 namespace scene {
 
 struct GltfImport {
-    std::vector<Object> objects;          // one per (node, triangle primitive), matrix = node's world matrix
-    std::vector<Texture> textures;        // referenced by Object::albedo_texture (indices into this vector)
-    std::vector<PointLight> point_lights; // KHR_lights_punctual point (and spot) lights
+    std::vector<Object> objects;           // one per (node, triangle primitive), matrix = node's world matrix
+    std::vector<Texture> textures;         // referenced by Object::albedo_texture (indices into this vector)
+    std::vector<PointLight> point_lights;  // KHR_lights_punctual point (and spot) lights
     std::vector<DirectionalLight> directional_lights;
-    std::optional<Camera> camera;         // the first perspective camera found in the node hierarchy
-    std::vector<std::string> warnings;    // one line each: "FILE: ELEMENT: what was repaired or skipped"
+    std::optional<Camera> camera;                 // the first perspective camera found in the node hierarchy
+    std::vector<std::string> warnings;            // one line each: "FILE: ELEMENT: what was repaired or skipped"
     glm::dvec3 bounds_min{0.0}, bounds_max{0.0};  // world-space bounds of all imported triangles (0 if none)
 };
 

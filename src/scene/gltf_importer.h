@@ -16,8 +16,8 @@
 #include <utility>
 #include <vector>
 
-#include <glm/glm.hpp>
 #include <tiny_gltf.h>
+#include <glm/glm.hpp>
 
 #include "scene/gltf_import.h"
 #include "scene/message_format.h"
@@ -99,8 +99,8 @@ private:
     const unsigned char* view_bytes(int view_index, std::uint64_t offset, std::uint64_t stride, std::uint64_t count,
                                     std::uint64_t element_size, const std::string& user) const;
     AccessorValues read_accessor(int index, Semantic semantic, const std::string& user) const;
-    void apply_sparse(const tinygltf::Accessor& a, const std::string& name, std::size_t component_size, std::size_t element_size,
-                      AccessorValues& out) const;
+    void apply_sparse(const tinygltf::Accessor& a, const std::string& name, std::size_t component_size,
+                      std::size_t element_size, AccessorValues& out) const;
     void check_count(const AccessorValues& values, std::size_t vertex_count, const char* name, int accessor,
                      const std::string& where) const;
 
@@ -121,7 +121,8 @@ private:
     void import_node(int index, const glm::dmat4& world);
     void check_coordinates(const glm::dvec3& p, const std::string& element, const std::string& what) const;
     void grow_bounds(const TriangleMesh& mesh, const glm::dmat4& world, const std::string& element);
-    glm::dvec3 world_axis(const glm::dmat4& world, const glm::dvec3& axis, const std::string& element, const char* what) const;
+    glm::dvec3 world_axis(const glm::dmat4& world, const glm::dvec3& axis, const std::string& element,
+                          const char* what) const;
     void import_camera(int index, const std::string& node_element, const glm::dmat4& world);
 
     // gltf_lights.cpp

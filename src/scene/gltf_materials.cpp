@@ -29,9 +29,7 @@ namespace scene::gltf {
 namespace {
 
 // The exact sRGB EOTF (IEC 61966-2-1), not a 2.2 gamma, so texels match what an sRGB sampler decodes.
-double srgb_to_linear(double c) {
-    return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
-}
+double srgb_to_linear(double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); }
 
 }  // namespace
 
@@ -103,8 +101,8 @@ int Importer::texture_for_image(int image_index) {
     if (image.image.empty()) fail(element, "has no pixels (a missing file, or data stb_image cannot decode)");
     const int comps = image.component;
     if (image.width < 1 || image.height < 1 || comps < 1 || comps > 4 || (image.bits != 8 && image.bits != 16))
-        fail(element,
-             "unsupported pixel layout (" + std::to_string(comps) + " channels of " + std::to_string(image.bits) + " bits)");
+        fail(element, "unsupported pixel layout (" + std::to_string(comps) + " channels of " + std::to_string(image.bits) +
+                          " bits)");
     const std::size_t texels = std::size_t(image.width) * std::size_t(image.height);
     const std::size_t bytes = std::size_t(image.bits / 8);
     if (image.image.size() < texels * std::size_t(comps) * bytes)

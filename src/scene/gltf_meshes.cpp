@@ -83,8 +83,8 @@ PrimitiveImport Importer::build_primitive(int mesh_index, int primitive_index) {
             const double v = indices.at(k, 0);
             if (v >= double(vertex_count))
                 fail(where, "indices (" + indexed("accessors", prim.indices) + ") element " + std::to_string(k) + " is " +
-                            std::to_string(std::uint64_t(v)) + ", but POSITION has " + std::to_string(vertex_count) +
-                            " vertices");
+                                std::to_string(std::uint64_t(v)) + ", but POSITION has " + std::to_string(vertex_count) +
+                                " vertices");
             order.push_back(static_cast<std::uint32_t>(v));
         }
     } else {

@@ -173,8 +173,9 @@ void Importer::import_camera(int index, const std::string& node_element, const g
     if (glm::length(glm::cross(dir, c.up)) < 1e-6) {
         const bool vertical = std::abs(dir.y) > 0.9;
         c.up = vertical ? glm::dvec3(0.0, 0.0, -1.0) : glm::dvec3(0.0, 1.0, 0.0);
-        warn(node_element, std::string("the camera's up (the node's +Y) is parallel to its view direction (-Z); used world ") +
-                               (vertical ? "-Z" : "+Y") + " as up");
+        warn(node_element,
+             std::string("the camera's up (the node's +Y) is parallel to its view direction (-Z); used world ") +
+                 (vertical ? "-Z" : "+Y") + " as up");
     }
     c.fov_y_deg = glm::degrees(p.yfov);
     c.near_plane = p.znear;

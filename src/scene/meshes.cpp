@@ -56,7 +56,9 @@ Mesh make_plane_grid(int quads) {
 
 glm::dmat4 object_to_world(const Object& object) {
     if (object.matrix) return *object.matrix;
-    const double extent = object.kind == MeshKind::sphere ? object.radius : object.kind == MeshKind::plane ? object.size : 1.0;
+    const double extent = object.kind == MeshKind::sphere  ? object.radius
+                          : object.kind == MeshKind::plane ? object.size
+                                                           : 1.0;
     glm::dmat4 m = glm::translate(glm::dmat4(1.0), object.translation);
     m = glm::rotate(m, glm::radians(object.rotation_deg.z), glm::dvec3(0, 0, 1));
     m = glm::rotate(m, glm::radians(object.rotation_deg.y), glm::dvec3(0, 1, 0));

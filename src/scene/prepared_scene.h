@@ -24,7 +24,8 @@ public:
 
 private:
     friend PreparedScene prepare(Scene scene);
-    PreparedScene(Scene scene, int lights_below_cutoff) : scene_(std::move(scene)), lights_below_cutoff_(lights_below_cutoff) {}
+    PreparedScene(Scene scene, int lights_below_cutoff)
+        : scene_(std::move(scene)), lights_below_cutoff_(lights_below_cutoff) {}
     Scene scene_;
     int lights_below_cutoff_ = 0;
 };

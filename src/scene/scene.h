@@ -71,12 +71,12 @@ struct Texture {
 struct Object {
     std::string name;
     MeshKind kind = MeshKind::sphere;
-    std::shared_ptr<const TriangleMesh> mesh;     // kind == triangles
-    std::optional<glm::dmat4> matrix;             // object-to-world; replaces translation/rotation/scale
-    int albedo_texture = -1;                      // index into Scene::textures: rho = albedo x texel
-    double radius = 1.0;   // sphere
-    double size = 10.0;    // plane edge length
-    int tessellation = 32; // sphere: segments around (rings = tessellation/2); plane: quads per edge
+    std::shared_ptr<const TriangleMesh> mesh;  // kind == triangles
+    std::optional<glm::dmat4> matrix;          // object-to-world; replaces translation/rotation/scale
+    int albedo_texture = -1;                   // index into Scene::textures: rho = albedo x texel
+    double radius = 1.0;                       // sphere
+    double size = 10.0;                        // plane edge length
+    int tessellation = 32;                     // sphere: segments around (rings = tessellation/2); plane: quads per edge
     glm::dvec3 translation{0.0};
     glm::dvec3 rotation_deg{0.0};  // XYZ Euler angles, applied X then Y then Z
     glm::dvec3 scale{1.0};
@@ -85,7 +85,7 @@ struct Object {
 
 struct PointLight {
     glm::dvec3 position{0.0};
-    glm::dvec3 color{1.0};  // L_i, colour already multiplied by intensity
+    glm::dvec3 color{1.0};        // L_i, colour already multiplied by intensity
     std::optional<double> range;  // beyond it the light contributes nothing; none = infinite
 };
 
@@ -125,9 +125,9 @@ struct Scene {
     Attenuation attenuation;
     Fog fog;
     std::vector<Object> objects;
-    std::vector<PointLight> point_lights;            // explicit lights from the file
+    std::vector<PointLight> point_lights;  // explicit lights from the file
     std::vector<DirectionalLight> directional_lights;
-    std::vector<LightGenerator> light_generators;    // expanded by scene::expand_light_generators
+    std::vector<LightGenerator> light_generators;  // expanded by scene::expand_light_generators
     std::vector<Texture> textures;
     std::vector<std::string> warnings;  // repairs made while loading (one line each), for the user
 };

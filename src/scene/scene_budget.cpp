@@ -1,10 +1,10 @@
 #include "scene/scene_budget.h"
 
+#include <unistd.h>
 #include <algorithm>
 #include <fstream>
 #include <set>
 #include <string>
-#include <unistd.h>
 
 #include "scene/message_format.h"
 #include "scene/saturating.h"
@@ -73,7 +73,8 @@ MemoryBudget default_memory_budget() {
     if (const std::uint64_t available = meminfo_available(); available > 0)
         return {available / 2, "half the memory available; --max-memory sets it"};
     const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
-    if (pages > 0 && page > 0) return {std::uint64_t(pages) * std::uint64_t(page) / 2, "half the physical memory; --max-memory sets it"};
+    if (pages > 0 && page > 0)
+        return {std::uint64_t(pages) * std::uint64_t(page) / 2, "half the physical memory; --max-memory sets it"};
     return {};
 }
 
@@ -139,8 +140,8 @@ std::vector<MemoryNeed> estimate_memory(const Scene& s, bool light_lists, const 
 
     if (light_lists) {
         // As create_tile_lists sizes it: POOL_LIGHTS_PER_TILE lights per tile, two texels a light.
-        const std::uint64_t tiles = std::uint64_t((s.width + TILE_SIZE - 1) / TILE_SIZE) *
-                                    std::uint64_t((s.height + TILE_SIZE - 1) / TILE_SIZE);
+        const std::uint64_t tiles =
+            std::uint64_t((s.width + TILE_SIZE - 1) / TILE_SIZE) * std::uint64_t((s.height + TILE_SIZE - 1) / TILE_SIZE);
         const std::uint64_t per_tile = std::clamp<std::uint64_t>(lights, 1, POOL_LIGHTS_PER_TILE);
         needs.push_back({size_field, "the tile light lists of a " + size + " image",
                          mul_sat(mul_sat(tiles, per_tile), sizeof(shared::GpuLight))});

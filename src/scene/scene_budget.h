@@ -13,10 +13,10 @@
 
 namespace scene {
 
-constexpr int max_image_edge = 16384;                             // width and height, each
-constexpr std::uint64_t max_image_pixels = 4096ull * 4096;        // width x height
-constexpr std::uint64_t max_generated_lights = 1000000;           // all light generators together
-constexpr std::uint64_t max_scene_file_bytes = 64ull << 20;       // a scene JSON file
+constexpr int max_image_edge = 16384;                        // width and height, each
+constexpr std::uint64_t max_image_pixels = 4096ull * 4096;   // width x height
+constexpr std::uint64_t max_generated_lights = 1000000;      // all light generators together
+constexpr std::uint64_t max_scene_file_bytes = 64ull << 20;  // a scene JSON file
 
 // The memory a render may take on the host (lavapipe's device memory is host memory too). Reading
 // a scene counts glTF buffers and the accessors decoded from them against it as they are read,

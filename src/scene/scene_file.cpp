@@ -46,8 +46,7 @@ std::string show(const Json& value) {
 
 bool is_plain_key(std::string_view key) {
     return !key.empty() && std::all_of(key.begin(), key.end(), [](char c) {
-        return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-               c == '_' || c == '-';
+        return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
     });
 }
 
@@ -57,9 +56,7 @@ std::string join_key(const std::string& path, std::string_view key) {
     return path.empty() ? std::string(key) : path + "." + std::string(key);
 }
 
-std::string join_index(const std::string& path, std::size_t index) {
-    return path + "[" + std::to_string(index) + "]";
-}
+std::string join_index(const std::string& path, std::size_t index) { return path + "[" + std::to_string(index) + "]"; }
 
 // ---- numeric ranges -----------------------------------------------------------------------------
 
@@ -67,26 +64,24 @@ struct Range {
     double lo = -inf, hi = inf;
     bool lo_open = false, hi_open = false;  // whether the bound itself is excluded
 
-    bool contains(double x) const {
-        return (lo_open ? x > lo : x >= lo) && (hi_open ? x < hi : x <= hi);
-    }
+    bool contains(double x) const { return (lo_open ? x > lo : x >= lo) && (hi_open ? x < hi : x <= hi); }
     std::string describe() const {
         if (hi == inf) return (lo_open ? "> " : ">= ") + format_number(lo);
         if (lo == -inf) return (hi_open ? "< " : "<= ") + format_number(hi);
-        return std::string("in ") + (lo_open ? "(" : "[") + format_number(lo) + ", " +
-               format_number(hi) + (hi_open ? ")" : "]");
+        return std::string("in ") + (lo_open ? "(" : "[") + format_number(lo) + ", " + format_number(hi) +
+               (hi_open ? ")" : "]");
     }
 };
 
 Range at_least(double lo) { return {lo, inf, false, false}; }
 // Upper limits that keep every value finite once the GPU converts it to float and sums many lights
 // (float overflows at 3.4e38; 1/r^2 reaches 1e8 at MIN_LIGHT_DISTANCE).
-constexpr double max_radiance = 1e12;  // colours, intensities, their products
-constexpr double max_weight = 1e6;     // alpha, beta, gamma, and kl, kq
-constexpr double max_shininess = 1e4;  // s^m of an s that float rounds up past 1 stays finite
-constexpr double min_kc = 1e-6;        // polynomial attenuation stays <= 1e6
+constexpr double max_radiance = 1e12;          // colours, intensities, their products
+constexpr double max_weight = 1e6;             // alpha, beta, gamma, and kl, kq
+constexpr double max_shininess = 1e4;          // s^m of an s that float rounds up past 1 stays finite
+constexpr double min_kc = 1e-6;                // polynomial attenuation stays <= 1e6
 constexpr double min_range = min_light_range;  // a shorter range is no light at all
-constexpr double max_coordinate = 1e9; // positions and sizes: float keeps them, and their squares, finite
+constexpr double max_coordinate = 1e9;         // positions and sizes: float keeps them, and their squares, finite
 Range radiance_range() { return {0.0, max_radiance, false, false}; }
 Range coordinate() { return {-max_coordinate, max_coordinate, false, false}; }
 Range extent() { return {0.0, max_coordinate, true, false}; }
@@ -115,12 +110,8 @@ public:
         fail("must be " + expected + " (got " + value_->type_name() + ")");
     }
 
-    Field member(const Json& value, std::string_view key) const {
-        return Field(value, join_key(path_, key), *source_);
-    }
-    Field element(std::size_t index) const {
-        return Field((*value_)[index], join_index(path_, index), *source_);
-    }
+    Field member(const Json& value, std::string_view key) const { return Field(value, join_key(path_, key), *source_); }
+    Field element(std::size_t index) const { return Field((*value_)[index], join_index(path_, index), *source_); }
 
     double number(Range range = {}) const {
         if (!value_->is_number()) fail_type("a number");
@@ -135,8 +126,8 @@ public:
     std::uint64_t integer(std::uint64_t lo, std::uint64_t hi) const {
         if (!value_->is_number()) fail_type("an integer");
         auto out_of_range = [&]() {
-            fail("must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                 "] (got " + show(*value_) + ")");
+            fail("must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "] (got " + show(*value_) +
+                 ")");
         };
         std::uint64_t v = 0;
         if (value_->is_number_unsigned()) {
@@ -210,8 +201,7 @@ public:
     Members(const Field& field, std::initializer_list<std::string_view> allowed) : field_(field) {
         if (!field.json().is_object()) {
             if (field.path().empty())
-                field.fail("the top level must be a JSON object (got " +
-                           std::string(field.json().type_name()) + ")");
+                field.fail("the top level must be a JSON object (got " + std::string(field.json().type_name()) + ")");
             field.fail_type("an object");
         }
         for (const auto& [key, value] : field.json().items()) {
@@ -273,8 +263,7 @@ public:
         if (ex.id == 406)  // out_of_range.406: number overflow
             return fail(value_path(), "must be a finite number (got " + last_token + ", which overflows a double)");
         const auto [line, column] = line_column(position);
-        return fail("line " + std::to_string(line) + ", column " + std::to_string(column),
-                    parse_error_reason(ex.what()));
+        return fail("line " + std::to_string(line) + ", column " + std::to_string(column), parse_error_reason(ex.what()));
     }
 
 private:
@@ -336,11 +325,9 @@ private:
     std::vector<Frame> stack_;
 };
 
-
 Json parse_json(std::string_view text, const std::string& source) {
-    const bool blank = std::all_of(text.begin(), text.end(), [](char c) {
-        return c == ' ' || c == '\t' || c == '\n' || c == '\r';
-    });
+    const bool blank =
+        std::all_of(text.begin(), text.end(), [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; });
     if (blank) throw SceneError(source + ": file is empty (a scene is a JSON object; {} is the smallest valid one)");
 
     check_json_nesting(text, source);
@@ -364,14 +351,12 @@ std::optional<glm::dvec3> unit(glm::dvec3 v) {
 }
 
 // min <= max per component; the error sits on the max key so the message reads naturally.
-void check_ordered(const Field& parent, std::string_view min_key, std::string_view max_key, glm::dvec3 lo,
-                   glm::dvec3 hi) {
+void check_ordered(const Field& parent, std::string_view min_key, std::string_view max_key, glm::dvec3 lo, glm::dvec3 hi) {
     for (int i = 0; i < 3; ++i) {
         if (lo[i] <= hi[i]) continue;
-        parent.fail_at(max_key, "must be >= " + std::string(min_key) + " in every component (got " +
-                                    std::string(max_key) + "[" + std::to_string(i) + "] = " +
-                                    format_number(hi[i]) + " < " + std::string(min_key) + "[" +
-                                    std::to_string(i) + "] = " + format_number(lo[i]) + ")");
+        parent.fail_at(max_key, "must be >= " + std::string(min_key) + " in every component (got " + std::string(max_key) +
+                                    "[" + std::to_string(i) + "] = " + format_number(hi[i]) + " < " + std::string(min_key) +
+                                    "[" + std::to_string(i) + "] = " + format_number(lo[i]) + ")");
     }
 }
 
@@ -419,8 +404,8 @@ Shading read_shading(const Field& field) {
     const Members o(field, {"specular", "alpha", "beta", "gamma", "ambient"});
     Shading s;
     if (auto f = o.find("specular"))
-        s.specular = f->choice<SpecularModel>(
-            {{"phong", SpecularModel::phong}, {"blinn-phong", SpecularModel::blinn_phong}});
+        s.specular =
+            f->choice<SpecularModel>({{"phong", SpecularModel::phong}, {"blinn-phong", SpecularModel::blinn_phong}});
     if (auto f = o.find("alpha")) s.alpha = f->number(between(0.0, max_weight));
     if (auto f = o.find("beta")) s.beta = f->number(between(0.0, max_weight));
     if (auto f = o.find("gamma")) s.gamma = f->number(between(0.0, max_weight));
@@ -455,8 +440,8 @@ Fog read_fog(const Field& field) {
     if (auto f = o.find("end")) fog.end = f->number(at_least(0.0));
     if (auto f = o.find("color")) fog.color = f->vec3(radiance_range());
     if (fog.end < fog.start)
-        field.fail_at("end", "must be >= start (got end = " + format_number(fog.end) +
-                                 ", start = " + format_number(fog.start) + ")");
+        field.fail_at(
+            "end", "must be >= start (got end = " + format_number(fog.end) + ", start = " + format_number(fog.start) + ")");
     return fog;
 }
 
@@ -470,8 +455,8 @@ Material read_material(const Field& field) {
 }
 
 Object read_object(const Field& field) {
-    const Members o(field, {"name", "type", "radius", "size", "tessellation", "translation", "rotation",
-                            "scale", "material"});
+    const Members o(field,
+                    {"name", "type", "radius", "size", "tessellation", "translation", "rotation", "scale", "material"});
     Object obj;
     obj.kind = o.require("type", "\"sphere\" or \"plane\"")
                    .choice<MeshKind>({{"sphere", MeshKind::sphere}, {"plane", MeshKind::plane}});
@@ -509,7 +494,8 @@ void read_light(const Field& field, Scene& s) {
                                        format_number(std::max({radiance.x, radiance.y, radiance.z})) + ")");
 
     if (type == Type::point) {
-        if (auto f = o.find("direction")) f->fail("only directional lights have a direction (a point light has a position)");
+        if (auto f = o.find("direction"))
+            f->fail("only directional lights have a direction (a point light has a position)");
         PointLight light;
         light.position = o.require("position", "a point light needs a position").vec3(coordinate());
         light.color = radiance;
@@ -545,9 +531,8 @@ LightGenerator read_light_generator(const Field& field) {
     if (auto f = o.find("intensity_min")) g.intensity_min = f->number(radiance_range());
     if (auto f = o.find("intensity_max")) g.intensity_max = f->number(radiance_range());
     if (g.intensity_min > g.intensity_max)
-        field.fail_at("intensity_max", "must be >= intensity_min (got intensity_max = " +
-                                           format_number(g.intensity_max) + ", intensity_min = " +
-                                           format_number(g.intensity_min) + ")");
+        field.fail_at("intensity_max", "must be >= intensity_min (got intensity_max = " + format_number(g.intensity_max) +
+                                           ", intensity_min = " + format_number(g.intensity_min) + ")");
     const double peak = std::max({g.color_max.x, g.color_max.y, g.color_max.z}) * g.intensity_max;
     if (peak > max_radiance)
         field.fail_at("intensity_max", "color_max * intensity_max must be <= 1e+12 (got " + format_number(peak) + ")");

@@ -34,7 +34,7 @@ public:
     scene::Camera apply(scene::Camera base) const;
 
 private:
-    glm::dvec3 direction() const;  // unit vector from the target to the eye
+    glm::dvec3 direction() const;                         // unit vector from the target to the eye
     glm::dvec3 up_{0, 1, 0}, e1_{1, 0, 0}, e2_{0, 0, 1};  // up and two axes across it
     glm::dvec3 target_{0.0};
     double distance_ = 1.0, yaw_ = 0.0, pitch_ = 0.0, fov_y_ = 0.7;

@@ -11,9 +11,9 @@ std::optional<int> key_code(const std::string& name) {
         const char* name;
         int code;
     };
-    static constexpr Named named[] = {{"HOME", GLFW_KEY_HOME},   {"PLUS", GLFW_KEY_EQUAL},       {"MINUS", GLFW_KEY_MINUS},
-                                      {"ESCAPE", GLFW_KEY_ESCAPE}, {"SPACE", GLFW_KEY_SPACE},
-                                      {"UP", GLFW_KEY_UP},       {"DOWN", GLFW_KEY_DOWN}};
+    static constexpr Named named[] = {{"HOME", GLFW_KEY_HOME},     {"PLUS", GLFW_KEY_EQUAL},  {"MINUS", GLFW_KEY_MINUS},
+                                      {"ESCAPE", GLFW_KEY_ESCAPE}, {"SPACE", GLFW_KEY_SPACE}, {"UP", GLFW_KEY_UP},
+                                      {"DOWN", GLFW_KEY_DOWN}};
     for (const Named& n : named)
         if (name == n.name) return n.code;
     return std::nullopt;

@@ -1,8 +1,8 @@
 #include "viewer/overlay.h"
 
-#include <imgui.h>
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_vulkan.h>
+#include <imgui.h>
 
 #include "gpu/commands.h"
 #include "gpu/context.h"

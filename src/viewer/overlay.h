@@ -19,11 +19,11 @@ namespace viewer {
 
 // What the overlay shows, filled by the viewer each frame.
 struct OverlayText {
-    std::string title;                // scene, method
-    std::vector<std::string> lines;   // settings and statistics
+    std::string title;                                      // scene, method
+    std::vector<std::string> lines;                         // settings and statistics
     std::vector<std::pair<std::string, double>> passes_ms;  // per pass, the last finished frame
-    double frame_ms = 0;              // GPU time of that frame, every pass
-    std::string message;              // the last action's note (e.g. a screenshot's folder)
+    double frame_ms = 0;                                    // GPU time of that frame, every pass
+    std::string message;                                    // the last action's note (e.g. a screenshot's folder)
 };
 
 class Overlay {

@@ -35,15 +35,17 @@ Presenter::Presenter(const gpu::Context& ctx) : ctx_(ctx) {
     const uint32_t lit = 0, statistics = 1;
     lit_ = compute_pipeline(ctx, "present", gpu::shaders::present_comp(), present_bindings, {&lit, 1});
     statistics_ = compute_pipeline(ctx, "present", gpu::shaders::present_comp(), present_bindings, {&statistics, 1});
-    gbuffer_.emplace(render::GBufferPrecision::fp32, compute_pipeline(ctx, "present_gbuffer", gpu::shaders::present_gbuffer_comp(),
-                                                                      present_gbuffer_bindings));
-    gbuffer_.emplace(render::GBufferPrecision::fp16, compute_pipeline(ctx, "present_gbuffer",
-                                                                      gpu::shaders::present_gbuffer_fp16_comp(),
-                                                                      present_gbuffer_bindings));
+    gbuffer_.emplace(
+        render::GBufferPrecision::fp32,
+        compute_pipeline(ctx, "present_gbuffer", gpu::shaders::present_gbuffer_comp(), present_gbuffer_bindings));
+    gbuffer_.emplace(
+        render::GBufferPrecision::fp16,
+        compute_pipeline(ctx, "present_gbuffer", gpu::shaders::present_gbuffer_fp16_comp(), present_gbuffer_bindings));
 }
 
 Presenter::Picture Presenter::create_picture(VkExtent2D extent) const {
-    return {gpu::create_image(ctx_, extent, VK_FORMAT_R8G8B8A8_UNORM, VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT)};
+    return {gpu::create_image(ctx_, extent, VK_FORMAT_R8G8B8A8_UNORM,
+                              VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT)};
 }
 
 gpu::Buffer Presenter::create_log_luminance(VkExtent2D extent) const {
@@ -72,10 +74,10 @@ void Presenter::record(VkCommandBuffer cmd, const render::ViewTargets& t, const 
     const gpu::Pipeline& p = gbuffer_view ? gbuffer_.at(t.precision) : settings.view == VIEW_LIT ? lit_ : statistics_;
     // In the order of the binding tables above.
     const gpu::DescriptorWrites writes =
-        gbuffer_view ? gpu::descriptors_in_order(p, {t.gbuffer->position.view, t.gbuffer->normal.view, t.gbuffer->albedo.view,
-                                                     t.gbuffer->specular.view, picture.image.view})
-                     : gpu::descriptors_in_order(p, {t.color()->view, picture.image.view, stats.buffer, log_luminance.buffer,
-                                                     truth ? truth->color()->view : t.color()->view});
+        gbuffer_view ? gpu::descriptors_in_order(p, {t.gbuffer->position.view, t.gbuffer->normal.view,
+                                                     t.gbuffer->albedo.view, t.gbuffer->specular.view, picture.image.view})
+                     : gpu::descriptors_in_order(p, {t.color()->view, picture.image.view, stats.buffer,
+                                                     log_luminance.buffer, truth ? truth->color()->view : t.color()->view});
     // What the dispatch reads, from whichever pass wrote it; the picture, overwritten.
     std::vector<gpu::ImageUse> images{{&picture.image, gpu::use::compute_write, true}};
     if (gbuffer_view)
@@ -92,11 +94,10 @@ void Presenter::record(VkCommandBuffer cmd, const render::ViewTargets& t, const 
     gpu::hand_over(cmd, {{&picture.image, gpu::use::blit_read}},
                    {{&stats, gpu::use::host_read}, {&log_luminance, gpu::use::host_read}});
 
-    gpu::transition_images(
-        cmd, {// The acquire semaphore is waited on at the blit stage: the transition follows it.
-              {swapchain_image, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_BLIT_BIT, VK_PIPELINE_STAGE_2_BLIT_BIT,
-               VK_ACCESS_2_NONE, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-               VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL}});
+    gpu::transition_images(cmd, {// The acquire semaphore is waited on at the blit stage: the transition follows it.
+                                 {swapchain_image, VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_BLIT_BIT,
+                                  VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_NONE, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                                  VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL}});
     VkImageBlit blit{};
     blit.srcSubresource = blit.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
     blit.srcOffsets[1] = {int32_t(t.extent.width), int32_t(t.extent.height), 1};

@@ -5,8 +5,8 @@
 
 #include <map>
 
-#include <glm/glm.hpp>
 #include <vulkan/vulkan.h>
+#include <glm/glm.hpp>
 
 #include "gpu/pipelines.h"
 #include "gpu/resources.h"
@@ -15,9 +15,9 @@
 namespace viewer {
 
 struct PresentSettings {
-    int view = VIEW_LIT;       // VIEW_*
+    int view = VIEW_LIT;  // VIEW_*
     double exposure = 1.0;
-    double heat_top = 64.0;    // evaluations per pixel at the top of the heat map
+    double heat_top = 64.0;       // evaluations per pixel at the top of the heat map
     double position_scale = 1.0;  // 1 / the scene's size, for the position view
     double max_shininess = 1.0;
 };

@@ -46,9 +46,12 @@ std::vector<ScriptEvent> parse_script(const std::string& text, const std::string
             e.kind = ScriptEvent::Kind::drag;
             std::string button, modifier;
             if (!(words >> button >> e.dx >> e.dy)) throw fail("drag: expected left|middle DX DY");
-            if (button == "left") e.button = GLFW_MOUSE_BUTTON_LEFT;
-            else if (button == "middle") e.button = GLFW_MOUSE_BUTTON_MIDDLE;
-            else throw fail("drag: the button is left or middle, not '" + button + "'");
+            if (button == "left")
+                e.button = GLFW_MOUSE_BUTTON_LEFT;
+            else if (button == "middle")
+                e.button = GLFW_MOUSE_BUTTON_MIDDLE;
+            else
+                throw fail("drag: the button is left or middle, not '" + button + "'");
             if (words >> modifier) {
                 if (modifier != "shift") throw fail("drag: the only modifier is shift");
                 e.shift = true;
@@ -72,7 +75,8 @@ std::vector<ScriptEvent> parse_script(const std::string& text, const std::string
         if (words >> extra) throw fail("unexpected '" + extra + "' at the end of the line");
         events.push_back(e);
     }
-    std::stable_sort(events.begin(), events.end(), [](const ScriptEvent& a, const ScriptEvent& b) { return a.frame < b.frame; });
+    std::stable_sort(events.begin(), events.end(),
+                     [](const ScriptEvent& a, const ScriptEvent& b) { return a.frame < b.frame; });
     return events;
 }
 

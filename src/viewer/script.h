@@ -20,13 +20,13 @@ struct ScriptEvent {
     enum class Kind { key, hold, drag, wheel, resize, screenshot, memory };
     int frame = 0;
     Kind kind = Kind::key;
-    int key = 0;             // GLFW key code (key, hold)
-    int frames = 0;          // hold
-    int button = 0;          // GLFW mouse button (drag)
-    bool shift = false;      // drag
-    double dx = 0, dy = 0;   // drag; dx = steps for wheel
+    int key = 0;                // GLFW key code (key, hold)
+    int frames = 0;             // hold
+    int button = 0;             // GLFW mouse button (drag)
+    bool shift = false;         // drag
+    double dx = 0, dy = 0;      // drag; dx = steps for wheel
     int width = 0, height = 0;  // resize
-    std::string path;        // screenshot
+    std::string path;           // screenshot
 };
 
 struct ScriptError : std::runtime_error {

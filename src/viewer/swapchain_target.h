@@ -16,12 +16,18 @@ public:
     SwapchainTarget(Presenter& presenter, const PresentSettings& settings, const Presenter::Picture& picture,
                     const gpu::Buffer& log_luminance, const render::ViewTargets* truth, VkImage swapchain_image,
                     VkExtent2D swapchain_extent)
-        : presenter_(presenter), settings_(settings), picture_(picture), log_luminance_(log_luminance), truth_(truth),
-          image_(swapchain_image), extent_(swapchain_extent) {}
+        : presenter_(presenter),
+          settings_(settings),
+          picture_(picture),
+          log_luminance_(log_luminance),
+          truth_(truth),
+          image_(swapchain_image),
+          extent_(swapchain_extent) {}
 
     // Leaves the swapchain image in TRANSFER_DST_OPTIMAL, written (the overlay draws next).
     void record(VkCommandBuffer cmd, const render::FrameOutput& frame) override {
-        presenter_.record(cmd, frame.targets, truth_, frame.inputs.stats, settings_, picture_, log_luminance_, image_, extent_);
+        presenter_.record(cmd, frame.targets, truth_, frame.inputs.stats, settings_, picture_, log_luminance_, image_,
+                          extent_);
     }
 
 private:

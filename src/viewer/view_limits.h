@@ -7,8 +7,8 @@
 
 #include <string>
 
-#include <glm/glm.hpp>
 #include <vulkan/vulkan.h>
+#include <glm/glm.hpp>
 
 #include "render/renderer.h"
 #include "scene/scene.h"

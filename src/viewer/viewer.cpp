@@ -98,8 +98,8 @@ struct Window {
             if (left || middle) {
                 s.drag += now - s.cursor;
                 s.drag_button = middle ? GLFW_MOUSE_BUTTON_MIDDLE : GLFW_MOUSE_BUTTON_LEFT;
-                s.drag_shift = glfwGetKey(w, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS ||
-                               glfwGetKey(w, GLFW_KEY_RIGHT_SHIFT) == GLFW_PRESS;
+                s.drag_shift =
+                    glfwGetKey(w, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS || glfwGetKey(w, GLFW_KEY_RIGHT_SHIFT) == GLFW_PRESS;
             }
             s.cursor = now;
         });
@@ -149,8 +149,8 @@ struct ViewEntry {
     render::ViewTargets targets;
     Presenter::Picture picture;
     std::optional<render::ViewTargets> truth;  // deferred-naive's, made for the difference view
-    gpu::Buffer reference_upload;               // reference: the CPU's image on its way to targets.lit
-    int last_used = 0;                          // frame number
+    gpu::Buffer reference_upload;              // reference: the CPU's image on its way to targets.lit
+    int last_used = 0;                         // frame number
 };
 
 class Viewer {
@@ -183,8 +183,8 @@ private:
     std::string title() const;
 
     ViewerOptions o_;
-    scene::Scene scene_;  // the current settings: camera base, shading, lights, tessellation
-    int light_count_ = 0;  // generated lights, as the scene's generators make them
+    scene::Scene scene_;           // the current settings: camera base, shading, lights, tessellation
+    int light_count_ = 0;          // generated lights, as the scene's generators make them
     bool lights_changed_ = false;  // by L/K: then scene::replace_lights(light_count_), as render --lights N
     Window window_;
     std::unique_ptr<gpu::Context> ctx_;
@@ -244,7 +244,8 @@ Viewer::Viewer(const ViewerOptions& o)
     };
     ctx_ = gpu::create_context(options);
     VkExtent2D fb = window_.framebuffer();
-    swapchain_ = std::make_unique<gpu::Swapchain>(*ctx_, VkExtent2D{std::max(fb.width, 1u), std::max(fb.height, 1u)}, o.vsync);
+    swapchain_ =
+        std::make_unique<gpu::Swapchain>(*ctx_, VkExtent2D{std::max(fb.width, 1u), std::max(fb.height, 1u)}, o.vsync);
     accepted_ = swapchain_->extent();  // the command checked the scene's size against the budget
     renderer_ = std::make_unique<render::Renderer>(*ctx_);
     presenter_ = std::make_unique<Presenter>(*ctx_);
@@ -318,7 +319,8 @@ void Viewer::settings_changed(bool rebuild_scene, bool remake_views) {
     FrameSlot& slot = slots_[frame_ % frames_in_flight];
     if (rebuild_scene) {
         if (gpu_scene_) slot.retired.push_back(gpu_scene_);
-        gpu_scene_ = std::make_shared<render::GpuScene>(render::upload_scene(*ctx_, scene::prepare(budget_scene()), camera().position));
+        gpu_scene_ = std::make_shared<render::GpuScene>(
+            render::upload_scene(*ctx_, scene::prepare(budget_scene()), camera().position));
     }
     if (render::method_passes(method_).light_cut) render::add_light_tree(*ctx_, *gpu_scene_);
     if (!remake_views) return;
@@ -343,14 +345,16 @@ std::shared_ptr<ViewEntry> Viewer::view_for(VkExtent2D extent) {
             t.precision = precision;
             t.lit = gpu::create_image(*ctx_, extent, render::lighting_output_format,
                                       VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
-            entry = std::make_shared<ViewEntry>(ViewEntry{std::move(t), presenter_->create_picture(extent), std::nullopt,
-                                                          gpu::create_buffer(*ctx_, VkDeviceSize(extent.width) * extent.height * 16,
-                                                                             VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
-                                                                             gpu::BufferMemory::staging)});
+            entry = std::make_shared<ViewEntry>(
+                ViewEntry{std::move(t), presenter_->create_picture(extent), std::nullopt,
+                          gpu::create_buffer(*ctx_, VkDeviceSize(extent.width) * extent.height * 16,
+                                             VK_BUFFER_USAGE_TRANSFER_SRC_BIT, gpu::BufferMemory::staging)});
         } else {
-            entry = std::make_shared<ViewEntry>(ViewEntry{
-                render::create_view_targets(*ctx_, method_, extent, precision, gpu_scene_->lights.count),
-                presenter_->create_picture(extent), std::nullopt, {}});
+            entry = std::make_shared<ViewEntry>(
+                ViewEntry{render::create_view_targets(*ctx_, method_, extent, precision, gpu_scene_->lights.count),
+                          presenter_->create_picture(extent),
+                          std::nullopt,
+                          {}});
         }
     }
     // Two sizes are kept (full and reduced); the least recently used goes (earlier window sizes).
@@ -389,10 +393,9 @@ void Viewer::handle_key(int key) {
 }
 
 Viewer::Change Viewer::apply_key(int key) {
-    static const render::Method methods[] = {render::Method::flat,           render::Method::gouraud,
-                                             render::Method::forward_phong,  render::Method::deferred_naive,
-                                             render::Method::deferred,       render::Method::reference,
-                                             render::Method::deferred_tree};
+    static const render::Method methods[] = {
+        render::Method::flat,     render::Method::gouraud,   render::Method::forward_phong, render::Method::deferred_naive,
+        render::Method::deferred, render::Method::reference, render::Method::deferred_tree};
     if (key >= GLFW_KEY_1 && key <= GLFW_KEY_7) {
         method_ = methods[key - GLFW_KEY_1];
         if (!Presenter::shows(view_, method_)) view_ = VIEW_LIT;
@@ -428,16 +431,18 @@ Viewer::Change Viewer::apply_key(int key) {
         scene_.fog.enabled = !scene_.fog.enabled;  // a frame parameter and a specialisation: nothing to remake
     } else if (key == GLFW_KEY_B) {
         scene_.shading.specular = scene_.shading.specular == scene::SpecularModel::phong ? scene::SpecularModel::blinn_phong
-                                                                                       : scene::SpecularModel::phong;
+                                                                                         : scene::SpecularModel::phong;
     } else if (key == GLFW_KEY_T || key == GLFW_KEY_Y) {
         for (scene::Object& object : scene_.objects)
-            object.tessellation = std::clamp(key == GLFW_KEY_T ? object.tessellation * 2 : object.tessellation / 2, 1, 1024);
+            object.tessellation =
+                std::clamp(key == GLFW_KEY_T ? object.tessellation * 2 : object.tessellation / 2, 1, 1024);
         return Change::scene;
     } else if (key == GLFW_KEY_H) {
         fp16_ = !fp16_;
         return Change::views;
     } else if (key == GLFW_KEY_P) {
-        pending_screenshot_ = o_.screenshot_dir.empty() ? "shadelab-screenshot-" + std::to_string(++screenshots_) : o_.screenshot_dir;
+        pending_screenshot_ =
+            o_.screenshot_dir.empty() ? "shadelab-screenshot-" + std::to_string(++screenshots_) : o_.screenshot_dir;
     } else if (key == GLFW_KEY_ESCAPE) {
         glfwSetWindowShouldClose(window_.handle, GLFW_TRUE);
     }
@@ -451,9 +456,12 @@ void Viewer::apply_input(double seconds) {
     if (!overlay_->wants_mouse() || !o_.script.empty()) {
         if (window_.drag != glm::dvec2(0.0)) {
             moving_ = true;
-            if (window_.drag_button == GLFW_MOUSE_BUTTON_MIDDLE || window_.drag_shift) controller_.pan(window_.drag.x, window_.drag.y, height);
-            else if (controller_.flying()) controller_.look(window_.drag.x, window_.drag.y, height);
-            else controller_.orbit(window_.drag.x, window_.drag.y, height);
+            if (window_.drag_button == GLFW_MOUSE_BUTTON_MIDDLE || window_.drag_shift)
+                controller_.pan(window_.drag.x, window_.drag.y, height);
+            else if (controller_.flying())
+                controller_.look(window_.drag.x, window_.drag.y, height);
+            else
+                controller_.orbit(window_.drag.x, window_.drag.y, height);
         }
         if (window_.wheel != 0) {
             moving_ = true;
@@ -463,7 +471,9 @@ void Viewer::apply_input(double seconds) {
     window_.drag = glm::dvec2(0.0);
     window_.wheel = 0;
     if (controller_.flying()) {
-        const auto axis = [&](int plus, int minus) { return (window_.held.count(plus) ? 1.0 : 0.0) - (window_.held.count(minus) ? 1.0 : 0.0); };
+        const auto axis = [&](int plus, int minus) {
+            return (window_.held.count(plus) ? 1.0 : 0.0) - (window_.held.count(minus) ? 1.0 : 0.0);
+        };
         const glm::dvec3 move(axis(GLFW_KEY_D, GLFW_KEY_A), axis(GLFW_KEY_E, GLFW_KEY_Q), axis(GLFW_KEY_W, GLFW_KEY_S));
         if (move != glm::dvec3(0.0)) {
             moving_ = true;
@@ -517,14 +527,16 @@ void Viewer::collect(FrameSlot& slot) {
                   slot.extent.width < full_extent().width ? " (reduced while moving)" : "");
     text_.lines.push_back(line);
     std::snprintf(line, sizeof line, "%u lights, cutoff %g, %s, fog %s, G-buffer %s", gpu_scene_->lights.count,
-                  scene_.attenuation.cutoff, scene_.shading.specular == scene::SpecularModel::phong ? "Phong" : "Blinn-Phong",
+                  scene_.attenuation.cutoff,
+                  scene_.shading.specular == scene::SpecularModel::phong ? "Phong" : "Blinn-Phong",
                   scene_.fog.enabled ? "on" : "off", slot.fp16 ? "fp16" : "fp32");
     text_.lines.push_back(line);
     std::snprintf(line, sizeof line, "exposure %.4g%s", exposure_, auto_exposure_ ? " (auto)" : "");
     text_.lines.push_back(line);
     if (slot.view == VIEW_EVALUATIONS)
         text_.lines.push_back("heat map: light evaluations per covered pixel, per tile: 0 (blue) to every light (red)");
-    if (slot.view == VIEW_EFFICIENCY) text_.lines.push_back("heat map: evaluations in range, per tile: 0% (blue) to 100% (red)");
+    if (slot.view == VIEW_EFFICIENCY)
+        text_.lines.push_back("heat map: evaluations in range, per tile: 0% (blue) to 100% (red)");
     if (slot.view == VIEW_DIFFERENCE)
         text_.lines.push_back("heat map: |this - deferred-naive| / mid grey: 1e-6 (blue) to 1 (red); magenta: NaN");
     if (lighting && covered > 0) {
@@ -624,14 +636,16 @@ void Viewer::draw_frame() {
     VK_CHECK(vkBeginCommandBuffer(slot.cmd, &begin));
     const render::Specialisation shading = render::shading_specialisation(frame_scene, true);
     // The difference view's truth first: the frame's own passes then go straight to the window.
-    if (difference) renderer_->record(slot.cmd, *gpu_scene_, *view->truth, shading, *slot.truth_inputs, *slot.truth_timestamps);
+    if (difference)
+        renderer_->record(slot.cmd, *gpu_scene_, *view->truth, shading, *slot.truth_inputs, *slot.truth_timestamps);
     slot.passes = method_ == render::Method::reference ? std::vector<std::string>{"upload"} : render::pass_names(method_);
     PresentSettings present;
     present.view = view_;
     present.exposure = exposure_;
     present.heat_top = std::max(1u, gpu_scene_->lights.count);
     present.position_scale = 1.0 / std::max(glm::length(bounds_hi_ - bounds_lo_), 1e-6);
-    for (const scene::Object& object : scene_.objects) present.max_shininess = std::max(present.max_shininess, object.material.shininess);
+    for (const scene::Object& object : scene_.objects)
+        present.max_shininess = std::max(present.max_shininess, object.material.shininess);
     const VkImage image = swapchain_->images()[index];
     SwapchainTarget window_target(*presenter_, present, view->picture, *slot.log_luminance,
                                   difference ? &*view->truth : nullptr, image, window);
@@ -648,8 +662,8 @@ void Viewer::draw_frame() {
         capture_ = Capture{gpu::create_buffer(*ctx_, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::BufferMemory::readback),
                            gpu::create_buffer(*ctx_, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::BufferMemory::readback),
                            window};
-        record_capture(slot.cmd, image, capture_->picture, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_BLIT_BIT,
-                       VK_ACCESS_2_TRANSFER_WRITE_BIT);
+        record_capture(slot.cmd, image, capture_->picture, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                       VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
     }
     overlay_->record(slot.cmd, index, window, text_);
     // The presentation's time: the tone map, the copy to the window and the overlay.
@@ -721,7 +735,8 @@ void Viewer::record_reference(FrameSlot& slot, ViewEntry& view, const scene::Sce
     VkBufferImageCopy region{};
     region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
     region.imageExtent = {image.extent.width, image.extent.height, 1};
-    vkCmdCopyBufferToImage(slot.cmd, view.reference_upload.buffer, image.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+    vkCmdCopyBufferToImage(slot.cmd, view.reference_upload.buffer, image.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1,
+                           &region);
     slot.timestamps->write(slot.cmd, VK_PIPELINE_STAGE_2_COPY_BIT, 1);
 }
 
@@ -751,7 +766,8 @@ void Viewer::write_screenshot(const std::string& dir) {
     if (capture_) {
         // What the window showed, as RGB bytes: presented.png the picture, window.png with the overlay.
         const bool bgra = swapchain_->format() == VK_FORMAT_B8G8R8A8_UNORM;
-        for (const auto& [name, buffer] : {std::pair{"presented.png", &capture_->picture}, std::pair{"window.png", &capture_->window}}) {
+        for (const auto& [name, buffer] :
+             {std::pair{"presented.png", &capture_->picture}, std::pair{"window.png", &capture_->window}}) {
             const auto* texels = static_cast<const uint8_t*>(buffer->mapped);
             std::vector<uint8_t> rgb(size_t(capture_->extent.width) * capture_->extent.height * 3);
             for (size_t i = 0; i < rgb.size() / 3; ++i)
@@ -850,7 +866,8 @@ int Viewer::run() {
     }
     if (!summary.empty()) std::fprintf(stderr, "shadelab view: %d frames, median per pass: %s\n", frame_, summary.c_str());
     if (rebases_ > 0)
-        std::fprintf(stderr, "shadelab view: the scene was uploaded again about the camera %d times, flown far from its origin\n",
+        std::fprintf(stderr,
+                     "shadelab view: the scene was uploaded again about the camera %d times, flown far from its origin\n",
                      rebases_);
     const int errors = ctx_->validation->errors;
     if (errors > 0) {

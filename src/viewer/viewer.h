@@ -16,7 +16,7 @@
 namespace viewer {
 
 struct ViewerOptions {
-    scene::Scene scene;            // as loaded: generators not yet expanded
+    scene::Scene scene;  // as loaded: generators not yet expanded
     render::Method method = render::Method::deferred;
     bool gbuffer_fp16 = false;
     bool vsync = true;
@@ -26,7 +26,7 @@ struct ViewerOptions {
     int frames = 0;                  // 0: until the window is closed
     std::string screenshot_dir;      // P writes here (numbered when empty); with --frames, the last frame too
     std::vector<ScriptEvent> script;
-    scene::MemoryBudget budget;      // what a change of lights, tessellation or method may use
+    scene::MemoryBudget budget;  // what a change of lights, tessellation or method may use
 };
 
 // Runs the window until it is closed (or `frames` have been shown). Throws on errors; the caller
