@@ -192,7 +192,9 @@ TEST_F(LightTree, ZeroErrorIsTheExactImageAndOverflowIsExact) {
 }
 
 TEST_F(LightTree, AFullPoolSendsThePixelsToCutsOfTheirOwn) {
-    const scene::Scene s = stress_scene(1000, 10.0, 37, 23);
+    // With a parallel light, which a pixel's own cut adds after its nodes, as a tile's cut does.
+    scene::Scene s = stress_scene(1000, 10.0, 37, 23);
+    s.directional_lights.push_back({glm::normalize(glm::dvec3(-1.0, -2.0, 0.5)), {0.4, 0.35, 0.3}});
     const render::Frame tree = render_tree(s, 0.2, 50);
     EXPECT_GT(tree.stats.own_cut_tiles, 0) << "tiles that found the pool full";
     EXPECT_EQ(tree.stats.overflow_tiles, 0);
