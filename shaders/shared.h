@@ -199,10 +199,11 @@ struct GpuTreeNode {
 #define OWN_CUT_BOUND_LEVEL 7
 // A pixel's own cut takes a node where its error is at most this share of E x the pixel's lower
 // bound. That bound is tight (the pixel itself, 128 nodes), so the nodes use their budget as a
-// tile's, bounded from a looser reference, do not, and their errors add up: at the full E the
-// largest relative error on many_lights at 640x360 was 1.5 E (4096 lights, E = 0.01) and 1.1 E
-// (16384, E = 0.02); at half, 0.75 E and 0.64 E (E = 0.02), at no cost the timings could resolve.
-#define OWN_CUT_ERROR_SHARE 0.5
+// tile's, bounded from a looser reference, do not, and their errors add up. On many_lights the
+// largest relative error was, at the full E, 1.5 E (640x360, 4096 lights, E = 0.01); at half,
+// 0.75 E at 640x360 (E = 0.02) but 1.13 E at 1280x720 (E = 0.01); at a quarter 0.76 E there,
+// as much as the tiles' cuts alone make (the first version's), for 7% more lighting time.
+#define OWN_CUT_ERROR_SHARE 0.25
 
 // What the cut needs of one tile's surface (tile_surface.comp): boxes around its points, unit
 // normals, mirrored view directions (2 (n.v) n - v) and reflectances, and a lower bound of its
