@@ -40,15 +40,16 @@ layout(push_constant) uniform StepBlock {
 // Where a tile's cut did not fit (TILE_LIST_TREE), its pixel takes a cut of its own, as the light
 // cut pass takes a tile's (light_cut.comp), with the pixel for the tile's surface, and shades it as
 // it walks: each node it takes makes an error of at most OWN_CUT_ERROR_SHARE x E x a lower bound of
-// the pixel's radiance, from the nodes of level OWN_CUT_BOUND_LEVEL. Then the parallel lights (after the point lights in
-// the light buffer), one by one; as many of those as a tile's cut holds at most, so that every loop
-// of the pixel stays under llvmpipe's limit (shared.h). False, with nothing added, where the walk
-// visits more than CUT_VISITS nodes, or there are more parallel lights: the pixel is then shaded
-// with every light.
+// the pixel's radiance, from the nodes of level OWN_CUT_BOUND_LEVEL. Then the parallel lights
+// (after the point lights in the light buffer), one by one; as many of those as a tile's cut holds
+// at most, so that every loop of the pixel stays under llvmpipe's limit (shared.h). False, with
+// nothing added, where the walk visits more than CUT_VISITS nodes, or there are more parallel
+// lights: the pixel is then shaded with every light.
 bool shade_own_cut(Surface s, vec3 v, inout vec3 radiance, inout uint evaluated, inout uint reached) {
     if (cut.tree.z - cut.tree.y > CUT_CAPACITY) return false;
     TileSurface p = pixel_surface(s, v);
-    vec3 budget = OWN_CUT_ERROR_SHARE * frame.far_field.x * radiance_lower_bound(p, cut.tree, OWN_CUT_BOUND_LEVEL, frame);
+    vec3 lower = radiance_lower_bound(p, cut.tree, OWN_CUT_BOUND_LEVEL, frame);
+    vec3 budget = OWN_CUT_ERROR_SHARE * frame.far_field.x * lower;
     vec3 sum = vec3(0.0);
     uint taken = 0u, in_range = 0u, visits = 0u;
     for (uint k = cut.tree.y > 0u ? 1u : 0u; k != 0u;) {
