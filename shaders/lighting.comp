@@ -75,9 +75,9 @@ bool shade_own_cut(Surface s, vec3 v, inout vec3 radiance, inout uint evaluated,
     return true;
 }
 
-// Adds entries [range.x, range.y) of the pixel's list: its tile's (pool or coarse list), or every light.
-void shade_range(Surface s, vec3 v, uint tile, inout vec3 radiance, inout uint evaluated, inout uint reached) {
-    uvec4 list = spec_tiled ? tile_list[tile].list : uvec4(0u, frame.modes.w, TILE_LIST_ALL, 0u);
+// Adds entries [range.x, range.y) of the pixel's list (TileList.list): its tile's (pool or coarse
+// list), or every light.
+void shade_range(Surface s, vec3 v, uvec4 list, inout vec3 radiance, inout uint evaluated, inout uint reached) {
     uint end = min(list.y, range.range.y);
     if (list.z == TILE_LIST_POOL) {
         for (uint k = range.range.x; k < end; ++k) {
@@ -117,10 +117,11 @@ vec4 shade_pixel(vec4 position, ivec2 pixel, uint tile, inout uint evaluated, in
     // The sum runs on from the previous range's, in the same order as one loop over the list would.
     vec4 previous = first ? vec4(0.0) : imageLoad(out_color, pixel);
     vec3 radiance = first ? shade_ambient(s, frame) : previous.rgb;
-    bool own_cut = spec_tiled && tile_list[tile].list.z == TILE_LIST_TREE;
+    uvec4 list = spec_tiled ? tile_list[tile].list : uvec4(0u, frame.modes.w, TILE_LIST_ALL, 0u);
+    bool own_cut = list.z == TILE_LIST_TREE;
     bool own_cut_taken = own_cut && (first ? shade_own_cut(s, v, radiance, evaluated, reached)
                                            : previous.a == ALPHA_OWN_CUT_TAKEN);
-    if (!own_cut_taken) shade_range(s, v, tile, radiance, evaluated, reached);
+    if (!own_cut_taken) shade_range(s, v, list, radiance, evaluated, reached);
     all_lights += own_cut && first && !own_cut_taken ? 1u : 0u;
     float alpha = !last && own_cut_taken ? ALPHA_OWN_CUT_TAKEN : position.w;
     return vec4(last ? apply_fog(radiance, d, frame) : radiance, alpha);
