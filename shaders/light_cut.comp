@@ -17,7 +17,7 @@ layout(local_size_x = CULL_GROUP, local_size_y = CULL_GROUP) in;
 
 layout(set = 0, binding = 0) uniform FrameBlock { FrameParams frame; };
 layout(set = 0, binding = 1, std430) readonly buffer Surfaces { TileSurface tile_surface[]; };
-layout(set = 0, binding = 2) uniform samplerBuffer nodes;   // GpuTreeNode, four texels each
+layout(set = 0, binding = 2) uniform samplerBuffer nodes;   // GpuTreeNode, TREE_NODE_TEXELS texels each
 layout(set = 0, binding = 3) uniform samplerBuffer lights;  // GpuLight, two texels each
 layout(set = 0, binding = 4, std430) buffer Lists { TileList tile_list[]; };
 layout(set = 0, binding = 5, std430) writeonly buffer ListPool { vec4 pool[]; };  // two texels per entry
@@ -27,6 +27,10 @@ layout(push_constant) uniform CutBlock { TreeCut cut; };
 #include "light_tree.glsl"
 
 TileSurface t;
+// The middle of the tile's boxes, seen from the camera along v: where the colour of a node of more
+// lights is scaled for their spread (cluster_scale), for every pixel of the tile.
+Surface centre;
+vec3 v;
 
 // Takes `count` entries of the pool; false when fewer are left (as cull_fine.comp).
 bool allocate(uint count, out uint offset) {
@@ -53,8 +57,8 @@ uint walk_tree(bool copy, uint slot, vec3 budget, out vec3 lower) {
     for (uint k = 1u; k != 0u;) {
         if (++visits > CUT_VISITS) return CUT_CAPACITY + 1u;
         vec4 color_type;
-        vec3 least;
-        uint judged = judge_node(t, k, budget, frame, color_type, least);
+        vec3 lowest, slack;
+        uint judged = judge_node(t, k, budget, frame, color_type, lowest, slack);
         if (judged == NODE_REFINE) {  // the left child is walked first
             k = 2u * k;
             continue;
@@ -62,11 +66,14 @@ uint walk_tree(bool copy, uint slot, vec3 budget, out vec3 lower) {
         if (judged == NODE_TAKE) {
             if (taken == CUT_CAPACITY) return CUT_CAPACITY + 1u;
             if (copy) {
-                pool[2u * (slot + taken)] = texelFetch(nodes, int(4u * k));
+                vec4 position = node_texel(k, 0u);
+                // A node of more lights: its colour scaled for their spread, at the tile's centre.
+                if (k < cut.tree.x) color_type.rgb *= cluster_scale(centre, v, k, position.xyz, color_type.rgb, slack, frame);
+                pool[2u * (slot + taken)] = position;
                 pool[2u * (slot + taken) + 1u] = color_type;
             }
             ++taken;
-            lower += color_type.rgb * least;
+            lower += lowest;
         }
         k = next_after_subtree(k);
     }
@@ -79,6 +86,13 @@ void main() {
     if (id.x >= tiles.x || id.y >= tiles.y) return;
     uint tile = id.y * tiles.x + id.x;
     t = tile_surface[tile];
+    centre.position = t.middle_position.xyz;
+    centre.normal = t.middle_normal.xyz;
+    centre.albedo = t.middle_albedo.rgb;
+    centre.specular = t.middle_specular.rgb;
+    centre.shininess = t.middle_normal.w;
+    float d;
+    v = view_direction(centre, frame, d);
     // Without surface nothing is shaded; without a usable normal, no light reaches the surface.
     bool lit = all(lessThanEqual(t.lo.xyz, t.hi.xyz)) && all(lessThanEqual(t.normal_lo.xyz, t.normal_hi.xyz));
     uint parallel = cut.tree.z - cut.tree.y;

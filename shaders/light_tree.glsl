@@ -2,7 +2,10 @@
 // a surface of one point), and the decision of the tree's walks built on them: for the tiles' cuts
 // (light_cut.comp), the pixels' lower bounds (tile_surface.comp) and the pixels' own cuts where a
 // tile's did not fit (lighting.comp). Include after shared.h and phong.glsl, and after declaring
-// `nodes`, the tree (GpuTreeNode, four texels each, in a samplerBuffer).
+// `nodes`, the tree (GpuTreeNode, TREE_NODE_TEXELS texels each, in a samplerBuffer).
+
+// Texel `i` of node k.
+vec4 node_texel(uint k, uint i) { return texelFetch(nodes, int(TREE_NODE_TEXELS * k + i)); }
 
 // The least and greatest dot(u, d) over u in [u_lo, u_hi] and d in [d_lo, d_hi] (per axis, the
 // extremes of a product of two intervals lie at their ends).
@@ -68,13 +71,58 @@ vec3 radiance_lower_bound(TileSurface p, uvec4 tree, uint level, FrameParams fra
     if (tree.y == 0u) return total;
     uint first = min(1u << level, tree.x);
     for (uint k = first; k < 2u * first; ++k) {
-        vec4 lo_reach = texelFetch(nodes, int(4u * k + 2u)), hi_count = texelFetch(nodes, int(4u * k + 3u));
+        vec4 lo_reach = node_texel(k, 2u), hi_count = node_texel(k, 3u);
         if (hi_count.w == 0.0 || lo_reach.w != TREE_REACH_UNLIMITED) continue;
         vec3 least, most;
         radiance_bounds(p, lo_reach.xyz, hi_count.xyz, frame, least, most);
-        total += texelFetch(nodes, int(4u * k + 1u)).rgb * least;
+        total += node_texel(k, 1u).rgb * least;
     }
     return total;
+}
+
+// The spread of a node's lights (docs/methods.md, "The spread of a node's lights"). One light of
+// colour L at p gives the point x with normal n the diffuse radiance L beta rho g(p),
+// g(p) = h(r) n.(p - x), r = |p - x|, h(r) = att(r) / r. Lights of summed colour L spread about
+// their centroid c with spread S (GpuTreeNode) give, to second order (the first vanishes at c),
+//   L [g(c) + tr(H S) / 2],  H the Hessian of g at c,
+//   tr(H S) = 2 h' n.S.l + (n.l) [(r h'' - h') l.S.l + h' tr(S)],  l = (c - x) / r.
+// The centroid alone, g(c), lacks the second term, and lacks it alike on neighbouring pixels: a
+// bias (darker, with lights over a floor) that FLIP sees before the cut's other errors. For an
+// isotropic spread and att = 1 / r^2 the term is 0 (the Lambertian kernel is harmonic); the
+// nodes of lights over a floor are flat.
+
+// h'(r) and r h''(r) - h'(r) of h(r) = att(r) / r = 1 / Q(r), Q = r (k0 + k1 r + k2 r^2), for
+// r >= MIN_LIGHT_DISTANCE. `att`: att(r), which gives inverse-square's without a division.
+vec2 falloff_slopes(float r, float att, FrameParams frame) {
+    uint model = attenuation_model(frame);
+    if (model == ATTENUATION_INVERSE_SQUARE) return vec2(-3.0, 15.0) * (att * att);  // h = r^-3
+    vec3 k = model == ATTENUATION_POLYNOMIAL ? frame.attenuation.xyz : vec3(1.0, 0.0, 0.0);
+    float q = r * (k.x + r * (k.y + r * k.z)), q1 = k.x + r * (2.0 * k.y + 3.0 * r * k.z), q2 = 2.0 * k.y + 6.0 * r * k.z;
+    return vec2(-q1, 2.0 * r * q1 * q1 / q - r * q2 + q1) / (q * q);
+}
+
+// The factor by which the colour of node k (lights of colour L, summed, centroid c) is scaled so
+// that, as a point light at c, it gives the surface point s (seen along v) its first- and
+// second-order light: (first + L beta rho tr(H S) / 2) / first, per channel, where `first` is the
+// centroid's light, held to [1 - slack, 1 + slack]. 1 where the centroid gives s nothing.
+vec3 cluster_scale(Surface s, vec3 v, uint k, vec3 c, vec3 color, vec3 slack, FrameParams frame) {
+    vec3 d = c - s.position;
+    float r = length(d);
+    vec3 l = r > 0.0 ? d / r : s.normal;  // as shade_light
+    float n_dot_l = dot(s.normal, l);
+    if (n_dot_l <= 0.0) return vec3(1.0);  // behind the surface: no direct light, no term
+    r = max(r, float(MIN_LIGHT_DISTANCE));
+    float att = distance_attenuation(r, frame);
+    vec3 first = shade_direct(s, v, l, att * color, frame);
+    vec4 diagonal = node_texel(k, 4u), off = node_texel(k, 5u);
+    vec3 spread_l = vec3(dot(vec3(diagonal.x, off.x, off.y), l), dot(vec3(off.x, diagonal.y, off.z), l),
+                         dot(vec3(off.y, off.z, diagonal.z), l));
+    vec2 h = falloff_slopes(r, att, frame);
+    float trace_h_s = 2.0 * h.x * dot(s.normal, spread_l) + n_dot_l * (h.y * dot(l, spread_l) + h.x * diagonal.w);
+    if (isnan(trace_h_s) || isinf(trace_h_s)) return vec3(1.0);  // h' or h'' past float's range
+    vec3 term = 0.5 * trace_h_s * frame.weights.y * s.albedo * color;
+    vec3 scale = 1.0 + clamp(term, -slack * first, slack * first) / max(first, vec3(1e-30));
+    return mix(vec3(1.0), scale, greaterThan(first, vec3(0.0)));
 }
 
 // What a walk of the tree does with node k over the surface t (depth first, from the root):
@@ -83,24 +131,31 @@ vec3 radiance_lower_bound(TileSurface p, uvec4 tree, uint level, FrameParams fra
 #define NODE_TAKE 1u    // one light, or lights it may stand for: its error, at most colour x
                         // (most - least), is at most `budget` in every channel
 #define NODE_REFINE 2u  // walk its children instead
-// `color_type` receives its second texel, `least` the least per unit of colour it gives t (0 where
-// its lights have a range: no lower bound counts on them).
-uint judge_node(TileSurface t, uint k, vec3 budget, FrameParams frame, out vec4 color_type, out vec3 least) {
+// `color_type` receives its second texel, `lowest` the least it gives t (0 where its lights have a
+// range: no lower bound counts on them), and `slack`, for a node of more lights it takes, how far
+// its colour may be scaled (cluster_scale) and its error stay within the budget: a point light of
+// colour f L errs by at most L (most - least) + |f - 1| L most.
+uint judge_node(TileSurface t, uint k, vec3 budget, FrameParams frame, out vec4 color_type, out vec3 lowest,
+                out vec3 slack) {
     color_type = vec4(0.0);
-    least = vec3(0.0);
-    vec4 lo_reach = texelFetch(nodes, int(4u * k + 2u)), hi_count = texelFetch(nodes, int(4u * k + 3u));
+    lowest = slack = vec3(0.0);
+    vec4 lo_reach = node_texel(k, 2u), hi_count = node_texel(k, 3u);
     if (hi_count.w == 0.0) return NODE_SKIP;  // an empty leaf
     // Lights that all end before the surface contribute exactly 0 there.
     if (lo_reach.w > 0.0 && box_distance(t, lo_reach.xyz, hi_count.xyz) >= lo_reach.w) return NODE_SKIP;
-    vec3 most;
+    vec3 least, most;
     radiance_bounds(t, lo_reach.xyz, hi_count.xyz, frame, least, most);
     if (all(equal(most, vec3(0.0)))) return NODE_SKIP;
-    color_type = texelFetch(nodes, int(4u * k + 1u));
+    color_type = node_texel(k, 1u);
     // Lights with a range keep their window: a node stands only for lights that reach everywhere.
-    if (lo_reach.w != TREE_REACH_UNLIMITED) least = vec3(0.0);
-    bool take = hi_count.w == 1.0 ||
-                (lo_reach.w == TREE_REACH_UNLIMITED && all(lessThanEqual(color_type.rgb * (most - least), budget)));
-    return take ? NODE_TAKE : NODE_REFINE;  // a node of more than one light is never a leaf
+    if (lo_reach.w != TREE_REACH_UNLIMITED) return hi_count.w == 1.0 ? NODE_TAKE : NODE_REFINE;
+    lowest = color_type.rgb * least;
+    if (hi_count.w == 1.0) return NODE_TAKE;  // a light: itself, exactly
+    vec3 spare = budget - color_type.rgb * (most - least);
+    if (any(lessThan(spare, vec3(0.0)))) return NODE_REFINE;
+    vec3 brightest = color_type.rgb * most;
+    slack = mix(vec3(0.0), spare / max(brightest, vec3(1e-30)), greaterThan(brightest, vec3(0.0)));
+    return NODE_TAKE;
 }
 
 // The node a depth-first walk visits after node k, whose subtree it has done with (taken or

@@ -21,7 +21,7 @@ layout(set = 0, binding = 2, GBUFFER_GEOMETRY_FORMAT) uniform readonly image2D g
 layout(set = 0, binding = 3, rgba16) uniform readonly image2D g_albedo;
 layout(set = 0, binding = 4, rgba16) uniform readonly image2D g_specular;
 layout(set = 0, binding = 5, std430) writeonly buffer Surfaces { TileSurface tile_surface[]; };
-layout(set = 0, binding = 6) uniform samplerBuffer nodes;  // GpuTreeNode, four texels each
+layout(set = 0, binding = 6) uniform samplerBuffer nodes;  // GpuTreeNode, TREE_NODE_TEXELS texels each
 layout(push_constant) uniform CutBlock { TreeCut cut; };
 
 #include "light_tree.glsl"
@@ -41,6 +41,9 @@ void main() {
     t.mirror_lo = empty_lo; t.mirror_hi = empty_hi;
     t.albedo_lo = empty_lo; t.albedo_hi = empty_hi;
     t.specular_lo = empty_lo; t.specular_hi = empty_hi;
+    t.middle_position = t.middle_normal = t.middle_albedo = t.middle_specular = vec4(0.0);
+    vec2 middle = vec2(first + end - 1) * 0.5;
+    float nearest = 3.0e38;
     for (int y = first.y; y < end.y; ++y)
         for (int x = first.x; x < end.x; ++x) {
             ivec2 pixel = ivec2(x, y);
@@ -55,6 +58,14 @@ void main() {
             s.shininess = normal_m.w;
             float d;
             TileSurface p = pixel_surface(s, view_direction(s, frame, d));
+            vec2 off_middle = vec2(pixel) - middle;
+            if (dot(off_middle, off_middle) < nearest) {
+                nearest = dot(off_middle, off_middle);
+                t.middle_position = vec4(s.position, 1.0);
+                t.middle_normal = vec4(s.normal, s.shininess);
+                t.middle_albedo = vec4(s.albedo, 0.0);
+                t.middle_specular = vec4(s.specular, 0.0);
+            }
             t.lo = min(t.lo, p.lo);
             t.hi = max(t.hi, p.hi);
             t.albedo_lo = min(t.albedo_lo, p.albedo_lo);

@@ -66,12 +66,27 @@ struct TreeBuilder {
         // nearest point of the box): the error bound holds wherever in the box it lies.
         const glm::dvec3 centre = weight > 0 ? weighted / weight : plain / double(count);
         const glm::vec3 representative = count == 1 ? position[order[first]] : glm::clamp(glm::vec3(centre), lo, hi);
+        // The spread about the representative, weighted as the centroid is.
+        glm::dvec3 diagonal(0.0), off(0.0);
+        if (count > 1) {
+            for (uint32_t i = first; i < last; ++i) {
+                const uint32_t l = order[i];
+                const double w = weight > 0 ? lights[l].color.r + lights[l].color.g + lights[l].color.b : 1.0;
+                const glm::dvec3 d = glm::dvec3(position[l]) - glm::dvec3(representative);
+                diagonal += w * d * d;
+                off += w * glm::dvec3(d.x * d.y, d.x * d.z, d.y * d.z);
+            }
+            const double total = weight > 0 ? weight : double(count);
+            diagonal /= total, off /= total;
+        }
         const float range = count == 1 ? float(lights[order[first]].range.value_or(0.0)) : 0.0f;
         const float reach_w = limited && unlimited ? float(TREE_REACH_MIXED)
                               : limited            ? float(reach)
                                                    : float(TREE_REACH_UNLIMITED);
         nodes[k] = {glm::vec4(representative, range), glm::vec4(glm::vec3(color), float(LIGHT_POINT)),
-                    glm::vec4(lo, reach_w), glm::vec4(hi, float(count))};
+                    glm::vec4(lo, reach_w), glm::vec4(hi, float(count)),
+                    glm::vec4(glm::vec3(diagonal), float(diagonal.x + diagonal.y + diagonal.z)),
+                    glm::vec4(glm::vec3(off), 0.0f)};
     }
 };
 
@@ -98,7 +113,7 @@ LightTree upload_light_tree(const gpu::Context& ctx, const scene::Scene& scene, 
     out.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     out.leaf_base = tree.leaf_base;
     out.lights = tree.lights;
-    const uint64_t texels = 4 * uint64_t(tree.nodes.size());
+    const uint64_t texels = TREE_NODE_TEXELS * uint64_t(tree.nodes.size());
     if (texels > ctx.properties.limits.maxTexelBufferElements)
         throw gpu::VulkanError("the light tree of " + std::to_string(tree.lights) + " lights exceeds what " +
                                ctx.device_name() + " holds in one texel buffer; use fewer lights");
