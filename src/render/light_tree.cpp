@@ -83,8 +83,10 @@ struct TreeBuilder {
         const float reach_w = limited && unlimited ? float(TREE_REACH_MIXED)
                               : limited            ? float(reach)
                                                    : float(TREE_REACH_UNLIMITED);
-        nodes[k] = {glm::vec4(representative, range), glm::vec4(glm::vec3(color), float(LIGHT_POINT)),
-                    glm::vec4(lo, reach_w), glm::vec4(hi, float(count)),
+        nodes[k] = {glm::vec4(representative, range),
+                    glm::vec4(glm::vec3(color), float(LIGHT_POINT)),
+                    glm::vec4(lo, reach_w),
+                    glm::vec4(hi, float(count)),
                     glm::vec4(glm::vec3(diagonal), float(diagonal.x + diagonal.y + diagonal.z)),
                     glm::vec4(glm::vec3(off), 0.0f)};
     }
