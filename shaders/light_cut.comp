@@ -17,7 +17,7 @@ layout(local_size_x = CULL_GROUP, local_size_y = CULL_GROUP) in;
 
 layout(set = 0, binding = 0) uniform FrameBlock { FrameParams frame; };
 layout(set = 0, binding = 1, std430) readonly buffer Surfaces { TileSurface tile_surface[]; };
-layout(set = 0, binding = 2) uniform samplerBuffer nodes;   // GpuTreeNode, TREE_NODE_TEXELS texels each
+layout(set = 0, binding = 2) uniform samplerBuffer nodes;   // GpuTreeNode, then GpuNodeSpread (shared.h)
 layout(set = 0, binding = 3) uniform samplerBuffer lights;  // GpuLight, two texels each
 layout(set = 0, binding = 4, std430) buffer Lists { TileList tile_list[]; };
 layout(set = 0, binding = 5, std430) writeonly buffer ListPool { vec4 pool[]; };  // two texels per entry

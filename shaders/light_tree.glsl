@@ -2,10 +2,13 @@
 // a surface of one point), and the decision of the tree's walks built on them: for the tiles' cuts
 // (light_cut.comp), the pixels' lower bounds (tile_surface.comp) and the pixels' own cuts where a
 // tile's did not fit (lighting.comp). Include after shared.h and phong.glsl, and after declaring
-// `nodes`, the tree (GpuTreeNode, TREE_NODE_TEXELS texels each, in a samplerBuffer).
+// `nodes`, the tree (GpuTreeNode, then GpuNodeSpread, in a samplerBuffer), and `cut` (TreeCut).
 
-// Texel `i` of node k.
+// Texel `i` of node k, and texel `i` of its spread (after the 2 x leaf_base nodes).
 vec4 node_texel(uint k, uint i) { return texelFetch(nodes, int(TREE_NODE_TEXELS * k + i)); }
+vec4 node_spread(uint k, uint i) {
+    return texelFetch(nodes, int(2u * TREE_NODE_TEXELS * cut.tree.x + TREE_SPREAD_TEXELS * k + i));
+}
 
 // The least and greatest dot(u, d) over u in [u_lo, u_hi] and d in [d_lo, d_hi] (per axis, the
 // extremes of a product of two intervals lie at their ends).
@@ -101,10 +104,11 @@ vec2 falloff_slopes(float r, float att, FrameParams frame) {
     return vec2(-q1, 2.0 * r * q1 * q1 / q - r * q2 + q1) / (q * q);
 }
 
-// The factor by which the colour of node k (lights of colour L, summed, centroid c) is scaled so
-// that, as a point light at c, it gives the surface point s (seen along v) its first- and
-// second-order light: (first + L beta rho tr(H S) / 2) / first, per channel, where `first` is the
-// centroid's light, held to [1 - slack, 1 + slack]. 1 where the centroid gives s nothing.
+// The factor by which a tile's cut scales the colour of node k (lights of colour L, summed, at
+// centroid c) so that, as a point light at c, it gives the surface point s (seen along v) its
+// light to second order: (first + L beta rho tr(H S) / 2) / first per channel, `first` being what
+// c alone gives, with the second-order term held to [-slack, slack] x first (judge_node's budget).
+// 1 where c gives s nothing.
 vec3 cluster_scale(Surface s, vec3 v, uint k, vec3 c, vec3 color, vec3 slack, FrameParams frame) {
     vec3 d = c - s.position;
     float r = length(d);
@@ -114,7 +118,7 @@ vec3 cluster_scale(Surface s, vec3 v, uint k, vec3 c, vec3 color, vec3 slack, Fr
     r = max(r, float(MIN_LIGHT_DISTANCE));
     float att = distance_attenuation(r, frame);
     vec3 first = shade_direct(s, v, l, att * color, frame);
-    vec4 diagonal = node_texel(k, 4u), off = node_texel(k, 5u);
+    vec4 diagonal = node_spread(k, 0u), off = node_spread(k, 1u);
     vec3 spread_l = vec3(dot(vec3(diagonal.x, off.x, off.y), l), dot(vec3(off.x, diagonal.y, off.z), l),
                          dot(vec3(off.y, off.z, diagonal.z), l));
     vec2 h = falloff_slopes(r, att, frame);

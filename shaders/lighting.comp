@@ -55,17 +55,17 @@ bool shade_own_cut(Surface s, vec3 v, inout vec3 radiance, inout uint evaluated,
     for (uint k = cut.tree.y > 0u ? 1u : 0u; k != 0u;) {
         if (++visits > CUT_VISITS) return false;
         vec4 color_type;
-        vec3 lowest, slack;
+        vec3 lowest, slack;  // slack: for cluster_scale, which an own cut does without
         uint judged = judge_node(p, k, budget, frame, color_type, lowest, slack);
         if (judged == NODE_REFINE) {  // the left child is walked first
             k = 2u * k;
             continue;
         }
         if (judged == NODE_TAKE) {
-            vec4 position = node_texel(k, 0u);
-            // A node of more lights: its colour scaled for their spread, at the pixel.
-            if (k < cut.tree.x) color_type.rgb *= cluster_scale(s, v, k, position.xyz, color_type.rgb, slack, frame);
-            sum += shade_light(s, v, position, color_type, frame, in_range);
+            // A node of more lights as its centroid alone: the second-order term of their spread
+            // (cluster_scale), which a tile's cut adds, changed FLIP here by under 3% and cost a
+            // quarter of the lighting time (docs/methods.md).
+            sum += shade_light(s, v, node_texel(k, 0u), color_type, frame, in_range);
             ++taken;
         }
         k = next_after_subtree(k);

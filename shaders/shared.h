@@ -172,7 +172,7 @@ struct TileList {
 
 // The light tree (deferred-tree, docs/methods.md): a complete binary tree over the point lights,
 // node k's children 2k and 2k + 1, the root at 1, the leaves from `leaf_base` (a power of two) on,
-// one light each or empty. Six RGBA32F texels a node: the first two are a GpuLight, so that a leaf
+// one light each or empty. Four RGBA32F texels a node: the first two are a GpuLight, so that a leaf
 // the cut takes is copied into a tile's list as it is and shaded by phong.glsl like any light.
 struct GpuTreeNode {
     vec4 position_range;  // xyz = intensity-weighted centroid of its lights; w = the light's range
@@ -181,13 +181,17 @@ struct GpuTreeNode {
     vec4 lo_reach;        // xyz = lower corner of its lights' positions; w = TREE_REACH_* or,
                           // when > 0, every light has a range and this is the longest
     vec4 hi_count;        // xyz = upper corner; w = its lights (0: an empty leaf)
-    // The spread of its lights about position_range.xyz, weighted as the centroid is: the
-    // symmetric matrix S = sum w (p - c)(p - c)^T / sum w, for the second-order term of their
-    // diffuse light (light_tree.glsl, cluster_scale). Zero for a leaf.
-    vec4 spread_diagonal;  // xyz = S_xx, S_yy, S_zz; w = trace(S)
-    vec4 spread_off;       // xyz = S_xy, S_xz, S_yz; w = 0
 };
-#define TREE_NODE_TEXELS 6
+#define TREE_NODE_TEXELS 4
+// The spread of node k's lights about its centroid c, weighted as the centroid is: the symmetric
+// matrix S = sum w (p - c)(p - c)^T / sum w, for the second-order term of their diffuse light
+// (light_tree.glsl, cluster_light); zero for a leaf. In the same texel buffer, after all the
+// nodes (node_spread): read only for the nodes a cut takes, so the walks' nodes stay packed.
+struct GpuNodeSpread {
+    vec4 diagonal;  // xyz = S_xx, S_yy, S_zz; w = trace(S)
+    vec4 off;       // xyz = S_xy, S_xz, S_yz; w = 0
+};
+#define TREE_SPREAD_TEXELS 2
 #define TREE_REACH_UNLIMITED 0.0  // every light reaches everywhere: the node may stand for them
 #define TREE_REACH_MIXED -1.0     // some lights have a range, some not: only ever refined
 // Lights a tile's cut may take (nodes, lights, and the parallel lights). A cut that needs more is
@@ -243,7 +247,8 @@ struct LightingStep {
 };
 
 #ifdef __cplusplus
-static_assert(sizeof(GpuTreeNode) == 16 * TREE_NODE_TEXELS, "GpuTreeNode is six RGBA32F texels");
+static_assert(sizeof(GpuTreeNode) == 16 * TREE_NODE_TEXELS, "GpuTreeNode is four RGBA32F texels");
+static_assert(sizeof(GpuNodeSpread) == 16 * TREE_SPREAD_TEXELS, "GpuNodeSpread is two RGBA32F texels");
 static_assert(sizeof(TileSurface) == 240, "TileSurface");
 static_assert(sizeof(TreeCut) == 16, "TreeCut push constant");
 static_assert(3 * CUT_VISITS + CUT_CAPACITY + 256 < LLVMPIPE_LOOP_LIMIT, "the cut stays under the loop limit");

@@ -21,7 +21,7 @@ layout(set = 0, binding = 2, GBUFFER_GEOMETRY_FORMAT) uniform readonly image2D g
 layout(set = 0, binding = 3, rgba16) uniform readonly image2D g_albedo;
 layout(set = 0, binding = 4, rgba16) uniform readonly image2D g_specular;
 layout(set = 0, binding = 5, std430) writeonly buffer Surfaces { TileSurface tile_surface[]; };
-layout(set = 0, binding = 6) uniform samplerBuffer nodes;  // GpuTreeNode, TREE_NODE_TEXELS texels each
+layout(set = 0, binding = 6) uniform samplerBuffer nodes;  // GpuTreeNode, then GpuNodeSpread (shared.h)
 layout(push_constant) uniform CutBlock { TreeCut cut; };
 
 #include "light_tree.glsl"

@@ -33,6 +33,8 @@ int check_subtree(const render::LightTreeNodes& t, uint32_t k, int depth, int& m
     max_depth = std::max(max_depth, depth);
     if (k >= t.leaf_base) {
         EXPECT_LE(count, 1) << "leaf " << k;
+        EXPECT_EQ(t.spreads[k].diagonal, glm::vec4(0.0f)) << "a leaf has no spread";
+        EXPECT_EQ(t.spreads[k].off, glm::vec4(0.0f)) << "a leaf has no spread";
         return count;
     }
     const shared::GpuTreeNode &a = t.nodes[2 * k], &b = t.nodes[2 * k + 1];
@@ -52,6 +54,29 @@ int check_subtree(const render::LightTreeNodes& t, uint32_t k, int depth, int& m
     EXPECT_TRUE(glm::all(glm::lessThanEqual(glm::vec3(n.lo_reach), rep)) &&
                 glm::all(glm::lessThanEqual(rep, glm::vec3(n.hi_count))))
         << "node " << k << "'s representative lies in its box";
+    // The spread about the centroid from the children's (the parallel-axis theorem): each child's
+    // spread about its own centroid, plus its offset from this one, weighted as the centroid is.
+    glm::dmat3 spread(0.0);
+    double weight = 0;
+    for (uint32_t c : {2 * k, 2 * k + 1}) {
+        const shared::GpuTreeNode* child = &t.nodes[c];
+        if (child->hi_count.w == 0) continue;
+        const double w = double(child->color_type.r) + child->color_type.g + child->color_type.b;
+        const glm::dvec3 d = glm::dvec3(glm::vec3(child->position_range)) - glm::dvec3(rep);
+        const glm::dvec3 diagonal(t.spreads[c].diagonal), off(t.spreads[c].off);
+        const glm::dmat3 own(diagonal.x, off.x, off.y, off.x, diagonal.y, off.z, off.y, off.z, diagonal.z);
+        spread += w * (own + glm::outerProduct(d, d));
+        weight += w;
+    }
+    spread /= weight;
+    const glm::dvec3 extent = glm::dvec3(glm::vec3(n.hi_count) - glm::vec3(n.lo_reach));
+    const double tolerance = 1e-5 * glm::dot(extent, extent) + 1e-12;
+    const glm::dvec3 diagonal(t.spreads[k].diagonal), off(t.spreads[k].off);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(diagonal[i], spread[i][i], tolerance) << "node " << k << "'s spread";
+    EXPECT_NEAR(off.x, spread[0][1], tolerance) << "node " << k << "'s spread, xy";
+    EXPECT_NEAR(off.y, spread[0][2], tolerance) << "node " << k << "'s spread, xz";
+    EXPECT_NEAR(off.z, spread[1][2], tolerance) << "node " << k << "'s spread, yz";
+    EXPECT_NEAR(t.spreads[k].diagonal.w, diagonal.x + diagonal.y + diagonal.z, tolerance) << "node " << k << "'s trace";
     return count;
 }
 
@@ -273,6 +298,43 @@ TEST_F(LightTree, AtTheLoopLimit) {
         EXPECT_LE(c.worst_excess, 0.0) << count << " lights";
         EXPECT_GT(f.stats.own_cut_tiles, 0) << "pixels' own cuts over several light ranges";
     }
+}
+
+TEST_F(LightTree, TheSpreadOfANodesLightsLeavesNoBias) {
+    // Lights over a floor, most of them far away, in a flat layer: the nodes the cut takes are
+    // flat, and their centroids alone (without the second-order term of their spread, which
+    // cluster_scale adds) would leave every pixel darker than the exact image. Measured, mean
+    // signed relative error: -0.58% with the term, -1.69% without it; the bound holds either way.
+    scene::Scene s = test_support::small_scene(64, 40);
+    s.shading.ambient = {0.0, 0.0, 0.0};  // only the lights' light, so that their error is all there is
+    s.point_lights.clear();
+    for (int i = 0; i < 3000; ++i) {
+        const double u = std::sin(i * 12.9898 + 1.0) * 43758.5453, v = std::sin(i * 78.233) * 12345.678;
+        const double w = std::sin(i * 39.346) * 23421.631;
+        const double a = u - std::floor(u), b = v - std::floor(v), c = w - std::floor(w);
+        s.point_lights.push_back(
+            {{(a - 0.5) * 40.0, 0.3 + 1.2 * c, (b - 0.5) * 40.0}, glm::dvec3(0.5 + a, 0.5 + b, 1.0) * 0.01, std::nullopt});
+    }
+    const double error = 0.5;
+    const render::Frame f = render_tree(s, error);
+    const BoundCheck c = check_bound(f, s, error);
+    EXPECT_EQ(c.non_finite, 0);
+    EXPECT_LE(c.worst_excess, 0.0);
+    scene::Scene unlimited = s;
+    unlimited.attenuation.cutoff = 0;
+    const std::vector<glm::dvec4> exact = render::shade_reference(f.gbuffer, scene::prepare(unlimited).scene());
+    double signed_sum = 0;
+    int pixels = 0;
+    for (size_t i = 0; i < exact.size(); ++i) {
+        const double e = exact[i].r + exact[i].g + exact[i].b;
+        if (exact[i].a == 0 || e <= 0) continue;
+        signed_sum += (double(f.color[4 * i]) + f.color[4 * i + 1] + f.color[4 * i + 2] - e) / e;
+        ++pixels;
+    }
+    const double bias = signed_sum / pixels;
+    std::printf("E %.1f: mean signed relative error %.2e over %d pixels, cut %.1f\n", error, bias, pixels,
+                f.stats.mean_lights_per_tile);
+    EXPECT_LT(std::abs(bias), 0.009) << "the centroids' bias, which the spread's term removes";
 }
 
 TEST_F(LightTree, SeamsAndPoppingStayWithinTheBound) {

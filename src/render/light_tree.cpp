@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <numeric>
 #include <string>
 
@@ -16,6 +17,7 @@ struct TreeBuilder {
     const std::vector<scene::PointLight>& lights;
     std::vector<uint32_t> order;  // light indices, permuted by the splits
     std::vector<shared::GpuTreeNode> nodes;
+    std::vector<shared::GpuNodeSpread> spreads;
     uint32_t leaf_base;
 
     // Node k holds order[first, last); its subtree has `slots` leaves (a power of two).
@@ -83,12 +85,10 @@ struct TreeBuilder {
         const float reach_w = limited && unlimited ? float(TREE_REACH_MIXED)
                               : limited            ? float(reach)
                                                    : float(TREE_REACH_UNLIMITED);
-        nodes[k] = {glm::vec4(representative, range),
-                    glm::vec4(glm::vec3(color), float(LIGHT_POINT)),
-                    glm::vec4(lo, reach_w),
-                    glm::vec4(hi, float(count)),
-                    glm::vec4(glm::vec3(diagonal), float(diagonal.x + diagonal.y + diagonal.z)),
-                    glm::vec4(glm::vec3(off), 0.0f)};
+        nodes[k] = {glm::vec4(representative, range), glm::vec4(glm::vec3(color), float(LIGHT_POINT)),
+                    glm::vec4(lo, reach_w), glm::vec4(hi, float(count))};
+        spreads[k] = {glm::vec4(glm::vec3(diagonal), float(diagonal.x + diagonal.y + diagonal.z)),
+                      glm::vec4(glm::vec3(off), 0.0f)};
     }
 };
 
@@ -100,11 +100,16 @@ LightTreeNodes build_light_tree(const std::vector<scene::PointLight>& lights, gl
     while (out.leaf_base < out.lights) out.leaf_base *= 2;
     std::vector<glm::vec3> position(lights.size());
     for (size_t i = 0; i < lights.size(); ++i) position[i] = glm::vec3(lights[i].position - origin);
-    TreeBuilder b{position, lights, std::vector<uint32_t>(lights.size()),
-                  std::vector<shared::GpuTreeNode>(2 * size_t(out.leaf_base)), out.leaf_base};
+    TreeBuilder b{position,
+                  lights,
+                  std::vector<uint32_t>(lights.size()),
+                  std::vector<shared::GpuTreeNode>(2 * size_t(out.leaf_base)),
+                  std::vector<shared::GpuNodeSpread>(2 * size_t(out.leaf_base)),
+                  out.leaf_base};
     std::iota(b.order.begin(), b.order.end(), 0u);
     b.build(1, 0, out.lights, out.leaf_base);
     out.nodes = std::move(b.nodes);
+    out.spreads = std::move(b.spreads);
     return out;
 }
 
@@ -115,12 +120,18 @@ LightTree upload_light_tree(const gpu::Context& ctx, const scene::Scene& scene, 
     out.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     out.leaf_base = tree.leaf_base;
     out.lights = tree.lights;
-    const uint64_t texels = TREE_NODE_TEXELS * uint64_t(tree.nodes.size());
+    const uint64_t texels = (TREE_NODE_TEXELS + TREE_SPREAD_TEXELS) * uint64_t(tree.nodes.size());
     if (texels > ctx.properties.limits.maxTexelBufferElements)
         throw gpu::VulkanError("the light tree of " + std::to_string(tree.lights) + " lights exceeds what " +
                                ctx.device_name() + " holds in one texel buffer; use fewer lights");
+    // One texel buffer: the nodes, then their spreads (node_spread in shaders/light_tree.glsl).
+    std::vector<glm::vec4> contents(texels);
+    const size_t node_bytes = tree.nodes.size() * sizeof(shared::GpuTreeNode);
+    std::memcpy(contents.data(), tree.nodes.data(), node_bytes);
+    std::memcpy(reinterpret_cast<char*>(contents.data()) + node_bytes, tree.spreads.data(),
+                tree.spreads.size() * sizeof(shared::GpuNodeSpread));
     // Written once, walked by the cut pass for every tile: device-local, through staging.
-    out.buffer = gpu::upload_buffer(ctx, std::move(tree.nodes), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
+    out.buffer = gpu::upload_buffer(ctx, std::move(contents), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
                                     VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
     out.view = gpu::create_texel_view(ctx, out.buffer, VK_FORMAT_R32G32B32A32_SFLOAT);
     return out;

@@ -17,9 +17,11 @@ struct Context;
 
 namespace render {
 
-// The tree as the GPU reads it: GpuTreeNode k at index k (index 0 unused), leaves from leaf_base.
+// The tree as the GPU reads it: GpuTreeNode k and GpuNodeSpread k at index k (index 0 unused),
+// leaves from leaf_base.
 struct LightTreeNodes {
     std::vector<shared::GpuTreeNode> nodes;
+    std::vector<shared::GpuNodeSpread> spreads;
     uint32_t leaf_base = 1;  // a power of two, at least the point light count
     uint32_t lights = 0;     // point lights in the tree
 };
@@ -32,7 +34,7 @@ LightTreeNodes build_light_tree(const std::vector<scene::PointLight>& lights, gl
 
 struct LightTree {
     gpu::Buffer buffer;
-    gpu::BufferView view;  // RGBA32F texels, four per node
+    gpu::BufferView view;  // RGBA32F texels: the nodes, then their spreads (shared.h)
     uint32_t leaf_base = 1, lights = 0;
     double build_ms = 0;  // host time of build_light_tree
 };
