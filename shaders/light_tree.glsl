@@ -107,8 +107,8 @@ vec2 falloff_slopes(float r, float att, FrameParams frame) {
 // The factor by which a tile's cut scales the colour of node k (lights of colour L, summed, at
 // centroid c) so that, as a point light at c, it gives the surface point s (seen along v) its
 // light to second order: (first + L beta rho tr(H S) / 2) / first per channel, `first` being what
-// c alone gives, with the second-order term held to [-slack, slack] x first (judge_node's budget).
-// 1 where c gives s nothing.
+// c alone gives, with the second-order term held to [-slack, slack] x first (judge_node's budget)
+// and the factor to at least 0. 1 where c gives s nothing.
 vec3 cluster_scale(Surface s, vec3 v, uint k, vec3 c, vec3 color, vec3 slack, FrameParams frame) {
     vec3 d = c - s.position;
     float r = length(d);
@@ -125,7 +125,9 @@ vec3 cluster_scale(Surface s, vec3 v, uint k, vec3 c, vec3 color, vec3 slack, Fr
     float trace_h_s = 2.0 * h.x * dot(s.normal, spread_l) + n_dot_l * (h.y * dot(l, spread_l) + h.x * diagonal.w);
     if (isnan(trace_h_s) || isinf(trace_h_s)) return vec3(1.0);  // h' or h'' past float's range
     vec3 term = 0.5 * trace_h_s * frame.weights.y * s.albedo * color;
-    vec3 scale = 1.0 + clamp(term, -slack * first, slack * first) / max(first, vec3(1e-30));
+    // No less than 0: a node's lights never take light away (slack may pass 1 where the node is
+    // dim against the budget).
+    vec3 scale = max(1.0 + clamp(term, -slack * first, slack * first) / max(first, vec3(1e-30)), vec3(0.0));
     return mix(vec3(1.0), scale, greaterThan(first, vec3(0.0)));
 }
 
