@@ -1,8 +1,8 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 // Light tree, step 2 of 2: per tile, a cut of the light tree (docs/methods.md, "deferred-tree"):
-// the nodes whose lights the lighting pass may take as one (summed colour at their centroid),
-// each refined until the error it can make at any point of the tile is at most E times a lower
+// the nodes whose lights the lighting pass may take as one (summed colour at their centroid, scaled
+// for their spread where the budget leaves room: cluster_scale), each refined until the error it can make at any point of the tile is at most E times a lower
 // bound of the radiance of the tile's brightest pixel. Lights with a range are taken one by one
 // (their window exactly), or skipped where they cannot reach the tile; parallel lights are added
 // as they are. One invocation per tile walks the tree three times, depth first: a first cut (for
@@ -27,8 +27,9 @@ layout(push_constant) uniform CutBlock { TreeCut cut; };
 #include "light_tree.glsl"
 
 TileSurface t;
-// The middle of the tile's boxes, seen from the camera along v: where the colour of a node of more
-// lights is scaled for their spread (cluster_scale), for every pixel of the tile.
+// The tile's covered pixel nearest its middle (TileSurface.middle_*), seen from the camera along v:
+// where the colour of a node of more lights is scaled for their spread (cluster_scale), for every
+// pixel of the tile.
 Surface centre;
 vec3 v;
 
@@ -67,7 +68,7 @@ uint walk_tree(bool copy, uint slot, vec3 budget, out vec3 lower) {
             if (taken == CUT_CAPACITY) return CUT_CAPACITY + 1u;
             if (copy) {
                 vec4 position = node_texel(k, 0u);
-                // A node of more lights: its colour scaled for their spread, at the tile's centre.
+                // A node of more lights: its colour scaled for their spread, at the tile's middle pixel.
                 if (k < cut.tree.x) color_type.rgb *= cluster_scale(centre, v, k, position.xyz, color_type.rgb, slack, frame);
                 pool[2u * (slot + taken)] = position;
                 pool[2u * (slot + taken) + 1u] = color_type;

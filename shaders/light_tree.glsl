@@ -86,7 +86,7 @@ vec3 radiance_lower_bound(TileSurface p, uvec4 tree, uint level, FrameParams fra
 // The spread of a node's lights (docs/methods.md, "The spread of a node's lights"). One light of
 // colour L at p gives the point x with normal n the diffuse radiance L beta rho g(p),
 // g(p) = h(r) n.(p - x), r = |p - x|, h(r) = att(r) / r. Lights of summed colour L spread about
-// their centroid c with spread S (GpuTreeNode) give, to second order (the first vanishes at c),
+// their centroid c with spread S (GpuNodeSpread) give, to second order (the first vanishes at c),
 //   L [g(c) + tr(H S) / 2],  H the Hessian of g at c,
 //   tr(H S) = 2 h' n.S.l + (n.l) [(r h'' - h') l.S.l + h' tr(S)],  l = (c - x) / r.
 // The centroid alone, g(c), lacks the second term, and lacks it alike on neighbouring pixels: a

@@ -185,7 +185,7 @@ struct GpuTreeNode {
 #define TREE_NODE_TEXELS 4
 // The spread of node k's lights about its centroid c, weighted as the centroid is: the symmetric
 // matrix S = sum w (p - c)(p - c)^T / sum w, for the second-order term of their diffuse light
-// (light_tree.glsl, cluster_light); zero for a leaf. In the same texel buffer, after all the
+// (light_tree.glsl, cluster_scale); zero for a leaf. In the same texel buffer, after all the
 // nodes (node_spread): read only for the nodes a cut takes, so the walks' nodes stay packed.
 struct GpuNodeSpread {
     vec4 diagonal;  // xyz = S_xx, S_yy, S_zz; w = trace(S)
