@@ -86,18 +86,24 @@ export VK_INSTANCE_LAYERS=VK_LAYER_KHRONOS_validation
 
 # The slowest tests (seconds each) run last: a mutant that a fast test kills never waits for them.
 slow='^LightCountLimits[.]EveryMethod'
+# mutants_apply checks tools/mutants.txt against an unmutated tree: with a bug planted, that bug's
+# original line is gone, so it fails for every mutant and would count as the kill (it did, for
+# four mutants, until 2026-12-15). It is not run here; ctest runs it in CI.
+skip='^mutants_apply$'
 
 # suite LOG: builds, then runs every test; 0 = all passed, 1 = a test failed or timed out,
 # 2 = the build failed. Stops at the first failure: one is enough to kill a mutant.
 suite() {
     local log=$1 stage
     run cmake --build "$build" >"$log" 2>&1 || return 2
-    for stage in -E -R; do
+    for stage in fast slow; do
+        local selection=(-E "$slow|$skip")
+        [ $stage = slow ] && selection=(-R "$slow")
         # Without cost data ctest runs the tests in the order they are declared, not the slowest
         # (or last run's failures) first: the same order for every mutant.
         rm -f "$build/Testing/Temporary/CTestCostData.txt"
         run timeout -k 30 "$timeout_s" ctest --test-dir "$build" -j "$jobs" --timeout 600 --stop-on-failure \
-            --output-on-failure "$stage" "$slow" >>"$log" 2>&1 || return 1
+            --output-on-failure "${selection[@]}" >>"$log" 2>&1 || return 1
     done
     return 0
 }
