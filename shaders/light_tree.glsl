@@ -68,11 +68,10 @@ TileSurface pixel_surface(Surface s, vec3 v) {
 
 // At least what the pixel `p` receives: its ambient term and, from each node of the tree's level
 // `level` whose lights all reach everywhere, the least that a light anywhere in its box gives.
-// `tree`: TreeCut.tree.
-vec3 radiance_lower_bound(TileSurface p, uvec4 tree, uint level, FrameParams frame) {
+vec3 radiance_lower_bound(TileSurface p, uint level, FrameParams frame) {
     vec3 total = spec_ambient ? frame.weights.x * p.albedo_lo.rgb * frame.ambient.rgb : vec3(0.0);
-    if (tree.y == 0u) return total;
-    uint first = min(1u << level, tree.x);
+    if (cut.tree.y == 0u) return total;
+    uint first = min(1u << level, cut.tree.x);
     for (uint k = first; k < 2u * first; ++k) {
         vec4 lo_reach = node_texel(k, 2u), hi_count = node_texel(k, 3u);
         if (hi_count.w == 0.0 || lo_reach.w != TREE_REACH_UNLIMITED) continue;

@@ -48,7 +48,7 @@ layout(push_constant) uniform StepBlock {
 bool shade_own_cut(Surface s, vec3 v, inout vec3 radiance, inout uint evaluated, inout uint reached) {
     if (cut.tree.z - cut.tree.y > CUT_CAPACITY) return false;
     TileSurface p = pixel_surface(s, v);
-    vec3 lower = radiance_lower_bound(p, cut.tree, OWN_CUT_BOUND_LEVEL, frame);
+    vec3 lower = radiance_lower_bound(p, OWN_CUT_BOUND_LEVEL, frame);
     vec3 budget = OWN_CUT_ERROR_SHARE * frame.far_field.x * lower;
     vec3 sum = vec3(0.0);
     uint taken = 0u, in_range = 0u, visits = 0u;

@@ -59,8 +59,9 @@ void main() {
             float d;
             TileSurface p = pixel_surface(s, view_direction(s, frame, d));
             vec2 off_middle = vec2(pixel) - middle;
-            if (dot(off_middle, off_middle) < nearest) {
-                nearest = dot(off_middle, off_middle);
+            float off_middle2 = dot(off_middle, off_middle);
+            if (off_middle2 < nearest) {
+                nearest = off_middle2;
                 t.middle_position = vec4(s.position, 1.0);
                 t.middle_normal = vec4(s.normal, s.shininess);
                 t.middle_albedo = vec4(s.albedo, 0.0);
@@ -79,7 +80,7 @@ void main() {
             t.normal_hi = max(t.normal_hi, p.normal_hi);
             t.mirror_lo = min(t.mirror_lo, p.mirror_lo);
             t.mirror_hi = max(t.mirror_hi, p.mirror_hi);
-            t.radiance.rgb = max(t.radiance.rgb, radiance_lower_bound(p, cut.tree, CUT_BOUND_LEVEL, frame));
+            t.radiance.rgb = max(t.radiance.rgb, radiance_lower_bound(p, CUT_BOUND_LEVEL, frame));
         }
     tile_surface[id.y * tiles.x + id.x] = t;
 }

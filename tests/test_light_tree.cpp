@@ -114,6 +114,7 @@ struct BoundCheck {
     double worst_excess = 0;  // max over pixels of (|tree - exact| - E exact - tolerance) / peak; <= 0 holds
     double max_relative = 0;  // max |tree - exact| / exact where exact > 0
     double rmse_over_peak = 0;
+    double mean_signed_relative = 0;  // mean (tree - exact) / exact, channels summed, where exact > 0
     int pixels = 0, non_finite = 0;
 };
 
@@ -128,11 +129,17 @@ BoundCheck check_bound(const render::Frame& tree, const scene::Scene& s, double 
     const double tolerance = test_support::lighting_tolerance(s) * peak;
     const double sum_rounding = double(exact_scene.point_lights.size() + 2) * std::ldexp(1.0, -24);
     BoundCheck c;
-    double squares = 0;
+    double squares = 0, signed_sum = 0;
+    int signed_pixels = 0;
     for (size_t i = 0; i < exact.size(); ++i) {
         for (int ch = 0; ch < 3; ++ch) c.non_finite += std::isfinite(tree.color[4 * i + ch]) ? 0 : 1;
         if (exact[i].a == 0) continue;
         ++c.pixels;
+        const double e = exact[i].r + exact[i].g + exact[i].b;
+        if (e > 0) {
+            signed_sum += (double(tree.color[4 * i]) + tree.color[4 * i + 1] + tree.color[4 * i + 2] - e) / e;
+            ++signed_pixels;
+        }
         for (int ch = 0; ch < 3; ++ch) {
             const double diff = std::abs(double(tree.color[4 * i + ch]) - exact[i][ch]);
             squares += diff * diff;
@@ -142,6 +149,7 @@ BoundCheck check_bound(const render::Frame& tree, const scene::Scene& s, double 
         }
     }
     c.rmse_over_peak = c.pixels ? std::sqrt(squares / (3.0 * c.pixels)) / peak : 0;
+    c.mean_signed_relative = signed_pixels ? signed_sum / signed_pixels : 0;
     return c;
 }
 
@@ -320,21 +328,9 @@ TEST_F(LightTree, TheSpreadOfANodesLightsLeavesNoBias) {
     const BoundCheck c = check_bound(f, s, error);
     EXPECT_EQ(c.non_finite, 0);
     EXPECT_LE(c.worst_excess, 0.0);
-    scene::Scene unlimited = s;
-    unlimited.attenuation.cutoff = 0;
-    const std::vector<glm::dvec4> exact = render::shade_reference(f.gbuffer, scene::prepare(unlimited).scene());
-    double signed_sum = 0;
-    int pixels = 0;
-    for (size_t i = 0; i < exact.size(); ++i) {
-        const double e = exact[i].r + exact[i].g + exact[i].b;
-        if (exact[i].a == 0 || e <= 0) continue;
-        signed_sum += (double(f.color[4 * i]) + f.color[4 * i + 1] + f.color[4 * i + 2] - e) / e;
-        ++pixels;
-    }
-    const double bias = signed_sum / pixels;
-    std::printf("E %.1f: mean signed relative error %.2e over %d pixels, cut %.1f\n", error, bias, pixels,
-                f.stats.mean_lights_per_tile);
-    EXPECT_LT(std::abs(bias), 0.009) << "the centroids' bias, which the spread's term removes";
+    std::printf("E %.1f: mean signed relative error %.2e over %d pixels, cut %.1f\n", error, c.mean_signed_relative,
+                c.pixels, f.stats.mean_lights_per_tile);
+    EXPECT_LT(std::abs(c.mean_signed_relative), 0.009) << "the centroids' bias, which the spread's term removes";
 }
 
 TEST_F(LightTree, SeamsAndPoppingStayWithinTheBound) {

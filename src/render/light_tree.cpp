@@ -68,7 +68,8 @@ struct TreeBuilder {
         // nearest point of the box): the error bound holds wherever in the box it lies.
         const glm::dvec3 centre = weight > 0 ? weighted / weight : plain / double(count);
         const glm::vec3 representative = count == 1 ? position[order[first]] : glm::clamp(glm::vec3(centre), lo, hi);
-        // The spread about the representative, weighted as the centroid is.
+        // The spread about the representative, weighted as the centroid is: a second pass, since
+        // second moments summed in the first would cancel to noise far from the origin.
         glm::dvec3 diagonal(0.0), off(0.0);
         if (count > 1) {
             for (uint32_t i = first; i < last; ++i) {
