@@ -20,7 +20,7 @@ layout(set = 0, binding = 1, std430) readonly buffer Surfaces { TileSurface tile
 layout(set = 0, binding = 2) uniform samplerBuffer nodes;   // GpuTreeNode, then GpuNodeSpread (shared.h)
 layout(set = 0, binding = 3) uniform samplerBuffer lights;  // GpuLight, two texels each
 layout(set = 0, binding = 4, std430) buffer Lists { TileList tile_list[]; };
-layout(set = 0, binding = 5, std430) writeonly buffer ListPool { vec4 pool[]; };  // two texels per entry
+layout(set = 0, binding = 5, std430) buffer ListPool { vec4 pool[]; };  // two texels per entry
 layout(set = 0, binding = 6, std430) buffer PoolUse { uint pool_used; };  // zeroed before the pass
 layout(push_constant) uniform CutBlock { TreeCut cut; };
 
@@ -67,10 +67,9 @@ uint walk_tree(bool copy, uint slot, vec3 budget, out vec3 lower) {
         if (judged == NODE_TAKE) {
             if (taken == CUT_CAPACITY) return CUT_CAPACITY + 1u;
             if (copy) {
-                vec4 position = node_texel(k, 0u);
-                // A node of more lights: its colour scaled for their spread, at the tile's middle pixel.
-                if (k < cut.tree.x) color_type.rgb *= cluster_scale(centre, v, k, position.xyz, color_type.rgb, slack, frame);
-                pool[2u * (slot + taken)] = position;
+                // A node of more lights holds its slack and, as a negative range, its index,
+                // until scale_nodes.
+                pool[2u * (slot + taken)] = k < cut.tree.x ? vec4(slack, -float(k)) : node_texel(k, 0u);
                 pool[2u * (slot + taken) + 1u] = color_type;
             }
             ++taken;
@@ -79,6 +78,29 @@ uint walk_tree(bool copy, uint slot, vec3 budget, out vec3 lower) {
         k = next_after_subtree(k);
     }
     return taken;
+}
+
+// Entries [slot, slot + count) of the pool, as walk_tree copied them: each node of more lights
+// gets its centroid back, and its colour scaled for the spread of its lights at the tile's middle
+// pixel (cluster_scale, CLUSTER_SCALE_DEPTH levels down while CLUSTER_SCALE_EVALUATIONS last, its
+// own spread's term after that). Apart from the walk, so that the lanes (neighbouring tiles, each
+// at its own place in its walk) scale in step: 9% less time in the cut pass (many_lights, 4096
+// lights, E = 0.3, 640x360).
+void scale_nodes(uint slot, uint count) {
+    uint evaluations = CLUSTER_SCALE_EVALUATIONS;
+    for (uint i = slot; i < slot + count; ++i) {
+        vec4 held = pool[2u * i];
+        if (held.w >= 0.0) continue;  // a light: its position and range
+        uint k = uint(-held.w);
+        vec4 position = node_texel(k, 0u), color_type = pool[2u * i + 1u];
+        float extent = distance(node_texel(k, 2u).xyz, node_texel(k, 3u).xyz);
+        bool near = extent > CLUSTER_SCALE_RATIO * distance(position.xyz, centre.position);
+        uint depth = scale_depth(k, near && evaluations >= (1u << CLUSTER_SCALE_DEPTH) ? CLUSTER_SCALE_DEPTH : 0u);
+        evaluations -= depth > 0u ? 1u << depth : 0u;
+        color_type.rgb *= cluster_scale(centre, v, k, position.xyz, color_type.rgb, held.xyz, depth, frame);
+        pool[2u * i] = position;
+        pool[2u * i + 1u] = color_type;
+    }
 }
 
 void main() {
@@ -121,6 +143,7 @@ void main() {
     }
     if (taken > 0u) {
         uint point_nodes = walk_tree(true, offset, budget, cut_lower);
+        scale_nodes(offset, point_nodes);
         for (uint i = 0u; i < parallel; ++i) {
             uint light = cut.tree.y + i;
             pool[2u * (offset + point_nodes + i)] = texelFetch(lights, int(2u * light));

@@ -103,27 +103,51 @@ vec2 falloff_slopes(float r, float att, FrameParams frame) {
     return vec2(-q1, 2.0 * r * q1 * q1 / q - r * q2 + q1) / (q * q);
 }
 
-// The factor by which a tile's cut scales the colour of node k (lights of colour L, summed, at
-// centroid c) so that, as a point light at c, it gives the surface point s (seen along v) its
-// light to second order: (first + L beta rho tr(H S) / 2) / first per channel, `first` being what
-// c alone gives, with the second-order term held to [-slack, slack] x first (judge_node's budget)
-// and the factor to at least 0. 1 where c gives s nothing.
-vec3 cluster_scale(Surface s, vec3 v, uint k, vec3 c, vec3 color, vec3 slack, FrameParams frame) {
-    vec3 d = c - s.position;
+// What node k's lights give the surface point s (seen along v) to second order: its centroid's
+// light plus the spread's term above (the specular at the centroid only); 0 for an empty node and
+// where the centroid is behind the surface. A leaf's is its light, exactly.
+vec3 second_order_light(Surface s, vec3 v, uint k, FrameParams frame) {
+    vec4 position = node_texel(k, 0u), color_type = node_texel(k, 1u);
+    vec3 d = position.xyz - s.position;
     float r = length(d);
     vec3 l = r > 0.0 ? d / r : s.normal;  // as shade_light
     float n_dot_l = dot(s.normal, l);
-    if (n_dot_l <= 0.0) return vec3(1.0);  // behind the surface: no direct light, no term
+    if (n_dot_l <= 0.0) return vec3(0.0);  // behind (an empty node, of colour 0, gives 0 too)
     r = max(r, float(MIN_LIGHT_DISTANCE));
     float att = distance_attenuation(r, frame);
-    vec3 first = shade_direct(s, v, l, att * color, frame);
+    vec3 first = shade_direct(s, v, l, att * color_type.rgb, frame);
+    if (k >= cut.tree.x) return first;
     vec4 diagonal = node_spread(k, 0u), off = node_spread(k, 1u);
     vec3 spread_l = vec3(dot(vec3(diagonal.x, off.x, off.y), l), dot(vec3(off.x, diagonal.y, off.z), l),
                          dot(vec3(off.y, off.z, diagonal.z), l));
     vec2 h = falloff_slopes(r, att, frame);
     float trace_h_s = 2.0 * h.x * dot(s.normal, spread_l) + n_dot_l * (h.y * dot(l, spread_l) + h.x * diagonal.w);
-    if (isnan(trace_h_s) || isinf(trace_h_s)) return vec3(1.0);  // h' or h'' past float's range
-    vec3 term = 0.5 * trace_h_s * frame.weights.y * s.albedo * color;
+    if (isnan(trace_h_s) || isinf(trace_h_s)) return first;  // h' or h'' past float's range
+    return first + 0.5 * trace_h_s * frame.weights.y * s.albedo * color_type.rgb;
+}
+
+// How many levels below node k cluster_scale reads, asked for `depth`: no deeper than the leaves.
+uint scale_depth(uint k, uint depth) { return min(depth, uint(findMSB(cut.tree.x) - findMSB(k))); }
+
+// The factor by which a tile's cut scales the colour of node k (lights of colour L, summed, at
+// centroid c) so that, as a point light at c, it gives the surface point s (seen along v) what its
+// lights give: per channel estimate / first, `first` being what c alone gives and `estimate` the
+// sum of second_order_light over k's 2^depth descendants `depth` levels down (scale_depth). Each
+// of those is smaller against its distance than k, so its own second-order estimate is closer,
+// and together they also carry the specular and the clamped cosine of k's parts (docs/methods.md,
+// "The spread of a node's lights"). estimate - first is held to [-slack, slack] x first
+// (judge_node's budget), and the factor to at least 0. 1 where c gives s nothing.
+vec3 cluster_scale(Surface s, vec3 v, uint k, vec3 c, vec3 color, vec3 slack, uint depth, FrameParams frame) {
+    vec3 d = c - s.position;
+    float r = length(d);
+    vec3 l = r > 0.0 ? d / r : s.normal;  // as shade_light
+    if (dot(s.normal, l) <= 0.0) return vec3(1.0);  // behind the surface: no direct light, no term
+    vec3 first = shade_direct(s, v, l, distance_attenuation(r, frame) * color, frame);
+    vec3 estimate = vec3(0.0);
+    uint below = k << depth;
+    for (uint j = below; j < below + (1u << depth); ++j) estimate += second_order_light(s, v, j, frame);
+    vec3 term = estimate - first;
+    if (any(isnan(term)) || any(isinf(term))) return vec3(1.0);
     // No less than 0: a node's lights never take light away (slack may pass 1 where the node is
     // dim against the budget).
     vec3 scale = max(1.0 + clamp(term, -slack * first, slack * first) / max(first, vec3(1e-30)), vec3(0.0));

@@ -192,6 +192,17 @@ struct GpuNodeSpread {
     vec4 off;       // xyz = S_xy, S_xz, S_yz; w = 0
 };
 #define TREE_SPREAD_TEXELS 2
+// A tile's cut scales a node's colour by what its descendants this many levels down give the
+// tile's middle pixel (light_tree.glsl, cluster_scale), where the node's box is larger than
+// CLUSTER_SCALE_RATIO x its centroid's distance from that pixel; elsewhere by the node's own
+// spread's term. On many_lights (4096 lights, 640x360, E = 0.3; light cut pass in ms, FLIP against
+// the exact image): the node's own term everywhere 86 ms, FLIP 0.0139; four levels down
+// everywhere 138, 0.0090; four where the ratio passes 0.25 121, 0.0089, 0.35 112-137, 0.0090, 0.5
+// 106, 0.0110; five (0.25) 142, 0.0084; six 163, 0.0082.
+#define CLUSTER_SCALE_DEPTH 4
+#define CLUSTER_SCALE_RATIO 0.35
+// At most this many of those estimates per tile (the loop limit); after them, each node its own term.
+#define CLUSTER_SCALE_EVALUATIONS 8192
 #define TREE_REACH_UNLIMITED 0.0  // every light reaches everywhere: the node may stand for them
 #define TREE_REACH_MIXED -1.0     // some lights have a range, some not: only ever refined
 // Lights a tile's cut may take (nodes, lights, and the parallel lights). A cut that needs more is
@@ -251,7 +262,10 @@ static_assert(sizeof(GpuTreeNode) == 16 * TREE_NODE_TEXELS, "GpuTreeNode is four
 static_assert(sizeof(GpuNodeSpread) == 16 * TREE_SPREAD_TEXELS, "GpuNodeSpread is two RGBA32F texels");
 static_assert(sizeof(TileSurface) == 240, "TileSurface");
 static_assert(sizeof(TreeCut) == 16, "TreeCut push constant");
-static_assert(3 * CUT_VISITS + CUT_CAPACITY + 256 < LLVMPIPE_LOOP_LIMIT, "the cut stays under the loop limit");
+// (The scale_nodes loop in light_cut.comp: CUT_CAPACITY entries, each one estimate or its share
+// of CLUSTER_SCALE_EVALUATIONS.)
+static_assert(3 * CUT_VISITS + 3 * CUT_CAPACITY + CLUSTER_SCALE_EVALUATIONS + 256 < LLVMPIPE_LOOP_LIMIT,
+              "the cut stays under the loop limit");
 static_assert(TILE_SIZE * TILE_SIZE * ((1 << CUT_BOUND_LEVEL) + 2) < LLVMPIPE_LOOP_LIMIT,
               "the tile's lower bound stays under the loop limit");
 static_assert(CUT_CAPACITY <= LIGHTS_PER_DISPATCH, "a cut is lit in one dispatch");

@@ -34,7 +34,7 @@ const char* const render_help =
     "  --cutoff E       accuracy target in radiance units: lights without a range stop where\n"
     "                   att(r) max(L_i) <= E (overrides the scene's attenuation.cutoff)\n"
     "  --error E        deferred-tree's relative error bound per light tree node, 0..1\n"
-    "                   (overrides the scene's attenuation.tree_error; default 0.02)\n"
+    "                   (overrides the scene's attenuation.tree_error; default 0.05)\n"
     "  --no-specialise  keep every lighting feature decided at run time (for measuring)\n"
     "  --gbuffer P      fp32 | fp16: precision of G-buffer positions and normals; default fp32;\n"
     "                   fp16 falls back to fp32 with a warning where the scene reaches more\n"

@@ -33,7 +33,7 @@ struct Attenuation {
     double cutoff = 0.0;
     // The light tree's bound E (method deferred-tree): a node of the tree shaded as one light errs
     // by at most E x a lower bound of the radiance where it is shaded (docs/methods.md).
-    double tree_error = 0.02;
+    double tree_error = 0.05;
 };
 
 struct Fog {
