@@ -135,7 +135,7 @@ uint scale_depth(uint k, uint depth) { return min(depth, uint(findMSB(cut.tree.x
 // sum of second_order_light over k's 2^depth descendants `depth` levels down (scale_depth). Each
 // of those is smaller against its distance than k, so its own second-order estimate is closer,
 // and together they also carry the specular and the clamped cosine of k's parts (docs/methods.md,
-// "The spread of a node's lights"). estimate - first is held to [-slack, slack] x first
+// "The scale from a node's descendants"). estimate - first is held to [-slack, slack] x first
 // (judge_node's budget), and the factor to at least 0. 1 where c gives s nothing.
 vec3 cluster_scale(Surface s, vec3 v, uint k, vec3 c, vec3 color, vec3 slack, uint depth, FrameParams frame) {
     vec3 d = c - s.position;

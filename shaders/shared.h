@@ -195,10 +195,15 @@ struct GpuNodeSpread {
 // A tile's cut scales a node's colour by what its descendants this many levels down give the
 // tile's middle pixel (light_tree.glsl, cluster_scale), where the node's box is larger than
 // CLUSTER_SCALE_RATIO x its centroid's distance from that pixel; elsewhere by the node's own
-// spread's term. On many_lights (4096 lights, 640x360, E = 0.3; light cut pass in ms, FLIP against
-// the exact image): the node's own term everywhere 86 ms, FLIP 0.0139; four levels down
-// everywhere 138, 0.0090; four where the ratio passes 0.25 121, 0.0089, 0.35 112-137, 0.0090, 0.5
-// 106, 0.0110; five (0.25) 142, 0.0084; six 163, 0.0082.
+// spread's term. On many_lights (4096 lights, 640x360, E = 0.3), light cut pass and FLIP against
+// the exact image:
+//   the node's own term everywhere                        86 ms   FLIP 0.0139
+//   four levels down everywhere                          138 ms        0.0090
+//   four levels down where the ratio passes 0.25         121 ms        0.0089
+//                                           0.35     112-137 ms        0.0090
+//                                           0.5          106 ms        0.0110
+//   five levels down (0.25)                              142 ms        0.0084
+//   six levels down (0.25)                               163 ms        0.0082
 #define CLUSTER_SCALE_DEPTH 4
 #define CLUSTER_SCALE_RATIO 0.35
 // At most this many of those estimates per tile (the loop limit); after them, each node its own term.
