@@ -2,12 +2,12 @@
 #extension GL_GOOGLE_include_directive : require
 // Light tree, step 2 of 2: per tile, a cut of the light tree (docs/methods.md, "deferred-tree"):
 // the nodes whose lights the lighting pass may take as one (summed colour at their centroid, scaled
-// for their spread where the budget leaves room: cluster_scale), each refined until the error it can make at any point of the tile is at most E times a lower
-// bound of the radiance of the tile's brightest pixel. Lights with a range are taken one by one
+// for their spread where the budget leaves room: cluster_scale), each refined until the error it
+// can make at any point of the tile is at most E times a lower bound of the radiance of the
+// tile's brightest pixel. Lights with a range are taken one by one
 // (their window exactly), or skipped where they cannot reach the tile; parallel lights are added
-// as they are. One invocation per tile walks the tree three times, depth first: a first cut (for
-// a tighter lower bound), the cut counted, then, with room taken in the list pool, copied there in
-// the same order. A cut longer than CUT_CAPACITY, one whose walk visits more than CUT_VISITS
+// as they are. One invocation per tile walks the tree twice, depth first: the cut counted, then,
+// with room taken in the list pool, copied there in the same order. A cut longer than CUT_CAPACITY, one whose walk visits more than CUT_VISITS
 // nodes, or one that finds the pool full, is not taken: each pixel of the tile takes a cut of its
 // own instead (TILE_LIST_TREE), or at E = 0 the tile is shaded with every light (TILE_LIST_ALL).
 #include "shared.h"
@@ -47,18 +47,15 @@ bool allocate(uint count, out uint offset) {
 
 // Walks the tree depth first and takes the cut; with `copy`, writes it from pool entry `slot`.
 // Returns the entries taken, or CUT_CAPACITY + 1 where the cut outgrew the capacity or the walk
-// its visits. `budget`: the error a node may make, E x the lower bound of the brightest pixel's radiance. `lower` receives
-// the sum of the least each taken node gives the tile: a lower bound of its radiance too, and a
-// tighter one the finer the cut. The same inputs take the same path: the copy walk takes what the
-// count walk counted.
-uint walk_tree(bool copy, uint slot, vec3 budget, out vec3 lower) {
-    lower = vec3(0.0);
+// its visits. `budget`: the error a node may make, E x the lower bound of the brightest pixel's
+// radiance. The same inputs take the same path: the copy walk takes what the count walk counted.
+uint walk_tree(bool copy, uint slot, vec3 budget) {
     if (cut.tree.y == 0u) return 0u;
     uint taken = 0u, visits = 0u;
     for (uint k = 1u; k != 0u;) {
         if (++visits > CUT_VISITS) return CUT_CAPACITY + 1u;
         vec4 color_type;
-        vec3 lowest, slack;
+        vec3 lowest, slack;  // lowest: what the node gives at least, which the cut does without
         uint judged = judge_node(t, k, budget, frame, color_type, lowest, slack);
         if (judged == NODE_REFINE) {  // the left child is walked first
             k = 2u * k;
@@ -73,7 +70,6 @@ uint walk_tree(bool copy, uint slot, vec3 budget, out vec3 lower) {
                 pool[2u * (slot + taken) + 1u] = color_type;
             }
             ++taken;
-            lower += lowest;
         }
         k = next_after_subtree(k);
     }
@@ -120,16 +116,16 @@ void main() {
     bool lit = all(lessThanEqual(t.lo.xyz, t.hi.xyz)) && all(lessThanEqual(t.normal_lo.xyz, t.normal_hi.xyz));
     uint parallel = cut.tree.z - cut.tree.y;
     uint taken = 0u;
-    vec3 lower = t.radiance.rgb, cut_lower;
-    vec3 budget = frame.far_field.x * lower;
+    vec3 budget = vec3(0.0);
     if (lit) {
-        // A first cut, from the pixels' lower bound; the lower bound the first cut's nodes give
-        // every pixel may be higher (the ambient term is in both): the cut taken is the one from
-        // the higher of the two.
-        walk_tree(false, 0u, budget, cut_lower);
-        cut_lower += spec_ambient ? frame.weights.x * t.albedo_lo.rgb * frame.ambient.rgb : vec3(0.0);
-        budget = frame.far_field.x * max(lower, cut_lower);
-        taken = walk_tree(false, 0u, budget, cut_lower);
+        // The reference: the greater of the brightest pixel's lower bound (tile_surface.comp,
+        // from the tree's third level) and the middle pixel's own, from its seventh level, as a
+        // pixel's own cut bounds itself; each at most the brightest pixel's radiance. The middle
+        // pixel's bound took the place of a first walk (the sum of the least each node of a first
+        // cut gives the tile): tighter on many_lights, and 128 nodes instead of a cut.
+        vec3 middle = radiance_lower_bound(pixel_surface(centre, v), OWN_CUT_BOUND_LEVEL, frame);
+        budget = frame.far_field.x * max(t.radiance.rgb, middle);
+        taken = walk_tree(false, 0u, budget);
         taken = taken + parallel > CUT_CAPACITY ? CUT_CAPACITY + 1u : taken + parallel;
     }
     uint offset = 0u;
@@ -142,7 +138,7 @@ void main() {
         return;
     }
     if (taken > 0u) {
-        uint point_nodes = walk_tree(true, offset, budget, cut_lower);
+        uint point_nodes = walk_tree(true, offset, budget);
         scale_nodes(offset, point_nodes);
         for (uint i = 0u; i < parallel; ++i) {
             uint light = cut.tree.y + i;

@@ -213,13 +213,14 @@ struct GpuNodeSpread {
 // Lights a tile's cut may take (nodes, lights, and the parallel lights). A cut that needs more is
 // not taken: the tile is shaded with every light, exactly, and counted (tiles.overflow).
 #define CUT_CAPACITY 1024
-// Nodes one tile's search may visit (it walks three times: a first cut, the cut counted, then
-// copied): the loop limit holds.
+// Nodes one tile's search may visit (it walks twice: the cut counted, then copied): the loop
+// limit holds.
 #define CUT_VISITS 16384
 // The level of the tree whose nodes give the lower bound of each pixel's radiance (8 nodes) for the
-// tiles' cuts, whose first walk tightens it further.
+// tiles' cuts; the cut pass adds the middle pixel's own, from OWN_CUT_BOUND_LEVEL.
 #define CUT_BOUND_LEVEL 3
-// The same for a pixel's own cut (TILE_LIST_TREE), walked once (128 nodes): on many_lights at 4096
+// The same for a pixel's own cut (TILE_LIST_TREE), walked once, and for a tile's middle pixel
+// (128 nodes): on many_lights at 4096
 // lights, E = 0.02, 640x360, `render --frames 3` took 6.8, 4.7, 4.7 and 4.8 s of CPU with levels 5,
 // 7, 8 and 9, and 8.0 s with two walks from level 3 as a tile's.
 #define OWN_CUT_BOUND_LEVEL 7
@@ -267,9 +268,10 @@ static_assert(sizeof(GpuTreeNode) == 16 * TREE_NODE_TEXELS, "GpuTreeNode is four
 static_assert(sizeof(GpuNodeSpread) == 16 * TREE_SPREAD_TEXELS, "GpuNodeSpread is two RGBA32F texels");
 static_assert(sizeof(TileSurface) == 240, "TileSurface");
 static_assert(sizeof(TreeCut) == 16, "TreeCut push constant");
-// (The scale_nodes loop in light_cut.comp: CUT_CAPACITY entries, each one estimate or its share
-// of CLUSTER_SCALE_EVALUATIONS.)
-static_assert(3 * CUT_VISITS + 3 * CUT_CAPACITY + CLUSTER_SCALE_EVALUATIONS + 256 < LLVMPIPE_LOOP_LIMIT,
+// (Two walks, the middle pixel's lower bound, the copy of the parallel lights, and the scale_nodes
+// loop: CUT_CAPACITY entries, each one estimate or its share of CLUSTER_SCALE_EVALUATIONS.)
+static_assert(2 * CUT_VISITS + (1 << OWN_CUT_BOUND_LEVEL) + 3 * CUT_CAPACITY + CLUSTER_SCALE_EVALUATIONS + 256 <
+                  LLVMPIPE_LOOP_LIMIT,
               "the cut stays under the loop limit");
 static_assert(TILE_SIZE * TILE_SIZE * ((1 << CUT_BOUND_LEVEL) + 2) < LLVMPIPE_LOOP_LIMIT,
               "the tile's lower bound stays under the loop limit");
