@@ -312,8 +312,8 @@ TEST_F(LightTree, TheSpreadOfANodesLightsLeavesNoBias) {
     // Lights over a floor, most of them far away, in a flat layer: the nodes the cut takes are
     // flat, and their centroids alone (without the second-order term of their spread, which
     // cluster_scale adds) would leave every pixel darker than the exact image. Measured, mean
-    // signed relative error: -0.30% with the estimates from the nodes' descendants, -0.42% with
-    // their terms of the wrong sign, -0.58% with each node's own term alone, -1.69% without the
+    // signed relative error: -0.15% with the estimates from the nodes' descendants, -0.22% with
+    // each node's own term alone, -0.28% with the terms of the wrong sign, -0.65% without the
     // term; the bound holds in each case.
     scene::Scene s = test_support::small_scene(64, 40);
     s.shading.ambient = {0.0, 0.0, 0.0};  // only the lights' light, so that their error is all there is
@@ -332,7 +332,7 @@ TEST_F(LightTree, TheSpreadOfANodesLightsLeavesNoBias) {
     EXPECT_LE(c.worst_excess, 0.0);
     std::printf("E %.1f: mean signed relative error %.2e over %d pixels, cut %.1f\n", error, c.mean_signed_relative,
                 c.pixels, f.stats.mean_lights_per_tile);
-    EXPECT_LT(std::abs(c.mean_signed_relative), 0.0036) << "the centroids' bias, which the spread's term removes";
+    EXPECT_LT(std::abs(c.mean_signed_relative), 0.0018) << "the centroids' bias, which the spread's term removes";
 }
 
 TEST_F(LightTree, SeamsAndPoppingStayWithinTheBound) {
