@@ -4,12 +4,13 @@
 // the nodes whose lights the lighting pass may take as one (summed colour at their centroid, scaled
 // for their spread where the budget leaves room: cluster_scale), each refined until the error it
 // can make at any point of the tile is at most E times a lower bound of the radiance of the
-// tile's brightest pixel. Lights with a range are taken one by one
-// (their window exactly), or skipped where they cannot reach the tile; parallel lights are added
-// as they are. One invocation per tile walks the tree twice, depth first: the cut counted, then,
-// with room taken in the list pool, copied there in the same order. A cut longer than CUT_CAPACITY, one whose walk visits more than CUT_VISITS
-// nodes, or one that finds the pool full, is not taken: each pixel of the tile takes a cut of its
-// own instead (TILE_LIST_TREE), or at E = 0 the tile is shaded with every light (TILE_LIST_ALL).
+// tile's brightest pixel. Lights with a range are taken one by one (their window exactly), or
+// skipped where they cannot reach the tile; parallel lights are added as they are. One
+// invocation per tile walks the tree twice, depth first: the cut counted, then, with room taken
+// in the list pool, copied there in the same order. A cut longer than CUT_CAPACITY, one whose
+// walk visits more than CUT_VISITS nodes, or one that finds the pool full, is not taken: each
+// pixel of the tile takes a cut of its own instead (TILE_LIST_TREE), or at E = 0 the tile is
+// shaded with every light (TILE_LIST_ALL).
 #include "shared.h"
 #include "phong.glsl"
 

@@ -220,9 +220,9 @@ struct GpuNodeSpread {
 // tiles' cuts; the cut pass adds the middle pixel's own, from OWN_CUT_BOUND_LEVEL.
 #define CUT_BOUND_LEVEL 3
 // The same for a pixel's own cut (TILE_LIST_TREE), walked once, and for a tile's middle pixel
-// (128 nodes): on many_lights at 4096
-// lights, E = 0.02, 640x360, `render --frames 3` took 6.8, 4.7, 4.7 and 4.8 s of CPU with levels 5,
-// 7, 8 and 9, and 8.0 s with two walks from level 3 as a tile's.
+// (128 nodes). For the own cuts on many_lights at 4096 lights, E = 0.02, 640x360, `render
+// --frames 3` took 6.8, 4.7, 4.7 and 4.8 s of CPU with levels 5, 7, 8 and 9, and 8.0 s with two
+// walks from level 3 as a tile's.
 #define OWN_CUT_BOUND_LEVEL 7
 // A pixel's own cut takes a node where its error is at most this share of E x the pixel's lower
 // bound. That bound is tight (the pixel itself, 128 nodes), so the nodes use their budget as a
