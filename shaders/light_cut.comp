@@ -56,8 +56,8 @@ uint walk_tree(bool copy, uint slot, vec3 budget) {
     for (uint k = 1u; k != 0u;) {
         if (++visits > CUT_VISITS) return CUT_CAPACITY + 1u;
         vec4 color_type;
-        vec3 lowest, slack;  // lowest: what the node gives at least, which the cut does without
-        uint judged = judge_node(t, k, budget, frame, color_type, lowest, slack);
+        vec3 slack;
+        uint judged = judge_node(t, k, budget, frame, color_type, slack);
         if (judged == NODE_REFINE) {  // the left child is walked first
             k = 2u * k;
             continue;

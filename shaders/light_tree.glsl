@@ -103,27 +103,35 @@ vec2 falloff_slopes(float r, float att, FrameParams frame) {
     return vec2(-q1, 2.0 * r * q1 * q1 / q - r * q2 + q1) / (q * q);
 }
 
+// What a point light of colour `color` at c gives the surface point s (seen along v), as
+// shade_light shades it; `l` receives the direction to it, `r` its distance (at least
+// MIN_LIGHT_DISTANCE) and `att` its attenuation. 0 where c is behind the surface.
+vec3 point_light(Surface s, vec3 v, vec3 c, vec3 color, FrameParams frame, out vec3 l, out float r, out float att) {
+    vec3 d = c - s.position;
+    r = length(d);
+    l = r > 0.0 ? d / r : s.normal;  // as shade_light
+    r = max(r, float(MIN_LIGHT_DISTANCE));
+    att = distance_attenuation(r, frame);
+    return shade_direct(s, v, l, att * color, frame);
+}
+
 // What node k's lights give the surface point s (seen along v) to second order: its centroid's
 // light plus the spread's term above (the specular at the centroid only); 0 for an empty node and
 // where the centroid is behind the surface. A leaf's is its light, exactly.
 vec3 second_order_light(Surface s, vec3 v, uint k, FrameParams frame) {
-    vec4 position = node_texel(k, 0u), color_type = node_texel(k, 1u);
-    vec3 d = position.xyz - s.position;
-    float r = length(d);
-    vec3 l = r > 0.0 ? d / r : s.normal;  // as shade_light
+    vec3 l, color = node_texel(k, 1u).rgb;
+    float r, att;
+    vec3 first = point_light(s, v, node_texel(k, 0u).xyz, color, frame, l, r, att);
     float n_dot_l = dot(s.normal, l);
-    if (n_dot_l <= 0.0) return vec3(0.0);  // behind (an empty node, of colour 0, gives 0 too)
-    r = max(r, float(MIN_LIGHT_DISTANCE));
-    float att = distance_attenuation(r, frame);
-    vec3 first = shade_direct(s, v, l, att * color_type.rgb, frame);
-    if (k >= cut.tree.x) return first;
+    // Behind (an empty node, of colour 0, gives 0 too); a leaf is one light.
+    if (n_dot_l <= 0.0 || k >= cut.tree.x) return first;
     vec4 diagonal = node_spread(k, 0u), off = node_spread(k, 1u);
     vec3 spread_l = vec3(dot(vec3(diagonal.x, off.x, off.y), l), dot(vec3(off.x, diagonal.y, off.z), l),
                          dot(vec3(off.y, off.z, diagonal.z), l));
     vec2 h = falloff_slopes(r, att, frame);
     float trace_h_s = 2.0 * h.x * dot(s.normal, spread_l) + n_dot_l * (h.y * dot(l, spread_l) + h.x * diagonal.w);
     if (isnan(trace_h_s) || isinf(trace_h_s)) return first;  // h' or h'' past float's range
-    return first + 0.5 * trace_h_s * frame.weights.y * s.albedo * color_type.rgb;
+    return first + 0.5 * trace_h_s * frame.weights.y * s.albedo * color;
 }
 
 // How many levels below node k cluster_scale reads, asked for `depth`: no deeper than the leaves.
@@ -138,11 +146,9 @@ uint scale_depth(uint k, uint depth) { return min(depth, uint(findMSB(cut.tree.x
 // "The scale from a node's descendants"). estimate - first is held to [-slack, slack] x first
 // (judge_node's budget), and the factor to at least 0. 1 where c gives s nothing.
 vec3 cluster_scale(Surface s, vec3 v, uint k, vec3 c, vec3 color, vec3 slack, uint depth, FrameParams frame) {
-    vec3 d = c - s.position;
-    float r = length(d);
-    vec3 l = r > 0.0 ? d / r : s.normal;  // as shade_light
-    if (dot(s.normal, l) <= 0.0) return vec3(1.0);  // behind the surface: no direct light, no term
-    vec3 first = shade_direct(s, v, l, distance_attenuation(r, frame) * color, frame);
+    vec3 l;
+    float r, att;
+    vec3 first = point_light(s, v, c, color, frame, l, r, att);  // 0 behind the surface: factor 1
     vec3 estimate = vec3(0.0);
     uint below = k << depth;
     for (uint j = below; j < below + (1u << depth); ++j) estimate += second_order_light(s, v, j, frame);
@@ -160,14 +166,12 @@ vec3 cluster_scale(Surface s, vec3 v, uint k, vec3 c, vec3 color, vec3 slack, ui
 #define NODE_TAKE 1u    // one light, or lights it may stand for: its error, at most colour x
                         // (most - least), is at most `budget` in every channel
 #define NODE_REFINE 2u  // walk its children instead
-// `color_type` receives its second texel, `lowest` the least it gives t (0 where its lights have a
-// range: no lower bound counts on them), and `slack`, for a node of more lights it takes, how far
+// `color_type` receives its second texel, and `slack`, for a node of more lights it takes, how far
 // its colour may be scaled (cluster_scale) and its error stay within the budget: a point light of
 // colour f L errs by at most L (most - least) + |f - 1| L most.
-uint judge_node(TileSurface t, uint k, vec3 budget, FrameParams frame, out vec4 color_type, out vec3 lowest,
-                out vec3 slack) {
+uint judge_node(TileSurface t, uint k, vec3 budget, FrameParams frame, out vec4 color_type, out vec3 slack) {
     color_type = vec4(0.0);
-    lowest = slack = vec3(0.0);
+    slack = vec3(0.0);
     vec4 lo_reach = node_texel(k, 2u), hi_count = node_texel(k, 3u);
     if (hi_count.w == 0.0) return NODE_SKIP;  // an empty leaf
     // Lights that all end before the surface contribute exactly 0 there.
@@ -178,7 +182,6 @@ uint judge_node(TileSurface t, uint k, vec3 budget, FrameParams frame, out vec4 
     color_type = node_texel(k, 1u);
     // Lights with a range keep their window: a node stands only for lights that reach everywhere.
     if (lo_reach.w != TREE_REACH_UNLIMITED) return hi_count.w == 1.0 ? NODE_TAKE : NODE_REFINE;
-    lowest = color_type.rgb * least;
     if (hi_count.w == 1.0) return NODE_TAKE;  // a light: itself, exactly
     vec3 spare = budget - color_type.rgb * (most - least);
     if (any(lessThan(spare, vec3(0.0)))) return NODE_REFINE;

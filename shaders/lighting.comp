@@ -55,8 +55,8 @@ bool shade_own_cut(Surface s, vec3 v, inout vec3 radiance, inout uint evaluated,
     for (uint k = cut.tree.y > 0u ? 1u : 0u; k != 0u;) {
         if (++visits > CUT_VISITS) return false;
         vec4 color_type;
-        vec3 lowest, slack;  // slack: for cluster_scale, which an own cut does without
-        uint judged = judge_node(p, k, budget, frame, color_type, lowest, slack);
+        vec3 slack;  // for cluster_scale, which an own cut does without
+        uint judged = judge_node(p, k, budget, frame, color_type, slack);
         if (judged == NODE_REFINE) {  // the left child is walked first
             k = 2u * k;
             continue;
