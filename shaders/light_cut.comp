@@ -94,7 +94,7 @@ void scale_nodes(uint slot, uint count) {
         bool near = extent > CLUSTER_SCALE_RATIO * distance(position.xyz, centre.position);
         uint depth = scale_depth(k, near && evaluations >= (1u << CLUSTER_SCALE_DEPTH) ? CLUSTER_SCALE_DEPTH : 0u);
         evaluations -= depth > 0u ? 1u << depth : 0u;
-        color_type.rgb *= cluster_scale(centre, v, k, position.xyz, color_type.rgb, held.xyz, depth, frame);
+        color_type.rgb *= cluster_scale(t, centre, v, k, held.xyz, depth, frame);
         pool[2u * i] = position;
         pool[2u * i + 1u] = color_type;
     }

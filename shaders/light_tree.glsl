@@ -137,27 +137,42 @@ vec3 second_order_light(Surface s, vec3 v, uint k, FrameParams frame) {
 // How many levels below node k cluster_scale reads, asked for `depth`: no deeper than the leaves.
 uint scale_depth(uint k, uint depth) { return min(depth, uint(findMSB(cut.tree.x) - findMSB(k))); }
 
-// The factor by which a tile's cut scales the colour of node k (lights of colour L, summed, at
+// The factor by which a tile's cut t scales the colour of node k (lights of colour L, summed, at
 // centroid c) so that, as a point light at c, it gives the surface point s (seen along v) what its
 // lights give: per channel estimate / first, `first` being what c alone gives and `estimate` the
 // sum of second_order_light over k's 2^depth descendants `depth` levels down (scale_depth). Each
 // of those is smaller against its distance than k, so its own second-order estimate is closer,
 // and together they also carry the specular and the clamped cosine of k's parts (docs/methods.md,
-// "The scale from a node's descendants"). estimate - first is held to [-slack, slack] x first
-// (judge_node's budget), and the factor to at least 0. 1 where c gives s nothing.
-vec3 cluster_scale(Surface s, vec3 v, uint k, vec3 c, vec3 color, vec3 slack, uint depth, FrameParams frame) {
-    vec3 l;
+// "The scale from a node's descendants"). 1 where c gives s nothing.
+// The factor f is held to where the node's error stays within its budget by either of two
+// arguments, whichever allows more:
+// - |f - 1| <= slack (judge_node's): f L errs by at most L (most - least) + |f - 1| L most;
+// - f L at c gives every point of t no less than L least and no more than L most, the bounds of
+//   what one light anywhere in k's box gives there (radiance_bounds), which hold what k's lights
+//   give too: it errs by at most L (most - least). With c's own bounds over t, least_c and
+//   most_c, that is f in [least / least_c, most / most_c] (c lies in k's box, so the range
+//   holds 1). It is the wider one for a node near its tile, whose budget the box's own bound
+//   may nearly spend; it is computed only where the estimate leaves the first.
+// And f >= 0: a node's lights never take light away.
+vec3 cluster_scale(TileSurface t, Surface s, vec3 v, uint k, vec3 slack, uint depth, FrameParams frame) {
+    vec3 l, c = node_texel(k, 0u).xyz;
     float r, att;
-    vec3 first = point_light(s, v, c, color, frame, l, r, att);  // 0 behind the surface: factor 1
+    vec3 first = point_light(s, v, c, node_texel(k, 1u).rgb, frame, l, r, att);  // 0 behind: factor 1
+    if (all(equal(first, vec3(0.0)))) return vec3(1.0);
     vec3 estimate = vec3(0.0);
     uint below = k << depth;
     for (uint j = below; j < below + (1u << depth); ++j) estimate += second_order_light(s, v, j, frame);
-    vec3 term = estimate - first;
-    if (any(isnan(term)) || any(isinf(term))) return vec3(1.0);
-    // No less than 0: a node's lights never take light away (slack may pass 1 where the node is
-    // dim against the budget).
-    vec3 scale = max(1.0 + clamp(term, -slack * first, slack * first) / max(first, vec3(1e-30)), vec3(0.0));
-    return mix(vec3(1.0), scale, greaterThan(first, vec3(0.0)));
+    vec3 scale = estimate / max(first, vec3(1e-30));
+    if (any(isnan(scale)) || any(isinf(scale))) return vec3(1.0);
+    vec3 lo = 1.0 - slack, hi = 1.0 + slack;
+    if (any(lessThan(scale, lo)) || any(greaterThan(scale, hi))) {
+        vec3 least, most, least_c, most_c;
+        radiance_bounds(t, node_texel(k, 2u).xyz, node_texel(k, 3u).xyz, frame, least, most);
+        radiance_bounds(t, c, c, frame, least_c, most_c);
+        lo = min(lo, mix(vec3(0.0), least / max(least_c, vec3(1e-30)), greaterThan(least_c, vec3(0.0))));
+        hi = max(hi, mix(hi, most / max(most_c, vec3(1e-30)), greaterThan(most_c, vec3(0.0))));
+    }
+    return mix(vec3(1.0), max(clamp(scale, lo, hi), vec3(0.0)), greaterThan(first, vec3(0.0)));
 }
 
 // What a walk of the tree does with node k over the surface t (depth first, from the root):

@@ -216,7 +216,7 @@ struct GpuNodeSpread {
 // Nodes one tile's search may visit (it walks twice: the cut counted, then copied): the loop
 // limit holds.
 #define CUT_VISITS 16384
-// The level of the tree whose nodes give the lower bound of each pixel's radiance (8 nodes) for the
+// The level of the tree whose nodes give the lower bound of a pixel's radiance (8 nodes) for the
 // tiles' cuts; the cut pass adds the middle pixel's own, from OWN_CUT_BOUND_LEVEL.
 #define CUT_BOUND_LEVEL 3
 // The same for a pixel's own cut (TILE_LIST_TREE), walked once, and for a tile's middle pixel

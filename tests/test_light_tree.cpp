@@ -17,6 +17,7 @@
 #include "render/reference_shading.h"
 #include "render/renderer.h"
 #include "scene/lights.h"
+#include "scene/scene_file.h"
 #include "shared.h"
 
 namespace {
@@ -312,8 +313,8 @@ TEST_F(LightTree, TheSpreadOfANodesLightsLeavesNoBias) {
     // Lights over a floor, most of them far away, in a flat layer: the nodes the cut takes are
     // flat, and their centroids alone (without the second-order term of their spread, which
     // cluster_scale adds) would leave every pixel darker than the exact image. Measured, mean
-    // signed relative error: -0.15% with the estimates from the nodes' descendants, -0.22% with
-    // each node's own term alone, -0.28% with the terms of the wrong sign, -0.65% without the
+    // signed relative error: -0.13% with the estimates from the nodes' descendants, -0.20% with
+    // each node's own term alone, -0.27% with the terms of the wrong sign, -0.65% without the
     // term; the bound holds in each case.
     scene::Scene s = test_support::small_scene(64, 40);
     s.shading.ambient = {0.0, 0.0, 0.0};  // only the lights' light, so that their error is all there is
@@ -333,6 +334,27 @@ TEST_F(LightTree, TheSpreadOfANodesLightsLeavesNoBias) {
     std::printf("E %.1f: mean signed relative error %.2e over %d pixels, cut %.1f\n", error, c.mean_signed_relative,
                 c.pixels, f.stats.mean_lights_per_tile);
     EXPECT_LT(std::abs(c.mean_signed_relative), 0.0018) << "the centroids' bias, which the spread's term removes";
+}
+
+TEST_F(LightTree, TheScaleAtTheMiddlePixelHoldsAcrossSilhouettes) {
+    // A tile's cut scales its nodes by what they give the tile's middle pixel (cluster_scale). In
+    // a tile across a silhouette that pixel lies on a sphere, near lights that face it, and the
+    // rest on the floor behind, or the other way round: the scale must stay where the node's
+    // error is bounded at every pixel of the tile. Taken as estimated, it measured a largest
+    // relative error of 1.47 here (E 0.3; 12 at 1280x720 with 4096 lights); held, 0.100.
+    scene::Scene s = scene::load_scene_file(std::string(SHADELAB_SOURCE_DIR) + "/assets/many_lights.json");
+    s.width = 320;
+    s.height = 180;
+    s.attenuation.cutoff = 0;
+    scene::replace_lights(s, 1024);
+    for (double error : {0.3, 0.5}) {
+        const render::Frame f = render_tree(s, error);
+        const BoundCheck c = check_bound(f, s, error);
+        std::printf("many_lights 320x180, 1024 lights, E %.1f: max rel %.3f, mean signed %.2e, cut %.1f\n", error,
+                    c.max_relative, c.mean_signed_relative, f.stats.mean_lights_per_tile);
+        EXPECT_EQ(c.non_finite, 0);
+        EXPECT_LE(c.worst_excess, 0.0) << "E " << error;
+    }
 }
 
 TEST_F(LightTree, SeamsAndPoppingStayWithinTheBound) {
