@@ -204,6 +204,8 @@ struct GpuNodeSpread {
 //                                           0.5          106 ms        0.0110
 //   five levels down (0.25)                              142 ms        0.0084
 //   six levels down (0.25)                               163 ms        0.0082
+// With the scale's wider range (light_tree.glsl, cluster_scale), at 1280x720 and E = 0.5: FLIP
+// 0.0096 four levels down (0.35), 0.0109 three, 0.0122 two; ratio 0.25 0.0094, 0.45 0.0102.
 #define CLUSTER_SCALE_DEPTH 4
 #define CLUSTER_SCALE_RATIO 0.35
 // At most this many of those estimates per tile (the loop limit); after them, each node its own term.
