@@ -120,10 +120,11 @@ void main() {
     vec3 budget = vec3(0.0);
     if (lit) {
         // The reference: the greater of the brightest pixel's lower bound (tile_surface.comp,
-        // over a quarter of the pixels, from the tree's third level) and the middle pixel's own, from its seventh level, as a
-        // pixel's own cut bounds itself; each at most the brightest pixel's radiance. The middle
-        // pixel's bound took the place of a first walk (the sum of the least each node of a first
-        // cut gives the tile): tighter on many_lights, and 128 nodes instead of a cut.
+        // over a quarter of the pixels, from the tree's third level) and the middle pixel's own,
+        // from its seventh level, as a pixel's own cut bounds itself; each at most the brightest
+        // pixel's radiance. The middle pixel's bound took the place of a first walk (the sum of
+        // the least each node of a first cut gives the tile): tighter on many_lights, and 128
+        // nodes instead of a cut.
         vec3 middle = radiance_lower_bound(pixel_surface(centre, v), OWN_CUT_BOUND_LEVEL, frame);
         budget = frame.far_field.x * max(t.radiance.rgb, middle);
         taken = walk_tree(false, 0u, budget);

@@ -83,7 +83,8 @@ void main() {
             // The brightest pixel's bound from a quarter of the pixels (even x and y): neighbours'
             // bounds differ little, and a quarter of them cost a quarter (the mean cut grew 2%,
             // the cut pass took 15 ms less of 210; many_lights, 4096 lights, 1280x720, E = 0.5).
-            if (((x | y) & 1) == 0) t.radiance.rgb = max(t.radiance.rgb, radiance_lower_bound(p, CUT_BOUND_LEVEL, frame));
+            if (((x | y) & 1) == 0)
+                t.radiance.rgb = max(t.radiance.rgb, radiance_lower_bound(p, CUT_BOUND_LEVEL, frame));
         }
     tile_surface[id.y * tiles.x + id.x] = t;
 }
