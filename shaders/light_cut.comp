@@ -46,13 +46,39 @@ bool allocate(uint count, out uint offset) {
     }
 }
 
-// Walks the tree depth first and takes the cut; with `copy`, writes it from pool entry `slot`.
-// Returns the entries taken, or CUT_CAPACITY + 1 where the cut outgrew the capacity or the walk
-// its visits. `budget`: the error a node may make, E x the lower bound of the brightest pixel's
-// radiance. The same inputs take the same path: the copy walk takes what the count walk counted.
-uint walk_tree(bool copy, uint slot, vec3 budget) {
+// Copies node k into the pool as an entry of the cut from entry `slot`, `points` entries long.
+// A light: its position and range. A node of more lights: its slack and, as a negative range, its
+// index, until scale_nodes. Those whose scale comes from their descendants (near the middle
+// pixel, while the estimates last: `evaluations`) are placed from the back of the cut, the others
+// from the front (`front`, `back`: how many each end holds), so that scale_nodes's lanes
+// (neighbouring tiles) estimate descendants together. In walk order, a lane's sixteen estimates
+// ran at nearly every entry for all eight lanes, wherever one of them had a near node there.
+void copy_entry(uint k, vec3 slack, vec4 color_type, uint slot, uint points, inout uint front, inout uint back,
+                inout uint evaluations) {
+    vec4 held = node_texel(k, 0u);
+    bool from_descendants = false;
+    if (k < cut.tree.x) {
+        float extent = distance(node_texel(k, 2u).xyz, node_texel(k, 3u).xyz);
+        bool near = extent > CLUSTER_SCALE_RATIO * distance(held.xyz, centre.position);
+        from_descendants = near && evaluations >= (1u << CLUSTER_SCALE_DEPTH);
+        if (from_descendants) evaluations -= 1u << scale_depth(k, CLUSTER_SCALE_DEPTH);
+        held = vec4(slack, -float(k));
+    }
+    uint entry = from_descendants ? slot + points - 1u - back++ : slot + front++;
+    pool[2u * entry] = held;
+    pool[2u * entry + 1u] = color_type;
+}
+
+// Walks the tree depth first and takes the cut; with `copy`, writes it from pool entry `slot`
+// (`points` entries, as the count walk counted; `near` receives how many of them sit at the back,
+// copy_entry). Returns the entries taken, or CUT_CAPACITY + 1 where the cut outgrew the capacity
+// or the walk its visits. `budget`: the error a node may make, E x the lower bound of the
+// brightest pixel's radiance. The same inputs take the same path: the copy walk takes what the
+// count walk counted.
+uint walk_tree(bool copy, uint slot, uint points, vec3 budget, out uint near) {
+    near = 0u;
     if (cut.tree.y == 0u) return 0u;
-    uint taken = 0u, visits = 0u;
+    uint taken = 0u, visits = 0u, front = 0u, evaluations = CLUSTER_SCALE_EVALUATIONS;
     for (uint k = 1u; k != 0u;) {
         if (++visits > CUT_VISITS) return CUT_CAPACITY + 1u;
         vec4 color_type;
@@ -64,12 +90,7 @@ uint walk_tree(bool copy, uint slot, vec3 budget) {
         }
         if (judged == NODE_TAKE) {
             if (taken == CUT_CAPACITY) return CUT_CAPACITY + 1u;
-            if (copy) {
-                // A node of more lights holds its slack and, as a negative range, its index,
-                // until scale_nodes.
-                pool[2u * (slot + taken)] = k < cut.tree.x ? vec4(slack, -float(k)) : node_texel(k, 0u);
-                pool[2u * (slot + taken) + 1u] = color_type;
-            }
+            if (copy) copy_entry(k, slack, color_type, slot, points, front, near, evaluations);
             ++taken;
         }
         k = next_after_subtree(k);
@@ -77,27 +98,26 @@ uint walk_tree(bool copy, uint slot, vec3 budget) {
     return taken;
 }
 
-// Entries [slot, slot + count) of the pool, as walk_tree copied them: each node of more lights
-// gets its centroid back, and its colour scaled for the spread of its lights at the tile's middle
-// pixel (cluster_scale, CLUSTER_SCALE_DEPTH levels down while CLUSTER_SCALE_EVALUATIONS last, its
-// own spread's term after that). Apart from the walk, so that the lanes (neighbouring tiles, each
-// at its own place in its walk) scale in step: 9% less time in the cut pass (many_lights, 4096
-// lights, E = 0.3, 640x360).
-void scale_nodes(uint slot, uint count) {
-    uint evaluations = CLUSTER_SCALE_EVALUATIONS;
-    for (uint i = slot; i < slot + count; ++i) {
-        vec4 held = pool[2u * i];
-        if (held.w >= 0.0) continue;  // a light: its position and range
-        uint k = uint(-held.w);
-        vec4 position = node_texel(k, 0u), color_type = pool[2u * i + 1u];
-        float extent = distance(node_texel(k, 2u).xyz, node_texel(k, 3u).xyz);
-        bool near = extent > CLUSTER_SCALE_RATIO * distance(position.xyz, centre.position);
-        uint depth = scale_depth(k, near && evaluations >= (1u << CLUSTER_SCALE_DEPTH) ? CLUSTER_SCALE_DEPTH : 0u);
-        evaluations -= depth > 0u ? 1u << depth : 0u;
-        color_type.rgb *= cluster_scale(t, centre, v, k, held.xyz, depth, frame);
-        pool[2u * i] = position;
-        pool[2u * i + 1u] = color_type;
-    }
+// Entry i of the pool, as copy_entry wrote it: a node of more lights gets its centroid back, and
+// its colour scaled for the spread of its lights at the tile's middle pixel (cluster_scale),
+// `depth` levels down (0: by its own spread's term).
+void scale_entry(uint i, uint depth) {
+    vec4 held = pool[2u * i];
+    if (held.w >= 0.0) return;  // a light: its position and range
+    uint k = uint(-held.w);
+    vec4 color_type = pool[2u * i + 1u];
+    color_type.rgb *= cluster_scale(t, centre, v, k, held.xyz, scale_depth(k, depth), frame);
+    pool[2u * i] = node_texel(k, 0u);
+    pool[2u * i + 1u] = color_type;
+}
+
+// Entries [slot, slot + points) of the pool: the front ones by their own spread's term, the `near`
+// ones at the back from their descendants CLUSTER_SCALE_DEPTH levels down. Apart from the walk,
+// so that the lanes (neighbouring tiles, each at its own place in its walk) scale in step: 9%
+// less time in the cut pass (many_lights, 4096 lights, E = 0.3, 640x360).
+void scale_nodes(uint slot, uint points, uint near) {
+    for (uint i = slot; i < slot + points - near; ++i) scale_entry(i, 0u);
+    for (uint i = slot + points - near; i < slot + points; ++i) scale_entry(i, CLUSTER_SCALE_DEPTH);
 }
 
 void main() {
@@ -127,7 +147,8 @@ void main() {
         // nodes instead of a cut.
         vec3 middle = radiance_lower_bound(pixel_surface(centre, v), OWN_CUT_BOUND_LEVEL, frame);
         budget = frame.far_field.x * max(t.radiance.rgb, middle);
-        taken = walk_tree(false, 0u, budget);
+        uint near;
+        taken = walk_tree(false, 0u, 0u, budget, near);
         taken = taken + parallel > CUT_CAPACITY ? CUT_CAPACITY + 1u : taken + parallel;
     }
     uint offset = 0u;
@@ -140,12 +161,13 @@ void main() {
         return;
     }
     if (taken > 0u) {
-        uint point_nodes = walk_tree(true, offset, budget);
-        scale_nodes(offset, point_nodes);
+        uint points = taken - parallel, near;
+        walk_tree(true, offset, points, budget, near);
+        scale_nodes(offset, points, near);
         for (uint i = 0u; i < parallel; ++i) {
             uint light = cut.tree.y + i;
-            pool[2u * (offset + point_nodes + i)] = texelFetch(lights, int(2u * light));
-            pool[2u * (offset + point_nodes + i) + 1u] = texelFetch(lights, int(2u * light + 1u));
+            pool[2u * (offset + points + i)] = texelFetch(lights, int(2u * light));
+            pool[2u * (offset + points + i) + 1u] = texelFetch(lights, int(2u * light + 1u));
         }
     }
     tile_list[tile].list = uvec4(offset, taken, TILE_LIST_POOL, taken);

@@ -115,23 +115,28 @@ vec3 point_light(Surface s, vec3 v, vec3 c, vec3 color, FrameParams frame, out v
     return shade_direct(s, v, l, att * color, frame);
 }
 
-// What node k's lights give the surface point s (seen along v) to second order: its centroid's
-// light plus the spread's term above (the specular at the centroid only); 0 for an empty node and
-// where the centroid is behind the surface. A leaf's is its light, exactly.
-vec3 second_order_light(Surface s, vec3 v, uint k, FrameParams frame) {
-    vec3 l, color = node_texel(k, 1u).rgb;
-    float r, att;
-    vec3 first = point_light(s, v, node_texel(k, 0u).xyz, color, frame, l, r, att);
+// The spread's term above for node k of colour `color`, whose centroid gives the surface point s
+// the light `first` from direction l, at distance r and attenuation att (point_light): 0 behind
+// (an empty node, of colour 0, gives 0 too) and for a leaf, which is one light.
+vec3 spread_term(Surface s, uint k, vec3 color, vec3 l, float r, float att, FrameParams frame) {
     float n_dot_l = dot(s.normal, l);
-    // Behind (an empty node, of colour 0, gives 0 too); a leaf is one light.
-    if (n_dot_l <= 0.0 || k >= cut.tree.x) return first;
+    if (n_dot_l <= 0.0 || k >= cut.tree.x) return vec3(0.0);
     vec4 diagonal = node_spread(k, 0u), off = node_spread(k, 1u);
     vec3 spread_l = vec3(dot(vec3(diagonal.x, off.x, off.y), l), dot(vec3(off.x, diagonal.y, off.z), l),
                          dot(vec3(off.y, off.z, diagonal.z), l));
     vec2 h = falloff_slopes(r, att, frame);
     float trace_h_s = 2.0 * h.x * dot(s.normal, spread_l) + n_dot_l * (h.y * dot(l, spread_l) + h.x * diagonal.w);
-    if (isnan(trace_h_s) || isinf(trace_h_s)) return first;  // h' or h'' past float's range
-    return first + 0.5 * trace_h_s * frame.weights.y * s.albedo * color;
+    if (isnan(trace_h_s) || isinf(trace_h_s)) return vec3(0.0);  // h' or h'' past float's range
+    return 0.5 * trace_h_s * frame.weights.y * s.albedo * color;
+}
+
+// What node k's lights give the surface point s (seen along v) to second order: its centroid's
+// light plus the spread's term (the specular at the centroid only). A leaf's is its light, exactly.
+vec3 second_order_light(Surface s, vec3 v, uint k, FrameParams frame) {
+    vec3 l, color = node_texel(k, 1u).rgb;
+    float r, att;
+    vec3 first = point_light(s, v, node_texel(k, 0u).xyz, color, frame, l, r, att);
+    return first + spread_term(s, k, color, l, r, att, frame);
 }
 
 // How many levels below node k cluster_scale reads, asked for `depth`: no deeper than the leaves.
@@ -155,13 +160,17 @@ uint scale_depth(uint k, uint depth) { return min(depth, uint(findMSB(cut.tree.x
 //   may nearly spend; it is computed only where the estimate leaves the first.
 // And f >= 0: a node's lights never take light away.
 vec3 cluster_scale(TileSurface t, Surface s, vec3 v, uint k, vec3 slack, uint depth, FrameParams frame) {
-    vec3 l, c = node_texel(k, 0u).xyz;
+    vec3 l, c = node_texel(k, 0u).xyz, color = node_texel(k, 1u).rgb;
     float r, att;
-    vec3 first = point_light(s, v, c, node_texel(k, 1u).rgb, frame, l, r, att);  // 0 behind: factor 1
+    vec3 first = point_light(s, v, c, color, frame, l, r, att);  // 0 behind: factor 1
     if (all(equal(first, vec3(0.0)))) return vec3(1.0);
     vec3 estimate = vec3(0.0);
-    uint below = k << depth;
-    for (uint j = below; j < below + (1u << depth); ++j) estimate += second_order_light(s, v, j, frame);
+    if (depth == 0u) {  // k's own second-order light, from its centroid's
+        estimate = first + spread_term(s, k, color, l, r, att, frame);
+    } else {
+        uint below = k << depth;
+        for (uint j = below; j < below + (1u << depth); ++j) estimate += second_order_light(s, v, j, frame);
+    }
     vec3 scale = estimate / max(first, vec3(1e-30));
     if (any(isnan(scale)) || any(isinf(scale))) return vec3(1.0);
     vec3 lo = 1.0 - slack, hi = 1.0 + slack;

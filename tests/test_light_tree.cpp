@@ -350,8 +350,8 @@ TEST_F(LightTree, TheScaleAtTheMiddlePixelHoldsAcrossSilhouettes) {
     for (double error : {0.3, 0.5}) {
         const render::Frame f = render_tree(s, error);
         const BoundCheck c = check_bound(f, s, error);
-        std::printf("many_lights 320x180, 1024 lights, E %.1f: max rel %.3f, mean signed %.2e, cut %.1f\n", error,
-                    c.max_relative, c.mean_signed_relative, f.stats.mean_lights_per_tile);
+        std::printf("many_lights 320x180, 1024 lights, E %.1f: max rel %.3f, mean signed %.2e, rmse/peak %.3e, cut %.1f\n",
+                    error, c.max_relative, c.mean_signed_relative, c.rmse_over_peak, f.stats.mean_lights_per_tile);
         EXPECT_EQ(c.non_finite, 0);
         EXPECT_LE(c.worst_excess, 0.0) << "E " << error;
     }
