@@ -115,8 +115,8 @@ vec3 point_light(Surface s, vec3 v, vec3 c, vec3 color, FrameParams frame, out v
     return shade_direct(s, v, l, att * color, frame);
 }
 
-// The spread's term above for node k of colour `color`, whose centroid gives the surface point s
-// the light `first` from direction l, at distance r and attenuation att (point_light): 0 behind
+// The spread's term above for node k of colour `color`, whose centroid lies from the surface
+// point s in direction l, at distance r and attenuation att (as point_light gives them): 0 behind
 // (an empty node, of colour 0, gives 0 too) and for a leaf, which is one light.
 vec3 spread_term(Surface s, uint k, vec3 color, vec3 l, float r, float att, FrameParams frame) {
     float n_dot_l = dot(s.normal, l);
