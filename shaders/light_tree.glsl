@@ -130,25 +130,17 @@ vec3 spread_term(Surface s, uint k, vec3 color, vec3 l, float r, float att, Fram
     return 0.5 * trace_h_s * frame.weights.y * s.albedo * color;
 }
 
-// What node k's lights give the surface point s (seen along v) to second order: its centroid's
-// light plus the spread's term (the specular at the centroid only). A leaf's is its light, exactly.
-vec3 second_order_light(Surface s, vec3 v, uint k, FrameParams frame) {
-    vec3 l, color = node_texel(k, 1u).rgb;
-    float r, att;
-    vec3 first = point_light(s, v, node_texel(k, 0u).xyz, color, frame, l, r, att);
-    return first + spread_term(s, k, color, l, r, att, frame);
-}
-
 // How many levels below node k cluster_scale reads, asked for `depth`: no deeper than the leaves.
 uint scale_depth(uint k, uint depth) { return min(depth, uint(findMSB(cut.tree.x) - findMSB(k))); }
 
 // The factor by which a tile's cut t scales the colour of node k (lights of colour L, summed, at
 // centroid c) so that, as a point light at c, it gives the surface point s (seen along v) what its
-// lights give: per channel estimate / first, `first` being what c alone gives and `estimate` the
-// sum of second_order_light over k's 2^depth descendants `depth` levels down (scale_depth). Each
-// of those is smaller against its distance than k, so its own second-order estimate is closer,
-// and together they also carry the specular and the clamped cosine of k's parts (docs/methods.md,
-// "The scale from a node's descendants"). 1 where c gives s nothing.
+// lights give: per channel estimate / first, `first` being what c alone gives and `estimate` what
+// k's 2^depth descendants `depth` levels down (scale_depth) give as point lights at their own
+// centroids. Together they carry the spread, the specular and the clamped cosine of k's parts;
+// at depth 0, k's own second-order term (its centroid's light plus spread_term) stands in. Six
+// levels of centroids measured closer than four levels of second-order terms for the same cut
+// (docs/methods.md, "The scale from a node's descendants"). 1 where c gives s nothing.
 // The factor f is held to where the node's error stays within its budget by either of two
 // arguments, whichever allows more:
 // - |f - 1| <= slack (judge_node's): f L errs by at most L (most - least) + |f - 1| L most;
@@ -169,7 +161,11 @@ vec3 cluster_scale(TileSurface t, Surface s, vec3 v, uint k, vec3 slack, uint de
         estimate = first + spread_term(s, k, color, l, r, att, frame);
     } else {
         uint below = k << depth;
-        for (uint j = below; j < below + (1u << depth); ++j) estimate += second_order_light(s, v, j, frame);
+        for (uint j = below; j < below + (1u << depth); ++j) {
+            vec3 l_j;
+            float r_j, att_j;
+            estimate += point_light(s, v, node_texel(j, 0u).xyz, node_texel(j, 1u).rgb, frame, l_j, r_j, att_j);
+        }
     }
     vec3 scale = estimate / max(first, vec3(1e-30));
     if (any(isnan(scale)) || any(isinf(scale))) return vec3(1.0);

@@ -206,7 +206,11 @@ struct GpuNodeSpread {
 //   six levels down (0.25)                               163 ms        0.0082
 // With the scale's wider range (light_tree.glsl, cluster_scale), at 1280x720 and E = 0.5: FLIP
 // 0.0096 four levels down (0.35), 0.0109 three, 0.0122 two; ratio 0.25 0.0094, 0.45 0.0102.
-#define CLUSTER_SCALE_DEPTH 4
+// Descendants as their centroids alone instead of with their own spread's terms (1280x720, FLIP
+// against the exact lighting): five levels down 0.0093 at E = 0.7 and 0.0098 at 0.8 (with the
+// spread's terms 0.0079, 0.0090 and 0.0096 at 0.5, 0.7 and 0.8); six levels down 0.0069 at 0.5,
+// 0.0086 at 0.8 and 0.0095 at 1.0, where the cut is 43 entries instead of four levels' 69 at 0.5.
+#define CLUSTER_SCALE_DEPTH 6
 #define CLUSTER_SCALE_RATIO 0.35
 // At most this many of those estimates per tile (the loop limit); after them, each node its own term.
 #define CLUSTER_SCALE_EVALUATIONS 8192

@@ -313,8 +313,8 @@ TEST_F(LightTree, TheSpreadOfANodesLightsLeavesNoBias) {
     // Lights over a floor, most of them far away, in a flat layer: the nodes the cut takes are
     // flat, and their centroids alone (without the second-order term of their spread, which
     // cluster_scale adds) would leave every pixel darker than the exact image. Measured, mean
-    // signed relative error: -0.13% with the estimates from the nodes' descendants, -0.20% with
-    // each node's own term alone, -0.27% with the terms of the wrong sign, -0.65% without the
+    // signed relative error: -0.12% with the estimates from the nodes' descendants, -0.20% with
+    // each node's own term alone, -0.23% with the terms of the wrong sign, -0.65% without the
     // term; the bound holds in each case.
     scene::Scene s = test_support::small_scene(64, 40);
     s.shading.ambient = {0.0, 0.0, 0.0};  // only the lights' light, so that their error is all there is
