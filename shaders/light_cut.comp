@@ -51,8 +51,9 @@ bool allocate(uint count, out uint offset) {
 // index, until scale_nodes. Those whose scale comes from their descendants (near the middle
 // pixel, while the estimates last: `evaluations`) are placed from the back of the cut, the others
 // from the front (`front`, `back`: how many each end holds), so that scale_nodes's lanes
-// (neighbouring tiles) estimate descendants together. In walk order, a lane's sixteen estimates
-// ran at nearly every entry for all eight lanes, wherever one of them had a near node there.
+// (neighbouring tiles) estimate descendants together. In walk order, a lane's estimates (sixteen
+// a node, as measured) ran at nearly every entry for all eight lanes, wherever one of them had a
+// near node there.
 void copy_entry(uint k, vec3 slack, vec4 color_type, uint slot, uint points, inout uint front, inout uint back,
                 inout uint evaluations) {
     vec4 held = node_texel(k, 0u);

@@ -195,8 +195,8 @@ struct GpuNodeSpread {
 // A tile's cut scales a node's colour by what its descendants this many levels down give the
 // tile's middle pixel (light_tree.glsl, cluster_scale), where the node's box is larger than
 // CLUSTER_SCALE_RATIO x its centroid's distance from that pixel; elsewhere by the node's own
-// spread's term. On many_lights (4096 lights, 640x360, E = 0.3), light cut pass and FLIP against
-// the exact image:
+// spread's term. First each descendant was taken with its own spread's term; so measured on
+// many_lights (4096 lights, 640x360, E = 0.3), light cut pass and FLIP against the exact image:
 //   the node's own term everywhere                        86 ms   FLIP 0.0139
 //   four levels down everywhere                          138 ms        0.0090
 //   four levels down where the ratio passes 0.25         121 ms        0.0089
@@ -212,7 +212,8 @@ struct GpuNodeSpread {
 // 0.0086 at 0.8 and 0.0095 at 1.0, where the cut is 43 entries instead of four levels' 69 at 0.5.
 #define CLUSTER_SCALE_DEPTH 6
 #define CLUSTER_SCALE_RATIO 0.35
-// At most this many of those estimates per tile (the loop limit); after them, each node its own term.
+// At most this many descendants read per tile, for the loop limit (128 near nodes at six levels);
+// after them, each node by its own term.
 #define CLUSTER_SCALE_EVALUATIONS 8192
 #define TREE_REACH_UNLIMITED 0.0  // every light reaches everywhere: the node may stand for them
 #define TREE_REACH_MIXED -1.0     // some lights have a range, some not: only ever refined
