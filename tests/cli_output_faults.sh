@@ -112,6 +112,14 @@ clean() {
     return 1
 }
 
+# complete_but_notes DIR: DIR is the old 64x36 output and the user's notes.txt.
+complete_but_notes() {
+    [ "$(cat "$1/notes.txt")" = "mine" ] || { echo "notes.txt changed"; return 1; }
+    mkdir -p "$work/without-notes" && cp "$1"/* "$1"/.shadelab-output "$work/without-notes/" 2>/dev/null
+    rm -f "$work/without-notes/notes.txt"
+    complete "$work/without-notes" 64x36
+}
+
 # whole DIR WxH: DIR is complete and nothing is left beside it.
 whole() { complete "$1" "$2" && clean "$1"; }
 
@@ -229,5 +237,57 @@ echo "pid $$" >"$user.shadelab-partial-$$-0badcafe/.shadelab-output"
 echo "half an image" >"$user.shadelab-partial-$$-0badcafe/color.exr"
 check "a killed run's staging folder whose pid is alive again" render "$user" 64x36
 check "  is removed by the next run" test ! -e "$user.shadelab-partial-$$-0badcafe"
+
+# A link (even a dangling one) at the lock file's name is not followed: refused, its target not made.
+ln -s "$work/lock-target" "$work/linked.shadelab-lock"
+check "a link at --out's lock file is refused" refused "$work/linked" "is a link, which shadelab does not follow" 64x36
+check "  its target was not created" test ! -e "$work/lock-target"
+
+# A run that fails after claiming --out removes the parent folders it created for it.
+check "a failing run into a new --out three folders deep" fails "$work/made/for/it/out" no-such-gpu 64x36 \
+    --device no-such-gpu
+check "  leaves none of the three" test ! -e "$work/made"
+
+# A file put into --out during the run: the finished output is not thrown away but kept, named.
+dropped="$work/dropped"
+check "a first render into --out" render "$dropped" 64x36
+"$shadelab" render --lights 1 --size 640x360 --out "$dropped" >/dev/null 2>"$work/dropped.txt" </dev/null &
+running=$!
+check "a second run has claimed --out" wait_for "$dropped.shadelab-partial*" $running
+echo "mine" >"$dropped/notes.txt"
+wait $running
+rc=$?
+check "  it fails (exit status $rc), as --out now holds a user's file" test $rc -ne 0
+kept=$(sed -n 's/.*the finished output is kept in \(.*\))$/\1/p' "$work/dropped.txt")
+check "  and names where its finished output is kept" test -n "$kept"
+check "  which is complete (640x360)" complete "$kept" 640x360
+check "  the user's file and the old output stay" complete_but_notes "$dropped"
+
+# SIGINT and SIGTERM during a bench: the staging folder and the lock file go with the run.
+# signal_when GLOB SIGNAL COMMAND...: sends SIGNAL once GLOB matches; succeeds when COMMAND then
+# ends by that signal.
+signal_when() {
+    python3 - "$@" <<'EOF'
+import glob, signal, subprocess, sys, time
+pattern, name, command = sys.argv[1], sys.argv[2], sys.argv[3:]
+sig = getattr(signal, name)
+process = subprocess.Popen(command, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+while process.poll() is None and not glob.glob(pattern):
+    time.sleep(0.005)
+if process.poll() is not None:
+    sys.exit(f"exit status {process.returncode} before {pattern} appeared")
+process.send_signal(sig)
+rc = process.wait(timeout=60)
+if rc != -sig:
+    sys.exit(f"exit status {rc}, expected to end by {name}")
+EOF
+}
+for sig in SIGINT SIGTERM; do
+    bench_out="$work/bench-$sig"
+    check "$sig during a bench ends it" signal_when "$bench_out.shadelab-partial*/images/*" $sig \
+        "$shadelab" bench --quick --no-report --out "$bench_out"
+    check "  and leaves nothing beside --out" clean "$bench_out"
+    check "  nor --out" test ! -e "$bench_out"
+done
 
 finish

@@ -269,4 +269,58 @@ PY
 }
 check "50 resizes (1x1 and 0x0 among them) and 50 method switches: no validation message, no memory growth" resizes_and_switches
 
+# A screenshot refused (DIR holds a user's file): said, and the exit status is non-zero, with
+# --screenshot as with a script.
+screenshot_refused() {
+    mkdir -p "$work/users"
+    echo "my notes" >"$work/users/notes.txt"
+    if timeout -k 10 120 "$shadelab" view --size 64x36 --frames 2 --screenshot "$work/users" >"$work/refused.log" 2>&1 </dev/null; then
+        echo "exit status 0 though the screenshot was refused"
+        return 1
+    fi
+    grep -q "screenshot failed: .*will not replace a folder holding 'notes.txt'" "$work/refused.log" ||
+        { echo "no reason given: $(tail -n 1 "$work/refused.log")"; return 1; }
+    [ "$(cat "$work/users/notes.txt")" = "my notes" ] || { echo "the user's file changed"; return 1; }
+}
+check "--screenshot into a user's folder: refused, non-zero exit, the folder intact" screenshot_refused
+
+# script_refused NEEDLE SCRIPT-FILE: view --script refuses it before a window opens, in one line.
+script_refused() {
+    local needle=$1 script=$2
+    local out
+    out=$(timeout -k 10 60 "$shadelab" view --size 64x36 --frames 2 --script "$script" 2>&1 </dev/null)
+    local rc=$?
+    [ $rc -ne 0 ] && [ $rc -lt 124 ] || { echo "exit status $rc"; return 1; }
+    [ "$(printf '%s\n' "$out" | wc -l)" -eq 1 ] || { echo "more than one line: $out"; return 1; }
+    printf '%s\n' "$out" | grep -q -- "$needle" || { echo "unexpected message: $out"; return 1; }
+}
+check "--script /dev/zero: refused at its size limit" script_refused "is larger than the 1 MiB a script may have" /dev/zero
+for line in "0 wheel 1e308" "0 wheel nan" "0 drag left 1e6 0" "0 drag middle 0 inf" "0 hold W 0" "0 hold W 99999999" \
+    "99999999 key P" "-1 key P"; do
+    printf '%s\n' "$line" >"$work/bounded.txt"
+    check "script line '$line' refused with its bounds" script_refused "bounded.txt:1: " "$work/bounded.txt"
+done
+
+# The camera pushed to every limit (the farthest dolly, the largest drags): the screenshot's
+# scene.json is still a scene file, finite, that render takes.
+camera_at_its_limits() {
+    {
+        echo "0 wheel -1000"
+        for f in 1 2 3 4 5; do echo "$f drag middle 100000 -100000"; echo "$f drag left 100000 100000"; done
+        echo "6 screenshot $work/limits"
+    } >"$work/limits.txt"
+    view "$work/limits.log" --size 64x36 --frames 8 --script "$work/limits.txt" || return 1
+    python3 - "$work/limits/scene.json" <<'PY' || return 1
+import json, math, sys
+camera = json.load(open(sys.argv[1]))["camera"]
+values = camera["position"] + camera["target"] + [v for row in camera["view_matrix"] for v in row]
+if not all(isinstance(v, (int, float)) and math.isfinite(v) for v in values):
+    sys.exit(f"camera not finite: {camera}")
+if max(abs(v) for v in camera["position"] + camera["target"]) > 1e9:
+    sys.exit(f"camera beyond a scene file's 1e9: {camera['position']}")
+PY
+    render --scene "$work/limits/scene.json" --size 16x16 --out "$work/limits_render"
+}
+check "the camera at its limits: scene.json stays a scene file that render takes" camera_at_its_limits
+
 finish

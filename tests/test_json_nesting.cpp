@@ -105,11 +105,12 @@ TEST_F(JsonNesting, GlbJsonChunkIsChecked) {
                        ": arrays and objects nest deeper than 256 levels");
 }
 
-TEST_F(JsonNesting, SceneFileGltfKeyReportsTheGltfFile) {
+// The scene file and the key that named the glTF, then the glTF's own error.
+TEST_F(JsonNesting, SceneFileGltfKeyReportsTheSceneKeyAndTheGltfFile) {
     const std::string gltf = write("deep.gltf", gltf_with_extras(nested_arrays(20000)));
     const std::string scene_path = write("scene.json", R"({"gltf": "deep.gltf"})");
     const std::string msg = error_of([&] { scene::load_scene_file(scene_path); });
-    EXPECT_EQ(msg.rfind(gltf + ": line 1, column ", 0), 0u) << msg;
+    EXPECT_EQ(msg.rfind(scene_path + ": gltf: " + gltf + ": line 1, column ", 0), 0u) << msg;
 }
 
 TEST_F(JsonNesting, SceneJsonIsCheckedWithLineAndColumn) {

@@ -16,11 +16,13 @@
 #include "app/commands.h"
 #include "bench/merge.h"
 #include "bench/result_columns.h"
+#include "bench/results_file.h"
 #include "bench/roofline.h"
 #include "bench/sweep.h"
 #include "gpu/context.h"
 #include "io/json_file.h"
 #include "io/output_dir.h"
+#include "io/run_program.h"
 #include "scene/default_scene.h"
 #include "scene/lights.h"
 #include "scene/message_format.h"
@@ -97,6 +99,9 @@ std::vector<T> parse_list(const std::string& flag, const std::string& text, T lo
             !(v >= lo && v <= hi))
             throw CliError("--" + flag + ": '" + item + "' is not a number in [" + bound_text(lo) + ", " + bound_text(hi) +
                            "]");
+        // A value given twice would make two rows of one id, sharing one image.
+        if (std::find(out.begin(), out.end(), v) != out.end())
+            throw CliError("--" + flag + ": '" + item + "' is given twice");
         out.push_back(v);
     }
     if (out.empty() || text.back() == ',') throw CliError("--" + flag + ": '" + text + "' has an empty item");
@@ -117,15 +122,11 @@ std::string cpu_name() {
     return "unknown";
 }
 
-std::string run_text(const std::string& command) {
-    std::string out;
-    if (FILE* p = popen(command.c_str(), "r")) {
-        char buf[256];
-        while (fgets(buf, sizeof(buf), p)) out += buf;
-        pclose(p);
-    }
-    while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
-    return out;
+// The commit of the source tree this binary was built from, or "unknown" (no git, not a checkout).
+std::string source_commit() {
+    io::ProgramResult r = io::run_program({"git", "-C", SHADELAB_SOURCE_DIR, "rev-parse", "--short", "HEAD"}, {true, true});
+    while (!r.output.empty() && (r.output.back() == '\n' || r.output.back() == '\r')) r.output.pop_back();
+    return r.ok && !r.output.empty() ? r.output : "unknown";
 }
 
 std::string format_duration(double seconds) {
@@ -168,19 +169,6 @@ private:
     std::vector<double> cost_;
 };
 
-nlohmann::json read_results(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw std::runtime_error(path + ": cannot read");
-    try {
-        nlohmann::json j = nlohmann::json::parse(in);
-        if (!j.contains("configurations") || !j["configurations"].is_array())
-            throw std::runtime_error("no configurations array");
-        return j;
-    } catch (const std::exception& e) {
-        throw std::runtime_error(path + ": not a shadelab bench results.json (" + e.what() + ")");
-    }
-}
-
 double median_of(const nlohmann::json& row, const char* key) {
     const auto& v = row.value(key, nlohmann::json(nullptr));
     return v.is_object() ? v.value("median", NAN) : NAN;
@@ -188,25 +176,31 @@ double median_of(const nlohmann::json& row, const char* key) {
 
 // B relative to A, per configuration present in both.
 int compare(const std::string& a_path, const std::string& b_path) {
-    const nlohmann::json a = read_results(a_path), b = read_results(b_path);
-    const auto machine = [](const nlohmann::json& r, const char* key) {
-        return r.contains("machine") && r["machine"].is_object() ? r["machine"].value(key, "?") : std::string("?");
-    };
+    const nlohmann::json a = bench::read_results_file(a_path), b = bench::read_results_file(b_path);
+    const auto machine = [](const nlohmann::json& r, const char* key) { return r["machine"][key].get<std::string>(); };
     std::map<std::string, nlohmann::json> by_id;
-    for (const auto& row : a["configurations"]) by_id[row.value("id", "")] = row;
+    for (const auto& row : a["configurations"]) by_id[row["id"]] = row;
     std::printf("%-36s %12s %12s %9s %12s %12s\n", "configuration", "A total ms", "B total ms", "B/A", "A rmse", "B rmse");
     int matched = 0;
     for (const auto& row : b["configurations"]) {
-        auto it = by_id.find(row.value("id", ""));
+        auto it = by_id.find(row["id"]);
         if (it == by_id.end()) continue;
         ++matched;
         const double ta = median_of(it->second, "total_ms"), tb = median_of(row, "total_ms");
-        std::printf("%-36s %12.3f %12.3f %8.3fx %12.3g %12.3g\n", row.value("id", "").c_str(), ta, tb, tb / ta,
-                    it->second.value("rmse", NAN), row.value("rmse", NAN));
+        const auto rmse = [](const nlohmann::json& r) { return r["rmse"].is_number() ? r["rmse"].get<double>() : NAN; };
+        std::printf("%-36s %12.3f %12.3f %8.3fx %12.3g %12.3g\n", row["id"].get<std::string>().c_str(), ta, tb, tb / ta,
+                    rmse(it->second), rmse(row));
     }
     std::printf("%d configurations in both (A: %s on %s; B: %s on %s)\n", matched, machine(a, "commit").c_str(),
                 machine(a, "device").c_str(), machine(b, "commit").c_str(), machine(b, "device").c_str());
-    return matched > 0 ? 0 : 1;
+    if (matched == 0) {
+        std::fprintf(stderr,
+                     "shadelab bench: --compare: no configuration id of %s is in %s (%zu and %zu rows): nothing "
+                     "to compare\n",
+                     b_path.c_str(), a_path.c_str(), b["configurations"].size(), a["configurations"].size());
+        return 1;
+    }
+    return 0;
 }
 
 void write_text(const std::string& path, const std::string& text) {
@@ -232,6 +226,23 @@ void print_roofline(FILE* to, const gpu::Context& ctx, const bench::Roofline& r)
 
 scene::Scene preset_scene(const bench::ScenePreset& p, const scene::MemoryBudget& budget = {}) {
     return p.scene_file ? scene::load_scene_file(*p.scene_file, budget) : scene::default_scene();
+}
+
+// results.json's "sources": each scene's files with their hashes, named as on any machine (the
+// scene file by its label, what it pulls in relative to it), so that shards run from different
+// checkouts still match while different contents do not.
+nlohmann::json scene_sources(const bench::SweepOptions& o) {
+    std::vector<std::pair<std::string, std::vector<bench::SourceFile>>> scenes;
+    for (const bench::ScenePreset& p : o.scenes) {
+        const scene::Scene s = preset_scene(p);
+        std::vector<bench::SourceFile>& files = scenes.emplace_back(p.name, std::vector<bench::SourceFile>()).second;
+        for (const std::string& f : s.files) {
+            const std::filesystem::path beside = std::filesystem::path(s.files.front()).parent_path();
+            files.push_back(
+                {files.empty() ? p.scene_label : std::filesystem::path(f).lexically_relative(beside).string(), f});
+        }
+    }
+    return bench::sweep_sources(scenes);
 }
 
 // Each scene's largest configuration (most lights, finest tessellation) against the budget,
@@ -332,7 +343,9 @@ void write_results(const io::OutputDir& staging, const nlohmann::json& results) 
 
 // tools/report.py on the finished folder, unless --no-report or the Python part is missing.
 void run_report(const Flags& flags, const std::string& out, const std::string& target) {
-    const std::string python = SHADELAB_SOURCE_DIR "/tools/.venv/bin/python";
+    // SHADELAB_REPORT_PYTHON: another interpreter with the report's packages (the tests' stand-in).
+    const char* interpreter = std::getenv("SHADELAB_REPORT_PYTHON");
+    const std::string python = interpreter && *interpreter ? interpreter : SHADELAB_SOURCE_DIR "/tools/.venv/bin/python";
     const std::string report = SHADELAB_SOURCE_DIR "/tools/report.py";
     if (flags.has("no-report")) {
         std::fprintf(stderr, "shadelab bench: wrote %s/results.csv and results.json\n", out.c_str());
@@ -342,8 +355,11 @@ void run_report(const Flags& flags, const std::string& out, const std::string& t
                      "Python part: bash tools/setup_report.sh, then %s %s %s\n",
                      out.c_str(), python.c_str(), report.c_str(), target.c_str());
     } else {
-        const int rc = std::system(("'" + python + "' '" + report + "' '" + target + "'").c_str());
-        if (rc != 0) throw std::runtime_error("tools/report.py failed (exit " + std::to_string(rc) + ")");
+        // An argument vector, no shell: --out may hold any character.
+        const io::ProgramResult r = io::run_program({python, report, target});
+        if (!r.ok)
+            throw std::runtime_error("wrote " + out + "/results.csv and results.json, but tools/report.py " + r.status +
+                                     " (no charts, FLIP or report.html)");
         std::fprintf(stderr, "shadelab bench: report at %s/report.html\n", out.c_str());
     }
 }
@@ -358,22 +374,25 @@ int merge(const std::vector<std::string>& args) {
     for (; k < args.size() && !args[k].starts_with("--"); ++k) dirs.push_back(args[k]);
     rest.assign(args.begin() + long(k), args.end());
     const Flags flags(rest, {"out"}, {"no-report"});
-    const nlohmann::json merged = bench::merge_shards(dirs);
+    const bench::MergedShards shards = bench::merge_shards(dirs);
+    const nlohmann::json& merged = shards.results;
+    // Every image of every row, checked before anything is written.
+    std::map<std::string, std::filesystem::path> images;  // "images/NAME" -> the shard's file
+    for (size_t r = 0; r < merged["configurations"].size(); ++r) {
+        const nlohmann::json& row = merged["configurations"][r];
+        const std::string& folder = shards.folders[r];
+        for (const char* key : {"image", "error_map", "truth_image"}) {
+            const std::string rel = row[key];
+            images.emplace(rel,
+                           bench::shard_image(folder, rel, folder + "/results.json", row["id"].get<std::string>(), key));
+        }
+    }
     const std::string out = flags.text("out").value_or("out/bench");
     io::OutputDir staging(out, output_names);
     std::filesystem::create_directories(staging.file("images"));
-    for (const std::string& dir : dirs)
-        for (const nlohmann::json& row : merged["configurations"])
-            for (const char* key : {"image", "error_map", "truth_image"}) {
-                const std::string rel = row.value(key, std::string());
-                const std::filesystem::path from = std::filesystem::path(dir) / rel, to = staging.file(rel);
-                if (!rel.empty() && std::filesystem::exists(from) && !std::filesystem::exists(to))
-                    std::filesystem::copy_file(from, to);
-            }
-    for (const nlohmann::json& row : merged["configurations"])
-        for (const char* key : {"image", "error_map", "truth_image"})
-            if (!std::filesystem::exists(staging.file(row.value(key, std::string()))))
-                throw std::runtime_error("--merge: " + row.value(key, std::string()) + " is in no shard's folder");
+    for (const auto& [rel, from] : images) std::filesystem::copy_file(from, staging.file(rel));
+    if (!merged["machine"]["differs"].is_null())
+        std::fprintf(stderr, "shadelab bench: warning: %s\n", merged["machine"]["differs"].get<std::string>().c_str());
     write_results(staging, merged);
     staging.commit();
     std::fprintf(stderr, "shadelab bench: merged %zu shards, %zu configurations\n", dirs.size(),
@@ -404,6 +423,7 @@ int run_bench(const std::vector<std::string>& args) {
     o.frames = int(flags.integer("frames", 1, 1000).value_or(o.frames));
     const std::string out = flags.text("out").value_or("out/bench");
     check_sweep_budget(o, memory_budget(flags), flags.has("size"));
+    const nlohmann::json sources = scene_sources(o);
 
     if (flags.has("roofline")) {
         auto ctx = gpu::create_context({flags.text("device").value_or(""), flags.has("validate")});
@@ -437,15 +457,15 @@ int run_bench(const std::vector<std::string>& args) {
         throw std::runtime_error(std::to_string(ctx->validation->errors.load()) +
                                  " Vulkan validation errors; nothing written");
 
-    const std::string commit = run_text("git -C '" SHADELAB_SOURCE_DIR "' rev-parse --short HEAD 2>/dev/null");
     const nlohmann::json results = {{"shadelab_bench", 1},
                                     {"machine",
                                      {{"device", ctx->device_name()},
                                       {"driver", ctx->driver_info},
                                       {"cpu", cpu_name()},
-                                      {"commit", commit.empty() ? "unknown" : commit},
+                                      {"commit", source_commit()},
                                       {"date", now_utc()}}},
                                     {"parameters", bench::sweep_parameters(o)},
+                                    {"sources", sources},
                                     {"ceilings", ceiling ? roofline_json(*ceiling) : nlohmann::json(nullptr)},
                                     {"csv_columns", bench::csv_columns()},
                                     {"configurations", rows}};

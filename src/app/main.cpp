@@ -7,6 +7,7 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
+#include "io/interrupt_cleanup.h"
 #include "scene/message_format.h"
 
 namespace {
@@ -29,6 +30,7 @@ int main(int argc, char** argv) {
         std::fputs(usage, argc < 2 ? stderr : stdout);
         return argc < 2 ? 2 : 0;
     }
+    io::install_interrupt_cleanup();  // before the Vulkan driver starts its threads
     const std::string command = argv[1];
     const std::vector<std::string> args(argv + 2, argv + argc);
     try {

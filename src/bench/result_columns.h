@@ -13,10 +13,23 @@ namespace bench {
 // What a CSV column holds of its field: the value, or one statistic of a pass-time object.
 enum class Cell { value, median, min, max };
 
+// What a field may hold, as results.json's reader (bench/results_file.h) checks it. Every kind
+// but text, whole and image may also be null (not run, not applicable, NaN written as null).
+enum class Kind {
+    text,           // a non-empty string
+    optional_text,  // a string or null
+    whole,          // an integer >= 0
+    count,          // an integer >= 0, or null
+    number,         // a finite number, or null
+    pass_times,     // {"median", "min", "max"} in ms, each a number or null; or null
+    image,          // a path inside the folder's images/: "images/NAME" (bench/results_file.h)
+};
+
 struct Column {
     std::string name;   // the CSV column
     std::string field;  // the configuration object's key
     Cell cell;
+    Kind kind;
 };
 
 const std::vector<Column>& result_columns();

@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "io/image_files.h"
+#include "io/interrupt_cleanup.h"
 
 namespace io {
 
@@ -16,7 +17,11 @@ FolderLock::FolderLock(std::filesystem::path lock_file, const std::string& folde
     // The holder deletes the lock file when it is done, so a run may lock a file that was deleted
     // after it opened it, which no later run can see; such a lock is worthless and taken again.
     for (int attempt = 0; attempt < 100; ++attempt) {
-        const int fd = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+        // O_NOFOLLOW: a link under the lock file's name (even a dangling one) is not ours to follow.
+        const int fd = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
+        if (fd < 0 && errno == ELOOP)
+            throw IoError(path_.string() +
+                          ": is a link, which shadelab does not follow; remove it or choose another --out");
         if (fd < 0) throw IoError(path_.string() + ": cannot create lock file: " + std::strerror(errno));
         if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
             const int error = errno;
@@ -31,6 +36,7 @@ FolderLock::FolderLock(std::filesystem::path lock_file, const std::string& folde
         if (::fstat(fd, &held) == 0 && ::stat(path_.c_str(), &named) == 0 && held.st_dev == named.st_dev &&
             held.st_ino == named.st_ino) {
             fd_ = fd;
+            remove_on_interrupt(path_);
             return;
         }
         ::close(fd);
@@ -39,6 +45,7 @@ FolderLock::FolderLock(std::filesystem::path lock_file, const std::string& folde
 }
 
 FolderLock::~FolderLock() {
+    forget_on_interrupt(path_);
     ::unlink(path_.c_str());  // while still holding the lock, so no other run holds this file
     ::close(fd_);
 }

@@ -15,6 +15,7 @@
 #include <system_error>
 
 #include "io/image_files.h"
+#include "io/interrupt_cleanup.h"
 
 namespace io {
 namespace fs = std::filesystem;
@@ -138,8 +139,8 @@ void recover(const fs::path& target) {
     for (const fs::path& path : empty) fs::remove(path, ec);
 }
 
-// The absolute --out, its parent created; never the folder we run in or one above it, which
-// replacing would pull from under the user.
+// The absolute --out; never the folder we run in or one above it, which replacing would pull
+// from under the user.
 fs::path checked_target(fs::path target) {
     if (target.empty()) throw IoError("--out: empty path");
     target = fs::absolute(target).lexically_normal();
@@ -147,9 +148,6 @@ fs::path checked_target(fs::path target) {
     const fs::path here = fs::current_path().lexically_normal();
     if (std::mismatch(target.begin(), target.end(), here.begin(), here.end()).first == target.end())
         throw IoError(target.string() + ": is the current folder or contains it; choose another --out");
-    std::error_code ec;
-    fs::create_directories(target.parent_path(), ec);
-    if (ec) throw IoError(target.parent_path().string() + ": cannot create folder: " + ec.message());
     return target;
 }
 
@@ -172,8 +170,30 @@ void rename_step(std::string_view step, const fs::path& from, const fs::path& to
 
 }  // namespace
 
+OutputDir::CreatedParents::CreatedParents(const fs::path& target) {
+    for (fs::path p = target.parent_path(); !present(p) && p.has_relative_path(); p = p.parent_path())
+        created_.insert(created_.begin(), p);
+    std::error_code ec;
+    fs::create_directories(target.parent_path(), ec);
+    if (ec) {
+        const std::string reason = target.parent_path().string() + ": cannot create folder: " + ec.message();
+        remove_created();  // a constructor that throws runs no destructor
+        throw IoError(reason);
+    }
+}
+
+OutputDir::CreatedParents::~CreatedParents() { remove_created(); }
+
+void OutputDir::CreatedParents::remove_created() {
+    std::error_code ec;
+    // remove, not remove_all: a folder that something else was put into meanwhile stays.
+    for (auto it = created_.rbegin(); it != created_.rend(); ++it) fs::remove(*it, ec);
+    created_.clear();
+}
+
 OutputDir::OutputDir(fs::path target, std::vector<std::string> owned_names)
     : target_(checked_target(std::move(target))),
+      parents_(target_),
       lock_(sibling(target_, ".shadelab-lock"), target_.string()),
       owned_names_(std::move(owned_names)) {
     recover(target_);
@@ -186,15 +206,18 @@ OutputDir::OutputDir(fs::path target, std::vector<std::string> owned_names)
     std::error_code ec;
     if (!fs::create_directory(staging_, ec))
         throw IoError(staging_.string() + ": cannot create folder" + (ec ? ": " + ec.message() : ""));
+    remove_on_interrupt(staging_);
     try {
         write_marker(staging_);
     } catch (...) {
         fs::remove_all(staging_, ec);
+        forget_on_interrupt(staging_);
         throw;
     }
 }
 
 OutputDir::~OutputDir() {
+    forget_on_interrupt(staging_);
     if (committed_) return;
     std::error_code ec;
     fs::remove_all(staging_, ec);
@@ -203,7 +226,18 @@ OutputDir::~OutputDir() {
 std::string OutputDir::file(const std::string& name) const { return (staging_ / name).string(); }
 
 void OutputDir::commit() {
-    check_replaceable(target_, owned_names_);  // again: files may have been put there during the render
+    try {
+        check_replaceable(target_, owned_names_);  // again: files may have been put there during the render
+    } catch (const IoError& e) {
+        // The finished output is worth keeping: under a name no later run deletes.
+        const fs::path kept = sibling(target_, ".shadelab-kept-" + std::to_string(::getpid()));
+        std::error_code ec;
+        fs::rename(staging_, kept, ec);
+        if (ec) throw;
+        committed_ = true;  // nothing left to remove
+        parents_.keep();
+        throw IoError(std::string(e.what()) + " (the finished output is kept in " + kept.string() + ")");
+    }
     sync_tree(staging_);
     sync_path(target_.parent_path());
     // Move the old folder aside, the new one in, then delete the old. A kill between the two
@@ -227,6 +261,7 @@ void OutputDir::commit() {
         throw IoError(reason);
     }
     committed_ = true;
+    parents_.keep();
     // The new output is in place: what follows only tidies up, so its errors do not fail the run.
     try {
         sync_path(target_.parent_path());

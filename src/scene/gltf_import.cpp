@@ -303,7 +303,15 @@ GltfImport import_gltf(const std::string& path, const MemoryBudget& budget) {
     std::vector<std::string> warnings;
     if (!err.empty()) warnings.push_back(printable(path + ": tinygltf: " + one_line(err)));  // loaded, but it complained
     if (!warn.empty()) warnings.push_back(printable(path + ": tinygltf: " + one_line(warn)));
-    return Importer(path, std::move(model), std::move(warnings), budget).run();
+    std::vector<std::string> files = {path};
+    const auto external = [&](const std::string& uri) {
+        if (!uri.empty() && uri.rfind("data:", 0) != 0) files.push_back((base_dir / url_decode(uri)).string());
+    };
+    for (const tinygltf::Buffer& b : model.buffers) external(b.uri);
+    for (const tinygltf::Image& i : model.images) external(i.uri);
+    GltfImport imported = Importer(path, std::move(model), std::move(warnings), budget).run();
+    imported.files = std::move(files);
+    return imported;
 }
 
 }  // namespace scene

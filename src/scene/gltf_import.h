@@ -61,6 +61,7 @@ struct GltfImport {
     std::optional<Camera> camera;                 // the first perspective camera found in the node hierarchy
     std::vector<std::string> warnings;            // one line each: "FILE: ELEMENT: what was repaired or skipped"
     glm::dvec3 bounds_min{0.0}, bounds_max{0.0};  // world-space bounds of all imported triangles (0 if none)
+    std::vector<std::string> files;               // the file, then the buffers and images it named by URI
 };
 
 // Loads a .gltf or .glb file (recognised by its content, not its extension). Throws SceneError,

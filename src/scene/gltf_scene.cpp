@@ -18,6 +18,7 @@ void add_gltf(Scene& scene, GltfImport import, bool keep_camera) {
     scene.directional_lights.insert(scene.directional_lights.end(), import.directional_lights.begin(),
                                     import.directional_lights.end());
     scene.warnings.insert(scene.warnings.end(), import.warnings.begin(), import.warnings.end());
+    scene.files.insert(scene.files.end(), import.files.begin(), import.files.end());
     if (!keep_camera) scene.camera = import.camera ? *import.camera : framing_camera(import.bounds_min, import.bounds_max);
 }
 

@@ -130,6 +130,7 @@ struct Scene {
     std::vector<LightGenerator> light_generators;  // expanded by scene::expand_light_generators
     std::vector<Texture> textures;
     std::vector<std::string> warnings;  // repairs made while loading (one line each), for the user
+    std::vector<std::string> files;     // every file it was read from: the scene file, a glTF, their buffers
 };
 
 }  // namespace scene

@@ -547,7 +547,13 @@ Scene read_scene(const Field& root, const MemoryBudget& budget) {
     if (auto f = o.find("gltf")) {
         // Relative to the scene file; the file's own camera is used unless "camera" overrides it.
         const std::filesystem::path file = std::filesystem::path(root.source()).parent_path() / f->string();
-        add_gltf(s, import_gltf(file.string(), budget), false);
+        GltfImport imported;
+        try {
+            imported = import_gltf(file.string(), budget);
+        } catch (const SceneError& e) {
+            f->fail(e.what());  // the glTF's own error, after the scene file and key that named it
+        }
+        add_gltf(s, std::move(imported), false);
     }
     if (auto f = o.find("image")) read_image(*f, s);
     // A render's scene.json gives the image size as the camera's.
@@ -618,7 +624,9 @@ Scene load_scene_file(const std::string& path, const MemoryBudget& budget) {
     }
     if (text.size() > max_scene_file_bytes)
         throw SceneError(path + ": is larger than the " + format_bytes(max_scene_file_bytes) + " a scene file may have");
-    return parse_scene_json(text, path, budget);
+    Scene s = parse_scene_json(text, path, budget);
+    s.files.insert(s.files.begin(), path);
+    return s;
 }
 
 }  // namespace scene

@@ -8,6 +8,12 @@
 
 namespace viewer {
 
+// How far the target may move from the origin: with the distance's own limit (1e7), the eye stays
+// inside the 1e9 a scene file accepts, so a screenshot's scene.json always loads again.
+inline constexpr double max_target_coordinate = 9e8;
+
+// Every input is bounded: a NaN or infinite motion is ignored, the target is held within
+// max_target_coordinate, the distance and the fly speed within their ranges.
 class CameraController {
 public:
     explicit CameraController(const scene::Camera& camera) { reset(camera); }
@@ -34,7 +40,8 @@ public:
     scene::Camera apply(scene::Camera base) const;
 
 private:
-    glm::dvec3 direction() const;                         // unit vector from the target to the eye
+    glm::dvec3 direction() const;  // unit vector from the target to the eye
+    void move_target(glm::dvec3 step);
     glm::dvec3 up_{0, 1, 0}, e1_{1, 0, 0}, e2_{0, 0, 1};  // up and two axes across it
     glm::dvec3 target_{0.0};
     double distance_ = 1.0, yaw_ = 0.0, pitch_ = 0.0, fov_y_ = 0.7;

@@ -26,7 +26,10 @@ std::vector<ScriptEvent> parse_script(const std::string& text, const std::string
         const auto fail = [&](const std::string& what) {
             return ScriptError(file + ":" + std::to_string(number) + ": " + what);
         };
-        if (e.frame < 0) throw fail("frame numbers start at 0");
+        if (e.frame < 0 || e.frame > max_script_frame)
+            throw fail("frame " + std::to_string(e.frame) + " is not in 0.." + std::to_string(max_script_frame));
+        // A number within [-bound, bound] (NaN and infinities are not).
+        const auto within = [](double v, double bound) { return v >= -bound && v <= bound; };
         if (!(words >> verb)) throw fail("expected an event after the frame number");
         const auto key = [&] {
             std::string name;
@@ -41,11 +44,13 @@ std::vector<ScriptEvent> parse_script(const std::string& text, const std::string
         } else if (verb == "hold") {
             e.kind = ScriptEvent::Kind::hold;
             e.key = key();
-            if (!(words >> e.frames) || e.frames < 1) throw fail("hold: expected a number of frames >= 1");
+            if (!(words >> e.frames) || e.frames < 1 || e.frames > max_script_frame)
+                throw fail("hold: expected a number of frames in 1.." + std::to_string(max_script_frame));
         } else if (verb == "drag") {
             e.kind = ScriptEvent::Kind::drag;
             std::string button, modifier;
-            if (!(words >> button >> e.dx >> e.dy)) throw fail("drag: expected left|middle DX DY");
+            if (!(words >> button >> e.dx >> e.dy) || !within(e.dx, max_script_drag) || !within(e.dy, max_script_drag))
+                throw fail("drag: expected left|middle DX DY, each of DX and DY in -1e5..1e5 pixels");
             if (button == "left")
                 e.button = GLFW_MOUSE_BUTTON_LEFT;
             else if (button == "middle")
@@ -58,7 +63,8 @@ std::vector<ScriptEvent> parse_script(const std::string& text, const std::string
             }
         } else if (verb == "wheel") {
             e.kind = ScriptEvent::Kind::wheel;
-            if (!(words >> e.dx)) throw fail("wheel: expected a number of steps");
+            if (!(words >> e.dx) || !within(e.dx, max_script_wheel))
+                throw fail("wheel: expected a number of steps in -1000..1000");
         } else if (verb == "resize") {
             e.kind = ScriptEvent::Kind::resize;
             if (!(words >> e.width >> e.height) || e.width < 0 || e.height < 0 || e.width > 16384 || e.height > 16384)
@@ -81,11 +87,18 @@ std::vector<ScriptEvent> parse_script(const std::string& text, const std::string
 }
 
 std::vector<ScriptEvent> load_script(const std::string& path) {
-    std::ifstream in(path);
+    std::ifstream in(path, std::ios::binary);
     if (!in) throw ScriptError(path + ": cannot read the script");
-    std::ostringstream text;
-    text << in.rdbuf();
-    return parse_script(text.str(), path);
+    // In chunks, at most one past the limit: a device such as /dev/zero, or a pipe, has no size.
+    std::string text;
+    char chunk[1 << 16];
+    while (text.size() <= max_script_bytes && in.read(chunk, sizeof chunk).gcount() > 0)
+        text.append(chunk, std::size_t(in.gcount()));
+    if (in.bad()) throw ScriptError(path + ": cannot read the script");
+    if (text.size() > max_script_bytes)
+        throw ScriptError(path + ": is larger than the " + std::to_string(max_script_bytes >> 20) +
+                          " MiB a script may have");
+    return parse_script(text, path);
 }
 
 }  // namespace viewer

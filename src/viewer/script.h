@@ -7,9 +7,11 @@
 //   <frame> resize <width> <height>      the window's size (0 0 minimises it)
 //   <frame> screenshot <DIR>             write the render output folder of the current view
 //   <frame> memory                       print the resident memory (the tests watch it for leaks)
-// '#' starts a comment. Frames count from 0.
+// '#' starts a comment. Frames count from 0. Every number is bounded (the limits below), and a
+// script file may hold at most max_script_bytes.
 #pragma once
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -28,6 +30,11 @@ struct ScriptEvent {
     int width = 0, height = 0;  // resize
     std::string path;           // screenshot
 };
+
+inline constexpr int max_script_frame = 10'000'000;  // frame numbers and hold lengths
+inline constexpr double max_script_drag = 1e5;       // pixels a drag moves, each way
+inline constexpr double max_script_wheel = 1000.0;   // wheel steps, each way
+inline constexpr std::size_t max_script_bytes = 1 << 20;
 
 struct ScriptError : std::runtime_error {
     using std::runtime_error::runtime_error;

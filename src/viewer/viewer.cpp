@@ -211,6 +211,7 @@ private:
     VkExtent2D accepted_{};  // the last window size within the memory budget
     int rebases_ = 0;        // times the GPU origin was moved to the camera (view_limits.h)
     int screenshots_ = 0;
+    int failed_screenshots_ = 0;      // said when each failed; the exit status says it again
     std::string pending_screenshot_;  // written after the next frame, with what that frame presented
     struct Capture {
         gpu::Buffer picture, window;  // the swapchain image before and after the overlay (BGRA or RGBA)
@@ -749,7 +750,8 @@ void Viewer::screenshot(const std::string& dir) {
         capture_.reset();
         text_.message = std::string("screenshot failed: ") + e.what();
         std::fprintf(stderr, "shadelab view: screenshot failed: %s\n", e.what());
-        if (!o_.script.empty()) throw;  // scripted runs (the tests) fail on it
+        ++failed_screenshots_;
+        if (!o_.script.empty()) throw;  // scripted runs (the tests) stop at once
     }
 }
 
@@ -870,11 +872,8 @@ int Viewer::run() {
                      "shadelab view: the scene was uploaded again about the camera %d times, flown far from its origin\n",
                      rebases_);
     const int errors = ctx_->validation->errors;
-    if (errors > 0) {
-        std::fprintf(stderr, "shadelab view: %d Vulkan validation errors\n", errors);
-        return 1;
-    }
-    return 0;
+    if (errors > 0) std::fprintf(stderr, "shadelab view: %d Vulkan validation errors\n", errors);
+    return errors > 0 || failed_screenshots_ > 0 ? 1 : 0;
 }
 
 }  // namespace
