@@ -2,6 +2,9 @@
 // (byte flips, truncations, extreme numbers, huge counts, deep nesting), each loaded in-process.
 // Bad input must end in a SceneError; anything else (another exception, a crash, a sanitizer
 // report, a hang, a non-finite value in a loaded scene or a rendered pixel) fails the test.
+// The same for the other files shadelab reads back: shards' results.json given to bench --merge
+// (a std::runtime_error in one line, or a merge whose every row and image passes the checks),
+// and viewer scripts (a ScriptError, or events within the script's bounds).
 // The seed is fixed, so a failing case number reproduces; the sanitizer build runs more cases.
 #include <gtest/gtest.h>
 
@@ -25,8 +28,12 @@
 #include <thread>
 #include <vector>
 
+#include "bench/merge.h"
+#include "bench/result_columns.h"
+#include "bench/results_file.h"
 #include "gpu_test_support.h"
 #include "scene/scene_file.h"
+#include "viewer/script.h"
 
 #ifndef SHADELAB_FUZZ_CASES
 #define SHADELAB_FUZZ_CASES 300
@@ -403,6 +410,230 @@ TEST_F(FuzzInputs, SampleOfLoadedMutantsRendersFinitePixels) {
     std::printf("fuzz: %d mutated files tried, %d loaded, %d rendered at 16x16 (%d skipped: over 4096 lights)\n", n.tried,
                 n.loaded, renders, skipped);
     EXPECT_GT(renders, 0);
+}
+
+// ---- bench --merge over mutated shards ----------------------------------------------------------
+
+// A valid shard of a sweep of `sweep_size` rows in `shards` shards, each row's fields of their
+// kind (bench/result_columns.h), its images written beside it.
+nlohmann::json synthetic_shard(int index, int shards, int sweep_size, const fs::path& folder) {
+    using bench::Kind;
+    nlohmann::json rows = nlohmann::json::array();
+    fs::create_directories(folder / "images");
+    for (int k = index - 1; k < sweep_size; k += shards) {
+        nlohmann::json row;
+        const std::string id = "scene/row-" + std::to_string(k);
+        for (const bench::Column& c : bench::result_columns()) {
+            nlohmann::json& v = row[c.field];
+            switch (c.kind) {
+                case Kind::text: v = c.field == "id" ? id : "text"; break;
+                case Kind::optional_text: v = nullptr; break;
+                case Kind::whole: v = c.field == "index" ? k : 3; break;
+                case Kind::count: v = 0; break;
+                case Kind::number: v = 0.5; break;
+                case Kind::pass_times: v = {{"median", 1.0}, {"min", 0.5}, {"max", 2.0}}; break;
+                case Kind::image: v = "images/row-" + std::to_string(k) + "-" + c.field + ".png"; break;
+            }
+            if (c.kind == Kind::image) write_bytes(folder / v.get<std::string>(), {'p', 'n', 'g'});
+        }
+        rows.push_back(row);
+    }
+    return {{"shadelab_bench", 1},
+            {"machine", {{"device", "d"}, {"driver", "v"}, {"cpu", "c"}, {"commit", "abc1234"}, {"date", "today"}}},
+            {"parameters", {{"sweep_size", sweep_size}, {"shard", {{"index", index}, {"count", shards}}}}},
+            {"sources", nlohmann::json::array({{{"scene", "scene"}, {"files", {{{"path", "s.json"}, {"hash", "h"}}}}}})},
+            {"csv_columns", bench::csv_columns()},
+            {"configurations", rows}};
+}
+
+// Values a reader must refuse or survive where any field is.
+const nlohmann::json hostile_values[] = {nullptr,
+                                         -1,
+                                         2.5,
+                                         1e308,
+                                         1099511627776.0,
+                                         "",
+                                         ".",
+                                         "..",
+                                         "images",
+                                         "images/",
+                                         "../escape.png",
+                                         "/etc/hostname",
+                                         "images/../x",
+                                         "images/a/b",
+                                         true,
+                                         nlohmann::json::array(),
+                                         nlohmann::json::object(),
+                                         "NaN",
+                                         0,
+                                         4};
+
+// One structural mutation of a parsed results.json: a field replaced, removed or added, a row
+// duplicated or dropped; appends what it did to `log`.
+void mutate_results(Rng& rng, nlohmann::json& j, std::string& log) {
+    nlohmann::json& rows = j["configurations"];
+    if (!rows.is_array()) return;  // an earlier mutation replaced it
+    const auto any_field = [&](nlohmann::json& object) -> nlohmann::json* {
+        if (!object.is_object() || object.empty()) return nullptr;
+        auto it = object.begin();
+        std::advance(it, std::ptrdiff_t(pick(rng, object.size())));
+        log += " " + it.key();
+        return &*it;
+    };
+    nlohmann::json* target = nullptr;
+    switch (pick(rng, 6)) {
+        case 0:
+        case 1: target = rows.empty() ? nullptr : any_field(rows[pick(rng, rows.size())]); break;
+        case 2: target = any_field(j); break;
+        case 3: target = any_field(j["parameters"]); break;
+        case 4:
+            if (rows.empty()) break;
+            if (rng() % 2) {
+                rows.push_back(rows[pick(rng, rows.size())]);
+                log += " duplicate row";
+            } else {
+                rows.erase(rows.begin() + std::ptrdiff_t(pick(rng, rows.size())));
+                log += " drop row";
+            }
+            return;
+        case 5:
+            if (rows.empty()) break;
+            if (rng() % 2)
+                rows[pick(rng, rows.size())]["extra"] = 1;
+            else
+                rows[pick(rng, rows.size())].erase("rmse");
+            log += " extra or missing column";
+            return;
+    }
+    if (!target) return;
+    if (target->is_object() && rng() % 2) {  // a level deeper: the shard's index, a pass time's median
+        target = any_field(*target);
+        if (!target) return;
+    }
+    const nlohmann::json& with = hostile_values[pick(rng, std::size(hostile_values))];
+    *target = with;
+    log += "=" + with.dump();
+}
+
+class FuzzMerge : public ::testing::Test {
+protected:
+    void SetUp() override {
+        dir_ = fs::temp_directory_path() / ("shadelab_fuzz_merge_" + std::to_string(::getpid()));
+        fs::remove_all(dir_);
+        for (int k = 1; k <= 2; ++k) shards_.push_back(synthetic_shard(k, 2, 6, dir_ / ("s" + std::to_string(k))));
+    }
+    void TearDown() override {
+        std::error_code ec;
+        fs::remove_all(dir_, ec);
+    }
+    void write(int k, const std::string& text) const {
+        const std::string t = text;
+        write_bytes(dir_ / ("s" + std::to_string(k)) / "results.json", {t.begin(), t.end()});
+    }
+    std::vector<std::string> folders() const { return {(dir_ / "s1").string(), (dir_ / "s2").string()}; }
+    // What --merge does before it writes: the merge, then every row's images found.
+    size_t merge_and_find_images() const {
+        const bench::MergedShards m = bench::merge_shards(folders());
+        for (size_t r = 0; r < m.folders.size(); ++r) {
+            const nlohmann::json& row = m.results["configurations"][r];
+            for (const char* key : {"image", "error_map", "truth_image"}) {
+                const fs::path file = bench::shard_image(m.folders[r], row[key], m.folders[r] + "/results.json",
+                                                         row["id"].get<std::string>(), key);
+                // Inside the shard's images/, whatever the row said.
+                EXPECT_EQ(file.parent_path().lexically_normal(), (fs::path(m.folders[r]) / "images").lexically_normal())
+                    << file;
+            }
+        }
+        return m.results["configurations"].size();
+    }
+
+    fs::path dir_;
+    std::vector<nlohmann::json> shards_;
+};
+
+TEST_F(FuzzMerge, MutatedShardsMergeWholeOrFailInOneLine) {
+    write(1, shards_[0].dump());
+    write(2, shards_[1].dump());
+    ASSERT_EQ(merge_and_find_images(), 6u) << "the unmutated shards must merge";
+    Rng rng(fuzz_seed());
+    int tried = 0, refused = 0, merged = 0;
+    const auto deadline = Clock::now() + time_budget();
+    for (int i = 0; i < case_count() && Clock::now() < deadline; ++i, ++tried) {
+        const int victim = 1 + int(pick(rng, 2));
+        std::string log, text;
+        if (rng() % 3 == 0) {  // bytes: what a truncated or corrupted file looks like
+            const std::string dumped = shards_[size_t(victim - 1)].dump(1);
+            std::vector<unsigned char> bytes(dumped.begin(), dumped.end());
+            mutate(rng, bytes, log);
+            text.assign(bytes.begin(), bytes.end());
+        } else {
+            nlohmann::json j = shards_[size_t(victim - 1)];
+            for (size_t m = 0, n = 1 + pick(rng, 2); m < n; ++m) mutate_results(rng, j, log);
+            text = j.dump();
+        }
+        write(victim, text);
+        write(3 - victim, shards_[size_t(2 - victim)].dump());
+        const std::string what = "case " + std::to_string(i) + " (shard " + std::to_string(victim) + ":" + log + ")";
+        try {
+            const size_t rows = merge_and_find_images();
+            ++merged;
+            EXPECT_EQ(rows, 6u) << what << ": merged, but not the whole sweep";
+        } catch (const std::runtime_error& e) {
+            ++refused;
+            const std::string msg = e.what();
+            EXPECT_EQ(msg.find('\n'), std::string::npos) << what << ": not one line: " << msg;
+            EXPECT_TRUE(msg.find("/results.json") != std::string::npos || msg.starts_with("--merge"))
+                << what << ": names no file: " << msg;
+        } catch (const std::exception& e) {
+            ADD_FAILURE() << what << ": not a runtime_error with a message of ours: " << e.what();
+        }
+        if (HasFailure()) break;
+    }
+    std::printf("fuzz: %d mutated shards tried: %d refused, %d merged whole\n", tried, refused, merged);
+    EXPECT_GT(refused, 0);
+}
+
+// ---- viewer scripts ------------------------------------------------------------------------------
+
+TEST(FuzzScript, MutatedScriptsParseWithinTheirBoundsOrFailInOneLine) {
+    const std::string seed =
+        "# every event\n0 key P\n1 hold W 30\n2 drag left -45 12.5\n2 drag middle 3 4 shift\n3 wheel -2.5\n"
+        "4 resize 320 180\n5 resize 0 0\n6 screenshot out/shot\n7 memory\n";
+    ASSERT_EQ(viewer::parse_script(seed, "seed.txt").size(), 9u);
+    Rng rng(fuzz_seed());
+    int tried = 0, refused = 0, parsed = 0;
+    for (int i = 0; i < case_count() * 10; ++i, ++tried) {
+        std::vector<unsigned char> bytes(seed.begin(), seed.end());
+        std::string log;
+        for (size_t m = 0, n = 1 + pick(rng, 3); m < n; ++m) mutate(rng, bytes, log);
+        const std::string what = "case " + std::to_string(i) + " (" + log + ")";
+        try {
+            using Kind = viewer::ScriptEvent::Kind;
+            for (const viewer::ScriptEvent& e : viewer::parse_script({bytes.begin(), bytes.end()}, "mutant.txt")) {
+                const bool within =
+                    e.frame >= 0 && e.frame <= viewer::max_script_frame &&
+                    (e.kind != Kind::hold || (e.frames >= 1 && e.frames <= viewer::max_script_frame)) &&
+                    (e.kind != Kind::drag ||
+                     (std::abs(e.dx) <= viewer::max_script_drag && std::abs(e.dy) <= viewer::max_script_drag)) &&
+                    (e.kind != Kind::wheel || std::abs(e.dx) <= viewer::max_script_wheel) &&
+                    (e.kind != Kind::resize || (e.width >= 0 && e.height >= 0 && e.width <= 16384 && e.height <= 16384));
+                EXPECT_TRUE(within) << what << ": frame " << e.frame << ", event " << int(e.kind) << " (" << e.frames
+                                    << ", " << e.dx << ", " << e.dy << ", " << e.width << "x" << e.height << ")";
+            }
+            ++parsed;
+        } catch (const viewer::ScriptError& e) {
+            ++refused;
+            const std::string msg = e.what();
+            EXPECT_EQ(msg.find('\n'), std::string::npos) << what << ": not one line: " << msg;
+            EXPECT_TRUE(msg.starts_with("mutant.txt:")) << what << ": names no line: " << msg;
+        } catch (const std::exception& e) {
+            ADD_FAILURE() << what << ": not a ScriptError: " << e.what();
+        }
+        if (HasFailure()) break;
+    }
+    std::printf("fuzz: %d mutated scripts tried: %d refused, %d parsed\n", tried, refused, parsed);
+    EXPECT_GT(refused, 0);
+    EXPECT_GT(parsed, 0);
 }
 
 }  // namespace
