@@ -102,13 +102,12 @@ target_compile_options(shadelab_core PRIVATE ${SHADELAB_WARNINGS})
 # backends compiled in) for the overlay ---
 pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
-file(GLOB VIEWER_SOURCES CONFIGURE_DEPENDS src/viewer/*.cpp src/app/render_output.cpp)
+file(GLOB VIEWER_SOURCES CONFIGURE_DEPENDS src/viewer/*.cpp)
 add_library(shadelab_viewer STATIC ${VIEWER_SOURCES})
 target_link_libraries(shadelab_viewer PUBLIC shadelab_core PkgConfig::GLFW PRIVATE PkgConfig::IMGUI)
 target_compile_options(shadelab_viewer PRIVATE ${SHADELAB_WARNINGS})
 
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
-list(REMOVE_ITEM APP_SOURCES ${CMAKE_SOURCE_DIR}/src/app/render_output.cpp)
 add_executable(shadelab ${APP_SOURCES})
 target_link_libraries(shadelab PRIVATE shadelab_core shadelab_viewer)
 # Where `shadelab bench` finds tools/report.py and its virtual environment (tools/setup_report.sh).

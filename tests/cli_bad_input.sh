@@ -114,7 +114,8 @@ bad "number 1e999 (inf)" bad_inf_number.json "lights[0].intensity" -- --scene "$
 head -c 300 "$scenes/../gltf/textured_quad.gltf" > "$work/bad_truncated.gltf"
 bad "truncated glTF" bad_truncated.gltf -- --scene "$work/bad_truncated.gltf"
 printf '{"gltf": "bad_missing.gltf"}\n' > "$work/bad_gltf_ref.json"
-bad "missing glTF referenced by a scene" bad_missing.gltf -- --scene "$work/bad_gltf_ref.json"
+bad "missing glTF referenced by a scene: the scene file, its key, the glTF" "bad_gltf_ref.json: gltf: " bad_missing.gltf \
+    -- --scene "$work/bad_gltf_ref.json"
 
 # Flags: the line names the flag.
 bad "--size 0x10" --size -- --size 0x10

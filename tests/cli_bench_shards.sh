@@ -175,7 +175,8 @@ check "--compare of a tampered file names the row and field" fails_in_one_line \
   --compare "$work/s1/results.json" "$work/t/results.json"
 
 # The same value twice in a list would make two rows of one id.
-for flag in "--lights 16,16" "--error 0.05,0.05" "--tessellation 8,8" "--cutoff 0,0"; do
+for flag in "--lights 16,16" "--error 0.05,0.05" "--tessellation 8,8" "--cutoff 0,0" "--methods flat,flat" \
+  "--scenes default,default"; do
   check "$flag is refused" fails_in_one_line "is given twice" "$work/bad" --quick --no-report $flag --out "$work/bad"
 done
 

@@ -1232,6 +1232,8 @@ def write_html(out_dir: Path, data: dict, configs: list[dict], methods: list[str
             + "</div>")
 
     params = dict(data["parameters"])
+    # Shards merged from different machines: their timings are not comparable, said first.
+    differs = f'<p><strong>Warning:</strong> {esc(machine["differs"])}</p>' if machine.get("differs") else ""
     page = f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8">
 <meta name="viewport" content="width=device-width, initial-scale=1">
@@ -1240,7 +1242,7 @@ def write_html(out_dir: Path, data: dict, configs: list[dict], methods: list[str
 <h1>shadelab bench</h1>
 <p>{len(configs)} configurations on {esc(machine.get('device'))}, commit {esc(machine.get('commit'))}, {esc(machine.get('date'))}.
 Report generated {generated} from <a href="results.json">results.json</a> (also <a href="results.csv">results.csv</a>).</p>
-<h2>Machine</h2>{kv_table(machine)}
+{differs}<h2>Machine</h2>{kv_table(machine)}
 <h2>Parameters</h2>{kv_table(params)}
 <h2>Recommendation</h2>
 <p>Per light count, the cheapest configuration (by median total frame time) whose FLIP mean is at most

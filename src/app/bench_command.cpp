@@ -31,48 +31,50 @@
 
 namespace app {
 
-const char* const bench_help =
-    "usage: shadelab bench [flags]\n"
-    "       shadelab bench --compare A/results.json B/results.json\n"
-    "       shadelab bench --merge DIR... [--out DIR] [--no-report]\n"
-    "\n"
-    "Renders every configuration of a sweep, times each pass with GPU timestamps (median of\n"
-    "--frames after a warm-up) and measures its error against the ground truth: the CPU double\n"
-    "model on the exact analytic geometry, ray-cast at the pixel centres. The default sweep has\n"
-    "three scenes, each with its own size, lights and methods (README.md): the default scene,\n"
-    "assets/many_lights.json and assets/narrow_highlights.json (about 4 min on 2 cores); the\n"
-    "flags below replace that setting in every scene.\n"
-    "\n"
-    "  --scene FILE         a sweep of this one scene (at the default scene's settings)\n"
-    "  --scenes LIST        of the default sweep's scenes, only these: default,many_lights,\n"
-    "                       narrow_highlights\n"
-    "  --methods LIST       comma-separated, from flat,gouraud,forward-phong,deferred-naive,\n"
-    "                       deferred,deferred-tree,reference\n"
-    "  --lights LIST        point-light counts\n"
-    "  --tessellation LIST  tessellation of every object\n"
-    "  --cutoff LIST        accuracy targets for the tiled method (deferred)\n"
-    "  --error LIST         light tree bounds E for deferred-tree (at cutoff 0)\n"
-    "  --density D          instead of --cutoff: per light count, the cutoff that leaves about D\n"
-    "                       lights in range of a surface point, for every method\n"
-    "  --size WxH           image size\n"
-    "  --frames N           timed frames per configuration; default 3\n"
-    "  --device NAME        Vulkan device whose name contains NAME\n"
-    "  --out DIR            default: out/bench\n"
-    "  --quick              a seconds-long sweep (tests)\n"
-    "  --shard K/N          only every N-th configuration, from the K-th (1 <= K <= N): run the N\n"
-    "                       shards anywhere, then join them with --merge\n"
-    "  --merge DIR...       join the shards' output folders into one (results, images, report)\n"
-    "  --no-report          skip tools/report.py (FLIP, charts, report.html)\n"
-    "  --roofline           instead of the sweep: the compute ceilings of the lighting pass on this\n"
-    "                       device (the model with lights in registers, and an FMA loop) at --size\n"
-    "                       and the first --lights count; writes DIR/roofline.json (a sweep with\n"
-    "                       deferred methods measures them too, at 32 lights, into results.json)\n"
-    "  --validate           validation layers on (timings then mean little); errors fail the run\n"
-    "  --max-memory S       memory a configuration may take (e.g. 2G); default: half the memory\n"
-    "                       available; checked for the largest configuration before the sweep\n"
-    "\n"
-    "DIR receives results.csv, results.json, images/, and (with the Python part installed by\n"
-    "tools/setup_report.sh) charts/ and report.html. docs/bench-results.md lists the columns.\n";
+std::string bench_help() {
+    return "usage: shadelab bench [flags]\n"
+           "       shadelab bench --compare A/results.json B/results.json\n"
+           "       shadelab bench --merge DIR... [--out DIR] [--no-report]\n"
+           "\n"
+           "Renders every configuration of a sweep, times each pass with GPU timestamps (median of\n"
+           "--frames after a warm-up) and measures its error against the ground truth: the CPU double\n"
+           "model on the exact analytic geometry, ray-cast at the pixel centres. The default sweep has\n"
+           "three scenes, each with its own size, lights and methods (README.md): the default scene,\n"
+           "assets/many_lights.json and assets/narrow_highlights.json (about 4 min on 2 cores); the\n"
+           "flags below replace that setting in every scene.\n"
+           "\n"
+           "  --scene FILE         a sweep of this one scene (at the default scene's settings)\n"
+           "  --scenes LIST        of the default sweep's scenes, only these: default,many_lights,\n"
+           "                       narrow_highlights\n"
+           "  --methods LIST       comma-separated, from:\n"
+           "                       " +
+           render::method_names(",") + "\n" +
+           "  --lights LIST        point-light counts\n"
+           "  --tessellation LIST  tessellation of every object\n"
+           "  --cutoff LIST        accuracy targets for the tiled method (deferred)\n"
+           "  --error LIST         light tree bounds E for deferred-tree (at cutoff 0)\n"
+           "  --density D          instead of --cutoff: per light count, the cutoff that leaves about D\n"
+           "                       lights in range of a surface point, for every method\n"
+           "  --size WxH           image size\n"
+           "  --frames N           timed frames per configuration; default 3\n"
+           "  --device NAME        Vulkan device whose name contains NAME\n"
+           "  --out DIR            default: out/bench\n"
+           "  --quick              a seconds-long sweep (tests)\n"
+           "  --shard K/N          only every N-th configuration, from the K-th (1 <= K <= N): run the N\n"
+           "                       shards anywhere, then join them with --merge\n"
+           "  --merge DIR...       join the shards' output folders into one (results, images, report)\n"
+           "  --no-report          skip tools/report.py (FLIP, charts, report.html)\n"
+           "  --roofline           instead of the sweep: the compute ceilings of the lighting pass on this\n"
+           "                       device (the model with lights in registers, and an FMA loop) at --size\n"
+           "                       and the first --lights count; writes DIR/roofline.json (a sweep with\n"
+           "                       deferred methods measures them too, at 32 lights, into results.json)\n"
+           "  --validate           validation layers on (timings then mean little); errors fail the run\n"
+           "  --max-memory S       memory a configuration may take (e.g. 2G); default: half the memory\n"
+           "                       available; checked for the largest configuration before the sweep\n"
+           "\n"
+           "DIR receives results.csv, results.json, images/, and (with the Python part installed by\n"
+           "tools/setup_report.sh) charts/ and report.html. docs/bench-results.md lists the columns.\n";
+}
 
 namespace {
 
@@ -255,8 +257,8 @@ void check_sweep_budget(const bench::SweepOptions& o, const scene::MemoryBudget&
         scene::replace_lights(s, *std::max_element(p.lights.begin(), p.lights.end()));
         const int tessellation = *std::max_element(p.tessellation.begin(), p.tessellation.end());
         for (scene::Object& object : s.objects) object.tessellation = tessellation;
-        const bool tiled = std::find(p.methods.begin(), p.methods.end(), render::Method::deferred) != p.methods.end();
-        scene::check_scene_budget(s, budget, tiled, size_given ? "--size" : s.source + ": image");
+        const bool lists = std::any_of(p.methods.begin(), p.methods.end(), render::uses_tile_lists);
+        scene::check_scene_budget(s, budget, lists, size_given ? "--size" : s.source + ": image");
     }
 }
 
@@ -305,6 +307,8 @@ void apply_scene_flags(const Flags& flags, bench::SweepOptions& o) {
         for (std::string item; std::getline(items, item, ',');) {
             const auto it = std::find_if(o.scenes.begin(), o.scenes.end(), [&](const auto& p) { return p.name == item; });
             if (it == o.scenes.end()) throw CliError("--scenes: '" + item + "' is not one of " + known);
+            if (std::any_of(kept.begin(), kept.end(), [&](const auto& p) { return p.name == item; }))
+                throw CliError("--scenes: '" + item + "' is given twice");
             kept.push_back(*it);
         }
         o.scenes = kept;
@@ -324,6 +328,8 @@ void apply_scene_flags(const Flags& flags, bench::SweepOptions& o) {
             for (std::string item; std::getline(items, item, ',');) {
                 auto method = render::parse_method(item);
                 if (!method) throw CliError("--methods: '" + item + "' is not one of " + render::method_names());
+                if (std::find(p.methods.begin(), p.methods.end(), *method) != p.methods.end())
+                    throw CliError("--methods: '" + item + "' is given twice");
                 p.methods.push_back(*method);
             }
         }
@@ -405,7 +411,7 @@ int merge(const std::vector<std::string>& args) {
 
 int run_bench(const std::vector<std::string>& args) {
     if (std::find(args.begin(), args.end(), "--help") != args.end()) {
-        std::fputs(bench_help, stdout);
+        std::fputs(bench_help().c_str(), stdout);
         return 0;
     }
     if (!args.empty() && args[0] == "--compare") {

@@ -7,10 +7,10 @@
 namespace app {
 
 int run_render(const std::vector<std::string>& args);
-extern const char* const render_help;
+std::string render_help();
 
 int run_bench(const std::vector<std::string>& args);
-extern const char* const bench_help;
+std::string bench_help();
 
 int run_view(const std::vector<std::string>& args);
 extern const char* const view_help;

@@ -6,10 +6,10 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
-#include "app/render_output.h"
 #include "gpu/context.h"
 #include "io/image_files.h"
 #include "io/output_dir.h"
+#include "io/render_output.h"
 #include "render/renderer.h"
 #include "scene/default_scene.h"
 #include "scene/lights.h"
@@ -20,40 +20,38 @@
 
 namespace app {
 
-const char* const render_help =
-    "usage: shadelab render [flags]\n"
-    "\n"
-    "  --scene FILE     scene JSON (docs/scene-format.md); default: the embedded default scene\n"
-    "  --method M       deferred (G-buffer, tiled light culling, compute lighting) |\n"
-    "                   deferred-naive (every light at every pixel) | deferred-tree (a per-tile\n"
-    "                   cut of a light tree, within --error) | reference (the CPU\n"
-    "                   double-precision model on the same G-buffer) | flat | gouraud |\n"
-    "                   forward-phong (forward rendering, docs/methods.md); default: deferred\n"
-    "  --size WxH       image size, overrides the scene's\n"
-    "  --lights N       replace the scene's generated lights by N generated over its bounds\n"
-    "  --cutoff E       accuracy target in radiance units: lights without a range stop where\n"
-    "                   att(r) max(L_i) <= E (overrides the scene's attenuation.cutoff)\n"
-    "  --error E        deferred-tree's relative error bound per light tree node, 0..1\n"
-    "                   (overrides the scene's attenuation.tree_error; default 0.05)\n"
-    "  --no-specialise  keep every lighting feature decided at run time (for measuring)\n"
-    "  --gbuffer P      fp32 | fp16: precision of G-buffer positions and normals; default fp32;\n"
-    "                   fp16 falls back to fp32 with a warning where the scene reaches more\n"
-    "                   than 32752 units (65504 / 2) from the camera\n"
-    "  --frames N       render N timed frames (after one warm-up frame when N > 1) and report\n"
-    "                   median pass times; default 1, whose times include compiling the\n"
-    "                   pipelines at their first use (lavapipe compiles at the first dispatch)\n"
-    "  --exposure E     multiplier before tone mapping color.png, or 'auto': the geometric mean of the\n"
-    "                   image's luminance to mid grey (0.18); default 1\n"
-    "  --device NAME    use the Vulkan device whose name contains NAME; default: the best one\n"
-    "  --validate       enable VK_LAYER_KHRONOS_validation with synchronization validation;\n"
-    "                   any validation error fails the run\n"
-    "  --max-memory S   memory the render may take (e.g. 2G, 512M); default: half the memory\n"
-    "                   available; a scene estimated to need more is refused before rendering\n"
-    "  --out DIR        output folder; default: out\n"
-    "\n"
-    "DIR receives color.exr, aov.exr (deferred methods), color.png, scene.json and timings.json;\n"
-    "it appears only when the whole render succeeded, and replaces only a folder holding nothing\n"
-    "but those files. One run at a time may write a given DIR; a second one exits at once.\n";
+std::string render_help() {
+    return "usage: shadelab render [flags]\n"
+           "\n"
+           "  --scene FILE     scene JSON (docs/scene-format.md); default: the embedded default scene\n"
+           "  --method M       one of (docs/methods.md; default: deferred):\n" +
+           render::method_help("                     ") +
+           "  --size WxH       image size, overrides the scene's\n"
+           "  --lights N       replace the scene's generated lights by N generated over its bounds\n"
+           "  --cutoff E       accuracy target in radiance units: lights without a range stop where\n"
+           "                   att(r) max(L_i) <= E (overrides the scene's attenuation.cutoff)\n"
+           "  --error E        deferred-tree's relative error bound per light tree node, 0..1\n"
+           "                   (overrides the scene's attenuation.tree_error; default 0.05)\n"
+           "  --no-specialise  keep every lighting feature decided at run time (for measuring)\n"
+           "  --gbuffer P      fp32 | fp16: precision of G-buffer positions and normals; default fp32;\n"
+           "                   fp16 falls back to fp32 with a warning where the scene reaches more\n"
+           "                   than 32752 units (65504 / 2) from the camera\n"
+           "  --frames N       render N timed frames (after one warm-up frame when N > 1) and report\n"
+           "                   median pass times; default 1, whose times include compiling the\n"
+           "                   pipelines at their first use (lavapipe compiles at the first dispatch)\n"
+           "  --exposure E     multiplier before tone mapping color.png, or 'auto': the geometric mean of the\n"
+           "                   image's luminance to mid grey (0.18); default 1\n"
+           "  --device NAME    use the Vulkan device whose name contains NAME; default: the best one\n"
+           "  --validate       enable VK_LAYER_KHRONOS_validation with synchronization validation;\n"
+           "                   any validation error fails the run\n"
+           "  --max-memory S   memory the render may take (e.g. 2G, 512M); default: half the memory\n"
+           "                   available; a scene estimated to need more is refused before rendering\n"
+           "  --out DIR        output folder; default: out\n"
+           "\n"
+           "DIR receives color.exr, aov.exr (deferred methods), color.png, scene.json and timings.json;\n"
+           "it appears only when the whole render succeeded, and replaces only a folder holding nothing\n"
+           "but those files. One run at a time may write a given DIR; a second one exits at once.\n";
+}
 
 namespace {
 
@@ -85,7 +83,7 @@ void check_device_limits(const scene::Scene& scene, const gpu::Context& ctx, con
 
 int run_render(const std::vector<std::string>& args) {
     if (std::find(args.begin(), args.end(), "--help") != args.end()) {
-        std::fputs(render_help, stdout);
+        std::fputs(render_help().c_str(), stdout);
         return 0;
     }
     const Flags flags(args,
@@ -122,8 +120,7 @@ int run_render(const std::vector<std::string>& args) {
     if (cutoff) loaded.attenuation.cutoff = *cutoff;
     if (tree_error) loaded.attenuation.tree_error = *tree_error;
     const std::string size_field = size ? "--size" : loaded.source + ": image";
-    scene::check_scene_budget(loaded, budget,
-                              render::method_passes(method).culling || render::method_passes(method).light_cut, size_field);
+    scene::check_scene_budget(loaded, budget, render::uses_tile_lists(method), size_field);
     // Prepared here, so that scene.json lists what is rendered.
     const scene::PreparedScene prepared = scene::prepare(std::move(loaded));
     const scene::Scene& scene = prepared.scene();
@@ -132,7 +129,7 @@ int run_render(const std::vector<std::string>& args) {
                      prepared.lights_below_cutoff());
 
     // Claim the output folder before the (possibly long) render, so a bad --out fails fast.
-    io::OutputDir out(out_path, render_output_names);
+    io::OutputDir out(out_path, io::render_output_names);
 
     const bool validate = flags.has("validate");
     auto ctx = gpu::create_context({flags.text("device").value_or(""), validate});
@@ -148,7 +145,7 @@ int run_render(const std::vector<std::string>& args) {
         std::fprintf(stderr, "shadelab render: warning: --gbuffer fp16: %s; rendering with fp32\n",
                      frame.gbuffer_fallback.c_str());
 
-    write_render_output(out, scene, frame, run_info(*ctx, validate), png_exposure(frame, exposure));
+    io::write_render_output(out, scene, frame, io::run_info(*ctx, validate), io::png_exposure(frame, exposure));
 
     std::fprintf(stderr, "shadelab render: ");
     for (const render::PassTime& p : frame.passes) std::fprintf(stderr, "%s %.2f ms, ", p.name.c_str(), p.median_ms);

@@ -36,7 +36,7 @@ const char* const view_help =
 int run_view(const std::vector<std::string>& args) {
     if (std::find(args.begin(), args.end(), "--help") != args.end()) {
         std::fputs(view_help, stdout);
-        std::fputs(viewer::key_help(), stdout);
+        std::fputs(viewer::key_help().c_str(), stdout);
         return 0;
     }
     const Flags flags(args,
@@ -84,8 +84,7 @@ int run_view(const std::vector<std::string>& args) {
     if (lights) scene::replace_lights(o.scene, int(*lights));
     if (cutoff) o.scene.attenuation.cutoff = *cutoff;
     if (tree_error) o.scene.attenuation.tree_error = *tree_error;
-    scene::check_scene_budget(o.scene, budget,
-                              render::method_passes(o.method).culling || render::method_passes(o.method).light_cut,
+    scene::check_scene_budget(o.scene, budget, render::uses_tile_lists(o.method),
                               size ? "--size" : o.scene.source + ": image");
     return viewer::run_viewer(o);
 }

@@ -94,61 +94,6 @@ struct Renderer::Passes {
     ForwardPass forward;
 };
 
-namespace {
-
-struct MethodInfo {
-    Method method;
-    const char* name;
-    MethodPasses passes;
-};
-
-constexpr MethodInfo method_table[] = {
-    {Method::deferred, "deferred", {true, true, false, true, -1}},
-    {Method::deferred_naive, "deferred-naive", {true, false, false, true, -1}},
-    {Method::deferred_tree, "deferred-tree", {true, false, true, true, -1}},
-    {Method::reference, "reference", {true, false, false, false, -1}},
-    {Method::flat, "flat", {false, false, false, false, FORWARD_FLAT}},
-    {Method::gouraud, "gouraud", {false, false, false, false, FORWARD_GOURAUD}},
-    {Method::forward_phong, "forward-phong", {false, false, false, false, FORWARD_PHONG}},
-};
-
-const MethodInfo& info(Method method) {
-    for (const MethodInfo& m : method_table)
-        if (m.method == method) return m;
-    throw std::invalid_argument("unknown method");
-}
-
-}  // namespace
-
-std::optional<Method> parse_method(std::string_view name) {
-    for (const MethodInfo& m : method_table)
-        if (name == m.name) return m.method;
-    return std::nullopt;
-}
-
-std::string method_name(Method method) { return info(method).name; }
-
-std::string method_names() {
-    std::string names;
-    for (const MethodInfo& m : method_table) names += std::string(names.empty() ? "" : "|") + m.name;
-    return names;
-}
-
-bool is_deferred(Method method) { return info(method).passes.gbuffer; }
-
-MethodPasses method_passes(Method method) { return info(method).passes; }
-
-std::vector<std::string> pass_names(Method method) {
-    const MethodPasses m = method_passes(method);
-    std::vector<std::string> names;
-    if (m.gbuffer) names.push_back("gbuffer");
-    if (m.culling) names.push_back("culling");
-    if (m.light_cut) names.push_back("light_cut");
-    if (m.lighting) names.push_back("lighting");
-    if (m.forward_mode >= 0) names.push_back("forward");
-    return names;
-}
-
 Renderer::Renderer(const gpu::Context& ctx)
     : ctx_(ctx),
       passes_(std::make_unique<Passes>(
@@ -160,7 +105,7 @@ void Renderer::record(VkCommandBuffer cmd, const GpuScene& g, const ViewTargets&
                       const FrameInputs& inputs, gpu::TimestampQueries& timestamps) {
     const MethodPasses m = method_passes(t.method);
     Specialisation spec = shading;
-    spec[SPEC_TILED] = m.culling || m.light_cut;
+    spec[SPEC_TILED] = uses_tile_lists(t.method);
     spec[SPEC_FORWARD_MODE] = m.forward_mode >= 0 ? uint32_t(m.forward_mode) : FORWARD_PHONG;
     const glm::vec4 empty(glm::vec3(g.scene().fog.enabled ? g.scene().fog.color : g.scene().background), 0.0f);
 
@@ -284,7 +229,7 @@ Frame Renderer::render(const scene::PreparedScene& prepared, const RenderOptions
         frame.color = readback.color();
         if (m.lighting)
             frame.stats = read_stats(inputs.stats, covered_pixels_per_tile(frame.gbuffer, targets.lists->tiles),
-                                     m.culling || m.light_cut ? &*targets.lists : nullptr, m.culling, readback);
+                                     uses_tile_lists(options.method) ? &*targets.lists : nullptr, m.culling, readback);
     } else {
         // The CPU model runs once: its wall time is reported as the "reference" pass.
         const auto start = std::chrono::steady_clock::now();

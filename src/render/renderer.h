@@ -12,6 +12,7 @@
 #include <glm/glm.hpp>
 
 #include "render/gbuffer_contents.h"
+#include "render/method.h"
 #include "render/specialisation.h"
 #include "scene/prepared_scene.h"
 #include "scene/scene.h"
@@ -27,29 +28,6 @@ struct GpuScene;
 struct ViewTargets;
 struct FrameInputs;
 class PresentationTarget;
-
-enum class Method {
-    deferred,        // G-buffer, tiled light culling, compute lighting over each tile's list
-    deferred_naive,  // G-buffer, compute lighting over every light at every pixel
-    deferred_tree,   // G-buffer, a per-tile cut of the light tree within the error bound, compute lighting
-    reference,       // G-buffer on the GPU, lighting by the CPU double-precision model
-    flat,            // forward: the model per vertex, the first vertex's colour over each triangle
-    gouraud,         // forward: the model per vertex, colours interpolated
-    forward_phong,   // forward: normals interpolated, the model per fragment
-};
-
-std::optional<Method> parse_method(std::string_view name);
-std::string method_name(Method method);
-std::string method_names();       // "deferred|deferred-naive|...", for --help and errors
-bool is_deferred(Method method);  // has a G-buffer (and so a GBufferContents in its Frame)
-
-// The passes a method runs, in this order.
-struct MethodPasses {
-    bool gbuffer, culling, light_cut, lighting;  // deferred passes (culling and light_cut fill the tile lists)
-    int forward_mode;                            // FORWARD_*, or -1: no forward pass
-};
-MethodPasses method_passes(Method method);
-std::vector<std::string> pass_names(Method method);  // "gbuffer", "culling", "light_cut", "lighting", "forward"
 
 struct PassTime {
     std::string name;  // gbuffer, lighting, reference, ...

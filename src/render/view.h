@@ -16,7 +16,7 @@
 #include "render/gbuffer_pass.h"
 #include "render/light_buffer.h"
 #include "render/light_tree.h"
-#include "render/renderer.h"
+#include "render/method.h"
 #include "render/scene_geometry.h"
 #include "render/specialisation.h"
 #include "scene/prepared_scene.h"

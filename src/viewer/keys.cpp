@@ -2,6 +2,11 @@
 
 #include <GLFW/glfw3.h>
 
+#include <algorithm>
+#include <vector>
+
+#include "render/method.h"
+
 namespace viewer {
 
 std::optional<int> key_code(const std::string& name) {
@@ -19,12 +24,19 @@ std::optional<int> key_code(const std::string& name) {
     return std::nullopt;
 }
 
-const char* key_help() {
+std::string key_help() {
+    std::vector<render::MethodInfo> by_key(render::methods().begin(), render::methods().end());
+    std::sort(by_key.begin(), by_key.end(), [](const auto& a, const auto& b) { return a.viewer_key < b.viewer_key; });
+    std::string methods;
+    for (const render::MethodInfo& m : by_key)
+        methods += std::string(methods.empty() ? "" : ", ") + m.viewer_key + " " + std::string(m.name);
     return "  left drag: orbit; middle or shift + left drag: pan; wheel: dolly (fly: speed)\n"
            "  F: fly mode (WASD, Q/E down/up, mouse look with the left button)\n"
            "  R: the scene's camera   HOME: frame the scene\n"
-           "  1-7: flat, gouraud, forward-phong, deferred-naive, deferred, reference (the CPU model: slow),\n"
-           "     deferred-tree (set its bound with --error)\n"
+           "  methods: " +
+           methods +
+           "\n"
+           "     (reference: the CPU model, slow; deferred-tree: its bound with --error)\n"
            "  V: next view (lit, position, normal, albedo, specular, shininess, evaluations, efficiency,\n"
            "     difference against deferred-naive)\n"
            "  E: auto exposure on/off   PLUS/MINUS: exposure x2, /2\n"

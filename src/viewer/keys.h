@@ -9,7 +9,7 @@ namespace viewer {
 // GLFW key code of a name ("W", "1", "HOME", "PLUS", ...); nullopt for an unknown name.
 std::optional<int> key_code(const std::string& name);
 
-// One line per key, for --help.
-const char* key_help();
+// One line per key (the method keys from render/method.h), for --help.
+std::string key_help();
 
 }  // namespace viewer

@@ -9,7 +9,7 @@ std::string budget_problem(scene::Scene scene, VkExtent2D size, render::Method m
     scene.width = int(size.width);
     scene.height = int(size.height);
     try {
-        scene::check_scene_budget(scene, budget, method == render::Method::deferred, field);
+        scene::check_scene_budget(scene, budget, render::uses_tile_lists(method), field);
     } catch (const std::exception& e) {
         return e.what();
     }

@@ -10,7 +10,7 @@
 #include <vulkan/vulkan.h>
 #include <glm/glm.hpp>
 
-#include "render/renderer.h"
+#include "render/method.h"
 #include "scene/scene.h"
 #include "scene/scene_budget.h"
 

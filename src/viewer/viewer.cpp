@@ -16,7 +16,6 @@
 
 #include <unistd.h>
 
-#include "app/render_output.h"
 #include "gpu/barriers.h"
 #include "gpu/commands.h"
 #include "gpu/context.h"
@@ -24,6 +23,7 @@
 #include "gpu/vk_check.h"
 #include "io/image_files.h"
 #include "io/output_dir.h"
+#include "io/render_output.h"
 #include "render/lighting_pass.h"
 #include "render/view.h"
 #include "scene/lights.h"
@@ -394,11 +394,10 @@ void Viewer::handle_key(int key) {
 }
 
 Viewer::Change Viewer::apply_key(int key) {
-    static const render::Method methods[] = {
-        render::Method::flat,     render::Method::gouraud,   render::Method::forward_phong, render::Method::deferred_naive,
-        render::Method::deferred, render::Method::reference, render::Method::deferred_tree};
-    if (key >= GLFW_KEY_1 && key <= GLFW_KEY_7) {
-        method_ = methods[key - GLFW_KEY_1];
+    const auto chosen = std::find_if(render::methods().begin(), render::methods().end(),
+                                     [&](const render::MethodInfo& m) { return key == m.viewer_key; });
+    if (chosen != render::methods().end()) {  // GLFW's codes for digits are their ASCII characters
+        method_ = chosen->method;
         if (!Presenter::shows(view_, method_)) view_ = VIEW_LIT;
         if (method_ == render::Method::reference) text_.message = "reference: the CPU model shades every frame (slow)";
         return Change::views;
@@ -762,7 +761,7 @@ void Viewer::write_screenshot(const std::string& dir) {
     const VkExtent2D full = full_extent();
     s.width = int(full.width);
     s.height = int(full.height);
-    std::vector<std::string> names = app::render_output_names;
+    std::vector<std::string> names = io::render_output_names;
     names.insert(names.end(), {"presented.png", "window.png"});
     io::OutputDir out(dir, names);
     if (capture_) {
@@ -780,8 +779,8 @@ void Viewer::write_screenshot(const std::string& dir) {
     }
     const scene::PreparedScene prepared = scene::prepare(s);
     const render::Frame frame = renderer_->render(prepared, {method_, 1, true, 0, fp16_});
-    app::write_render_output(out, prepared.scene(), frame, app::run_info(*ctx_, o_.validate),
-                             auto_exposure_ ? io::auto_exposure(frame.color) : exposure_);
+    io::write_render_output(out, prepared.scene(), frame, io::run_info(*ctx_, o_.validate),
+                            auto_exposure_ ? io::auto_exposure(frame.color) : exposure_);
     text_.message = "wrote " + dir;
     std::fprintf(stderr, "shadelab view: wrote %s\n", dir.c_str());
 }

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "render/renderer.h"
+#include "render/method.h"
 #include "scene/scene.h"
 #include "scene/scene_budget.h"
 #include "viewer/script.h"

@@ -1,4 +1,4 @@
-#include "app/render_output.h"
+#include "io/render_output.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,16 +7,16 @@
 #include "io/image_files.h"
 #include "io/json_file.h"
 
-namespace app {
+namespace io {
 
 const std::vector<std::string> render_output_names = {"color.exr", "aov.exr", "color.png", "scene.json", "timings.json"};
 
 namespace {
 
-std::vector<io::ExrChannel> planar(const std::vector<glm::vec4>& pixels, const std::vector<std::string>& names) {
-    std::vector<io::ExrChannel> channels;
+std::vector<ExrChannel> planar(const std::vector<glm::vec4>& pixels, const std::vector<std::string>& names) {
+    std::vector<ExrChannel> channels;
     for (size_t c = 0; c < names.size(); ++c) {
-        io::ExrChannel ch{names[c], {}};
+        ExrChannel ch{names[c], {}};
         ch.values.reserve(pixels.size());
         for (const glm::vec4& p : pixels) ch.values.push_back(p[int(c)]);
         channels.push_back(std::move(ch));
@@ -28,7 +28,7 @@ void write_color_exr(const std::string& path, const render::Frame& f) {
     std::vector<glm::vec4> pixels(f.color.size() / 4);
     for (size_t i = 0; i < pixels.size(); ++i)
         pixels[i] = {f.color[4 * i], f.color[4 * i + 1], f.color[4 * i + 2], f.color[4 * i + 3]};
-    io::write_exr(path, f.width, f.height, planar(pixels, {"R", "G", "B", "A"}));
+    write_exr(path, f.width, f.height, planar(pixels, {"R", "G", "B", "A"}));
 }
 
 void write_aov_exr(const std::string& path, const render::GBufferContents& g) {
@@ -38,7 +38,7 @@ void write_aov_exr(const std::string& path, const render::GBufferContents& g) {
     for (auto&& c : planar(g.normal, {"N.X", "N.Y", "N.Z", "shininess"})) channels.push_back(std::move(c));
     for (auto&& c : planar(g.albedo, {"albedo.R", "albedo.G", "albedo.B"})) channels.push_back(std::move(c));
     for (auto&& c : planar(g.specular, {"specular.R", "specular.G", "specular.B"})) channels.push_back(std::move(c));
-    io::write_exr(path, g.width, g.height, channels);
+    write_exr(path, g.width, g.height, channels);
 }
 
 }  // namespace
@@ -48,11 +48,11 @@ render::RunInfo run_info(const gpu::Context& ctx, bool validated) {
 }
 
 double png_exposure(const render::Frame& frame, std::optional<double> exposure) {
-    return exposure ? *exposure : io::auto_exposure(frame.color);
+    return exposure ? *exposure : auto_exposure(frame.color);
 }
 
-void write_render_output(io::OutputDir& out, const scene::Scene& scene, const render::Frame& frame,
-                         const render::RunInfo& run, double exposure) {
+void write_render_output(OutputDir& out, const scene::Scene& scene, const render::Frame& frame, const render::RunInfo& run,
+                         double exposure) {
     const auto bad = std::count_if(frame.color.begin(), frame.color.end(), [](float v) { return !std::isfinite(v); });
     if (bad > 0)
         throw std::runtime_error(scene.source + ": " + std::to_string(bad) +
@@ -61,10 +61,10 @@ void write_render_output(io::OutputDir& out, const scene::Scene& scene, const re
         throw std::runtime_error(std::to_string(run.validation_errors) + " Vulkan validation errors; nothing written");
     write_color_exr(out.file("color.exr"), frame);
     if (render::is_deferred(frame.method)) write_aov_exr(out.file("aov.exr"), frame.gbuffer);
-    io::write_png_preview(out.file("color.png"), frame.width, frame.height, frame.color, exposure);
-    io::write_json(out.file("scene.json"), render::scene_report(scene));
-    io::write_json(out.file("timings.json"), render::timings_report(frame, run));
+    write_png_preview(out.file("color.png"), frame.width, frame.height, frame.color, exposure);
+    write_json(out.file("scene.json"), render::scene_report(scene));
+    write_json(out.file("timings.json"), render::timings_report(frame, run));
     out.commit();
 }
 
-}  // namespace app
+}  // namespace io

@@ -12,19 +12,19 @@
 #include "render/reports.h"
 #include "scene/scene.h"
 
-namespace app {
+namespace io {
 
 extern const std::vector<std::string> render_output_names;
 
 render::RunInfo run_info(const gpu::Context& ctx, bool validated);
 
 // color.png's exposure: `exposure`, or where it is none, auto exposure from the image
-// (io::auto_exposure), as `render --exposure auto` and the viewer's E key choose.
+// (auto_exposure), as `render --exposure auto` and the viewer's E key choose.
 double png_exposure(const render::Frame& frame, std::optional<double> exposure);
 
 // Writes `frame` of `scene` (prepared: lights as rendered) into `out` and commits it. Nothing is
 // written when the image holds NaN/Inf or the device reported validation errors.
-void write_render_output(io::OutputDir& out, const scene::Scene& scene, const render::Frame& frame,
-                         const render::RunInfo& run, double exposure);
+void write_render_output(OutputDir& out, const scene::Scene& scene, const render::Frame& frame, const render::RunInfo& run,
+                         double exposure);
 
-}  // namespace app
+}  // namespace io
