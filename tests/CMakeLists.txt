@@ -60,5 +60,8 @@ if(XVFB_RUN)
   if(SHADELAB_SANITIZE)
     list(APPEND VIEW_ENV SHADELAB_SANITIZED=1)
   endif()
-  set_tests_properties(cli_view PROPERTIES ENVIRONMENT "${VIEW_ENV}")
+  # The longest test by far: started first (ctest runs the costliest first), so that the rest of
+  # the suite runs beside it on the other core instead of after it.
+  set_tests_properties(cli_view PROPERTIES ENVIRONMENT "${VIEW_ENV}" COST 1000)
 endif()
+set_tests_properties(cli_bench_shards PROPERTIES COST 100)

@@ -306,10 +306,11 @@ done
 camera_at_its_limits() {
     {
         echo "0 wheel -1000"
-        for f in 1 2 3 4 5; do echo "$f drag middle 100000 -100000"; echo "$f drag left 100000 100000"; done
-        echo "6 screenshot $work/limits"
+        # One drag a frame: drags within a frame add up, with the last one's button.
+        for f in 1 3 5 7 9; do echo "$f drag middle 100000 -100000"; echo "$((f + 1)) drag left 100000 100000"; done
+        echo "11 screenshot $work/limits"
     } >"$work/limits.txt"
-    view "$work/limits.log" --size 64x36 --frames 8 --script "$work/limits.txt" || return 1
+    view "$work/limits.log" --size 64x36 --frames 13 --script "$work/limits.txt" || return 1
     python3 - "$work/limits/scene.json" <<'PY' || return 1
 import json, math, sys
 camera = json.load(open(sys.argv[1]))["camera"]

@@ -2,12 +2,14 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <set>
 #include <stdexcept>
 
 #include "bench/result_columns.h"
+#include "scene/bounded_read.h"
 
 namespace bench {
 namespace fs = std::filesystem;
@@ -182,20 +184,15 @@ Json read_results_file(const std::string& path) {
     const Fail fail{path};
     std::error_code ec;
     if (fs::is_directory(path, ec)) throw std::runtime_error(path + ": is a folder, not a results.json");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw std::runtime_error(path + ": cannot read");
-    // In chunks, at most one past the limit: a device or a pipe has no size to ask for first.
-    std::string text;
-    char chunk[1 << 16];
-    while (text.size() <= max_results_file_bytes && in.read(chunk, sizeof chunk).gcount() > 0)
-        text.append(chunk, size_t(in.gcount()));
-    if (in.bad()) throw std::runtime_error(path + ": cannot read");
-    if (text.size() > max_results_file_bytes)
+    const scene::BoundedRead file = scene::read_bounded(path, max_results_file_bytes);
+    if (file.status == scene::BoundedRead::Status::too_large)
         throw std::runtime_error(path + ": larger than the " + std::to_string(max_results_file_bytes >> 20) +
                                  " MiB a results.json may have");
+    if (file.status != scene::BoundedRead::Status::ok)
+        throw std::runtime_error(path + ": cannot read (" + std::strerror(file.error) + ")");
     Json j;
     try {
-        j = Json::parse(text);
+        j = Json::parse(file.text);
     } catch (const std::exception& e) {
         throw std::runtime_error(path + ": not JSON (" + std::string(e.what()) + ")");
     }

@@ -8,7 +8,6 @@
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <initializer_list>
 #include <limits>
 #include <optional>
@@ -18,6 +17,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "scene/bounded_read.h"
 #include "scene/camera.h"
 #include "scene/gltf_scene.h"
 #include "scene/json_nesting.h"
@@ -607,24 +607,18 @@ Scene load_scene_file(const std::string& path, const MemoryBudget& budget) {
     std::error_code ec;
     // An ifstream opens a directory on Linux and then fails to read; say what is actually wrong.
     if (std::filesystem::is_directory(path, ec)) throw SceneError(path + ": is a directory, not a scene file");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        const int err = errno;
-        throw SceneError(path + ": cannot open scene file (" + std::strerror(err) + ")");
+    const BoundedRead file = read_bounded(path, max_scene_file_bytes);
+    switch (file.status) {
+        case BoundedRead::Status::ok: break;
+        case BoundedRead::Status::cannot_open:
+            throw SceneError(path + ": cannot open scene file (" + std::strerror(file.error) + ")");
+        case BoundedRead::Status::cannot_read:
+            throw SceneError(path + ": cannot read scene file (" + std::strerror(file.error) + ")");
+        case BoundedRead::Status::too_large:
+            throw SceneError(path + ": is larger than the " + format_bytes(max_scene_file_bytes) +
+                             " a scene file may have");
     }
-    // Read at most one byte past the limit, in chunks: a device such as /dev/zero, or a pipe, has
-    // no size to ask for first.
-    std::string text;
-    char chunk[1 << 16];
-    while (text.size() <= max_scene_file_bytes && in.read(chunk, sizeof chunk).gcount() > 0)
-        text.append(chunk, std::size_t(in.gcount()));
-    if (in.bad()) {
-        const int err = errno;
-        throw SceneError(path + ": cannot read scene file (" + std::strerror(err) + ")");
-    }
-    if (text.size() > max_scene_file_bytes)
-        throw SceneError(path + ": is larger than the " + format_bytes(max_scene_file_bytes) + " a scene file may have");
-    Scene s = parse_scene_json(text, path, budget);
+    Scene s = parse_scene_json(file.text, path, budget);
     s.files.insert(s.files.begin(), path);
     return s;
 }

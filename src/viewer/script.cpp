@@ -3,9 +3,9 @@
 #include <GLFW/glfw3.h>
 
 #include <algorithm>
-#include <fstream>
 #include <sstream>
 
+#include "scene/bounded_read.h"
 #include "viewer/keys.h"
 
 namespace viewer {
@@ -87,18 +87,12 @@ std::vector<ScriptEvent> parse_script(const std::string& text, const std::string
 }
 
 std::vector<ScriptEvent> load_script(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw ScriptError(path + ": cannot read the script");
-    // In chunks, at most one past the limit: a device such as /dev/zero, or a pipe, has no size.
-    std::string text;
-    char chunk[1 << 16];
-    while (text.size() <= max_script_bytes && in.read(chunk, sizeof chunk).gcount() > 0)
-        text.append(chunk, std::size_t(in.gcount()));
-    if (in.bad()) throw ScriptError(path + ": cannot read the script");
-    if (text.size() > max_script_bytes)
+    const scene::BoundedRead file = scene::read_bounded(path, max_script_bytes);
+    if (file.status == scene::BoundedRead::Status::too_large)
         throw ScriptError(path + ": is larger than the " + std::to_string(max_script_bytes >> 20) +
                           " MiB a script may have");
-    return parse_script(text, path);
+    if (file.status != scene::BoundedRead::Status::ok) throw ScriptError(path + ": cannot read the script");
+    return parse_script(file.text, path);
 }
 
 }  // namespace viewer
