@@ -106,6 +106,7 @@ tampered "an extra column" "has the field \"extra\"" 'rows[0]["extra"] = 1'
 tampered "a missing column" "lacks the field \"rmse\"" 'del rows[0]["rmse"]'
 tampered "two rows with one id" "id: \"$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["configurations"][0]["id"])' "$work/s3/results.json")\" is also" \
   'rows.append(dict(rows[0])); rows[-1]["index"] = 0'
+tampered "a shard with a row missing" "the shards hold 41 of the sweep's 42 configurations" 'rows.pop()'
 tampered "two rows with one index" "index: .* is also configurations\[0\]" 'rows.append(dict(rows[0])); rows[-1]["id"] = "other"'
 tampered "a string where a number goes" "configurations\[0\] (.*).lights: is \"many\", not a whole number" 'rows[0]["lights"] = "many"'
 tampered "a pass time that is not one" "total_ms: is 3, not" 'rows[0]["total_ms"] = 3'
@@ -117,6 +118,8 @@ tampered "another commit" "made by commit 0000000, .*s1/results.json by " 'j["ma
 tampered "other contents of a scene file" "the contents of assets/many_lights.json (fnv1a64:.* against fnv1a64:0000000000000000) differ from .*s1/results.json" \
   'j["sources"][1]["files"][0]["hash"] = "fnv1a64:0000000000000000"'
 tampered "no sources" "records no sources" 'del j["sources"]'
+tampered "a field nested 200000 deep (a parser or dump that recurses overflows the stack)" \
+  "nest deeper than 256 levels" 'rows[0]["lights"] = "NEST"; j = json.dumps(j).replace("\"NEST\"", "[" * 200000 + "]" * 200000)'
 tampered "not an object" "not a shadelab bench results.json" 'j = "[1, 2]"'
 tampered "a top-level null" "not a shadelab bench results.json" 'j = "null"'
 

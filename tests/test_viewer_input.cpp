@@ -1,6 +1,7 @@
 // The viewer's input without a window: the camera controller's motions checked from first
 // principles (hand-computed positions), the script parser's errors (file and line named), and
 // the limits a resize and a flight meet (viewer/view_limits.h).
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -60,6 +61,44 @@ TEST(CameraController, PanMovesTheTargetWithTheCursor) {
     expect_near(controller.apply(c).position, {-10.0, 0.0, 10.0});
 }
 
+// Catches: a vertical pan that moves the target the wrong way: a drag down (GLFW's y grows down)
+// takes the scene down with the cursor, so the target moves up by the same units.
+TEST(CameraController, VerticalPanMovesTheTargetAgainstTheCursor) {
+    const scene::Camera c = camera_at({0.0, 0.0, 10.0}, {0.0, 0.0, 0.0});
+    viewer::CameraController controller(c);
+    controller.pan(0.0, 50.0, 100);
+    expect_near(controller.apply(c).target, {0.0, 10.0, 0.0});
+    expect_near(controller.apply(c).position, {0.0, 10.0, 10.0});
+}
+
+bool finite(glm::dvec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+double largest(glm::dvec3 v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); }
+
+// Catches: a camera that a NaN, an infinity or a huge motion takes where a scene file cannot
+// follow (a screenshot's scene.json must load again): non-finite motions are ignored, the target
+// stays within max_target_coordinate and the eye within the scene file's 1e9.
+TEST(CameraController, EveryMotionKeepsTheCameraAScene) {
+    const scene::Camera c = camera_at({0.0, 0.0, 10.0}, {0.0, 0.0, 0.0});
+    viewer::CameraController controller(c);
+    const double nan = std::nan(""), inf = INFINITY;
+    controller.pan(nan, 0.0, 100);
+    controller.orbit(0.0, inf, 100);
+    controller.dolly(nan);
+    controller.look(inf, 1.0, 100);
+    controller.fly({nan, 0.0, 0.0}, 1.0);
+    expect_near(controller.apply(c).position, c.position);  // none of them moved it
+    controller.dolly(-1e6);                                 // as far as the distance goes
+    for (int k = 0; k < 20; ++k) {
+        controller.pan(1e5, -1e5, 36);
+        controller.orbit(1e5, 3e4, 36);
+    }
+    const scene::Camera moved = controller.apply(c);
+    ASSERT_TRUE(finite(moved.position) && finite(moved.target)) << moved.position.x;
+    EXPECT_LE(largest(moved.target), viewer::max_target_coordinate);
+    EXPECT_LT(largest(moved.position), 1e9);
+    EXPECT_GT(glm::length(moved.position - moved.target), 0.0);
+}
+
 // Catches: dolly steps that are not multiplicative, and fly moves that depend on the frame rate.
 TEST(CameraController, DollyAndFly) {
     const scene::Camera c = camera_at({0.0, 0.0, 10.0}, {0.0, 0.0, 0.0});
@@ -114,6 +153,15 @@ TEST(ViewerScript, ErrorsNameFileAndLine) {
     EXPECT_EQ(message("0 drag right 1 1\n"), "s.txt:1: drag: the button is left or middle, not 'right'");
     EXPECT_EQ(message("0 resize 5\n"), "s.txt:1: resize: expected WIDTH HEIGHT, each 0..16384");
     EXPECT_EQ(message("0 key V extra\n"), "s.txt:1: unexpected 'extra' at the end of the line");
+    // Every number bounded (a hold of 0 frames, the wheel 1e308, NaN drags, a frame past the limit).
+    EXPECT_EQ(message("0 hold W 0\n"), "s.txt:1: hold: expected a number of frames in 1..10000000");
+    EXPECT_EQ(message("0 wheel 1e308\n"), "s.txt:1: wheel: expected a number of steps in -1000..1000");
+    EXPECT_EQ(message("0 drag left nan 0\n"),
+              "s.txt:1: drag: expected left|middle DX DY, each of DX and DY in -1e5..1e5 pixels");
+    EXPECT_EQ(message("0 drag left 100001 0\n"),
+              "s.txt:1: drag: expected left|middle DX DY, each of DX and DY in -1e5..1e5 pixels");
+    EXPECT_EQ(message("10000001 key V\n"), "s.txt:1: frame 10000001 is not in 0..10000000");
+    EXPECT_EQ(message("0 wheel 1000\n0 hold W 10000000\n0 drag middle -100000 100000\n"), "no error");
 }
 
 std::uint64_t estimated_bytes(scene::Scene s, int width, int height, bool light_lists) {

@@ -10,6 +10,7 @@
 
 #include "bench/result_columns.h"
 #include "scene/bounded_read.h"
+#include "scene/json_nesting.h"
 
 namespace bench {
 namespace fs = std::filesystem;
@@ -190,6 +191,8 @@ Json read_results_file(const std::string& path) {
                                  " MiB a results.json may have");
     if (file.status != scene::BoundedRead::Status::ok)
         throw std::runtime_error(path + ": cannot read (" + std::strerror(file.error) + ")");
+    // Before the parser: nlohmann's dump and comparisons recurse, and deep nesting overflows the stack.
+    scene::check_json_nesting(file.text, path);
     Json j;
     try {
         j = Json::parse(file.text);

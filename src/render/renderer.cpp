@@ -22,14 +22,16 @@
 #include "shared.h"
 
 namespace render {
-namespace {
 
 PassTime summarise(std::string name, std::vector<double> ms) {
+    if (ms.empty()) return {std::move(name), 0.0, 0.0, 0.0};
     std::sort(ms.begin(), ms.end());
     const size_t n = ms.size();
     const double median = n % 2 ? ms[n / 2] : 0.5 * (ms[n / 2 - 1] + ms[n / 2]);
     return {std::move(name), median, ms.front(), ms.back()};
 }
+
+namespace {
 
 // Surface pixels per tile.
 std::vector<uint32_t> covered_pixels_per_tile(const GBufferContents& g, VkExtent2D tiles) {

@@ -33,6 +33,9 @@ struct PassTime {
     std::string name;  // gbuffer, lighting, reference, ...
     double median_ms = 0, min_ms = 0, max_ms = 0;
 };
+// The median (of an even count: the mean of the middle two), min and max of one pass's per-frame
+// times; all 0 for none.
+PassTime summarise(std::string name, std::vector<double> ms);
 
 // What the lighting pass did, from its counters and the culling pass's lists.
 struct LightingStats {
