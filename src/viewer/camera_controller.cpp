@@ -42,15 +42,14 @@ glm::dvec3 CameraController::direction() const {
 void CameraController::frame(glm::dvec3 lo, glm::dvec3 hi) {
     const double radius = std::max(0.5 * glm::length(hi - lo), 1e-6);
     const glm::dvec3 centre = 0.5 * (lo + hi);
-    target_ = glm::clamp(centre, -max_target_coordinate, max_target_coordinate);
+    place_target(centre);
     distance_ = std::clamp(radius / std::sin(0.5 * fov_y_) * 1.05, 1e-4, 1e7);  // the bounding sphere in view
     flying_ = false;
 }
 
-void CameraController::move_target(glm::dvec3 step) {
-    const glm::dvec3 moved = target_ + step;
-    if (!std::isfinite(moved.x) || !std::isfinite(moved.y) || !std::isfinite(moved.z)) return;
-    target_ = glm::clamp(moved, -max_target_coordinate, max_target_coordinate);
+void CameraController::place_target(glm::dvec3 target) {
+    if (!std::isfinite(target.x) || !std::isfinite(target.y) || !std::isfinite(target.z)) return;
+    target_ = glm::clamp(target, -max_target_coordinate, max_target_coordinate);
 }
 
 void CameraController::orbit(double dx, double dy, int height) {
@@ -67,7 +66,7 @@ void CameraController::pan(double dx, double dy, int height) {
     const glm::dvec3 d = direction();
     const glm::dvec3 right = glm::normalize(glm::cross(-d, up_));
     const glm::dvec3 screen_up = glm::cross(right, -d);
-    move_target((-dx * right + dy * screen_up) * units_per_pixel);
+    place_target(target_ + (-dx * right + dy * screen_up) * units_per_pixel);
 }
 
 void CameraController::dolly(double wheel_steps) {
@@ -84,7 +83,7 @@ void CameraController::look(double dx, double dy, int height) {
     // Turning the eye in place: the target moves around the eye instead of the eye around it.
     const glm::dvec3 eye = target_ + distance_ * direction();
     orbit(dx, dy, height);
-    move_target(eye - distance_ * direction() - target_);
+    place_target(eye - distance_ * direction());
 }
 
 void CameraController::fly(glm::dvec3 move, double seconds) {
@@ -92,7 +91,7 @@ void CameraController::fly(glm::dvec3 move, double seconds) {
     const glm::dvec3 forward = -direction();
     const glm::dvec3 right = glm::normalize(glm::cross(forward, up_));
     const glm::dvec3 step = (move.x * right + move.y * up_ + move.z * forward) * fly_speed_ * seconds;
-    move_target(step);  // eye and target move together
+    place_target(target_ + step);  // eye and target move together
 }
 
 void CameraController::set_flying(bool flying) { flying_ = flying; }

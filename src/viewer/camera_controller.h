@@ -40,8 +40,8 @@ public:
     scene::Camera apply(scene::Camera base) const;
 
 private:
-    glm::dvec3 direction() const;  // unit vector from the target to the eye
-    void move_target(glm::dvec3 step);
+    glm::dvec3 direction() const;                         // unit vector from the target to the eye
+    void place_target(glm::dvec3 target);                 // clamped; a non-finite one is ignored
     glm::dvec3 up_{0, 1, 0}, e1_{1, 0, 0}, e2_{0, 0, 1};  // up and two axes across it
     glm::dvec3 target_{0.0};
     double distance_ = 1.0, yaw_ = 0.0, pitch_ = 0.0, fov_y_ = 0.7;
