@@ -2,6 +2,7 @@
 // field read from the wrong place shows.
 #include <gtest/gtest.h>
 
+#include "gpu/commands.h"
 #include "render/renderer.h"
 #include "render/reports.h"
 
@@ -46,6 +47,14 @@ TEST(TimingsReport, FrameTimesSummariseToTheirMedian) {
     EXPECT_EQ(even.median_ms, 2.5);
     EXPECT_EQ(render::summarise("one", {7.0}).median_ms, 7.0);
     EXPECT_EQ(render::summarise("none", {}).max_ms, 0.0);
+}
+
+// Catches: a pass's time measured from the frame's first timestamp instead of the one before it
+// (the bench's passes and the viewer's overlay both take their times from these intervals).
+TEST(TimingsReport, EachPassIsTheIntervalBetweenItsTimestamps) {
+    EXPECT_EQ(gpu::intervals({0.0, 1.0, 3.0, 6.0}), (std::vector<double>{1.0, 2.0, 3.0}));
+    EXPECT_EQ(gpu::intervals({2.5}), std::vector<double>{});
+    EXPECT_EQ(gpu::intervals({}), std::vector<double>{});
 }
 
 // Catches: the culling efficiency upside down (in range / evaluated is at most 1), and the

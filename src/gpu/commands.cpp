@@ -130,6 +130,12 @@ void TimestampQueries::write(VkCommandBuffer cmd, VkPipelineStageFlags2 stage, u
     vkCmdWriteTimestamp2(cmd, stage, pool, slot);
 }
 
+std::vector<double> intervals(const std::vector<double>& stamps_ms) {
+    std::vector<double> out;
+    for (size_t k = 1; k < stamps_ms.size(); ++k) out.push_back(stamps_ms[k] - stamps_ms[k - 1]);
+    return out;
+}
+
 std::vector<double> TimestampQueries::read_ms(uint32_t count) const {
     std::vector<uint64_t> ticks(count);
     VK_CHECK(vkGetQueryPoolResults(device, pool, 0, count, ticks.size() * sizeof(uint64_t), ticks.data(), sizeof(uint64_t),

@@ -67,4 +67,7 @@ struct TimestampQueries {
     std::vector<double> read_ms(uint32_t count) const;
 };
 
+// What each pass between two consecutive timestamps took: stamps[k + 1] - stamps[k].
+std::vector<double> intervals(const std::vector<double>& stamps_ms);
+
 }  // namespace gpu

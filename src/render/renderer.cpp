@@ -198,7 +198,8 @@ Frame Renderer::render(const scene::PreparedScene& prepared, const RenderOptions
         runner.submit_and_wait();
         if (f < warmup) continue;
         const std::vector<double> t = timestamps.read_ms(uint32_t(names.size() + 1));
-        for (size_t p = 0; p < names.size(); ++p) pass_ms[p].push_back(t[p + 1] - t[p]);
+        const std::vector<double> each = gpu::intervals(t);
+        for (size_t p = 0; p < names.size(); ++p) pass_ms[p].push_back(each[p]);
         total_ms.push_back(t.back());
     }
 

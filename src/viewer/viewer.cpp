@@ -487,9 +487,10 @@ void Viewer::collect(FrameSlot& slot) {
     if (!slot.pending) return;
     slot.pending = false;
     const std::vector<double> t = slot.timestamps->read_ms(uint32_t(slot.passes.size() + 2));
+    const std::vector<double> each = gpu::intervals(t);  // the passes, then the presentation
     text_.passes_ms.clear();
-    for (size_t p = 0; p < slot.passes.size(); ++p) text_.passes_ms.push_back({slot.passes[p], t[p + 1] - t[p]});
-    text_.passes_ms.push_back({"present", t[slot.passes.size() + 1] - t[slot.passes.size()]});
+    for (size_t p = 0; p < slot.passes.size(); ++p) text_.passes_ms.push_back({slot.passes[p], each[p]});
+    text_.passes_ms.push_back({"present", each.back()});
     text_.frame_ms = t.back();
     if (slot.method == render::Method::reference) {
         text_.passes_ms.insert(text_.passes_ms.begin(), {"reference (CPU)", reference_ms_});
