@@ -18,6 +18,14 @@ if(SHADELAB_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Unity build: each target's sources compiled in batches, each batch as one file. Most of a file's
+# compile time here is nlohmann::json's and GLM's templates instantiated again in each file; a
+# batch instantiates them once (build/ from scratch on 2 cores: 155-186 s -> 90 s). Names local to
+# a file must then differ from other files' (a clash is a compile error, in every build). Off in
+# tools/mutate.sh's tree, which rebuilds one file per mutant.
+option(SHADELAB_UNITY_BUILD "Compile each target's sources in batches (faster full builds)" ON)
+set(CMAKE_UNITY_BUILD ${SHADELAB_UNITY_BUILD})
+
 # Every dependency comes from Debian 12 packages (tools/setup.sh installs them).
 find_package(Vulkan REQUIRED COMPONENTS glslangValidator)
 find_package(glm CONFIG REQUIRED)
@@ -105,6 +113,8 @@ pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 file(GLOB VIEWER_SOURCES CONFIGURE_DEPENDS src/viewer/*.cpp)
 add_library(shadelab_viewer STATIC ${VIEWER_SOURCES})
 target_link_libraries(shadelab_viewer PUBLIC shadelab_core PkgConfig::GLFW PRIVATE PkgConfig::IMGUI)
+# glfw3.h declares glfwCreateWindowSurface only with this, for every file that includes it.
+target_compile_definitions(shadelab_viewer PRIVATE GLFW_INCLUDE_VULKAN)
 target_compile_options(shadelab_viewer PRIVATE ${SHADELAB_WARNINGS})
 
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)

@@ -1,5 +1,8 @@
 #include "gpu_test_support.h"
 
+#include <fstream>
+#include <iterator>
+
 #include <algorithm>
 #include <cmath>
 
@@ -16,6 +19,17 @@ Gpu& gpu() {
         return g;
     }();
     return instance;
+}
+
+render::Frame render_with(const scene::PreparedScene& s, render::Method method, bool fp16) {
+    render::RenderOptions o{method};
+    o.gbuffer_fp16 = fp16;
+    return gpu().renderer->render(s, o);
+}
+
+std::vector<unsigned char> read_bytes(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 Comparison compare_with_model(const render::Frame& frame, const scene::PreparedScene& scene) {

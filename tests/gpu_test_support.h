@@ -32,6 +32,12 @@ protected:
     }
 };
 
+// `s` rendered by `method` with the shared renderer (fp16: the half-precision G-buffer).
+render::Frame render_with(const scene::PreparedScene& s, render::Method method, bool fp16 = false);
+
+// A file's bytes, whole.
+std::vector<unsigned char> read_bytes(const std::string& path);
+
 // Error of a frame's RGB against the model on its G-buffer, with the lights and ranges of `scene`,
 // the prepared scene the frame was rendered from, relative to the peak of the reference image.
 struct Comparison {

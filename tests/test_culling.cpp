@@ -29,9 +29,7 @@ scene::LightGenerator lights_over_floor(int count, std::uint64_t seed = 5) {
     return g;
 }
 
-render::Frame render_with(const scene::PreparedScene& s, render::Method method) {
-    return gpu().renderer->render(s, {method});
-}
+using test_support::render_with;
 
 // Max |a - b| over RGB; a NaN or Inf anywhere makes it infinite (std::max would skip a NaN).
 double max_difference(const render::Frame& a, const render::Frame& b, double& peak) {

@@ -46,11 +46,7 @@ scene::Scene load_file(const std::string& name) {
 // Prepared as the renderer takes it: the model then sees the same lights.
 scene::PreparedScene load(const std::string& name) { return scene::prepare(load_file(name)); }
 
-render::Frame render_with(const scene::PreparedScene& s, Method method, bool fp16 = false) {
-    render::RenderOptions o{method};
-    o.gbuffer_fp16 = fp16;
-    return gpu().renderer->render(s, o);
-}
+using test_support::render_with;
 
 double luminance(dvec3 c) { return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b; }
 

@@ -21,9 +21,7 @@ using test_support::small_scene;
 
 class Forward : public test_support::GpuTest {};
 
-render::Frame render_with(const scene::PreparedScene& s, render::Method method) {
-    return gpu().renderer->render(s, {method});
-}
+using test_support::render_with;
 
 // Max |a - b| over pixels covered in both, relative to the peak of b.
 double relative_difference_where_both_cover(const render::Frame& a, const render::Frame& b, int& both) {

@@ -57,10 +57,7 @@ std::uint64_t fuzz_seed() { return std::uint64_t(env_or("SHADELAB_FUZZ_SEED", 20
 // One case taking this long is a hang (a load takes milliseconds, a 16x16 render well under this).
 constexpr auto hang_limit = std::chrono::seconds(60);
 
-std::vector<unsigned char> read_bytes(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using test_support::read_bytes;
 
 void write_bytes(const fs::path& path, const std::vector<unsigned char>& bytes) {
     std::ofstream out(path, std::ios::binary | std::ios::trunc);

@@ -2,6 +2,8 @@
 // URIs, .glb), and every kind of bad input, which must end in one line naming the file and element.
 #include <gtest/gtest.h>
 
+#include "gpu_test_support.h"
+
 #include <unistd.h>
 
 #include <cmath>
@@ -35,10 +37,7 @@ void write_bytes(const fs::path& path, const void* data, std::size_t size) {
     ASSERT_TRUE(out.good()) << path;
 }
 
-std::vector<unsigned char> read_bytes(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using test_support::read_bytes;
 
 std::string base64(const std::vector<unsigned char>& bytes) {
     static const char* alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";

@@ -41,7 +41,7 @@ protected:
     fs::path dir_;
 };
 
-std::vector<char> read_bytes(const std::string& path) {
+std::vector<char> file_chars(const std::string& path) {
     std::ifstream file(path, std::ios::binary);
     return {std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
 }
@@ -64,8 +64,6 @@ void expect_io_error_naming(F&& f, const std::string& needle) {
 }
 
 double srgb_formula(double x) { return x <= 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1.0 / 2.4) - 0.055; }
-
-}  // namespace
 
 TEST_F(ImageFilesTest, ExrRoundTripIsBitExact) {
     const int width = 7, height = 5;  // odd sizes catch row/column mix-ups
@@ -217,7 +215,7 @@ TEST_F(ImageFilesTest, PngHasSignatureAndSize) {
     io::write_png_preview(file, width, height, rgba, 1.5);
     EXPECT_FALSE(fs::exists(file + ".partial"));
 
-    const std::vector<char> bytes = read_bytes(file);
+    const std::vector<char> bytes = file_chars(file);
     ASSERT_GE(bytes.size(), 33u);  // signature + IHDR chunk
     const std::array<std::uint8_t, 8> signature = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
     for (std::size_t i = 0; i < signature.size(); ++i) EXPECT_EQ(static_cast<std::uint8_t>(bytes[i]), signature[i]) << i;
@@ -234,7 +232,7 @@ TEST_F(ImageFilesTest, PngOverwritesExistingFile) {
     std::ofstream(file) << "stale";
     const std::vector<float> rgba(2 * 1 * 4, 1.0f);
     io::write_png_preview(file, 2, 1, rgba, 1.0);
-    const std::vector<char> bytes = read_bytes(file);
+    const std::vector<char> bytes = file_chars(file);
     ASSERT_GE(bytes.size(), 8u);
     EXPECT_EQ(std::string(bytes.data() + 1, 3), "PNG");
 }
@@ -251,7 +249,7 @@ TEST_F(ImageFilesTest, PngPixelsAreToneMappedAndNonFiniteIsMagenta) {
     const std::string file = path("pixels.png");
     io::write_png_preview(file, 3, 2, rgba, 2.0);
 
-    const std::vector<char> bytes = read_bytes(file);
+    const std::vector<char> bytes = file_chars(file);
     int width = 0, height = 0, components = 0;
     stbi_uc* decoded = stbi_load_from_memory(reinterpret_cast<const stbi_uc*>(bytes.data()), static_cast<int>(bytes.size()),
                                              &width, &height, &components, 0);
@@ -269,3 +267,5 @@ TEST_F(ImageFilesTest, PngPixelsAreToneMappedAndNonFiniteIsMagenta) {
     EXPECT_EQ(pixels, expected);
     EXPECT_EQ(byte(0.5), 188);
 }
+
+}  // namespace

@@ -12,12 +12,12 @@ namespace {
 // Two pixels. The truth's peak, 2, is in a blue channel: a peak over red and green only would be 1.
 const std::vector<glm::dvec4> truth = {{1.0, 1.0, 1.0, 1.0}, {0.5, 0.0, 2.0, 1.0}};
 // The frame: +0.2 on the first red, -0.4 on the last blue, every other channel exact.
-const std::vector<float> frame = {1.2f, 1.0f, 1.0f, 1.0f, 0.5f, 0.0f, 1.6f, 1.0f};
+const std::vector<float> frame_rgba = {1.2f, 1.0f, 1.0f, 1.0f, 0.5f, 0.0f, 1.6f, 1.0f};
 
 // Catches: RMSE without its square root, max error or RMSE not made relative to the peak, the
 // peak taken over fewer channels (each changes the numbers below by far more than float rounding).
 TEST(Metrics, RmseAndMaxErrorByHand) {
-    const bench::ImageError e = bench::compare_images(frame, truth, 1.0);
+    const bench::ImageError e = bench::compare_images(frame_rgba, truth, 1.0);
     EXPECT_DOUBLE_EQ(e.peak, 2.0);
     // RMSE = sqrt((0.2^2 + 0.4^2) / 6 channels) / peak = sqrt(0.2 / 6) / 2 = 0.0912871;
     // float(1.2) and float(1.6) are off by < 6e-8, which moves it by < 1e-7.
@@ -32,7 +32,7 @@ TEST(Metrics, RmseAndMaxErrorByHand) {
 // its formula in test_image_files.cpp).
 TEST(Metrics, PsnrOfTheToneMappedImagesByHand) {
     const double exposure = 0.5;
-    const bench::ImageError e = bench::compare_images(frame, truth, exposure);
+    const bench::ImageError e = bench::compare_images(frame_rgba, truth, exposure);
     const double d1 = io::srgb_encode(double(1.2f) * exposure) - io::srgb_encode(1.0 * exposure);
     const double d2 = io::srgb_encode(double(1.6f) * exposure) - io::srgb_encode(2.0 * exposure);
     const double mse = (d1 * d1 + d2 * d2) / 6.0;
@@ -48,7 +48,7 @@ TEST(Metrics, PsnrOfTheToneMappedImagesByHand) {
 
 // Catches: a NaN counted into (and so poisoning) the error sums instead of being counted apart.
 TEST(Metrics, NonFiniteChannelsAreCountedApart) {
-    std::vector<float> bad = frame;
+    std::vector<float> bad = frame_rgba;
     bad[1] = NAN;
     bad[5] = INFINITY;
     const bench::ImageError e = bench::compare_images(bad, truth, 1.0);

@@ -60,7 +60,7 @@ void expect_all_finite(const std::vector<model::RayHit>& hits) {
     }
 }
 
-void expect_near(dvec3 actual, dvec3 expected, double tol) {
+void expect_close(dvec3 actual, dvec3 expected, double tol) {
     EXPECT_NEAR(actual.x, expected.x, tol);
     EXPECT_NEAR(actual.y, expected.y, tol);
     EXPECT_NEAR(actual.z, expected.z, tol);
@@ -73,15 +73,15 @@ TEST(Raycast, SphereHeadOnCentreHitsAtExpectedDistanceFacingCamera) {
     const model::RayHit& h = centre(s, hits);
     ASSERT_TRUE(h.hit);
     EXPECT_NEAR(h.distance, 4.0, 1e-12);
-    expect_near(h.surface.position, dvec3(0.0, 0.0, 1.0), 1e-12);
-    expect_near(h.surface.normal, dvec3(0.0, 0.0, 1.0), 1e-12);
+    expect_close(h.surface.position, dvec3(0.0, 0.0, 1.0), 1e-12);
+    expect_close(h.surface.normal, dvec3(0.0, 0.0, 1.0), 1e-12);
     EXPECT_EQ(h.surface.albedo, s.objects[0].material.albedo);
     EXPECT_EQ(h.surface.shininess, s.objects[0].material.shininess);
     // Every hit lies on the sphere with the radial normal.
     for (const model::RayHit& r : hits) {
         if (!r.hit) continue;
         EXPECT_NEAR(glm::length(r.surface.position), 1.0, 1e-12);
-        expect_near(r.surface.normal, r.surface.position, 1e-12);
+        expect_close(r.surface.normal, r.surface.position, 1e-12);
         EXPECT_GT(glm::dot(r.surface.normal, s.camera.position - r.surface.position), 0.0);
     }
 }
@@ -128,7 +128,7 @@ TEST(Raycast, PlaneBelowHitsAtYZeroWithNormalUp) {
     const std::vector<model::RayHit> hits = model::raycast_scene(s);
     const model::RayHit& h = centre(s, hits);
     ASSERT_TRUE(h.hit);
-    expect_near(h.surface.position, dvec3(0.0), 1e-12);  // the centre ray goes through the target
+    expect_close(h.surface.position, dvec3(0.0), 1e-12);  // the centre ray goes through the target
     EXPECT_NEAR(h.distance, std::sqrt(34.0), 1e-12);
     int hit_count = 0;
     for (const model::RayHit& r : hits) {
@@ -136,7 +136,7 @@ TEST(Raycast, PlaneBelowHitsAtYZeroWithNormalUp) {
         ++hit_count;
         EXPECT_EQ(r.surface.position.y, 0.0);
         EXPECT_LE(std::max(std::abs(r.surface.position.x), std::abs(r.surface.position.z)), 5.0);
-        expect_near(r.surface.normal, dvec3(0.0, 1.0, 0.0), 1e-15);
+        expect_close(r.surface.normal, dvec3(0.0, 1.0, 0.0), 1e-15);
         EXPECT_EQ(r.surface.albedo, s.objects[0].material.albedo);
     }
     EXPECT_GT(hit_count, s.width * s.height / 4);
@@ -151,7 +151,7 @@ TEST(Raycast, PlaneSeenFromBelowKeepsItsUpNormal) {
     const std::vector<model::RayHit> hits = model::raycast_scene(s);  // outlives the reference into it
     const model::RayHit& h = centre(s, hits);
     ASSERT_TRUE(h.hit);
-    expect_near(h.surface.normal, dvec3(0.0, 1.0, 0.0), 1e-15);  // as the rasteriser: the model clamps n.l
+    expect_close(h.surface.normal, dvec3(0.0, 1.0, 0.0), 1e-15);  // as the rasteriser: the model clamps n.l
 }
 
 TEST(Raycast, NearestOfTwoSpheresWinsWhateverTheOrder) {
@@ -251,7 +251,7 @@ TEST(Raycast, NearAndFarClipLikeTheDepthRange) {
     model::RayHit h = centre(s, model::raycast_scene(s));
     ASSERT_TRUE(h.hit);
     EXPECT_NEAR(h.distance, 6.0, 1e-12);
-    expect_near(h.surface.normal, dvec3(0.0, 0.0, -1.0), 1e-12);
+    expect_close(h.surface.normal, dvec3(0.0, 0.0, -1.0), 1e-12);
 
     s.camera.near_plane = 6.5;  // beyond the whole sphere
     EXPECT_FALSE(centre(s, model::raycast_scene(s)).hit);

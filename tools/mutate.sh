@@ -73,13 +73,12 @@ bash tools/setup.sh
 "${helper[@]}" check "$mutants" "$tree" || exit 2
 list=$("${helper[@]}" list "$mutants" "${ids[@]}") || exit 2
 
-if [ ! -f "$build/build.ninja" ]; then
-    # The build type of tools/build.sh without its debug information (-g): the same code,
-    # compiled and linked faster.
-    cmake -S "$tree" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-        -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -DNDEBUG" >"$logs/configure.log" 2>&1 ||
-        { echo "mutate: cmake failed, see $logs/configure.log" >&2; exit 2; }
-fi
+# The build type of tools/build.sh without its debug information (-g): the same code, compiled
+# and linked faster; one file per translation unit (no unity build), so that a mutant recompiles
+# its file alone. Configured every run (quick on an existing tree), so an older tree gets it too.
+cmake -S "$tree" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSHADELAB_UNITY_BUILD=OFF \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -DNDEBUG" >"$logs/configure.log" 2>&1 ||
+    { echo "mutate: cmake failed, see $logs/configure.log" >&2; exit 2; }
 
 export VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.x86_64.json
 export VK_INSTANCE_LAYERS=VK_LAYER_KHRONOS_validation

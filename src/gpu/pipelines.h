@@ -35,6 +35,14 @@ struct Binding {
     const char* name;  // as in the shader, for errors
 };
 
+// The descriptor types the passes' tables use, by short names.
+namespace binding {
+inline constexpr VkDescriptorType uniform = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+inline constexpr VkDescriptorType storage = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+inline constexpr VkDescriptorType texels = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+inline constexpr VkDescriptorType image = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
+}  // namespace binding
+
 // What a shader reads: set 0's bindings (pushed) and one push-constant range. A binding whose
 // stageFlags are 0 takes the stages whose SPIR-V declares it. Pipeline creation throws
 // InterfaceError (gpu/spirv_reflect.h), naming `name` and the binding, where the bindings and the

@@ -16,8 +16,7 @@ namespace {
 constexpr VkShaderStageFlags compute = VK_SHADER_STAGE_COMPUTE_BIT;
 
 // Each step's bindings, in binding order (shaders/tile_bounds.comp, cull_coarse.comp, cull_fine.comp).
-constexpr VkDescriptorType uniform = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, storage = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                           texels = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, image = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
+using namespace gpu::binding;
 constexpr gpu::Binding bounds_bindings[] = {{uniform, "FrameBlock"}, {image, "g_position"}, {storage, "Bounds"}};
 constexpr gpu::Binding coarse_bindings[] = {
     {uniform, "FrameBlock"}, {storage, "Bounds"}, {texels, "lights"}, {storage, "CoarseCounts"}, {storage, "CoarseLights"}};

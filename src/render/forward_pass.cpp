@@ -14,7 +14,7 @@ namespace {
 constexpr gpu::Binding forward_bindings[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, "FrameBlock"},
                                              {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, "lights"},
                                              {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, "albedo_texture"}};
-constexpr uint32_t texture_binding = 2;
+constexpr uint32_t forward_texture_binding = 2;
 
 }  // namespace
 
@@ -73,8 +73,9 @@ void ForwardPass::record(VkCommandBuffer cmd, const Specialisation& spec, const 
         vkCmdBindVertexBuffers(cmd, 0, 1, geometry.vertices.buffer.ptr(), &offset);
         vkCmdBindIndexBuffer(cmd, geometry.indices.buffer, 0, VK_INDEX_TYPE_UINT32);
         for (const SceneGeometry::Draw& draw : geometry.draws) {
-            gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p,
-                                  gpu::descriptors_in_order(p, {texture_descriptor(geometry, draw)}, texture_binding));
+            gpu::push_descriptors(
+                ctx_, cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p,
+                gpu::descriptors_in_order(p, {texture_descriptor(geometry, draw)}, forward_texture_binding));
             const shared::ForwardDraw constants{draw.material, ranges[r]};
             vkCmdPushConstants(cmd, p.layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                                sizeof(constants), &constants);

@@ -13,7 +13,7 @@ namespace {
 // shaders/gbuffer.vert and gbuffer.frag's bindings, in binding order; the texture is pushed per draw.
 constexpr gpu::Binding gbuffer_bindings[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, "FrameBlock"},
                                              {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, "albedo_texture"}};
-constexpr uint32_t texture_binding = 1;
+constexpr uint32_t gbuffer_texture_binding = 1;
 
 constexpr VkImageUsageFlags gbuffer_color_usage =
     VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
@@ -92,8 +92,9 @@ void GBufferPass::record(VkCommandBuffer cmd, const GBuffer& g, const SceneGeome
     vkCmdBindVertexBuffers(cmd, 0, 1, geometry.vertices.buffer.ptr(), &offset);
     vkCmdBindIndexBuffer(cmd, geometry.indices.buffer, 0, VK_INDEX_TYPE_UINT32);
     for (const SceneGeometry::Draw& draw : geometry.draws) {
-        gpu::push_descriptors(ctx_, cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline,
-                              gpu::descriptors_in_order(pipeline, {texture_descriptor(geometry, draw)}, texture_binding));
+        gpu::push_descriptors(
+            ctx_, cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline,
+            gpu::descriptors_in_order(pipeline, {texture_descriptor(geometry, draw)}, gbuffer_texture_binding));
         vkCmdPushConstants(cmd, pipeline.layout, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(draw.material), &draw.material);
         vkCmdDrawIndexed(cmd, draw.index_count, 1, draw.first_index, 0, 0);
     }

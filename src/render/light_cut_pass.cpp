@@ -9,8 +9,7 @@ namespace render {
 namespace {
 
 // Each step's bindings, in binding order (shaders/tile_surface.comp, light_cut.comp).
-constexpr VkDescriptorType uniform = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, storage = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                           texels = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, image = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
+using namespace gpu::binding;
 constexpr gpu::Binding surface_bindings[] = {{uniform, "FrameBlock"}, {image, "g_position"}, {image, "g_normal"},
                                              {image, "g_albedo"},     {image, "g_specular"}, {storage, "Surfaces"},
                                              {texels, "nodes"}};

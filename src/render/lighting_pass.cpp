@@ -13,8 +13,7 @@ namespace render {
 namespace {
 
 // shaders/lighting.comp's bindings, in binding order.
-constexpr VkDescriptorType image = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, texels = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
-                           storage = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+using namespace gpu::binding;
 constexpr gpu::Binding lighting_bindings[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, "FrameBlock"},
                                               {image, "g_position"},
                                               {image, "g_normal"},

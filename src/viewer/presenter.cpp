@@ -16,9 +16,9 @@ struct PresentConstants {
 
 // The bindings of shaders/present.comp and present_gbuffer.comp, in binding order (checked
 // against their SPIR-V when the pipelines are made).
-constexpr VkDescriptorType image = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, buffer = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+using namespace gpu::binding;
 constexpr gpu::Binding present_bindings[] = {
-    {image, "radiance"}, {image, "display"}, {buffer, "Stats"}, {buffer, "LogLuminance"}, {image, "truth"}};
+    {image, "radiance"}, {image, "display"}, {storage, "Stats"}, {storage, "LogLuminance"}, {image, "truth"}};
 constexpr gpu::Binding present_gbuffer_bindings[] = {
     {image, "g_position"}, {image, "g_normal"}, {image, "g_albedo"}, {image, "g_specular"}, {image, "display"}};
 

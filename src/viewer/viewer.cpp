@@ -1,6 +1,5 @@
 #include "viewer/viewer.h"
 
-#define GLFW_INCLUDE_VULKAN
 #include <GLFW/glfw3.h>
 
 #include <algorithm>
