@@ -1,5 +1,6 @@
 #include "bench/merge.h"
 
+#include <algorithm>
 #include <map>
 #include <stdexcept>
 
