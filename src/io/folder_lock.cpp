@@ -8,8 +8,8 @@
 #include <cerrno>
 #include <cstring>
 
-#include "io/image_files.h"
 #include "io/interrupt_cleanup.h"
+#include "io/io_error.h"
 
 namespace io {
 

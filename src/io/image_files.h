@@ -7,13 +7,9 @@
 #include <string_view>
 #include <vector>
 
-namespace io {
+#include "io/io_error.h"
 
-// Every failure here (bad arguments, unreadable or unwritable file) is an IoError whose
-// message names the path, so callers can print it as the one-line error.
-struct IoError : std::runtime_error {
-    using std::runtime_error::runtime_error;
-};
+namespace io {
 
 // One planar float channel of width*height values, row-major, top row first.
 struct ExrChannel {

@@ -2,7 +2,7 @@
 
 #include <fstream>
 
-#include "io/image_files.h"
+#include "io/io_error.h"
 
 namespace io {
 

@@ -14,8 +14,8 @@
 #include <string_view>
 #include <system_error>
 
-#include "io/image_files.h"
 #include "io/interrupt_cleanup.h"
+#include "io/io_error.h"
 
 namespace io {
 namespace fs = std::filesystem;
