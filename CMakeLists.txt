@@ -37,7 +37,8 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
 # --- Shaders: compiled at build time, embedded as C arrays (no .spv is committed or loaded) ---
 set(SHADER_DIR ${CMAKE_SOURCE_DIR}/shaders)
-set(SHADER_HEADERS ${SHADER_DIR}/shared.h ${SHADER_DIR}/phong.glsl ${SHADER_DIR}/light_tree.glsl)  # included by the stages below
+set(SHADER_HEADERS ${SHADER_DIR}/shared.h ${SHADER_DIR}/phong.glsl ${SHADER_DIR}/light_tree.glsl
+                   ${SHADER_DIR}/gbuffer_surface.glsl)  # included by the stages below
 set(SHADER_OUT ${CMAKE_BINARY_DIR}/shaders)
 file(MAKE_DIRECTORY ${SHADER_OUT})
 set(EMBEDDED_SHADERS)

@@ -7,19 +7,12 @@
 #include "shared.h"
 #include "phong.glsl"
 
-// rgba32f or rgba16f: the G-buffer precision this variant reads (CMakeLists.txt compiles both).
-#ifndef GBUFFER_GEOMETRY_FORMAT
-#error GBUFFER_GEOMETRY_FORMAT must be defined
-#endif
+#include "gbuffer_surface.glsl"  // bindings 1-4
 
 layout(local_size_x = TILE_SIZE, local_size_y = TILE_SIZE) in;
 layout(constant_id = SPEC_TILED) const bool spec_tiled = false;
 
 layout(set = 0, binding = 0) uniform FrameBlock { FrameParams frame; };
-layout(set = 0, binding = 1, GBUFFER_GEOMETRY_FORMAT) uniform readonly image2D g_position;
-layout(set = 0, binding = 2, GBUFFER_GEOMETRY_FORMAT) uniform readonly image2D g_normal;
-layout(set = 0, binding = 3, rgba16) uniform readonly image2D g_albedo;
-layout(set = 0, binding = 4, rgba16) uniform readonly image2D g_specular;
 layout(set = 0, binding = 5) uniform samplerBuffer lights;  // GpuLight, two texels each
 // Read as well as written: a pass split over light ranges (LightRange) adds each range to the last.
 layout(set = 0, binding = 6, rgba32f) uniform image2D out_color;
@@ -106,13 +99,7 @@ void shade_range(Surface s, vec3 v, uvec4 list, inout vec3 radiance, inout uint 
 
 vec4 shade_pixel(vec4 position, ivec2 pixel, uint tile, inout uint evaluated, inout uint reached, inout uint all_lights) {
     if (position.w == 0.0) return vec4(frame.modes.z != 0u ? frame.fog_color.rgb : frame.background.rgb, 0.0);
-    vec4 normal_m = imageLoad(g_normal, pixel);
-    Surface s;
-    s.position = position.xyz;
-    s.normal = usable_normal(normal_m.xyz);
-    s.albedo = imageLoad(g_albedo, pixel).rgb;
-    s.specular = imageLoad(g_specular, pixel).rgb;
-    s.shininess = normal_m.w;
+    Surface s = gbuffer_surface(position, pixel);
 
     float d;
     vec3 v = view_direction(s, frame, d);

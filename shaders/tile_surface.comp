@@ -8,18 +8,11 @@
 #include "shared.h"
 #include "phong.glsl"
 
-// rgba32f or rgba16f: the G-buffer precision this variant reads (CMakeLists.txt compiles both).
-#ifndef GBUFFER_GEOMETRY_FORMAT
-#error GBUFFER_GEOMETRY_FORMAT must be defined
-#endif
+#include "gbuffer_surface.glsl"  // bindings 1-4
 
 layout(local_size_x = CULL_GROUP, local_size_y = CULL_GROUP) in;
 
 layout(set = 0, binding = 0) uniform FrameBlock { FrameParams frame; };
-layout(set = 0, binding = 1, GBUFFER_GEOMETRY_FORMAT) uniform readonly image2D g_position;
-layout(set = 0, binding = 2, GBUFFER_GEOMETRY_FORMAT) uniform readonly image2D g_normal;
-layout(set = 0, binding = 3, rgba16) uniform readonly image2D g_albedo;
-layout(set = 0, binding = 4, rgba16) uniform readonly image2D g_specular;
 layout(set = 0, binding = 5, std430) writeonly buffer Surfaces { TileSurface tile_surface[]; };
 layout(set = 0, binding = 6) uniform samplerBuffer nodes;  // GpuTreeNode, then GpuNodeSpread (shared.h)
 layout(push_constant) uniform CutBlock { TreeCut cut; };
@@ -49,13 +42,7 @@ void main() {
             ivec2 pixel = ivec2(x, y);
             vec4 position = imageLoad(g_position, pixel);
             if (position.w == 0.0) continue;
-            vec4 normal_m = imageLoad(g_normal, pixel);
-            Surface s;  // as the lighting pass reads it (lighting.comp's shade_pixel)
-            s.position = position.xyz;
-            s.normal = usable_normal(normal_m.xyz);
-            s.albedo = imageLoad(g_albedo, pixel).rgb;
-            s.specular = imageLoad(g_specular, pixel).rgb;
-            s.shininess = normal_m.w;
+            Surface s = gbuffer_surface(position, pixel);  // as the lighting pass reads it
             float d;
             TileSurface p = pixel_surface(s, view_direction(s, frame, d));
             vec2 off_middle = vec2(pixel) - middle;
