@@ -1,5 +1,5 @@
 // JSON reports of a render: scene.json (every parameter used) and timings.json (per-pass GPU times).
-// Written by the app (app/render_output.cpp) through io::write_json.
+// Written by io/render_output.cpp through io::write_json.
 #pragma once
 
 #include <string>
