@@ -233,10 +233,11 @@ scene::Scene preset_scene(const bench::ScenePreset& p, const scene::MemoryBudget
 // results.json's "sources": each scene's files with their hashes, named as on any machine (the
 // scene file by its label, what it pulls in relative to it), so that shards run from different
 // checkouts still match while different contents do not.
-nlohmann::json scene_sources(const bench::SweepOptions& o) {
+nlohmann::json scene_sources(const bench::SweepOptions& o, const std::vector<scene::Scene>& loaded) {
     std::vector<std::pair<std::string, std::vector<bench::SourceFile>>> scenes;
-    for (const bench::ScenePreset& p : o.scenes) {
-        const scene::Scene s = preset_scene(p);
+    for (size_t k = 0; k < o.scenes.size(); ++k) {
+        const bench::ScenePreset& p = o.scenes[k];
+        const scene::Scene& s = loaded[k];
         std::vector<bench::SourceFile>& files = scenes.emplace_back(p.name, std::vector<bench::SourceFile>()).second;
         for (const std::string& f : s.files) {
             const std::filesystem::path beside = std::filesystem::path(s.files.front()).parent_path();
@@ -249,9 +250,11 @@ nlohmann::json scene_sources(const bench::SweepOptions& o) {
 
 // Each scene's largest configuration (most lights, finest tessellation) against the budget,
 // before the device opens: the sweep would meet it only after the smaller configurations ran.
-void check_sweep_budget(const bench::SweepOptions& o, const scene::MemoryBudget& budget, bool size_given) {
-    for (const bench::ScenePreset& p : o.scenes) {
-        scene::Scene s = preset_scene(p, budget);
+void check_sweep_budget(const bench::SweepOptions& o, const std::vector<scene::Scene>& loaded,
+                        const scene::MemoryBudget& budget, bool size_given) {
+    for (size_t k = 0; k < o.scenes.size(); ++k) {
+        const bench::ScenePreset& p = o.scenes[k];
+        scene::Scene s = loaded[k];
         s.width = p.width;
         s.height = p.height;
         scene::replace_lights(s, *std::max_element(p.lights.begin(), p.lights.end()));
@@ -428,8 +431,12 @@ int run_bench(const std::vector<std::string>& args) {
     if (auto v = flags.text("shard")) std::tie(o.shard_index, o.shard_count) = parse_shard(*v);
     o.frames = int(flags.integer("frames", 1, 1000).value_or(o.frames));
     const std::string out = flags.text("out").value_or("out/bench");
-    check_sweep_budget(o, memory_budget(flags), flags.has("size"));
-    const nlohmann::json sources = scene_sources(o);
+    // Each scene file read once here, for the budget and for the hashes of what the sweep reads.
+    const scene::MemoryBudget budget = memory_budget(flags);
+    std::vector<scene::Scene> loaded;
+    for (const bench::ScenePreset& p : o.scenes) loaded.push_back(preset_scene(p, budget));
+    check_sweep_budget(o, loaded, budget, flags.has("size"));
+    const nlohmann::json sources = scene_sources(o, loaded);
 
     if (flags.has("roofline")) {
         auto ctx = gpu::create_context({flags.text("device").value_or(""), flags.has("validate")});
