@@ -1,16 +1,17 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 // Light tree, step 2 of 2: per tile, a cut of the light tree (docs/methods.md, "deferred-tree"):
-// the nodes whose lights the lighting pass may take as one (summed colour at their centroid, scaled
-// for their spread where the budget leaves room: cluster_scale), each refined until the error it
-// can make at any point of the tile is at most E times a lower bound of the radiance of the
-// tile's brightest pixel. Lights with a range are taken one by one (their window exactly), or
-// skipped where they cannot reach the tile; parallel lights are added as they are. One
-// invocation per tile walks the tree twice, depth first: the cut counted, then, with room taken
-// in the list pool, copied there in the same order. A cut longer than CUT_CAPACITY, one whose
-// walk visits more than CUT_VISITS nodes, or one that finds the pool full, is not taken: each
-// pixel of the tile takes a cut of its own instead (TILE_LIST_TREE), or at E = 0 the tile is
-// shaded with every light (TILE_LIST_ALL).
+// the nodes whose lights the lighting pass may take as one (judge_node in light_tree.glsl), each
+// with an error bound that holds at every pixel of the tile, and the sum of those bounds, which
+// the lighting pass proves within E at each pixel. The walks spend the bound as shared.h says
+// (CUT_GUESS_SHARE): a first guess of the middle pixel's radiance, then walks at a threshold
+// until the sum holds there with a margin. Lights with a range are taken one by one (their window
+// exactly), or skipped where they cannot reach the tile; parallel lights are added as they are.
+// The cut taken is walked once more, to copy it into the list pool. A cut longer than
+// CUT_CAPACITY, one whose walk visits more than TILE_WALK_VISITS nodes, one whose sum does not
+// hold within TILE_CUT_WALKS walks, or one that finds the pool full, is not taken: each pixel of
+// the tile takes a cut of its own instead (TILE_LIST_TREE), or at E = 0 the tile is shaded with
+// every light (TILE_LIST_ALL).
 #include "shared.h"
 #include "phong.glsl"
 
@@ -25,12 +26,9 @@ layout(set = 0, binding = 5, std430) buffer ListPool { vec4 pool[]; };  // two t
 layout(set = 0, binding = 6, std430) buffer PoolUse { uint pool_used; };  // zeroed before the pass
 layout(push_constant) uniform CutBlock { TreeCut cut; };
 
-#include "light_tree.glsl"
-
 TileSurface t;
-// The tile's covered pixel nearest its middle (TileSurface.middle_*), seen from the camera along v:
-// where the colour of a node of more lights is scaled for their spread (cluster_scale), for every
-// pixel of the tile.
+// The tile's covered pixel nearest its middle (tile_surface.comp), seen from the camera along v:
+// the walk's measure of what a node gives the tile.
 Surface centre;
 vec3 v;
 
@@ -46,79 +44,36 @@ bool allocate(uint count, out uint offset) {
     }
 }
 
-// Copies node k into the pool as an entry of the cut from entry `slot`, `points` entries long.
-// A light: its position and range. A node of more lights: its slack and, as a negative range, its
-// index, until scale_nodes. Those whose scale comes from their descendants (near the middle
-// pixel, while the estimates last: `evaluations`) are placed from the back of the cut, the others
-// from the front (`front`, `back`: how many each end holds), so that scale_nodes's lanes
-// (neighbouring tiles) estimate descendants together. In walk order, a lane's estimates (sixteen
-// a node, as measured) ran at nearly every entry for all eight lanes, wherever one of them had a
-// near node there.
-void copy_entry(uint k, vec3 slack, vec4 color_type, uint slot, uint points, inout uint front, inout uint back,
-                inout uint evaluations) {
-    vec4 held = node_texel(k, 0u);
-    bool from_descendants = false;
-    if (k < cut.tree.x) {
-        float extent = distance(node_texel(k, 2u).xyz, node_texel(k, 3u).xyz);
-        bool near = extent > CLUSTER_SCALE_RATIO * distance(held.xyz, centre.position);
-        from_descendants = near && evaluations >= (1u << CLUSTER_SCALE_DEPTH);
-        if (from_descendants) evaluations -= 1u << scale_depth(k, CLUSTER_SCALE_DEPTH);
-        held = vec4(slack, -float(k));
-    }
-    uint entry = from_descendants ? slot + points - 1u - back++ : slot + front++;
-    pool[2u * entry] = held;
-    pool[2u * entry + 1u] = color_type;
-}
-
-// Walks the tree depth first and takes the cut; with `copy`, writes it from pool entry `slot`
-// (`points` entries, as the count walk counted; `near` receives how many of them sit at the back,
-// copy_entry). Returns the entries taken, or CUT_CAPACITY + 1 where the cut outgrew the capacity
-// or the walk its visits. `budget`: the error a node may make, E x the lower bound of the
-// brightest pixel's radiance. The same inputs take the same path: the copy walk takes what the
-// count walk counted.
-uint walk_tree(bool copy, uint slot, uint points, vec3 budget, out uint near) {
-    near = 0u;
-    if (cut.tree.y == 0u) return 0u;
-    uint taken = 0u, visits = 0u, front = 0u, evaluations = CLUSTER_SCALE_EVALUATIONS;
-    for (uint k = 1u; k != 0u;) {
-        if (++visits > CUT_VISITS) return CUT_CAPACITY + 1u;
-        vec4 color_type;
-        vec3 slack;
-        uint judged = judge_node(t, k, budget, frame, color_type, slack);
-        if (judged == NODE_REFINE) {  // the left child is walked first
-            k = 2u * k;
-            continue;
-        }
-        if (judged == NODE_TAKE) {
-            if (taken == CUT_CAPACITY) return CUT_CAPACITY + 1u;
-            if (copy) copy_entry(k, slack, color_type, slot, points, front, near, evaluations);
-            ++taken;
-        }
-        k = next_after_subtree(k);
-    }
-    return taken;
-}
-
-// Entry i of the pool, as copy_entry wrote it: a node of more lights gets its centroid back, and
-// its colour scaled for the spread of its lights at the tile's middle pixel (cluster_scale),
-// `depth` levels down (0: by its own spread's term).
-void scale_entry(uint i, uint depth) {
-    vec4 held = pool[2u * i];
-    if (held.w >= 0.0) return;  // a light: its position and range
-    uint k = uint(-held.w);
-    vec4 color_type = pool[2u * i + 1u];
-    color_type.rgb *= cluster_scale(t, centre, v, k, held.xyz, scale_depth(k, depth), frame);
-    pool[2u * i] = node_texel(k, 0u);
+void cut_entry(uint i, vec4 position_range, vec4 color_type) {
+    pool[2u * i] = position_range;
     pool[2u * i + 1u] = color_type;
 }
 
-// Entries [slot, slot + points) of the pool: the front ones by their own spread's term, the `near`
-// ones at the back from their descendants CLUSTER_SCALE_DEPTH levels down. Apart from the walk,
-// so that the lanes (neighbouring tiles, each at its own place in its walk) scale in step: 9%
-// less time in the cut pass (many_lights, 4096 lights, E = 0.3, 640x360).
-void scale_nodes(uint slot, uint points, uint near) {
-    for (uint i = slot; i < slot + points - near; ++i) scale_entry(i, 0u);
-    for (uint i = slot + points - near; i < slot + points; ++i) scale_entry(i, CLUSTER_SCALE_DEPTH);
+#include "light_tree.glsl"
+
+// The cut of the tile, from its first walk to the threshold whose bounds hold at the middle pixel
+// with the margin; false where none does. `threshold`, `share`: the walk that gave it, to copy.
+bool choose_cut(uint capacity, vec3 exact_part, out vec3 threshold, out float share, out uint taken, out vec3 bound) {
+    float error = frame.far_field.x;
+    threshold = vec3(0.0);
+    share = CUT_GUESS_SHARE * error;
+    vec3 estimate;
+    uint visits = 0u;
+    taken = walk_cut(t, centre, v, threshold, share, false, 0u, capacity, visits, TILE_WALK_VISITS, estimate, bound);
+    // A first cut that does not fit leaves the tile's near lights too many for a cut of its own,
+    // whatever the threshold: the tile takes every light, without more walks.
+    if (taken > capacity) return false;
+    vec3 guess = exact_part + estimate;
+    if (all(lessThanEqual(bound, TILE_CUT_MARGIN * error * (guess - bound)))) return true;
+    share = 0.0;
+    threshold = CUT_THRESHOLD * error * guess;
+    for (int walk = 0; walk < TILE_CUT_WALKS; ++walk, threshold *= 0.25) {
+        visits = 0u;
+        taken = walk_cut(t, centre, v, threshold, share, false, 0u, capacity, visits, TILE_WALK_VISITS, estimate, bound);
+        if (taken > capacity) return false;  // a lower threshold only takes more
+        if (all(lessThanEqual(bound, TILE_CUT_MARGIN * error * (exact_part + estimate - bound)))) return true;
+    }
+    return false;
 }
 
 void main() {
@@ -138,33 +93,34 @@ void main() {
     bool lit = all(lessThanEqual(t.lo.xyz, t.hi.xyz)) && all(lessThanEqual(t.normal_lo.xyz, t.normal_hi.xyz));
     uint parallel = cut.tree.z - cut.tree.y;
     uint taken = 0u;
-    vec3 budget = vec3(0.0);
-    if (lit) {
-        // The reference: the greater of the brightest pixel's lower bound (tile_surface.comp,
-        // over a quarter of the pixels, from the tree's third level) and the middle pixel's own,
-        // from its seventh level, as a pixel's own cut bounds itself; each at most the brightest
-        // pixel's radiance. The middle pixel's bound took the place of a first walk (the sum of
-        // the least each node of a first cut gives the tile): tighter on many_lights, and 128
-        // nodes instead of a cut.
-        vec3 middle = radiance_lower_bound(pixel_surface(centre, v), OWN_CUT_BOUND_LEVEL, frame);
-        budget = frame.far_field.x * max(t.radiance.rgb, middle);
-        uint near;
-        taken = walk_tree(false, 0u, 0u, budget, near);
-        taken = taken + parallel > CUT_CAPACITY ? CUT_CAPACITY + 1u : taken + parallel;
+    vec3 bound = vec3(0.0), threshold = vec3(0.0);
+    float share = 0.0;
+    bool chosen = !lit || cut.tree.y == 0u;  // nothing to walk: the parallel lights alone
+    if (lit && parallel <= CUT_CAPACITY) {
+        // What the middle pixel receives exactly: its ambient term and the parallel lights.
+        vec3 exact_part = shade_ambient(centre, frame);
+        uint reached = 0u;
+        for (uint i = cut.tree.y; i < cut.tree.z; ++i)
+            exact_part += shade_light(centre, v, texelFetch(lights, int(2u * i)), texelFetch(lights, int(2u * i + 1u)),
+                                      frame, reached);
+        if (!chosen) chosen = choose_cut(CUT_CAPACITY - parallel, exact_part, threshold, share, taken, bound);
     }
+    if (lit) taken = chosen ? taken + parallel : CUT_CAPACITY + 1u;
     uint offset = 0u;
     if (taken > CUT_CAPACITY || (taken > 0u && !allocate(taken, offset))) {
         // Each pixel of the tile then takes a cut of its own (lighting.comp), which its own
-        // position bounds far tighter than the tile's boxes. At E = 0 that cut is every light one
-        // by one, in more steps than the plain loop over them: the tile takes every light.
-        uint kind = frame.far_field.x > 0.0 ? TILE_LIST_TREE : TILE_LIST_ALL;
+        // position bounds far tighter than the tile's boxes; where that costs more than every
+        // light (OWN_CUT_MIN_LIGHTS), or at E = 0, where it is every light one by one in more
+        // steps than the plain loop over them, the tile takes every light.
+        uint kind = frame.far_field.x > 0.0 && cut.tree.y >= OWN_CUT_MIN_LIGHTS ? TILE_LIST_TREE : TILE_LIST_ALL;
         tile_list[tile].list = uvec4(0u, cut.tree.z, kind, 0u);
+        tile_list[tile].bound = vec4(0.0);
         return;
     }
     if (taken > 0u) {
-        uint points = taken - parallel, near;
-        walk_tree(true, offset, points, budget, near);
-        scale_nodes(offset, points, near);
+        uint points = taken - parallel, visits = 0u;
+        vec3 estimate;
+        walk_cut(t, centre, v, threshold, share, true, offset, points, visits, TILE_WALK_VISITS, estimate, bound);
         for (uint i = 0u; i < parallel; ++i) {
             uint light = cut.tree.y + i;
             pool[2u * (offset + points + i)] = texelFetch(lights, int(2u * light));
@@ -172,4 +128,5 @@ void main() {
         }
     }
     tile_list[tile].list = uvec4(offset, taken, TILE_LIST_POOL, taken);
+    tile_list[tile].bound = vec4(bound, 0.0);
 }

@@ -1,8 +1,20 @@
-// Bounds of what the lights in a box give a surface (TileSurface: a tile's boxes, or one pixel as
-// a surface of one point), and the decision of the tree's walks built on them: for the tiles' cuts
-// (light_cut.comp), the pixels' lower bounds (tile_surface.comp) and the pixels' own cuts where a
-// tile's did not fit (lighting.comp). Include after shared.h and phong.glsl, and after declaring
-// `nodes`, the tree (GpuTreeNode, then GpuNodeSpread, in a samplerBuffer), and `cut` (TreeCut).
+// Bounds of what the lights of a node of the light tree give a surface (TileSurface: a tile's
+// boxes, or one pixel as a surface of one point), and the walks of the tree built on them: the
+// tiles' cuts (light_cut.comp) and the pixels' own cuts (lighting.comp). Include after shared.h
+// and phong.glsl, and after declaring `nodes`, the tree (GpuTreeNode, then GpuNodeSpread, in a
+// samplerBuffer), `cut` (TreeCut) and cut_entry (walk_cut).
+//
+// A walk takes a node of more lights as one estimate and bounds its error over the whole surface;
+// the sum of the bounds over a cut, B, then bounds the cut's error at every pixel of it, and the
+// lighting pass proves per pixel that B <= E x (estimate - B), a lower bound of the exact
+// radiance (docs/methods.md, "The bound"). Two estimates, each with its own bound:
+// - the centroid as one light of the node's colour L: it gives the surface no less than L least
+//   and no more than L most, the bounds of one light anywhere in the node's box, and so do the
+//   node's lights: it errs by at most L (most - least) (radiance_bounds);
+// - the centroid plus the second-order term of the lights' spread (shade_cluster), where the
+//   diffuse kernel is smooth over the whole box: errs by at most the Taylor remainder of the
+//   diffuse part (cluster_error) plus the first bound of the specular part.
+// The first shrinks with the node's size over its distance, s/d; the second like (s/d)^3.
 
 // Texel `i` of node k, and texel `i` of its spread (after the 2 x leaf_base nodes).
 vec4 node_texel(uint k, uint i) { return texelFetch(nodes, int(TREE_NODE_TEXELS * k + i)); }
@@ -33,31 +45,63 @@ float box_distance(TileSurface t, vec3 lo, vec3 hi) {
     return length(max(max(lo - t.hi.xyz, t.lo.xyz - hi), vec3(0.0)));
 }
 
+// Blinn-Phong's n.h over the directions l from a point surface to the box [lo, hi]: they lie in
+// the cone of half-angle theta about the direction a to the box's centre (its bounding sphere),
+// and h = (l + v) / |l + v| turns by |dl| / |l + v| = |dl| / (2 cos(phi / 2)) at most, phi the
+// angle between l and v: within beta = theta / (2 cos((phi_a + theta) / 2)) of h(a). Margins of
+// 1e-3 rad hold acos's and asin's float error. [0, 1] for a tile's boxes, and where the box is
+// near the point or l near -v.
+vec2 half_vector_bounds(TileSurface t, vec3 lo, vec3 hi) {
+    if (any(notEqual(t.lo, t.hi)) || any(notEqual(t.normal_lo, t.normal_hi))) return vec2(0.0, 1.0);
+    vec3 n = t.normal_lo.xyz, m = t.mirror_lo.xyz;
+    vec3 v = 2.0 * dot(n, m) * n - m;  // mirror = 2 (n.v) n - v
+    vec3 centre = 0.5 * (lo + hi) - t.lo.xyz;
+    float dist = length(centre), radius = 0.5 * distance(lo, hi);
+    if (dist <= 1.01 * radius || dist == 0.0) return vec2(0.0, 1.0);
+    vec3 a = centre / dist;
+    float theta = asin(radius / dist) + 1e-3;
+    float phi = acos(clamp(dot(a, v), -1.0, 1.0));
+    if (phi + theta >= 3.0) return vec2(0.0, 1.0);
+    float beta = theta / (2.0 * cos(0.5 * (phi + theta))) + 1e-3;
+    float alpha = acos(clamp(dot(n, normalize(a + v)), -1.0, 1.0));
+    float least = alpha + beta >= 1.5707963 ? 0.0 : cos(alpha + beta);
+    return vec2(least, cos(max(alpha - beta, 0.0)));
+}
+
 // Per unit of colour, the least and greatest radiance that one light (without a range) anywhere
-// in the box [lo, hi] gives any point of the surface: attenuation, clamped cosine and BRDF bounded
-// apart, each by the box-to-box distances and directions.
-void radiance_bounds(TileSurface t, vec3 lo, vec3 hi, FrameParams frame, out vec3 least, out vec3 most) {
-    float d_min = box_distance(t, lo, hi);
+// in the box [lo, hi] gives any point of the surface, and of it the specular part alone:
+// attenuation, clamped cosine and BRDF bounded apart, each by the box-to-box distances and
+// directions. `cosine_dots` receives the least and greatest n.(p - x).
+struct NodeBounds {
+    vec3 least, most;                    // diffuse and specular
+    vec3 specular_least, specular_most;  // specular
+    vec2 cosine_dots;
+    float d_min;
+};
+NodeBounds radiance_bounds(TileSurface t, vec3 lo, vec3 hi, FrameParams frame) {
+    NodeBounds b;
+    b.d_min = box_distance(t, lo, hi);
     float d_max = length(max(hi - t.lo.xyz, t.hi.xyz - lo));
     vec3 d_lo = lo - t.hi.xyz, d_hi = hi - t.lo.xyz;  // light minus surface point
-    vec2 cosine = cosine_bounds(dot_bounds(t.normal_lo.xyz, t.normal_hi.xyz, d_lo, d_hi), d_min, d_max);
-    // Phong: s = r.v = l.(2 (n.v) n - v), a cosine against the mirrored view direction. Blinn-Phong's
-    // n.h is bounded by 0 and 1 only.
+    b.cosine_dots = dot_bounds(t.normal_lo.xyz, t.normal_hi.xyz, d_lo, d_hi);
+    vec2 cosine = cosine_bounds(b.cosine_dots, b.d_min, d_max);
+    // Phong: s = r.v = l.(2 (n.v) n - v), a cosine against the mirrored view direction.
     vec2 s = specular_model(frame) == SPECULAR_PHONG
-                 ? cosine_bounds(dot_bounds(t.mirror_lo.xyz, t.mirror_hi.xyz, d_lo, d_hi), d_min, d_max)
-                 : vec2(0.0, 1.0);
+                 ? cosine_bounds(dot_bounds(t.mirror_lo.xyz, t.mirror_hi.xyz, d_lo, d_hi), b.d_min, d_max)
+                 : half_vector_bounds(t, lo, hi);
     float beta = frame.weights.y, gamma = frame.weights.z;
-    most = distance_attenuation(d_min, frame) * cosine.y *
-           (beta * t.albedo_hi.rgb + gamma * t.specular_hi.rgb * bounded_power(s.y, t.albedo_lo.w));
-    least = distance_attenuation(d_max, frame) * cosine.x *
-            (beta * t.albedo_lo.rgb + gamma * t.specular_lo.rgb * bounded_power(s.x, t.albedo_hi.w));
+    float most = distance_attenuation(b.d_min, frame) * cosine.y, least = distance_attenuation(d_max, frame) * cosine.x;
+    b.specular_most = spec_specular_term ? most * gamma * t.specular_hi.rgb * bounded_power(s.y, t.albedo_lo.w) : vec3(0.0);
+    b.specular_least = spec_specular_term ? least * gamma * t.specular_lo.rgb * bounded_power(s.x, t.albedo_hi.w) : vec3(0.0);
+    b.most = most * beta * t.albedo_hi.rgb + b.specular_most;
+    b.least = least * beta * t.albedo_lo.rgb + b.specular_least;
+    return b;
 }
 
 // The pixel as a surface of one point, read as the lighting pass reads it (lighting.comp's
 // shade_pixel): every box is the pixel's own value.
 TileSurface pixel_surface(Surface s, vec3 v) {
     TileSurface p;
-    p.radiance = vec4(0.0);
     p.lo = p.hi = vec4(s.position, 0.0);
     p.albedo_lo = p.albedo_hi = vec4(s.albedo, s.shininess);
     p.specular_lo = p.specular_hi = vec4(s.specular, 0.0);
@@ -66,148 +110,115 @@ TileSurface pixel_surface(Surface s, vec3 v) {
     return p;
 }
 
-// At least what the pixel `p` receives: its ambient term and, from each node of the tree's level
-// `level` whose lights all reach everywhere, the least that a light anywhere in its box gives.
-vec3 radiance_lower_bound(TileSurface p, uint level, FrameParams frame) {
-    vec3 total = spec_ambient ? frame.weights.x * p.albedo_lo.rgb * frame.ambient.rgb : vec3(0.0);
-    if (cut.tree.y == 0u) return total;
-    uint first = min(1u << level, cut.tree.x);
-    for (uint k = first; k < 2u * first; ++k) {
-        vec4 lo_reach = node_texel(k, 2u), hi_count = node_texel(k, 3u);
-        if (hi_count.w == 0.0 || lo_reach.w != TREE_REACH_UNLIMITED) continue;
-        vec3 least, most;
-        radiance_bounds(p, lo_reach.xyz, hi_count.xyz, frame, least, most);
-        total += node_texel(k, 1u).rgb * least;
-    }
-    return total;
-}
-
-// The spread of a node's lights (docs/methods.md, "The spread of a node's lights"). One light of
-// colour L at p gives the point x with normal n the diffuse radiance L beta rho g(p),
-// g(p) = h(r) n.(p - x), r = |p - x|, h(r) = att(r) / r. Lights of summed colour L spread about
-// their centroid c with spread S (GpuNodeSpread) give, to second order (the first vanishes at c),
-//   L [g(c) + tr(H S) / 2],  H the Hessian of g at c,
-//   tr(H S) = 2 h' n.S.l + (n.l) [(r h'' - h') l.S.l + h' tr(S)],  l = (c - x) / r.
-// The centroid alone, g(c), lacks the second term, and lacks it alike on neighbouring pixels: a
-// bias (darker, with lights over a floor) that FLIP sees before the cut's other errors. For an
-// isotropic spread and att = 1 / r^2 the term is 0 (the Lambertian kernel is harmonic); the
-// nodes of lights over a floor are flat.
-
-// h'(r) and r h''(r) - h'(r) of h(r) = att(r) / r = 1 / Q(r), Q = r (k0 + k1 r + k2 r^2), for
-// r >= MIN_LIGHT_DISTANCE. `att`: att(r), which gives inverse-square's without a division.
-vec2 falloff_slopes(float r, float att, FrameParams frame) {
-    uint model = attenuation_model(frame);
-    if (model == ATTENUATION_INVERSE_SQUARE) return vec2(-3.0, 15.0) * (att * att);  // h = r^-3
-    vec3 k = model == ATTENUATION_POLYNOMIAL ? frame.attenuation.xyz : vec3(1.0, 0.0, 0.0);
-    float q = r * (k.x + r * (k.y + r * k.z)), q1 = k.x + r * (2.0 * k.y + 3.0 * r * k.z), q2 = 2.0 * k.y + 6.0 * r * k.z;
-    return vec2(-q1, 2.0 * r * q1 * q1 / q - r * q2 + q1) / (q * q);
-}
-
 // What a point light of colour `color` at c gives the surface point s (seen along v), as
-// shade_light shades it; `l` receives the direction to it, `r` its distance (at least
-// MIN_LIGHT_DISTANCE) and `att` its attenuation. 0 where c is behind the surface.
-vec3 point_light(Surface s, vec3 v, vec3 c, vec3 color, FrameParams frame, out vec3 l, out float r, out float att) {
-    vec3 d = c - s.position;
-    r = length(d);
-    l = r > 0.0 ? d / r : s.normal;  // as shade_light
-    r = max(r, float(MIN_LIGHT_DISTANCE));
-    att = distance_attenuation(r, frame);
-    return shade_direct(s, v, l, att * color, frame);
+// shade_light shades it; `d` receives c - s.position. 0 where c is behind the surface.
+vec3 point_light(Surface s, vec3 v, vec3 c, vec3 color, FrameParams frame, out vec3 d) {
+    d = c - s.position;
+    float r = length(d);
+    vec3 l = r > 0.0 ? d / r : s.normal;  // as shade_light
+    return shade_direct(s, v, l, distance_attenuation(r, frame) * color, frame);
 }
 
-// The spread's term above for node k of colour `color`, whose centroid lies from the surface
-// point s in direction l, at distance r and attenuation att (as point_light gives them): 0 behind
-// (an empty node, of colour 0, gives 0 too) and for a leaf, which is one light.
-vec3 spread_term(Surface s, uint k, vec3 color, vec3 l, float r, float att, FrameParams frame) {
-    float n_dot_l = dot(s.normal, l);
-    if (n_dot_l <= 0.0 || k >= cut.tree.x) return vec3(0.0);
-    vec4 diagonal = node_spread(k, 0u), off = node_spread(k, 1u);
-    vec3 spread_l = vec3(dot(vec3(diagonal.x, off.x, off.y), l), dot(vec3(off.x, diagonal.y, off.z), l),
-                         dot(vec3(off.y, off.z, diagonal.z), l));
-    vec2 h = falloff_slopes(r, att, frame);
-    float trace_h_s = 2.0 * h.x * dot(s.normal, spread_l) + n_dot_l * (h.y * dot(l, spread_l) + h.x * diagonal.w);
-    if (isnan(trace_h_s) || isinf(trace_h_s)) return vec3(0.0);  // h' or h'' past float's range
-    return 0.5 * trace_h_s * frame.weights.y * s.albedo * color;
+// The diffuse light of node k's lights beyond their representative c's, to second order, per
+// channel (docs/methods.md, "The bound"). One light of colour L at p gives the point x with normal
+// n the diffuse radiance L beta rho g(p), g(p) = n.(p - x) / |p - x|^3 (inverse-square, p in front
+// of x); about c, with d = c - x, r = |d| (GpuNodeSpread's moments F and S),
+//   sum L_i g(p_i) ~ L g(c) + grad g . F + tr(H S) / 2,
+//   grad g = n / r^3 - 3 (n.d) d / r^5,
+//   tr(H S) = -6 n.S.d / r^5 - 3 (n.d) tr(S) / r^5 + 15 (n.d) d.S.d / r^7.
+// The first term is the centroid's light; this returns beta rho (grad g . F + tr(H S) / 2).
+vec3 cluster_correction(Surface s, uint k, vec3 d, FrameParams frame) {
+    float r2 = dot(d, d), n_dot_d = dot(s.normal, d);
+    float inv3 = 1.0 / (r2 * sqrt(r2)), inv5 = inv3 / r2, inv7 = inv5 / r2;
+    vec3 grad = s.normal * inv3 - (3.0 * n_dot_d * inv5) * d;
+    vec4 first_z = node_spread(k, 6u);
+    vec3 term;
+    for (uint ch = 0u; ch < 3u; ++ch) {
+        vec4 a = node_spread(k, 2u * ch), b = node_spread(k, 2u * ch + 1u);
+        vec3 spread_d = vec3(dot(vec3(a.x, b.x, b.y), d), dot(vec3(b.x, a.y, b.z), d), dot(vec3(b.y, b.z, a.z), d));
+        float trace_h_s = -6.0 * dot(s.normal, spread_d) * inv5 - 3.0 * n_dot_d * (a.x + a.y + a.z) * inv5 +
+                          15.0 * n_dot_d * dot(d, spread_d) * inv7;
+        term[ch] = dot(grad, vec3(a.w, b.w, first_z[ch])) + 0.5 * trace_h_s;
+    }
+    return frame.weights.y * s.albedo * term;
 }
 
-// How many levels below node k cluster_scale reads, asked for `depth`: no deeper than the leaves.
-uint scale_depth(uint k, uint depth) { return min(depth, uint(findMSB(cut.tree.x) - findMSB(k))); }
+// A cut's entry of type LIGHT_CLUSTER: node k's representative (position_range.xyz, k in .w) as a
+// light of the node's colour, plus cluster_correction.
+vec3 shade_cluster(Surface s, vec3 v, vec4 position_range, vec4 color_type, FrameParams frame) {
+    vec3 d;
+    vec3 first = point_light(s, v, position_range.xyz, color_type.rgb, frame, d);
+    return first + cluster_correction(s, uint(position_range.w), d, frame);
+}
 
-// The factor by which a tile's cut t scales the colour of node k (lights of colour L, summed, at
-// centroid c) so that, as a point light at c, it gives the surface point s (seen along v) what its
-// lights give: per channel estimate / first, `first` being what c alone gives and `estimate` what
-// k's 2^depth descendants `depth` levels down (scale_depth) give as point lights at their own
-// centroids. Together they carry the spread, the specular and the clamped cosine of k's parts;
-// at depth 0, k's own second-order term (its centroid's light plus spread_term) stands in. Six
-// levels of centroids measured closer than four levels of second-order terms for the same cut
-// (docs/methods.md, "The scale from a node's descendants"). 1 where c gives s nothing.
-// The factor f is held to where the node's error stays within its budget by either of two
-// arguments, whichever allows more:
-// - |f - 1| <= slack (judge_node's): f L errs by at most L (most - least) + |f - 1| L most;
-// - f L at c gives every point of t no less than L least and no more than L most, the bounds of
-//   what one light anywhere in k's box gives there (radiance_bounds), which hold what k's lights
-//   give too: it errs by at most L (most - least). With c's own bounds over t, least_c and
-//   most_c, that is f in [least / least_c, most / most_c] (c lies in k's box, so the range
-//   holds 1). It is the wider one for a node near its tile, whose budget the box's own bound
-//   may nearly spend; it is computed only where the estimate leaves the first.
-// And f >= 0: a node's lights never take light away.
-vec3 cluster_scale(TileSurface t, Surface s, vec3 v, uint k, vec3 slack, uint depth, FrameParams frame) {
-    vec3 l, c = node_texel(k, 0u).xyz, color = node_texel(k, 1u).rgb;
-    float r, att;
-    vec3 first = point_light(s, v, c, color, frame, l, r, att);  // 0 behind: factor 1
-    if (all(equal(first, vec3(0.0)))) return vec3(1.0);
-    vec3 estimate = vec3(0.0);
-    if (depth == 0u) {  // k's own second-order light, from its centroid's
-        estimate = first + spread_term(s, k, color, l, r, att, frame);
-    } else {
-        uint below = k << depth;
-        for (uint j = below; j < below + (1u << depth); ++j) {
-            vec3 l_j;
-            float r_j, att_j;
-            estimate += point_light(s, v, node_texel(j, 0u).xyz, node_texel(j, 1u).rgb, frame, l_j, r_j, att_j);
-        }
-    }
-    vec3 scale = estimate / max(first, vec3(1e-30));
-    if (any(isnan(scale)) || any(isinf(scale))) return vec3(1.0);
-    vec3 lo = 1.0 - slack, hi = 1.0 + slack;
-    if (any(lessThan(scale, lo)) || any(greaterThan(scale, hi))) {
-        vec3 least, most, least_c, most_c;
-        radiance_bounds(t, node_texel(k, 2u).xyz, node_texel(k, 3u).xyz, frame, least, most);
-        radiance_bounds(t, c, c, frame, least_c, most_c);
-        lo = min(lo, mix(vec3(0.0), least / max(least_c, vec3(1e-30)), greaterThan(least_c, vec3(0.0))));
-        hi = max(hi, mix(hi, most / max(most_c, vec3(1e-30)), greaterThan(most_c, vec3(0.0))));
-    }
-    return mix(vec3(1.0), max(clamp(scale, lo, hi), vec3(0.0)), greaterThan(first, vec3(0.0)));
+// The error bound of shade_cluster's estimate of node k (colour L) over the surface t, whose
+// bounds `b` are; -1 where it does not hold. The diffuse kernel g is smooth away from x, and is
+// the model's (its cosine unclamped, its attenuation uncapped) where the whole box lies in front
+// of every normal of t and no nearer than MIN_LIGHT_DISTANCE. Then Taylor's theorem along the
+// segment from c to each light (inside the box) leaves, per channel, with r the least distance
+// from t to the box,
+//   |sum L_i g(p_i) - (L g(c) + grad g . F + tr(H S) / 2)| <= sum L_i |D^3 g| |p_i - c|^3 / 6
+//                                                        <= 4 T / r^5:
+// g = -n . grad(1 / r), and the k-th derivative of 1 / |x - p| along any line is at most
+// k! / r^(k+1) (the Legendre expansion), so |D^3 g| <= 24 / r^5, |H| <= 6 / r^4 and
+// |grad g| <= 2 / r^3; the last two bound what the moments' rounding to float changes
+// (2 dF / r^3 + 3 sqrt(3) dS / r^4). Times beta rho; the specular part keeps the centroid's light
+// and its interval bound.
+vec3 cluster_error(TileSurface t, uint k, vec3 color, NodeBounds b, FrameParams frame) {
+    if (attenuation_model(frame) != ATTENUATION_INVERSE_SQUARE || b.cosine_dots.x <= 0.0 ||
+        b.d_min <= float(MIN_LIGHT_DISTANCE))
+        return vec3(-1.0);
+    float r = b.d_min;
+    vec4 third = node_spread(k, 7u);
+    vec3 rounding = color * ((2.0 * node_spread(k, 6u).w + 5.2 * third.w / r) / (r * r * r));
+    vec3 diffuse = 4.0 * third.rgb / (r * r * r * r * r) + rounding;
+    vec3 error = frame.weights.y * t.albedo_hi.rgb * diffuse + color * (b.specular_most - b.specular_least);
+    return any(isinf(error)) || any(isnan(error)) ? vec3(-1.0) : error;
 }
 
 // What a walk of the tree does with node k over the surface t (depth first, from the root):
 #define NODE_SKIP 0u    // nothing of it reaches t (empty, out of every light's reach, or behind
                         // every normal): exactly 0
-#define NODE_TAKE 1u    // one light, or lights it may stand for: its error, at most colour x
-                        // (most - least), is at most `budget` in every channel
+#define NODE_TAKE 1u    // one light, or lights it may stand for: `position_range` and
+                        // `color_type` receive the cut's entry, `estimate` what it gives the point
+                        // s (seen along v), `error` its error bound over t
 #define NODE_REFINE 2u  // walk its children instead
-// `color_type` receives its second texel, and `slack`, for a node of more lights it takes, how far
-// its colour may be scaled (cluster_scale) and its error stay within the budget: a point light of
-// colour f L errs by at most L (most - least) + |f - 1| L most.
-uint judge_node(TileSurface t, uint k, vec3 budget, FrameParams frame, out vec4 color_type, out vec3 slack) {
-    color_type = vec4(0.0);
-    slack = vec3(0.0);
+// A node of more lights is taken where, in every channel, its bound (of the better of the two
+// estimates, the one with the smaller sum of bounds) is at most `threshold` or `share` x its
+// estimate at s. A walk at a fixed threshold refines the nodes of the greatest bounds first, as
+// a priority queue would (Lightcuts), and takes nearly the queue's cut: the walks use it to
+// spend the budget (walk_cut); `share` alone gives a cut that knows no scale, for a first guess
+// of the radiance.
+uint judge_node(TileSurface t, Surface s, vec3 v, uint k, vec3 threshold, float share, FrameParams frame,
+                out vec4 position_range, out vec4 color_type, out vec3 estimate, out vec3 error) {
+    position_range = color_type = vec4(0.0);
+    estimate = error = vec3(0.0);
     vec4 lo_reach = node_texel(k, 2u), hi_count = node_texel(k, 3u);
     if (hi_count.w == 0.0) return NODE_SKIP;  // an empty leaf
     // Lights that all end before the surface contribute exactly 0 there.
     if (lo_reach.w > 0.0 && box_distance(t, lo_reach.xyz, hi_count.xyz) >= lo_reach.w) return NODE_SKIP;
-    vec3 least, most;
-    radiance_bounds(t, lo_reach.xyz, hi_count.xyz, frame, least, most);
-    if (all(equal(most, vec3(0.0)))) return NODE_SKIP;
+    NodeBounds b = radiance_bounds(t, lo_reach.xyz, hi_count.xyz, frame);
+    if (all(equal(b.most, vec3(0.0)))) return NODE_SKIP;
+    position_range = node_texel(k, 0u);
     color_type = node_texel(k, 1u);
+    if (hi_count.w == 1.0) {  // a light: itself, exactly
+        uint reached = 0u;
+        estimate = shade_light(s, v, position_range, color_type, frame, reached);
+        return NODE_TAKE;
+    }
     // Lights with a range keep their window: a node stands only for lights that reach everywhere.
-    if (lo_reach.w != TREE_REACH_UNLIMITED) return hi_count.w == 1.0 ? NODE_TAKE : NODE_REFINE;
-    if (hi_count.w == 1.0) return NODE_TAKE;  // a light: itself, exactly
-    vec3 spare = budget - color_type.rgb * (most - least);
-    if (any(lessThan(spare, vec3(0.0)))) return NODE_REFINE;
-    vec3 brightest = color_type.rgb * most;
-    slack = mix(vec3(0.0), spare / max(brightest, vec3(1e-30)), greaterThan(brightest, vec3(0.0)));
-    return NODE_TAKE;
+    if (lo_reach.w != TREE_REACH_UNLIMITED) return NODE_REFINE;
+    vec3 d;
+    estimate = point_light(s, v, position_range.xyz, color_type.rgb, frame, d);
+    error = color_type.rgb * (b.most - b.least);
+    vec3 taylor = cluster_error(t, k, color_type.rgb, b, frame);
+    if (taylor.x >= 0.0 && taylor.x + taylor.y + taylor.z < error.x + error.y + error.z) {
+        estimate += cluster_correction(s, k, d, frame);
+        error = taylor;
+        position_range.w = float(k);
+        color_type.w = float(LIGHT_CLUSTER);
+    }
+    return all(lessThanEqual(error, max(threshold, share * estimate))) ? NODE_TAKE : NODE_REFINE;
 }
 
 // The node a depth-first walk visits after node k, whose subtree it has done with (taken or
@@ -217,4 +228,50 @@ uint judge_node(TileSurface t, uint k, vec3 budget, FrameParams frame, out vec4 
 uint next_after_subtree(uint k) {
     k >>= uint(findLSB(~k));
     return k == 0u ? 0u : k + 1u;
+}
+
+// Walks the tree depth first over the surface t (the point s, seen along v, for the estimates) and
+// takes the cut judge_node's rule gives; with `copy`, hands entry i of it to cut_entry(slot + i,
+// position_range, color_type) (declared by the includer). Returns the entries taken, or
+// capacity + 1 where the cut outgrew `capacity` or the walk `visits` (counted on from its value)
+// passed max_visits; `estimate` receives the sum of the estimates at s, `bound` of the bounds.
+// The same inputs take the same path: a copy walk takes what a count walk counted.
+uint walk_cut(TileSurface t, Surface s, vec3 v, vec3 threshold, float share, bool copy, uint slot, uint capacity,
+              inout uint visits, uint max_visits, out vec3 estimate, out vec3 bound) {
+    estimate = bound = vec3(0.0);
+    if (cut.tree.y == 0u) return 0u;
+    uint taken = 0u;
+    for (uint k = 1u; k != 0u;) {
+        if (++visits > max_visits) return capacity + 1u;
+        vec4 position_range, color_type;
+        vec3 node_estimate, node_error;
+        uint judged = judge_node(t, s, v, k, threshold, share, frame, position_range, color_type, node_estimate, node_error);
+        if (judged == NODE_REFINE) {  // the left child is walked first
+            k = 2u * k;
+            continue;
+        }
+        if (judged == NODE_TAKE) {
+            if (taken == capacity) return capacity + 1u;
+            if (copy) cut_entry(slot + taken, position_range, color_type);
+            estimate += node_estimate;
+            bound += node_error;
+            ++taken;
+        }
+        k = next_after_subtree(k);
+    }
+    return taken;
+}
+
+// Whether a cut whose bounds sum to `bound` is within E at a pixel it estimates at `radiance`
+// (the ambient term and the parallel lights included, which are exact): the exact radiance is at
+// least radiance - bound, so the relative error is at most bound / (radiance - bound).
+bool bound_holds(vec3 radiance, vec3 bound, FrameParams frame) {
+    return all(lessThanEqual(bound, frame.far_field.x * (radiance - bound)));
+}
+
+// That relative bound, the greatest over the channels (0 for an exact sum).
+float relative_bound(vec3 radiance, vec3 bound) {
+    vec3 lower = radiance - bound;
+    vec3 relative = mix(vec3(0.0), bound / max(lower, vec3(1e-30)), greaterThan(bound, vec3(0.0)));
+    return max(relative.x, max(relative.y, relative.z));
 }

@@ -3,7 +3,8 @@
 #extension GL_KHR_shader_subgroup_arithmetic : require
 // Lighting pass: reads the G-buffer and evaluates the model (phong.glsl) per pixel, over every
 // light (deferred-naive) or over the tile's list from the culling pass (deferred, SPEC_TILED) or
-// the light cut pass (deferred-tree), where a pixel may also walk the light tree itself.
+// the light cut pass (deferred-tree), where a pixel proves the cut's bound and, where it does not
+// hold, walks the light tree itself.
 #include "shared.h"
 #include "phong.glsl"
 
@@ -23,52 +24,79 @@ layout(set = 0, binding = 8) uniform samplerBuffer pool;
 layout(set = 0, binding = 9, std430) buffer Stats { TileStats tile_stats[]; };  // zeroed before the pass
 layout(set = 0, binding = 10) uniform usamplerBuffer coarse_light;  // where the pool was full
 layout(set = 0, binding = 11) uniform samplerBuffer nodes;  // the light tree (deferred-tree)
+// deferred-tree: each pixel's proven relative error bound (0 where exact); a 1x1 image otherwise.
+layout(set = 0, binding = 12, r32f) uniform writeonly image2D out_error_bound;
 layout(push_constant) uniform StepBlock {
     LightRange range;
     TreeCut cut;  // deferred-tree: the tree's shape, for the pixels' own cuts; zero otherwise
 };
 
+// A pixel's own walks sum as they go: nothing to copy.
+void cut_entry(uint i, vec4 position_range, vec4 color_type) {}
+
 #include "light_tree.glsl"
 
-// Where a tile's cut did not fit (TILE_LIST_TREE), its pixel takes a cut of its own, as the light
-// cut pass takes a tile's (light_cut.comp), with the pixel for the tile's surface, and shades it as
-// it walks: each node it takes makes an error of at most OWN_CUT_ERROR_SHARE x E x a lower bound of
-// the pixel's radiance, from the nodes of level OWN_CUT_BOUND_LEVEL. Then the parallel lights
-// (after the point lights in the light buffer), one by one; as many of those as a tile's cut holds
-// at most, so that every loop of the pixel stays under llvmpipe's limit (shared.h). False, with
-// nothing added, where the walk visits more than CUT_VISITS nodes, or there are more parallel
-// lights: the pixel is then shaded with every light.
-bool shade_own_cut(Surface s, vec3 v, inout vec3 radiance, inout uint evaluated, inout uint reached) {
+// A pixel's own cut (deferred-tree), where its tile's did not fit or its bound does not hold at
+// the pixel: the tree walked as the light cut pass walks a tile's (light_cut.comp), with the
+// pixel for the tile's surface, summing each node's estimate and error bound as it goes, plus the
+// parallel lights, one by one (as many of those as a tile's cut holds at most, so that every loop
+// of the pixel stays under llvmpipe's limit, shared.h). `guess`: the tile's cut's sum at the
+// pixel, or 0 where there is none and a first walk must guess. False, with nothing added, where
+// the walks visit more than OWN_CUT_VISITS nodes, the bound held in none (bound_holds), or there
+// are more parallel lights: the pixel is then shaded with every light.
+bool shade_own_cut(Surface s, vec3 v, vec3 guess, inout vec3 radiance, out vec3 bound, inout uint evaluated,
+                   inout uint reached, inout uint visits) {
+    bound = vec3(0.0);
     if (cut.tree.z - cut.tree.y > CUT_CAPACITY) return false;
     TileSurface p = pixel_surface(s, v);
-    vec3 lower = radiance_lower_bound(p, OWN_CUT_BOUND_LEVEL, frame);
-    vec3 budget = OWN_CUT_ERROR_SHARE * frame.far_field.x * lower;
-    vec3 sum = vec3(0.0);
-    uint taken = 0u, in_range = 0u, visits = 0u;
-    for (uint k = cut.tree.y > 0u ? 1u : 0u; k != 0u;) {
-        if (++visits > CUT_VISITS) return false;
-        vec4 color_type;
-        vec3 slack;  // for cluster_scale, which an own cut does without
-        uint judged = judge_node(p, k, budget, frame, color_type, slack);
-        if (judged == NODE_REFINE) {  // the left child is walked first
-            k = 2u * k;
-            continue;
-        }
-        if (judged == NODE_TAKE) {
-            // A node of more lights as its centroid alone: the second-order term of their spread
-            // (cluster_scale), which a tile's cut adds, changed FLIP here by under 3% and cost a
-            // quarter of the lighting time (docs/methods.md).
-            sum += shade_light(s, v, node_texel(k, 0u), color_type, frame, in_range);
-            ++taken;
-        }
-        k = next_after_subtree(k);
-    }
+    vec3 exact_part = radiance;
+    uint in_range = 0u;
     for (uint i = cut.tree.y; i < cut.tree.z; ++i)
-        sum += shade_light(s, v, texelFetch(lights, int(2u * i)), texelFetch(lights, int(2u * i + 1u)), frame, in_range);
-    radiance += sum;
-    evaluated += taken + cut.tree.z - cut.tree.y;
-    reached += in_range;
-    return true;
+        exact_part += shade_light(s, v, texelFetch(lights, int(2u * i)), texelFetch(lights, int(2u * i + 1u)), frame, in_range);
+    float error = frame.far_field.x;
+    vec3 estimate;
+    uint taken;
+    if (all(equal(guess, vec3(0.0)))) {
+        taken = walk_cut(p, s, v, vec3(0.0), CUT_GUESS_SHARE * error, false, 0u, OWN_CUT_VISITS, visits, OWN_CUT_VISITS,
+                         estimate, bound);
+        if (taken > OWN_CUT_VISITS) return false;
+        evaluated += taken;
+        guess = exact_part + estimate;
+        if (bound_holds(guess, bound, frame)) {
+            radiance = guess;
+            reached += taken + in_range;
+            return true;
+        }
+    }
+    vec3 threshold = CUT_THRESHOLD * error * guess;
+    for (int walk = 0; walk < OWN_CUT_WALKS; ++walk, threshold *= 0.25) {
+        taken = walk_cut(p, s, v, threshold, 0.0, false, 0u, OWN_CUT_VISITS, visits, OWN_CUT_VISITS, estimate, bound);
+        if (taken > OWN_CUT_VISITS) return false;
+        evaluated += taken;
+        if (bound_holds(exact_part + estimate, bound, frame)) {
+            radiance = exact_part + estimate;
+            reached += taken + in_range;
+            return true;
+        }
+    }
+    return false;
+}
+
+// The tile's cut from the pool (deferred-tree): lights as shade_light shades them, nodes of more
+// lights as shade_cluster.
+vec3 shade_tile_cut(Surface s, vec3 v, uvec4 list, inout uint reached) {
+    vec3 sum = vec3(0.0);
+    for (uint k = 0u; k < list.y; ++k) {
+        int entry = 2 * int(list.x + k);
+        vec4 position_range = texelFetch(pool, entry), color_type = texelFetch(pool, entry + 1);
+        if (uint(color_type.w) == LIGHT_CLUSTER) {
+            sum += shade_cluster(s, v, position_range, color_type, frame);
+            reached += 1u;
+        } else {
+            sum += shade_light(s, v, position_range, color_type, frame, reached);
+        }
+    }
+    return sum;
 }
 
 // Adds entries [range.x, range.y) of the pixel's list (TileList.list): its tile's (pool or coarse
@@ -92,12 +120,49 @@ void shade_range(Surface s, vec3 v, uvec4 list, inout vec3 radiance, inout uint 
     evaluated += end > range.range.x ? end - range.range.x : 0u;
 }
 
-// Between the light ranges of one frame, a pixel's alpha in `out_color` says whether it took its
-// own cut in the first range (which is then all of its light): the later ranges add nothing.
-// The last range writes the coverage back.
-#define ALPHA_OWN_CUT_TAKEN 2.0
+// Between the light ranges of one frame, a pixel's alpha in `out_color` says what deferred-tree
+// decided for it in the first range: ALPHA_TREE_DONE, its cut (its tile's or its own) is all of its
+// light and the later ranges add nothing; otherwise (its coverage) it takes every light, range by
+// range. The last range writes the coverage back.
+#define ALPHA_TREE_DONE 2.0
 
-vec4 shade_pixel(vec4 position, ivec2 pixel, uint tile, inout uint evaluated, inout uint reached, inout uint all_lights) {
+struct PixelCounts {
+    uint evaluated, reached, all_lights, own_cut, visits;
+};
+
+// deferred-tree, the first range: the tile's cut where its bound holds at the pixel, else (from
+// OWN_CUT_MIN_LIGHTS point lights on, where it costs less than every light) the pixel's own; true
+// where either did, with `bound` its relative error bound.
+bool shade_tree(Surface s, vec3 v, uvec4 list, uint tile, inout vec3 radiance, out float bound, inout PixelCounts n) {
+    bound = 0.0;
+    vec3 guess = vec3(0.0);
+    if (list.z == TILE_LIST_POOL) {
+        vec3 sum = radiance + shade_tile_cut(s, v, list, n.reached);
+        n.evaluated += list.y;
+        vec3 tile_bound = tile_list[tile].bound.rgb;
+        if (bound_holds(sum, tile_bound, frame)) {
+            radiance = sum;
+            bound = relative_bound(sum, tile_bound);
+            return true;
+        }
+        guess = sum;
+    }
+    if (cut.tree.y < OWN_CUT_MIN_LIGHTS) {
+        n.all_lights += 1u;
+        return false;
+    }
+    n.own_cut += 1u;
+    vec3 own_bound;
+    if (shade_own_cut(s, v, guess, radiance, own_bound, n.evaluated, n.reached, n.visits)) {
+        bound = relative_bound(radiance, own_bound);
+        return true;
+    }
+    n.all_lights += 1u;
+    return false;
+}
+
+vec4 shade_pixel(vec4 position, ivec2 pixel, uint tile, inout PixelCounts n, out float bound) {
+    bound = 0.0;
     if (position.w == 0.0) return vec4(frame.modes.z != 0u ? frame.fog_color.rgb : frame.background.rgb, 0.0);
     Surface s = gbuffer_surface(position, pixel);
 
@@ -108,31 +173,37 @@ vec4 shade_pixel(vec4 position, ivec2 pixel, uint tile, inout uint evaluated, in
     vec4 previous = first ? vec4(0.0) : imageLoad(out_color, pixel);
     vec3 radiance = first ? shade_ambient(s, frame) : previous.rgb;
     uvec4 list = spec_tiled ? tile_list[tile].list : uvec4(0u, frame.modes.w, TILE_LIST_ALL, 0u);
-    bool own_cut = list.z == TILE_LIST_TREE;
-    bool own_cut_taken = own_cut && (first ? shade_own_cut(s, v, radiance, evaluated, reached)
-                                           : previous.a == ALPHA_OWN_CUT_TAKEN);
-    if (!own_cut_taken) shade_range(s, v, list, radiance, evaluated, reached);
-    all_lights += own_cut && first && !own_cut_taken ? 1u : 0u;
-    float alpha = !last && own_cut_taken ? ALPHA_OWN_CUT_TAKEN : position.w;
+    bool tree = cut.tree.x > 0u && list.z != TILE_LIST_ALL;
+    bool tree_done = tree && (first ? shade_tree(s, v, list, tile, radiance, bound, n) : previous.a == ALPHA_TREE_DONE);
+    if (tree && !tree_done) list = uvec4(0u, cut.tree.z, TILE_LIST_ALL, 0u);  // every light, exactly
+    if (!tree_done) shade_range(s, v, list, radiance, n.evaluated, n.reached);
+    float alpha = !last && tree_done ? ALPHA_TREE_DONE : position.w;
     return vec4(last ? apply_fog(radiance, d, frame) : radiance, alpha);
 }
 
 void main() {
     uint tile = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
-    uint evaluated = 0u, reached = 0u, covered = 0u, all_lights = 0u;
+    PixelCounts n = PixelCounts(0u, 0u, 0u, 0u, 0u);
+    uint covered = 0u;
     ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
     if (pixel.x < int(frame.extent.x) && pixel.y < int(frame.extent.y)) {
         vec4 position = imageLoad(g_position, pixel);
-        imageStore(out_color, pixel, shade_pixel(position, pixel, tile, evaluated, reached, all_lights));
+        float bound;
+        imageStore(out_color, pixel, shade_pixel(position, pixel, tile, n, bound));
+        // Written once, on the first range, by the method that bounds its error.
+        if (cut.tree.x > 0u && range.range.z != 0u) imageStore(out_error_bound, pixel, vec4(bound));
         covered = position.w != 0.0 && range.range.z != 0u ? 1u : 0u;  // once, on the first range
     }
     // Counts per tile: summed in the subgroup, then one atomic per subgroup (no barrier, which
     // lavapipe would pay for at every invocation).
-    uint e = subgroupAdd(evaluated), r = subgroupAdd(reached), c = subgroupAdd(covered), a = subgroupAdd(all_lights);
+    uint e = subgroupAdd(n.evaluated), r = subgroupAdd(n.reached), c = subgroupAdd(covered);
+    uint a = subgroupAdd(n.all_lights), o = subgroupAdd(n.own_cut), w = subgroupAdd(n.visits);
     if (subgroupElect()) {
         atomicAdd(tile_stats[tile].counts.x, e);
         atomicAdd(tile_stats[tile].counts.y, r);
         atomicAdd(tile_stats[tile].counts.z, c);
         atomicAdd(tile_stats[tile].counts.w, a);
+        atomicAdd(tile_stats[tile].tree.x, o);
+        atomicAdd(tile_stats[tile].tree.y, w);
     }
 }

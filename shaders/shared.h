@@ -21,6 +21,9 @@ using mat4 = glm::mat4;
 
 #define LIGHT_POINT 0
 #define LIGHT_DIRECTIONAL 1
+// An entry of a deferred-tree cut that stands for a node's lights (light_tree.glsl, shade_cluster):
+// its centroid's light plus the second-order term of their spread. position_range.w = the node.
+#define LIGHT_CLUSTER 2
 
 // A point light closer than this to the shaded point is treated as this far away, so that
 // 1/r^2 stays finite (<= 1e8) when a light sits on a surface. The CPU model uses the same value.
@@ -40,15 +43,19 @@ using mat4 = glm::mat4;
 // tile on average, 8x the 32 per pixel the many-lights benchmark aims at: on a GPU it must not
 // take gigabytes. Lists may be longer than the average (or than TILE_LIGHT_CAPACITY).
 #define POOL_LIGHTS_PER_TILE 256
+// deferred-tree's cuts are longer (a few hundred entries at E = 0.05 on many_lights): its pool
+// holds this many per tile on average.
+#define CUT_POOL_PER_TILE 512
 // Where a tile's lights are (TileList.list.z). The pool holds the lists of all tiles; a tile that
 // finds it full falls back to its coarse tile's list (exact too: a superset, in the same order,
 // whose extra lights contribute exactly 0), and only where that overflowed as well to every light.
 #define TILE_LIST_POOL 0u    // `count` lights from entry `offset` of the pool
 #define TILE_LIST_COARSE 1u  // `count` light indices from entry `offset` of the coarse lists
 #define TILE_LIST_ALL 2u     // every light
-#define TILE_LIST_TREE 3u    // deferred-tree, a tile whose cut did not fit: each pixel takes a cut
-                             // of its own (lighting.comp), or where that does not fit either
-                             // every light (`count`, from 0)
+#define TILE_LIST_TREE                                                         \
+    3u  // deferred-tree, a tile whose cut did not fit: each pixel takes a cut \
+        // of its own (lighting.comp), or where that does not fit either       \
+        // every light (`count`, from 0)
 // llvmpipe (lavapipe) stops a shader invocation's loops after this many iterations in total,
 // shared by every loop of the shader (LP_MAX_TGSI_LOOP_ITERATIONS in gallivm), without a word:
 // the lights after that are silently dropped. No invocation may come near it on any input.
@@ -67,20 +74,21 @@ using mat4 = glm::mat4;
 // Specialisation constants (ids): what a scene does not use is compiled out of the lighting pass.
 // Each *_RUNTIME value keeps the choice at run time, read from FrameParams (the unspecialised
 // pipeline, kept to measure what specialisation buys).
-#define SPEC_SPECULAR_MODEL 0   // SPECULAR_PHONG | SPECULAR_BLINN_PHONG | SPECULAR_RUNTIME
-#define SPEC_ATTENUATION 1      // ATTENUATION_* | ATTENUATION_RUNTIME
-#define SPEC_FOG 2              // 0 = compiled out, 1 = at run time
-#define SPEC_SPECULAR_TERM 3    // 0 = gamma or every rho_s is zero: compiled out, 1 = evaluated
-#define SPEC_AMBIENT 4          // 0 = alpha or L_indirect is zero: compiled out, 1 = evaluated
-#define SPEC_DIRECTIONAL 5      // 0 = no parallel lights: the light-type test is compiled out
-#define SPEC_TILED 6            // lighting pass: 0 = every pixel loops over all lights, 1 = over its tile's list
-                                // (the culling's, or the light tree's cut)
-#define SPEC_FORWARD_MODE 7     // forward pass: FORWARD_FLAT | FORWARD_GOURAUD | FORWARD_PHONG
-#define SPEC_ALBEDO_TEXTURE 8   // 0 = no object has a texture: rho is the material's, no sampling
+#define SPEC_SPECULAR_MODEL 0  // SPECULAR_PHONG | SPECULAR_BLINN_PHONG | SPECULAR_RUNTIME
+#define SPEC_ATTENUATION 1     // ATTENUATION_* | ATTENUATION_RUNTIME
+#define SPEC_FOG 2             // 0 = compiled out, 1 = at run time
+#define SPEC_SPECULAR_TERM 3   // 0 = gamma or every rho_s is zero: compiled out, 1 = evaluated
+#define SPEC_AMBIENT 4         // 0 = alpha or L_indirect is zero: compiled out, 1 = evaluated
+#define SPEC_DIRECTIONAL 5     // 0 = no parallel lights: the light-type test is compiled out
+#define SPEC_TILED                                                                                               \
+    6                          // lighting pass: 0 = every pixel loops over all lights, 1 = over its tile's list \
+                               // (the culling's, or the light tree's cut)
+#define SPEC_FORWARD_MODE 7    // forward pass: FORWARD_FLAT | FORWARD_GOURAUD | FORWARD_PHONG
+#define SPEC_ALBEDO_TEXTURE 8  // 0 = no object has a texture: rho is the material's, no sampling
 #define SPEC_COUNT 9
-#define FORWARD_FLAT 0          // per vertex, the provoking (first) vertex's colour over the triangle
-#define FORWARD_GOURAUD 1       // per vertex, colours interpolated
-#define FORWARD_PHONG 2         // positions and normals interpolated, per fragment
+#define FORWARD_FLAT 0     // per vertex, the provoking (first) vertex's colour over the triangle
+#define FORWARD_GOURAUD 1  // per vertex, colours interpolated
+#define FORWARD_PHONG 2    // positions and normals interpolated, per fragment
 #define SPECULAR_RUNTIME 2
 #define ATTENUATION_RUNTIME 3
 
@@ -115,17 +123,17 @@ struct FineCullStep {
 
 // Per-frame constants, one uniform buffer (std140: only vec4-sized members, no padding rules to trip on).
 struct FrameParams {
-    mat4 view_proj;         // world -> clip (Vulkan clip space: y down, depth 0..1)
-    vec4 camera_position;   // xyz
-    vec4 ambient;           // rgb = L_indirect
-    vec4 weights;           // x = alpha, y = beta, z = gamma
-    vec4 attenuation;       // x = kc, y = kl, z = kq (polynomial model)
-    vec4 fog_color;         // rgb
-    vec4 fog_range;         // x = start, y = end
-    vec4 background;        // rgb
-    uvec4 modes;            // x = SPECULAR_*, y = ATTENUATION_*, z = fog enabled (0/1), w = light count
-    uvec4 extent;           // x = width, y = height
-    vec4 far_field;         // x = E, the light tree's relative error bound (deferred-tree)
+    mat4 view_proj;        // world -> clip (Vulkan clip space: y down, depth 0..1)
+    vec4 camera_position;  // xyz
+    vec4 ambient;          // rgb = L_indirect
+    vec4 weights;          // x = alpha, y = beta, z = gamma
+    vec4 attenuation;      // x = kc, y = kl, z = kq (polynomial model)
+    vec4 fog_color;        // rgb
+    vec4 fog_range;        // x = start, y = end
+    vec4 background;       // rgb
+    uvec4 modes;           // x = SPECULAR_*, y = ATTENUATION_*, z = fog enabled (0/1), w = light count
+    uvec4 extent;          // x = width, y = height
+    vec4 far_field;        // x = E, the light tree's relative error bound (deferred-tree)
 };
 
 // One light as two RGBA32F texels of a uniform texel buffer (lavapipe reads texel buffers faster
@@ -154,7 +162,9 @@ struct ForwardDraw {
 // where the pixel lies within the light's range; and the pixels with a surface.
 struct TileStats {
     uvec4 counts;  // x = evaluated, y = in range, z = covered pixels, w = pixels whose own cut
-                   // (TILE_LIST_TREE) did not fit: shaded with every light
+                   // did not fit: shaded with every light
+    uvec4 tree;    // deferred-tree: x = pixels that took a cut of their own (their tile's cut did not
+                   // fit, or its bound did not hold there), y = their nodes visited
 };
 
 // The boxes of one tile's surface points (camera-relative), one per depth slice; an empty slice has
@@ -168,6 +178,8 @@ struct TileBounds {
 // One tile's light list (pool entries are two texels per light, as GpuLight).
 struct TileList {
     uvec4 list;  // x = offset, y = count, z = TILE_LIST_*; w: the culling's own bookkeeping
+    vec4 bound;  // deferred-tree, a cut in the pool: rgb = the sum of its nodes' error bounds, which
+                 // hold at every pixel of the tile (light_tree.glsl, judge_node)
 };
 
 // The light tree (deferred-tree, docs/methods.md): a complete binary tree over the point lights,
@@ -183,72 +195,56 @@ struct GpuTreeNode {
     vec4 hi_count;        // xyz = upper corner; w = its lights (0: an empty leaf)
 };
 #define TREE_NODE_TEXELS 4
-// The spread of node k's lights about its centroid c, weighted as the centroid is: the symmetric
-// matrix S = sum w (p - c)(p - c)^T / sum w, for the second-order term of their diffuse light
-// (light_tree.glsl, cluster_scale); zero for a leaf. In the same texel buffer, after all the
-// nodes (node_spread): read only for the nodes a cut takes, so the walks' nodes stay packed.
+// What the estimate of node k's lights and its error bound need beyond the box: per channel ch,
+// the moments of the lights p_i (colours L_i) about the node's representative c (position_range),
+//   first  F_ch = sum L_i,ch (p_i - c)                 (0 at the centroid of lights of one colour)
+//   spread S_ch = sum L_i,ch (p_i - c)(p_i - c)^T      (symmetric)
+//   third  T_ch = sum L_i,ch |p_i - c|^3
+// rounded to float, and what that rounding may change, per unit of the channel's summed colour
+// L_ch: `first_z.w` x L_ch bounds |F_ch - float(F_ch)|, `third.w` x L_ch the Frobenius norm of
+// S_ch - float(S_ch) (a channel without light has moments of exactly 0). Zero for a leaf. In the same texel buffer,
+// after all the nodes (node_spread): read only for the nodes a walk may take, so the walks' nodes
+// stay packed. light_tree.glsl (cluster_correction, cluster_error) says what they estimate and bound.
 struct GpuNodeSpread {
-    vec4 diagonal;  // xyz = S_xx, S_yy, S_zz; w = trace(S)
-    vec4 off;       // xyz = S_xy, S_xz, S_yz; w = 0
+    vec4 channel[6];  // [2 ch] = (S_ch xx, yy, zz, F_ch.x), [2 ch + 1] = (S_ch xy, xz, yz, F_ch.y)
+    vec4 first_z;     // (F_r.z, F_g.z, F_b.z, rounding of F)
+    vec4 third;       // (T_r, T_g, T_b, rounding of S)
 };
-#define TREE_SPREAD_TEXELS 2
-// A tile's cut scales a node's colour by what its descendants this many levels down give the
-// tile's middle pixel (light_tree.glsl, cluster_scale), where the node's box is larger than
-// CLUSTER_SCALE_RATIO x its centroid's distance from that pixel; elsewhere by the node's own
-// spread's term. First each descendant was taken with its own spread's term; so measured on
-// many_lights (4096 lights, 640x360, E = 0.3), light cut pass and FLIP against the exact image:
-//   the node's own term everywhere                        86 ms   FLIP 0.0139
-//   four levels down everywhere                          138 ms        0.0090
-//   four levels down where the ratio passes 0.25         121 ms        0.0089
-//                                           0.35     112-137 ms        0.0090
-//                                           0.5          106 ms        0.0110
-//   five levels down (0.25)                              142 ms        0.0084
-//   six levels down (0.25)                               163 ms        0.0082
-// With the scale's wider range (light_tree.glsl, cluster_scale), at 1280x720 and E = 0.5: FLIP
-// 0.0096 four levels down (0.35), 0.0109 three, 0.0122 two; ratio 0.25 0.0094, 0.45 0.0102.
-// Descendants as their centroids alone instead of with their own spread's terms (1280x720, FLIP
-// against the exact lighting): five levels down 0.0093 at E = 0.7 and 0.0098 at 0.8 (with the
-// spread's terms 0.0079, 0.0090 and 0.0096 at 0.5, 0.7 and 0.8); six levels down 0.0069 at 0.5,
-// 0.0086 at 0.8 and 0.0095 at 1.0, where the cut is 43 entries instead of four levels' 69 at 0.5.
-#define CLUSTER_SCALE_DEPTH 6
-#define CLUSTER_SCALE_RATIO 0.35
-// At most this many descendants read per tile, for the loop limit (128 near nodes at six levels);
-// after them, each node by its own term.
-#define CLUSTER_SCALE_EVALUATIONS 8192
+#define TREE_SPREAD_TEXELS 8
 #define TREE_REACH_UNLIMITED 0.0  // every light reaches everywhere: the node may stand for them
 #define TREE_REACH_MIXED -1.0     // some lights have a range, some not: only ever refined
 // Lights a tile's cut may take (nodes, lights, and the parallel lights). A cut that needs more is
 // not taken: the tile is shaded with every light, exactly, and counted (tiles.overflow).
 #define CUT_CAPACITY 1024
-// Nodes one tile's search may visit (it walks twice: the cut counted, then copied): the loop
-// limit holds.
-#define CUT_VISITS 16384
-// The level of the tree whose nodes give the lower bound of a pixel's radiance (8 nodes) for the
-// tiles' cuts; the cut pass adds the middle pixel's own, from OWN_CUT_BOUND_LEVEL.
-#define CUT_BOUND_LEVEL 3
-// The same for a pixel's own cut (TILE_LIST_TREE), walked once, and for a tile's middle pixel
-// (128 nodes). For the own cuts on many_lights at 4096 lights, E = 0.02, 640x360, `render
-// --frames 3` took 6.8, 4.7, 4.7 and 4.8 s of CPU with levels 5, 7, 8 and 9, and 8.0 s with two
-// walks from level 3 as a tile's.
-#define OWN_CUT_BOUND_LEVEL 7
-// A pixel's own cut takes a node where its error is at most this share of E x the pixel's lower
-// bound. That bound is tight (the pixel itself, 128 nodes), so the nodes use their budget as a
-// tile's, bounded from a looser reference, do not, and their errors add up. On many_lights the
-// largest relative error was, at the full E, 1.5 E (640x360, 4096 lights, E = 0.01); at half,
-// 0.75 E at 640x360 (E = 0.02) but 1.13 E at 1280x720 (E = 0.01); at a quarter 0.76 E there,
-// as much as the tiles' cuts alone make (the first version's), for 7% more lighting time.
-#define OWN_CUT_ERROR_SHARE 0.25
-
+// Nodes each walk of a tile's cut may visit, and all the walks of a pixel's own cut together: the
+// loop limit holds.
+#define TILE_WALK_VISITS 8192
+#define OWN_CUT_VISITS 16384
+// How the walks spend the bound (light_tree.glsl, walk_cut). A first walk takes each node whose
+// bound is at most CUT_GUESS_SHARE x E x its own estimate: a short cut, whose estimate is the
+// scale G of the radiance. Then walks at a fixed threshold, CUT_THRESHOLD x E x G per node, and
+// a quarter of that in each walk after, until the bounds' sum holds: for a tile, within
+// TILE_CUT_MARGIN x E at its middle pixel (so that its dimmer pixels may prove it too), at most
+// TILE_CUT_WALKS walks; for a pixel's own cut, within E, at most OWN_CUT_WALKS (the first, where
+// its tile's cut was shaded, from that cut's sum as G, without a first walk).
+#define CUT_GUESS_SHARE 8.0
+#define CUT_THRESHOLD 0.01
+#define TILE_CUT_MARGIN 0.5
+#define TILE_CUT_WALKS 3
+#define OWN_CUT_WALKS 3
+// A pixel's own walk judges each node it visits (bounds, estimate): about 7.5 light evaluations a
+// node, and 1900 nodes a pixel on many_lights at E = 0.05 (4096 lights, 640x360, lavapipe), 10000
+// at 16384 lights. So a tile whose cut fails, and a pixel that cannot prove its tile's cut, take
+// every light where there are fewer point lights than this.
+#define OWN_CUT_MIN_LIGHTS 65536u
 // What the cut needs of one tile's surface (tile_surface.comp): boxes around its points, unit
-// normals, mirrored view directions (2 (n.v) n - v) and reflectances, and a lower bound of its
-// brightest pixel's radiance; an empty position box (lo > hi) marks a tile without surface, an
-// empty normal box one without direct light.
+// normals, mirrored view directions (2 (n.v) n - v) and reflectances; an empty position box
+// (lo > hi) marks a tile without surface, an empty normal box one without direct light.
 struct TileSurface {
-    vec4 radiance;                // rgb: the greatest of its pixels' lower bounds (the cut's reference)
-    vec4 lo, hi;                  // xyz, camera-relative positions
-    vec4 normal_lo, normal_hi;    // xyz
-    vec4 mirror_lo, mirror_hi;    // xyz
-    vec4 albedo_lo, albedo_hi;    // rgb = rho; w = shininess m
+    vec4 lo, hi;                    // xyz, camera-relative positions
+    vec4 normal_lo, normal_hi;      // xyz
+    vec4 mirror_lo, mirror_hi;      // xyz
+    vec4 albedo_lo, albedo_hi;      // rgb = rho; w = shininess m
     vec4 specular_lo, specular_hi;  // rgb = rho_s
     // The covered pixel nearest the tile's middle, as the lighting pass reads it: where the cut
     // scales a node's colour for the spread of its lights (light_tree.glsl, cluster_scale).
@@ -272,24 +268,21 @@ struct LightingStep {
 
 #ifdef __cplusplus
 static_assert(sizeof(GpuTreeNode) == 16 * TREE_NODE_TEXELS, "GpuTreeNode is four RGBA32F texels");
-static_assert(sizeof(GpuNodeSpread) == 16 * TREE_SPREAD_TEXELS, "GpuNodeSpread is two RGBA32F texels");
-static_assert(sizeof(TileSurface) == 240, "TileSurface");
+static_assert(sizeof(GpuNodeSpread) == 16 * TREE_SPREAD_TEXELS, "GpuNodeSpread is eight RGBA32F texels");
+static_assert(sizeof(TileSurface) == 224, "TileSurface");
 static_assert(sizeof(TreeCut) == 16, "TreeCut push constant");
-// (Two walks, the middle pixel's lower bound, the copy of the parallel lights, and the scale_nodes
-// loop: CUT_CAPACITY entries, each one estimate or its share of CLUSTER_SCALE_EVALUATIONS.)
-static_assert(2 * CUT_VISITS + (1 << OWN_CUT_BOUND_LEVEL) + 3 * CUT_CAPACITY + CLUSTER_SCALE_EVALUATIONS + 256 <
-                  LLVMPIPE_LOOP_LIMIT,
+// (The first walk, the threshold walks, the copy walk; the parallel lights at the middle pixel,
+// and their copy.)
+static_assert((2 + TILE_CUT_WALKS) * TILE_WALK_VISITS + 2 * CUT_CAPACITY + 256 < LLVMPIPE_LOOP_LIMIT,
               "the cut stays under the loop limit");
-static_assert(TILE_SIZE * TILE_SIZE * ((1 << CUT_BOUND_LEVEL) + 2) < LLVMPIPE_LOOP_LIMIT,
-              "the tile's lower bound stays under the loop limit");
 static_assert(CUT_CAPACITY <= LIGHTS_PER_DISPATCH, "a cut is lit in one dispatch");
-static_assert((1 << OWN_CUT_BOUND_LEVEL) + CUT_VISITS + CUT_CAPACITY + LIGHTS_PER_DISPATCH < LLVMPIPE_LOOP_LIMIT,
-              "a pixel's own cut (its lower bound, the walk, the parallel lights) and the fallback to "
-              "every light of the first range stay under the loop limit");
+static_assert(2 * CUT_CAPACITY + OWN_CUT_VISITS + LIGHTS_PER_DISPATCH + 256 < LLVMPIPE_LOOP_LIMIT,
+              "a pixel's tile's cut, its parallel lights, its own walks and the fallback to every light "
+              "of the first range stay under the loop limit");
 static_assert(sizeof(LightingStep) == 32, "LightingStep push constant");
 static_assert(sizeof(TileBounds) == 32 * CULL_SLICES, "TileBounds");
-static_assert(sizeof(TileList) == 16, "TileList");
-static_assert(sizeof(TileStats) == 16, "TileStats");
+static_assert(sizeof(TileList) == 32, "TileList");
+static_assert(sizeof(TileStats) == 32, "TileStats");
 static_assert(sizeof(FrameParams) == 64 + 9 * 16 + 16, "FrameParams layout must match std140");
 static_assert(sizeof(GpuLight) == 32, "GpuLight is two RGBA32F texels");
 static_assert(sizeof(GpuMaterial) == 32, "GpuMaterial push constant");

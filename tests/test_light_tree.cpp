@@ -26,16 +26,65 @@ using test_support::gpu;
 
 class LightTree : public test_support::GpuTest {};
 
-// Checks the tree's invariants below node k and returns the lights it holds (indices into `lights`
-// found by position and colour).
+// The leaves below node k.
+void leaves_below(const render::LightTreeNodes& t, uint32_t k, std::vector<uint32_t>& out) {
+    if (k >= t.leaf_base) {
+        if (t.nodes[k].hi_count.w == 1) out.push_back(k);
+        return;
+    }
+    leaves_below(t, 2 * k, out);
+    leaves_below(t, 2 * k + 1, out);
+}
+
+// Node k's moments (GpuNodeSpread) against their definition, in double over its leaves: the
+// first and second per channel to float's rounding (within what the rounding terms say), the
+// third and the rounding terms never below what they bound.
+void check_moments(const render::LightTreeNodes& t, uint32_t k) {
+    std::vector<uint32_t> leaves;
+    leaves_below(t, k, leaves);
+    const shared::GpuNodeSpread& m = t.spreads[k];
+    const glm::dvec3 c(glm::vec3(t.nodes[k].position_range));
+    glm::dvec3 third(0.0), first[3]{};
+    glm::dmat3 spread[3]{glm::dmat3(0.0), glm::dmat3(0.0), glm::dmat3(0.0)};
+    // The leaves hold the lights' colours rounded to float, the build summed them in double: each
+    // moment agrees to 2^-23 of the sum of its terms' magnitudes.
+    glm::dvec3 magnitude(0.0);  // sum max(L_i) |p_i - c|^p, p = 1, 2, 3
+    for (uint32_t leaf : leaves) {
+        const glm::dvec3 d = glm::dvec3(glm::vec3(t.nodes[leaf].position_range)) - c;
+        const glm::dvec3 color(glm::vec3(t.nodes[leaf].color_type));
+        for (int ch = 0; ch < 3; ++ch) {
+            first[ch] += color[ch] * d;
+            spread[ch] += color[ch] * glm::outerProduct(d, d);
+        }
+        third += color * std::pow(glm::length(d), 3.0);
+        const double r = glm::length(d), most = std::max({color.r, color.g, color.b});
+        magnitude += most * glm::dvec3(r, r * r, r * r * r);
+    }
+    const glm::dvec3 slack = std::ldexp(1.0, -23) * magnitude + 1e-30;
+    for (int ch = 0; ch < 3; ++ch) {
+        const glm::dvec3 f(m.channel[2 * ch].w, m.channel[2 * ch + 1].w, m.first_z[ch]);
+        const double summed = t.nodes[k].color_type[ch];
+        EXPECT_LE(glm::length(f - first[ch]), m.first_z.w * summed * (1.0 + 1e-6) + slack.x)
+            << "node " << k << ", channel " << ch << ": first moment";
+        const glm::dvec3 diagonal(m.channel[2 * ch]), off(m.channel[2 * ch + 1]);
+        const glm::dvec3 e = diagonal - glm::dvec3(spread[ch][0][0], spread[ch][1][1], spread[ch][2][2]);
+        const glm::dvec3 o = off - glm::dvec3(spread[ch][0][1], spread[ch][0][2], spread[ch][1][2]);
+        EXPECT_LE(std::sqrt(glm::dot(e, e) + 2.0 * glm::dot(o, o)), m.third.w * summed * (1.0 + 1e-6) + slack.y)
+            << "node " << k << ", channel " << ch << ": spread";
+        EXPECT_GE(double(m.third[ch]), third[ch] - slack.z) << "node " << k << ", channel " << ch << ": third moment";
+        EXPECT_LE(double(m.third[ch]), third[ch] * (1.0 + 1e-6) + slack.z) << "node " << k << ": third moment, tight";
+    }
+}
+
+// Checks the tree's invariants below node k and returns the lights it holds.
 int check_subtree(const render::LightTreeNodes& t, uint32_t k, int depth, int& max_depth) {
     const shared::GpuTreeNode& n = t.nodes[k];
     const int count = int(n.hi_count.w);
     max_depth = std::max(max_depth, depth);
     if (k >= t.leaf_base) {
         EXPECT_LE(count, 1) << "leaf " << k;
-        EXPECT_EQ(t.spreads[k].diagonal, glm::vec4(0.0f)) << "a leaf has no spread";
-        EXPECT_EQ(t.spreads[k].off, glm::vec4(0.0f)) << "a leaf has no spread";
+        for (const glm::vec4& texel : t.spreads[k].channel) EXPECT_EQ(texel, glm::vec4(0.0f)) << "a leaf has no spread";
+        EXPECT_EQ(t.spreads[k].third, glm::vec4(0.0f)) << "a leaf has no spread";
         return count;
     }
     const shared::GpuTreeNode &a = t.nodes[2 * k], &b = t.nodes[2 * k + 1];
@@ -55,29 +104,7 @@ int check_subtree(const render::LightTreeNodes& t, uint32_t k, int depth, int& m
     EXPECT_TRUE(glm::all(glm::lessThanEqual(glm::vec3(n.lo_reach), rep)) &&
                 glm::all(glm::lessThanEqual(rep, glm::vec3(n.hi_count))))
         << "node " << k << "'s representative lies in its box";
-    // The spread about the centroid from the children's (the parallel-axis theorem): each child's
-    // spread about its own centroid, plus its offset from this one, weighted as the centroid is.
-    glm::dmat3 spread(0.0);
-    double weight = 0;
-    for (uint32_t c : {2 * k, 2 * k + 1}) {
-        const shared::GpuTreeNode* child = &t.nodes[c];
-        if (child->hi_count.w == 0) continue;
-        const double w = double(child->color_type.r) + child->color_type.g + child->color_type.b;
-        const glm::dvec3 d = glm::dvec3(glm::vec3(child->position_range)) - glm::dvec3(rep);
-        const glm::dvec3 diagonal(t.spreads[c].diagonal), off(t.spreads[c].off);
-        const glm::dmat3 own(diagonal.x, off.x, off.y, off.x, diagonal.y, off.z, off.y, off.z, diagonal.z);
-        spread += w * (own + glm::outerProduct(d, d));
-        weight += w;
-    }
-    spread /= weight;
-    const glm::dvec3 extent = glm::dvec3(glm::vec3(n.hi_count) - glm::vec3(n.lo_reach));
-    const double tolerance = 1e-5 * glm::dot(extent, extent) + 1e-12;
-    const glm::dvec3 diagonal(t.spreads[k].diagonal), off(t.spreads[k].off);
-    for (int i = 0; i < 3; ++i) EXPECT_NEAR(diagonal[i], spread[i][i], tolerance) << "node " << k << "'s spread";
-    EXPECT_NEAR(off.x, spread[0][1], tolerance) << "node " << k << "'s spread, xy";
-    EXPECT_NEAR(off.y, spread[0][2], tolerance) << "node " << k << "'s spread, xz";
-    EXPECT_NEAR(off.z, spread[1][2], tolerance) << "node " << k << "'s spread, yz";
-    EXPECT_NEAR(t.spreads[k].diagonal.w, diagonal.x + diagonal.y + diagonal.z, tolerance) << "node " << k << "'s trace";
+    if (count > 1) check_moments(t, k);
     return count;
 }
 
@@ -112,14 +139,17 @@ TEST_F(LightTree, BuildHoldsEveryLightOnceBalanced) {
 }
 
 struct BoundCheck {
-    double worst_excess = 0;  // max over pixels of (|tree - exact| - E exact - tolerance) / peak; <= 0 holds
+    // max over pixels and channels of (|tree - exact| - b exact - tolerance) / peak, b the pixel's
+    // reported bound (Frame::error_bound): <= 0 holds
+    double worst_excess = 0;
+    double max_reported = 0;  // the greatest reported bound, which must be <= E
     double max_relative = 0;  // max |tree - exact| / exact where exact > 0
     double rmse_over_peak = 0;
     double mean_signed_relative = 0;  // mean (tree - exact) / exact, channels summed, where exact > 0
     int pixels = 0, non_finite = 0;
 };
 
-BoundCheck check_bound(const render::Frame& tree, const scene::Scene& s, double error) {
+BoundCheck check_bound(const render::Frame& tree, const scene::Scene& s) {
     scene::Scene unlimited = s;
     unlimited.attenuation.cutoff = 0;
     const scene::PreparedScene prepared = scene::prepare(unlimited);
@@ -130,11 +160,15 @@ BoundCheck check_bound(const render::Frame& tree, const scene::Scene& s, double 
     const double tolerance = test_support::lighting_tolerance(s) * peak;
     const double sum_rounding = double(exact_scene.point_lights.size() + 2) * std::ldexp(1.0, -24);
     BoundCheck c;
+    EXPECT_EQ(tree.error_bound.size(), exact.size()) << "deferred-tree reports its bound at every pixel";
     double squares = 0, signed_sum = 0;
     int signed_pixels = 0;
     for (size_t i = 0; i < exact.size(); ++i) {
         for (int ch = 0; ch < 3; ++ch) c.non_finite += std::isfinite(tree.color[4 * i + ch]) ? 0 : 1;
         if (exact[i].a == 0) continue;
+        const double bound = i < tree.error_bound.size() ? double(tree.error_bound[i]) : HUGE_VAL;
+        if (!std::isfinite(bound) || bound < 0) ++c.non_finite;
+        c.max_reported = std::max(c.max_reported, bound);
         ++c.pixels;
         const double e = exact[i].r + exact[i].g + exact[i].b;
         if (e > 0) {
@@ -144,7 +178,7 @@ BoundCheck check_bound(const render::Frame& tree, const scene::Scene& s, double 
         for (int ch = 0; ch < 3; ++ch) {
             const double diff = std::abs(double(tree.color[4 * i + ch]) - exact[i][ch]);
             squares += diff * diff;
-            const double allowed = (error + sum_rounding) * exact[i][ch] + tolerance;
+            const double allowed = (bound + sum_rounding) * exact[i][ch] + tolerance;
             c.worst_excess = std::max(c.worst_excess, (diff - allowed) / peak);
             if (exact[i][ch] > 0) c.max_relative = std::max(c.max_relative, diff / exact[i][ch]);
         }
@@ -152,6 +186,15 @@ BoundCheck check_bound(const render::Frame& tree, const scene::Scene& s, double 
     c.rmse_over_peak = c.pixels ? std::sqrt(squares / (3.0 * c.pixels)) / peak : 0;
     c.mean_signed_relative = signed_pixels ? signed_sum / signed_pixels : 0;
     return c;
+}
+
+// What every render of the tree must give: finite values, the measured error within the reported
+// bound at every pixel, the reported bound within E (up to the float arithmetic of the proof).
+void expect_bound_holds(const BoundCheck& c, double error, const std::string& what) {
+    EXPECT_EQ(c.non_finite, 0) << what;
+    EXPECT_GT(c.pixels, 0) << what;
+    EXPECT_LE(c.worst_excess, 0.0) << what << ": measured error beyond the reported bound";
+    EXPECT_LE(c.max_reported, error * (1.0 + 1e-5)) << what << ": reported bound beyond E";
 }
 
 render::Frame render_tree(scene::Scene s, double error, uint32_t pool_entries = 0) {
@@ -184,15 +227,16 @@ TEST_F(LightTree, ErrorStaysWithinTheBoundOnStressScenes) {
             const scene::Scene s = stress_scene(count, spread);
             for (double error : {0.0, 0.02, 0.2}) {
                 const render::Frame f = render_tree(s, error);
-                const BoundCheck c = check_bound(f, s, error);
+                const BoundCheck c = check_bound(f, s);
                 std::printf(
-                    "%6d lights, spread %g, E %.2f: cut %.1f (max %d), overflow %d, own cuts %d, max rel %.2e, "
-                    "rmse %.2e peak\n",
+                    "%6d lights, spread %g, E %.2f: cut %.1f (max %d), overflow %d, own-cut pixels %llu, max rel %.2e "
+                    "(bound %.2e), rmse %.2e peak\n",
                     count, spread, error, f.stats.mean_lights_per_tile, f.stats.max_lights_per_tile, f.stats.overflow_tiles,
-                    f.stats.own_cut_tiles, c.max_relative, c.rmse_over_peak);
-                EXPECT_EQ(c.non_finite, 0);
-                EXPECT_GT(c.pixels, 0);
-                EXPECT_LE(c.worst_excess, 0.0) << count << " lights, spread " << spread << ", E " << error;
+                    static_cast<unsigned long long>(f.stats.own_cut_pixels), c.max_relative, c.max_reported,
+                    c.rmse_over_peak);
+                expect_bound_holds(
+                    c, error,
+                    std::to_string(count) + " lights, spread " + std::to_string(spread) + ", E " + std::to_string(error));
             }
         }
 }
@@ -225,35 +269,53 @@ TEST_F(LightTree, ZeroErrorIsTheExactImageAndOverflowIsExact) {
     }
 }
 
-TEST_F(LightTree, AFullPoolSendsThePixelsToCutsOfTheirOwn) {
-    // With a parallel light, which a pixel's own cut adds after its nodes, as a tile's cut does.
+TEST_F(LightTree, AFullPoolShadesTheTileWithEveryLight) {
+    // With a parallel light, which a tile's cut adds after its nodes. Below OWN_CUT_MIN_LIGHTS a
+    // tile that finds the pool full takes every light: exact, its bound 0.
     scene::Scene s = stress_scene(1000, 10.0, 37, 23);
     s.directional_lights.push_back({glm::normalize(glm::dvec3(-1.0, -2.0, 0.5)), {0.4, 0.35, 0.3}});
-    const render::Frame tree = render_tree(s, 0.2, 50);
-    EXPECT_GT(tree.stats.own_cut_tiles, 0) << "tiles that found the pool full";
-    EXPECT_EQ(tree.stats.overflow_tiles, 0);
-    EXPECT_EQ(tree.stats.all_lights_pixels, 0u);
-    EXPECT_LE(tree.stats.pool_used, 50u);
-    const BoundCheck c = check_bound(tree, s, 0.2);
-    EXPECT_EQ(c.non_finite, 0);
-    EXPECT_LE(c.worst_excess, 0.0);
+    const render::Frame tree = render_tree(s, 0.2, 2000);
+    EXPECT_GT(tree.stats.overflow_tiles, 0) << "tiles that found the pool full";
+    EXPECT_LT(tree.stats.overflow_tiles, tree.stats.covered_tiles) << "and tiles that took a cut";
+    EXPECT_LE(tree.stats.pool_used, 2000u);
+    expect_bound_holds(check_bound(tree, s), 0.2, "a full pool");
 }
 
-TEST_F(LightTree, APixelWhoseOwnCutDoesNotFitTakesEveryLight) {
-    // A bound so tight that nodes are refined to single lights: no tile's cut fits, and most
-    // pixels' own walks do not either (2 x 20000 visits > CUT_VISITS; those facing away from many
-    // lights skip them and fit). Two light ranges (20000 > LIGHTS_PER_DISPATCH): the pixels that
-    // walked in vain take every light over both, those that took their own cut nothing more in the
-    // second. Exact either way.
-    const double error = 1e-7;
-    const scene::Scene s = stress_scene(20000, 10.0, 37, 23);
-    const render::Frame tree = render_tree(s, error);
-    EXPECT_EQ(tree.stats.own_cut_tiles, tree.stats.covered_tiles);
-    EXPECT_GT(tree.stats.all_lights_pixels, tree.stats.covered_pixels / 2);
-    EXPECT_LT(tree.stats.all_lights_pixels, tree.stats.covered_pixels) << "some pixels took their own cut";
-    const BoundCheck c = check_bound(tree, s, error);
-    EXPECT_EQ(c.non_finite, 0);
-    EXPECT_LE(c.worst_excess, 0.0);
+TEST_F(LightTree, TheTerminatorAndAChannelWithoutLightAreBounded) {
+    // A tile's cut is chosen at its middle pixel; a pixel far dimmer (a sphere's terminator, no
+    // ambient, lights from the side) must prove it too, or take every light. Lights of a colour
+    // without blue, on a surface with and without it: a node's bound in a channel without light
+    // is exactly 0 (with a rounding term of the other channels there, every node was refined to
+    // single lights and every tile took every light). A fifth of the lights lie below the floor
+    // (behind it: exactly 0).
+    scene::Scene s = test_support::small_scene(64, 40);
+    s.shading.ambient = {0.0, 0.0, 0.0};
+    // Diffuse only: a glossy sphere's tiles (mirror directions spread wide) bound their specular
+    // so loosely that their cuts do not fit, and they take every light.
+    for (scene::Object& o : s.objects) o.material.specular = {0.0, 0.0, 0.0};
+    s.objects[1].material.albedo = {0.8, 0.5, 0.0};
+    s.point_lights.clear();
+    for (int i = 0; i < 3000; ++i) {
+        const double u = std::sin(i * 12.9898 + 1.0) * 43758.5453, v = std::sin(i * 78.233) * 12345.678;
+        const double w = std::sin(i * 39.346) * 23421.631;
+        const double a = u - std::floor(u), b = v - std::floor(v), c = w - std::floor(w);
+        const glm::dvec3 ball = glm::dvec3(a - 0.5, b - 0.5, c - 0.5);
+        const glm::dvec3 centre = i % 5 == 0 ? glm::dvec3(8.0, -1.0, 0.5) : glm::dvec3(8.0, 1.0, 0.5);
+        s.point_lights.push_back({centre + ball, glm::dvec3(0.3 + a, 0.5 * b, 0.0) * (200.0 / 3000.0), std::nullopt});
+    }
+    for (double error : {0.05, 0.3}) {
+        const render::Frame f = render_tree(s, error);
+        const BoundCheck c = check_bound(f, s);
+        std::printf(
+            "terminator, E %.2f: cut %.1f, overflow %d, own-cut pixels %llu, every light %llu, max rel %.2e, "
+            "bound %.2e\n",
+            error, f.stats.mean_lights_per_tile, f.stats.overflow_tiles,
+            static_cast<unsigned long long>(f.stats.own_cut_pixels),
+            static_cast<unsigned long long>(f.stats.all_lights_pixels), c.max_relative, c.max_reported);
+        expect_bound_holds(c, error, "terminator, E " + std::to_string(error));
+        EXPECT_LT(f.stats.mean_lights_per_tile, 20.0) << "the far lights' nodes taken whole";
+        EXPECT_LT(f.stats.overflow_tiles, f.stats.covered_tiles / 2) << "most tiles' cuts fit and hold";
+    }
 }
 
 TEST_F(LightTree, LightsWithARangeKeepTheirWindow) {
@@ -268,54 +330,58 @@ TEST_F(LightTree, LightsWithARangeKeepTheirWindow) {
     // Half with a range, half without: the bound holds for the whole.
     for (size_t i = 0; i < s.point_lights.size(); i += 2) s.point_lights[i].range.reset();
     const render::Frame mixed = render_tree(s, 0.2);
-    const BoundCheck c = check_bound(mixed, s, 0.2);
-    EXPECT_LE(c.worst_excess, 0.0);
+    expect_bound_holds(check_bound(mixed, s), 0.2, "half with a range");
 }
 
 TEST_F(LightTree, EveryTermAndSizeWithinTheBound) {
-    // Fog, parallel lights, Blinn-Phong, polynomial attenuation; odd sizes and one pixel.
+    // Fog, parallel lights, Blinn-Phong (also at m = 10000), polynomial attenuation and none;
+    // odd sizes and one pixel.
     for (auto [width, height] : {std::pair{37, 23}, std::pair{1, 1}, std::pair{64, 40}}) {
         scene::Scene s = stress_scene(3000, 30.0, width, height);
         s.fog = {true, 2.0, 12.0, {0.3, 0.3, 0.35}};
         s.directional_lights.push_back({glm::normalize(glm::dvec3(-1.0, -2.0, 0.5)), {0.4, 0.35, 0.3}});
+        const std::string size = std::to_string(width) + "x" + std::to_string(height);
         for (auto specular : {scene::SpecularModel::phong, scene::SpecularModel::blinn_phong}) {
             s.shading.specular = specular;
             const render::Frame f = render_tree(s, 0.1);
-            const BoundCheck c = check_bound(f, s, 0.1);
-            EXPECT_EQ(c.non_finite, 0);
-            EXPECT_LE(c.worst_excess, 0.0) << width << "x" << height;
+            expect_bound_holds(check_bound(f, s), 0.1,
+                               size + (specular == scene::SpecularModel::phong ? " Phong" : " Blinn"));
         }
+        scene::Scene glossy = s;
+        for (scene::Object& o : glossy.objects) o.material.shininess = 10000.0;
+        expect_bound_holds(check_bound(render_tree(glossy, 0.1), glossy), 0.1, size + " Blinn, m = 10000");
         s.attenuation = {scene::AttenuationModel::polynomial, 1.0, 0.5, 0.25, 0.0, 0.1};
-        const render::Frame f = render_tree(s, 0.1);
-        EXPECT_LE(check_bound(f, s, 0.1).worst_excess, 0.0) << "polynomial, " << width << "x" << height;
+        expect_bound_holds(check_bound(render_tree(s, 0.1), s), 0.1, size + " polynomial");
+        s.attenuation.model = scene::AttenuationModel::none;
+        expect_bound_holds(check_bound(render_tree(s, 0.1), s), 0.1, size + " no attenuation");
     }
 }
 
 TEST_F(LightTree, AtTheLoopLimit) {
-    // 65536 and 200000 lights: the walks, the lower bound and the lighting stay under llvmpipe's
-    // loop limit (a dropped range would show as a dark image far outside the bound).
+    // 65536 and 200000 lights: the walks and the lighting stay under llvmpipe's loop limit (a
+    // dropped range would show as a dark image far outside the bound); from OWN_CUT_MIN_LIGHTS on,
+    // a tile whose cut does not fit sends its pixels to cuts of their own.
     for (int count : {65536, 200000}) {
-        const scene::Scene s = stress_scene(count, 30.0, 32, 20);
+        scene::Scene s = stress_scene(count, 30.0, 32, 20);
+        // A parallel light, which a pixel's own cut adds after its nodes.
+        s.directional_lights.push_back({glm::normalize(glm::dvec3(-1.0, -2.0, 0.5)), {0.4, 0.35, 0.3}});
         const render::Frame f = render_tree(s, 0.2);
-        const BoundCheck c = check_bound(f, s, 0.2);
+        const BoundCheck c = check_bound(f, s);
         std::printf(
             "%d lights: cut %.1f, overflow %d, own cuts %d (every light: %llu pixels), max rel %.2e, "
             "tree built in %.1f ms\n",
             count, f.stats.mean_lights_per_tile, f.stats.overflow_tiles, f.stats.own_cut_tiles,
             static_cast<unsigned long long>(f.stats.all_lights_pixels), c.max_relative, f.light_tree_build_ms);
-        EXPECT_EQ(c.non_finite, 0);
-        EXPECT_LE(c.worst_excess, 0.0) << count << " lights";
-        EXPECT_GT(f.stats.own_cut_tiles, 0) << "pixels' own cuts over several light ranges";
+        expect_bound_holds(c, 0.2, std::to_string(count) + " lights");
+        static_assert(OWN_CUT_MIN_LIGHTS <= 65536);
+        EXPECT_GT(f.stats.own_cut_pixels, 0u) << "pixels' own cuts over several light ranges";
     }
 }
 
 TEST_F(LightTree, TheSpreadOfANodesLightsLeavesNoBias) {
     // Lights over a floor, most of them far away, in a flat layer: the nodes the cut takes are
     // flat, and their centroids alone (without the second-order term of their spread, which
-    // cluster_scale adds) would leave every pixel darker than the exact image. Measured, mean
-    // signed relative error: -0.12% with the estimates from the nodes' descendants, -0.20% with
-    // each node's own term alone, -0.23% with the terms of the wrong sign, -0.65% without the
-    // term; the bound holds in each case.
+    // shade_cluster adds) would leave every pixel darker than the exact image.
     scene::Scene s = test_support::small_scene(64, 40);
     s.shading.ambient = {0.0, 0.0, 0.0};  // only the lights' light, so that their error is all there is
     s.point_lights.clear();
@@ -328,32 +394,28 @@ TEST_F(LightTree, TheSpreadOfANodesLightsLeavesNoBias) {
     }
     const double error = 0.5;
     const render::Frame f = render_tree(s, error);
-    const BoundCheck c = check_bound(f, s, error);
-    EXPECT_EQ(c.non_finite, 0);
-    EXPECT_LE(c.worst_excess, 0.0);
+    const BoundCheck c = check_bound(f, s);
+    expect_bound_holds(c, error, "flat layer");
     std::printf("E %.1f: mean signed relative error %.2e over %d pixels, cut %.1f\n", error, c.mean_signed_relative,
                 c.pixels, f.stats.mean_lights_per_tile);
     EXPECT_LT(std::abs(c.mean_signed_relative), 0.0018) << "the centroids' bias, which the spread's term removes";
 }
 
-TEST_F(LightTree, TheScaleAtTheMiddlePixelHoldsAcrossSilhouettes) {
-    // A tile's cut scales its nodes by what they give the tile's middle pixel (cluster_scale). In
-    // a tile across a silhouette that pixel lies on a sphere, near lights that face it, and the
-    // rest on the floor behind, or the other way round: the scale must stay where the node's
-    // error is bounded at every pixel of the tile. Taken as estimated, it measured a largest
-    // relative error of 1.47 here (E 0.3; 12 at 1280x720 with 4096 lights); held, 0.100.
+TEST_F(LightTree, TheBoundHoldsAcrossSilhouettes) {
+    // A tile's cut is chosen at its middle pixel. In a tile across a silhouette that pixel lies on
+    // a sphere, near lights that face it, and the rest on the floor behind, or the other way
+    // round: each node's bound holds at every pixel of the tile, and each pixel proves the sum.
     scene::Scene s = scene::load_scene_file(std::string(SHADELAB_SOURCE_DIR) + "/assets/many_lights.json");
     s.width = 320;
     s.height = 180;
     s.attenuation.cutoff = 0;
     scene::replace_lights(s, 1024);
-    for (double error : {0.3, 0.5}) {
+    for (double error : {0.05, 0.3}) {
         const render::Frame f = render_tree(s, error);
-        const BoundCheck c = check_bound(f, s, error);
-        std::printf("many_lights 320x180, 1024 lights, E %.1f: max rel %.3f, mean signed %.2e, rmse/peak %.3e, cut %.1f\n",
+        const BoundCheck c = check_bound(f, s);
+        std::printf("many_lights 320x180, 1024 lights, E %.2f: max rel %.3f, mean signed %.2e, rmse/peak %.3e, cut %.1f\n",
                     error, c.max_relative, c.mean_signed_relative, c.rmse_over_peak, f.stats.mean_lights_per_tile);
-        EXPECT_EQ(c.non_finite, 0);
-        EXPECT_LE(c.worst_excess, 0.0) << "E " << error;
+        expect_bound_holds(c, error, "many_lights, E " + std::to_string(error));
     }
 }
 

@@ -48,7 +48,8 @@ TEST(PipelineInterface, ReflectsTheLightingShadersBindings) {
                                                     texels,
                                                     storage,
                                                     texels,
-                                                    texels};
+                                                    texels,
+                                                    VK_DESCRIPTOR_TYPE_STORAGE_IMAGE};
     ASSERT_EQ(b.size(), expected.size());
     for (const gpu::ShaderBinding& s : b) {
         EXPECT_EQ(s.set, 0u);

@@ -9,6 +9,7 @@
 #include "scene/message_format.h"
 #include "scene/scene_budget.h"
 #include "scene/scene_file.h"
+#include "shared.h"
 
 namespace {
 
@@ -458,8 +459,9 @@ TEST(SceneBudget, EstimateCountsGeneratedLightsAndTheListPool) {
     ASSERT_EQ(needs.size(), 5u);
     EXPECT_EQ(needs[0].field, file + ": light_generators");
     EXPECT_EQ(needs[0].what, "1000000 lights");
-    EXPECT_EQ(needs[3].bytes, 4096ull * 4096 * 256);                   // the image and its copies
-    EXPECT_EQ(needs[4].bytes, 512ull * 512 * 256 * 32);                // 256 lights per 8x8 tile, 32 bytes each
+    EXPECT_EQ(needs[3].bytes, 4096ull * 4096 * 256);  // the image and its copies
+    EXPECT_EQ(needs[4].bytes,
+              512ull * 512 * CUT_POOL_PER_TILE * 32);  // deferred-tree's entries per 8x8 tile, 32 bytes each
     EXPECT_EQ(scene::estimate_memory(s, false, "--size").size(), 4u);  // no lists without the tiled method
 }
 

@@ -31,13 +31,15 @@ void write_color_exr(const std::string& path, const render::Frame& f) {
     write_exr(path, f.width, f.height, planar(pixels, {"R", "G", "B", "A"}));
 }
 
-void write_aov_exr(const std::string& path, const render::GBufferContents& g) {
+// The G-buffer's layers, and deferred-tree's error_bound (its proven relative error per pixel).
+void write_aov_exr(const std::string& path, const render::GBufferContents& g, const std::vector<float>& error_bound) {
     std::vector<glm::vec4> world(g.position.size());  // the contract's P is world space
     for (size_t i = 0; i < world.size(); ++i) world[i] = glm::vec4(glm::vec3(g.world_position(i)), g.position[i].w);
     auto channels = planar(world, {"P.X", "P.Y", "P.Z", "A"});
     for (auto&& c : planar(g.normal, {"N.X", "N.Y", "N.Z", "shininess"})) channels.push_back(std::move(c));
     for (auto&& c : planar(g.albedo, {"albedo.R", "albedo.G", "albedo.B"})) channels.push_back(std::move(c));
     for (auto&& c : planar(g.specular, {"specular.R", "specular.G", "specular.B"})) channels.push_back(std::move(c));
+    if (!error_bound.empty()) channels.push_back({"error_bound", error_bound});
     write_exr(path, g.width, g.height, channels);
 }
 
@@ -60,7 +62,7 @@ void write_render_output(OutputDir& out, const scene::Scene& scene, const render
     if (run.validation_errors > 0)
         throw std::runtime_error(std::to_string(run.validation_errors) + " Vulkan validation errors; nothing written");
     write_color_exr(out.file("color.exr"), frame);
-    if (render::is_deferred(frame.method)) write_aov_exr(out.file("aov.exr"), frame.gbuffer);
+    if (render::is_deferred(frame.method)) write_aov_exr(out.file("aov.exr"), frame.gbuffer, frame.error_bound);
     write_png_preview(out.file("color.png"), frame.width, frame.height, frame.color, exposure);
     write_json(out.file("scene.json"), render::scene_report(scene));
     write_json(out.file("timings.json"), render::timings_report(frame, run));

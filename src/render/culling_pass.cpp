@@ -41,11 +41,12 @@ TileLists create_tile_lists(const gpu::Context& ctx, VkExtent2D image, TileListU
         throw gpu::VulkanError("image " + std::to_string(image.width) + "x" + std::to_string(image.height) +
                                " is too large for the coarse light lists on " + ctx.device_name() +
                                "; use a smaller --size");
-    // The pool: POOL_LIGHTS_PER_TILE per tile on average (no more than every tile listing every
-    // light), or `pool_entries`; at most what one storage buffer and one texel buffer may hold. A
+    // The pool: POOL_LIGHTS_PER_TILE per tile on average (CUT_POOL_PER_TILE for the light tree's
+    // cuts; no more than every tile listing every light), or `pool_entries`; at most what one storage buffer and one texel buffer may hold. A
     // tile that finds it full is shaded with its coarse tile's list instead.
+    const uint32_t per_tile = use == TileListUse::cut ? CUT_POOL_PER_TILE : POOL_LIGHTS_PER_TILE;
     VkDeviceSize entries =
-        pool_entries > 0 ? pool_entries : tiles * std::min<uint32_t>(std::max(light_count, 1u), POOL_LIGHTS_PER_TILE);
+        pool_entries > 0 ? pool_entries : tiles * std::min<uint32_t>(std::max(light_count, 1u), per_tile);
     entries = std::min<VkDeviceSize>({entries, limits.maxStorageBufferRange / sizeof(shared::GpuLight),
                                       limits.maxTexelBufferElements / 2, 0x7FFFFFFFu / 2});
     if (!listed) entries = 1;

@@ -11,8 +11,7 @@ namespace {
 // Each step's bindings, in binding order (shaders/tile_surface.comp, light_cut.comp).
 using namespace gpu::binding;
 constexpr gpu::Binding surface_bindings[] = {{uniform, "FrameBlock"}, {image, "g_position"}, {image, "g_normal"},
-                                             {image, "g_albedo"},     {image, "g_specular"}, {storage, "Surfaces"},
-                                             {texels, "nodes"}};
+                                             {image, "g_albedo"},     {image, "g_specular"}, {storage, "Surfaces"}};
 constexpr gpu::Binding cut_bindings[] = {{uniform, "FrameBlock"}, {storage, "Surfaces"}, {texels, "nodes"},
                                          {texels, "lights"},      {storage, "Lists"},    {storage, "ListPool"},
                                          {storage, "PoolUse"}};
@@ -34,8 +33,7 @@ const gpu::Pipeline& LightCutPass::surface_pipeline(GBufferPrecision precision) 
     if (it != surface_pipelines_.end()) return it->second;
     const auto spirv =
         precision == GBufferPrecision::fp32 ? gpu::shaders::tile_surface_comp() : gpu::shaders::tile_surface_fp16_comp();
-    return surface_pipelines_
-        .emplace(precision, create_compute_step(ctx_, "tile_surface", spirv, surface_bindings, sizeof(shared::TreeCut)))
+    return surface_pipelines_.emplace(precision, create_compute_step(ctx_, "tile_surface", spirv, surface_bindings, 0))
         .first->second;
 }
 
@@ -48,10 +46,9 @@ void LightCutPass::record(VkCommandBuffer cmd, const GBuffer& g, const LightTree
 
     const shared::TreeCut push{{tree.leaf_base, tree.lights, lights.count, 0u}};  // as the lighting pass's
     const gpu::Pipeline& surface = surface_pipeline(g.precision);
-    bind_compute_step(ctx_, cmd, surface,
-                      {frame_params.buffer, g.position.view, g.normal.view, g.albedo.view, g.specular.view,
-                       l.surfaces.buffer, tree.view.view});
-    vkCmdPushConstants(cmd, surface.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+    bind_compute_step(
+        ctx_, cmd, surface,
+        {frame_params.buffer, g.position.view, g.normal.view, g.albedo.view, g.specular.view, l.surfaces.buffer});
     vkCmdDispatch(cmd, groups(l.tiles.width, CULL_GROUP), groups(l.tiles.height, CULL_GROUP), 1);
     written_for_compute(cmd, {&l.surfaces});
 

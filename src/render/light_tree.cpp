@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <numeric>
 #include <string>
@@ -11,6 +12,13 @@
 
 namespace render {
 namespace {
+
+// A bound in float: the nearest float at or above `x` (x >= 0).
+float rounded_up(double x) {
+    const float out = float(x);
+    return double(out) < x ? std::nextafter(out, 3.4e38f) : out;
+}
+glm::vec3 rounded_up(glm::dvec3 x) { return {rounded_up(x.x), rounded_up(x.y), rounded_up(x.z)}; }
 
 struct TreeBuilder {
     const std::vector<glm::vec3>& position;  // float, camera-relative: what the GPU holds
@@ -44,12 +52,12 @@ struct TreeBuilder {
         summarise(k, first, last);
     }
 
-    void summarise(uint32_t k, uint32_t first, uint32_t last) {
+    void summarise(uint32_t k, uint32_t first_index, uint32_t last) {
         glm::vec3 lo(3e38f), hi(-3e38f);
         glm::dvec3 color(0.0), weighted(0.0), plain(0.0);
         double weight = 0, reach = 0;
         bool limited = false, unlimited = false;
-        for (uint32_t i = first; i < last; ++i) {
+        for (uint32_t i = first_index; i < last; ++i) {
             const uint32_t l = order[i];
             lo = glm::min(lo, position[l]);
             hi = glm::max(hi, position[l]);
@@ -63,33 +71,54 @@ struct TreeBuilder {
             else
                 unlimited = true;
         }
-        const uint32_t count = last - first;
+        const uint32_t count = last - first_index;
         // The centroid of the lights weighted by intensity (where it rounds out of the box, the
         // nearest point of the box): the error bound holds wherever in the box it lies.
         const glm::dvec3 centre = weight > 0 ? weighted / weight : plain / double(count);
-        const glm::vec3 representative = count == 1 ? position[order[first]] : glm::clamp(glm::vec3(centre), lo, hi);
-        // The spread about the representative, weighted as the centroid is: a second pass, since
-        // second moments summed in the first would cancel to noise far from the origin.
-        glm::dvec3 diagonal(0.0), off(0.0);
+        const glm::vec3 representative = count == 1 ? position[order[first_index]] : glm::clamp(glm::vec3(centre), lo, hi);
+        // The moments about the representative (GpuNodeSpread): a second pass, since moments
+        // summed in the first would cancel to noise far from the origin.
+        shared::GpuNodeSpread spread{};
         if (count > 1) {
-            for (uint32_t i = first; i < last; ++i) {
+            glm::dvec3 first[3] = {glm::dvec3(0.0), glm::dvec3(0.0), glm::dvec3(0.0)};
+            glm::dvec3 diagonal[3] = {glm::dvec3(0.0), glm::dvec3(0.0), glm::dvec3(0.0)};
+            glm::dvec3 off[3] = {glm::dvec3(0.0), glm::dvec3(0.0), glm::dvec3(0.0)};
+            glm::dvec3 third(0.0);
+            for (uint32_t i = first_index; i < last; ++i) {
                 const uint32_t l = order[i];
-                const double w = weight > 0 ? lights[l].color.r + lights[l].color.g + lights[l].color.b : 1.0;
                 const glm::dvec3 d = glm::dvec3(position[l]) - glm::dvec3(representative);
-                diagonal += w * d * d;
-                off += w * glm::dvec3(d.x * d.y, d.x * d.z, d.y * d.z);
+                const double d2 = glm::dot(d, d);
+                for (int ch = 0; ch < 3; ++ch) {
+                    const double c = lights[l].color[ch];
+                    first[ch] += c * d;
+                    diagonal[ch] += c * d * d;
+                    off[ch] += c * glm::dvec3(d.x * d.y, d.x * d.z, d.y * d.z);
+                }
+                third += lights[l].color * (d2 * std::sqrt(d2));
             }
-            const double total = weight > 0 ? weight : double(count);
-            diagonal /= total, off /= total;
+            // The rounding per unit of the channel's colour: a channel without light has moments
+            // of exactly 0, and no rounding to bound.
+            double first_rounding = 0, spread_rounding = 0;
+            for (int ch = 0; ch < 3; ++ch) {
+                const glm::vec3 f(first[ch]), dg(diagonal[ch]), of(off[ch]);
+                spread.channel[2 * ch] = glm::vec4(dg, f.x);
+                spread.channel[2 * ch + 1] = glm::vec4(of, f.y);
+                spread.first_z[ch] = f.z;
+                if (color[ch] <= 0) continue;
+                first_rounding = std::max(first_rounding, glm::length(glm::dvec3(f) - first[ch]) / color[ch]);
+                const glm::dvec3 e = glm::dvec3(dg) - diagonal[ch], o = glm::dvec3(of) - off[ch];
+                spread_rounding = std::max(spread_rounding, std::sqrt(glm::dot(e, e) + 2.0 * glm::dot(o, o)) / color[ch]);
+            }
+            spread.first_z.w = rounded_up(first_rounding);
+            spread.third = glm::vec4(rounded_up(third), rounded_up(spread_rounding));
         }
-        const float range = count == 1 ? float(lights[order[first]].range.value_or(0.0)) : 0.0f;
+        const float range = count == 1 ? float(lights[order[first_index]].range.value_or(0.0)) : 0.0f;
         const float reach_w = limited && unlimited ? float(TREE_REACH_MIXED)
                               : limited            ? float(reach)
                                                    : float(TREE_REACH_UNLIMITED);
         nodes[k] = {glm::vec4(representative, range), glm::vec4(glm::vec3(color), float(LIGHT_POINT)),
                     glm::vec4(lo, reach_w), glm::vec4(hi, float(count))};
-        spreads[k] = {glm::vec4(glm::vec3(diagonal), float(diagonal.x + diagonal.y + diagonal.z)),
-                      glm::vec4(glm::vec3(off), 0.0f)};
+        spreads[k] = spread;
     }
 };
 

@@ -25,7 +25,8 @@ constexpr gpu::Binding lighting_bindings[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER
                                               {texels, "pool"},
                                               {storage, "Stats"},
                                               {texels, "coarse_light"},
-                                              {texels, "nodes"}};
+                                              {texels, "nodes"},
+                                              {image, "out_error_bound"}};
 
 }  // namespace
 
@@ -34,11 +35,16 @@ gpu::Image create_lighting_output(const gpu::Context& ctx, VkExtent2D extent) {
                              VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
 }
 
+gpu::Image create_error_bound_image(const gpu::Context& ctx, VkExtent2D extent) {
+    return gpu::create_image(ctx, extent, error_bound_format, VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
+}
+
 gpu::PassUses LightingPass::uses(const GBuffer& g, const TileLists& lists, const gpu::Buffer& stats,
-                                 const gpu::Image& output) {
+                                 const gpu::Image& output, const gpu::Image& error_bound) {
     gpu::PassUses uses;
     for (const gpu::Image* image : g.color_images()) uses.images.push_back({image, gpu::use::compute_read});
     uses.images.push_back({&output, gpu::use::compute_read_write, true});  // the first light range overwrites it
+    uses.images.push_back({&error_bound, gpu::use::compute_read_write, true});
     // The all-lights method binds the lists but never writes or reads them: no barrier follows.
     for (const gpu::Buffer* b : {&lists.lists, &lists.pool, &lists.coarse_indices})
         uses.buffers.push_back({b, gpu::use::compute_read});
@@ -59,7 +65,7 @@ const gpu::Pipeline& LightingPass::pipeline(const Specialisation& spec, GBufferP
 
 void LightingPass::record(VkCommandBuffer cmd, const Specialisation& spec, const GBuffer& g, const LightBuffer& lights,
                           const gpu::Buffer& frame_params, const TileLists& lists, const LightTree* tree,
-                          const gpu::Buffer& stats, const gpu::Image& output) {
+                          const gpu::Buffer& stats, const gpu::Image& output, const gpu::Image& error_bound) {
     zero_for_compute(cmd, stats);  // the counters accumulate with atomics
 
     const gpu::Pipeline& p = pipeline(spec, g.precision);
@@ -69,7 +75,7 @@ void LightingPass::record(VkCommandBuffer cmd, const Specialisation& spec, const
                                                         g.specular.view, lights.view.view, output.view, lists.lists.buffer,
                                                         lists.pool_view.view, stats.buffer, lists.coarse_index_view.view,
                                                         // without a tree no pixel walks one: any texels will do
-                                                        tree ? tree->view.view : lights.view.view}));
+                                                        tree ? tree->view.view : lights.view.view, error_bound.view}));
     const VkExtent2D tiles = tile_grid(output.extent);
     // No list is longer than the light count: that many entries, a bounded range per dispatch,
     // each adding to the sum the one before left in `output`.

@@ -16,6 +16,7 @@ size_t texel_bytes(VkFormat format) {
         case VK_FORMAT_R32G32B32A32_SFLOAT: return 16;
         case VK_FORMAT_R16G16B16A16_SFLOAT:
         case VK_FORMAT_R16G16B16A16_UNORM: return 8;
+        case VK_FORMAT_R32_SFLOAT: return 4;
         default: throw std::invalid_argument("readback: unexpected image format");
     }
 }
@@ -54,14 +55,16 @@ ReadbackTarget::ReadbackTarget(const gpu::Context& ctx, const ViewTargets& targe
     std::vector<const gpu::Image*> images;
     if (targets.gbuffer) images = targets.gbuffer->color_images();
     if (targets.color()) images.push_back(targets.color());
+    const MethodPasses m = method_passes(targets.method);
+    if (targets.error_bound && m.light_cut) images.push_back(&*targets.error_bound);
     gbuffer_ = bool(targets.gbuffer);
     color_ = targets.color() != nullptr;
+    error_bound_ = targets.error_bound && m.light_cut;
     for (const gpu::Image* image : images) {
         const VkDeviceSize bytes = VkDeviceSize(image->extent.width) * image->extent.height * texel_bytes(image->format);
         copies_.push_back(
             {image, gpu::create_buffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::BufferMemory::readback)});
     }
-    const MethodPasses m = method_passes(targets.method);
     if (!targets.lists || !(m.culling || m.light_cut)) return;
     std::vector<const gpu::Buffer*> sources{&targets.lists->lists, &targets.lists->pool_used};
     if (m.culling) sources.push_back(&targets.lists->coarse_counts);
@@ -113,7 +116,11 @@ std::vector<glm::vec4> ReadbackTarget::specular() const {
 }
 
 std::vector<float> ReadbackTarget::color() const {
-    return color_ ? elements<float>(copies_.back().buffer) : std::vector<float>{};
+    return color_ ? elements<float>(copies_[copies_.size() - (error_bound_ ? 2 : 1)].buffer) : std::vector<float>{};
+}
+
+std::vector<float> ReadbackTarget::error_bound() const {
+    return error_bound_ ? elements<float>(copies_.back().buffer) : std::vector<float>{};
 }
 
 std::vector<shared::TileList> ReadbackTarget::tile_lists() const {

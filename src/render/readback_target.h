@@ -30,6 +30,8 @@ public:
     // `targets` had no such image).
     std::vector<glm::vec4> position() const, normal() const, albedo() const, specular() const;
     std::vector<float> color() const;
+    // deferred-tree: the proven relative error bound per pixel, top row first; else empty.
+    std::vector<float> error_bound() const;
     // After the frame's fence, where the method fills the lists: TileList per tile, the entries the
     // tiles took of the pool, and (the culling pass's) the light count per coarse tile; else empty
     // (and 0).
@@ -46,9 +48,11 @@ private:
         const gpu::Buffer* source;
         gpu::Buffer buffer;
     };
-    std::vector<Copy> copies_;  // the G-buffer's images in binding order (if any), then the colour image (if any)
+    // The G-buffer's images in binding order (if any), then the colour image (if any), then the
+    // error bound (if any).
+    std::vector<Copy> copies_;
     std::vector<BufferCopy> list_copies_;  // lists, pool use, then coarse counts (if any)
-    bool gbuffer_ = false, color_ = false;
+    bool gbuffer_ = false, color_ = false, error_bound_ = false;
 };
 
 }  // namespace render

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -66,6 +67,8 @@ LightingStats read_stats(const gpu::Buffer& stats, const std::vector<uint32_t>& 
         out.evaluated += per_tile[t].counts.x;
         out.in_range += per_tile[t].counts.y;
         out.all_lights_pixels += per_tile[t].counts.w;
+        out.own_cut_pixels += per_tile[t].tree.x;
+        out.own_cut_visits += per_tile[t].tree.y;
         if (covered[t] == 0) continue;
         out.covered_pixels += covered[t];
         ++out.covered_tiles;
@@ -84,6 +87,21 @@ LightingStats read_stats(const gpu::Buffer& stats, const std::vector<uint32_t>& 
     const int counted = out.covered_tiles - out.overflow_tiles - out.own_cut_tiles;
     out.mean_lights_per_tile = counted > 0 ? listed_sum / counted : 0.0;
     return out;
+}
+
+// The greatest and mean error bound over the covered pixels; a bound that is not a finite number
+// >= 0 is reported as infinite, so that no check can pass it.
+void summarise_error_bound(const std::vector<float>& bound, const GBufferContents& g, LightingStats& stats) {
+    double sum = 0;
+    size_t covered = 0;
+    for (size_t i = 0; i < bound.size(); ++i) {
+        if (g.position[i].w == 0.0f) continue;
+        const double b = std::isfinite(bound[i]) && bound[i] >= 0.0f ? bound[i] : HUGE_VAL;
+        stats.error_bound_max = std::max(stats.error_bound_max, b);
+        sum += b;
+        ++covered;
+    }
+    stats.error_bound_mean = covered ? sum / double(covered) : 0.0;
 }
 
 }  // namespace
@@ -141,9 +159,9 @@ void Renderer::record(VkCommandBuffer cmd, const GpuScene& g, const ViewTargets&
         });
     if (m.lighting)
         timed(VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, [&] {
-            gpu::hand_over(cmd, LightingPass::uses(*t.gbuffer, *t.lists, inputs.stats, *t.lit));
+            gpu::hand_over(cmd, LightingPass::uses(*t.gbuffer, *t.lists, inputs.stats, *t.lit, *t.error_bound));
             passes_->lighting.record(cmd, spec, *t.gbuffer, g.lights, inputs.params, *t.lists,
-                                     m.light_cut ? &*g.tree : nullptr, inputs.stats, *t.lit);
+                                     m.light_cut ? &*g.tree : nullptr, inputs.stats, *t.lit, *t.error_bound);
         });
     if (m.forward_mode >= 0)
         timed(VK_PIPELINE_STAGE_2_ALL_GRAPHICS_BIT, [&] {
@@ -233,6 +251,8 @@ Frame Renderer::render(const scene::PreparedScene& prepared, const RenderOptions
         if (m.lighting)
             frame.stats = read_stats(inputs.stats, covered_pixels_per_tile(frame.gbuffer, targets.lists->tiles),
                                      uses_tile_lists(options.method) ? &*targets.lists : nullptr, m.culling, readback);
+        frame.error_bound = readback.error_bound();
+        summarise_error_bound(frame.error_bound, frame.gbuffer, frame.stats);
     } else {
         // The CPU model runs once: its wall time is reported as the "reference" pass.
         const auto start = std::chrono::steady_clock::now();

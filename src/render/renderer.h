@@ -50,14 +50,21 @@ struct LightingStats {
     int coarse_list_tiles = 0;            // covered tiles that found the pool full: shaded with their
                                           // coarse tile's list
     int overflow_tiles = 0;               // covered tiles shaded with every light: the pool was full
-                                          // and their coarse list had overflowed (deferred), or their
-                                          // cut did not fit at E = 0 (deferred-tree)
-    int own_cut_tiles = 0;                // deferred-tree: covered tiles whose cut did not fit, where
-                                          // each pixel took a cut of its own
-    std::uint64_t all_lights_pixels = 0;  // pixels of those whose own cut did not fit either:
-                                          // shaded with every light
-    std::uint64_t pool_entries = 0;       // lights the pool of all tiles' lists holds
-    std::uint64_t pool_used = 0;          // entries the tiles took
+                                          // and their coarse list had overflowed (deferred), or
+                                          // their cut did not fit or hold, or E = 0 (deferred-tree)
+    int own_cut_tiles = 0;                // deferred-tree, from OWN_CUT_MIN_LIGHTS point lights on:
+                                          // covered tiles whose cut did not fit, where each pixel
+                                          // took a cut of its own
+    std::uint64_t own_cut_pixels = 0;     // deferred-tree: pixels that walked a cut of their own
+    std::uint64_t own_cut_visits = 0;     // the nodes their walks visited
+    std::uint64_t all_lights_pixels = 0;  // deferred-tree: pixels that could not prove their tile's
+                                          // cut (below OWN_CUT_MIN_LIGHTS), or whose own cut did
+                                          // not fit or hold: shaded with every light
+    // deferred-tree: the proven relative error bound (error_bound), greatest and mean over the
+    // covered pixels.
+    double error_bound_max = 0, error_bound_mean = 0;
+    std::uint64_t pool_entries = 0;  // lights the pool of all tiles' lists holds
+    std::uint64_t pool_used = 0;     // entries the tiles took
 };
 
 struct RenderOptions {
@@ -88,9 +95,12 @@ struct Frame {
     LightingStats stats;                  // GPU lighting methods only
     double light_tree_build_ms = 0;       // host time of building the light tree (at upload)
     std::vector<float> color;             // RGBA linear radiance after fog; A = coverage
-    GBufferContents gbuffer;              // empty vectors for the forward methods
-    std::vector<PassTime> passes;         // in execution order
-    PassTime total;                       // first pass start to last pass end
+    // deferred-tree: per pixel, the proven bound of |tree - exact| / exact in every channel (0
+    // where the pixel's sum is exact); empty for the other methods.
+    std::vector<float> error_bound;
+    GBufferContents gbuffer;       // empty vectors for the forward methods
+    std::vector<PassTime> passes;  // in execution order
+    PassTime total;                // first pass start to last pass end
 };
 
 class Renderer {

@@ -137,6 +137,15 @@ nlohmann::json timings_report(const Frame& frame, const RunInfo& run) {
                       {"overflow", st.overflow_tiles},
                       {"own_cut", st.own_cut_tiles}};
         j["all_lights_pixels"] = st.all_lights_pixels;
+        if (!frame.error_bound.empty())
+            j["light_tree"] = {
+                {"error_bound_max", st.error_bound_max},
+                {"error_bound_mean", st.error_bound_mean},
+                {"tile_cut_mean", st.mean_lights_per_tile},
+                {"tile_cut_max", st.max_lights_per_tile},
+                {"own_cut_pixels", st.own_cut_pixels},
+                {"own_cut_visits_mean", st.own_cut_pixels ? double(st.own_cut_visits) / double(st.own_cut_pixels) : 0.0},
+                {"all_lights_pixels", st.all_lights_pixels}};
     }
     if (run.validated) j["validation"] = {{"errors", run.validation_errors}, {"warnings", run.validation_warnings}};
     return j;

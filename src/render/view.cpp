@@ -28,6 +28,7 @@ ViewTargets create_view_targets(const gpu::Context& ctx, Method method, VkExtent
     if (m.gbuffer) t.gbuffer = create_gbuffer(ctx, extent, precision);
     if (m.lighting) {
         t.lit = create_lighting_output(ctx, extent);
+        t.error_bound = create_error_bound_image(ctx, m.light_cut ? extent : VkExtent2D{1, 1});
         const TileListUse use = m.culling ? TileListUse::culled : m.light_cut ? TileListUse::cut : TileListUse::unused;
         t.lists = create_tile_lists(ctx, extent, use, light_count, pool_entries);
     }

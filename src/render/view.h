@@ -45,6 +45,9 @@ struct ViewTargets {
     GBufferPrecision precision = GBufferPrecision::fp32;
     std::optional<GBuffer> gbuffer;  // deferred methods
     std::optional<gpu::Image> lit;   // the compute lighting's output
+    // With `lit`: deferred-tree's proven relative error bound per pixel (R32F); 1x1 for the other
+    // methods, which bind but never write it.
+    std::optional<gpu::Image> error_bound;
     std::optional<TileLists> lists;  // bound by both lighting methods, filled by the tiled one
     std::optional<ForwardTarget> forward;
     // Image `record` leaves the method's linear radiance in (RGBA32F; a reader asks gpu::hand_over

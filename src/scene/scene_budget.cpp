@@ -139,10 +139,12 @@ std::vector<MemoryNeed> estimate_memory(const Scene& s, bool light_lists, const 
     needs.push_back({size_field, "a " + size + " image", mul_sat(pixels, bytes_per_pixel)});
 
     if (light_lists) {
-        // As create_tile_lists sizes it: POOL_LIGHTS_PER_TILE lights per tile, two texels a light.
+        // As create_tile_lists sizes it, for the method that takes more (deferred-tree's
+        // CUT_POOL_PER_TILE entries per tile, deferred's POOL_LIGHTS_PER_TILE), two texels each.
         const std::uint64_t tiles =
             std::uint64_t((s.width + TILE_SIZE - 1) / TILE_SIZE) * std::uint64_t((s.height + TILE_SIZE - 1) / TILE_SIZE);
-        const std::uint64_t per_tile = std::clamp<std::uint64_t>(lights, 1, POOL_LIGHTS_PER_TILE);
+        const std::uint64_t per_tile =
+            std::clamp<std::uint64_t>(lights, 1, std::max(CUT_POOL_PER_TILE, POOL_LIGHTS_PER_TILE));
         needs.push_back({size_field, "the tile light lists of a " + size + " image",
                          mul_sat(mul_sat(tiles, per_tile), sizeof(shared::GpuLight))});
     }
