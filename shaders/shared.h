@@ -52,10 +52,9 @@ using mat4 = glm::mat4;
 #define TILE_LIST_POOL 0u    // `count` lights from entry `offset` of the pool
 #define TILE_LIST_COARSE 1u  // `count` light indices from entry `offset` of the coarse lists
 #define TILE_LIST_ALL 2u     // every light
-#define TILE_LIST_TREE                                                         \
-    3u  // deferred-tree, a tile whose cut did not fit: each pixel takes a cut \
-        // of its own (lighting.comp), or where that does not fit either       \
-        // every light (`count`, from 0)
+#define TILE_LIST_TREE 3u    // deferred-tree, from OWN_CUT_MIN_LIGHTS point lights on, a tile
+                             // whose cut did not fit: each pixel takes a cut of its own
+                             // (lighting.comp), or where that does not fit either every light
 // llvmpipe (lavapipe) stops a shader invocation's loops after this many iterations in total,
 // shared by every loop of the shader (LP_MAX_TGSI_LOOP_ITERATIONS in gallivm), without a word:
 // the lights after that are silently dropped. No invocation may come near it on any input.
@@ -74,21 +73,20 @@ using mat4 = glm::mat4;
 // Specialisation constants (ids): what a scene does not use is compiled out of the lighting pass.
 // Each *_RUNTIME value keeps the choice at run time, read from FrameParams (the unspecialised
 // pipeline, kept to measure what specialisation buys).
-#define SPEC_SPECULAR_MODEL 0  // SPECULAR_PHONG | SPECULAR_BLINN_PHONG | SPECULAR_RUNTIME
-#define SPEC_ATTENUATION 1     // ATTENUATION_* | ATTENUATION_RUNTIME
-#define SPEC_FOG 2             // 0 = compiled out, 1 = at run time
-#define SPEC_SPECULAR_TERM 3   // 0 = gamma or every rho_s is zero: compiled out, 1 = evaluated
-#define SPEC_AMBIENT 4         // 0 = alpha or L_indirect is zero: compiled out, 1 = evaluated
-#define SPEC_DIRECTIONAL 5     // 0 = no parallel lights: the light-type test is compiled out
-#define SPEC_TILED                                                                                               \
-    6                          // lighting pass: 0 = every pixel loops over all lights, 1 = over its tile's list \
-                               // (the culling's, or the light tree's cut)
-#define SPEC_FORWARD_MODE 7    // forward pass: FORWARD_FLAT | FORWARD_GOURAUD | FORWARD_PHONG
-#define SPEC_ALBEDO_TEXTURE 8  // 0 = no object has a texture: rho is the material's, no sampling
+#define SPEC_SPECULAR_MODEL 0   // SPECULAR_PHONG | SPECULAR_BLINN_PHONG | SPECULAR_RUNTIME
+#define SPEC_ATTENUATION 1      // ATTENUATION_* | ATTENUATION_RUNTIME
+#define SPEC_FOG 2              // 0 = compiled out, 1 = at run time
+#define SPEC_SPECULAR_TERM 3    // 0 = gamma or every rho_s is zero: compiled out, 1 = evaluated
+#define SPEC_AMBIENT 4          // 0 = alpha or L_indirect is zero: compiled out, 1 = evaluated
+#define SPEC_DIRECTIONAL 5      // 0 = no parallel lights: the light-type test is compiled out
+#define SPEC_TILED 6            // lighting pass: 0 = every pixel loops over all lights, 1 = over its tile's list
+                                // (the culling's, or the light tree's cut)
+#define SPEC_FORWARD_MODE 7     // forward pass: FORWARD_FLAT | FORWARD_GOURAUD | FORWARD_PHONG
+#define SPEC_ALBEDO_TEXTURE 8   // 0 = no object has a texture: rho is the material's, no sampling
 #define SPEC_COUNT 9
-#define FORWARD_FLAT 0     // per vertex, the provoking (first) vertex's colour over the triangle
-#define FORWARD_GOURAUD 1  // per vertex, colours interpolated
-#define FORWARD_PHONG 2    // positions and normals interpolated, per fragment
+#define FORWARD_FLAT 0          // per vertex, the provoking (first) vertex's colour over the triangle
+#define FORWARD_GOURAUD 1       // per vertex, colours interpolated
+#define FORWARD_PHONG 2         // positions and normals interpolated, per fragment
 #define SPECULAR_RUNTIME 2
 #define ATTENUATION_RUNTIME 3
 
@@ -123,17 +121,17 @@ struct FineCullStep {
 
 // Per-frame constants, one uniform buffer (std140: only vec4-sized members, no padding rules to trip on).
 struct FrameParams {
-    mat4 view_proj;        // world -> clip (Vulkan clip space: y down, depth 0..1)
-    vec4 camera_position;  // xyz
-    vec4 ambient;          // rgb = L_indirect
-    vec4 weights;          // x = alpha, y = beta, z = gamma
-    vec4 attenuation;      // x = kc, y = kl, z = kq (polynomial model)
-    vec4 fog_color;        // rgb
-    vec4 fog_range;        // x = start, y = end
-    vec4 background;       // rgb
-    uvec4 modes;           // x = SPECULAR_*, y = ATTENUATION_*, z = fog enabled (0/1), w = light count
-    uvec4 extent;          // x = width, y = height
-    vec4 far_field;        // x = E, the light tree's relative error bound (deferred-tree)
+    mat4 view_proj;         // world -> clip (Vulkan clip space: y down, depth 0..1)
+    vec4 camera_position;   // xyz
+    vec4 ambient;           // rgb = L_indirect
+    vec4 weights;           // x = alpha, y = beta, z = gamma
+    vec4 attenuation;       // x = kc, y = kl, z = kq (polynomial model)
+    vec4 fog_color;         // rgb
+    vec4 fog_range;         // x = start, y = end
+    vec4 background;        // rgb
+    uvec4 modes;            // x = SPECULAR_*, y = ATTENUATION_*, z = fog enabled (0/1), w = light count
+    uvec4 extent;           // x = width, y = height
+    vec4 far_field;         // x = E, the light tree's per-pixel relative error bound (deferred-tree)
 };
 
 // One light as two RGBA32F texels of a uniform texel buffer (lavapipe reads texel buffers faster
@@ -161,8 +159,8 @@ struct ForwardDraw {
 // Per-workgroup counters of the lighting pass: light–pixel evaluations and, of those, pairs
 // where the pixel lies within the light's range; and the pixels with a surface.
 struct TileStats {
-    uvec4 counts;  // x = evaluated, y = in range, z = covered pixels, w = pixels whose own cut
-                   // did not fit: shaded with every light
+    uvec4 counts;  // x = evaluated, y = in range, z = covered pixels, w = deferred-tree's pixels
+                   // shaded with every light (their tile's cut or their own did not fit or hold)
     uvec4 tree;    // deferred-tree: x = pixels that took a cut of their own (their tile's cut did not
                    // fit, or its bound did not hold there), y = their nodes visited
 };
@@ -202,9 +200,10 @@ struct GpuTreeNode {
 //   third  T_ch = sum L_i,ch |p_i - c|^3
 // rounded to float, and what that rounding may change, per unit of the channel's summed colour
 // L_ch: `first_z.w` x L_ch bounds |F_ch - float(F_ch)|, `third.w` x L_ch the Frobenius norm of
-// S_ch - float(S_ch) (a channel without light has moments of exactly 0). Zero for a leaf. In the same texel buffer,
-// after all the nodes (node_spread): read only for the nodes a walk may take, so the walks' nodes
-// stay packed. light_tree.glsl (cluster_correction, cluster_error) says what they estimate and bound.
+// S_ch - float(S_ch) (a channel without light has moments of exactly 0). Zero for a leaf. In the
+// same texel buffer, after all the nodes (node_spread): read only for the nodes a walk may take,
+// so the walks' nodes stay packed. light_tree.glsl (cluster_correction, cluster_error) says what
+// they estimate and bound.
 struct GpuNodeSpread {
     vec4 channel[6];  // [2 ch] = (S_ch xx, yy, zz, F_ch.x), [2 ch + 1] = (S_ch xy, xz, yz, F_ch.y)
     vec4 first_z;     // (F_r.z, F_g.z, F_b.z, rounding of F)
@@ -237,6 +236,7 @@ struct GpuNodeSpread {
 // at 16384 lights. So a tile whose cut fails, and a pixel that cannot prove its tile's cut, take
 // every light where there are fewer point lights than this.
 #define OWN_CUT_MIN_LIGHTS 65536u
+
 // What the cut needs of one tile's surface (tile_surface.comp): boxes around its points, unit
 // normals, mirrored view directions (2 (n.v) n - v) and reflectances; an empty position box
 // (lo > hi) marks a tile without surface, an empty normal box one without direct light.
@@ -246,8 +246,8 @@ struct TileSurface {
     vec4 mirror_lo, mirror_hi;      // xyz
     vec4 albedo_lo, albedo_hi;      // rgb = rho; w = shininess m
     vec4 specular_lo, specular_hi;  // rgb = rho_s
-    // The covered pixel nearest the tile's middle, as the lighting pass reads it: where the cut
-    // scales a node's colour for the spread of its lights (light_tree.glsl, cluster_scale).
+    // The covered pixel nearest the tile's middle, as the lighting pass reads it: where the cut's
+    // walks estimate what a node gives the tile (light_cut.comp).
     vec4 middle_position;  // xyz; w = 1 (0 where the tile has no surface)
     vec4 middle_normal;    // xyz; w = shininess m
     vec4 middle_albedo;    // rgb = rho

@@ -143,6 +143,9 @@ struct BoundCheck {
     // reported bound (Frame::error_bound): <= 0 holds
     double worst_excess = 0;
     double max_reported = 0;  // the greatest reported bound, which must be <= E
+    // max over pixels and channels of |tree - exact| / (b exact), where b exact is well above the
+    // float tolerance: how closely the scene reaches its bound
+    double tightest = 0;
     double max_relative = 0;  // max |tree - exact| / exact where exact > 0
     double rmse_over_peak = 0;
     double mean_signed_relative = 0;  // mean (tree - exact) / exact, channels summed, where exact > 0
@@ -180,6 +183,7 @@ BoundCheck check_bound(const render::Frame& tree, const scene::Scene& s) {
             squares += diff * diff;
             const double allowed = (bound + sum_rounding) * exact[i][ch] + tolerance;
             c.worst_excess = std::max(c.worst_excess, (diff - allowed) / peak);
+            if (bound * exact[i][ch] > 100.0 * tolerance) c.tightest = std::max(c.tightest, diff / (bound * exact[i][ch]));
             if (exact[i][ch] > 0) c.max_relative = std::max(c.max_relative, diff / exact[i][ch]);
         }
     }
@@ -315,6 +319,31 @@ TEST_F(LightTree, TheTerminatorAndAChannelWithoutLightAreBounded) {
         expect_bound_holds(c, error, "terminator, E " + std::to_string(error));
         EXPECT_LT(f.stats.mean_lights_per_tile, 20.0) << "the far lights' nodes taken whole";
         EXPECT_LT(f.stats.overflow_tiles, f.stats.covered_tiles / 2) << "most tiles' cuts fit and hold";
+    }
+}
+
+TEST_F(LightTree, TheRemainderBoundIsNearlyReachedAndHolds) {
+    // Three lights on a vertical line above the floor, one 0.1 above their centroid and two 0.05
+    // below it (a third moment that does not cancel): at the pixels below them the second-order
+    // estimate of the diffuse light errs by nearly the third-order term, -(24 / 6) sum (p_i - c)^3
+    // / r^5, about 0.4 of the remainder bound 4 T / r^5. A bound a few times too small shows as a
+    // measured error beyond the reported one.
+    scene::Scene s = test_support::small_scene(48, 30);
+    s.camera.position = {0.0, 4.0, 0.5};
+    s.camera.target = {0.0, 0.0, 0.0};
+    s.shading.ambient = {0.0, 0.0, 0.0};
+    s.objects.resize(1);  // the floor alone, diffuse
+    s.objects[0].material.specular = {0.0, 0.0, 0.0};
+    s.point_lights = {{{0.0, 1.1, 0.0}, {1.0, 1.0, 1.0}, std::nullopt},
+                      {{0.001, 0.95, 0.0}, {1.0, 1.0, 1.0}, std::nullopt},
+                      {{-0.001, 0.95, 0.0}, {1.0, 1.0, 1.0}, std::nullopt}};
+    for (double error : {0.3, 1.0}) {
+        const render::Frame f = render_tree(s, error);
+        const BoundCheck c = check_bound(f, s);
+        std::printf("three lights in a line, E %.1f: max rel %.3e, bound %.3e, measured / bound up to %.2f\n", error,
+                    c.max_relative, c.max_reported, c.tightest);
+        expect_bound_holds(c, error, "three lights, E " + std::to_string(error));
+        EXPECT_GT(c.tightest, 0.2) << "the scene reaches its remainder bound closely";
     }
 }
 

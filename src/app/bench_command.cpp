@@ -52,7 +52,7 @@ std::string bench_help() {
            "  --lights LIST        point-light counts\n"
            "  --tessellation LIST  tessellation of every object\n"
            "  --cutoff LIST        accuracy targets for the tiled method (deferred)\n"
-           "  --error LIST         light tree bounds E for deferred-tree (at cutoff 0)\n"
+           "  --error LIST         deferred-tree's per-pixel bounds E (at cutoff 0)\n"
            "  --density D          instead of --cutoff: per light count, the cutoff that leaves about D\n"
            "                       lights in range of a surface point, for every method\n"
            "  --size WxH           image size\n"

@@ -30,7 +30,7 @@ std::string render_help() {
            "  --lights N       replace the scene's generated lights by N generated over its bounds\n"
            "  --cutoff E       accuracy target in radiance units: lights without a range stop where\n"
            "                   att(r) max(L_i) <= E (overrides the scene's attenuation.cutoff)\n"
-           "  --error E        deferred-tree's relative error bound per light tree node, 0..1\n"
+           "  --error E        deferred-tree's bound, 0..1: each pixel proves |tree - exact| <= E x exact\n"
            "                   (overrides the scene's attenuation.tree_error; default 0.05)\n"
            "  --no-specialise  keep every lighting feature decided at run time (for measuring)\n"
            "  --gbuffer P      fp32 | fp16: precision of G-buffer positions and normals; default fp32;\n"

@@ -17,7 +17,7 @@ constexpr MethodInfo method_table[] = {
      '4'},
     {Method::deferred_tree,
      "deferred-tree",
-     "G-buffer, per tile a light tree cut within --error, compute lighting",
+     "G-buffer, per tile a light tree cut each pixel proves within --error",
      {true, false, true, true, -1},
      '7'},
     {Method::reference,
