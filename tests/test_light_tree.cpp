@@ -245,6 +245,22 @@ TEST_F(LightTree, ErrorStaysWithinTheBoundOnStressScenes) {
         }
 }
 
+TEST_F(LightTree, AFewLightsAndParallelOnes) {
+    // A cut of a few single lights, then the parallel lights: each entry counts (a cut one entry
+    // short, or without the parallel lights, is far outside the bound).
+    for (int count : {1, 3, 40}) {
+        scene::Scene s = stress_scene(count, 10.0, 37, 23);
+        s.directional_lights.push_back({glm::normalize(glm::dvec3(-1.0, -2.0, 0.5)), {0.4, 0.35, 0.3}});
+        s.directional_lights.push_back({glm::normalize(glm::dvec3(1.0, -1.0, -0.5)), {0.1, 0.2, 0.3}});
+        for (double error : {0.0, 0.2}) {
+            const render::Frame f = render_tree(s, error);
+            expect_bound_holds(check_bound(f, s), error,
+                               std::to_string(count) + " lights and two parallel, E " + std::to_string(error));
+            EXPECT_EQ(f.stats.overflow_tiles, 0);
+        }
+    }
+}
+
 // Per pixel, within N x 2^-24 of b plus `floor` (the same sum in another order).
 double max_order_difference(const render::Frame& a, const render::Frame& b, int terms) {
     double worst = 0;
