@@ -38,13 +38,21 @@ for r in rows:
     check(f"{r['id']}: image written", os.path.getsize(os.path.join(out, r["image"])) > 0)
 ceilings = results.get("ceilings") or {}
 check("ceilings measured", ceilings.get("phong_evaluations_per_s", 0) > 0 and ceilings.get("fma_per_s", 0) > 0, str(ceilings))
-check("the default quick sweep has its three scenes", {c["scene"] for c in configs} == {"default", "many_lights", "narrow_highlights"},
+check("the default quick sweep has its four scenes",
+      {c["scene"] for c in configs} == {"default", "many_lights", "many_lights_full_reach", "narrow_highlights"},
       str({c["scene"] for c in configs}))
 check("results.json lists the CSV's columns", results.get("csv_columns") == list(rows[0].keys()), str(results.get("csv_columns")))
 for c in configs:
     if c["method"] == "deferred-tree":
-        check(f"{c['id']}: within its bound E of the exact lighting", c["max_relative_vs_exact"] is not None
-              and c["max_relative_vs_exact"] <= c["tree_error"], repr(c["max_relative_vs_exact"]))
+        # Against deferred-naive's float image, whose own rounding is relative to dim pixels (the
+        # per-pixel check against the double model is tests/test_light_tree.cpp's): 1e-3 for it.
+        check(f"{c['id']}: within its proven bound, within E, of the exact lighting",
+              c["max_relative_vs_exact"] is not None and c["error_bound_max"] is not None
+              and c["max_relative_vs_exact"] <= min(c["error_bound_max"] + 1e-3, c["tree_error"])
+              and c["error_bound_max"] <= c["tree_error"] * (1 + 1e-5),
+              repr((c["max_relative_vs_exact"], c["error_bound_max"])))
+    else:
+        check(f"{c['id']}: no proven bound but the tree's", c["error_bound_max"] is None, repr(c["error_bound_max"]))
     if c["method"] in ("deferred", "deferred-naive"):
         check(f"{c['id']}: lighting matches the model on its G-buffer (<= 1e-4 of peak)",
               c["gbuffer_max_error"] <= 1e-4, str(c["gbuffer_max_error"]))

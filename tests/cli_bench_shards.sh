@@ -106,7 +106,8 @@ tampered "an extra column" "has the field \"extra\"" 'rows[0]["extra"] = 1'
 tampered "a missing column" "lacks the field \"rmse\"" 'del rows[0]["rmse"]'
 tampered "two rows with one id" "id: \"$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["configurations"][0]["id"])' "$work/s3/results.json")\" is also" \
   'rows.append(dict(rows[0])); rows[-1]["index"] = 0'
-tampered "a shard with a row missing" "the shards hold 41 of the sweep's 42 configurations" 'rows.pop()'
+sweep_size=$(python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["parameters"]["sweep_size"])' "$work/s3/results.json")
+tampered "a shard with a row missing" "the shards hold $((sweep_size - 1)) of the sweep's $sweep_size configurations" 'rows.pop()'
 tampered "two rows with one index" "index: .* is also configurations\[0\]" 'rows.append(dict(rows[0])); rows[-1]["id"] = "other"'
 tampered "a string where a number goes" "configurations\[0\] (.*).lights: is \"many\", not a whole number" 'rows[0]["lights"] = "many"'
 tampered "a pass time that is not one" "total_ms: is 3, not" 'rows[0]["total_ms"] = 3'

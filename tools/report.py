@@ -695,6 +695,91 @@ def collect_legend(axes) -> list:
     return [(h, label) for label, h in seen.items()]
 
 
+def exact_groups(configs: list[dict]) -> list:
+    """The (scene, lights) groups whose approximations were measured against the exact image."""
+    return [k for k in light_groups(configs)
+            if any(num(c.get("max_relative_vs_exact")) is not None for c in configs if group_key(c) == k)]
+
+
+def chart_speed_vs_accuracy(plt, out_dir: Path, data: dict, configs: list[dict], methods: list[str]) -> dict | None:
+    """Per scene and light count measured against the exact image: the time each configuration
+    pays (G-buffer + culling or light cut + lighting) against its error, the largest per-pixel
+    relative one (top) and FLIP (bottom), with deferred-tree's proven bound beside its measured
+    error and the Pareto front of the measured points."""
+    import matplotlib.ticker as mticker
+
+    groups = exact_groups(configs)
+    if not groups:
+        return None
+    target = num(data["parameters"].get("error_target_flip"))
+    target = DEFAULT_TARGET if target is None else target
+    cols = len(groups)
+    fig, axes = plt.subplots(2, cols, figsize=(5.2 * cols, 8.2), squeeze=False, layout="constrained")
+    fronts = {}
+    for k, key in enumerate(groups):
+        group = [c for c in configs if group_key(c) == key and approximation_time(c) is not None]
+        exact = [c for c in group if method_of(c) == "deferred-naive" and (num(c.get("cutoff")) or 0) == 0]
+        for row, (metric, label) in enumerate((("max_relative_vs_exact", "max per-pixel relative error vs exact"),
+                                              ("flip_mean", "FLIP mean vs exact"))):
+            ax = axes[row][k]
+            ax.set_title(lights_label(key), fontsize=9)
+            points = [(approximation_time(c), num(c.get(metric)), c) for c in group]
+            points = [p for p in points if p[1] is not None and p[1] > 0 and method_of(p[2]) != "deferred-naive"]
+            ys = [p[1] for p in points]
+            for m in methods:
+                pts = [p for p in points if method_of(p[2]) == m]
+                if not pts:
+                    continue
+                st = method_style(methods, m)
+                ax.scatter([p[0] for p in pts], [p[1] for p in pts], s=30, color=st["color"], marker=st["marker"],
+                           label=m, zorder=3)
+                if m == "deferred-tree" and row == 0:
+                    bounds = [(p[0], num(p[2].get("error_bound_max")), p) for p in pts]
+                    bounds = [b for b in bounds if b[1] is not None and b[1] > 0]
+                    labelled = set()
+                    for x, b, (_, y, c) in bounds:
+                        ax.plot([x, x], [y, b], color=st["color"], lw=0.8, ls=":", zorder=2)
+                        tag = f"E {num(c.get('tree_error')):g}"
+                        if tag in labelled:  # one label per E: tessellations share it
+                            continue
+                        labelled.add(tag)
+                        ax.annotate(tag, (x, b), fontsize=6, color="0.3", xytext=(4, 0), textcoords="offset points",
+                                    va="center")
+                    ax.scatter([b[0] for b in bounds], [b[1] for b in bounds], s=36, facecolors="none",
+                               edgecolors=st["color"], marker=st["marker"], label="deferred-tree: proven bound",
+                               zorder=3)
+                    ys += [b[1] for b in bounds]
+            if exact:
+                t = approximation_time(exact[0])
+                ax.axvline(t, color="0.4", lw=0.9, ls="--", label="deferred-naive (the exact image)", zorder=1)
+            if row == 1:
+                ax.axhline(target, color="tab:green", lw=0.9, ls=":", label=f"target FLIP {target:g}", zorder=1)
+                ys.append(target)
+            front = pareto(points)
+            if front:
+                fronts.setdefault(key, {})[metric] = [c for _, _, c in front]
+                ax.plot([p[0] for p in front], [p[1] for p in front], color="black", lw=0.8, ls="--", marker="o",
+                        markersize=9, markerfacecolor="none", markeredgewidth=0.8, label="Pareto front", zorder=2)
+            xs = [p[0] for p in points] + ([approximation_time(exact[0])] if exact else [])
+            if not points:
+                no_data(ax, f"no configuration with {metric}")
+                continue
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+            for axis in (ax.xaxis, ax.yaxis):
+                axis.set_major_locator(mticker.LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+                axis.set_major_formatter(mticker.FuncFormatter(lambda v, _: f"{v:g}"))
+                axis.set_minor_formatter(mticker.NullFormatter())
+            ax.set_xlim(min(xs) / 1.5, max(xs) * 1.5)
+            ax.set_ylim(min(ys) / 3, max(ys) * 3)
+            ax.set_xlabel("G-buffer + culling or light cut + lighting, median (ms)")
+            ax.set_ylabel(label)
+    suptitle(fig, "Time against the error of the exact image (lower left is better); deferred-tree's hollow "
+             "markers are its proven per-pixel bound, at the same time")
+    files = finish(plt, fig, out_dir, "speed_vs_accuracy", collect_legend(list(axes.flat)))
+    return {"files": files, "fronts": fronts}
+
+
 def chart_time_vs_error(plt, out_dir: Path, data: dict, configs: list[dict], methods: list[str]) -> dict:
     metric, metric_label = error_metric(configs)
     target = num(data["parameters"].get("error_target_flip"))
@@ -911,6 +996,7 @@ img.chart{max-width:100%;border:1px solid #eee}
 .gallery img{width:192px}.gallery figure{max-width:200px}img.scale{width:420px;vertical-align:middle}
 .missing{width:320px;height:180px;display:flex;align-items:center;justify-content:center;background:#f4f4f4;color:#999;border:1px dashed #ccc}
 ul.rec li{margin:.3em 0}
+table.rec th,table.scenes th{position:static;text-align:left}table.scenes td{white-space:normal}
 code{background:#f4f4f4;padding:0 3px}
 """
 
@@ -950,6 +1036,66 @@ def href(out_dir: Path, path: Path | str) -> str:
         except ValueError:
             pass
     return urllib.parse.quote(p.as_posix())
+
+
+def parameters_table(params: dict) -> str:
+    """The sweep's parameters: the scalars as rows, the scenes as a table of their own."""
+    scalars = {k: v for k, v in params.items() if k != "scenes"}
+    scenes = params.get("scenes") if isinstance(params.get("scenes"), list) else []
+    scenes = [s for s in scenes if isinstance(s, dict)]
+    keys = []
+    for sc in scenes:
+        keys += [k for k in sc if k not in keys]
+
+    def cell(v) -> str:
+        if isinstance(v, list):
+            return ", ".join(text(x) for x in v)
+        return text(v, "—") if v is not None else "—"
+
+    head = "".join(f"<th>{esc(k)}</th>" for k in keys)
+    rows = "".join("<tr>" + "".join(f"<td>{esc(cell(sc.get(k)))}</td>" for k in keys) + "</tr>" for sc in scenes)
+    table = f'<table class="scenes"><tr>{head}</tr>{rows}</table>' if scenes else ""
+    return kv_table(scalars) + (f"<h3>Scenes</h3>{table}" if table else "")
+
+
+def recommendation_tables(data: dict, configs: list[dict]) -> str:
+    """Per scene and light count, one table: for each target (FLIP, and the max relative error at
+    each E swept), the cheapest configuration that meets it, its time, its speed-up over
+    deferred-naive and its measured errors."""
+    target = num(data["parameters"].get("error_target_flip"))
+    target = DEFAULT_TARGET if target is None else target
+    out = []
+    for key in light_groups(configs):
+        group = [c for c in configs if group_key(c) == key and approximation_time(c) is not None]
+        if not group:
+            continue
+        naive = [c for c in group if method_of(c) == "deferred-naive" and (num(c.get("cutoff")) or 0) == 0]
+        naive_ms = approximation_time(naive[0]) if naive else None
+        targets = [("FLIP", "flip_mean", target)]
+        targets += [("max relative", "max_relative_vs_exact", e)
+                    for e in sorted({num(c.get("tree_error")) for c in group} - {None}) if e > 0]
+        rows = []
+        for name, field, value in targets:
+            ok = [c for c in group if num(c.get(field)) is not None and c[field] <= value]
+            if field == "max_relative_vs_exact":
+                ok += [c for c in naive if c not in ok]  # the exact image meets every such target
+            if not ok:
+                rows.append(f"<tr><td>{esc(name)} ≤ {value:g}</td><td colspan=\"5\">nothing meets it</td></tr>")
+                continue
+            win = min(ok, key=approximation_time)
+            setting = describe(win, configs, with_method=False)
+            if method_of(win) == "deferred-tree":
+                setting += f", E {num(win.get('tree_error')):g}"
+            t = approximation_time(win)
+            speed = f"{naive_ms / t:.1f}x" if naive_ms and t and t > 0 else "n/a"
+            relative = "exact" if win in naive else fmt(win.get("max_relative_vs_exact"))
+            rows.append(f"<tr><td>{esc(name)} ≤ {value:g}</td><td>{esc(method_of(win))}</td><td>{esc(setting)}</td>"
+                        f"<td>{esc(fmt(t))}</td><td>{esc(speed)}</td>"
+                        f"<td>{esc(relative)} / {esc(fmt(win.get('flip_mean')))}</td></tr>")
+        out.append(f"<h3>{esc(lights_label(key))}</h3><table class=\"rec\"><tr><th>target</th><th>method</th>"
+                   "<th>setting</th><th>time (ms)</th><th>speed-up over deferred-naive</th>"
+                   "<th>measured max relative / FLIP</th></tr>" + "".join(rows) + "</table>")
+    return "".join(out) or "<p>No configuration has its lighting timed.</p>"
 
 
 def kv_table(d: dict) -> str:
@@ -1242,15 +1388,20 @@ def write_html(out_dir: Path, data: dict, configs: list[dict], methods: list[str
 <h1>shadelab bench</h1>
 <p>{len(configs)} configurations on {esc(machine.get('device'))}, commit {esc(machine.get('commit'))}, {esc(machine.get('date'))}.
 Report generated {generated} from <a href="results.json">results.json</a> (also <a href="results.csv">results.csv</a>).</p>
-{differs}<h2>Machine</h2>{kv_table(machine)}
-<h2>Parameters</h2>{kv_table(params)}
+{differs}<h2>Speed against accuracy</h2>
+{figure("speed_vs_accuracy", "Each method's time (G-buffer + culling or light cut + lighting) against its error "
+        "relative to the exact image (deferred-naive at cutoff 0 on the same G-buffer), per scene and light count "
+        "where the sweep has it: the largest per-pixel relative error on top, FLIP below. deferred-tree's hollow "
+        "markers, joined to its measured error, are the bound it proves at every pixel (error_bound_max); the dashed "
+        "line through circles is the Pareto front of the measured points.") if "speed_vs_accuracy" in charts else
+        "<p>No scene was measured against the exact image.</p>"}
 <h2>Recommendation</h2>
-<p>Per light count, the cheapest configuration (by median total frame time) whose FLIP mean is at most
-parameters.error_target_flip = {target:g}.</p>
-<ul class="rec">{"".join(f"<li>{esc(r)}</li>" for r in recs)}</ul>
-<p>deferred (over its cutoff) or deferred-tree (over E), by the error target on the max relative error against
-deferred-naive at cutoff 0 on the same G-buffer; time = G-buffer + culling or light cut + lighting:</p>
-<ul class="rec">{"".join(f"<li>{esc(r)}</li>" for r in approx) or "<li>no scene has both deferred and deferred-tree</li>"}</ul>
+<p>Per scene and light count, the cheapest configuration (G-buffer + culling or light cut + lighting) that meets each
+target: FLIP mean at most parameters.error_target_flip = {target:g}, and the largest relative error against the
+exact image at most each E swept.</p>
+{recommendation_tables(data, configs)}
+<h2>Machine</h2>{kv_table(machine)}
+<h2>Parameters</h2>{parameters_table(params)}
 <h2>Charts</h2>
 {figure("time_vs_error", f"Median total frame time against {esc(metric_name)}, one panel per light count. "
         "Circled points joined by the dashed line are the Pareto front: no other configuration at that light count is "
@@ -1318,7 +1469,8 @@ def run(out_dir: Path) -> int:
 
     methods = method_order(data, configs)
     charts = {}
-    for name, draw in (("time_vs_error", lambda: chart_time_vs_error(plt, out_dir, data, configs, methods)),
+    for name, draw in (("speed_vs_accuracy", lambda: chart_speed_vs_accuracy(plt, out_dir, data, configs, methods)),
+                       ("time_vs_error", lambda: chart_time_vs_error(plt, out_dir, data, configs, methods)),
                        ("lighting_vs_lights", lambda: chart_lighting_vs_lights(plt, out_dir, configs, methods)),
                        ("error_vs_tessellation", lambda: chart_error_vs_tessellation(plt, out_dir, configs, methods)),
                        ("tree_vs_cutoff", lambda: chart_tree_vs_cutoff(plt, out_dir, configs, methods))):

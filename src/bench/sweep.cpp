@@ -214,6 +214,31 @@ ScenePreset many_lights_preset(bool quick, const std::string& assets) {
     return p;
 }
 
+// The same floor and lights at full reach, no range and no cutoff: what the light tree is for,
+// where every light contributes everywhere and deferred's culling has nothing to cull. The tree at
+// several E, each against the exact image (deferred-naive) for its measured error and its proven
+// bound.
+ScenePreset many_lights_full_reach_preset(bool quick, const std::string& assets) {
+    ScenePreset p;
+    p.name = "many_lights_full_reach";
+    p.scene_file = assets + "/many_lights.json";
+    p.scene_label = "assets/many_lights.json";
+    p.methods = {Method::deferred_naive, Method::deferred_tree};
+    p.cutoffs = {0.0};
+    if (quick) {
+        p.lights = {64};
+        p.tessellation = {6};
+        p.tree_errors = {0.05, 1.0};
+        p.width = 96, p.height = 54;
+    } else {
+        p.lights = {4096};
+        p.tessellation = {16};
+        p.tree_errors = {0.05, 0.3, 1.0};
+        p.width = 480, p.height = 270;
+    }
+    return p;
+}
+
 // Highlights of m = 200 to 800 on large spheres, whose triangles span many pixels: where Gouraud
 // misses what no vertex samples.
 ScenePreset narrow_highlights_preset(bool quick, const std::string& assets) {
@@ -242,7 +267,7 @@ SweepOptions default_sweep(bool quick, const std::string& assets_dir) {
     o.quick = quick;
     o.frames = quick ? 1 : 3;
     o.scenes = {default_scene_preset(quick), many_lights_preset(quick, assets_dir),
-                narrow_highlights_preset(quick, assets_dir)};
+                many_lights_full_reach_preset(quick, assets_dir), narrow_highlights_preset(quick, assets_dir)};
     return o;
 }
 
@@ -471,6 +496,9 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
             {"max_vs_exact", against_exact ? nlohmann::json(lighting_error.max_abs) : nlohmann::json(nullptr)},
             {"max_relative_vs_exact",
              against_exact ? nlohmann::json(max_relative_error(frame.color, exact->second)) : nlohmann::json(nullptr)},
+            // deferred-tree's proven bound of the same quantity, per pixel (its greatest and mean).
+            {"error_bound_max", frame.error_bound.empty() ? nlohmann::json(nullptr) : nlohmann::json(st.error_bound_max)},
+            {"error_bound_mean", frame.error_bound.empty() ? nlohmann::json(nullptr) : nlohmann::json(st.error_bound_mean)},
             {"max_abs_error", e.max_abs},
             {"psnr_db", std::isfinite(e.psnr_db) ? nlohmann::json(e.psnr_db) : nlohmann::json(nullptr)},
             {"non_finite", e.non_finite},
