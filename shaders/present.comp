@@ -17,6 +17,8 @@ layout(set = 0, binding = 2, std430) readonly buffer Stats { TileStats tile_stat
 layout(set = 0, binding = 3, std430) writeonly buffer LogLuminance { float log_luminance[]; };
 // VIEW_DIFFERENCE: deferred-naive's radiance of the same frame (the radiance itself otherwise).
 layout(set = 0, binding = 4, rgba32f) uniform readonly image2D truth;
+// VIEW_ERROR_BOUND: deferred-tree's proven relative bound per pixel (render::ViewTargets::error_bound).
+layout(set = 0, binding = 5, r32f) uniform readonly image2D error_bound;
 layout(push_constant) uniform PresentBlock {
     uvec4 mode;    // x = VIEW_*, y = tiles across
     vec4 params;   // x = exposure, y = the heat map's top value
@@ -61,6 +63,11 @@ void main() {
         float relative = max(max(d.r, d.g), d.b) * params.x / 0.18;
         color = l.a == 0.0 ? vec3(0.0) : isnan(relative) || isinf(relative) ? vec3(1.0, 0.0, 1.0)
                                                                              : heat((log(max(relative, 1e-7)) / log(10.0) + 6.0) / 6.0);
+    } else if (mode.x == VIEW_ERROR_BOUND) {
+        // log10 of the bound from -4 (blue; 0, an exact pixel, too) to 0 (red: the bound 1).
+        float bound = imageLoad(error_bound, pixel).r;
+        color = l.a == 0.0 ? vec3(0.0) : isnan(bound) || isinf(bound) || bound < 0.0 ? vec3(1.0, 0.0, 1.0)
+                                                                                    : heat((log(max(bound, 1e-4)) / log(10.0) + 4.0) / 4.0);
     } else {
         // Per tile: evaluations per covered pixel, or the share of them in range (efficiency).
         TileStats s = tile_stats[uint(pixel.y / TILE_SIZE) * mode.y + uint(pixel.x / TILE_SIZE)];

@@ -117,7 +117,8 @@ struct FineCullStep {
 #define VIEW_EVALUATIONS 6  // light evaluations per covered pixel, per tile (heat map)
 #define VIEW_EFFICIENCY 7   // evaluations in range over evaluations, per tile (heat map)
 #define VIEW_DIFFERENCE 8   // |method - deferred-naive| over the image's mid level, log scale (heat map)
-#define VIEW_COUNT 9
+#define VIEW_ERROR_BOUND 9  // deferred-tree's proven bound of |tree - exact| / exact, log scale (heat map)
+#define VIEW_COUNT 10
 
 // Per-frame constants, one uniform buffer (std140: only vec4-sized members, no padding rules to trip on).
 struct FrameParams {

@@ -141,6 +141,31 @@ PY
 }
 check "the difference view: deferred against deferred-naive is zero everywhere" difference_view
 
+# deferred-tree's error bound view (the 9th after lit): a heat map of each pixel's proven bound,
+# which at E = 0.3 reaches above the map's bottom somewhere, and is never NaN (magenta).
+error_bound_view() {
+    {
+        echo "1 key 7"
+        for v in 2 3 4 5 6 7 8 9 10; do echo "$v key V"; done
+        echo "12 screenshot $work/bound"
+    } >"$work/bound.txt"
+    view "$work/bound.log" --size $size --frames 14 --error 0.3 --script "$work/bound.txt" || return 1
+    python3 - "$source_dir/tests/png_compare.py" "$work/bound/presented.png" <<'PY'
+import importlib.util, sys
+spec = importlib.util.spec_from_file_location("png_compare", sys.argv[1])
+png = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(png)
+w, h, rgb = png.read_png(sys.argv[2])
+colours = {rgb[i:i + 3] for i in range(0, len(rgb), 3)}
+bottom, magenta = bytes([13, 13, 115]), bytes([255, 0, 255])
+if magenta in colours:
+    sys.exit("a NaN or negative bound (magenta)")
+if not colours - {bytes(3), bottom}:
+    sys.exit(f"only black and the map's bottom: no bound shown ({sorted(colours)[:4]})")
+PY
+}
+check "deferred-tree's error bound view: each pixel's proven bound as a heat map" error_bound_view
+
 every_key() {
     local f=0
     {

@@ -38,7 +38,7 @@ std::string key_help() {
            "\n"
            "     (reference: the CPU model, slow; deferred-tree: its bound with --error)\n"
            "  V: next view (lit, position, normal, albedo, specular, shininess, evaluations, efficiency,\n"
-           "     difference against deferred-naive)\n"
+           "     difference against deferred-naive, deferred-tree's proven error bound)\n"
            "  E: auto exposure on/off   PLUS/MINUS: exposure x2, /2\n"
            "  L/K: lights x2, /2 (from the scene's generators, same seed)   C/X: cutoff x10, /10\n"
            "  G: fog on/off   B: Phong / Blinn-Phong   T/Y: tessellation x2, /2   H: fp32 / fp16 G-buffer\n"

@@ -4,6 +4,7 @@
 #include "gpu/commands.h"
 #include "gpu/context.h"
 #include "gpu/shader_library.h"
+#include "render/lighting_pass.h"
 #include "shared.h"
 
 namespace viewer {
@@ -17,8 +18,8 @@ struct PresentConstants {
 // The bindings of shaders/present.comp and present_gbuffer.comp, in binding order (checked
 // against their SPIR-V when the pipelines are made).
 using namespace gpu::binding;
-constexpr gpu::Binding present_bindings[] = {
-    {image, "radiance"}, {image, "display"}, {storage, "Stats"}, {storage, "LogLuminance"}, {image, "truth"}};
+constexpr gpu::Binding present_bindings[] = {{image, "radiance"},       {image, "display"}, {storage, "Stats"},
+                                             {storage, "LogLuminance"}, {image, "truth"},   {image, "error_bound"}};
 constexpr gpu::Binding present_gbuffer_bindings[] = {
     {image, "g_position"}, {image, "g_normal"}, {image, "g_albedo"}, {image, "g_specular"}, {image, "display"}};
 
@@ -31,7 +32,7 @@ gpu::Pipeline compute_pipeline(const gpu::Context& ctx, const char* name, std::s
 
 }  // namespace
 
-Presenter::Presenter(const gpu::Context& ctx) : ctx_(ctx) {
+Presenter::Presenter(const gpu::Context& ctx) : ctx_(ctx), no_error_bound_(render::create_error_bound_image(ctx, {1, 1})) {
     const uint32_t lit = 0, statistics = 1;
     lit_ = compute_pipeline(ctx, "present", gpu::shaders::present_comp(), present_bindings, {&lit, 1});
     statistics_ = compute_pipeline(ctx, "present", gpu::shaders::present_comp(), present_bindings, {&statistics, 1});
@@ -60,6 +61,7 @@ bool Presenter::shows(int view, render::Method method) {
     if (method == render::Method::reference) return false;  // the viewer holds only its image (Viewer::record_reference)
     if (view == VIEW_EVALUATIONS || view == VIEW_EFFICIENCY) return m.lighting;
     if (view == VIEW_DIFFERENCE) return method != render::Method::deferred_naive && method != render::Method::reference;
+    if (view == VIEW_ERROR_BOUND) return m.light_cut;
     return m.gbuffer;
 }
 
@@ -71,19 +73,22 @@ void Presenter::record(VkCommandBuffer cmd, const render::ViewTargets& t, const 
                                      {float(settings.exposure), float(settings.heat_top), float(settings.position_scale),
                                       float(settings.max_shininess)}};
     const bool gbuffer_view = settings.view >= VIEW_POSITION && settings.view <= VIEW_SHININESS;
+    // The forward methods have none: a 1x1 image stands in, never read.
+    const gpu::Image* error_bound = t.error_bound ? &*t.error_bound : &no_error_bound_;
     const gpu::Pipeline& p = gbuffer_view ? gbuffer_.at(t.precision) : settings.view == VIEW_LIT ? lit_ : statistics_;
     // In the order of the binding tables above.
     const gpu::DescriptorWrites writes =
-        gbuffer_view ? gpu::descriptors_in_order(p, {t.gbuffer->position.view, t.gbuffer->normal.view,
-                                                     t.gbuffer->albedo.view, t.gbuffer->specular.view, picture.image.view})
-                     : gpu::descriptors_in_order(p, {t.color()->view, picture.image.view, stats.buffer,
-                                                     log_luminance.buffer, truth ? truth->color()->view : t.color()->view});
+        gbuffer_view
+            ? gpu::descriptors_in_order(p, {t.gbuffer->position.view, t.gbuffer->normal.view, t.gbuffer->albedo.view,
+                                            t.gbuffer->specular.view, picture.image.view})
+            : gpu::descriptors_in_order(p, {t.color()->view, picture.image.view, stats.buffer, log_luminance.buffer,
+                                            truth ? truth->color()->view : t.color()->view, error_bound->view});
     // What the dispatch reads, from whichever pass wrote it; the picture, overwritten.
     std::vector<gpu::ImageUse> images{{&picture.image, gpu::use::compute_write, true}};
     if (gbuffer_view)
         for (const gpu::Image* image : t.gbuffer->color_images()) images.push_back({image, gpu::use::compute_read});
     else
-        for (const gpu::Image* image : {t.color(), truth ? truth->color() : nullptr})
+        for (const gpu::Image* image : {t.color(), truth ? truth->color() : nullptr, error_bound})
             if (image) images.push_back({image, gpu::use::compute_read});
     gpu::hand_over(cmd, images, {{&stats, gpu::use::compute_read}, {&log_luminance, gpu::use::compute_write}});
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);

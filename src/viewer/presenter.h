@@ -51,6 +51,7 @@ public:
 
 private:
     const gpu::Context& ctx_;
+    gpu::Image no_error_bound_;  // bound where a method has no error bound image (never read)
     gpu::Pipeline lit_, statistics_;
     std::map<render::GBufferPrecision, gpu::Pipeline> gbuffer_;
 };

@@ -53,8 +53,8 @@ double resident_mib() {
 }
 
 const char* view_name(int view) {
-    static const char* names[VIEW_COUNT] = {"lit",       "position",    "normal",     "albedo",    "specular",
-                                            "shininess", "evaluations", "efficiency", "difference"};
+    static const char* names[VIEW_COUNT] = {"lit",       "position",    "normal",     "albedo",     "specular",
+                                            "shininess", "evaluations", "efficiency", "difference", "error bound"};
     return names[view];
 }
 
@@ -539,6 +539,8 @@ void Viewer::collect(FrameSlot& slot) {
         text_.lines.push_back("heat map: evaluations in range, per tile: 0% (blue) to 100% (red)");
     if (slot.view == VIEW_DIFFERENCE)
         text_.lines.push_back("heat map: |this - deferred-naive| / mid grey: 1e-6 (blue) to 1 (red); magenta: NaN");
+    if (slot.view == VIEW_ERROR_BOUND)
+        text_.lines.push_back("heat map: the proven bound of |tree - exact| / exact: 1e-4 or less (blue) to 1 (red)");
     if (lighting && covered > 0) {
         std::snprintf(line, sizeof line, "%.1f evaluations per pixel, %.0f%% in range", double(evaluated) / double(covered),
                       evaluated ? 100.0 * double(in_range) / double(evaluated) : 0.0);
