@@ -720,11 +720,13 @@ def chart_speed_vs_accuracy(plt, out_dir: Path, data: dict, configs: list[dict],
         group = [c for c in configs if group_key(c) == key and approximation_time(c) is not None]
         exact = [c for c in group if method_of(c) == "deferred-naive" and (num(c.get("cutoff")) or 0) == 0]
         for row, (metric, label) in enumerate((("max_relative_vs_exact", "max per-pixel relative error vs exact"),
-                                              ("flip_mean", "FLIP mean vs exact"))):
+                                              ("flip_mean", "FLIP mean vs ground truth"))):
             ax = axes[row][k]
             ax.set_title(lights_label(key), fontsize=9)
             points = [(approximation_time(c), num(c.get(metric)), c) for c in group]
-            points = [p for p in points if p[1] is not None and p[1] > 0 and method_of(p[2]) != "deferred-naive"]
+            # deferred-naive is the exact image: no error of its own against it (a line below), but
+            # a FLIP against the ground truth like every other method.
+            points = [p for p in points if p[1] is not None and p[1] > 0 and (row == 1 or method_of(p[2]) != "deferred-naive")]
             ys = [p[1] for p in points]
             for m in methods:
                 pts = [p for p in points if method_of(p[2]) == m]
@@ -774,8 +776,7 @@ def chart_speed_vs_accuracy(plt, out_dir: Path, data: dict, configs: list[dict],
             ax.set_ylim(min(ys) / 3, max(ys) * 3)
             ax.set_xlabel("G-buffer + culling or light cut + lighting, median (ms)")
             ax.set_ylabel(label)
-    suptitle(fig, "Time against the error of the exact image (lower left is better); deferred-tree's hollow "
-             "markers are its proven per-pixel bound, at the same time")
+    suptitle(fig, "Time against error (lower left is better); hollow: deferred-tree's proven bound")
     files = finish(plt, fig, out_dir, "speed_vs_accuracy", collect_legend(list(axes.flat)))
     return {"files": files, "fronts": fronts}
 
@@ -1390,8 +1391,9 @@ def write_html(out_dir: Path, data: dict, configs: list[dict], methods: list[str
 Report generated {generated} from <a href="results.json">results.json</a> (also <a href="results.csv">results.csv</a>).</p>
 {differs}<h2>Speed against accuracy</h2>
 {figure("speed_vs_accuracy", "Each method's time (G-buffer + culling or light cut + lighting) against its error "
-        "relative to the exact image (deferred-naive at cutoff 0 on the same G-buffer), per scene and light count "
-        "where the sweep has it: the largest per-pixel relative error on top, FLIP below. deferred-tree's hollow "
+        "per scene and light count where the sweep has the exact image (deferred-naive at cutoff 0 on the same "
+        "G-buffer): the largest per-pixel relative error against it on top, FLIP against the ground truth (the "
+        "ray-cast scene, as everywhere in this report) below. deferred-tree's hollow "
         "markers, joined to its measured error, are the bound it proves at every pixel (error_bound_max); the dashed "
         "line through circles is the Pareto front of the measured points.") if "speed_vs_accuracy" in charts else
         "<p>No scene was measured against the exact image.</p>"}
