@@ -119,6 +119,22 @@ tree_method() {
 }
 check "deferred-tree (key 7): the window shows render --method deferred-tree's image" tree_method
 
+# heat_map_check PNG CONDITION: CONDITION (Python) over `colours`, the set of the picture's RGB
+# byte triples, with `black`, `bottom` (heat(0) = (0.05, 0.05, 0.45) as bytes) and `magenta` (a
+# NaN) at hand; it exits with a message where the picture is wrong.
+heat_map_check() {
+    python3 - "$source_dir/tests/png_compare.py" "$1" "$2" <<'PY'
+import importlib.util, sys
+spec = importlib.util.spec_from_file_location("png_compare", sys.argv[1])
+png = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(png)
+w, h, rgb = png.read_png(sys.argv[2])
+colours = {rgb[i:i + 3] for i in range(0, len(rgb), 3)}
+black, bottom, magenta = bytes(3), bytes([13, 13, 115]), bytes([255, 0, 255])
+exec(sys.argv[3])
+PY
+}
+
 # The difference view of deferred against deferred-naive, every light at full reach: the tiled
 # method equals the naive one bit for bit, so every covered pixel shows the heat map's bottom.
 difference_view() {
@@ -127,17 +143,9 @@ difference_view() {
         echo "10 screenshot $work/difference"
     } >"$work/difference.txt"
     view "$work/difference.log" --size $size --frames 12 --script "$work/difference.txt" || return 1
-    python3 - "$source_dir/tests/png_compare.py" "$work/difference/presented.png" <<'PY'
-import importlib.util, sys
-spec = importlib.util.spec_from_file_location("png_compare", sys.argv[1])
-png = importlib.util.module_from_spec(spec)
-spec.loader.exec_module(png)
-w, h, rgb = png.read_png(sys.argv[2])
-colours = {rgb[i:i + 3] for i in range(0, len(rgb), 3)}
-bottom = bytes([13, 13, 115])  # heat(0) = (0.05, 0.05, 0.45), as the picture's bytes
-if not colours <= {bytes(3), bottom} or bottom not in colours:
-    sys.exit(f"expected only black and {tuple(bottom)}, got {sorted(colours)[:6]}")
-PY
+    heat_map_check "$work/difference/presented.png" '
+if not colours <= {black, bottom} or bottom not in colours:
+    sys.exit(f"expected only black and {tuple(bottom)}, got {sorted(colours)[:6]}")'
 }
 check "the difference view: deferred against deferred-naive is zero everywhere" difference_view
 
@@ -150,19 +158,11 @@ error_bound_view() {
         echo "12 screenshot $work/bound"
     } >"$work/bound.txt"
     view "$work/bound.log" --size $size --frames 14 --error 0.3 --script "$work/bound.txt" || return 1
-    python3 - "$source_dir/tests/png_compare.py" "$work/bound/presented.png" <<'PY'
-import importlib.util, sys
-spec = importlib.util.spec_from_file_location("png_compare", sys.argv[1])
-png = importlib.util.module_from_spec(spec)
-spec.loader.exec_module(png)
-w, h, rgb = png.read_png(sys.argv[2])
-colours = {rgb[i:i + 3] for i in range(0, len(rgb), 3)}
-bottom, magenta = bytes([13, 13, 115]), bytes([255, 0, 255])
+    heat_map_check "$work/bound/presented.png" '
 if magenta in colours:
     sys.exit("a NaN or negative bound (magenta)")
-if not colours - {bytes(3), bottom}:
-    sys.exit(f"only black and the map's bottom: no bound shown ({sorted(colours)[:4]})")
-PY
+if not colours - {black, bottom}:
+    sys.exit(f"only black and the map bottom: no bound shown ({sorted(colours)[:4]})")'
 }
 check "deferred-tree's error bound view: each pixel's proven bound as a heat map" error_bound_view
 
