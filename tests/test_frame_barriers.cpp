@@ -7,12 +7,14 @@
 
 #include <gtest/gtest.h>
 
+#include "gpu/barrier_log.h"
 #include "gpu/barriers.h"
 #include "gpu/commands.h"
 #include "gpu/context.h"
 #include "gpu_test_support.h"
 #include "render/presentation_target.h"
 #include "render/readback_target.h"
+#include "render/renderer.h"
 #include "render/specialisation.h"
 #include "render/view.h"
 
@@ -138,6 +140,62 @@ TEST_F(FrameBarriers, TwoPresentationTargetsTakingTurns) {
     EXPECT_TRUE(same(readback.normal(), expected.gbuffer.normal));
     EXPECT_TRUE(same(readback.albedo(), expected.gbuffer.albedo));
     EXPECT_TRUE(same(readback.specular(), expected.gbuffer.specular));
+}
+
+// The barriers of one frame of `method` with `lights` point lights over the small scene (a few
+// pixels: what is counted is what is recorded), as the frame records them.
+std::vector<gpu::LoggedBarrier> frame_barriers(render::Method method, int lights) {
+    scene::Scene s = test_support::small_scene(16, 8);
+    s.point_lights.clear();
+    for (int i = 0; i < lights; ++i)
+        s.point_lights.push_back({{std::sin(i * 0.37) * 3.0, 1.0 + (i % 7) * 0.2, std::cos(i * 0.37) * 3.0},
+                                  glm::dvec3(1.0 / lights),
+                                  std::nullopt});
+    const scene::PreparedScene prepared = scene::prepare(std::move(s));
+    gpu::BarrierLog log;
+    gpu().renderer->render(prepared, {method});
+    return log.barriers();
+}
+
+// How many of `barriers` make one compute dispatch's shader writes visible to the next one's
+// reads: images (`image`) or buffers.
+size_t compute_to_compute(const std::vector<gpu::LoggedBarrier>& barriers, bool image) {
+    size_t n = 0;
+    for (const gpu::LoggedBarrier& b : barriers)
+        n += b.image == image && b.src_stage == VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT &&
+                     b.dst_stage == VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT &&
+                     (b.src_access & VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT) != 0 &&
+                     (b.dst_access & VK_ACCESS_2_SHADER_STORAGE_READ_BIT) != 0
+                 ? 1
+                 : 0;
+    return n;
+}
+
+// Catches: a light range's dispatch that does not wait for the one before it, which reads and adds
+// to the image that one writes. Neither synchronization validation (which misses that storage
+// image's accesses through push descriptors) nor the image (lavapipe runs one dispatch after
+// another) shows it; the recorded barriers do:
+// one between each two of the lighting pass's dispatches, and no other image barrier between
+// compute dispatches in a frame of the lighting methods.
+TEST_F(FrameBarriers, EachLightRangeWaitsForTheOneBefore) {
+    for (render::Method method :
+         {render::Method::deferred_naive, render::Method::deferred, render::Method::deferred_tree}) {
+        const std::string name = render::method_name(method);
+        EXPECT_EQ(compute_to_compute(frame_barriers(method, LIGHTS_PER_DISPATCH), true), 0u) << name << ", one range";
+        EXPECT_EQ(compute_to_compute(frame_barriers(method, LIGHTS_PER_DISPATCH + 1), true), 1u) << name << ", two ranges";
+        EXPECT_EQ(compute_to_compute(frame_barriers(method, 2 * LIGHTS_PER_DISPATCH + 1), true), 2u)
+            << name << ", three ranges";
+    }
+}
+
+// Catches: the light cut's second step (light_cut.comp) not waiting for the first's tile surfaces,
+// or the lighting pass not waiting for the cut's lists and pool (synchronization validation reports
+// these buffers' hazards too). A frame of deferred-tree records those three buffer barriers
+// between compute dispatches, deferred-naive none.
+TEST_F(FrameBarriers, TheLightCutsStepsWaitForEachOther) {
+    EXPECT_EQ(compute_to_compute(frame_barriers(render::Method::deferred_naive, 100), false), 0u);
+    EXPECT_EQ(compute_to_compute(frame_barriers(render::Method::deferred_tree, 100), false), 3u)
+        << "the tile surfaces before the cut; the lists and the pool before the lighting";
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "gpu/barriers.h"
 
+#include "gpu/barrier_log.h"
+
 namespace gpu {
 namespace {
 
@@ -96,7 +98,7 @@ size_t hand_over(VkCommandBuffer cmd, const std::vector<ImageUse>& images, const
     dep.pImageMemoryBarriers = image_barriers.data();
     dep.bufferMemoryBarrierCount = uint32_t(buffer_barriers.size());
     dep.pBufferMemoryBarriers = buffer_barriers.data();
-    vkCmdPipelineBarrier2(cmd, &dep);
+    record_barrier(cmd, dep);
     return image_barriers.size() + buffer_barriers.size();
 }
 

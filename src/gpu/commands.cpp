@@ -1,5 +1,6 @@
 #include "gpu/commands.h"
 
+#include "gpu/barrier_log.h"
 #include "gpu/context.h"
 #include "gpu/vk_check.h"
 
@@ -58,7 +59,7 @@ void transition_images(VkCommandBuffer cmd, const std::vector<ImageTransition>& 
     VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
     dep.imageMemoryBarrierCount = uint32_t(barriers.size());
     dep.pImageMemoryBarriers = barriers.data();
-    vkCmdPipelineBarrier2(cmd, &dep);
+    record_barrier(cmd, dep);
 }
 
 void begin_rendering(VkCommandBuffer cmd, VkExtent2D extent, const std::vector<ColorTarget>& colors, VkImageView depth) {
@@ -106,7 +107,7 @@ void buffer_barrier(VkCommandBuffer cmd, VkBuffer buffer, VkPipelineStageFlags2 
     VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
     dep.bufferMemoryBarrierCount = 1;
     dep.pBufferMemoryBarriers = &b;
-    vkCmdPipelineBarrier2(cmd, &dep);
+    record_barrier(cmd, dep);
 }
 
 TimestampQueries::TimestampQueries(const Context& ctx, uint32_t count) : device(ctx.device), capacity(count) {
