@@ -7,7 +7,7 @@
 // A walk takes a node of more lights as one estimate and bounds its error over the whole surface;
 // the sum of the bounds over a cut, B, then bounds the cut's error at every pixel of it, and the
 // lighting pass proves per pixel that B <= E x (estimate - B), a lower bound of the exact
-// radiance (docs/methods.md, "The bound"). Two estimates, each with its own bound:
+// radiance (docs/methods.md, "deferred-tree"). Two estimates, each with its own bound:
 // - the centroid as one light of the node's colour L: it gives the surface no less than L least
 //   and no more than L most, the bounds of one light anywhere in the node's box, and so do the
 //   node's lights: it errs by at most L (most - least) (radiance_bounds);
@@ -120,7 +120,7 @@ vec3 point_light(Surface s, vec3 v, vec3 c, vec3 color, FrameParams frame, out v
 }
 
 // The diffuse light of node k's lights beyond their representative c's, to second order, per
-// channel (docs/methods.md, "The bound"). One light of colour L at p gives the point x with normal
+// channel (docs/methods.md, "deferred-tree"). One light of colour L at p gives the point x with normal
 // n the diffuse radiance L beta rho g(p), g(p) = n.(p - x) / |p - x|^3 (inverse-square, p in front
 // of x); about c, with d = c - x, r = |d| (GpuNodeSpread's moments F and S),
 //   sum L_i g(p_i) ~ L g(c) + grad g . F + tr(H S) / 2,
