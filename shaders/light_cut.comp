@@ -8,7 +8,7 @@
 // until the sum holds there with a margin. Lights with a range are taken one by one (their window
 // exactly), or skipped where they cannot reach the tile; parallel lights are added as they are.
 // The cut taken is walked once more, to copy it into the list pool. A cut longer than
-// CUT_CAPACITY, one whose walk visits more than TILE_WALK_VISITS nodes, one whose sum does not
+// CUT_CAPACITY, one whose walks visit more than tile_walk_budget nodes, one whose sum does not
 // hold within TILE_CUT_WALKS walks, or one that finds the pool full, is not taken: each pixel of
 // the tile takes a cut of its own instead (TILE_LIST_TREE), or at E = 0 the tile is shaded with
 // every light (TILE_LIST_ALL).
@@ -51,15 +51,22 @@ void cut_entry(uint i, vec4 position_range, vec4 color_type) {
 
 #include "light_tree.glsl"
 
+// TILE_WALK_VISITS_PER_LIGHT a point light (and the few nodes above a tree of one), within what
+// the walks may each visit.
+uint tile_walk_budget(uint point_lights) {
+    return min((1u + uint(TILE_CUT_WALKS)) * TILE_WALK_VISITS, TILE_WALK_VISITS_PER_LIGHT * point_lights + 64u);
+}
+
 // The cut of the tile, from its first walk to the threshold whose bounds hold at the middle pixel
 // with the margin; false where none does. `threshold`, `share`: the walk that gave it, to copy.
+// The walks together visit at most tile_walk_budget nodes.
 bool choose_cut(uint capacity, vec3 exact_part, out vec3 threshold, out float share, out uint taken, out vec3 bound) {
     float error = frame.far_field.x;
+    uint budget = tile_walk_budget(cut.tree.y), visits = 0u;
     threshold = vec3(0.0);
     share = CUT_GUESS_SHARE * error;
     vec3 estimate;
-    uint visits = 0u;
-    taken = walk_cut(t, centre, v, threshold, share, false, 0u, capacity, visits, TILE_WALK_VISITS, estimate, bound);
+    taken = walk_cut(t, centre, v, threshold, share, false, 0u, capacity, visits, budget, estimate, bound);
     // A first cut that does not fit leaves the tile's near lights too many for a cut of its own,
     // whatever the threshold: the tile takes every light, without more walks.
     if (taken > capacity) return false;
@@ -68,9 +75,8 @@ bool choose_cut(uint capacity, vec3 exact_part, out vec3 threshold, out float sh
     share = 0.0;
     threshold = CUT_THRESHOLD * error * guess;
     for (int walk = 0; walk < TILE_CUT_WALKS; ++walk, threshold *= 0.25) {
-        visits = 0u;
-        taken = walk_cut(t, centre, v, threshold, share, false, 0u, capacity, visits, TILE_WALK_VISITS, estimate, bound);
-        if (taken > capacity) return false;  // a lower threshold only takes more
+        taken = walk_cut(t, centre, v, threshold, share, false, 0u, capacity, visits, budget, estimate, bound);
+        if (taken > capacity) return false;  // a lower threshold only takes more, and the budget is spent
         if (all(lessThanEqual(bound, TILE_CUT_MARGIN * error * (exact_part + estimate - bound)))) return true;
     }
     return false;

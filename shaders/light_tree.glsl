@@ -13,8 +13,10 @@
 //   node's lights: it errs by at most L (most - least) (radiance_bounds);
 // - the centroid plus the second-order term of the lights' spread (shade_cluster), where the
 //   diffuse kernel is smooth over the whole box: errs by at most the Taylor remainder of the
-//   diffuse part (cluster_error) plus the first bound of the specular part.
-// The first shrinks with the node's size over its distance, s/d; the second like (s/d)^3.
+//   diffuse part (cluster_error) plus the smaller of the specular part's interval bound and its
+//   own first-order remainder (specular_remainder).
+// The first shrinks with the node's size over its distance, s/d; the second like (s/d)^3, its
+// specular part like m (s/d)^2.
 
 // Texel `i` of node k, and texel `i` of its spread (after the 2 x leaf_base nodes).
 vec4 node_texel(uint k, uint i) { return texelFetch(nodes, int(TREE_NODE_TEXELS * k + i)); }
@@ -76,6 +78,7 @@ struct NodeBounds {
     vec3 least, most;                    // diffuse and specular
     vec3 specular_least, specular_most;  // specular
     vec2 cosine_dots;
+    vec2 lobe;  // Phong's s = l.(2 (n.v) n - v): its least (0 where it may be <= 0) and greatest
     float d_min;
 };
 NodeBounds radiance_bounds(TileSurface t, vec3 lo, vec3 hi, FrameParams frame) {
@@ -89,6 +92,7 @@ NodeBounds radiance_bounds(TileSurface t, vec3 lo, vec3 hi, FrameParams frame) {
     vec2 s = specular_model(frame) == SPECULAR_PHONG
                  ? cosine_bounds(dot_bounds(t.mirror_lo.xyz, t.mirror_hi.xyz, d_lo, d_hi), b.d_min, d_max)
                  : half_vector_bounds(t, lo, hi);
+    b.lobe = s;
     float beta = frame.weights.y, gamma = frame.weights.z;
     float most = distance_attenuation(b.d_min, frame) * cosine.y, least = distance_attenuation(d_max, frame) * cosine.x;
     b.specular_most = spec_specular_term ? most * gamma * t.specular_hi.rgb * bounded_power(s.y, t.albedo_lo.w) : vec3(0.0);
@@ -151,6 +155,58 @@ vec3 shade_cluster(Surface s, vec3 v, vec4 position_range, vec4 color_type, Fram
     return first + cluster_correction(s, uint(position_range.w), d, frame);
 }
 
+// c^e for 0 <= c <= 1, with 0^0 = 1.
+float lobe_power(float c, float e) { return e == 0.0 ? 1.0 : c <= 0.0 ? 0.0 : exp2(e * log2(c)); }
+
+// The greatest s^a sin^b, sin = sqrt(1 - s^2), over s in [s_lo, s_hi] (0 <= s_lo <= s_hi <= 1): it
+// rises to s^2 = a / (a + b) and falls after; where a < 0 (then s_lo > 0) it falls throughout.
+float lobe_peak(float s_lo, float s_hi, float a, float b) {
+    float s = a < 0.0 ? s_lo : a + b > 0.0 ? clamp(sqrt(a / (a + b)), s_lo, s_hi) : s_hi;
+    return lobe_power(s, a) * lobe_power(sqrt(max(1.0 - s * s, 0.0)), b);
+}
+
+// Phong's specular part of node k's lights against its representative's, to first order: one light
+// at p gives, per unit of colour and of gamma rho_s, h(p) = g(p) B(p), g = n.(p - x) / |p - x|^3,
+// B = max(s, 0)^m, s = u.w (u the unit direction to p, w = 2 (n.v) n - v), so that
+//   |sum L_i h(p_i) - L h(c)| <= |grad h| |F| + |H h| tr(S) / 2
+// over the box (Taylor's theorem to first order; B has a Lipschitz gradient for m >= 2, or where
+// s > 0 over the box). |grad s| = sin / r and |H s| <= (1 + sin) / r^2 (its eigenvalues are s and
+// (s +- sqrt(s^2 + 4 sin^2)) / 2), with the bounds of g (cluster_error), give at the box's least
+// distance r, s in [s_lo, s_hi] (s^(m-j) <= s^(m_lo-j) for m >= m_lo):
+//   |grad h| <= (2 s^m + m s^(m-1) sin) / r^3,
+//   |H h| <= (6 s^m + m s^(m-1) (1 + 5 sin) + |m (m - 1)| s^(m-2) sin^2) / r^4,
+// each product at its greatest over [s_lo, s_hi] (lobe_peak): where the lobe is steep, s^m is
+// small. The margin covers exp2 and log2's float error, which grows with m. Returns the two
+// bounds, or -1 where they do not hold (Blinn-Phong, or m < 2 where s may be <= 0); g's bounds
+// need the box in front of every normal, which the caller checks.
+vec2 specular_derivative_bounds(TileSurface t, NodeBounds b, FrameParams frame) {
+    float m_lo = t.albedo_lo.w, m = t.albedo_hi.w, s_lo = b.lobe.x, s_hi = b.lobe.y, r = b.d_min;
+    if (specular_model(frame) != SPECULAR_PHONG || (m > 0.0 && m_lo < 2.0 && s_lo <= 0.0)) return vec2(-1.0);
+    float p0 = lobe_peak(s_lo, s_hi, m_lo, 0.0), p1 = lobe_peak(s_lo, s_hi, m_lo - 1.0, 0.0);
+    float p1_sine = lobe_peak(s_lo, s_hi, m_lo - 1.0, 1.0), p2_sine2 = lobe_peak(s_lo, s_hi, m_lo - 2.0, 2.0);
+    float gradient = (2.0 * p0 + m * p1_sine) / (r * r * r);
+    float hessian = (6.0 * p0 + m * (p1 + 5.0 * p1_sine) + max(m * (m - 1.0), 0.25) * p2_sine2) / (r * r * r * r);
+    return (1.001 + 1e-6 * m) * vec2(gradient, hessian);
+}
+
+// That remainder of node k (colour L), per channel; -1 where it does not hold.
+vec3 specular_remainder(TileSurface t, uint k, vec3 color, NodeBounds b, FrameParams frame) {
+    if (!spec_specular_term) return vec3(0.0);
+    vec2 derivatives = specular_derivative_bounds(t, b, frame);
+    if (derivatives.x < 0.0) return vec3(-1.0);
+    vec4 first_z = node_spread(k, 6u), third = node_spread(k, 7u);
+    vec3 error;
+    for (uint ch = 0u; ch < 3u; ++ch) {
+        vec4 a = node_spread(k, 2u * ch), c = node_spread(k, 2u * ch + 1u);
+        // |F| and tr(S) of the moments before their rounding (|tr| <= sqrt(3) x Frobenius).
+        float first = length(vec3(a.w, c.w, first_z[ch])) + first_z.w * color[ch];
+        float spread = a.x + a.y + a.z + 1.7320508 * third.w * color[ch];
+        error[ch] = derivatives.x * first + 0.5 * derivatives.y * spread;
+    }
+    error *= frame.weights.z * t.specular_hi.rgb;
+    return any(isinf(error)) || any(isnan(error)) ? vec3(-1.0) : error;
+}
+
 // The error bound of shade_cluster's estimate of node k (colour L) over the surface t, whose
 // bounds `b` are; -1 where it does not hold. The diffuse kernel g is smooth away from x, and is
 // the model's (its cosine unclamped, its attenuation uncapped) where the whole box lies in front
@@ -162,8 +218,8 @@ vec3 shade_cluster(Surface s, vec3 v, vec4 position_range, vec4 color_type, Fram
 // g = -n . grad(1 / r), and the k-th derivative of 1 / |x - p| along any line is at most
 // k! / r^(k+1) (the Legendre expansion), so |D^3 g| <= 24 / r^5, |H| <= 6 / r^4 and
 // |grad g| <= 2 / r^3; the last two bound what the moments' rounding to float changes
-// (2 dF / r^3 + 3 sqrt(3) dS / r^4). Times beta rho; the specular part keeps the centroid's light
-// and its interval bound.
+// (2 dF / r^3 + 3 sqrt(3) dS / r^4). Times beta rho; the specular part keeps the centroid's light,
+// with the smaller of its interval bound and specular_remainder.
 vec3 cluster_error(TileSurface t, uint k, vec3 color, NodeBounds b, FrameParams frame) {
     if (attenuation_model(frame) != ATTENUATION_INVERSE_SQUARE || b.cosine_dots.x <= 0.0 ||
         b.d_min <= float(MIN_LIGHT_DISTANCE))
@@ -172,7 +228,10 @@ vec3 cluster_error(TileSurface t, uint k, vec3 color, NodeBounds b, FrameParams 
     vec4 third = node_spread(k, 7u);
     vec3 rounding = color * ((2.0 * node_spread(k, 6u).w + 5.2 * third.w / r) / (r * r * r));
     vec3 diffuse = 4.0 * third.rgb / (r * r * r * r * r) + rounding;
-    vec3 error = frame.weights.y * t.albedo_hi.rgb * diffuse + color * (b.specular_most - b.specular_least);
+    vec3 specular = color * (b.specular_most - b.specular_least);
+    vec3 lobe = specular_remainder(t, k, color, b, frame);
+    if (lobe.x >= 0.0) specular = min(specular, lobe);
+    vec3 error = frame.weights.y * t.albedo_hi.rgb * diffuse + specular;
     return any(isinf(error)) || any(isnan(error)) ? vec3(-1.0) : error;
 }
 

@@ -220,6 +220,11 @@ struct GpuNodeSpread {
 // loop limit holds.
 #define TILE_WALK_VISITS 8192
 #define OWN_CUT_VISITS 16384
+// What a tile's walks may visit together, from its first to its last (not the copy): two nodes a
+// point light, as many as one walk of the whole tree (light_cut.comp, tile_walk_budget). A
+// visit costs about 7.5 light evaluations (OWN_CUT_MIN_LIGHTS), so the walks of a tile that ends
+// up taking every light cost at most a quarter of what its 64 pixels then spend on the lights.
+#define TILE_WALK_VISITS_PER_LIGHT 2u
 // How the walks spend the bound (light_tree.glsl, walk_cut). A first walk takes each node whose
 // bound is at most CUT_GUESS_SHARE x E x its own estimate: a short cut, whose estimate is the
 // scale G of the radiance. Then walks at a fixed threshold, CUT_THRESHOLD x E x G per node, and

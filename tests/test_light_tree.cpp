@@ -363,6 +363,34 @@ TEST_F(LightTree, TheRemainderBoundIsNearlyReachedAndHolds) {
     }
 }
 
+TEST_F(LightTree, TheSpecularRemainderBoundIsNearlyReachedAndHolds) {
+    // Two lights side by side, 0.02 apart, one unit from the floor along the mirrored view
+    // direction of the image's middle pixel (a tile's middle), on a floor of Phong's specular
+    // alone (m = 50, no diffuse, no ambient light): their node's estimate, the representative's
+    // light, misses the lobe's curvature across the pair, about m / r^4 against the bound's
+    // (6 s^m + m s^(m-1) (1 + 5 sin) + ...) / r^4 over the tile, so the error comes within a few
+    // times of the specular remainder bound, and a bound ten times too small shows as a measured
+    // error beyond the reported one.
+    scene::Scene s = test_support::small_scene(40, 24);
+    s.camera.position = {0.0, 4.0, 0.5};
+    s.camera.target = {0.0, 0.0, 0.0};
+    s.shading.ambient = {0.0, 0.0, 0.0};
+    s.objects.resize(1);
+    s.objects[0].material = {{0.0, 0.0, 0.0}, {1.0, 1.0, 1.0}, 50.0};
+    const glm::dvec3 view = glm::normalize(s.camera.position), mirror = {-view.x, view.y, -view.z};
+    s.point_lights.clear();
+    for (double side : {-0.01, 0.01})
+        s.point_lights.push_back({mirror + glm::dvec3(side, 0.0, 0.0), {1.0, 1.0, 1.0}, std::nullopt});
+    for (double error : {0.3, 1.0}) {
+        const render::Frame f = render_tree(s, error);
+        const BoundCheck c = check_bound(f, s);
+        std::printf("two lights in the lobe, E %.1f: max rel %.3e, bound %.3e, measured / bound up to %.2f, cut %.1f\n",
+                    error, c.max_relative, c.max_reported, c.tightest, f.stats.mean_lights_per_tile);
+        expect_bound_holds(c, error, "two lights in the lobe, E " + std::to_string(error));
+        EXPECT_GT(c.tightest, 0.1) << "the scene reaches its specular remainder bound closely";
+    }
+}
+
 TEST_F(LightTree, LightsWithARangeKeepTheirWindow) {
     // Lights with a range are never stood for by a node: with only such lights, the cut at any E is
     // the lights that reach the tile, exact up to the order of the sum.
