@@ -79,22 +79,22 @@ struct NodeBounds {
     vec3 specular_least, specular_most;  // specular
     vec2 cosine_dots;
     vec2 lobe;  // Phong's s = l.(2 (n.v) n - v): its least (0 where it may be <= 0) and greatest
-    float d_min;
+    float d_min, d_max;
 };
 NodeBounds radiance_bounds(TileSurface t, vec3 lo, vec3 hi, FrameParams frame) {
     NodeBounds b;
     b.d_min = box_distance(t, lo, hi);
-    float d_max = length(max(hi - t.lo.xyz, t.hi.xyz - lo));
+    b.d_max = length(max(hi - t.lo.xyz, t.hi.xyz - lo));
     vec3 d_lo = lo - t.hi.xyz, d_hi = hi - t.lo.xyz;  // light minus surface point
     b.cosine_dots = dot_bounds(t.normal_lo.xyz, t.normal_hi.xyz, d_lo, d_hi);
-    vec2 cosine = cosine_bounds(b.cosine_dots, b.d_min, d_max);
+    vec2 cosine = cosine_bounds(b.cosine_dots, b.d_min, b.d_max);
     // Phong: s = r.v = l.(2 (n.v) n - v), a cosine against the mirrored view direction.
     vec2 s = specular_model(frame) == SPECULAR_PHONG
-                 ? cosine_bounds(dot_bounds(t.mirror_lo.xyz, t.mirror_hi.xyz, d_lo, d_hi), b.d_min, d_max)
+                 ? cosine_bounds(dot_bounds(t.mirror_lo.xyz, t.mirror_hi.xyz, d_lo, d_hi), b.d_min, b.d_max)
                  : half_vector_bounds(t, lo, hi);
     b.lobe = s;
     float beta = frame.weights.y, gamma = frame.weights.z;
-    float most = distance_attenuation(b.d_min, frame) * cosine.y, least = distance_attenuation(d_max, frame) * cosine.x;
+    float most = distance_attenuation(b.d_min, frame) * cosine.y, least = distance_attenuation(b.d_max, frame) * cosine.x;
     b.specular_most = spec_specular_term ? most * gamma * t.specular_hi.rgb * bounded_power(s.y, t.albedo_lo.w) : vec3(0.0);
     b.specular_least = spec_specular_term ? least * gamma * t.specular_lo.rgb * bounded_power(s.x, t.albedo_hi.w) : vec3(0.0);
     b.most = most * beta * t.albedo_hi.rgb + b.specular_most;
@@ -265,8 +265,18 @@ uint judge_node(TileSurface t, Surface s, vec3 v, uint k, vec3 threshold, float 
         estimate = shade_light(s, v, position_range, color_type, frame, reached);
         return NODE_TAKE;
     }
-    // Lights with a range keep their window: a node stands only for lights that reach everywhere.
-    if (lo_reach.w != TREE_REACH_UNLIMITED) return NODE_REFINE;
+    if (lo_reach.w != TREE_REACH_UNLIMITED) {
+        // Lights with a range: the window falls with the distance and rises with the range, so one
+        // of these lights anywhere in the box gives between least x w(d_max, shortest range) and
+        // most x w(d_min, longest) (1 where some have none), and so does the representative with
+        // the shortest range (position_range.w), which the cut takes as a light.
+        float most = lo_reach.w > 0.0 ? range_window(b.d_min, lo_reach.w) : 1.0;
+        float least = range_window(b.d_max, position_range.w);
+        uint reached = 0u;
+        estimate = shade_light(s, v, position_range, color_type, frame, reached);
+        error = color_type.rgb * (b.most * most - b.least * least);
+        return all(lessThanEqual(error, max(threshold, share * estimate))) ? NODE_TAKE : NODE_REFINE;
+    }
     vec3 d;
     estimate = point_light(s, v, position_range.xyz, color_type.rgb, frame, d);
     error = color_type.rgb * (b.most - b.least);

@@ -187,7 +187,7 @@ struct TileList {
 // the cut takes is copied into a tile's list as it is and shaded by phong.glsl like any light.
 struct GpuTreeNode {
     vec4 position_range;  // xyz = intensity-weighted centroid of its lights; w = the light's range
-                          // (a leaf), 0 otherwise
+                          // (a leaf), the shortest of its lights' ranges, or 0 where none has one
     vec4 color_type;      // rgb = summed L_i; w = LIGHT_POINT
     vec4 lo_reach;        // xyz = lower corner of its lights' positions; w = TREE_REACH_* or,
                           // when > 0, every light has a range and this is the longest

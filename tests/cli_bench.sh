@@ -51,6 +51,9 @@ for c in configs:
               and c["max_relative_vs_exact"] <= min(c["error_bound_max"] + 1e-3, c["tree_error"])
               and c["error_bound_max"] <= c["tree_error"] * (1 + 1e-5),
               repr((c["max_relative_vs_exact"], c["error_bound_max"])))
+        check(f"{c['id']}: its seams at the tiles' borders measured against the exact image",
+              isinstance(c["tile_seams"], int) and c["tile_seams"] >= 0 and c["tile_seam_max"] >= 0,
+              repr((c["tile_seams"], c["tile_seam_max"])))
     else:
         check(f"{c['id']}: no proven bound but the tree's", c["error_bound_max"] is None, repr(c["error_bound_max"]))
     if c["method"] in ("deferred", "deferred-naive"):

@@ -18,6 +18,7 @@
 
 #include <gtest/gtest.h>
 
+#include "bench/metrics.h"
 #include "gpu_test_support.h"
 #include "model/phong.h"
 #include "model/raycast.h"
@@ -871,6 +872,81 @@ TEST_F(FailureCases, TemporalStabilityAlongACameraPath) {
     for (int m : {2, 3, 4}) EXPECT_GT(tracks[1].max_change, tracks[m].max_change);  // Gouraud > per pixel
     EXPECT_LE(cut_mismatch / peak, 4 * test_support::lighting_tolerance(s));
     EXPECT_GT(hard_cut.max_change, 2.0 * window.max_change);  // the window removes the pop
+}
+
+// deferred-tree on a smooth floor under 1500 coloured lights at full reach, along a 30-frame
+// camera path (an orbit, 1 degree a frame, about a pixel), against the exact image (deferred-naive)
+// in the PNG's tone map (exposed as the bench exposes: the exact image's geometric mean luminance
+// to 0.18): at the default E (0.05) no step at a tile border differs from the exact image's by
+// more than 1/255, and no pixel where the exact image is stable changes by more than 1/255 beyond
+// it. E = 1.0 is measured alongside (docs/failure-cases.md).
+// Catches: a cut that changes from tile to tile or from frame to frame by more than 8 bits show.
+TEST_F(FailureCases, LightTreeLeavesNoSeamsOrFlickerAt8Bits) {
+    scene::Scene input = test_support::small_scene(96, 64);
+    input.objects.resize(1);  // the floor alone
+    input.objects[0].size = 16.0;
+    input.camera.position = {0.0, 5.0, 8.0};
+    input.camera.target = {0.0, 0.0, 0.0};
+    input.point_lights.clear();
+    scene::LightGenerator g;
+    g.count = 1500;
+    g.seed = 5;
+    g.bounds_min = {-8.0, 0.3, -8.0};
+    g.bounds_max = {8.0, 2.5, 8.0};
+    g.intensity_min = 0.05;
+    g.intensity_max = 0.1;
+    input.light_generators = {g};
+    input.attenuation.cutoff = 0.0;
+    const dvec3 target = input.camera.target, offset = input.camera.position - input.camera.target;
+    const auto pixels = [](const std::vector<float>& rgba) {
+        std::vector<glm::dvec4> out(rgba.size() / 4);
+        for (size_t i = 0; i < out.size(); ++i)
+            out[i] = glm::dvec4(rgba[4 * i], rgba[4 * i + 1], rgba[4 * i + 2], rgba[4 * i + 3]);
+        return out;
+    };
+    for (const double error : {0.05, 1.0}) {
+        input.attenuation.tree_error = error;
+        scene::PreparedScene prepared = scene::prepare(input);
+        const scene::Scene& s = prepared.scene();
+        double exposure = 0, seam_max = 0, flicker_max = 0;
+        long seams = 0, pairs = 0, flickering = 0, stable = 0;
+        std::vector<float> previous;
+        std::vector<glm::dvec4> previous_exact;
+        for (int k = 0; k < 30; ++k) {
+            const double a = k * std::numbers::pi / 180.0;
+            scene::Camera camera = s.camera;
+            camera.position = target + dvec3(std::cos(a) * offset.x + std::sin(a) * offset.z, offset.y,
+                                             -std::sin(a) * offset.x + std::cos(a) * offset.z);
+            prepared.set_view(camera, s.width, s.height);
+            const render::Frame tree = render_with(prepared, Method::deferred_tree);
+            const std::vector<glm::dvec4> exact = pixels(render_with(prepared, Method::deferred_naive).color);
+            if (k == 0) {
+                double log_sum = 0;
+                int covered = 0;
+                for (const glm::dvec4& e : exact)
+                    if (e.a > 0) log_sum += std::log(std::max(luminance(dvec3(e)), 1e-9)), ++covered;
+                ASSERT_GT(covered, s.width * s.height / 2);
+                exposure = 0.18 / std::exp(log_sum / covered);
+            }
+            const bench::TileSeams t = bench::tile_seams(tree.color, exact, s.width, s.height, TILE_SIZE, exposure);
+            seams += t.above, pairs += t.pairs, seam_max = std::max(seam_max, t.max_excess_255);
+            if (k > 0) {
+                const bench::Flicker f = bench::flicker(previous, previous_exact, tree.color, exact, exposure);
+                flickering += f.flickering, stable += f.stable, flicker_max = std::max(flicker_max, f.max_excess_255);
+            }
+            previous = tree.color;
+            previous_exact = exact;
+        }
+        std::printf(
+            "deferred-tree E %.2f, 30 frames: tile-border pairs above 1/255 beyond the exact image's step "
+            "%ld of %ld (largest %.3f/255); pixels flickering beyond it %ld of %ld stable (largest %.3f/255)\n",
+            error, seams, pairs, seam_max, flickering, stable, flicker_max);
+        EXPECT_GT(stable, 29L * s.width * s.height / 4) << "most of the floor is stable from frame to frame";
+        if (error == 0.05) {
+            EXPECT_EQ(seams, 0) << "largest " << seam_max << "/255";
+            EXPECT_EQ(flickering, 0) << "largest " << flicker_max << "/255";
+        }
+    }
 }
 
 }  // namespace

@@ -392,18 +392,37 @@ TEST_F(LightTree, TheSpecularRemainderBoundIsNearlyReachedAndHolds) {
 }
 
 TEST_F(LightTree, LightsWithARangeKeepTheirWindow) {
-    // Lights with a range are never stood for by a node: with only such lights, the cut at any E is
-    // the lights that reach the tile, exact up to the order of the sum.
+    // Lights with a range: a node whose lights all end before the tile is skipped, one that
+    // reaches it is bounded with its lights' windows (judge_node). At E = 0 the cut is the lights
+    // that reach the tile, exact up to the order of the sum.
     scene::Scene s = stress_scene(500, 10.0, 37, 23);
     for (size_t i = 0; i < s.point_lights.size(); ++i) s.point_lights[i].range = 1.0 + double(i % 5);
     const render::Frame naive = gpu().renderer->render(scene::prepare(s), {render::Method::deferred_naive});
-    const render::Frame tree = render_tree(s, 0.5);
-    EXPECT_LE(max_order_difference(tree, naive, 500), 1.0);
-    EXPECT_LT(tree.stats.mean_lights_per_tile, 500.0) << "lights out of reach of a tile are skipped";
+    const render::Frame exact = render_tree(s, 0.0);
+    EXPECT_LE(max_order_difference(exact, naive, 500), 1.0);
+    EXPECT_LT(exact.stats.mean_lights_per_tile, 500.0) << "lights out of reach of a tile are skipped";
+    expect_bound_holds(check_bound(render_tree(s, 0.5), s), 0.5, "every light with a range");
     // Half with a range, half without: the bound holds for the whole.
     for (size_t i = 0; i < s.point_lights.size(); i += 2) s.point_lights[i].range.reset();
     const render::Frame mixed = render_tree(s, 0.2);
     expect_bound_holds(check_bound(mixed, s), 0.2, "half with a range");
+    // Twins of ranges 0.5 and 30 at each place: a node of them is taken as its representative with
+    // the shortest range, which gives nothing beyond 0.5, and its bound spans what the longest
+    // gives. Finer tiles (128x80) narrow each node's interval, so that a bound that forgets the
+    // shortest range shows.
+    s = stress_scene(500, 10.0, 128, 80);
+    const size_t places = s.point_lights.size();
+    for (size_t i = 0; i < places; ++i) {
+        s.point_lights[i].range = 0.5;
+        s.point_lights.push_back(s.point_lights[i]);
+        s.point_lights.back().range = 30.0;
+    }
+    for (double error : {0.2, 1.0}) {
+        const render::Frame f = render_tree(s, error);
+        std::printf("twins of ranges 0.5 and 30, E %.1f: cut %.1f of %zu lights\n", error, f.stats.mean_lights_per_tile,
+                    s.point_lights.size());
+        expect_bound_holds(check_bound(f, s), error, "ranges of 0.5 and 30, E " + std::to_string(error));
+    }
 }
 
 TEST_F(LightTree, EveryTermAndSizeWithinTheBound) {

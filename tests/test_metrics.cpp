@@ -57,4 +57,44 @@ TEST(Metrics, NonFiniteChannelsAreCountedApart) {
     EXPECT_TRUE(std::isinf(e.psnr_db));                     // both differing channels exceed 1: tone-mapped they agree
 }
 
+// A 16x4 image of two 8x8 tiles side by side (cut to 4 rows): the truth a ramp in x, which steps
+// at the border by its own; the frame adds an offset to the right tile. Only the offset counts,
+// and only where both pixels are covered.
+// Catches: the truth's own step counted as a seam, a border missed, uncovered pixels counted.
+TEST(Metrics, TileSeamsCountOnlyTheStepBeyondTheTruths) {
+    const int width = 16, height = 4;
+    std::vector<glm::dvec4> ramp(width * height);
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) ramp[y * width + x] = glm::dvec4(0.1 + 0.02 * x, 0.2, 0.3, 1.0);
+    ramp[0 * width + 8].a = 0;  // an uncovered pixel at the border: its pair is not counted
+    std::vector<float> frame(4 * ramp.size());
+    for (size_t i = 0; i < ramp.size(); ++i)
+        for (int c = 0; c < 4; ++c) frame[4 * i + c] = float(ramp[i][c]);
+    const bench::TileSeams none = bench::tile_seams(frame, ramp, width, height, 8, 1.0);
+    EXPECT_EQ(none.pairs, 3);
+    EXPECT_EQ(none.above, 0);
+    EXPECT_LT(none.max_excess_255, 0.01);  // float's rounding of the frame only
+    for (int y = 0; y < height; ++y)
+        for (int x = 8; x < width; ++x) frame[4 * (y * width + x)] += 0.01f;
+    const bench::TileSeams seams = bench::tile_seams(frame, ramp, width, height, 8, 1.0);
+    const double expected = 255.0 * (io::srgb_encode(double(float(0.26)) + 0.01) - io::srgb_encode(0.26));
+    EXPECT_EQ(seams.above, 3);
+    EXPECT_NEAR(seams.max_excess_255, expected, 0.02);
+    EXPECT_GT(expected, 2.0);
+}
+
+// Three pixels over two frames: one stable and steady, one stable whose frame jumps by 0.02, one
+// whose truth itself changes (an edge passing), which is not counted.
+// Catches: a changing truth counted as flicker, the frame's jump missed.
+TEST(Metrics, FlickerCountsJumpsWhereTheTruthIsStable) {
+    const std::vector<glm::dvec4> before = {{0.3, 0.3, 0.3, 1}, {0.3, 0.3, 0.3, 1}, {0.3, 0.3, 0.3, 1}};
+    const std::vector<glm::dvec4> after = {{0.3, 0.3, 0.3, 1}, {0.3, 0.3, 0.3, 1}, {0.6, 0.3, 0.3, 1}};
+    const std::vector<float> previous = {0.3f, 0.3f, 0.3f, 1, 0.3f, 0.3f, 0.3f, 1, 0.3f, 0.3f, 0.3f, 1};
+    const std::vector<float> frame = {0.3f, 0.3f, 0.3f, 1, 0.32f, 0.3f, 0.3f, 1, 0.9f, 0.3f, 0.3f, 1};
+    const bench::Flicker f = bench::flicker(previous, before, frame, after, 1.0);
+    EXPECT_EQ(f.stable, 2);
+    EXPECT_EQ(f.flickering, 1);
+    EXPECT_NEAR(f.max_excess_255, 255.0 * (io::srgb_encode(double(0.32f)) - io::srgb_encode(double(0.3f))), 1e-9);
+}
+
 }  // namespace

@@ -11,6 +11,12 @@ namespace {
 
 std::uint8_t to_byte(double unit) { return std::uint8_t(std::lround(std::clamp(unit, 0.0, 1.0) * 255.0)); }
 
+// The tone map of color.png, before its rounding to 8 bits (a NaN maps to 1, as far from any
+// finite value as the map reaches).
+double display(double linear, double exposure) {
+    return std::isfinite(linear) ? io::srgb_encode(std::max(linear, 0.0) * exposure) : 1.0;
+}
+
 }  // namespace
 
 ImageError compare_images(std::span<const float> rgba, const std::vector<glm::dvec4>& truth, double exposure) {
@@ -64,6 +70,48 @@ std::vector<std::uint8_t> error_heat_map(std::span<const float> rgba, const std:
         px[2] = to_byte(x < 0.35 ? 3.0 * x : (x > 0.75 ? 4.0 * (x - 0.75) : 1.05 - 3.0 * (x - 0.35)));
     }
     return out;
+}
+
+TileSeams tile_seams(std::span<const float> rgba, const std::vector<glm::dvec4>& truth, int width, int height, int tile,
+                     double exposure) {
+    TileSeams seams;
+    const auto pair = [&](size_t i, size_t j) {
+        if (truth[i].a <= 0 || truth[j].a <= 0) return;
+        ++seams.pairs;
+        double excess = 0;
+        for (int c = 0; c < 3; ++c) {
+            const double step = display(rgba[4 * i + c], exposure) - display(rgba[4 * j + c], exposure);
+            const double own = display(truth[i][c], exposure) - display(truth[j][c], exposure);
+            excess = std::max(excess, std::abs(step - own) * 255.0);
+        }
+        seams.above += excess > 1.0 ? 1 : 0;
+        seams.max_excess_255 = std::max(seams.max_excess_255, excess);
+    };
+    for (int y = 0; y < height; ++y)
+        for (int x = tile; x < width; x += tile) pair(size_t(y) * width + x - 1, size_t(y) * width + x);
+    for (int y = tile; y < height; y += tile)
+        for (int x = 0; x < width; ++x) pair(size_t(y - 1) * width + x, size_t(y) * width + x);
+    return seams;
+}
+
+Flicker flicker(std::span<const float> previous, const std::vector<glm::dvec4>& previous_truth, std::span<const float> rgba,
+                const std::vector<glm::dvec4>& truth, double exposure) {
+    Flicker f;
+    for (size_t i = 0; i < truth.size(); ++i) {
+        if (truth[i].a <= 0 || previous_truth[i].a <= 0) continue;
+        double own = 0, excess = 0;
+        for (int c = 0; c < 3; ++c) {
+            const double truth_change = display(truth[i][c], exposure) - display(previous_truth[i][c], exposure);
+            const double change = display(rgba[4 * i + c], exposure) - display(previous[4 * i + c], exposure);
+            own = std::max(own, std::abs(truth_change) * 255.0);
+            excess = std::max(excess, std::abs(change - truth_change) * 255.0);
+        }
+        if (own > 1.0) continue;
+        ++f.stable;
+        f.flickering += excess > 1.0 ? 1 : 0;
+        f.max_excess_255 = std::max(f.max_excess_255, excess);
+    }
+    return f;
 }
 
 std::vector<std::uint8_t> tone_mapped(const std::vector<glm::dvec4>& linear, double exposure) {

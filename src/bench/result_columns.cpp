@@ -55,6 +55,8 @@ const std::vector<Column>& result_columns() {
                                               {"rmse_vs_exact", "rmse_vs_exact", value, Kind::number},
                                               {"max_vs_exact", "max_vs_exact", value, Kind::number},
                                               {"max_relative_vs_exact", "max_relative_vs_exact", value, Kind::number},
+                                              {"tile_seams", "tile_seams", value, Kind::count},
+                                              {"tile_seam_max", "tile_seam_max", value, Kind::number},
                                               {"error_bound_max", "error_bound_max", value, Kind::number},
                                               {"error_bound_mean", "error_bound_mean", value, Kind::number},
                                               {"max_abs_error", "max_abs_error", value, Kind::number},

@@ -19,6 +19,7 @@
 #include "scene/lights.h"
 #include "scene/prepared_scene.h"
 #include "scene/scene_file.h"
+#include "shared.h"
 
 namespace bench {
 namespace {
@@ -457,6 +458,10 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
         const auto exact = exact_lighting.find(exact_key);
         const ImageError lighting_error =
             against_exact ? compare_images(frame.color, exact->second, exposure) : ImageError{};
+        // Seams: the steps at the tiles' borders beyond the exact image's, in the PNGs' tone map.
+        const TileSeams seams =
+            against_exact ? tile_seams(frame.color, exact->second, preset.width, preset.height, TILE_SIZE, exposure)
+                          : TileSeams{};
         const std::string image = "images/" + prefix + c.id() + ".png",
                           error_map = "images/" + prefix + c.id() + "_error.png";
         io::write_png_preview(out_dir + "/" + image, preset.width, preset.height, frame.color, exposure);
@@ -496,6 +501,8 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
             {"max_vs_exact", against_exact ? nlohmann::json(lighting_error.max_abs) : nlohmann::json(nullptr)},
             {"max_relative_vs_exact",
              against_exact ? nlohmann::json(max_relative_error(frame.color, exact->second)) : nlohmann::json(nullptr)},
+            {"tile_seams", against_exact ? nlohmann::json(seams.above) : nlohmann::json(nullptr)},
+            {"tile_seam_max", against_exact ? nlohmann::json(seams.max_excess_255) : nlohmann::json(nullptr)},
             // deferred-tree's proven bound of the same quantity, per pixel (its greatest and mean).
             {"error_bound_max", frame.error_bound.empty() ? nlohmann::json(nullptr) : nlohmann::json(st.error_bound_max)},
             {"error_bound_mean", frame.error_bound.empty() ? nlohmann::json(nullptr) : nlohmann::json(st.error_bound_mean)},

@@ -55,7 +55,7 @@ struct TreeBuilder {
     void summarise(uint32_t k, uint32_t first_index, uint32_t last) {
         glm::vec3 lo(3e38f), hi(-3e38f);
         glm::dvec3 color(0.0), weighted(0.0), plain(0.0);
-        double weight = 0, reach = 0;
+        double weight = 0, reach = 0, shortest = HUGE_VAL;
         bool limited = false, unlimited = false;
         for (uint32_t i = first_index; i < last; ++i) {
             const uint32_t l = order[i];
@@ -67,7 +67,7 @@ struct TreeBuilder {
             plain += glm::dvec3(position[l]);
             weight += w;
             if (lights[l].range)
-                reach = std::max(reach, *lights[l].range), limited = true;
+                reach = std::max(reach, *lights[l].range), shortest = std::min(shortest, *lights[l].range), limited = true;
             else
                 unlimited = true;
         }
@@ -112,7 +112,11 @@ struct TreeBuilder {
             spread.first_z.w = rounded_up(first_rounding);
             spread.third = glm::vec4(rounded_up(third), rounded_up(spread_rounding));
         }
-        const float range = count == 1 ? float(lights[order[first_index]].range.value_or(0.0)) : 0.0f;
+        // A light's range; a node's shortest (as float, as the GPU shades its light), the
+        // representative's when the cut takes the node as one light.
+        const float range = count == 1 ? float(lights[order[first_index]].range.value_or(0.0))
+                            : limited  ? float(shortest)
+                                       : 0.0f;
         const float reach_w = limited && unlimited ? float(TREE_REACH_MIXED)
                               : limited            ? float(reach)
                                                    : float(TREE_REACH_UNLIMITED);
