@@ -5,8 +5,8 @@
 // with an error bound that holds at every pixel of the tile, and the sum of those bounds, which
 // the lighting pass proves within E at each pixel. The walks spend the bound as shared.h says
 // (CUT_GUESS_SHARE): a first guess of the middle pixel's radiance, then walks at a threshold
-// until the sum holds there with a margin. Lights with a range are taken one by one (their window
-// exactly), or skipped where they cannot reach the tile; parallel lights are added as they are.
+// until the sum holds there with a margin. Lights with a range are bounded with their windows, or
+// skipped where they cannot reach the tile; parallel lights are added as they are.
 // The cut taken is walked once more, to copy it into the list pool. A cut longer than
 // CUT_CAPACITY, one whose walks visit more than tile_walk_budget nodes, one whose sum does not
 // hold within TILE_CUT_WALKS walks, or one that finds the pool full, is not taken: each pixel of
