@@ -8,7 +8,8 @@
 #   here from first principles) and the image equals `render` from there;
 # - every key, 50 resizes (1x1 and 0x0 among them) and 50 method switches: no validation message;
 # - a resize beyond the memory budget is refused with one line and the size kept;
-# - a flight 1e5 units away: the window shows render's image from there (the GPU origin followed).
+# - a flight 1e5 units away: the window shows render's image from there (the GPU origin followed);
+# - --view, --fullscreen, and GLFW's reason when it cannot start.
 #
 # usage: cli_view.sh SHADELAB SOURCE_DIR
 set -u
@@ -348,5 +349,48 @@ PY
     render --scene "$work/limits/scene.json" --size 16x16 --out "$work/limits_render"
 }
 check "the camera at its limits: scene.json stays a scene file that render takes" camera_at_its_limits
+
+# --view NAME starts in that view: the normal view's picture is far from the lit image. An unknown
+# name, or a view the method lacks, is refused with one line before a window opens.
+first_view() {
+    view "$work/first_view.log" --size 96x60 --view normal --frames 3 --screenshot "$work/first_view" || return 1
+    if $compare "$work/first_view/presented.png" "$work/first_view/color.png" 32 >/dev/null; then
+        echo "the normal view presented the lit image"
+        return 1
+    fi
+    local out rc
+    out=$("$shadelab" view --view bogus 2>&1)
+    rc=$?
+    [ $rc -eq 2 ] && [ "$(printf '%s\n' "$out" | wc -l)" -eq 1 ] &&
+        printf '%s\n' "$out" | grep -q "is not one of lit, position, .*, error-bound$" ||
+        { echo "an unknown view: exit $rc, $out"; return 1; }
+    out=$("$shadelab" view --view error-bound 2>&1)
+    rc=$?
+    [ $rc -eq 2 ] && printf '%s\n' "$out" | grep -q "deferred has no error-bound view" ||
+        { echo "a view the method lacks: exit $rc, $out"; return 1; }
+}
+check "--view NAME: the first frame shows it; an unknown one, or one the method lacks, refused" first_view
+
+# --fullscreen fills Xvfb's screen (1280x800, as ctest starts it): the screenshot is that size.
+fullscreen() {
+    view "$work/fullscreen.log" --fullscreen --frames 2 --screenshot "$work/fullscreen" || return 1
+    python3 - "$work/fullscreen/timings.json" <<'PY'
+import json, sys
+t = json.load(open(sys.argv[1]))
+if (t["width"], t["height"]) != (1280, 800):
+    sys.exit(f"fullscreen at {t['width']}x{t['height']}, not the screen's 1280x800")
+PY
+}
+check "--fullscreen: the window is the screen's size" fullscreen
+
+# GLFW's own words when it cannot start (a display that is not there).
+glfw_words() {
+    local out rc
+    out=$(DISPLAY=:4242 "$shadelab" view 2>&1)
+    rc=$?
+    [ $rc -ne 0 ] && printf '%s\n' "$out" | grep -q "cannot initialise GLFW: ..*" ||
+        { echo "exit $rc: $out"; return 1; }
+}
+check "GLFW's reason in 'cannot initialise GLFW'" glfw_words
 
 finish

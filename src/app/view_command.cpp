@@ -19,12 +19,16 @@ const char* const view_help =
     "usage: shadelab view [--scene FILE|.gltf|.glb] [--method M] [--size WxH] [--lights N] [--cutoff E]\n"
     "                     [--error E] [--gbuffer fp32|fp16] [--vsync on|off] [--exposure E|auto] [--validate]\n"
     "                     [--device NAME] [--frames N] [--screenshot DIR] [--script FILE] [--max-memory SIZE]\n"
+    "                     [--view NAME] [--fullscreen]\n"
     "\n"
     "A window onto the same passes as `shadelab render` (needs a display: DISPLAY or WAYLAND_DISPLAY;\n"
     "`shadelab render` works headless). Defaults as render's: the embedded default scene, deferred.\n"
     "  --size WxH       the window's size; default the scene's image size\n"
     "  --vsync on|off   off: MAILBOX or IMMEDIATE presentation where offered; default on (FIFO)\n"
     "  --exposure E     a fixed exposure, or auto (default): the image's geometric mean to mid grey\n"
+    "  --view NAME      the view shown first (V steps through them): lit (default), position, normal,\n"
+    "                   albedo, specular, shininess, evaluations, efficiency, difference, error-bound\n"
+    "  --fullscreen     fill the primary monitor, at its video mode's size (instead of --size)\n"
     "  --frames N       show N frames, then exit (with --screenshot, write the last view there)\n"
     "  --screenshot DIR where P writes the render output folder (color.exr, aov.exr, color.png,\n"
     "                   scene.json, timings.json) of the current view; default shadelab-screenshot-N\n"
@@ -41,8 +45,8 @@ int run_view(const std::vector<std::string>& args) {
     }
     const Flags flags(args,
                       {"scene", "method", "size", "lights", "cutoff", "error", "gbuffer", "vsync", "exposure", "device",
-                       "frames", "screenshot", "script", "max-memory"},
-                      {"validate"});
+                       "frames", "screenshot", "script", "max-memory", "view"},
+                      {"validate", "fullscreen"});
     viewer::ViewerOptions o;
     const std::string method = flags.text("method").value_or("deferred");
     const auto m = render::parse_method(method);
@@ -58,6 +62,15 @@ int run_view(const std::vector<std::string>& args) {
     o.frames = int(flags.integer("frames", 1, 1000000).value_or(0));
     o.screenshot_dir = flags.text("screenshot").value_or("");
     o.validate = flags.has("validate");
+    o.fullscreen = flags.has("fullscreen");
+    if (flags.has("view")) {
+        const std::string name = *flags.text("view");
+        const auto view = viewer::parse_view(name);
+        if (!view) throw CliError("--view: '" + name + "' is not one of " + viewer::view_names());
+        if (!viewer::has_view(*view, o.method))
+            throw CliError("--view: " + render::method_name(o.method) + " has no " + name + " view");
+        o.view = *view;
+    }
     o.device = flags.text("device").value_or("");
     if (flags.has("script")) {
         try {

@@ -58,6 +58,19 @@ const char* view_name(int view) {
     return names[view];
 }
 
+std::string flag_name(int view) {
+    std::string name = view_name(view);
+    std::replace(name.begin(), name.end(), ' ', '-');
+    return name;
+}
+
+// GLFW's own words for its last error (glfwSetErrorCallback), for the messages that give up.
+std::string& glfw_error() {
+    static std::string last;
+    return last;
+}
+std::string with_glfw_error(const std::string& what) { return glfw_error().empty() ? what : what + ": " + glfw_error(); }
+
 // The window and GLFW, and what its callbacks saw since the last frame.
 struct Window {
     GLFWwindow* handle = nullptr;
@@ -69,13 +82,21 @@ struct Window {
     int drag_button = -1;
     bool drag_shift = false;
 
-    Window(int width, int height, const std::string& title) {
-        if (!glfwInit()) throw std::runtime_error("cannot initialise GLFW (no window system?)");
+    Window(int width, int height, const std::string& title, bool fullscreen) {
+        glfwSetErrorCallback([](int, const char* description) { glfw_error() = description ? description : ""; });
+        if (!glfwInit()) throw std::runtime_error(with_glfw_error("cannot initialise GLFW"));
         glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);  // Vulkan draws, not OpenGL
-        handle = glfwCreateWindow(width, height, title.c_str(), nullptr, nullptr);
+        GLFWmonitor* monitor = fullscreen ? glfwGetPrimaryMonitor() : nullptr;
+        const GLFWvidmode* mode = monitor ? glfwGetVideoMode(monitor) : nullptr;
+        if (fullscreen && !mode) {
+            glfwTerminate();
+            throw std::runtime_error(with_glfw_error("--fullscreen: no monitor to fill"));
+        }
+        if (mode) width = mode->width, height = mode->height;
+        handle = glfwCreateWindow(width, height, title.c_str(), monitor, nullptr);
         if (!handle) {
             glfwTerminate();
-            throw std::runtime_error("cannot open a window");
+            throw std::runtime_error(with_glfw_error("cannot open a window"));
         }
         glfwSetWindowUserPointer(handle, this);
         glfwSetFramebufferSizeCallback(handle, [](GLFWwindow* w, int, int) { self(w).resized = true; });
@@ -227,12 +248,13 @@ private:
 Viewer::Viewer(const ViewerOptions& o)
     : o_(o),
       scene_(o.scene),
-      window_(o.scene.width, o.scene.height, "shadelab view"),
+      window_(o.scene.width, o.scene.height, "shadelab view", o.fullscreen),
       controller_(o.scene.camera),
       method_(o.method),
       fp16_(o.gbuffer_fp16),
       auto_exposure_(!o.exposure),
       exposure_(o.exposure.value_or(1.0)) {
+    view_ = o.view;  // the command checked that the method has it
     uint32_t count = 0;
     const char** required = glfwGetRequiredInstanceExtensions(&count);
     if (!required) throw std::runtime_error("GLFW finds no Vulkan window-system support (install a Vulkan loader)");
@@ -247,6 +269,10 @@ Viewer::Viewer(const ViewerOptions& o)
     swapchain_ =
         std::make_unique<gpu::Swapchain>(*ctx_, VkExtent2D{std::max(fb.width, 1u), std::max(fb.height, 1u)}, o.vsync);
     accepted_ = swapchain_->extent();  // the command checked the scene's size against the budget
+    if (o.fullscreen) {                // but not the monitor's
+        const std::string problem = budget_problem(o.scene, accepted_, o.method, o.budget, "--fullscreen: the monitor");
+        if (!problem.empty()) throw std::runtime_error(problem);
+    }
     renderer_ = std::make_unique<render::Renderer>(*ctx_);
     presenter_ = std::make_unique<Presenter>(*ctx_);
     overlay_ = std::make_unique<Overlay>(*ctx_, window_.handle, *swapchain_);
@@ -884,6 +910,20 @@ bool has_display() {
     const char* wayland = std::getenv("WAYLAND_DISPLAY");
     return (x && *x) || (wayland && *wayland);
 }
+
+std::string view_names() {
+    std::string names;
+    for (int v = 0; v < VIEW_COUNT; ++v) names += (v ? ", " : "") + flag_name(v);
+    return names;
+}
+
+std::optional<int> parse_view(const std::string& name) {
+    for (int v = 0; v < VIEW_COUNT; ++v)
+        if (name == flag_name(v)) return v;
+    return std::nullopt;
+}
+
+bool has_view(int view, render::Method method) { return Presenter::shows(view, method); }
 
 int run_viewer(const ViewerOptions& options) {
     Viewer viewer(options);

@@ -23,11 +23,21 @@ struct ViewerOptions {
     bool validate = false;
     std::string device;
     std::optional<double> exposure;  // none: auto exposure
+    int view = 0;                    // VIEW_* (shaders/shared.h): the view shown first; 0 the lit image
+    bool fullscreen = false;         // on the primary monitor, at its video mode's size
     int frames = 0;                  // 0: until the window is closed
     std::string screenshot_dir;      // P writes here (numbered when empty); with --frames, the last frame too
     std::vector<ScriptEvent> script;
     scene::MemoryBudget budget;  // what a change of lights, tessellation or method may use
 };
+
+// The views by the names the overlay shows them under (a space as '-': "error-bound"), and the
+// view of a name; none for an unknown one.
+std::string view_names();
+std::optional<int> parse_view(const std::string& name);
+// Whether `method` has the view (the G-buffer views need a G-buffer, the statistics a lighting
+// pass, the error bound deferred-tree).
+bool has_view(int view, render::Method method);
 
 // Runs the window until it is closed (or `frames` have been shown). Throws on errors; the caller
 // checks for a display first (has_display).
