@@ -9,7 +9,8 @@
 # - every key, 50 resizes (1x1 and 0x0 among them) and 50 method switches: no validation message;
 # - a resize beyond the memory budget is refused with one line and the size kept;
 # - a flight 1e5 units away: the window shows render's image from there (the GPU origin followed);
-# - --view, --fullscreen, and GLFW's reason when it cannot start.
+# - --view, --fullscreen, and GLFW's reason when it cannot start;
+# - the overlay: F1 hides it, and after a resize to 1x1 and back it is inside the window.
 #
 # usage: cli_view.sh SHADELAB SOURCE_DIR
 set -u
@@ -382,6 +383,37 @@ if (t["width"], t["height"]) != (1280, 800):
 PY
 }
 check "--fullscreen: the window is the screen's size" fullscreen
+
+# The overlay: F1 hides it (what the window showed, window.png, is then the picture alone); after a
+# resize to 1x1 and back it is drawn, and its panel starts at the window's top left corner (kept
+# inside the window, not left above it where the 1x1 window pushed it).
+overlay_bounds() {  # A.png B.png: the box where they differ, as "x0 y0 x1 y1", or "none"
+    python3 - "$1" "$2" <<PY
+import sys
+sys.path.insert(0, "$source_dir/tests")
+from png_compare import read_png
+(w, h, a), (_, _, b) = read_png(sys.argv[1]), read_png(sys.argv[2])
+xs, ys = [], []
+for i in range(w * h):
+    if max(abs(a[3 * i + c] - b[3 * i + c]) for c in range(3)) > 8:
+        xs.append(i % w), ys.append(i // w)
+print(f"{min(xs)} {min(ys)} {max(xs)} {max(ys)}" if xs else "none")
+PY
+}
+overlay_toggle() {
+    printf '1 key F1\n3 screenshot %s\n' "$work/overlay_hidden" >"$work/overlay_hidden.txt"
+    view "$work/overlay_hidden.log" --size 320x200 --frames 5 --script "$work/overlay_hidden.txt" || return 1
+    local box
+    box=$(overlay_bounds "$work/overlay_hidden/window.png" "$work/overlay_hidden/presented.png") || return 1
+    [ "$box" = none ] || { echo "F1 left the overlay drawn at $box"; return 1; }
+    printf '1 resize 1 1\n3 resize 320 200\n6 screenshot %s\n' "$work/overlay_back" >"$work/overlay_back.txt"
+    view "$work/overlay_back.log" --size 320x200 --frames 8 --script "$work/overlay_back.txt" || return 1
+    box=$(overlay_bounds "$work/overlay_back/window.png" "$work/overlay_back/presented.png") || return 1
+    read -r x0 y0 x1 y1 <<<"$box"
+    [ "$box" != none ] && [ "$x0" -le 16 ] && [ "$y0" -le 16 ] ||
+        { echo "after 1x1 and back the overlay is at $box, not from the top left"; return 1; }
+}
+check "the overlay: F1 hides it; after a resize to 1x1 and back it is inside the window" overlay_toggle
 
 # GLFW's own words when it cannot start (a display that is not there).
 glfw_words() {

@@ -18,7 +18,7 @@ std::optional<int> key_code(const std::string& name) {
     };
     static constexpr Named named[] = {{"HOME", GLFW_KEY_HOME},     {"PLUS", GLFW_KEY_EQUAL},  {"MINUS", GLFW_KEY_MINUS},
                                       {"ESCAPE", GLFW_KEY_ESCAPE}, {"SPACE", GLFW_KEY_SPACE}, {"UP", GLFW_KEY_UP},
-                                      {"DOWN", GLFW_KEY_DOWN}};
+                                      {"DOWN", GLFW_KEY_DOWN},     {"F1", GLFW_KEY_F1}};
     for (const Named& n : named)
         if (name == n.name) return n.code;
     return std::nullopt;
@@ -43,7 +43,7 @@ std::string key_help() {
            "  L/K: lights x2, /2 (from the scene's generators, same seed)   C/X: cutoff x10, /10\n"
            "  G: fog on/off   B: Phong / Blinn-Phong   T/Y: tessellation x2, /2   H: fp32 / fp16 G-buffer\n"
            "  P: screenshot (the render output folder, in --screenshot DIR or shadelab-screenshot-N)\n"
-           "  ESCAPE: quit\n";
+           "  F1: the overlay on/off   ESCAPE: quit\n";
 }
 
 }  // namespace viewer

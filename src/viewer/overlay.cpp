@@ -1,5 +1,7 @@
 #include "viewer/overlay.h"
 
+#include <algorithm>
+
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_vulkan.h>
 #include <imgui.h>
@@ -121,25 +123,39 @@ void Overlay::swapchain_recreated(const gpu::Swapchain& swapchain) {
 
 bool Overlay::wants_mouse() const { return ImGui::GetIO().WantCaptureMouse; }
 
-void Overlay::record(VkCommandBuffer cmd, uint32_t index, VkExtent2D extent, const OverlayText& text) {
+void Overlay::record(VkCommandBuffer cmd, uint32_t index, VkExtent2D extent, const OverlayText& text, bool shown) {
     history_.push_back(float(text.frame_ms));
     while (history_.size() > 240) history_.pop_front();
     const std::vector<float> graph(history_.begin(), history_.end());
 
     ImGui_ImplVulkan_NewFrame();
     ImGui_ImplGlfw_NewFrame();
+    // The panel's size follows the window's height (720 rows: ImGui's own size), so that it covers
+    // about the same share of a small window as of a large one, and stays readable.
+    const float scale = std::clamp(float(extent.height) / 720.0f, 0.5f, 2.0f);
+    ImGui::GetIO().FontGlobalScale = scale;
     ImGui::NewFrame();
-    ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowBgAlpha(0.75f);
-    ImGui::Begin("shadelab", nullptr, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoFocusOnAppearing);
-    ImGui::TextUnformatted(text.title.c_str());
-    for (const std::string& line : text.lines) ImGui::TextUnformatted(line.c_str());
-    ImGui::Separator();
-    for (const auto& [name, ms] : text.passes_ms) ImGui::Text("%-12s %9.2f ms", name.c_str(), ms);
-    ImGui::Text("%-12s %9.2f ms", "frame (GPU)", text.frame_ms);
-    ImGui::PlotLines("##frame", graph.data(), int(graph.size()), 0, "frame ms", 0.0f, FLT_MAX, ImVec2(240, 48));
-    if (!text.message.empty()) ImGui::TextWrapped("%s", text.message.c_str());
-    ImGui::End();
+    if (shown) {
+        ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
+        ImGui::SetNextWindowBgAlpha(0.75f);
+        ImGui::Begin("shadelab", nullptr, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoFocusOnAppearing);
+        ImGui::TextUnformatted(text.title.c_str());
+        for (const std::string& line : text.lines) ImGui::TextUnformatted(line.c_str());
+        ImGui::Separator();
+        for (const auto& [name, ms] : text.passes_ms) ImGui::Text("%-12s %9.2f ms", name.c_str(), ms);
+        ImGui::Text("%-12s %9.2f ms", "frame (GPU)", text.frame_ms);
+        ImGui::PlotLines("##frame", graph.data(), int(graph.size()), 0, "frame ms", 0.0f, FLT_MAX,
+                         ImVec2(240 * scale, 48 * scale));
+        if (!text.message.empty()) ImGui::TextWrapped("%s", text.message.c_str());
+        // Inside the window after any resize, its title bar within reach: the top left corner no
+        // farther than the window's size allows, and never above or left of it (ImGui keeps only
+        // a few pixels of a window on screen).
+        const ImVec2 at = ImGui::GetWindowPos(), size = ImGui::GetWindowSize();
+        const ImVec2 inside(std::max(0.0f, std::min(at.x, float(extent.width) - size.x)),
+                            std::max(0.0f, std::min(at.y, float(extent.height) - size.y)));
+        if (inside.x != at.x || inside.y != at.y) ImGui::SetWindowPos(inside);
+        ImGui::End();
+    }
     ImGui::Render();
 
     VkRenderPassBeginInfo begin{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};

@@ -36,8 +36,10 @@ public:
 
     void swapchain_recreated(const gpu::Swapchain& swapchain);  // after Swapchain::recreate
     bool wants_mouse() const;  // the cursor is over the overlay: camera drags are not for us
-    // Records the overlay over swapchain image `index` (in TRANSFER_DST_OPTIMAL), leaving it in PRESENT_SRC_KHR.
-    void record(VkCommandBuffer cmd, uint32_t index, VkExtent2D extent, const OverlayText& text);
+    // Records the overlay over swapchain image `index` (in TRANSFER_DST_OPTIMAL), leaving it in
+    // PRESENT_SRC_KHR: the panel (nothing where `shown` is false, F1), its text scaled with the
+    // window's height, and kept inside the window whatever its size.
+    void record(VkCommandBuffer cmd, uint32_t index, VkExtent2D extent, const OverlayText& text, bool shown);
 
 private:
     void create_framebuffers(const gpu::Swapchain& swapchain);

@@ -228,8 +228,9 @@ private:
     double reference_ms_ = 0;   // the reference method's CPU shading, the last frame
     bool moving_ = false;
     bool minimised_ = false;
-    VkExtent2D accepted_{};  // the last window size within the memory budget
-    int rebases_ = 0;        // times the GPU origin was moved to the camera (view_limits.h)
+    bool overlay_shown_ = true;  // F1
+    VkExtent2D accepted_{};      // the last window size within the memory budget
+    int rebases_ = 0;            // times the GPU origin was moved to the camera (view_limits.h)
     int screenshots_ = 0;
     int failed_screenshots_ = 0;      // said when each failed; the exit status says it again
     std::string pending_screenshot_;  // written after the next frame, with what that frame presented
@@ -468,6 +469,8 @@ Viewer::Change Viewer::apply_key(int key) {
     } else if (key == GLFW_KEY_P) {
         pending_screenshot_ =
             o_.screenshot_dir.empty() ? "shadelab-screenshot-" + std::to_string(++screenshots_) : o_.screenshot_dir;
+    } else if (key == GLFW_KEY_F1) {
+        overlay_shown_ = !overlay_shown_;
     } else if (key == GLFW_KEY_ESCAPE) {
         glfwSetWindowShouldClose(window_.handle, GLFW_TRUE);
     }
@@ -693,7 +696,7 @@ void Viewer::draw_frame() {
         record_capture(slot.cmd, image, capture_->picture, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
                        VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
     }
-    overlay_->record(slot.cmd, index, window, text_);
+    overlay_->record(slot.cmd, index, window, text_, overlay_shown_);
     // The presentation's time: the tone map, the copy to the window and the overlay.
     slot.timestamps->write(slot.cmd, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, uint32_t(slot.passes.size() + 1));
     if (capturing)
