@@ -101,6 +101,22 @@ PY
 }
 check "an orbit by 90 degrees: the camera where the rotation puts it; render --scene DIR/scene.json gives the same image" orbit_by_90_degrees
 
+# A screenshot at the viewer's automatic exposure: scene.json records it, and render --scene of it
+# (no --exposure) makes the same color.png, bit for bit.
+screenshot_png_reproduced() {
+    view "$work/auto.log" --size $size --frames 3 --screenshot "$work/auto" || return 1
+    python3 - "$work/auto/scene.json" <<'PY' || return 1
+import json, sys
+e = json.load(open(sys.argv[1]))["image"].get("exposure")
+if not isinstance(e, float) or e == 1.0:
+    sys.exit(f"scene.json's image.exposure is {e!r}, not the automatic one")
+PY
+    render --scene "$work/auto/scene.json" --out "$work/auto_render" || return 1
+    cmp -s "$work/auto/color.exr" "$work/auto_render/color.exr" || { echo "color.exr differs"; return 1; }
+    cmp -s "$work/auto/color.png" "$work/auto_render/color.png" || { echo "color.png differs"; return 1; }
+}
+check "a screenshot at automatic exposure: render --scene DIR/scene.json makes the same color.png" screenshot_png_reproduced
+
 # Key 6: the CPU model shades each frame; what the window shows is render --method reference's color.png.
 reference_method() {
     printf '1 key 6\n4 screenshot %s\n' "$work/reference" >"$work/reference.txt"

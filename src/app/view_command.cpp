@@ -25,7 +25,8 @@ const char* const view_help =
     "`shadelab render` works headless). Defaults as render's: the embedded default scene, deferred.\n"
     "  --size WxH       the window's size; default the scene's image size\n"
     "  --vsync on|off   off: MAILBOX or IMMEDIATE presentation where offered; default on (FIFO)\n"
-    "  --exposure E     a fixed exposure, or auto (default): the image's geometric mean to mid grey\n"
+    "  --exposure E     a fixed exposure, or auto: the image's geometric mean to mid grey; default\n"
+    "                   the scene's image.exposure (a screenshot's scene.json records it), else auto\n"
     "  --view NAME      the view shown first (V steps through them): lit (default), position, normal,\n"
     "                   albedo, specular, shininess, evaluations, efficiency, difference, error-bound\n"
     "  --fullscreen     fill the primary monitor, at its video mode's size (instead of --size)\n"
@@ -97,6 +98,8 @@ int run_view(const std::vector<std::string>& args) {
     if (lights) scene::replace_lights(o.scene, int(*lights));
     if (cutoff) o.scene.attenuation.cutoff = *cutoff;
     if (tree_error) o.scene.attenuation.tree_error = *tree_error;
+    // A screenshot's scene.json records its exposure: shown with it, where --exposure does not say.
+    if (!flags.has("exposure") && o.scene.exposure) o.exposure = o.scene.exposure;
     scene::check_scene_budget(o.scene, budget, render::uses_tile_lists(o.method),
                               size ? "--size" : o.scene.source + ": image");
     return viewer::run_viewer(o);

@@ -64,7 +64,7 @@ void write_render_output(OutputDir& out, const scene::Scene& scene, const render
     write_color_exr(out.file("color.exr"), frame);
     if (render::is_deferred(frame.method)) write_aov_exr(out.file("aov.exr"), frame.gbuffer, frame.error_bound);
     write_png_preview(out.file("color.png"), frame.width, frame.height, frame.color, exposure);
-    write_json(out.file("scene.json"), render::scene_report(scene));
+    write_json(out.file("scene.json"), render::scene_report(scene, exposure));
     write_json(out.file("timings.json"), render::timings_report(frame, run));
     out.commit();
 }

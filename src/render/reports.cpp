@@ -27,9 +27,11 @@ const char* attenuation_name(scene::AttenuationModel m) {
 
 }  // namespace
 
-nlohmann::json scene_report(const scene::Scene& s) {
+nlohmann::json scene_report(const scene::Scene& s, std::optional<double> exposure) {
     nlohmann::json j;
     j["source"] = s.source;
+    j["image"] = {{"width", s.width}, {"height", s.height}};
+    if (const std::optional<double> e = exposure ? exposure : s.exposure) j["image"]["exposure"] = *e;
     j["camera"] = {{"position", vec(s.camera.position)},
                    {"target", vec(s.camera.target)},
                    {"up", vec(s.camera.up)},

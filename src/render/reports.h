@@ -12,7 +12,8 @@
 namespace render {
 
 // `scene` as rendered: generators expanded, so every light is listed with L_i after intensity.
-nlohmann::json scene_report(const scene::Scene& scene);
+// `exposure`: color.png's, recorded as image.exposure (none: the scene's own, if it has one).
+nlohmann::json scene_report(const scene::Scene& scene, std::optional<double> exposure = std::nullopt);
 
 struct RunInfo {
     std::string device, driver;

@@ -119,6 +119,9 @@ struct Camera {
 struct Scene {
     std::string source;  // file the scene came from ("<default>" for the embedded one)
     int width = 640, height = 360;
+    // color.png's exposure (image.exposure), which a render output's scene.json records so that
+    // `render --scene DIR/scene.json` makes the same preview; none: the command's own default.
+    std::optional<double> exposure;
     glm::dvec3 background{0.0};
     Camera camera;
     Shading shading;

@@ -363,9 +363,10 @@ void check_ordered(const Field& parent, std::string_view min_key, std::string_vi
 // ---- the sections -------------------------------------------------------------------------------
 
 void read_image(const Field& field, Scene& s) {
-    const Members o(field, {"width", "height"});
+    const Members o(field, {"width", "height", "exposure"});
     if (auto f = o.find("width")) s.width = static_cast<int>(f->integer(1, 16384));
     if (auto f = o.find("height")) s.height = static_cast<int>(f->integer(1, 16384));
+    if (auto f = o.find("exposure")) s.exposure = f->number({1e-6, 1e6});
 }
 
 // size and the matrices: what a render's scene.json adds, derived from the rest (read_scene takes size).
