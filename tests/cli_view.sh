@@ -371,6 +371,9 @@ check "the camera at its limits: scene.json stays a scene file that render takes
 # name, or a view the method lacks, is refused with one line before a window opens.
 first_view() {
     view "$work/first_view.log" --size 96x60 --view normal --frames 3 --screenshot "$work/first_view" || return 1
+    # The frame times' spread and the frame rate, printed at exit (the overlay shows them too).
+    grep -q "frame (GPU) p50 [0-9.]*, p95 [0-9.]*, p99 [0-9.]* ms; CPU frame p50 [0-9.]* ms ([0-9.]* fps)" \
+        "$work/first_view.log" || { echo "no frame-time percentiles: $(tail -n 1 "$work/first_view.log")"; return 1; }
     if $compare "$work/first_view/presented.png" "$work/first_view/color.png" 32 >/dev/null; then
         echo "the normal view presented the lit image"
         return 1
@@ -386,7 +389,7 @@ first_view() {
     [ $rc -eq 2 ] && printf '%s\n' "$out" | grep -q "deferred has no error-bound view" ||
         { echo "a view the method lacks: exit $rc, $out"; return 1; }
 }
-check "--view NAME: the first frame shows it; an unknown one, or one the method lacks, refused" first_view
+check "--view NAME: the first frame shows it; an unknown one, or one the method lacks, refused; frame-time percentiles at exit" first_view
 
 # --fullscreen fills Xvfb's screen (1280x800, as ctest starts it): the screenshot is that size.
 fullscreen() {

@@ -131,8 +131,8 @@ void Overlay::record(VkCommandBuffer cmd, uint32_t index, VkExtent2D extent, con
     ImGui_ImplVulkan_NewFrame();
     ImGui_ImplGlfw_NewFrame();
     // The panel's size follows the window's height (720 rows: ImGui's own size), so that it covers
-    // about the same share of a small window as of a large one, and stays readable.
-    const float scale = std::clamp(float(extent.height) / 720.0f, 0.5f, 2.0f);
+    // about the same share of a small window as of a large one, no smaller than stays readable.
+    const float scale = std::clamp(float(extent.height) / 720.0f, 0.75f, 2.0f);
     ImGui::GetIO().FontGlobalScale = scale;
     ImGui::NewFrame();
     if (shown) {
@@ -142,8 +142,10 @@ void Overlay::record(VkCommandBuffer cmd, uint32_t index, VkExtent2D extent, con
         ImGui::TextUnformatted(text.title.c_str());
         for (const std::string& line : text.lines) ImGui::TextUnformatted(line.c_str());
         ImGui::Separator();
+        // Until the first frame has finished, there are no times to show (not 0.00 ms).
+        if (text.passes_ms.empty()) ImGui::TextUnformatted("waiting for the first frame's GPU times");
         for (const auto& [name, ms] : text.passes_ms) ImGui::Text("%-12s %9.2f ms", name.c_str(), ms);
-        ImGui::Text("%-12s %9.2f ms", "frame (GPU)", text.frame_ms);
+        if (!text.passes_ms.empty()) ImGui::Text("%-12s %9.2f ms", "frame (GPU)", text.frame_ms);
         ImGui::PlotLines("##frame", graph.data(), int(graph.size()), 0, "frame ms", 0.0f, FLT_MAX,
                          ImVec2(240 * scale, 48 * scale));
         if (!text.message.empty()) ImGui::TextWrapped("%s", text.message.c_str());

@@ -58,6 +58,14 @@ const char* view_name(int view) {
     return names[view];
 }
 
+// The q-quantile (0..1) of the last `count` values (nearest rank); 0 for none.
+double recent_quantile(const std::vector<double>& values, size_t count, double q) {
+    if (values.empty()) return 0.0;
+    std::vector<double> recent(values.end() - std::ptrdiff_t(std::min(count, values.size())), values.end());
+    std::sort(recent.begin(), recent.end());
+    return recent[std::min(recent.size() - 1, size_t(q * double(recent.size())))];
+}
+
 std::string flag_name(int view) {
     std::string name = view_name(view);
     std::replace(name.begin(), name.end(), ' ', '-');
@@ -243,6 +251,8 @@ private:
                         VkPipelineStageFlags2 stage, VkAccessFlags2 access);
     OverlayText text_;
     std::map<std::string, std::vector<double>> pass_history_;  // ms per pass, every finished frame
+    std::vector<double> cpu_frame_ms_;  // wall time from one frame's start to the next's, every frame
+    std::vector<double> gpu_frame_ms_;  // text_.frame_ms of every finished frame
     glm::dvec3 bounds_lo_{0.0}, bounds_hi_{0.0};
 };
 
@@ -525,6 +535,7 @@ void Viewer::collect(FrameSlot& slot) {
         text_.frame_ms += reference_ms_;
     }
     for (const auto& [name, ms] : text_.passes_ms) pass_history_[name].push_back(ms);
+    gpu_frame_ms_.push_back(text_.frame_ms);
     if (slot.extent.width == full_extent().width && slot.extent.height == full_extent().height)
         full_frame_ms_ = text_.frame_ms;
 
@@ -555,10 +566,22 @@ void Viewer::collect(FrameSlot& slot) {
     std::snprintf(line, sizeof line, "view %s, %ux%u%s", view_name(slot.view), slot.extent.width, slot.extent.height,
                   slot.extent.width < full_extent().width ? " (reduced while moving)" : "");
     text_.lines.push_back(line);
-    std::snprintf(line, sizeof line, "%u lights, cutoff %g, %s, fog %s, G-buffer %s", gpu_scene_->lights.count,
+    // The G-buffer's precision only where the method has one.
+    const std::string gbuffer = render::is_deferred(slot.method) ? slot.fp16 ? ", G-buffer fp16" : ", G-buffer fp32" : "";
+    std::snprintf(line, sizeof line, "%u lights, cutoff %g, %s, fog %s%s", gpu_scene_->lights.count,
                   scene_.attenuation.cutoff,
                   scene_.shading.specular == scene::SpecularModel::phong ? "Phong" : "Blinn-Phong",
-                  scene_.fog.enabled ? "on" : "off", slot.fp16 ? "fp16" : "fp32");
+                  scene_.fog.enabled ? "on" : "off", gbuffer.c_str());
+    text_.lines.push_back(line);
+    text_.lines.push_back(ctx_->device_name());
+    text_.lines.push_back(ctx_->driver_info);
+    // Over the last 120 frames (two seconds at 60 Hz): the CPU's frame rate and the GPU's spread.
+    const double cpu_ms = recent_quantile(cpu_frame_ms_, 120, 0.5);
+    const std::vector<double>& gpu = gpu_frame_ms_;
+    std::snprintf(line, sizeof line, "%.1f fps, CPU frame %.1f ms", cpu_ms > 0 ? 1000.0 / cpu_ms : 0.0, cpu_ms);
+    text_.lines.push_back(line);
+    std::snprintf(line, sizeof line, "GPU frame p50 %.1f, p95 %.1f, p99 %.1f ms", recent_quantile(gpu, 120, 0.5),
+                  recent_quantile(gpu, 120, 0.95), recent_quantile(gpu, 120, 0.99));
     text_.lines.push_back(line);
     std::snprintf(line, sizeof line, "exposure %.4g%s", exposure_, auto_exposure_ ? " (auto)" : "");
     text_.lines.push_back(line);
@@ -858,6 +881,7 @@ int Viewer::run() {
         window_.pressed.clear();
         for (int key : pressed) handle_key(key);
         const auto now = std::chrono::steady_clock::now();
+        if (frame_ > 0) cpu_frame_ms_.push_back(std::chrono::duration<double, std::milli>(now - last).count());
         const double seconds = scripted ? 1.0 / 60.0 : std::min(std::chrono::duration<double>(now - last).count(), 0.25);
         last = now;
         apply_input(seconds);
@@ -897,6 +921,15 @@ int Viewer::run() {
         summary += item;
     }
     if (!summary.empty()) std::fprintf(stderr, "shadelab view: %d frames, median per pass: %s\n", frame_, summary.c_str());
+    if (cpu_frame_ms_.size() > 1 && gpu_frame_ms_.size() > 1) {
+        // The first frame (compiling the pipelines) left out, as above.
+        const std::vector<double> gpu(gpu_frame_ms_.begin() + 1, gpu_frame_ms_.end());
+        std::fprintf(stderr,
+                     "shadelab view: frame (GPU) p50 %.2f, p95 %.2f, p99 %.2f ms; CPU frame p50 %.2f ms (%.1f fps)\n",
+                     recent_quantile(gpu, gpu.size(), 0.5), recent_quantile(gpu, gpu.size(), 0.95),
+                     recent_quantile(gpu, gpu.size(), 0.99), recent_quantile(cpu_frame_ms_, cpu_frame_ms_.size(), 0.5),
+                     1000.0 / recent_quantile(cpu_frame_ms_, cpu_frame_ms_.size(), 0.5));
+    }
     if (rebases_ > 0)
         std::fprintf(stderr,
                      "shadelab view: the scene was uploaded again about the camera %d times, flown far from its origin\n",
