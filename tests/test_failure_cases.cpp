@@ -888,14 +888,12 @@ TEST_F(FailureCases, LightTreeLeavesNoSeamsOrFlickerAt8Bits) {
     input.camera.position = {0.0, 5.0, 8.0};
     input.camera.target = {0.0, 0.0, 0.0};
     input.point_lights.clear();
-    scene::LightGenerator g;
-    g.count = 1500;
-    g.seed = 5;
-    g.bounds_min = {-8.0, 0.3, -8.0};
-    g.bounds_max = {8.0, 2.5, 8.0};
-    g.intensity_min = 0.05;
-    g.intensity_max = 0.1;
-    input.light_generators = {g};
+    input.light_generators = {{.count = 1500,
+                               .seed = 5,
+                               .bounds_min = {-8.0, 0.3, -8.0},
+                               .bounds_max = {8.0, 2.5, 8.0},
+                               .intensity_min = 0.05,
+                               .intensity_max = 0.1}};
     input.attenuation.cutoff = 0.0;
     const dvec3 target = input.camera.target, offset = input.camera.position - input.camera.target;
     const auto pixels = [](const std::vector<float>& rgba) {
