@@ -5,6 +5,8 @@
 #include "gpu/commands.h"
 #include "render/renderer.h"
 #include "render/reports.h"
+#include "scene/prepared_scene.h"
+#include "scene/scene_file.h"
 
 namespace {
 
@@ -82,7 +84,7 @@ TEST(SceneReport, CameraMatricesWorkedOutByHand) {
     s.camera.fov_y_deg = 90.0;
     s.camera.near_plane = 1.0;
     s.camera.far_plane = 11.0;
-    const nlohmann::json camera = render::scene_report(s)["camera"];
+    const nlohmann::json camera = render::scene_report(scene::prepare(s))["camera"];
     const double projection[4][4] = {{0.5, 0, 0, 0}, {0, -1, 0, 0}, {0, 0, -1.1, -1.1}, {0, 0, -1, 0}};
     const double view[4][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, -10}, {0, 0, 0, 1}};  // rows
     for (int r = 0; r < 4; ++r)
@@ -91,6 +93,43 @@ TEST(SceneReport, CameraMatricesWorkedOutByHand) {
             EXPECT_NEAR(camera["view_matrix"][r][c].get<double>(), view[r][c], 1e-12) << r << "," << c;
         }
     EXPECT_EQ(camera["size"], nlohmann::json({200, 100}));
+}
+
+// A scene of one listed light and 20000 generated ones, a cutoff giving them ranges and leaving
+// some out: scene.json lists the one light and the generator by its parameters and seed, and
+// read back and prepared it gives the same lights, bit for bit, in the same order.
+// Catches: generated lights listed one by one (megabytes at a million lights), a generator
+// recorded without its seed or a bound, the listed light lost or counted twice.
+TEST(SceneReport, GeneratedLightsAsTheirGeneratorRemadeBitForBit) {
+    scene::Scene s;
+    s.point_lights.push_back({{1.0, 2.0, 3.0}, {0.5, 0.25, 0.125}, std::nullopt});
+    s.light_generators.push_back({.count = 20000,
+                                  .seed = 0xfedcba9876543210ull,
+                                  .bounds_min = {-3.0, 0.1, -2.0},
+                                  .bounds_max = {3.0, 2.0, 2.0},
+                                  .color_min = {0.1, 0.2, 0.3},
+                                  .color_max = {0.9, 0.8, 0.7},
+                                  .intensity_min = 1e-12,
+                                  .intensity_max = 2e-8});  // a few below the cutoff: out
+    s.attenuation.cutoff = 0.01;
+    const scene::PreparedScene prepared = scene::prepare(s);
+    ASSERT_GT(prepared.lights_below_cutoff(), 0);  // the removal is part of what must be remade
+    const nlohmann::json report = render::scene_report(prepared);
+    EXPECT_EQ(report["lights"].size(), 1u);
+    ASSERT_EQ(report["light_generators"].size(), 1u);
+    EXPECT_EQ(report["light_generators"][0]["seed"].get<std::uint64_t>(), 0xfedcba9876543210ull);
+    EXPECT_LT(report.dump().size(), 8000u);
+
+    const scene::PreparedScene again = scene::prepare(scene::parse_scene_json(report.dump(), "<scene.json>"));
+    const std::vector<scene::PointLight>& a = prepared.scene().point_lights;
+    const std::vector<scene::PointLight>& b = again.scene().point_lights;
+    ASSERT_EQ(a.size(), b.size());
+    for (size_t i = 0; i < a.size(); ++i) {
+        EXPECT_EQ(a[i].position, b[i].position) << i;
+        EXPECT_EQ(a[i].color, b[i].color) << i;
+        EXPECT_EQ(a[i].range, b[i].range) << i;
+        EXPECT_EQ(a[i].generated, b[i].generated) << i;
+    }
 }
 
 }  // namespace

@@ -148,7 +148,7 @@ int run_render(const std::vector<std::string>& args) {
         std::fprintf(stderr, "shadelab render: warning: --gbuffer fp16: %s; rendering with fp32\n",
                      frame.gbuffer_fallback.c_str());
 
-    io::write_render_output(out, scene, frame, io::run_info(*ctx, validate), io::png_exposure(frame, exposure));
+    io::write_render_output(out, prepared, frame, io::run_info(*ctx, validate), io::png_exposure(frame, exposure));
 
     std::fprintf(stderr, "shadelab render: ");
     for (const render::PassTime& p : frame.passes) std::fprintf(stderr, "%s %.2f ms, ", p.name.c_str(), p.median_ms);

@@ -53,8 +53,9 @@ double png_exposure(const render::Frame& frame, std::optional<double> exposure) 
     return exposure ? *exposure : auto_exposure(frame.color);
 }
 
-void write_render_output(OutputDir& out, const scene::Scene& scene, const render::Frame& frame, const render::RunInfo& run,
-                         double exposure) {
+void write_render_output(OutputDir& out, const scene::PreparedScene& prepared, const render::Frame& frame,
+                         const render::RunInfo& run, double exposure) {
+    const scene::Scene& scene = prepared.scene();
     const auto bad = std::count_if(frame.color.begin(), frame.color.end(), [](float v) { return !std::isfinite(v); });
     if (bad > 0)
         throw std::runtime_error(scene.source + ": " + std::to_string(bad) +
@@ -64,7 +65,7 @@ void write_render_output(OutputDir& out, const scene::Scene& scene, const render
     write_color_exr(out.file("color.exr"), frame);
     if (render::is_deferred(frame.method)) write_aov_exr(out.file("aov.exr"), frame.gbuffer, frame.error_bound);
     write_png_preview(out.file("color.png"), frame.width, frame.height, frame.color, exposure);
-    write_json(out.file("scene.json"), render::scene_report(scene, exposure));
+    write_json(out.file("scene.json"), render::scene_report(prepared, exposure));
     write_json(out.file("timings.json"), render::timings_report(frame, run));
     out.commit();
 }

@@ -10,6 +10,7 @@
 #include "io/output_dir.h"
 #include "render/renderer.h"
 #include "render/reports.h"
+#include "scene/prepared_scene.h"
 #include "scene/scene.h"
 
 namespace io {
@@ -22,9 +23,9 @@ render::RunInfo run_info(const gpu::Context& ctx, bool validated);
 // (auto_exposure), as `render --exposure auto` and the viewer's E key choose.
 double png_exposure(const render::Frame& frame, std::optional<double> exposure);
 
-// Writes `frame` of `scene` (prepared: lights as rendered) into `out` and commits it. Nothing is
+// Writes `frame` of the prepared scene (lights as rendered) into `out` and commits it. Nothing is
 // written when the image holds NaN/Inf or the device reported validation errors.
-void write_render_output(OutputDir& out, const scene::Scene& scene, const render::Frame& frame, const render::RunInfo& run,
-                         double exposure);
+void write_render_output(OutputDir& out, const scene::PreparedScene& prepared, const render::Frame& frame,
+                         const render::RunInfo& run, double exposure);
 
 }  // namespace io

@@ -27,7 +27,8 @@ const char* attenuation_name(scene::AttenuationModel m) {
 
 }  // namespace
 
-nlohmann::json scene_report(const scene::Scene& s, std::optional<double> exposure) {
+nlohmann::json scene_report(const scene::PreparedScene& prepared, std::optional<double> exposure) {
+    const scene::Scene& s = prepared.scene();
     nlohmann::json j;
     j["source"] = s.source;
     j["image"] = {{"width", s.width}, {"height", s.height}};
@@ -78,14 +79,25 @@ nlohmann::json scene_report(const scene::Scene& s, std::optional<double> exposur
     j["objects"] = objects;
     nlohmann::json lights = nlohmann::json::array();
     for (const scene::PointLight& l : s.point_lights)
-        lights.push_back({{"type", "point"},
-                          {"position", vec(l.position)},
-                          {"color", vec(l.color)},
-                          {"range", l.range ? nlohmann::json(*l.range) : nlohmann::json(nullptr)}});
+        if (!l.generated)
+            lights.push_back({{"type", "point"},
+                              {"position", vec(l.position)},
+                              {"color", vec(l.color)},
+                              {"range", l.range ? nlohmann::json(*l.range) : nlohmann::json(nullptr)}});
     for (const scene::DirectionalLight& l : s.directional_lights)
         lights.push_back(
             {{"type", "directional"}, {"direction", vec(l.direction)}, {"color", vec(l.color)}, {"range", nullptr}});
     j["lights"] = lights;
+    nlohmann::json generators = nlohmann::json::array();
+    for (const scene::LightGenerator& g : prepared.generators())
+        generators.push_back({{"count", g.count},
+                              {"seed", g.seed},
+                              {"bounds", {{"min", vec(g.bounds_min)}, {"max", vec(g.bounds_max)}}},
+                              {"color_min", vec(g.color_min)},
+                              {"color_max", vec(g.color_max)},
+                              {"intensity_min", g.intensity_min},
+                              {"intensity_max", g.intensity_max}});
+    j["light_generators"] = generators;
     nlohmann::json textures = nlohmann::json::array();
     for (const scene::Texture& t : s.textures)
         textures.push_back({{"name", t.name}, {"width", t.width}, {"height", t.height}});

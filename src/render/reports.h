@@ -7,13 +7,16 @@
 #include <nlohmann/json.hpp>
 
 #include "render/renderer.h"
+#include "scene/prepared_scene.h"
 #include "scene/scene.h"
 
 namespace render {
 
-// `scene` as rendered: generators expanded, so every light is listed with L_i after intensity.
-// `exposure`: color.png's, recorded as image.exposure (none: the scene's own, if it has one).
-nlohmann::json scene_report(const scene::Scene& scene, std::optional<double> exposure = std::nullopt);
+// `scene` as rendered: every light a file listed (PointLight::generated false) with L_i after
+// intensity and its range as assigned, and the generators that made the rest, by their parameters
+// and seed (which remake them bit for bit). `exposure`: color.png's, recorded as image.exposure
+// (none: the scene's own, if it has one).
+nlohmann::json scene_report(const scene::PreparedScene& prepared, std::optional<double> exposure = std::nullopt);
 
 struct RunInfo {
     std::string device, driver;

@@ -33,6 +33,7 @@ std::vector<PointLight> generate_lights(const LightGenerator& g) {
         light.position = rng.uniform(g.bounds_min, g.bounds_max);
         const glm::dvec3 color = rng.uniform(g.color_min, g.color_max);
         light.color = color * rng.uniform(g.intensity_min, g.intensity_max);
+        light.generated = true;
     }
     return lights;
 }

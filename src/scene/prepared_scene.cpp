@@ -5,9 +5,10 @@
 namespace scene {
 
 PreparedScene prepare(Scene scene) {
+    std::vector<LightGenerator> generators = scene.light_generators;
     expand_light_generators(scene);
     const int removed = assign_light_ranges(scene);
-    return PreparedScene(std::move(scene), removed);
+    return PreparedScene(std::move(scene), removed, std::move(generators));
 }
 
 void PreparedScene::set_view(const Camera& camera, int width, int height) {

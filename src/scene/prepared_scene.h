@@ -2,6 +2,7 @@
 #pragma once
 
 #include <utility>
+#include <vector>
 
 #include "scene/scene.h"
 
@@ -17,6 +18,9 @@ class PreparedScene {
 public:
     const Scene& scene() const { return scene_; }
     int lights_below_cutoff() const { return lights_below_cutoff_; }
+    // The generators the scene's generated lights (PointLight::generated) were made from, as given:
+    // what scene.json records in their place, and remakes them from bit for bit.
+    const std::vector<LightGenerator>& generators() const { return generators_; }
 
     // Preparation reads the lights and the attenuation, nothing else: the scene seen from another
     // camera at another size is still prepared (the viewer's views, a camera path).
@@ -24,10 +28,11 @@ public:
 
 private:
     friend PreparedScene prepare(Scene scene);
-    PreparedScene(Scene scene, int lights_below_cutoff)
-        : scene_(std::move(scene)), lights_below_cutoff_(lights_below_cutoff) {}
+    PreparedScene(Scene scene, int lights_below_cutoff, std::vector<LightGenerator> generators)
+        : scene_(std::move(scene)), lights_below_cutoff_(lights_below_cutoff), generators_(std::move(generators)) {}
     Scene scene_;
     int lights_below_cutoff_ = 0;
+    std::vector<LightGenerator> generators_;
 };
 
 PreparedScene prepare(Scene scene);

@@ -87,6 +87,7 @@ struct PointLight {
     glm::dvec3 position{0.0};
     glm::dvec3 color{1.0};        // L_i, colour already multiplied by intensity
     std::optional<double> range;  // beyond it the light contributes nothing; none = infinite
+    bool generated = false;       // made by a LightGenerator: scene.json records the generator instead
 };
 
 struct DirectionalLight {

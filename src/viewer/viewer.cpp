@@ -833,7 +833,7 @@ void Viewer::write_screenshot(const std::string& dir) {
     }
     const scene::PreparedScene prepared = scene::prepare(s);
     const render::Frame frame = renderer_->render(prepared, {method_, 1, true, 0, fp16_});
-    io::write_render_output(out, prepared.scene(), frame, io::run_info(*ctx_, o_.validate),
+    io::write_render_output(out, prepared, frame, io::run_info(*ctx_, o_.validate),
                             auto_exposure_ ? io::auto_exposure(frame.color) : exposure_);
     text_.message = "wrote " + dir;
     std::fprintf(stderr, "shadelab view: wrote %s\n", dir.c_str());
