@@ -924,11 +924,11 @@ int Viewer::run() {
     if (cpu_frame_ms_.size() > 1 && gpu_frame_ms_.size() > 1) {
         // The first frame (compiling the pipelines) left out, as above.
         const std::vector<double> gpu(gpu_frame_ms_.begin() + 1, gpu_frame_ms_.end());
+        const double cpu_ms = recent_quantile(cpu_frame_ms_, cpu_frame_ms_.size(), 0.5);
         std::fprintf(stderr,
                      "shadelab view: frame (GPU) p50 %.2f, p95 %.2f, p99 %.2f ms; CPU frame p50 %.2f ms (%.1f fps)\n",
                      recent_quantile(gpu, gpu.size(), 0.5), recent_quantile(gpu, gpu.size(), 0.95),
-                     recent_quantile(gpu, gpu.size(), 0.99), recent_quantile(cpu_frame_ms_, cpu_frame_ms_.size(), 0.5),
-                     1000.0 / recent_quantile(cpu_frame_ms_, cpu_frame_ms_.size(), 0.5));
+                     recent_quantile(gpu, gpu.size(), 0.99), cpu_ms, cpu_ms > 0 ? 1000.0 / cpu_ms : 0.0);
     }
     if (rebases_ > 0)
         std::fprintf(stderr,
