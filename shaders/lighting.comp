@@ -36,14 +36,19 @@ void cut_entry(uint i, vec4 position_range, vec4 color_type) {}
 
 #include "light_tree.glsl"
 
+// What a pixel's own walks may visit together: as many nodes as OWN_CUT_LIGHTS_PER_VISIT point
+// lights, so that a walk that fails costs no more than about twice what every light costs, and at
+// most OWN_CUT_VISITS (the loop limit).
+uint own_cut_budget(uint point_lights) { return min(OWN_CUT_VISITS, point_lights / OWN_CUT_LIGHTS_PER_VISIT); }
+
 // A pixel's own cut (deferred-tree), where its tile's did not fit or its bound does not hold at
 // the pixel: the tree walked as the light cut pass walks a tile's (light_cut.comp), with the
 // pixel for the tile's surface, summing each node's estimate and error bound as it goes, plus the
 // parallel lights, one by one (as many of those as a tile's cut holds at most, so that every loop
 // of the pixel stays under llvmpipe's limit, shared.h). `guess`: the tile's cut's sum at the
 // pixel, or 0 where there is none and a first walk must guess. False, with nothing added, where
-// the walks visit more than OWN_CUT_VISITS nodes, the bound held in none (bound_holds), or there
-// are more parallel lights: the pixel is then shaded with every light.
+// the walks visit more nodes than own_cut_budget allows, the bound held in none (bound_holds), or
+// there are more parallel lights: the pixel is then shaded with every light.
 bool shade_own_cut(Surface s, vec3 v, vec3 guess, inout vec3 radiance, out vec3 bound, inout uint evaluated,
                    inout uint reached, inout uint visits) {
     bound = vec3(0.0);
@@ -54,12 +59,13 @@ bool shade_own_cut(Surface s, vec3 v, vec3 guess, inout vec3 radiance, out vec3 
     for (uint i = cut.tree.y; i < cut.tree.z; ++i)
         exact_part += shade_light(s, v, texelFetch(lights, int(2u * i)), texelFetch(lights, int(2u * i + 1u)), frame, in_range);
     float error = frame.far_field.x;
+    uint budget = own_cut_budget(cut.tree.y);
     vec3 estimate;
     uint taken;
     if (all(equal(guess, vec3(0.0)))) {
-        taken = walk_cut(p, s, v, vec3(0.0), CUT_GUESS_SHARE * error, false, 0u, OWN_CUT_VISITS, visits, OWN_CUT_VISITS,
-                         estimate, bound);
-        if (taken > OWN_CUT_VISITS) return false;
+        taken = walk_cut(p, s, v, vec3(0.0), CUT_GUESS_SHARE * error, false, 0u, budget, visits, budget, estimate,
+                         bound);
+        if (taken > budget) return false;
         evaluated += taken;
         guess = exact_part + estimate;
         if (bound_holds(guess, bound, frame)) {
@@ -70,8 +76,8 @@ bool shade_own_cut(Surface s, vec3 v, vec3 guess, inout vec3 radiance, out vec3 
     }
     vec3 threshold = CUT_THRESHOLD * error * guess;
     for (int walk = 0; walk < OWN_CUT_WALKS; ++walk, threshold *= 0.25) {
-        taken = walk_cut(p, s, v, threshold, 0.0, false, 0u, OWN_CUT_VISITS, visits, OWN_CUT_VISITS, estimate, bound);
-        if (taken > OWN_CUT_VISITS) return false;
+        taken = walk_cut(p, s, v, threshold, 0.0, false, 0u, budget, visits, budget, estimate, bound);
+        if (taken > budget) return false;
         evaluated += taken;
         if (bound_holds(exact_part + estimate, bound, frame)) {
             radiance = exact_part + estimate;

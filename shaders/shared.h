@@ -216,10 +216,14 @@ struct GpuNodeSpread {
 // Lights a tile's cut may take (nodes, lights, and the parallel lights). A cut that needs more is
 // not taken: the tile is shaded with every light, exactly, and counted (tiles.overflow).
 #define CUT_CAPACITY 1024
-// Nodes each walk of a tile's cut may visit, and all the walks of a pixel's own cut together: the
-// loop limit holds.
+// Nodes each walk of a tile's cut may visit, and the most that all the walks of a pixel's own cut
+// may visit together: the loop limit holds.
 #define TILE_WALK_VISITS 8192
-#define OWN_CUT_VISITS 16384
+#define OWN_CUT_VISITS 32768
+// And a pixel's walks visit no more nodes than the tree has point lights over this
+// (lighting.comp, own_cut_budget): a visit costs about 7.5 light evaluations (OWN_CUT_MIN_LIGHTS),
+// so walks that fail cost about twice what the pixel then spends on every light.
+#define OWN_CUT_LIGHTS_PER_VISIT 4u
 // What a tile's walks may visit together, from its first to its last (not the copy): two nodes a
 // point light, as many as one walk of the whole tree (light_cut.comp, tile_walk_budget). A
 // visit costs about 7.5 light evaluations (OWN_CUT_MIN_LIGHTS), so the walks of a tile that ends
@@ -231,12 +235,14 @@ struct GpuNodeSpread {
 // a quarter of that in each walk after, until the bounds' sum holds: for a tile, within
 // TILE_CUT_MARGIN x E at its middle pixel (so that its dimmer pixels may prove it too), at most
 // TILE_CUT_WALKS walks; for a pixel's own cut, within E, at most OWN_CUT_WALKS (the first, where
-// its tile's cut was shaded, from that cut's sum as G, without a first walk).
+// its tile's cut was shaded, from that cut's sum as G, without a first walk). A pixel's walks
+// may be many: their visits are bounded together, and a pixel whose guess G is far from its
+// radiance needs more quarterings than a tile's.
 #define CUT_GUESS_SHARE 8.0
 #define CUT_THRESHOLD 0.01
 #define TILE_CUT_MARGIN 0.5
 #define TILE_CUT_WALKS 3
-#define OWN_CUT_WALKS 3
+#define OWN_CUT_WALKS 8
 // A pixel's own walk judges each node it visits (bounds, estimate): about 7.5 light evaluations a
 // node, and 1900 nodes a pixel on many_lights at E = 0.05 (4096 lights, 640x360, lavapipe), 10000
 // at 16384 lights. So a tile whose cut fails, and a pixel that cannot prove its tile's cut, take

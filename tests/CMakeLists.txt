@@ -2,18 +2,23 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-# Test-only shaders (tests/shaders), embedded in the test executable alone, as the renderer's are.
 set(TEST_SHADER_OUT ${CMAKE_CURRENT_BINARY_DIR}/shaders)
 file(MAKE_DIRECTORY ${TEST_SHADER_OUT})
-add_custom_command(
-  OUTPUT ${TEST_SHADER_OUT}/light_tree_probe_comp.h
-  COMMAND ${Vulkan_GLSLANG_VALIDATOR_EXECUTABLE} -V --target-env vulkan1.3 -I${SHADER_DIR}
-          --vn shader_light_tree_probe_comp -o ${TEST_SHADER_OUT}/light_tree_probe_comp.h
-          ${CMAKE_CURRENT_SOURCE_DIR}/shaders/light_tree_probe.comp
-  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/shaders/light_tree_probe.comp ${SHADER_HEADERS}
-  COMMENT "glslangValidator tests/shaders/light_tree_probe.comp"
-  VERBATIM)
-add_executable(shadelab_tests ${TEST_SOURCES} ${TEST_SHADER_OUT}/light_tree_probe_comp.h)
+# Test-only shaders (tests/shaders), embedded in the test executable alone, as the renderer's are.
+set(TEST_SHADERS light_tree_probe loop_limit_probe)
+set(TEST_SHADER_HEADERS)
+foreach(name ${TEST_SHADERS})
+  add_custom_command(
+    OUTPUT ${TEST_SHADER_OUT}/${name}_comp.h
+    COMMAND ${Vulkan_GLSLANG_VALIDATOR_EXECUTABLE} -V --target-env vulkan1.3 -I${SHADER_DIR}
+            --vn shader_${name}_comp -o ${TEST_SHADER_OUT}/${name}_comp.h
+            ${CMAKE_CURRENT_SOURCE_DIR}/shaders/${name}.comp
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/shaders/${name}.comp ${SHADER_HEADERS}
+    COMMENT "glslangValidator tests/shaders/${name}.comp"
+    VERBATIM)
+  list(APPEND TEST_SHADER_HEADERS ${TEST_SHADER_OUT}/${name}_comp.h)
+endforeach()
+add_executable(shadelab_tests ${TEST_SOURCES} ${TEST_SHADER_HEADERS})
 target_include_directories(shadelab_tests PRIVATE ${TEST_SHADER_OUT})
 target_link_libraries(shadelab_tests PRIVATE shadelab_core shadelab_viewer GTest::gtest_main PkgConfig::STB)
 if(SHADELAB_SANITIZE)
