@@ -215,13 +215,31 @@ if not eval(expr):
 PNG
 }
 
+# Without --exposure (and the default scene has no image.exposure) color.png's exposure is the
+# automatic one, recorded in timings.json and scene.json alike, and render --scene of that
+# scene.json makes the same color.png, bit for bit (catches: the default left at 1, the two files
+# disagreeing, the recorded value not the one used). --exposure 1 keeps the raw scale.
+check "timings: png_exposure is scene.json's image.exposure, not 1" python3 -c '
+import json, sys
+t, s = (json.load(open(p)) for p in sys.argv[1:])
+e = t.get("png_exposure")
+recorded = s["image"].get("exposure")
+if not isinstance(e, float) or e != recorded or e == 1.0:
+    sys.exit(f"png_exposure {e!r}, image.exposure {recorded!r}")' "$out/timings.json" "$out/scene.json"
+again="$work/again"
+check "render --scene DIR/scene.json" render --scene "$out/scene.json" --out "$again"
+check "  makes the same color.png" cmp "$out/color.png" "$again/color.png"
+raw="$work/raw"
+check "render --exposure 1" render --size 64x36 --exposure 1 --out "$raw"
+check "  png_exposure 1" json "$raw/timings.json" 'd["png_exposure"] == 1'
+
 # --exposure reaches color.png (catches: the flag parsed but not passed on). Exposure 1e-6 maps
 # every radiance below 150 to byte 0 (sRGB: 12.92 x 255 x 1.5e-4 < 0.5); exposure 1 does not.
 # --gbuffer fp16 reaches the renderer (catches: the flag parsed but fp32 rendered).
 dim="$work/dim"
 check "render --exposure 1e-6 --gbuffer fp16" render --size 64x36 --exposure 1e-6 --gbuffer fp16 --out "$dim"
 check "color.png at exposure 1e-6 is black" png "$dim/color.png" 'max(px) == 0'
-check "color.png at exposure 1 is not" png "$out/color.png" 'max(px) > 0'
+check "color.png at exposure 1 is not" png "$raw/color.png" 'max(px) > 0'
 fp32_bytes=$(python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["gbuffer_bytes_per_pixel"])' "$out/timings.json")
 check "timings: --gbuffer fp16 rendered fp16, fewer bytes a pixel than fp32" json "$dim/timings.json" \
     "d[\"gbuffer_precision\"] == \"fp16\" and d[\"gbuffer_bytes_per_pixel\"] < ${fp32_bytes:-0}"

@@ -26,7 +26,7 @@ render::Frame frame_with_distinct_numbers() {
 
 // Catches: passes_ms or total_ms taken from the slowest (or fastest) frame instead of the median.
 TEST(TimingsReport, PassesAndTotalAreTheMedians) {
-    const nlohmann::json j = render::timings_report(frame_with_distinct_numbers(), {"dev", "drv", 0, 0, true});
+    const nlohmann::json j = render::timings_report(frame_with_distinct_numbers(), {"dev", "drv", 0, 0, true}, 0.25);
     EXPECT_EQ(j["passes_ms"]["gbuffer"], 1.0);
     EXPECT_EQ(j["passes_ms"]["culling"], 2.0);
     EXPECT_EQ(j["passes_ms"]["lighting"], 3.0);
@@ -35,6 +35,7 @@ TEST(TimingsReport, PassesAndTotalAreTheMedians) {
     EXPECT_EQ(j["passes"][0]["min_ms"], 0.5);
     EXPECT_EQ(j["passes"][0]["max_ms"], 4.0);
     EXPECT_EQ(j["frames"], 3);
+    EXPECT_EQ(j["png_exposure"], 0.25);
 }
 
 // Catches: a pass's median taken from the slowest or the first frame, or the middle of an even
@@ -62,7 +63,7 @@ TEST(TimingsReport, EachPassIsTheIntervalBetweenItsTimestamps) {
 // Catches: the culling efficiency upside down (in range / evaluated is at most 1), and the
 // G-buffer precision labels swapped.
 TEST(TimingsReport, EfficiencyAndPrecision) {
-    const nlohmann::json j = render::timings_report(frame_with_distinct_numbers(), {"dev", "drv", 0, 0, true});
+    const nlohmann::json j = render::timings_report(frame_with_distinct_numbers(), {"dev", "drv", 0, 0, true}, 0.25);
     EXPECT_DOUBLE_EQ(j["culling_efficiency"].get<double>(), 0.25);
     EXPECT_EQ(j["light_pixel_evaluations"], 200);
     EXPECT_EQ(j["light_pixel_pairs_in_range"], 50);

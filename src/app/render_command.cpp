@@ -39,9 +39,10 @@ std::string render_help() {
            "  --frames N       render N timed frames (after one warm-up frame when N > 1) and report\n"
            "                   median pass times; default 1, whose times include compiling the\n"
            "                   pipelines at their first use (lavapipe compiles at the first dispatch)\n"
-           "  --exposure E     multiplier before tone mapping color.png, or 'auto': the geometric mean of the\n"
-           "                   image's luminance to mid grey (0.18); default the scene's image.exposure\n"
-           "                   (a render's scene.json records the one its color.png used), else 1\n"
+           "  --exposure E     multiplier before tone mapping color.png (color.exr is never scaled), or\n"
+           "                   'auto': the geometric mean of the image's luminance to mid grey (0.18);\n"
+           "                   default the scene's image.exposure, else auto (scene.json and\n"
+           "                   timings.json record the one color.png used; --exposure 1: the raw scale)\n"
            "  --device NAME    use the Vulkan device whose name contains NAME; default: the best one\n"
            "  --validate       enable VK_LAYER_KHRONOS_validation with synchronization validation;\n"
            "                   any validation error fails the run\n"
@@ -101,7 +102,8 @@ int run_render(const std::vector<std::string>& args) {
     const std::string precision = flags.text("gbuffer").value_or("fp32");
     if (precision != "fp32" && precision != "fp16") throw CliError("--gbuffer: '" + precision + "' is not fp32 or fp16");
     // "auto": from the image, after rendering (png_exposure); a number: as given; without the flag,
-    // the scene's image.exposure or 1 (below, once the scene is loaded).
+    // the scene's image.exposure, else auto (below, once the scene is loaded): a preview that shows
+    // the image, as the viewer's does, where exposure 1 leaves a floor under 4096 lights white.
     const bool auto_exposure = flags.text("exposure") == "auto";
     const std::optional<double> exposure_flag = auto_exposure ? std::nullopt : flags.number("exposure", 1e-6, 1e6);
     const auto size = flags.size("size", scene::max_image_edge);
@@ -120,8 +122,7 @@ int run_render(const std::vector<std::string>& args) {
     if (light_count) scene::replace_lights(loaded, int(*light_count));
     if (cutoff) loaded.attenuation.cutoff = *cutoff;
     if (tree_error) loaded.attenuation.tree_error = *tree_error;
-    const std::optional<double> exposure =
-        auto_exposure ? std::nullopt : std::optional<double>(exposure_flag.value_or(loaded.exposure.value_or(1.0)));
+    const std::optional<double> exposure = auto_exposure ? std::nullopt : exposure_flag ? exposure_flag : loaded.exposure;
     const std::string size_field = size ? "--size" : loaded.source + ": image";
     scene::check_scene_budget(loaded, budget, render::uses_tile_lists(method), size_field);
     // Prepared here, so that scene.json lists what is rendered.

@@ -66,7 +66,7 @@ void write_render_output(OutputDir& out, const scene::PreparedScene& prepared, c
     if (render::is_deferred(frame.method)) write_aov_exr(out.file("aov.exr"), frame.gbuffer, frame.error_bound);
     write_png_preview(out.file("color.png"), frame.width, frame.height, frame.color, exposure);
     write_json(out.file("scene.json"), render::scene_report(prepared, exposure));
-    write_json(out.file("timings.json"), render::timings_report(frame, run));
+    write_json(out.file("timings.json"), render::timings_report(frame, run, exposure));
     out.commit();
 }
 

@@ -106,7 +106,7 @@ nlohmann::json scene_report(const scene::PreparedScene& prepared, std::optional<
     return j;
 }
 
-nlohmann::json timings_report(const Frame& frame, const RunInfo& run) {
+nlohmann::json timings_report(const Frame& frame, const RunInfo& run, double png_exposure) {
     nlohmann::json passes = nlohmann::json::object(), detail = nlohmann::json::array();
     for (const PassTime& p : frame.passes) {
         passes[p.name] = p.median_ms;
@@ -119,6 +119,7 @@ nlohmann::json timings_report(const Frame& frame, const RunInfo& run) {
                         {"height", frame.height},
                         {"lights", frame.light_count},
                         {"frames", frame.frames},
+                        {"png_exposure", png_exposure},
                         {"passes_ms", passes},
                         {"total_ms", frame.total.median_ms},
                         {"passes", detail},

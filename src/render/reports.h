@@ -24,6 +24,7 @@ struct RunInfo {
     bool validated = false;
 };
 
-nlohmann::json timings_report(const Frame& frame, const RunInfo& run);
+// `png_exposure`: the multiplier color.png was tone-mapped with.
+nlohmann::json timings_report(const Frame& frame, const RunInfo& run, double png_exposure);
 
 }  // namespace render
