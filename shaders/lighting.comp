@@ -26,9 +26,23 @@ layout(set = 0, binding = 10) uniform usamplerBuffer coarse_light;  // where the
 layout(set = 0, binding = 11) uniform samplerBuffer nodes;  // the light tree (deferred-tree)
 // deferred-tree: each pixel's proven relative error bound (0 where exact); a 1x1 image otherwise.
 layout(set = 0, binding = 12, r32f) uniform writeonly image2D out_error_bound;
+// The tiles that go on past the first range (tiled methods): listed by the first through
+// `Continuing`, read by the later ones through `Continued`, a read-only view of the same buffer.
+// Two bindings, because a binding the shader may write counts as written by every dispatch it is
+// bound to (the synchronisation validation's rule): the later ranges bind `Continuing` to a
+// spare buffer (ContinuationBuffers), never to the one they read their size from.
+layout(set = 0, binding = 13, std430) buffer Continuing {
+    TileContinuation continuing;
+    uint continuing_tile[];
+};
+layout(set = 0, binding = 14, std430) readonly buffer Continued {
+    TileContinuation continued;
+    uint continued_tile[];
+};
 layout(push_constant) uniform StepBlock {
     LightRange range;
     TreeCut cut;  // deferred-tree: the tree's shape, for the pixels' own cuts; zero otherwise
+    uvec4 workgroups;  // x = 1: the later ranges of a tiled method, over the tiles listed in `continued`
 };
 
 // A pixel's own walks sum as they go: nothing to copy.
@@ -126,11 +140,11 @@ void shade_range(Surface s, vec3 v, uvec4 list, inout vec3 radiance, inout uint 
     evaluated += end > range.range.x ? end - range.range.x : 0u;
 }
 
-// Between the light ranges of one frame, a pixel's alpha in `out_color` says what deferred-tree
-// decided for it in the first range: ALPHA_TREE_DONE, its cut (its tile's or its own) is all of its
-// light and the later ranges add nothing; otherwise (its coverage) it takes every light, range by
-// range. The last range writes the coverage back.
-#define ALPHA_TREE_DONE 2.0
+// Between the light ranges of one frame, a pixel's alpha in `out_color` says whether it goes on:
+// ALPHA_CONTINUES, its list (or every light, where deferred-tree's cuts did not hold) runs past
+// the range, and the sum so far is there without fog; anything else (its coverage), it is done,
+// fog applied, and the later ranges leave it as it is.
+#define ALPHA_CONTINUES -1.0
 
 struct PixelCounts {
     uint evaluated, reached, all_lights, own_cut, visits;
@@ -167,39 +181,55 @@ bool shade_tree(Surface s, vec3 v, uvec4 list, uint tile, inout vec3 radiance, o
     return false;
 }
 
-vec4 shade_pixel(vec4 position, ivec2 pixel, uint tile, inout PixelCounts n, out float bound) {
+// The pixel's value after this range, or false where an earlier range finished it.
+bool shade_pixel(ivec2 pixel, uint tile, inout PixelCounts n, out vec4 color, out float bound, out bool continues) {
     bound = 0.0;
-    if (position.w == 0.0) return vec4(frame.modes.z != 0u ? frame.fog_color.rgb : frame.background.rgb, 0.0);
+    continues = false;
+    bool first = range.range.z != 0u, last = range.range.w != 0u;
+    vec4 previous = first ? vec4(0.0) : imageLoad(out_color, pixel);
+    if (!first && previous.a != ALPHA_CONTINUES) return false;
+    vec4 position = imageLoad(g_position, pixel);
+    if (position.w == 0.0) {
+        color = vec4(frame.modes.z != 0u ? frame.fog_color.rgb : frame.background.rgb, 0.0);
+        return true;
+    }
     Surface s = gbuffer_surface(position, pixel);
 
     float d;
     vec3 v = view_direction(s, frame, d);
-    bool first = range.range.z != 0u, last = range.range.w != 0u;
     // The sum runs on from the previous range's, in the same order as one loop over the list would.
-    vec4 previous = first ? vec4(0.0) : imageLoad(out_color, pixel);
     vec3 radiance = first ? shade_ambient(s, frame) : previous.rgb;
     uvec4 list = spec_tiled ? tile_list[tile].list : uvec4(0u, frame.modes.w, TILE_LIST_ALL, 0u);
     bool tree = cut.tree.x > 0u && list.z != TILE_LIST_ALL;
-    bool tree_done = tree && (first ? shade_tree(s, v, list, tile, radiance, bound, n) : previous.a == ALPHA_TREE_DONE);
+    // A pixel that goes on past the first range is one whose cut did not hold.
+    bool tree_done = tree && first && shade_tree(s, v, list, tile, radiance, bound, n);
     if (tree && !tree_done) list = uvec4(0u, cut.tree.z, TILE_LIST_ALL, 0u);  // every light, exactly
     if (!tree_done) shade_range(s, v, list, radiance, n.evaluated, n.reached);
-    float alpha = !last && tree_done ? ALPHA_TREE_DONE : position.w;
-    return vec4(last ? apply_fog(radiance, d, frame) : radiance, alpha);
+    continues = !tree_done && !last && list.y > range.range.y;
+    color = continues ? vec4(radiance, ALPHA_CONTINUES) : vec4(apply_fog(radiance, d, frame), position.w);
+    return true;
 }
 
 void main() {
-    uint tile = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
+    bool first = range.range.z != 0u;
+    uint tiles_x = (frame.extent.x + TILE_SIZE - 1u) / TILE_SIZE;
+    uint tile = workgroups.x != 0u ? continued_tile[gl_WorkGroupID.x] : gl_WorkGroupID.y * tiles_x + gl_WorkGroupID.x;
+    ivec2 pixel = ivec2(uvec2(tile % tiles_x, tile / tiles_x) * TILE_SIZE + gl_LocalInvocationID.xy);
     PixelCounts n = PixelCounts(0u, 0u, 0u, 0u, 0u);
     uint covered = 0u;
-    ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
+    bool continues = false;
     if (pixel.x < int(frame.extent.x) && pixel.y < int(frame.extent.y)) {
-        vec4 position = imageLoad(g_position, pixel);
+        vec4 color;
         float bound;
-        imageStore(out_color, pixel, shade_pixel(position, pixel, tile, n, bound));
+        if (shade_pixel(pixel, tile, n, color, bound, continues)) imageStore(out_color, pixel, color);
         // Written once, on the first range, by the method that bounds its error.
-        if (cut.tree.x > 0u && range.range.z != 0u) imageStore(out_error_bound, pixel, vec4(bound));
-        covered = position.w != 0.0 && range.range.z != 0u ? 1u : 0u;  // once, on the first range
+        if (cut.tree.x > 0u && first) imageStore(out_error_bound, pixel, vec4(bound));
+        covered = first && color.a != 0.0 ? 1u : 0u;  // once, on the first range
     }
+    // The first range lists its tile, once (whichever subgroup comes first), where a pixel goes on.
+    if (spec_tiled && first && subgroupOr(continues ? 1u : 0u) != 0u && subgroupElect() &&
+        atomicCompSwap(tile_stats[tile].tree.z, 0u, 1u) == 0u)
+        continuing_tile[atomicAdd(continuing.dispatch.x, 1u)] = tile;
     // Counts per tile: summed in the subgroup, then one atomic per subgroup (no barrier, which
     // lavapipe would pay for at every invocation).
     uint e = subgroupAdd(n.evaluated), r = subgroupAdd(n.reached), c = subgroupAdd(covered);

@@ -163,7 +163,16 @@ struct TileStats {
     uvec4 counts;  // x = evaluated, y = in range, z = covered pixels, w = deferred-tree's pixels
                    // shaded with every light (their tile's cut or their own did not fit or hold)
     uvec4 tree;    // deferred-tree: x = pixels that took a cut of their own (their tile's cut did not
-                   // fit, or its bound did not hold there), y = their nodes visited
+                   // fit, or its bound did not hold there), y = their nodes visited; z = 1 where the
+                   // tile went on past the first light range (TileContinuation), for any method
+};
+
+// The tiles whose pixels go on past the lighting pass's first light range (deferred,
+// deferred-tree): the first range lists them, and the later ranges are dispatched over them alone
+// (vkCmdDispatchIndirect), so that a frame whose lists and cuts fit in one range costs one
+// dispatch, whatever the light count. Followed by the listed tiles' indices (uint each).
+struct TileContinuation {
+    uvec4 dispatch;  // xyz: VkDispatchIndirectCommand (x = tiles listed, y = z = 1)
 };
 
 // The boxes of one tile's surface points (camera-relative), one per depth slice; an empty slice has
@@ -276,6 +285,7 @@ struct TreeCut {
 struct LightingStep {
     LightRange range;
     TreeCut cut;  // deferred-tree's tree, for the pixels' own cuts; zero for the other methods
+    uvec4 workgroups;  // x = 1: workgroup k shades the k-th tile TileContinuation lists; 0: tile k
 };
 
 #ifdef __cplusplus
@@ -291,7 +301,8 @@ static_assert(CUT_CAPACITY <= LIGHTS_PER_DISPATCH, "a cut is lit in one dispatch
 static_assert(2 * CUT_CAPACITY + OWN_CUT_VISITS + LIGHTS_PER_DISPATCH + 256 < LLVMPIPE_LOOP_LIMIT,
               "a pixel's tile's cut, its parallel lights, its own walks and the fallback to every light "
               "of the first range stay under the loop limit");
-static_assert(sizeof(LightingStep) == 32, "LightingStep push constant");
+static_assert(sizeof(LightingStep) == 48, "LightingStep push constant");
+static_assert(sizeof(TileContinuation) == 16, "TileContinuation");
 static_assert(sizeof(TileBounds) == 32 * CULL_SLICES, "TileBounds");
 static_assert(sizeof(TileList) == 32, "TileList");
 static_assert(sizeof(TileStats) == 32, "TileStats");

@@ -164,6 +164,14 @@ void expect_every_method_matches_model(int count, double cutoff, bool fog = fals
         EXPECT_EQ(deferred.stats.max_lights_per_tile, count);
     }
     EXPECT_LE(deferred.stats.max_lights_per_tile, count);
+    // Tiles go on past the first range where their lists are longer than it: every covered one
+    // at full reach, some with ranges; none at one range.
+    if (count <= int(LIGHTS_PER_DISPATCH))
+        EXPECT_EQ(deferred.stats.continued_tiles, 0);
+    else if (cutoff == 0)
+        EXPECT_EQ(deferred.stats.continued_tiles, deferred.stats.covered_tiles);
+    else
+        EXPECT_GT(deferred.stats.continued_tiles, 0);
 }
 
 // Every light at full reach: every list is every light (the coarse lists overflow).
@@ -173,6 +181,26 @@ TEST_F(LightCountLimits, EveryMethodAt70000Lights) { expect_every_method_matches
 TEST_F(LightCountLimits, EveryMethodAt200000Lights) { expect_every_method_matches_model(200000, 0.0); }
 // With ranges (the culling's lists shorter than the lights but longer than one range), and fog.
 TEST_F(LightCountLimits, EveryMethodAt70000LightsWithRangesAndFog) { expect_every_method_matches_model(70000, 1e-6, true); }
+
+// Lists that fit in one range among more lights than one range holds: the first range finishes
+// every tile and lists none to go on, so the later ranges' dispatches, over no tile, change
+// nothing: the image is deferred-naive's, bit for bit (the same lights in the same order; those
+// out of range add exactly 0), fog included. Catches a pixel finished twice (fog applied again)
+// or left unfinished (its sum without fog, its alpha the marker) by the later ranges.
+TEST_F(LightCountLimits, ListsThatFitOneRangeTakeOneDispatch) {
+    const scene::PreparedScene s = scene::prepare(scene_with_lights(70000, 4e-5, true));
+    const render::Frame naive = gpu().renderer->render(s, {render::Method::deferred_naive});
+    render::RenderOptions tiled{render::Method::deferred};
+    tiled.pool_entries = uint32_t(naive.stats.tiles) * LIGHTS_PER_DISPATCH;
+    const render::Frame deferred = gpu().renderer->render(s, tiled);
+    std::printf("70000 lights, cutoff 4e-5: lists of up to %d lights, %d of %d covered tiles go on\n",
+                deferred.stats.max_lights_per_tile, deferred.stats.continued_tiles, deferred.stats.covered_tiles);
+    EXPECT_GT(deferred.stats.max_lights_per_tile, 1);
+    EXPECT_LE(deferred.stats.max_lights_per_tile, int(LIGHTS_PER_DISPATCH));
+    EXPECT_EQ(deferred.stats.overflow_tiles, 0);
+    EXPECT_EQ(deferred.stats.continued_tiles, 0);
+    EXPECT_EQ(deferred.color, naive.color);
+}
 
 // The one dispatch that both counts and copies: 16384 candidates (every light, the coarse lists
 // overflowed) walked twice, with the per-light loop over the tile's slice boxes. Catches a walk

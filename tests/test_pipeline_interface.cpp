@@ -49,7 +49,9 @@ TEST(PipelineInterface, ReflectsTheLightingShadersBindings) {
                                                     storage,
                                                     texels,
                                                     texels,
-                                                    VK_DESCRIPTOR_TYPE_STORAGE_IMAGE};
+                                                    VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
+                                                    storage,
+                                                    storage};
     ASSERT_EQ(b.size(), expected.size());
     for (const gpu::ShaderBinding& s : b) {
         EXPECT_EQ(s.set, 0u);

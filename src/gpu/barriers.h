@@ -40,6 +40,9 @@ constexpr Access compute_read_write{VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, shad
 // A buffer zeroed by vkCmdFillBuffer, then read and written by compute shaders (counters).
 constexpr Access cleared_then_compute{VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                                       VK_ACCESS_2_TRANSFER_WRITE_BIT | shader_read_write};
+// The same, then read as the size of an indirect dispatch (vkCmdDispatchIndirect) as well.
+constexpr Access cleared_then_compute_then_indirect{cleared_then_compute.stages | VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT,
+                                                    cleared_then_compute.access | VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT};
 constexpr Access color_attachment_write{VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
                                         VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
 // Blending reads the attachment too.

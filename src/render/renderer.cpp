@@ -69,6 +69,7 @@ LightingStats read_stats(const gpu::Buffer& stats, const std::vector<uint32_t>& 
         out.all_lights_pixels += per_tile[t].counts.w;
         out.own_cut_pixels += per_tile[t].tree.x;
         out.own_cut_visits += per_tile[t].tree.y;
+        out.continued_tiles += int(per_tile[t].tree.z);
         if (covered[t] == 0) continue;
         out.covered_pixels += covered[t];
         ++out.covered_tiles;
@@ -159,9 +160,11 @@ void Renderer::record(VkCommandBuffer cmd, const GpuScene& g, const ViewTargets&
         });
     if (m.lighting)
         timed(VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, [&] {
-            gpu::hand_over(cmd, LightingPass::uses(*t.gbuffer, *t.lists, inputs.stats, *t.lit, *t.error_bound));
+            gpu::hand_over(
+                cmd, LightingPass::uses(*t.gbuffer, *t.lists, inputs.stats, inputs.continued, *t.lit, *t.error_bound));
             passes_->lighting.record(cmd, spec, *t.gbuffer, g.lights, inputs.params, *t.lists,
-                                     m.light_cut ? &*g.tree : nullptr, inputs.stats, *t.lit, *t.error_bound);
+                                     m.light_cut ? &*g.tree : nullptr, inputs.stats, inputs.continued, *t.lit,
+                                     *t.error_bound);
         });
     if (m.forward_mode >= 0)
         timed(VK_PIPELINE_STAGE_2_ALL_GRAPHICS_BIT, [&] {

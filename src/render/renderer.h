@@ -55,6 +55,8 @@ struct LightingStats {
     int own_cut_tiles = 0;                // deferred-tree, from OWN_CUT_MIN_LIGHTS point lights on:
                                           // covered tiles whose cut did not fit, where each pixel
                                           // took a cut of its own
+    int continued_tiles = 0;              // tiled methods: tiles shaded past the first light range
+                                          // (LIGHTS_PER_DISPATCH), whose pixels' lists ran on
     std::uint64_t own_cut_pixels = 0;     // deferred-tree: pixels that walked a cut of their own
     std::uint64_t own_cut_visits = 0;     // the nodes their walks visited
     std::uint64_t all_lights_pixels = 0;  // deferred-tree: pixels that could not prove their tile's

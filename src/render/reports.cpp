@@ -150,7 +150,8 @@ nlohmann::json timings_report(const Frame& frame, const RunInfo& run, double png
                       {"pool_entries", st.pool_entries},
                       {"pool_used", st.pool_used},
                       {"overflow", st.overflow_tiles},
-                      {"own_cut", st.own_cut_tiles}};
+                      {"own_cut", st.own_cut_tiles},
+                      {"continued", st.continued_tiles}};
         j["all_lights_pixels"] = st.all_lights_pixels;
         if (!frame.error_bound.empty())
             j["light_tree"] = {

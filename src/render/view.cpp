@@ -45,7 +45,8 @@ FrameInputs create_frame_inputs(const gpu::Context& ctx, VkExtent2D extent) {
                                gpu::BufferMemory::uniform),
             gpu::create_buffer(ctx, VkDeviceSize(tiles.width) * tiles.height * sizeof(shared::TileStats),
                                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                               gpu::BufferMemory::readback)};
+                               gpu::BufferMemory::readback),
+            create_tile_continuation(ctx, extent)};
 }
 
 void write_frame_params(FrameInputs& inputs, const scene::Scene& scene, uint32_t light_count, glm::dvec3 origin) {

@@ -16,6 +16,7 @@
 #include "render/gbuffer_pass.h"
 #include "render/light_buffer.h"
 #include "render/light_tree.h"
+#include "render/lighting_pass.h"
 #include "render/method.h"
 #include "render/scene_geometry.h"
 #include "render/specialisation.h"
@@ -59,8 +60,9 @@ ViewTargets create_view_targets(const gpu::Context& ctx, Method method, VkExtent
                                 uint32_t light_count, uint32_t pool_entries = 0);
 
 struct FrameInputs {
-    gpu::Buffer params;  // FrameParams (uniform)
-    gpu::Buffer stats;   // TileStats per tile, written by the lighting pass
+    gpu::Buffer params;             // FrameParams (uniform)
+    gpu::Buffer stats;              // TileStats per tile, written by the lighting pass
+    ContinuationBuffers continued;  // the lighting pass's tiles past its first light range
 };
 FrameInputs create_frame_inputs(const gpu::Context& ctx, VkExtent2D extent);
 // Writes the camera and settings of `scene` (positions relative to `origin`) into `inputs.params`.
