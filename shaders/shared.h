@@ -210,9 +210,10 @@ struct GpuTreeNode {
 //   third  T_ch = sum L_i,ch |p_i - c|^3
 // rounded to float, and what that rounding may change, per unit of the channel's summed colour
 // L_ch: `first_z.w` x L_ch bounds |F_ch - float(F_ch)|, `third.w` x L_ch the Frobenius norm of
-// S_ch - float(S_ch) (a channel without light has moments of exactly 0). Zero for a leaf. In the
-// same texel buffer, after all the nodes (node_spread): read only for the nodes a walk may take,
-// so the walks' nodes stay packed. light_tree.glsl (cluster_correction, cluster_error) says what
+// S_ch - float(S_ch) (a channel without light has moments of exactly 0). Only for the nodes
+// above the leaves (k < leaf_base; a leaf, one light, has none). In the same texel buffer, after
+// all the nodes (node_spread): read only for the nodes a walk may take, so the walks' nodes stay
+// packed. light_tree.glsl (cluster_correction, cluster_error) says what
 // they estimate and bound.
 struct GpuNodeSpread {
     vec4 channel[6];  // [2 ch] = (S_ch xx, yy, zz, F_ch.x), [2 ch + 1] = (S_ch xy, xz, yz, F_ch.y)

@@ -83,8 +83,6 @@ int check_subtree(const render::LightTreeNodes& t, uint32_t k, int depth, int& m
     max_depth = std::max(max_depth, depth);
     if (k >= t.leaf_base) {
         EXPECT_LE(count, 1) << "leaf " << k;
-        for (const glm::vec4& texel : t.spreads[k].channel) EXPECT_EQ(texel, glm::vec4(0.0f)) << "a leaf has no spread";
-        EXPECT_EQ(t.spreads[k].third, glm::vec4(0.0f)) << "a leaf has no spread";
         return count;
     }
     const shared::GpuTreeNode &a = t.nodes[2 * k], &b = t.nodes[2 * k + 1];
@@ -120,6 +118,7 @@ TEST_F(LightTree, BuildHoldsEveryLightOnceBalanced) {
         const render::LightTreeNodes t = render::build_light_tree(lights, {1.0, 2.0, 3.0});
         ASSERT_GE(t.leaf_base, uint32_t(std::max(count, 1)));
         ASSERT_LT(t.leaf_base, uint32_t(2 * std::max(count, 1)));
+        EXPECT_EQ(t.spreads.size(), size_t(t.leaf_base)) << "a spread for each node above the leaves, none for a leaf";
         int depth = 0;
         EXPECT_EQ(check_subtree(t, 1, 0, depth), count);
         EXPECT_EQ(1u << depth, t.leaf_base) << "complete: every leaf at the same depth";

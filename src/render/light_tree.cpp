@@ -122,7 +122,7 @@ struct TreeBuilder {
                                                    : float(TREE_REACH_UNLIMITED);
         nodes[k] = {glm::vec4(representative, range), glm::vec4(glm::vec3(color), float(LIGHT_POINT)),
                     glm::vec4(lo, reach_w), glm::vec4(hi, float(count))};
-        spreads[k] = spread;
+        if (k < leaf_base) spreads[k] = spread;
     }
 };
 
@@ -138,7 +138,7 @@ LightTreeNodes build_light_tree(const std::vector<scene::PointLight>& lights, gl
                   lights,
                   std::vector<uint32_t>(lights.size()),
                   std::vector<shared::GpuTreeNode>(2 * size_t(out.leaf_base)),
-                  std::vector<shared::GpuNodeSpread>(2 * size_t(out.leaf_base)),
+                  std::vector<shared::GpuNodeSpread>(size_t(out.leaf_base)),
                   out.leaf_base};
     std::iota(b.order.begin(), b.order.end(), 0u);
     b.build(1, 0, out.lights, out.leaf_base);
@@ -154,18 +154,23 @@ LightTree upload_light_tree(const gpu::Context& ctx, const scene::Scene& scene, 
     out.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     out.leaf_base = tree.leaf_base;
     out.lights = tree.lights;
-    const uint64_t texels = (TREE_NODE_TEXELS + TREE_SPREAD_TEXELS) * uint64_t(tree.nodes.size());
+    const uint64_t texels =
+        TREE_NODE_TEXELS * uint64_t(tree.nodes.size()) + TREE_SPREAD_TEXELS * uint64_t(tree.spreads.size());
     if (texels > ctx.properties.limits.maxTexelBufferElements)
         throw gpu::VulkanError("the light tree of " + std::to_string(tree.lights) + " lights exceeds what " +
                                ctx.device_name() + " holds in one texel buffer; use fewer lights");
-    // One texel buffer: the nodes, then their spreads (node_spread in shaders/light_tree.glsl).
-    std::vector<glm::vec4> contents(texels);
+    // One texel buffer: the nodes, then their spreads (node_spread in shaders/light_tree.glsl),
+    // written straight into the staging buffer, and the host's copy let go before the device's
+    // is made: at most two copies of the tree at a time.
     const size_t node_bytes = tree.nodes.size() * sizeof(shared::GpuTreeNode);
-    std::memcpy(contents.data(), tree.nodes.data(), node_bytes);
-    std::memcpy(reinterpret_cast<char*>(contents.data()) + node_bytes, tree.spreads.data(),
-                tree.spreads.size() * sizeof(shared::GpuNodeSpread));
-    // Written once, walked by the cut pass for every tile: device-local, through staging.
-    out.buffer = gpu::upload_buffer(ctx, std::move(contents), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
+    const size_t spread_bytes = tree.spreads.size() * sizeof(shared::GpuNodeSpread);
+    const gpu::Buffer staging =
+        gpu::create_buffer(ctx, node_bytes + spread_bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, gpu::BufferMemory::staging);
+    std::memcpy(staging.mapped, tree.nodes.data(), node_bytes);
+    std::memcpy(static_cast<char*>(staging.mapped) + node_bytes, tree.spreads.data(), spread_bytes);
+    tree = LightTreeNodes{};
+    // Written once, walked by the cut pass for every tile: device-local.
+    out.buffer = gpu::upload_staged(ctx, staging, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
                                     VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
     out.view = gpu::create_texel_view(ctx, out.buffer, VK_FORMAT_R32G32B32A32_SFLOAT);
     return out;

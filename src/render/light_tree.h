@@ -17,8 +17,8 @@ struct Context;
 
 namespace render {
 
-// The tree as the GPU reads it: GpuTreeNode k and GpuNodeSpread k at index k (index 0 unused),
-// leaves from leaf_base.
+// The tree as the GPU reads it: GpuTreeNode k at index k (index 0 unused), leaves from leaf_base;
+// GpuNodeSpread k for the nodes above the leaves (k < leaf_base), which alone have a spread.
 struct LightTreeNodes {
     std::vector<shared::GpuTreeNode> nodes;
     std::vector<shared::GpuNodeSpread> spreads;

@@ -17,10 +17,11 @@ namespace {
 // Bytes per element, from what the code allocates at its peak (each figure says where).
 // A point light: the generated vector and scene.point_lights (64 B each, 2x while a vector grows),
 // the renderer's copy of the scene, the GPU light (32 B, on the host and in the buffer), and its
-// entry in scene.json, which dominates: 1e7 lights were measured at a 16.7 GB peak. Plus its share
-// of the light tree: up to four 64 B nodes a light (two per leaf, the leaves padded to a power of
-// two), on the host and in the buffer, 512 B.
-constexpr std::uint64_t bytes_per_light = 1700 + 512;
+// entry in scene.json (an explicit light's; a generator's lights are recorded as the generator),
+// which dominates: 1e7 lights were measured at a 16.7 GB peak. Plus its share of the light tree:
+// two 64 B nodes and a 128 B spread per leaf, up to two leaves a light (padded to a power of two),
+// in at most two copies at once (render::upload_light_tree), 1024 B.
+constexpr std::uint64_t bytes_per_light = 1700 + 1024;
 // A drawn vertex: the upload's Vertex (32 B) and the vertex buffer (32 B); an index: 4 + 4 B.
 constexpr std::uint64_t bytes_per_vertex = 64, bytes_per_index = 8;
 // The one object being converted at a time: its mesh and its world-space copy (double).
