@@ -1,6 +1,7 @@
 // Where buffers live (gpu::BufferMemory): the memory type each kind gets on the devices shadelab
 // meets, and the staged upload of what the host writes once.
 #include <cstdint>
+#include <cstring>
 #include <numeric>
 #include <vector>
 
@@ -57,6 +58,20 @@ TEST(BufferMemory, EachKindGetsItsMemoryWhereTheDeviceHasIt) {
 
 class BufferUpload : public test_support::GpuTest {};
 
+// The words of a gpu_only buffer, copied to the host.
+std::vector<uint32_t> read_back(const gpu::Context& ctx, const gpu::Buffer& buffer) {
+    const gpu::Buffer back = gpu::create_buffer(ctx, buffer.size, VK_BUFFER_USAGE_TRANSFER_DST_BIT, BufferMemory::readback);
+    gpu::CommandRunner runner(ctx);
+    VkCommandBuffer cmd = runner.begin();
+    const VkBufferCopy region{0, 0, buffer.size};
+    vkCmdCopyBuffer(cmd, buffer.buffer, back.buffer, 1, &region);
+    gpu::buffer_barrier(cmd, back.buffer, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                        VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+    runner.submit_and_wait();
+    const auto* got = static_cast<const uint32_t*>(back.mapped);
+    return std::vector<uint32_t>(got, got + buffer.size / sizeof(uint32_t));
+}
+
 // Catches: an upload that copies the wrong bytes or too few, maps the device buffer, or leaves a
 // hazard the validation layer sees. (It does not see a missing barrier between the upload's
 // submission and a later one once the fence was waited for: tried, the test still passed. That
@@ -71,17 +86,24 @@ TEST_F(BufferUpload, WhatTheHostWroteReachesTheDeviceBuffer) {
     EXPECT_EQ(uploaded.mapped, nullptr);  // gpu_only: the host never maps it
     ASSERT_EQ(uploaded.size, expected.size() * sizeof(uint32_t));
 
-    const gpu::Buffer back =
-        gpu::create_buffer(ctx, uploaded.size, VK_BUFFER_USAGE_TRANSFER_DST_BIT, BufferMemory::readback);
-    gpu::CommandRunner runner(ctx);
-    VkCommandBuffer cmd = runner.begin();
-    const VkBufferCopy region{0, 0, uploaded.size};
-    vkCmdCopyBuffer(cmd, uploaded.buffer, back.buffer, 1, &region);
-    gpu::buffer_barrier(cmd, back.buffer, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                        VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
-    runner.submit_and_wait();
-    const auto* got = static_cast<const uint32_t*>(back.mapped);
-    EXPECT_EQ(std::vector<uint32_t>(got, got + expected.size()), expected);
+    EXPECT_EQ(read_back(ctx, uploaded), expected);
+}
+
+// Catches: a filled buffer whose bytes beyond what `fill` wrote are not zero (the light tree's
+// empty nodes rely on it), or whose staged path (a discrete GPU's; lavapipe's memory is host-visible,
+// so in place is the default there) copies the wrong bytes.
+TEST_F(BufferUpload, AFilledBufferHoldsWhatTheFillWroteAndZerosElsewhere) {
+    const gpu::Context& ctx = *gpu().ctx;
+    std::vector<uint32_t> expected(1000, 0u);
+    std::iota(expected.begin(), expected.begin() + 500, 11u);
+    for (const bool in_place : {true, false}) {
+        const gpu::Buffer filled = gpu::create_filled_buffer(
+            ctx, expected.size() * sizeof(uint32_t), VK_BUFFER_USAGE_TRANSFER_SRC_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
+            VK_ACCESS_2_TRANSFER_READ_BIT,
+            [&](void* memory) { std::memcpy(memory, expected.data(), 500 * sizeof(uint32_t)); }, in_place);
+        EXPECT_EQ(filled.mapped, nullptr);  // gpu_only: not left mapped
+        EXPECT_EQ(read_back(ctx, filled), expected) << (in_place ? "in place" : "staged");
+    }
 }
 
 }  // namespace

@@ -182,24 +182,34 @@ TEST_F(LightCountLimits, EveryMethodAt200000Lights) { expect_every_method_matche
 // With ranges (the culling's lists shorter than the lights but longer than one range), and fog.
 TEST_F(LightCountLimits, EveryMethodAt70000LightsWithRangesAndFog) { expect_every_method_matches_model(70000, 1e-6, true); }
 
-// Lists that fit in one range among more lights than one range holds: the first range finishes
-// every tile and lists none to go on, so the later ranges' dispatches, over no tile, change
-// nothing: the image is deferred-naive's, bit for bit (the same lights in the same order; those
-// out of range add exactly 0), fog included. Catches a pixel finished twice (fog applied again)
-// or left unfinished (its sum without fog, its alpha the marker) by the later ranges.
-TEST_F(LightCountLimits, ListsThatFitOneRangeTakeOneDispatch) {
-    const scene::PreparedScene s = scene::prepare(scene_with_lights(70000, 4e-5, true));
-    const render::Frame naive = gpu().renderer->render(s, {render::Method::deferred_naive});
-    render::RenderOptions tiled{render::Method::deferred};
-    tiled.pool_entries = uint32_t(naive.stats.tiles) * LIGHTS_PER_DISPATCH;
-    const render::Frame deferred = gpu().renderer->render(s, tiled);
-    std::printf("70000 lights, cutoff 4e-5: lists of up to %d lights, %d of %d covered tiles go on\n",
-                deferred.stats.max_lights_per_tile, deferred.stats.continued_tiles, deferred.stats.covered_tiles);
-    EXPECT_GT(deferred.stats.max_lights_per_tile, 1);
-    EXPECT_LE(deferred.stats.max_lights_per_tile, int(LIGHTS_PER_DISPATCH));
-    EXPECT_EQ(deferred.stats.overflow_tiles, 0);
-    EXPECT_EQ(deferred.stats.continued_tiles, 0);
-    EXPECT_EQ(deferred.color, naive.color);
+// More lights than one range holds, and lists that fit in one range everywhere (cutoff 4e-5) or in
+// some tiles only (1e-5): the first range finishes every tile whose list ends there and lists
+// the others, and the later ranges, dispatched over the listed tiles alone, shade those and leave
+// the rest as they are. The image is deferred-naive's, bit for bit (the same lights in the same
+// order; those out of range add exactly 0), fog included. Catches a pixel finished twice (fog
+// applied again), one left unfinished (its sum without fog, its alpha the marker), and a later
+// range that shades other tiles than the listed ones.
+TEST_F(LightCountLimits, LaterRangesShadeOnlyTheTilesWhoseListsRunOn) {
+    for (const double cutoff : {4e-5, 1e-5}) {
+        const scene::PreparedScene s = scene::prepare(scene_with_lights(70000, cutoff, true));
+        const render::Frame naive = gpu().renderer->render(s, {render::Method::deferred_naive});
+        render::RenderOptions tiled{render::Method::deferred};
+        tiled.pool_entries = 1u << 24;  // every list whole
+        const render::Frame deferred = gpu().renderer->render(s, tiled);
+        std::printf("70000 lights, cutoff %g: lists of up to %d lights, %d of %d covered tiles go on\n", cutoff,
+                    deferred.stats.max_lights_per_tile, deferred.stats.continued_tiles, deferred.stats.covered_tiles);
+        EXPECT_EQ(deferred.stats.overflow_tiles, 0);
+        EXPECT_EQ(deferred.stats.coarse_list_tiles, 0);
+        if (cutoff == 4e-5) {
+            EXPECT_LE(deferred.stats.max_lights_per_tile, int(LIGHTS_PER_DISPATCH));
+            EXPECT_EQ(deferred.stats.continued_tiles, 0);
+        } else {
+            EXPECT_GT(deferred.stats.max_lights_per_tile, int(LIGHTS_PER_DISPATCH));
+            EXPECT_GT(deferred.stats.continued_tiles, 0);
+            EXPECT_LT(deferred.stats.continued_tiles, deferred.stats.covered_tiles);
+        }
+        EXPECT_EQ(deferred.color, naive.color) << "cutoff " << cutoff;
+    }
 }
 
 // The one dispatch that both counts and copies: 16384 candidates (every light, the coarse lists

@@ -102,6 +102,32 @@ Buffer upload_staged(const Context& ctx, const Buffer& staging, VkBufferUsageFla
     return b;  // written and waited for: nothing pending (its state stays the initial one)
 }
 
+Buffer create_filled_buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage,
+                            VkPipelineStageFlags2 reader_stages, VkAccessFlags2 reader_access,
+                            const std::function<void(void*)>& fill, bool in_place) {
+    Buffer b = create_buffer(ctx, size, usage | VK_BUFFER_USAGE_TRANSFER_DST_BIT, BufferMemory::gpu_only);
+    VkMemoryRequirements req;
+    vkGetBufferMemoryRequirements(ctx.device, b.buffer, &req);
+    const std::optional<uint32_t> type =
+        choose_memory_type(ctx.memory_properties, req.memoryTypeBits, BufferMemory::gpu_only);
+    const VkMemoryPropertyFlags host = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+    if (in_place && type && (ctx.memory_properties.memoryTypes[*type].propertyFlags & host) == host) {
+        // Host writes before a submission are visible to it (the submission's implicit host
+        // dependency): no barrier, and the readers' scopes need nothing more.
+        void* mapped = nullptr;
+        VK_CHECK(vkMapMemory(ctx.device, b.memory, 0, VK_WHOLE_SIZE, 0, &mapped));
+        std::memset(mapped, 0, size_t(size));
+        fill(mapped);
+        vkUnmapMemory(ctx.device, b.memory);
+        return b;
+    }
+    b = Buffer{};  // the staged path makes its own, after the staging buffer: one of each at a time
+    const Buffer staging = create_buffer(ctx, size, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, BufferMemory::staging);
+    std::memset(staging.mapped, 0, size_t(size));
+    fill(staging.mapped);
+    return upload_staged(ctx, staging, usage, reader_stages, reader_access);
+}
+
 BufferView create_texel_view(const Context& ctx, const Buffer& buffer, VkFormat format) {
     BufferView v;
     VkBufferViewCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <cstring>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -74,6 +75,15 @@ std::optional<uint32_t> choose_memory_type(const VkPhysicalDeviceMemoryPropertie
 // TRANSFER_DST added.
 Buffer upload_staged(const Context& ctx, const Buffer& staging, VkBufferUsageFlags usage,
                      VkPipelineStageFlags2 reader_stages, VkAccessFlags2 reader_access);
+
+// A gpu_only buffer of `size` bytes that `fill` writes, once, from the host (`fill` gets a pointer
+// to `size` bytes, zeroed): in the buffer's own memory where that is host-visible and coherent
+// (lavapipe, and integrated GPUs: one copy, no transfer), else in a staging buffer then copied
+// (upload_staged). Made visible to `reader_stages` / `reader_access`. `usage` gets TRANSFER_DST
+// added. `in_place` false: always staged, as on a discrete GPU (for tests on lavapipe).
+Buffer create_filled_buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage,
+                            VkPipelineStageFlags2 reader_stages, VkAccessFlags2 reader_access,
+                            const std::function<void(void*)>& fill, bool in_place = true);
 
 // For data the host writes once: `contents` staged and uploaded (upload_staged). It is freed
 // before the device buffer is allocated, so on lavapipe, where both are host memory, the peak

@@ -23,9 +23,9 @@ glm::vec3 rounded_up(glm::dvec3 x) { return {rounded_up(x.x), rounded_up(x.y), r
 struct TreeBuilder {
     const std::vector<glm::vec3>& position;  // float, camera-relative: what the GPU holds
     const std::vector<scene::PointLight>& lights;
-    std::vector<uint32_t> order;  // light indices, permuted by the splits
-    std::vector<shared::GpuTreeNode> nodes;
-    std::vector<shared::GpuNodeSpread> spreads;
+    std::vector<uint32_t> order;     // light indices, permuted by the splits
+    shared::GpuTreeNode* nodes;      // 2 x leaf_base, zeroed
+    shared::GpuNodeSpread* spreads;  // leaf_base, zeroed
     uint32_t leaf_base;
 
     // Node k holds order[first, last); its subtree has `slots` leaves (a power of two).
@@ -126,52 +126,57 @@ struct TreeBuilder {
     }
 };
 
+uint32_t leaf_base_for(size_t lights) {
+    uint32_t leaf_base = 1;
+    while (leaf_base < lights) leaf_base *= 2;
+    return leaf_base;
+}
+
+// Builds the tree of `lights` into `nodes` (2 x leaf_base_for(lights)) and `spreads`
+// (leaf_base_for(lights)), both zeroed.
+void build_tree_into(const std::vector<scene::PointLight>& lights, glm::dvec3 origin, shared::GpuTreeNode* nodes,
+                     shared::GpuNodeSpread* spreads) {
+    std::vector<glm::vec3> position(lights.size());
+    for (size_t i = 0; i < lights.size(); ++i) position[i] = glm::vec3(lights[i].position - origin);
+    const uint32_t leaf_base = leaf_base_for(lights.size());
+    TreeBuilder b{position, lights, std::vector<uint32_t>(lights.size()), nodes, spreads, leaf_base};
+    std::iota(b.order.begin(), b.order.end(), 0u);
+    b.build(1, 0, uint32_t(lights.size()), leaf_base);
+}
+
 }  // namespace
 
 LightTreeNodes build_light_tree(const std::vector<scene::PointLight>& lights, glm::dvec3 origin) {
     LightTreeNodes out;
     out.lights = uint32_t(lights.size());
-    while (out.leaf_base < out.lights) out.leaf_base *= 2;
-    std::vector<glm::vec3> position(lights.size());
-    for (size_t i = 0; i < lights.size(); ++i) position[i] = glm::vec3(lights[i].position - origin);
-    TreeBuilder b{position,
-                  lights,
-                  std::vector<uint32_t>(lights.size()),
-                  std::vector<shared::GpuTreeNode>(2 * size_t(out.leaf_base)),
-                  std::vector<shared::GpuNodeSpread>(size_t(out.leaf_base)),
-                  out.leaf_base};
-    std::iota(b.order.begin(), b.order.end(), 0u);
-    b.build(1, 0, out.lights, out.leaf_base);
-    out.nodes = std::move(b.nodes);
-    out.spreads = std::move(b.spreads);
+    out.leaf_base = leaf_base_for(lights.size());
+    out.nodes.resize(2 * size_t(out.leaf_base));
+    out.spreads.resize(out.leaf_base);
+    build_tree_into(lights, origin, out.nodes.data(), out.spreads.data());
     return out;
 }
 
 LightTree upload_light_tree(const gpu::Context& ctx, const scene::Scene& scene, glm::dvec3 origin) {
-    const auto start = std::chrono::steady_clock::now();
-    LightTreeNodes tree = build_light_tree(scene.point_lights, origin);
     LightTree out;
-    out.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    out.leaf_base = tree.leaf_base;
-    out.lights = tree.lights;
-    const uint64_t texels =
-        TREE_NODE_TEXELS * uint64_t(tree.nodes.size()) + TREE_SPREAD_TEXELS * uint64_t(tree.spreads.size());
+    out.lights = uint32_t(scene.point_lights.size());
+    out.leaf_base = leaf_base_for(scene.point_lights.size());
+    const uint64_t texels = TREE_NODE_TEXELS * 2 * uint64_t(out.leaf_base) + TREE_SPREAD_TEXELS * uint64_t(out.leaf_base);
     if (texels > ctx.properties.limits.maxTexelBufferElements)
-        throw gpu::VulkanError("the light tree of " + std::to_string(tree.lights) + " lights exceeds what " +
+        throw gpu::VulkanError("the light tree of " + std::to_string(out.lights) + " lights exceeds what " +
                                ctx.device_name() + " holds in one texel buffer; use fewer lights");
     // One texel buffer: the nodes, then their spreads (node_spread in shaders/light_tree.glsl),
-    // written straight into the staging buffer, and the host's copy let go before the device's
-    // is made: at most two copies of the tree at a time.
-    const size_t node_bytes = tree.nodes.size() * sizeof(shared::GpuTreeNode);
-    const size_t spread_bytes = tree.spreads.size() * sizeof(shared::GpuNodeSpread);
-    const gpu::Buffer staging =
-        gpu::create_buffer(ctx, node_bytes + spread_bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, gpu::BufferMemory::staging);
-    std::memcpy(staging.mapped, tree.nodes.data(), node_bytes);
-    std::memcpy(static_cast<char*>(staging.mapped) + node_bytes, tree.spreads.data(), spread_bytes);
-    tree = LightTreeNodes{};
+    // built where the device reads them where it can (create_filled_buffer): one copy of the tree.
     // Written once, walked by the cut pass for every tile: device-local.
-    out.buffer = gpu::upload_staged(ctx, staging, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
-                                    VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+    const size_t node_bytes = 2 * size_t(out.leaf_base) * sizeof(shared::GpuTreeNode);
+    const size_t spread_bytes = size_t(out.leaf_base) * sizeof(shared::GpuNodeSpread);
+    out.buffer = gpu::create_filled_buffer(
+        ctx, node_bytes + spread_bytes, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+        VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, [&](void* memory) {
+            const auto start = std::chrono::steady_clock::now();
+            build_tree_into(scene.point_lights, origin, static_cast<shared::GpuTreeNode*>(memory),
+                            reinterpret_cast<shared::GpuNodeSpread*>(static_cast<char*>(memory) + node_bytes));
+            out.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        });
     out.view = gpu::create_texel_view(ctx, out.buffer, VK_FORMAT_R32G32B32A32_SFLOAT);
     return out;
 }

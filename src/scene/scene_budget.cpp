@@ -20,7 +20,8 @@ namespace {
 // entry in scene.json (an explicit light's; a generator's lights are recorded as the generator),
 // which dominates: 1e7 lights were measured at a 16.7 GB peak. Plus its share of the light tree:
 // two 64 B nodes and a 128 B spread per leaf, up to two leaves a light (padded to a power of two),
-// in at most two copies at once (render::upload_light_tree), 1024 B.
+// 512 B, counted twice: built in the device's memory where the host sees it (lavapipe), else in a
+// staging buffer beside the device's copy (gpu::create_filled_buffer).
 constexpr std::uint64_t bytes_per_light = 1700 + 1024;
 // A drawn vertex: the upload's Vertex (32 B) and the vertex buffer (32 B); an index: 4 + 4 B.
 constexpr std::uint64_t bytes_per_vertex = 64, bytes_per_index = 8;
