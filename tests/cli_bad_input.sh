@@ -134,6 +134,8 @@ bad "--frames ' 3' (leading space)" --frames -- --frames " 3" --size 16x16
 bad "--lights 7.5" --lights -- --lights 7.5 --size 16x16
 bad "--exposure 2x" --exposure 2x -- --exposure 2x --size 16x16
 bad "--cutoff 0.1.2" --cutoff -- --cutoff 0.1.2 --size 16x16
+bad "--check-pixels on a forward method" --check-pixels "no G-buffer" -- --check-pixels 16 --method flat --size 16x16
+bad "--check-pixels -1" --check-pixels -- --check-pixels -1 --size 16x16
 bad "--size 16x16x" --size -- --size 16x16x
 bad "--size '16x 16' (inner space)" --size -- --size "16x 16"
 # The bench parses its flags and lists the same way.

@@ -233,6 +233,15 @@ raw="$work/raw"
 check "render --exposure 1" render --size 64x36 --exposure 1 --out "$raw"
 check "  png_exposure 1" json "$raw/timings.json" 'd["png_exposure"] == 1'
 
+# --check-pixels: the model at K pixels, reported in timings.json; for deferred-tree with the
+# pixels beyond their proven bound (none). Catches: the flag parsed but no check made, or the
+# check's numbers not written.
+checked="$work/checked"
+check "render --method deferred-tree --check-pixels 64" \
+    render --size 64x36 --method deferred-tree --lights 300 --cutoff 0 --check-pixels 64 --out "$checked"
+check "  sampled_reference: 64 pixels, errors within E, none beyond the bound" json "$checked/timings.json" \
+    'd["sampled_reference"]["pixels_requested"] == 64 and 0 < d["sampled_reference"]["pixels_compared"] <= 64 and 0 <= d["sampled_reference"]["max_relative"] <= 0.05 and d["sampled_reference"]["pixels_over_bound"] == 0'
+
 # --exposure reaches color.png (catches: the flag parsed but not passed on). Exposure 1e-6 maps
 # every radiance below 150 to byte 0 (sRGB: 12.92 x 255 x 1.5e-4 < 0.5); exposure 1 does not.
 # --gbuffer fp16 reaches the renderer (catches: the flag parsed but fp32 rendered).

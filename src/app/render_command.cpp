@@ -11,6 +11,7 @@
 #include "io/output_dir.h"
 #include "io/render_output.h"
 #include "render/renderer.h"
+#include "render/sampled_reference.h"
 #include "scene/default_scene.h"
 #include "scene/lights.h"
 #include "scene/message_format.h"
@@ -46,6 +47,10 @@ std::string render_help() {
            "  --device NAME    use the Vulkan device whose name contains NAME; default: the best one\n"
            "  --validate       enable VK_LAYER_KHRONOS_validation with synchronization validation;\n"
            "                   any validation error fails the run\n"
+           "  --check-pixels K compare K pixels spread over the image (a lattice) with the CPU double\n"
+           "                   model, every light at full reach (no cutoff): errors, and for deferred-tree\n"
+           "                   the pixels beyond their proven bound, in timings.json (sampled_reference);\n"
+           "                   deferred methods; default 0 (none); costs K x lights model evaluations\n"
            "  --max-memory S   memory the render may take (e.g. 2G, 512M); default: half the memory\n"
            "                   available; a scene estimated to need more is refused before rendering\n"
            "  --out DIR        output folder; default: out\n"
@@ -90,7 +95,7 @@ int run_render(const std::vector<std::string>& args) {
     }
     const Flags flags(args,
                       {"scene", "method", "size", "lights", "cutoff", "error", "frames", "exposure", "device", "gbuffer",
-                       "max-memory", "out"},
+                       "max-memory", "check-pixels", "out"},
                       {"validate", "no-specialise"});
     const render::Method method = [&] {
         const std::string name = flags.text("method").value_or("deferred");
@@ -110,6 +115,10 @@ int run_render(const std::vector<std::string>& args) {
     const auto light_count = flags.integer("lights", 0, 1000000);
     const auto cutoff = flags.number("cutoff", 0.0, 1e30);
     const auto tree_error = flags.number("error", 0.0, 1.0);
+    const int check_pixels = int(flags.integer("check-pixels", 0, 1 << 20).value_or(0));
+    if (check_pixels > 0 && (!render::is_deferred(method) || method == render::Method::reference))
+        throw CliError("--check-pixels: " + render::method_name(method) +
+                       " has no G-buffer to shade the model on; use a deferred method");
     const scene::MemoryBudget budget = memory_budget(flags);
     const std::string out_path = flags.text("out").value_or("out");
     check_out_path(out_path);
@@ -125,6 +134,14 @@ int run_render(const std::vector<std::string>& args) {
     const std::optional<double> exposure = auto_exposure ? std::nullopt : exposure_flag ? exposure_flag : loaded.exposure;
     const std::string size_field = size ? "--size" : loaded.source + ": image";
     scene::check_scene_budget(loaded, budget, render::uses_tile_lists(method), size_field);
+    // The exact image's scene for --check-pixels: every light at full reach (no cutoff, so no
+    // light left out or given a range by it; a light's own range stays).
+    std::optional<scene::PreparedScene> exact;
+    if (check_pixels > 0) {
+        scene::Scene unlimited = loaded;
+        unlimited.attenuation.cutoff = 0.0;
+        exact = scene::prepare(std::move(unlimited));
+    }
     // Prepared here, so that scene.json lists what is rendered.
     const scene::PreparedScene prepared = scene::prepare(std::move(loaded));
     const scene::Scene& scene = prepared.scene();
@@ -149,7 +166,20 @@ int run_render(const std::vector<std::string>& args) {
         std::fprintf(stderr, "shadelab render: warning: --gbuffer fp16: %s; rendering with fp32\n",
                      frame.gbuffer_fallback.c_str());
 
-    io::write_render_output(out, prepared, frame, io::run_info(*ctx, validate), io::png_exposure(frame, exposure));
+    std::optional<render::SampledCheck> sampled;
+    if (exact) {
+        std::fprintf(stderr, "shadelab render: the CPU model at %d pixels, every light at full reach...\n",
+                     int(render::sample_pixels(scene.width, scene.height, check_pixels).size()));
+        sampled = render::check_sampled_pixels(frame, exact->scene(), check_pixels);
+        std::fprintf(stderr,
+                     "shadelab render: %d covered pixels against the model: relative error max %.3g, mean %.3g (%.0f ms)",
+                     sampled->compared, sampled->max_relative, sampled->mean_relative, sampled->ms);
+        if (method == render::Method::deferred_tree)
+            std::fprintf(stderr, "; proven bound max %.3g, %d pixels beyond it", sampled->max_bound, sampled->over_bound);
+        std::fprintf(stderr, "\n");
+    }
+    io::write_render_output(out, prepared, frame, io::run_info(*ctx, validate), io::png_exposure(frame, exposure),
+                            sampled ? &*sampled : nullptr);
 
     std::fprintf(stderr, "shadelab render: ");
     for (const render::PassTime& p : frame.passes) std::fprintf(stderr, "%s %.2f ms, ", p.name.c_str(), p.median_ms);

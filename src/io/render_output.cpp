@@ -54,7 +54,7 @@ double png_exposure(const render::Frame& frame, std::optional<double> exposure) 
 }
 
 void write_render_output(OutputDir& out, const scene::PreparedScene& prepared, const render::Frame& frame,
-                         const render::RunInfo& run, double exposure) {
+                         const render::RunInfo& run, double exposure, const render::SampledCheck* sampled) {
     const scene::Scene& scene = prepared.scene();
     const auto bad = std::count_if(frame.color.begin(), frame.color.end(), [](float v) { return !std::isfinite(v); });
     if (bad > 0)
@@ -66,7 +66,7 @@ void write_render_output(OutputDir& out, const scene::PreparedScene& prepared, c
     if (render::is_deferred(frame.method)) write_aov_exr(out.file("aov.exr"), frame.gbuffer, frame.error_bound);
     write_png_preview(out.file("color.png"), frame.width, frame.height, frame.color, exposure);
     write_json(out.file("scene.json"), render::scene_report(prepared, exposure));
-    write_json(out.file("timings.json"), render::timings_report(frame, run, exposure));
+    write_json(out.file("timings.json"), render::timings_report(frame, run, exposure, sampled));
     out.commit();
 }
 

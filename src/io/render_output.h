@@ -25,7 +25,8 @@ double png_exposure(const render::Frame& frame, std::optional<double> exposure);
 
 // Writes `frame` of the prepared scene (lights as rendered) into `out` and commits it. Nothing is
 // written when the image holds NaN/Inf or the device reported validation errors.
+// `sampled`: the frame's check against the exact image on sampled pixels, where one was made.
 void write_render_output(OutputDir& out, const scene::PreparedScene& prepared, const render::Frame& frame,
-                         const render::RunInfo& run, double exposure);
+                         const render::RunInfo& run, double exposure, const render::SampledCheck* sampled = nullptr);
 
 }  // namespace io

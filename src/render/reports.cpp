@@ -106,7 +106,7 @@ nlohmann::json scene_report(const scene::PreparedScene& prepared, std::optional<
     return j;
 }
 
-nlohmann::json timings_report(const Frame& frame, const RunInfo& run, double png_exposure) {
+nlohmann::json timings_report(const Frame& frame, const RunInfo& run, double png_exposure, const SampledCheck* sampled) {
     nlohmann::json passes = nlohmann::json::object(), detail = nlohmann::json::array();
     for (const PassTime& p : frame.passes) {
         passes[p.name] = p.median_ms;
@@ -129,6 +129,19 @@ nlohmann::json timings_report(const Frame& frame, const RunInfo& run, double png
                         {"gbuffer_fallback", frame.gbuffer_fallback.empty() ? nlohmann::json(nullptr)
                                                                             : nlohmann::json(frame.gbuffer_fallback)}};
     j["lights_below_cutoff"] = frame.lights_below_cutoff;
+    if (sampled) {
+        nlohmann::json c = {{"pixels_requested", sampled->requested},
+                            {"pixels_compared", sampled->compared},
+                            {"max_relative", sampled->max_relative},
+                            {"mean_relative", sampled->mean_relative},
+                            {"reference_ms", sampled->ms}};
+        if (frame.method == Method::deferred_tree) {
+            c["max_error_bound"] = sampled->max_bound;
+            c["pixels_over_bound"] = sampled->over_bound;
+            c["rounding_allowance"] = sampled->rounding_allowance;
+        }
+        j["sampled_reference"] = c;
+    }
     j["specialised"] = frame.specialised;
     const bool lighting_pass =
         std::any_of(frame.passes.begin(), frame.passes.end(), [](const PassTime& p) { return p.name == "lighting"; });

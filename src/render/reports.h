@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "render/renderer.h"
+#include "render/sampled_reference.h"
 #include "scene/prepared_scene.h"
 #include "scene/scene.h"
 
@@ -24,7 +25,9 @@ struct RunInfo {
     bool validated = false;
 };
 
-// `png_exposure`: the multiplier color.png was tone-mapped with.
-nlohmann::json timings_report(const Frame& frame, const RunInfo& run, double png_exposure);
+// `png_exposure`: the multiplier color.png was tone-mapped with; `sampled`: the frame against the
+// exact image on sampled pixels, where it was checked (`sampled_reference`).
+nlohmann::json timings_report(const Frame& frame, const RunInfo& run, double png_exposure,
+                              const SampledCheck* sampled = nullptr);
 
 }  // namespace render
