@@ -117,6 +117,27 @@ PY
 }
 check "a screenshot at automatic exposure: render --scene DIR/scene.json makes the same color.png" screenshot_png_reproduced
 
+# With the automatic exposure, the first frame's picture is held black until a frame has been
+# measured (not shown at exposure 1, where many lights make it white); a later one shows it.
+# Catches: the first frames presented at exposure 1, or the picture held for good.
+held_until_measured() {
+    printf '0 screenshot %s\n6 screenshot %s\n' "$work/held_first" "$work/held_later" >"$work/held.txt"
+    view "$work/held.log" --size $size --frames 8 --script "$work/held.txt" || return 1
+    python3 - "$source_dir/tests/png_compare.py" "$work" <<'PY'
+import importlib.util, sys
+spec = importlib.util.spec_from_file_location("png_compare", sys.argv[1])
+png = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(png)
+_, _, first = png.read_png(f"{sys.argv[2]}/held_first/presented.png")
+_, _, later = png.read_png(f"{sys.argv[2]}/held_later/presented.png")
+if max(first) != 0:
+    sys.exit(f"the first frame's picture is not held: its brightest byte is {max(first)}")
+if max(later) == 0:
+    sys.exit("a later frame's picture is still black")
+PY
+}
+check "auto exposure: the first frame's picture held black until measured, a later one shown" held_until_measured
+
 # Key 6: the CPU model shades each frame; what the window shows is render --method reference's color.png.
 reference_method() {
     printf '1 key 6\n4 screenshot %s\n' "$work/reference" >"$work/reference.txt"

@@ -230,6 +230,9 @@ private:
     int view_ = VIEW_LIT;
     bool auto_exposure_;
     double exposure_;
+    // Whether the auto exposure has measured a lit frame yet: until then the picture is held black
+    // (exposure 0), not shown at exposure 1, where a scene of many lights is white.
+    bool exposure_measured_ = false;
     int frame_ = 0;
     int scale_ = 1;             // the view renders at 1/scale_ of the window while the camera moves
     double full_frame_ms_ = 0;  // GPU time of the last frame at full size (reference: CPU time too)
@@ -550,6 +553,7 @@ void Viewer::collect(FrameSlot& slot) {
                 ++samples;
             }
         if (samples > 0) exposure_ = io::auto_exposure_from_log_mean(sum / double(samples), samples);
+        exposure_measured_ = true;  // a picture without surface keeps the exposure it has
     }
 
     uint64_t evaluated = 0, in_range = 0, covered = 0;
@@ -695,7 +699,7 @@ void Viewer::draw_frame() {
     slot.passes = method_ == render::Method::reference ? std::vector<std::string>{"upload"} : render::pass_names(method_);
     PresentSettings present;
     present.view = view_;
-    present.exposure = exposure_;
+    present.exposure = auto_exposure_ && !exposure_measured_ ? 0.0 : exposure_;
     present.heat_top = std::max(1u, gpu_scene_->lights.count);
     present.position_scale = 1.0 / std::max(glm::length(bounds_hi_ - bounds_lo_), 1e-6);
     for (const scene::Object& object : scene_.objects)
