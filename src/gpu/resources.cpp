@@ -88,9 +88,11 @@ Buffer create_buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags u
     return b;
 }
 
-Buffer upload_staged(const Context& ctx, const Buffer& staging, VkBufferUsageFlags usage,
-                     VkPipelineStageFlags2 reader_stages, VkAccessFlags2 reader_access) {
-    Buffer b = create_buffer(ctx, staging.size, usage | VK_BUFFER_USAGE_TRANSFER_DST_BIT, BufferMemory::gpu_only);
+namespace {
+
+// `staging` copied into `b` (of its size, TRANSFER_DST), waited for and made visible to the readers.
+void copy_staged(const Context& ctx, const Buffer& staging, const Buffer& b, VkPipelineStageFlags2 reader_stages,
+                 VkAccessFlags2 reader_access) {
     CommandRunner runner(ctx);
     VkCommandBuffer cmd = runner.begin();
     const VkBufferCopy region{0, 0, staging.size};
@@ -99,6 +101,14 @@ Buffer upload_staged(const Context& ctx, const Buffer& staging, VkBufferUsageFla
     buffer_barrier(cmd, b.buffer, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, reader_stages,
                    reader_access);
     runner.submit_and_wait();
+}
+
+}  // namespace
+
+Buffer upload_staged(const Context& ctx, const Buffer& staging, VkBufferUsageFlags usage,
+                     VkPipelineStageFlags2 reader_stages, VkAccessFlags2 reader_access) {
+    Buffer b = create_buffer(ctx, staging.size, usage | VK_BUFFER_USAGE_TRANSFER_DST_BIT, BufferMemory::gpu_only);
+    copy_staged(ctx, staging, b, reader_stages, reader_access);
     return b;  // written and waited for: nothing pending (its state stays the initial one)
 }
 
@@ -121,11 +131,11 @@ Buffer create_filled_buffer(const Context& ctx, VkDeviceSize size, VkBufferUsage
         vkUnmapMemory(ctx.device, b.memory);
         return b;
     }
-    b = Buffer{};  // the staged path makes its own, after the staging buffer: one of each at a time
     const Buffer staging = create_buffer(ctx, size, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, BufferMemory::staging);
     std::memset(staging.mapped, 0, size_t(size));
     fill(staging.mapped);
-    return upload_staged(ctx, staging, usage, reader_stages, reader_access);
+    copy_staged(ctx, staging, b, reader_stages, reader_access);
+    return b;
 }
 
 BufferView create_texel_view(const Context& ctx, const Buffer& buffer, VkFormat format) {

@@ -78,8 +78,8 @@ Buffer upload_staged(const Context& ctx, const Buffer& staging, VkBufferUsageFla
 
 // A gpu_only buffer of `size` bytes that `fill` writes, once, from the host (`fill` gets a pointer
 // to `size` bytes, zeroed): in the buffer's own memory where that is host-visible and coherent
-// (lavapipe, and integrated GPUs: one copy, no transfer), else in a staging buffer then copied
-// (upload_staged). Made visible to `reader_stages` / `reader_access`. `usage` gets TRANSFER_DST
+// (lavapipe, and integrated GPUs: one copy, no transfer), else in a staging buffer then copied,
+// as upload_staged does. Made visible to `reader_stages` / `reader_access`. `usage` gets TRANSFER_DST
 // added. `in_place` false: always staged, as on a discrete GPU (for tests on lavapipe).
 Buffer create_filled_buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage,
                             VkPipelineStageFlags2 reader_stages, VkAccessFlags2 reader_access,
