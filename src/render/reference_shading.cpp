@@ -5,6 +5,11 @@
 
 namespace render {
 
+model::Surface gbuffer_surface(const GBufferContents& g, size_t i) {
+    return {g.world_position(i), glm::dvec3(g.normal[i]), glm::dvec3(g.albedo[i]), glm::dvec3(g.specular[i]),
+            double(g.normal[i].w)};
+}
+
 std::vector<glm::dvec4> shade_reference(const GBufferContents& g, const scene::Scene& scene) {
     std::vector<glm::dvec4> out(size_t(g.width) * g.height);
     model::for_each_row(g.height, [&](int y) {
@@ -14,9 +19,7 @@ std::vector<glm::dvec4> shade_reference(const GBufferContents& g, const scene::S
                 out[i] = glm::dvec4(model::empty_pixel(scene), 0.0);
                 continue;
             }
-            const model::Surface s{g.world_position(i), glm::dvec3(g.normal[i]), glm::dvec3(g.albedo[i]),
-                                   glm::dvec3(g.specular[i]), double(g.normal[i].w)};
-            out[i] = glm::dvec4(model::shade(s, scene), 1.0);
+            out[i] = glm::dvec4(model::shade(gbuffer_surface(g, i), scene), 1.0);
         }
     });
     return out;

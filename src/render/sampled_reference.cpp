@@ -6,6 +6,7 @@
 
 #include "model/parallel_rows.h"
 #include "model/phong.h"
+#include "render/reference_shading.h"
 
 namespace render {
 
@@ -33,9 +34,7 @@ SampledCheck check_sampled_pixels(const Frame& frame, const scene::Scene& exact_
     model::for_each_row(int(pixels.size()), [&](int n) {
         const size_t i = pixels[size_t(n)];
         if (g.position[i].w == 0.0f) return;
-        const model::Surface s{g.world_position(i), glm::dvec3(g.normal[i]), glm::dvec3(g.albedo[i]),
-                               glm::dvec3(g.specular[i]), double(g.normal[i].w)};
-        exact[size_t(n)] = glm::dvec4(model::shade(s, exact_scene), 1.0);
+        exact[size_t(n)] = glm::dvec4(model::shade(gbuffer_surface(g, i), exact_scene), 1.0);
     });
 
     SampledCheck c;
