@@ -113,7 +113,8 @@ pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 file(GLOB VIEWER_SOURCES CONFIGURE_DEPENDS src/viewer/*.cpp)
 add_library(shadelab_viewer STATIC ${VIEWER_SOURCES})
-target_link_libraries(shadelab_viewer PUBLIC shadelab_core PkgConfig::GLFW PRIVATE PkgConfig::IMGUI)
+# libimgui.a's GLFW backend calls GLFW: ImGui comes first on the link line.
+target_link_libraries(shadelab_viewer PUBLIC shadelab_core PRIVATE PkgConfig::IMGUI PUBLIC PkgConfig::GLFW)
 # glfw3.h declares glfwCreateWindowSurface only with this, for every file that includes it.
 target_compile_definitions(shadelab_viewer PRIVATE GLFW_INCLUDE_VULKAN)
 target_compile_options(shadelab_viewer PRIVATE ${SHADELAB_WARNINGS})

@@ -10,7 +10,9 @@
 # - a resize beyond the memory budget is refused with one line and the size kept;
 # - a flight 1e5 units away: the window shows render's image from there (the GPU origin followed);
 # - --view, --fullscreen, and GLFW's reason when it cannot start;
-# - the overlay: F1 hides it, and after a resize to 1x1 and back it is inside the window.
+# - the overlay: F1 hides it, and after a resize to 1x1 and back it is inside the window;
+# - a frame of seconds: its progress said, and Escape during it closes the window within a second;
+# - --benchmark: its line and its file.
 #
 # usage: cli_view.sh SHADELAB SOURCE_DIR
 set -u
@@ -454,6 +456,79 @@ overlay_toggle() {
         { echo "after 1x1 and back the overlay is at $box, not from the top left"; return 1; }
 }
 check "the overlay: F1 hides it; after a resize to 1x1 and back it is inside the window" overlay_toggle
+
+# A frame that holds the GPU for seconds (deferred-naive, 65 536 lights, about 5 s a frame here)
+# does not hold the window: after a second the title and stderr say how long it has been on the
+# GPU, and Escape, sent by xdotool while it runs, closes the window within a second, not waiting
+# for the frame. Catches: the loop blocked on the frame's fence or in presentation, the exit
+# waiting for the device, no word of the slow frame.
+slow_frame_escape() {
+    command -v xdotool >/dev/null || { echo "xdotool is not installed (tools/setup.sh installs it)"; return 1; }
+    local log=$work/slow.log
+    "$shadelab" view --validate --scene "$source_dir/assets/many_lights.json" --lights 65536 --cutoff 0 \
+        --method deferred-naive --size 160x90 >"$log" 2>&1 </dev/null &
+    local pid=$! i
+    for i in $(seq 1 600); do  # up to a minute for the window and its first second on the GPU
+        grep -q "frame 0 on the GPU for" "$log" && break
+        kill -0 $pid 2>/dev/null || { echo "the viewer ended first: $(tail -n 1 "$log")"; return 1; }
+        sleep 0.1
+    done
+    local window title
+    window=$(xdotool search --pid $pid | head -n 1)
+    [ -n "$window" ] || { kill $pid; echo "no window of the viewer's found"; return 1; }
+    title=$(xdotool getwindowname "$window")
+    [[ $title == *"frame 0 on the GPU for"* ]] || { kill $pid; echo "title during the slow frame: $title"; return 1; }
+    local start=$(date +%s%N)
+    xdotool windowfocus --sync "$window" key Escape
+    wait $pid
+    local rc=$? ms=$((($(date +%s%N) - start) / 1000000))
+    [ $rc -eq 0 ] || { echo "exit status $rc: $(tail -n 1 "$log")"; return 1; }
+    [ $ms -le 1000 ] || { echo "Escape took $ms ms to close the window"; return 1; }
+    grep -q "closed with 1 frame still on the GPU" "$log" || { echo "the exit did not say: $(tail -n 1 "$log")"; return 1; }
+    ! grep -q "^vulkan \(error\|warning\)" "$log" || { echo "validation: $(grep -m1 "^vulkan" "$log")"; return 1; }
+}
+check "a slow frame: its progress in the title and on stderr; Escape during it closes within a second" slow_frame_escape
+
+# --benchmark S: S seconds on the fixed path, then one line and a file whose numbers are finite and
+# agree with each other (the frames counted, the passes the method's and the presentation, its
+# share its median over the frame's). Combined with --frames, or --benchmark-out alone: refused.
+benchmark_file() {
+    local log=$work/benchmark.log out=$work/benchmark.json
+    view "$log" --size $size --benchmark 2 --benchmark-out "$out" || return 1
+    grep -q "^shadelab view: benchmark 2 s, [0-9]* frames measured, .* fps; GPU frame p50 .*; wrote $out" "$log" ||
+        { echo "no benchmark line: $(tail -n 1 "$log")"; return 1; }
+    [ ! -e "$out.partial" ] || { echo "$out.partial left behind"; return 1; }
+    python3 - "$out" <<'PY' || return 1
+import json, math, sys
+r = json.load(open(sys.argv[1]))
+def finite(x):
+    return isinstance(x, (int, float)) and math.isfinite(x)
+each = r["gpu_frame_ms_each"]
+if r["benchmark"]["frames"] != len(each) or len(each) < 1:
+    sys.exit(f"frames {r['benchmark']['frames']} against {len(each)} frame times")
+if not all(finite(v) and v > 0 for v in each):
+    sys.exit("a frame time not finite and positive")
+g = r["gpu_frame_ms"]
+if not (g["min"] <= g["median"] <= g["p95"] <= g["p99"] <= g["max"]):
+    sys.exit(f"the GPU frame's quantiles out of order: {g}")
+names = [p["name"] for p in r["passes"]]
+if sorted(names) != sorted(["culling", "gbuffer", "lighting", "present"]):
+    sys.exit(f"passes {names}")
+present = next(p for p in r["passes"] if p["name"] == "present")["median"]
+if abs(r["present_share"] - present / g["median"]) > 1e-12:
+    sys.exit(f"present_share {r['present_share']} is not {present} / {g['median']}")
+if (r["width"], r["height"], r["method"]) != (160, 90, "deferred") or not finite(r["fps"]) or r["fps"] <= 0:
+    sys.exit(f"{r['width']}x{r['height']} {r['method']} fps {r['fps']}")
+PY
+    local msg rc
+    msg=$("$shadelab" view --benchmark 1 --frames 3 2>&1)
+    rc=$?
+    [ $rc -eq 2 ] && [[ $msg == *"not with --frames or --script"* ]] || { echo "--benchmark with --frames: exit $rc, $msg"; return 1; }
+    msg=$("$shadelab" view --benchmark-out "$work/x.json" 2>&1)
+    rc=$?
+    [ $rc -eq 2 ] && [[ $msg == *"--benchmark-out needs --benchmark"* ]] || { echo "--benchmark-out alone: exit $rc, $msg"; return 1; }
+}
+check "--benchmark: one line, and a file of consistent frame and pass times; wrong combinations refused" benchmark_file
 
 # GLFW's own words when it cannot start (a display that is not there).
 glfw_words() {

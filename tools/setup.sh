@@ -10,7 +10,7 @@ packages=(
   libglm-dev nlohmann-json3-dev libtinygltf-dev libstb-dev   # header libraries
   libopenexr-dev                                             # EXR output
   libglfw3-dev libimgui-dev                                  # the viewer: window, overlay
-  libgtest-dev python3 xvfb xauth                            # tests (python3 reads JSON in the CLI tests; the viewer's under Xvfb)
+  libgtest-dev python3 xvfb xauth xdotool                    # tests (python3 reads JSON in the CLI tests; the viewer's under Xvfb, keys sent by xdotool)
   clang-format                                               # tools/test.sh checks the C++ against .clang-format
 )
 

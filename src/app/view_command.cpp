@@ -19,7 +19,7 @@ const char* const view_help =
     "usage: shadelab view [--scene FILE|.gltf|.glb] [--method M] [--size WxH] [--lights N] [--cutoff E]\n"
     "                     [--error E] [--gbuffer fp32|fp16] [--vsync on|off] [--exposure E|auto] [--validate]\n"
     "                     [--device NAME] [--frames N] [--screenshot DIR] [--script FILE] [--max-memory SIZE]\n"
-    "                     [--view NAME] [--fullscreen]\n"
+    "                     [--view NAME] [--fullscreen] [--benchmark SECONDS [--benchmark-out FILE]]\n"
     "\n"
     "A window onto the same passes as `shadelab render` (needs a display: DISPLAY or WAYLAND_DISPLAY;\n"
     "`shadelab render` works headless). Defaults as render's: the embedded default scene, deferred.\n"
@@ -35,6 +35,10 @@ const char* const view_help =
     "                   scene.json, timings.json) of the current view; default shadelab-screenshot-N\n"
     "  --script FILE    scripted input: keys, drags, wheel, resizes and screenshots at given frames\n"
     "                   (the format: src/viewer/script.h)\n"
+    "  --benchmark S    run S seconds on a fixed camera path (one turn about the scene camera's target),\n"
+    "                   then write every frame's GPU, CPU and per-pass times (median, p95, p99, fps,\n"
+    "                   the presentation's share) to --benchmark-out (default benchmark.json) and\n"
+    "                   print one line; the first 2 frames are left out as warm-up\n"
     "\n"
     "keys:\n";
 
@@ -46,7 +50,7 @@ int run_view(const std::vector<std::string>& args) {
     }
     const Flags flags(args,
                       {"scene", "method", "size", "lights", "cutoff", "error", "gbuffer", "vsync", "exposure", "device",
-                       "frames", "screenshot", "script", "max-memory", "view"},
+                       "frames", "screenshot", "script", "max-memory", "view", "benchmark", "benchmark-out"},
                       {"validate", "fullscreen"});
     viewer::ViewerOptions o;
     const std::string method = flags.text("method").value_or("deferred");
@@ -61,6 +65,11 @@ int run_view(const std::vector<std::string>& args) {
     o.vsync = vsync == "on";
     if (flags.text("exposure").value_or("auto") != "auto") o.exposure = flags.number("exposure", 1e-6, 1e6);
     o.frames = int(flags.integer("frames", 1, 1000000).value_or(0));
+    o.benchmark_s = flags.number("benchmark", 0.1, 86400.0).value_or(0.0);
+    o.benchmark_out = flags.text("benchmark-out").value_or("benchmark.json");
+    if (flags.has("benchmark-out") && !flags.has("benchmark")) throw CliError("--benchmark-out needs --benchmark");
+    if (flags.has("benchmark") && (flags.has("frames") || flags.has("script")))
+        throw CliError("--benchmark drives the camera for its seconds: not with --frames or --script");
     o.screenshot_dir = flags.text("screenshot").value_or("");
     o.validate = flags.has("validate");
     o.fullscreen = flags.has("fullscreen");

@@ -7,7 +7,8 @@
 
 namespace io {
 
-// Writes `json` indented; throws IoError naming the path on failure.
+// Writes `json` indented, through PATH.partial renamed into place; throws IoError naming the path
+// on failure.
 void write_json(const std::string& path, const nlohmann::json& json);
 
 }  // namespace io

@@ -140,6 +140,7 @@ void Overlay::record(VkCommandBuffer cmd, uint32_t index, VkExtent2D extent, con
         ImGui::SetNextWindowBgAlpha(0.75f);
         ImGui::Begin("shadelab", nullptr, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoFocusOnAppearing);
         ImGui::TextUnformatted(text.title.c_str());
+        if (!text.slow.empty()) ImGui::TextColored(ImVec4(1.0f, 0.65f, 0.2f, 1.0f), "%s", text.slow.c_str());
         for (const std::string& line : text.lines) ImGui::TextUnformatted(line.c_str());
         ImGui::Separator();
         // Until the first frame has finished, there are no times to show (not 0.00 ms).

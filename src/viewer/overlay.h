@@ -24,6 +24,7 @@ struct OverlayText {
     std::vector<std::pair<std::string, double>> passes_ms;  // per pass, the last finished frame
     double frame_ms = 0;                                    // GPU time of that frame, every pass
     std::string message;                                    // the last action's note (e.g. a screenshot's folder)
+    std::string slow;                                       // a warning: this frame is expected to take seconds
 };
 
 class Overlay {

@@ -3,6 +3,7 @@
 #include <GLFW/glfw3.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -21,6 +22,7 @@
 #include "gpu/swapchain.h"
 #include "gpu/vk_check.h"
 #include "io/image_files.h"
+#include "io/json_file.h"
 #include "io/output_dir.h"
 #include "io/render_output.h"
 #include "render/lighting_pass.h"
@@ -30,7 +32,9 @@
 #include "scene/prepared_scene.h"
 #include "scene/scene_budget.h"
 #include "shared.h"
+#include "viewer/benchmark.h"
 #include "viewer/camera_controller.h"
+#include "viewer/frame_ring.h"
 #include "viewer/overlay.h"
 #include "viewer/presenter.h"
 #include "viewer/swapchain_target.h"
@@ -39,7 +43,6 @@
 namespace viewer {
 namespace {
 
-constexpr int frames_in_flight = 2;  // the CPU records one frame while the GPU runs the other
 constexpr uint32_t timestamp_slots = 8;
 
 // This process's resident memory (Linux: /proc/self/statm), for the scripted leak checks.
@@ -60,10 +63,7 @@ const char* view_name(int view) {
 
 // The q-quantile (0..1) of the last `count` values (nearest rank); 0 for none.
 double recent_quantile(const std::vector<double>& values, size_t count, double q) {
-    if (values.empty()) return 0.0;
-    std::vector<double> recent(values.end() - std::ptrdiff_t(std::min(count, values.size())), values.end());
-    std::sort(recent.begin(), recent.end());
-    return recent[std::min(recent.size() - 1, size_t(q * double(recent.size())))];
+    return quantile({values.end() - std::ptrdiff_t(std::min(count, values.size())), values.end()}, q);
 }
 
 std::string flag_name(int view) {
@@ -147,31 +147,6 @@ struct Window {
     }
 };
 
-// What one frame in flight owns; reused when its fence has signalled.
-struct FrameSlot {
-    VkCommandPool pool = VK_NULL_HANDLE;
-    VkCommandBuffer cmd = VK_NULL_HANDLE;
-    VkFence fence = VK_NULL_HANDLE;
-    VkSemaphore acquired = VK_NULL_HANDLE;
-    std::unique_ptr<gpu::TimestampQueries> timestamps;
-    std::unique_ptr<render::FrameInputs> inputs;
-    VkExtent2D inputs_extent{};
-    // The difference view renders deferred-naive too, with its own inputs and timestamps.
-    std::unique_ptr<render::FrameInputs> truth_inputs;
-    std::unique_ptr<gpu::TimestampQueries> truth_timestamps;
-    std::unique_ptr<gpu::Buffer> log_luminance;  // the presentation's samples for the auto exposure
-    // What the frame recorded, read back once its fence signals.
-    bool pending = false;
-    std::vector<std::string> passes;
-    render::Method method = render::Method::deferred;
-    VkExtent2D extent{};
-    int view = VIEW_LIT;
-    bool fp16 = false;  // the G-buffer precision used (fp32 where fp16 would not hold the positions)
-    // Retired when this slot last ran: destroyed once its fence signals again, by then every
-    // frame that could use them has finished (a queue completes its submissions in order).
-    std::vector<std::shared_ptr<void>> retired;
-};
-
 // The targets and picture of one method at one size and precision.
 struct ViewEntry {
     render::ViewTargets targets;
@@ -194,6 +169,10 @@ private:
     Change apply_key(int key);
     void apply_input(double seconds);
     void collect(FrameSlot& slot);
+    bool while_waiting(const FrameSlot& slot);
+    double expected_frame_ms(VkExtent2D extent) const;
+    int finish();
+    [[noreturn]] void close_during_frame();
     std::shared_ptr<ViewEntry> view_for(VkExtent2D extent);
     void draw_frame();
     void record_reference(FrameSlot& slot, ViewEntry& view, const scene::Scene& frame_scene);
@@ -223,8 +202,7 @@ private:
     CameraController controller_;
     std::shared_ptr<render::GpuScene> gpu_scene_;
     std::map<std::pair<uint32_t, uint32_t>, std::shared_ptr<ViewEntry>> views_;  // by extent, this method and precision
-    FrameSlot slots_[frames_in_flight];
-    std::vector<VkSemaphore> rendered_;  // per swapchain image: presentation waits on it
+    std::unique_ptr<FrameRing> ring_;
     render::Method method_;
     bool fp16_;
     int view_ = VIEW_LIT;
@@ -256,6 +234,18 @@ private:
     std::map<std::string, std::vector<double>> pass_history_;  // ms per pass, every finished frame
     std::vector<double> cpu_frame_ms_;  // wall time from one frame's start to the next's, every frame
     std::vector<double> gpu_frame_ms_;  // text_.frame_ms of every finished frame
+    // The last finished frame of each method, for the next one's expected time.
+    struct FinishedFrame {
+        uint32_t lights = 0;
+        uint64_t pixels = 0;
+        double ms = 0;
+    };
+    std::map<render::Method, FinishedFrame> finished_;
+    double progress_said_s_ = 0;  // how far into the frame waited for its progress was last shown
+    // --benchmark: whether the run went its whole length, and its wall time after the warm-up.
+    bool benchmark_done_ = false;
+    double benchmark_wall_s_ = 0;
+    std::set<std::array<uint32_t, 4>> slow_said_;  // method, lights, extent: a slow frame said on stderr
     glm::dvec3 bounds_lo_{0.0}, bounds_hi_{0.0};
 };
 
@@ -290,23 +280,7 @@ Viewer::Viewer(const ViewerOptions& o)
     renderer_ = std::make_unique<render::Renderer>(*ctx_);
     presenter_ = std::make_unique<Presenter>(*ctx_);
     overlay_ = std::make_unique<Overlay>(*ctx_, window_.handle, *swapchain_);
-    for (FrameSlot& s : slots_) {
-        VkCommandPoolCreateInfo pool{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
-        pool.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
-        pool.queueFamilyIndex = ctx_->queue_family;
-        VK_CHECK(vkCreateCommandPool(ctx_->device, &pool, nullptr, &s.pool));
-        VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-        alloc.commandPool = s.pool;
-        alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-        alloc.commandBufferCount = 1;
-        VK_CHECK(vkAllocateCommandBuffers(ctx_->device, &alloc, &s.cmd));
-        VkFenceCreateInfo fence{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-        fence.flags = VK_FENCE_CREATE_SIGNALED_BIT;
-        VK_CHECK(vkCreateFence(ctx_->device, &fence, nullptr, &s.fence));
-        VkSemaphoreCreateInfo semaphore{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
-        VK_CHECK(vkCreateSemaphore(ctx_->device, &semaphore, nullptr, &s.acquired));
-        s.timestamps = std::make_unique<gpu::TimestampQueries>(*ctx_, timestamp_slots);
-    }
+    ring_ = std::make_unique<FrameRing>(*ctx_, timestamp_slots);
     for (const scene::LightGenerator& g : scene_.light_generators) light_count_ += g.count;
     bool first = true;
     for (const scene::Object& object : scene_.objects)
@@ -322,18 +296,7 @@ Viewer::~Viewer() {
     if (!ctx_) return;
     vkDeviceWaitIdle(ctx_->device);
     overlay_.reset();
-    for (FrameSlot& s : slots_) {
-        s.retired.clear();
-        s.inputs.reset();
-        s.truth_inputs.reset();
-        s.timestamps.reset();
-        s.truth_timestamps.reset();
-        s.log_luminance.reset();
-        vkDestroySemaphore(ctx_->device, s.acquired, nullptr);
-        vkDestroyFence(ctx_->device, s.fence, nullptr);
-        vkDestroyCommandPool(ctx_->device, s.pool, nullptr);
-    }
-    for (VkSemaphore r : rendered_) vkDestroySemaphore(ctx_->device, r, nullptr);
+    ring_.reset();
     views_.clear();
     gpu_scene_.reset();
     presenter_.reset();
@@ -356,7 +319,7 @@ scene::Scene Viewer::budget_scene() const {
 // the camera flew far from its origin), relative to where the camera is now; the views where the
 // method or precision changed. What frames in flight still use is retired.
 void Viewer::settings_changed(bool rebuild_scene, bool remake_views) {
-    FrameSlot& slot = slots_[frame_ % frames_in_flight];
+    FrameSlot& slot = ring_->slot(frame_);
     if (rebuild_scene) {
         if (gpu_scene_) slot.retired.push_back(gpu_scene_);
         gpu_scene_ = std::make_shared<render::GpuScene>(
@@ -403,7 +366,7 @@ std::shared_ptr<ViewEntry> Viewer::view_for(VkExtent2D extent) {
         auto oldest = std::min_element(views_.begin(), views_.end(), [](const auto& a, const auto& b) {
             return a.second->last_used < b.second->last_used;
         });
-        slots_[frame_ % frames_in_flight].retired.push_back(oldest->second);
+        ring_->slot(frame_).retired.push_back(oldest->second);
         views_.erase(oldest);
     }
     return entry;
@@ -539,6 +502,8 @@ void Viewer::collect(FrameSlot& slot) {
     }
     for (const auto& [name, ms] : text_.passes_ms) pass_history_[name].push_back(ms);
     gpu_frame_ms_.push_back(text_.frame_ms);
+    if (slot.view != VIEW_DIFFERENCE)  // which renders deferred-naive as well
+        finished_[slot.method] = {slot.lights, uint64_t(slot.extent.width) * slot.extent.height, text_.frame_ms};
     if (slot.extent.width == full_extent().width && slot.extent.height == full_extent().height)
         full_frame_ms_ = text_.frame_ms;
 
@@ -634,8 +599,9 @@ void Viewer::recreate_swapchain() {
 }
 
 void Viewer::draw_frame() {
-    FrameSlot& slot = slots_[frame_ % frames_in_flight];
-    VK_CHECK(vkWaitForFences(ctx_->device, 1, &slot.fence, VK_TRUE, UINT64_MAX));
+    FrameSlot& slot = ring_->slot(frame_);
+    progress_said_s_ = 0;
+    if (!ring_->wait(slot, [&] { return while_waiting(slot); })) return;  // closed meanwhile
     collect(slot);
     slot.retired.clear();
 
@@ -644,13 +610,7 @@ void Viewer::draw_frame() {
         recreate_swapchain();
         return;
     }
-    if (rendered_.size() != swapchain_->images().size()) {
-        VK_CHECK(vkDeviceWaitIdle(ctx_->device));
-        for (VkSemaphore r : rendered_) vkDestroySemaphore(ctx_->device, r, nullptr);
-        rendered_.assign(swapchain_->images().size(), VK_NULL_HANDLE);
-        VkSemaphoreCreateInfo info{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
-        for (VkSemaphore& r : rendered_) VK_CHECK(vkCreateSemaphore(ctx_->device, &info, nullptr, &r));
-    }
+    const VkSemaphore rendered = ring_->rendered(index, swapchain_->images().size());
 
     // Flown far from the origin the GPU's coordinates are relative to: made again about the camera.
     if (needs_rebase(camera(), gpu_scene_->origin)) {
@@ -677,7 +637,6 @@ void Viewer::draw_frame() {
     if (difference && !view->truth)
         view->truth = render::create_view_targets(*ctx_, render::Method::deferred_naive, extent, view->targets.precision,
                                                   gpu_scene_->lights.count);
-    if (!slot.truth_timestamps) slot.truth_timestamps = std::make_unique<gpu::TimestampQueries>(*ctx_, timestamp_slots);
     slot.retired.push_back(view);  // kept alive until this frame is done
     slot.retired.push_back(gpu_scene_);
 
@@ -697,6 +656,14 @@ void Viewer::draw_frame() {
     if (difference)
         renderer_->record(slot.cmd, *gpu_scene_, *view->truth, shading, *slot.truth_inputs, *slot.truth_timestamps);
     slot.passes = method_ == render::Method::reference ? std::vector<std::string>{"upload"} : render::pass_names(method_);
+    slot.expected_ms = expected_frame_ms(extent);
+    text_.slow.clear();
+    if (slot.expected_ms > 1000) {
+        char line[160];
+        std::snprintf(line, sizeof line, "slow: about %.1f s a frame here, %u lights at %ux%u (K halves the lights)",
+                      slot.expected_ms / 1000, gpu_scene_->lights.count, extent.width, extent.height);
+        text_.slow = line;
+    }
     PresentSettings present;
     present.view = view_;
     present.exposure = auto_exposure_ && !exposure_measured_ ? 0.0 : exposure_;
@@ -735,7 +702,7 @@ void Viewer::draw_frame() {
     wait.semaphore = slot.acquired;
     wait.stageMask = VK_PIPELINE_STAGE_2_BLIT_BIT;  // the passes run before the image is needed
     VkSemaphoreSubmitInfo signal{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
-    signal.semaphore = rendered_[index];
+    signal.semaphore = rendered;
     // After every command, the last layout transition (to PRESENT_SRC) included: presentation reads the image.
     signal.stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
     VkCommandBufferSubmitInfo cmd{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
@@ -750,11 +717,19 @@ void Viewer::draw_frame() {
     VK_CHECK(vkResetFences(ctx_->device, 1, &slot.fence));
     VK_CHECK(vkQueueSubmit2(ctx_->queue, 1, &submit, slot.fence));
     slot.pending = true;
+    slot.number = frame_;
+    slot.submitted = std::chrono::steady_clock::now();
+    slot.lights = gpu_scene_->lights.count;
     slot.method = method_;
     slot.extent = extent;
     slot.view = view_;
     slot.fp16 = view->targets.precision == render::GBufferPrecision::fp16;
-    const bool presented = swapchain_->present(index, rendered_[index]);
+    // Presentation may block until the frame is done (lavapipe's does): a frame expected to be slow,
+    // or not yet estimated, is waited for here first, the window answering meanwhile.
+    progress_said_s_ = 0;
+    if ((slot.expected_ms == 0 || slot.expected_ms > 100) && !ring_->wait(slot, [&] { return while_waiting(slot); }))
+        return;  // closed meanwhile
+    const bool presented = swapchain_->present(index, rendered);
     if (!pending_screenshot_.empty()) {
         screenshot(pending_screenshot_);
         pending_screenshot_.clear();
@@ -843,8 +818,75 @@ void Viewer::write_screenshot(const std::string& dir) {
     std::fprintf(stderr, "shadelab view: wrote %s\n", dir.c_str());
 }
 
+// While `slot`'s frame is on the GPU: the window's events are taken (keys and drags wait for the
+// next frame; Escape and the close button end the wait at once), and a frame slower than a second
+// says how far it has come, in the window's title and once on stderr.
+bool Viewer::while_waiting(const FrameSlot& slot) {
+    glfwPollEvents();
+    if (std::find(window_.pressed.begin(), window_.pressed.end(), GLFW_KEY_ESCAPE) != window_.pressed.end())
+        glfwSetWindowShouldClose(window_.handle, GLFW_TRUE);
+    if (glfwWindowShouldClose(window_.handle)) return false;
+    const double on_gpu = std::chrono::duration<double>(std::chrono::steady_clock::now() - slot.submitted).count();
+    if (on_gpu < 1.0 || on_gpu < progress_said_s_ + 0.5) return true;
+    char line[160];
+    if (slot.expected_ms > 0)
+        std::snprintf(line, sizeof line, "frame %d on the GPU for %.1f s of about %.1f s", slot.number, on_gpu,
+                      slot.expected_ms / 1000);
+    else
+        std::snprintf(line, sizeof line, "frame %d on the GPU for %.1f s", slot.number, on_gpu);
+    // On stderr once for each setting that makes a slow frame, not for every frame that follows.
+    if (progress_said_s_ == 0 &&
+        slow_said_.insert({uint32_t(slot.method), slot.lights, slot.extent.width, slot.extent.height}).second)
+        std::fprintf(stderr, "shadelab view: %s; Escape closes the window\n", line);
+    progress_said_s_ = on_gpu;
+    glfwSetWindowTitle(window_.handle, (title() + " - " + line).c_str());
+    return true;
+}
+
+// The frame about to be recorded: the method's last finished frame, its time scaled by the light
+// count and the pixels now (the light evaluations grow with both); 0 before the method has finished
+// a frame. An estimate to warn with: a tiled method's lists change with the view.
+double Viewer::expected_frame_ms(VkExtent2D extent) const {
+    const auto it = finished_.find(method_);
+    if (it == finished_.end() || it->second.lights == 0 || it->second.pixels == 0) return 0;
+    const FinishedFrame& last = it->second;
+    return last.ms * (double(gpu_scene_->lights.count) / double(last.lights)) *
+           (double(extent.width) * double(extent.height) / double(last.pixels));
+}
+
+// Closed while a frame is still on the GPU: its work cannot be called back, and tearing the device
+// down would wait for it (a minute, on a heavy frame). The window goes at once, the summary is
+// said, and the process ends without the teardown, as a killed one would: the driver frees what
+// it held.
+void Viewer::close_during_frame() {
+    glfwHideWindow(window_.handle);
+    int running = 0;
+    double oldest_s = 0;
+    for (FrameSlot& s : *ring_) {
+        if (vkGetFenceStatus(ctx_->device, s.fence) == VK_SUCCESS) {
+            collect(s);
+        } else {
+            ++running;
+            oldest_s =
+                std::max(oldest_s, std::chrono::duration<double>(std::chrono::steady_clock::now() - s.submitted).count());
+        }
+    }
+    if (!pending_screenshot_.empty()) {
+        std::fprintf(stderr, "shadelab view: screenshot %s not written: the window closed during a frame\n",
+                     pending_screenshot_.c_str());
+        ++failed_screenshots_;
+    }
+    const int status = finish();
+    std::fprintf(stderr,
+                 "shadelab view: closed with %d frame%s still on the GPU (submitted %.1f s ago): not waiting for %s\n",
+                 running, running == 1 ? "" : "s", oldest_s, running == 1 ? "it" : "them");
+    std::fflush(nullptr);
+    std::_Exit(status);
+}
+
 int Viewer::run() {
-    auto last = std::chrono::steady_clock::now();
+    const auto start = std::chrono::steady_clock::now();
+    auto last = start, measured_from = start;
     size_t next_event = 0;
     std::map<int, int> held_until;  // scripted holds: key -> last frame held
     for (; !glfwWindowShouldClose(window_.handle) && (o_.frames == 0 || frame_ < o_.frames); ++frame_) {
@@ -888,7 +930,20 @@ int Viewer::run() {
         if (frame_ > 0) cpu_frame_ms_.push_back(std::chrono::duration<double, std::milli>(now - last).count());
         const double seconds = scripted ? 1.0 / 60.0 : std::min(std::chrono::duration<double>(now - last).count(), 0.25);
         last = now;
-        apply_input(seconds);
+        if (o_.benchmark_s > 0) {
+            // The fixed path: the camera where the run's elapsed share puts it, whatever the input.
+            const double t = std::chrono::duration<double>(now - start).count();
+            if (frame_ == int(benchmark_warmup_frames)) measured_from = now;
+            if (t >= o_.benchmark_s && frame_ > int(benchmark_warmup_frames)) {
+                benchmark_done_ = true;
+                break;
+            }
+            constexpr int height = 720;  // any: the orbit's pixels are in units of it
+            controller_.reset(scene_.camera);
+            controller_.orbit(benchmark_orbit_pixels(t / o_.benchmark_s, height), 0, height);
+        } else {
+            apply_input(seconds);
+        }
         for (auto it = held_until.begin(); it != held_until.end();)
             if (it->second <= frame_) {
                 window_.held.erase(it->first);
@@ -910,18 +965,23 @@ int Viewer::run() {
         }
         draw_frame();
     }
+    if (!ring_->idle_within(0.25)) close_during_frame();
     VK_CHECK(vkDeviceWaitIdle(ctx_->device));
-    for (FrameSlot& s : slots_) collect(s);
+    for (FrameSlot& s : *ring_) collect(s);
+    benchmark_wall_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - measured_from).count();
     if (!pending_screenshot_.empty()) screenshot(pending_screenshot_);  // the last frame was not drawn (minimised)
+    return finish();
+}
 
+// The session's summary on stderr; the exit status.
+int Viewer::finish() {
     // The medians of the frames shown (the first, which compiles the pipelines, left out): what the
     // presentation adds to the passes that `render` times.
     std::string summary;
-    for (auto& [name, ms] : pass_history_) {
-        if (ms.size() > 1) ms.erase(ms.begin());
-        std::sort(ms.begin(), ms.end());
+    for (const auto& [name, all] : pass_history_) {
+        const std::vector<double> ms(all.begin() + (all.size() > 1 ? 1 : 0), all.end());
         char item[96];
-        std::snprintf(item, sizeof item, "%s%s %.2f ms", summary.empty() ? "" : ", ", name.c_str(), ms[ms.size() / 2]);
+        std::snprintf(item, sizeof item, "%s%s %.2f ms", summary.empty() ? "" : ", ", name.c_str(), quantile(ms, 0.5));
         summary += item;
     }
     if (!summary.empty()) std::fprintf(stderr, "shadelab view: %d frames, median per pass: %s\n", frame_, summary.c_str());
@@ -938,9 +998,34 @@ int Viewer::run() {
         std::fprintf(stderr,
                      "shadelab view: the scene was uploaded again about the camera %d times, flown far from its origin\n",
                      rebases_);
+    bool benchmark_failed = false;
+    if (o_.benchmark_s > 0 && !benchmark_done_) {
+        std::fprintf(stderr, "shadelab view: the benchmark was closed before its %g s: %s not written\n", o_.benchmark_s,
+                     o_.benchmark_out.c_str());
+        benchmark_failed = true;
+    } else if (o_.benchmark_s > 0) {
+        BenchmarkRun b;
+        b.seconds = o_.benchmark_s;
+        b.wall_s = benchmark_wall_s_;
+        b.scene = scene_.source;
+        b.method = render::method_name(method_);
+        b.device = ctx_->device_name();
+        b.driver = ctx_->driver_info;
+        b.lights = gpu_scene_->lights.count;
+        b.width = full_extent().width;
+        b.height = full_extent().height;
+        b.vsync = o_.vsync;
+        b.overlay = overlay_shown_;
+        b.gpu_frame_ms = gpu_frame_ms_;
+        b.cpu_frame_ms = cpu_frame_ms_;
+        b.pass_ms = pass_history_;
+        const nlohmann::json result = benchmark_json(b);
+        io::write_json(o_.benchmark_out, result);
+        std::fprintf(stderr, "shadelab view: %s; wrote %s\n", benchmark_line(result).c_str(), o_.benchmark_out.c_str());
+    }
     const int errors = ctx_->validation->errors;
     if (errors > 0) std::fprintf(stderr, "shadelab view: %d Vulkan validation errors\n", errors);
-    return errors > 0 || failed_screenshots_ > 0 ? 1 : 0;
+    return errors > 0 || failed_screenshots_ > 0 || benchmark_failed ? 1 : 0;
 }
 
 }  // namespace

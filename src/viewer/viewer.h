@@ -28,6 +28,8 @@ struct ViewerOptions {
     int frames = 0;                  // 0: until the window is closed
     std::string screenshot_dir;      // P writes here (numbered when empty); with --frames, the last frame too
     std::vector<ScriptEvent> script;
+    double benchmark_s = 0;      // > 0: --benchmark, this long on a fixed camera path (viewer/benchmark.h)
+    std::string benchmark_out;   // where the benchmark's frame times go (JSON)
     scene::MemoryBudget budget;  // what a change of lights, tessellation or method may use
 };
 
@@ -40,7 +42,9 @@ std::optional<int> parse_view(const std::string& name);
 bool has_view(int view, render::Method method);
 
 // Runs the window until it is closed (or `frames` have been shown). Throws on errors; the caller
-// checks for a display first (has_display).
+// checks for a display first (has_display). Closed while a frame is on the GPU that does not end
+// within a quarter of a second, it ends the process itself once its summary is said (std::_Exit),
+// rather than wait for that frame.
 int run_viewer(const ViewerOptions& options);
 
 // Whether a window system is there to open a window on (DISPLAY or WAYLAND_DISPLAY).
