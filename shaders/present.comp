@@ -31,11 +31,11 @@ vec3 srgb_bytes(vec3 linear) {
     return floor(encoded * 255.0 + 0.5) / 255.0;
 }
 
-// Dark blue (0) through cyan, green and yellow to red (1).
+// Dark blue (0) through cyan, green and yellow to red (1): shared.h's HEAT_STOP_*.
 vec3 heat(float t) {
     t = clamp(t, 0.0, 1.0);
-    vec3 c0 = vec3(0.05, 0.05, 0.45), c1 = vec3(0.0, 0.75, 1.0), c2 = vec3(0.1, 0.85, 0.2), c3 = vec3(1.0, 0.9, 0.0),
-         c4 = vec3(0.9, 0.05, 0.05);
+    vec3 c0 = vec3(HEAT_STOP_0), c1 = vec3(HEAT_STOP_1), c2 = vec3(HEAT_STOP_2), c3 = vec3(HEAT_STOP_3),
+         c4 = vec3(HEAT_STOP_4);
     float s = t * 4.0;
     return s < 1.0 ? mix(c0, c1, s) : s < 2.0 ? mix(c1, c2, s - 1.0) : s < 3.0 ? mix(c2, c3, s - 2.0) : mix(c3, c4, s - 3.0);
 }

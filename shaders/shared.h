@@ -119,6 +119,13 @@ struct FineCullStep {
 #define VIEW_DIFFERENCE 8   // |method - deferred-naive| over the image's mid level, log scale (heat map)
 #define VIEW_ERROR_BOUND 9  // deferred-tree's proven bound of |tree - exact| / exact, log scale (heat map)
 #define VIEW_COUNT 10
+// The heat maps' colours at 0, 1/4, 1/2, 3/4 and 1, dark blue through cyan, green and yellow to
+// red, linear between them: present.comp's heat() and the overlay's colour bar.
+#define HEAT_STOP_0 0.05, 0.05, 0.45
+#define HEAT_STOP_1 0.0, 0.75, 1.0
+#define HEAT_STOP_2 0.1, 0.85, 0.2
+#define HEAT_STOP_3 1.0, 0.9, 0.0
+#define HEAT_STOP_4 0.9, 0.05, 0.05
 
 // Per-frame constants, one uniform buffer (std140: only vec4-sized members, no padding rules to trip on).
 struct FrameParams {

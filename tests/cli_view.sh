@@ -12,7 +12,7 @@
 # - --view, --fullscreen, and GLFW's reason when it cannot start;
 # - the overlay: F1 hides it, and after a resize to 1x1 and back it is inside the window;
 # - a frame of seconds: its progress said, and Escape during it closes the window within a second;
-# - --benchmark: its line and its file.
+# - --benchmark: its line and its file; a heat map's colour bar.
 #
 # usage: cli_view.sh SHADELAB SOURCE_DIR
 set -u
@@ -529,6 +529,31 @@ PY
     [ $rc -eq 2 ] && [[ $msg == *"--benchmark-out needs --benchmark"* ]] || { echo "--benchmark-out alone: exit $rc, $msg"; return 1; }
 }
 check "--benchmark: one line, and a file of consistent frame and pass times; wrong combinations refused" benchmark_file
+
+# A heat map view draws its colour bar in the overlay: where window.png differs from the picture
+# (presented.png), the bar's dark blue (heat 0) and green (heat 1/2) appear, colours the picture,
+# every tile red at cutoff 0, does not have. Catches: no bar, or a bar in other colours than the map's.
+colour_bar() {
+    view "$work/bar.log" --size 640x360 --view evaluations --cutoff 0 --frames 6 --screenshot "$work/bar" || return 1
+    python3 - "$work/bar/window.png" "$work/bar/presented.png" <<PY
+import sys
+sys.path.insert(0, "$source_dir/tests")
+from png_compare import read_png
+(w, h, win), (_, _, pic) = read_png(sys.argv[1]), read_png(sys.argv[2])
+stops = {"heat 0": (13, 13, 115), "heat 1/2": (26, 217, 51)}  # shared.h's HEAT_STOP_0 and _2, as bytes
+found = {name: 0 for name in stops}
+for i in range(w * h):
+    a, b = win[3 * i:3 * i + 3], pic[3 * i:3 * i + 3]
+    if max(abs(a[c] - b[c]) for c in range(3)) <= 8:
+        continue
+    for name, rgb in stops.items():
+        if max(abs(a[c] - rgb[c]) for c in range(3)) <= 3:
+            found[name] += 1
+if min(found.values()) < 4:
+    sys.exit(f"the overlay's colour bar: pixels of each stop {found}")
+PY
+}
+check "a heat map view's colour bar, in the map's colours, in the overlay" colour_bar
 
 # GLFW's own words when it cannot start (a display that is not there).
 glfw_words() {

@@ -71,7 +71,7 @@ TEST(CameraController, VerticalPanMovesTheTargetAgainstTheCursor) {
     expect_near(controller.apply(c).position, {0.0, 10.0, 10.0});
 }
 
-bool finite(glm::dvec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool all_finite(glm::dvec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 double largest(glm::dvec3 v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); }
 
 // Catches: a camera that a NaN, an infinity or a huge motion takes where a scene file cannot
@@ -93,7 +93,7 @@ TEST(CameraController, EveryMotionKeepsTheCameraAScene) {
         controller.orbit(1e5, 3e4, 36);
     }
     const scene::Camera moved = controller.apply(c);
-    ASSERT_TRUE(finite(moved.position) && finite(moved.target)) << moved.position.x;
+    ASSERT_TRUE(all_finite(moved.position) && all_finite(moved.target)) << moved.position.x;
     EXPECT_LE(largest(moved.target), viewer::max_target_coordinate);
     EXPECT_LT(largest(moved.position), 1e9);
     EXPECT_GT(glm::length(moved.position - moved.target), 0.0);

@@ -10,12 +10,38 @@
 #include "gpu/context.h"
 #include "gpu/swapchain.h"
 #include "gpu/vk_check.h"
+#include "shared.h"
 
 namespace viewer {
 namespace {
 
 void check_imgui_result(VkResult r) {
     if (r != VK_SUCCESS) ::gpu::throw_vulkan_error(r, "ImGui Vulkan backend", __FILE__, __LINE__);
+}
+
+// The bar in the heat map's own colours (shared.h), its labels under it, kept within the bar's
+// width so that none is cut off by the panel's edge.
+void draw_legend(const HeatLegend& legend, float width) {
+    ImGui::TextUnformatted(legend.what.c_str());
+    const auto rgb = [](double r, double g, double b) { return ImVec4(float(r), float(g), float(b), 1.0f); };
+    const ImVec4 stops[] = {rgb(HEAT_STOP_0), rgb(HEAT_STOP_1), rgb(HEAT_STOP_2), rgb(HEAT_STOP_3), rgb(HEAT_STOP_4)};
+    ImDrawList* draw = ImGui::GetWindowDrawList();
+    const ImVec2 at = ImGui::GetCursorScreenPos();
+    const float height = ImGui::GetTextLineHeight();
+    for (int i = 0; i < 4; ++i) {
+        const ImU32 left = ImGui::ColorConvertFloat4ToU32(stops[i]), right = ImGui::ColorConvertFloat4ToU32(stops[i + 1]);
+        draw->AddRectFilledMultiColor(ImVec2(at.x + width * float(i) / 4, at.y),
+                                      ImVec2(at.x + width * float(i + 1) / 4, at.y + height), left, right, right, left);
+    }
+    for (const auto& [t, label] : legend.ticks) {
+        const float w = ImGui::CalcTextSize(label.c_str()).x;
+        const float x = std::clamp(at.x + t * width - 0.5f * w, at.x, at.x + width - w);
+        draw->AddLine(ImVec2(at.x + t * width, at.y + height), ImVec2(at.x + t * width, at.y + height + 3),
+                      ImGui::GetColorU32(ImGuiCol_Text));
+        draw->AddText(ImVec2(x, at.y + height + 3), ImGui::GetColorU32(ImGuiCol_Text), label.c_str());
+    }
+    ImGui::Dummy(ImVec2(width, 2 * height + 3));
+    if (!legend.note.empty()) ImGui::TextWrapped("%s", legend.note.c_str());
 }
 
 }  // namespace
@@ -142,6 +168,7 @@ void Overlay::record(VkCommandBuffer cmd, uint32_t index, VkExtent2D extent, con
         ImGui::TextUnformatted(text.title.c_str());
         if (!text.slow.empty()) ImGui::TextColored(ImVec4(1.0f, 0.65f, 0.2f, 1.0f), "%s", text.slow.c_str());
         for (const std::string& line : text.lines) ImGui::TextUnformatted(line.c_str());
+        if (text.legend) draw_legend(*text.legend, 240 * scale);
         ImGui::Separator();
         // Until the first frame has finished, there are no times to show (not 0.00 ms).
         if (text.passes_ms.empty()) ImGui::TextUnformatted("waiting for the first frame's GPU times");

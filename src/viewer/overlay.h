@@ -3,10 +3,13 @@
 #pragma once
 
 #include <deque>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <vulkan/vulkan.h>
+
+#include "viewer/heat_legend.h"
 
 struct GLFWwindow;
 
@@ -25,6 +28,7 @@ struct OverlayText {
     double frame_ms = 0;                                    // GPU time of that frame, every pass
     std::string message;                                    // the last action's note (e.g. a screenshot's folder)
     std::string slow;                                       // a warning: this frame is expected to take seconds
+    std::optional<HeatLegend> legend;                       // for a heat map view
 };
 
 class Overlay {

@@ -35,6 +35,7 @@
 #include "viewer/benchmark.h"
 #include "viewer/camera_controller.h"
 #include "viewer/frame_ring.h"
+#include "viewer/heat_legend.h"
 #include "viewer/overlay.h"
 #include "viewer/presenter.h"
 #include "viewer/swapchain_target.h"
@@ -554,14 +555,7 @@ void Viewer::collect(FrameSlot& slot) {
     text_.lines.push_back(line);
     std::snprintf(line, sizeof line, "exposure %.4g%s", exposure_, auto_exposure_ ? " (auto)" : "");
     text_.lines.push_back(line);
-    if (slot.view == VIEW_EVALUATIONS)
-        text_.lines.push_back("heat map: light evaluations per covered pixel, per tile: 0 (blue) to every light (red)");
-    if (slot.view == VIEW_EFFICIENCY)
-        text_.lines.push_back("heat map: evaluations in range, per tile: 0% (blue) to 100% (red)");
-    if (slot.view == VIEW_DIFFERENCE)
-        text_.lines.push_back("heat map: |this - deferred-naive| / mid grey: 1e-6 (blue) to 1 (red); magenta: NaN");
-    if (slot.view == VIEW_ERROR_BOUND)
-        text_.lines.push_back("heat map: the proven bound of |tree - exact| / exact: 1e-4 or less (blue) to 1 (red)");
+    text_.legend = heat_legend(slot.view, slot.lights, lighting ? stats : nullptr, size_t(tiles.width) * tiles.height);
     if (lighting && covered > 0) {
         std::snprintf(line, sizeof line, "%.1f evaluations per pixel, %.0f%% in range", double(evaluated) / double(covered),
                       evaluated ? 100.0 * double(in_range) / double(evaluated) : 0.0);
