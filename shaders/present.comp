@@ -20,7 +20,7 @@ layout(set = 0, binding = 4, rgba32f) uniform readonly image2D truth;
 // VIEW_ERROR_BOUND: deferred-tree's proven relative bound per pixel (render::ViewTargets::error_bound).
 layout(set = 0, binding = 5, r32f) uniform readonly image2D error_bound;
 layout(push_constant) uniform PresentBlock {
-    uvec4 mode;    // x = VIEW_*, y = tiles across
+    uvec4 mode;    // x = VIEW_*, y = tiles across, z = 1 where the method has a per-pixel bound (error_bound)
     vec4 params;   // x = exposure, y = the heat map's top value
 };
 
@@ -57,6 +57,17 @@ void main() {
     if (!statistics) {
         bool finite = !any(isnan(l.rgb)) && !any(isinf(l.rgb));
         color = finite ? srgb_bytes(l.rgb * params.x) : vec3(1.0, 0.0, 1.0);  // a NaN must show, as in color.png
+    } else if (mode.x == VIEW_DIFFERENCE && mode.z != 0u) {
+        // In the units of the method's own bound: |this - naive| over what the bound allows, (bound +
+        // the rounding of two float sums of N + 2 terms, N = params.y the lights) x naive, from 0
+        // (blue) to 1 (red: the bound used up); white beyond it.
+        vec3 t = imageLoad(truth, pixel).rgb;
+        float bound = imageLoad(error_bound, pixel).r;
+        vec3 allowed = (bound + 2.0 * (params.y + 2.0) * exp2(-24.0)) * abs(t);
+        vec3 used = abs(l.rgb - t) / max(allowed, vec3(1e-30));
+        float worst = max(max(used.r, used.g), used.b);
+        color = l.a == 0.0 ? vec3(0.0) : isnan(worst) || isinf(worst) || isnan(bound) ? vec3(1.0, 0.0, 1.0)
+                                                                                       : worst > 1.0 ? vec3(1.0) : heat(worst);
     } else if (mode.x == VIEW_DIFFERENCE) {
         // log10 of the difference over the image's mid level (0.18 / exposure), from -6 (blue) to 0 (red).
         vec3 d = abs(l.rgb - imageLoad(truth, pixel).rgb);

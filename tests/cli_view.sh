@@ -12,7 +12,8 @@
 # - --view, --fullscreen, and GLFW's reason when it cannot start;
 # - the overlay: F1 hides it, and after a resize to 1x1 and back it is inside the window;
 # - a frame of seconds: its progress said, and Escape during it closes the window within a second;
-# - --benchmark: its line and its file; a heat map's colour bar.
+# - --benchmark: its line and its file; a heat map's colour bar; the panel's settings, by script
+#   and by the mouse and keyboard.
 #
 # usage: cli_view.sh SHADELAB SOURCE_DIR
 set -u
@@ -189,6 +190,22 @@ if not colours <= {black, bottom} or bottom not in colours:
     sys.exit(f"expected only black and {tuple(bottom)}, got {sorted(colours)[:6]}")'
 }
 check "the difference view: deferred against deferred-naive is zero everywhere" difference_view
+
+# deferred-tree's difference view is in the units of its own bound: at E = 0.3 the error uses some
+# of the bound somewhere (above the map's bottom), never more than all of it (white) and is never
+# NaN (magenta). Catches: the bound not held, the view on the absolute scale, a NaN from 0 / 0.
+tree_difference_view() {
+    printf '%s\n' "1 set method deferred-tree" "2 set view difference" "6 screenshot $work/tree_difference" \
+        >"$work/tree_difference.txt"
+    view "$work/tree_difference.log" --size $size --frames 8 --error 0.3 --script "$work/tree_difference.txt" || return 1
+    heat_map_check "$work/tree_difference/presented.png" '
+white = bytes([255, 255, 255])
+if magenta in colours or white in colours:
+    sys.exit("a pixel beyond its bound (white) or NaN (magenta)")
+if not colours - {black, bottom}:
+    sys.exit(f"only black and the map bottom: no error shown ({sorted(colours)[:4]})")'
+}
+check "deferred-tree's difference view: the error in its bound's units, within it everywhere" tree_difference_view
 
 # deferred-tree's error bound view (the 9th after lit): a heat map of each pixel's proven bound,
 # which at E = 0.3 reaches above the map's bottom somewhere, and is never NaN (magenta).
@@ -554,6 +571,84 @@ if min(found.values()) < 4:
 PY
 }
 check "a heat map view's colour bar, in the map's colours, in the overlay" colour_bar
+
+# The panel's settings, as a script's `set` lines change them (the same path as the widgets): the
+# screenshot's scene.json holds them and render --scene of it gives the same color.exr. An edit
+# past the memory budget is undone and said; one out of bounds is refused before a window opens.
+set_lines() {
+    printf '%s\n' "1 set method deferred-tree" "1 set error 0.25" "2 set lights 64" "2 set cutoff 0.001" \
+        "3 set exposure 2" "3 set view error-bound" "7 screenshot $work/set" >"$work/set.txt"
+    view "$work/set.log" --size $size --frames 9 --script "$work/set.txt" || return 1
+    python3 - "$work/set" <<'PY' || return 1
+import json, sys
+s, t = json.load(open(sys.argv[1] + "/scene.json")), json.load(open(sys.argv[1] + "/timings.json"))
+got = (t["method"], s["attenuation"]["tree_error"], s["attenuation"]["cutoff"], s["image"]["exposure"], t["lights"])
+if got != ("deferred-tree", 0.25, 0.001, 2.0, 65):  # 64 generated, and the default scene's parallel light
+    sys.exit(f"method, E, cutoff, exposure, lights: {got}")
+PY
+    render --scene "$work/set/scene.json" --method deferred-tree --out "$work/set_render" || return 1
+    cmp -s "$work/set/color.exr" "$work/set_render/color.exr" || { echo "color.exr differs from render's"; return 1; }
+    printf '1 set lights 1000000\n' >"$work/set_big.txt"
+    view "$work/set_big.log" --size $size --frames 3 --max-memory 64M --script "$work/set_big.txt" || return 1
+    grep -q "shadelab view: not changed: " "$work/set_big.log" || { echo "the edit past the budget was not said"; return 1; }
+    printf '1 set cutoff 2\n' >"$work/set_bad.txt"
+    local msg rc
+    msg=$("$shadelab" view --script "$work/set_bad.txt" 2>&1)
+    rc=$?
+    [ $rc -eq 2 ] && [[ $msg == *"set_bad.txt:1: set cutoff: '2' is not a number in 0..1"* ]] ||
+        { echo "a cutoff of 2: exit $rc, $msg"; return 1; }
+}
+check "set lines: the settings reach the frame and its screenshot; past the budget undone; out of bounds refused" set_lines
+
+# The widgets themselves, by the mouse and keyboard (xdotool): the settings header opened, the
+# cutoff field clicked, 0.01 typed and Enter, then P. The positions are the panel's at 640x360
+# (text scale 0.75): a change of the panel's layout moves them. Then a left drag at the window's
+# centre, which must orbit. Catches: widgets that show but do not apply, a panel that takes the
+# mouse away from the picture, keys typed into a field taken as viewer keys ('0', '1': methods), Enter lost in a
+# frame longer than the key press (ImGui 1.86 sees only what is down when a frame starts).
+panel_widgets() {
+    command -v xdotool >/dev/null || { echo "xdotool is not installed (tools/setup.sh installs it)"; return 1; }
+    local log=$work/widgets.log
+    "$shadelab" view --validate --size 640x360 --screenshot "$work/widgets" >"$log" 2>&1 </dev/null &
+    local pid=$! window i
+    for i in $(seq 1 300); do
+        window=$(xdotool search --pid $pid 2>/dev/null | head -n 1)
+        [ -n "$window" ] && break
+        sleep 0.1
+    done
+    [ -n "$window" ] || { kill $pid; echo "no window"; return 1; }
+    sleep 3  # the first frames (pipelines compiled) and the panel at its size
+    xdotool windowfocus --sync "$window"
+    xdotool mousemove --window "$window" 60 50 click 1
+    sleep 1.5
+    xdotool mousemove --window "$window" 60 108 click 1
+    sleep 1
+    xdotool type --delay 150 "0.01"
+    xdotool key Return
+    sleep 1.5
+    # A left drag at the window's centre orbits the camera (the panel takes the mouse only over itself).
+    xdotool mousemove --window "$window" 320 180 mousedown 1
+    for i in 1 2 3 4 5; do xdotool mousemove_relative 20 0; sleep 0.05; done
+    xdotool mouseup 1
+    sleep 1.5
+    xdotool mousemove --window "$window" 600 300 key P
+    for i in $(seq 1 100); do [ -f "$work/widgets/scene.json" ] && break; sleep 0.1; done
+    xdotool key Escape
+    wait $pid || { echo "exit status $?: $(tail -n 1 "$log")"; return 1; }
+    ! grep -q "^vulkan \(error\|warning\)" "$log" || { echo "validation: $(grep -m1 "^vulkan" "$log")"; return 1; }
+    python3 - "$work/widgets" <<'PY'
+import json, sys
+s, t = json.load(open(sys.argv[1] + "/scene.json")), json.load(open(sys.argv[1] + "/timings.json"))
+if (s["attenuation"]["cutoff"], t["method"]) != (0.01, "deferred"):
+    sys.exit(f"cutoff {s['attenuation']['cutoff']}, method {t['method']}: not the 0.01 typed, or a typed key taken")
+# The default scene's camera sits at x = 0, as its target does; a drag of 100 px turns it by
+# 50 degrees about the target, so its position moves by most of its distance to the target.
+eye, target = s["camera"]["position"], s["camera"]["target"]
+if abs(eye[0] - target[0]) < 1.0:
+    sys.exit(f"the drag at the centre did not orbit: eye {eye}, target {target}")
+PY
+}
+check "the panel's widgets: a cutoff typed into its field and Enter reach the frame; a drag at the centre orbits" panel_widgets
 
 # GLFW's own words when it cannot start (a display that is not there).
 glfw_words() {

@@ -7,8 +7,10 @@
 
 #include <gtest/gtest.h>
 
+#include "render/method.h"
 #include "scene/default_scene.h"
 #include "scene/scene_budget.h"
+#include "shared.h"
 #include "viewer/camera_controller.h"
 #include "viewer/script.h"
 #include "viewer/view_limits.h"
@@ -136,6 +138,47 @@ TEST(ViewerScript, ParsesEveryEventInFrameOrder) {
     EXPECT_EQ(events[3].frames, 10);
     EXPECT_EQ(events[4].dx, -1.5);
     EXPECT_EQ(events[5].path, "out/dir");
+}
+
+// `set NAME VALUE`, the panel's edits as a script writes them: each setting by its name, within its
+// bounds; what is outside them refused in one line naming the file, the line and the bounds.
+TEST(ViewerScript, SetLinesAreThePanelsEditsWithinTheirBounds) {
+    const auto events = viewer::parse_script(
+        "0 set method deferred-tree\n0 set view error-bound\n1 set error 0.25\n1 set cutoff 0\n"
+        "2 set exposure auto\n2 set exposure 3.5\n3 set lights 1000000\n",
+        "s.txt");
+    ASSERT_EQ(events.size(), 7u);
+    using S = viewer::SettingEdit::Setting;
+    for (const auto& e : events) EXPECT_EQ(e.kind, viewer::ScriptEvent::Kind::set);
+    EXPECT_EQ(events[0].edit.setting, S::method);
+    EXPECT_EQ(events[0].edit.choice, int(render::Method::deferred_tree));
+    EXPECT_EQ(events[1].edit.setting, S::view);
+    EXPECT_EQ(events[1].edit.choice, VIEW_ERROR_BOUND);
+    EXPECT_EQ(events[2].edit.value, 0.25);
+    EXPECT_EQ(events[3].edit.setting, S::cutoff);
+    EXPECT_EQ(events[4].edit.value, 0.0);  // automatic
+    EXPECT_EQ(events[5].edit.value, 3.5);
+    EXPECT_EQ(events[6].edit.value, 1e6);
+    const auto message = [](const std::string& text) {
+        try {
+            viewer::parse_script(text, "s.txt");
+        } catch (const viewer::ScriptError& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    EXPECT_EQ(message("0 set cutoff 1.5\n"), "s.txt:1: set cutoff: '1.5' is not a number in 0..1");
+    EXPECT_EQ(message("0 set error nan\n"), "s.txt:1: set error: 'nan' is not a number in 0..1");
+    EXPECT_EQ(message("0 set lights 2.5\n"), "s.txt:1: set lights: '2.5' is not a number in 0..1000000, whole");
+    EXPECT_EQ(message("0 set lights 1000001\n"), "s.txt:1: set lights: '1000001' is not a number in 0..1000000, whole");
+    EXPECT_EQ(message("0 set exposure 0\n"), "s.txt:1: set exposure: '0' is not a number in 1e-6..1e6 (or auto)");
+    EXPECT_EQ(message("0 set exposure 2x\n"), "s.txt:1: set exposure: '2x' is not a number in 1e-6..1e6 (or auto)");
+    EXPECT_EQ(message("0 set method phong\n").rfind("s.txt:1: set method: 'phong' is not one of deferred, ", 0), 0u);
+    EXPECT_EQ(message("0 set view lit-up\n").rfind("s.txt:1: set view: 'lit-up' is not one of lit, ", 0), 0u);
+    EXPECT_EQ(message("0 set speed 2\n"),
+              "s.txt:1: set unknown setting 'speed' (method, view, error, cutoff, exposure, lights)");
+    EXPECT_EQ(message("0 set cutoff\n"),
+              "s.txt:1: set: expected NAME VALUE (method, view, error, cutoff, exposure, lights)");
 }
 
 // Catches: a script error that does not name the file and the line, or that is skipped silently.

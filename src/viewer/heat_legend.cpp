@@ -41,7 +41,8 @@ std::string uniform_note(int view, uint32_t lights, const shared::TileStats* sta
 
 }  // namespace
 
-std::optional<HeatLegend> heat_legend(int view, uint32_t lights, const shared::TileStats* stats, size_t tiles) {
+std::optional<HeatLegend> heat_legend(int view, uint32_t lights, bool bounded, const shared::TileStats* stats,
+                                      size_t tiles) {
     HeatLegend l;
     const double top = std::max(lights, 1u);
     switch (view) {
@@ -55,7 +56,14 @@ std::optional<HeatLegend> heat_legend(int view, uint32_t lights, const shared::T
             l.ticks = {{0.0f, "0%"}, {0.5f, "50%"}, {1.0f, "100%"}};
             l.note = uniform_note(view, lights, stats, tiles);
             return l;
-        case VIEW_DIFFERENCE:  // log10 from -6 to 0 (present.comp)
+        case VIEW_DIFFERENCE:
+            if (bounded) {  // linear, in the bound's units (present.comp)
+                l.what = "|this - deferred-naive| / what the pixel's bound allows";
+                l.ticks = {{0.0f, "0"}, {0.5f, "half"}, {1.0f, "all of it"}};
+                l.note = "the bound plus two float sums' rounding, times the exact value; white: beyond it";
+                return l;
+            }
+            // log10 from -6 to 0
             l.what = "|this - deferred-naive| / mid grey";
             l.ticks = {{0.0f, "<=1e-6"}, {1.0f / 3, "1e-4"}, {2.0f / 3, "1e-2"}, {1.0f, "1"}};
             l.note = "black: no surface; magenta: NaN or infinite";

@@ -21,7 +21,9 @@ struct HeatLegend {
 };
 
 // None for a view that is no heat map. `stats`: the frame's `tiles` tile statistics (may be null
-// for the difference and error-bound views, which do not read them).
-std::optional<HeatLegend> heat_legend(int view, uint32_t lights, const shared::TileStats* stats, size_t tiles);
+// for the difference and error-bound views, which do not read them). `bounded`: the method proves
+// a per-pixel bound (deferred-tree), in whose units the difference view then shows the error.
+std::optional<HeatLegend> heat_legend(int view, uint32_t lights, bool bounded, const shared::TileStats* stats,
+                                      size_t tiles);
 
 }  // namespace viewer

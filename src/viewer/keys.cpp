@@ -43,7 +43,8 @@ std::string key_help() {
            "  L/K: lights x2, /2 (from the scene's generators, same seed)   C/X: cutoff x10, /10\n"
            "  G: fog on/off   B: Phong / Blinn-Phong   T/Y: tessellation x2, /2   H: fp32 / fp16 G-buffer\n"
            "  P: screenshot (the render output folder, in --screenshot DIR or shadelab-screenshot-N)\n"
-           "  F1: the overlay on/off   ESCAPE: quit\n";
+           "  F1: the overlay on/off (its settings header: method, view, E, cutoff, lights, exposure)\n"
+           "  ESCAPE: quit, at once even during a slow frame\n";
 }
 
 }  // namespace viewer

@@ -1,6 +1,7 @@
 #include "viewer/overlay.h"
 
 #include <algorithm>
+#include <cstdio>
 
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_vulkan.h>
@@ -10,6 +11,7 @@
 #include "gpu/context.h"
 #include "gpu/swapchain.h"
 #include "gpu/vk_check.h"
+#include "render/method.h"
 #include "shared.h"
 
 namespace viewer {
@@ -42,6 +44,46 @@ void draw_legend(const HeatLegend& legend, float width) {
     }
     ImGui::Dummy(ImVec2(width, 2 * height + 3));
     if (!legend.note.empty()) ImGui::TextWrapped("%s", legend.note.c_str());
+}
+
+// The settings a developer changes most, beside their keys; a number takes effect on Enter.
+void draw_controls(const OverlayControls& c, std::vector<PanelEdit>& edits, float width) {
+    if (!ImGui::CollapsingHeader("settings")) return;  // closed at first: the panel stays small
+    ImGui::PushItemWidth(width);
+    const std::string method = render::method_name(render::Method(c.method));
+    if (ImGui::BeginCombo("method (1-7)", method.c_str())) {
+        for (const render::MethodInfo& m : render::methods())
+            if (ImGui::Selectable(std::string(m.name).c_str(), int(m.method) == c.method))
+                edits.push_back({"method", std::string(m.name)});
+        ImGui::EndCombo();
+    }
+    const auto shown = std::find_if(c.views.begin(), c.views.end(), [&](const auto& v) { return v.first == c.view; });
+    if (ImGui::BeginCombo("view (V)", shown == c.views.end() ? "" : shown->second.c_str())) {
+        for (const auto& [view, name] : c.views)
+            if (ImGui::Selectable(name.c_str(), view == c.view)) edits.push_back({"view", name});
+        ImGui::EndCombo();
+    }
+    // A number field: its text, as typed, goes to the viewer's check (setting_edit.h) on Enter.
+    const auto number = [&](const char* label, const char* setting, double value) {
+        if (ImGui::InputDouble(label, &value, 0.0, 0.0, "%.6g", ImGuiInputTextFlags_EnterReturnsTrue)) {
+            char text[64];
+            std::snprintf(text, sizeof text, "%.17g", value);
+            edits.push_back({setting, text});
+        }
+    };
+    if (c.has_error) number("E", "error", c.error);
+    number("cutoff (C/X)", "cutoff", c.cutoff);
+    int lights = c.lights;
+    if (ImGui::InputInt("lights (L/K)", &lights, 0, 0, ImGuiInputTextFlags_EnterReturnsTrue))
+        edits.push_back({"lights", std::to_string(lights)});
+    bool automatic = c.auto_exposure;
+    if (ImGui::Checkbox("auto exposure (E)", &automatic)) {
+        char text[64];
+        std::snprintf(text, sizeof text, "%.17g", c.exposure);
+        edits.push_back({"exposure", automatic ? "auto" : text});
+    }
+    number("exposure (+/-)", "exposure", c.exposure);
+    ImGui::PopItemWidth();
 }
 
 }  // namespace
@@ -148,14 +190,23 @@ void Overlay::swapchain_recreated(const gpu::Swapchain& swapchain) {
 }
 
 bool Overlay::wants_mouse() const { return ImGui::GetIO().WantCaptureMouse; }
+bool Overlay::wants_keyboard() const { return ImGui::GetIO().WantTextInput; }
 
-void Overlay::record(VkCommandBuffer cmd, uint32_t index, VkExtent2D extent, const OverlayText& text, bool shown) {
+void Overlay::record(VkCommandBuffer cmd, uint32_t index, VkExtent2D extent, const OverlayText& text,
+                     const OverlayControls& controls, const std::vector<int>& pressed, std::vector<PanelEdit>& edits,
+                     bool shown) {
     history_.push_back(float(text.frame_ms));
     while (history_.size() > 240) history_.pop_front();
     const std::vector<float> graph(history_.begin(), history_.end());
 
     ImGui_ImplVulkan_NewFrame();
     ImGui_ImplGlfw_NewFrame();
+    // ImGui 1.86 keeps only whether a key is down when its frame starts: a key pressed and released
+    // within one frame (Enter, typed quickly, in a frame of 100 ms) would never reach a text field.
+    // Each key pressed since the last frame is down for this one; its release is already recorded.
+    ImGuiIO& io = ImGui::GetIO();
+    for (int key : pressed)
+        if (key >= 0 && key < int(IM_ARRAYSIZE(io.KeysDown))) io.KeysDown[key] = true;
     // The panel's size follows the window's height (720 rows: ImGui's own size), so that it covers
     // about the same share of a small window as of a large one, no smaller than stays readable.
     const float scale = std::clamp(float(extent.height) / 720.0f, 0.75f, 2.0f);
@@ -167,6 +218,7 @@ void Overlay::record(VkCommandBuffer cmd, uint32_t index, VkExtent2D extent, con
         ImGui::Begin("shadelab", nullptr, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoFocusOnAppearing);
         ImGui::TextUnformatted(text.title.c_str());
         if (!text.slow.empty()) ImGui::TextColored(ImVec4(1.0f, 0.65f, 0.2f, 1.0f), "%s", text.slow.c_str());
+        draw_controls(controls, edits, 150 * scale);
         for (const std::string& line : text.lines) ImGui::TextUnformatted(line.c_str());
         if (text.legend) draw_legend(*text.legend, 240 * scale);
         ImGui::Separator();

@@ -31,6 +31,21 @@ struct OverlayText {
     std::optional<HeatLegend> legend;                       // for a heat map view
 };
 
+// What the panel's widgets show: the viewer's settings now, and the views the method has.
+struct OverlayControls {
+    int method = 0;                                  // render::Method
+    int view = 0;                                    // VIEW_*
+    std::vector<std::pair<int, std::string>> views;  // the method's: VIEW_*, the name a script uses
+    bool has_error = false;                          // deferred-tree: E
+    double error = 0, cutoff = 0, exposure = 1;
+    bool auto_exposure = true;
+    int lights = 0;
+};
+
+// An edit made in the panel, as a script's `set NAME VALUE` says it (viewer/setting_edit.h): the
+// viewer checks and applies both the same way.
+using PanelEdit = std::pair<std::string, std::string>;
+
 class Overlay {
 public:
     // Installs ImGui's GLFW callbacks after the viewer's own (it chains them).
@@ -40,11 +55,16 @@ public:
     Overlay& operator=(const Overlay&) = delete;
 
     void swapchain_recreated(const gpu::Swapchain& swapchain);  // after Swapchain::recreate
-    bool wants_mouse() const;  // the cursor is over the overlay: camera drags are not for us
+    bool wants_mouse() const;     // the cursor is over the overlay: camera drags are not for us
+    bool wants_keyboard() const;  // a text field of the panel is being typed into: keys are its
     // Records the overlay over swapchain image `index` (in TRANSFER_DST_OPTIMAL), leaving it in
     // PRESENT_SRC_KHR: the panel (nothing where `shown` is false, F1), its text scaled with the
-    // window's height, and kept inside the window whatever its size.
-    void record(VkCommandBuffer cmd, uint32_t index, VkExtent2D extent, const OverlayText& text, bool shown);
+    // window's height, and kept inside the window whatever its size. The widgets show `controls`;
+    // what the user changed in them since the last frame goes to `edits`. `pressed`: the keys
+    // pressed since the last frame (GLFW codes), which the panel sees as down in this one.
+    void record(VkCommandBuffer cmd, uint32_t index, VkExtent2D extent, const OverlayText& text,
+                const OverlayControls& controls, const std::vector<int>& pressed, std::vector<PanelEdit>& edits,
+                bool shown);
 
 private:
     void create_framebuffers(const gpu::Swapchain& swapchain);

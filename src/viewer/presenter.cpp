@@ -69,7 +69,7 @@ void Presenter::record(VkCommandBuffer cmd, const render::ViewTargets& t, const 
                        const gpu::Buffer& stats, const PresentSettings& settings, const Picture& picture,
                        const gpu::Buffer& log_luminance, VkImage swapchain_image, VkExtent2D swapchain_extent) {
     const VkExtent2D tiles = render::tile_grid(t.extent);
-    const PresentConstants constants{{uint32_t(settings.view), tiles.width, 0, 0},
+    const PresentConstants constants{{uint32_t(settings.view), tiles.width, t.error_bound ? 1u : 0u, 0},
                                      {float(settings.exposure), float(settings.heat_top), float(settings.position_scale),
                                       float(settings.max_shininess)}};
     const bool gbuffer_view = settings.view >= VIEW_POSITION && settings.view <= VIEW_SHININESS;

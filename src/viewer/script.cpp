@@ -74,8 +74,15 @@ std::vector<ScriptEvent> parse_script(const std::string& text, const std::string
             if (!(words >> e.path)) throw fail("screenshot: expected a folder");
         } else if (verb == "memory") {
             e.kind = ScriptEvent::Kind::memory;
+        } else if (verb == "set") {
+            e.kind = ScriptEvent::Kind::set;
+            std::string name, value, why;
+            if (!(words >> name >> value)) throw fail("set: expected NAME VALUE (" + setting_names() + ")");
+            const std::optional<SettingEdit> edit = parse_setting_edit(name, value, why);
+            if (!edit) throw fail("set " + why);
+            e.edit = *edit;
         } else {
-            throw fail("unknown event '" + verb + "' (key, hold, drag, wheel, resize, screenshot, memory)");
+            throw fail("unknown event '" + verb + "' (key, hold, drag, wheel, resize, screenshot, memory, set)");
         }
         std::string extra;
         if (words >> extra) throw fail("unexpected '" + extra + "' at the end of the line");

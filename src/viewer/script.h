@@ -7,6 +7,9 @@
 //   <frame> resize <width> <height>      the window's size (0 0 minimises it)
 //   <frame> screenshot <DIR>             write the render output folder of the current view
 //   <frame> memory                       print the resident memory (the tests watch it for leaks)
+//   <frame> set <NAME> <VALUE>           a setting, as the overlay's widgets change it
+//                                        (viewer/setting_edit.h: method, view, error, cutoff,
+//                                        exposure, lights)
 // '#' starts a comment. Frames count from 0. Every number is bounded (the limits below), and a
 // script file may hold at most max_script_bytes.
 #pragma once
@@ -16,10 +19,12 @@
 #include <string>
 #include <vector>
 
+#include "viewer/setting_edit.h"
+
 namespace viewer {
 
 struct ScriptEvent {
-    enum class Kind { key, hold, drag, wheel, resize, screenshot, memory };
+    enum class Kind { key, hold, drag, wheel, resize, screenshot, memory, set };
     int frame = 0;
     Kind kind = Kind::key;
     int key = 0;                // GLFW key code (key, hold)
@@ -29,6 +34,7 @@ struct ScriptEvent {
     double dx = 0, dy = 0;      // drag; dx = steps for wheel
     int width = 0, height = 0;  // resize
     std::string path;           // screenshot
+    SettingEdit edit;           // set
 };
 
 inline constexpr int max_script_frame = 10'000'000;  // frame numbers and hold lengths

@@ -9,10 +9,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <functional>
 #include <map>
 #include <memory>
 #include <set>
 #include <stdexcept>
+#include <utility>
 
 #include <unistd.h>
 
@@ -38,6 +40,7 @@
 #include "viewer/heat_legend.h"
 #include "viewer/overlay.h"
 #include "viewer/presenter.h"
+#include "viewer/setting_edit.h"
 #include "viewer/swapchain_target.h"
 #include "viewer/view_limits.h"
 
@@ -165,9 +168,17 @@ public:
 
 private:
     void settings_changed(bool rebuild_scene, bool remake_views = true);
-    void handle_key(int key);
+    void handle_key(int key) {
+        change_settings([&] { return apply_key(key); });
+    }
     enum class Change { none, views, scene };  // what a key changed: nothing, the views, the scene too
     Change apply_key(int key);
+    Change apply_edit(const SettingEdit& edit);
+    void change_settings(const std::function<Change()>& apply);
+    OverlayControls controls() const;
+    std::vector<PanelEdit> panel_edits_;     // made in the panel last frame, applied before the next
+    std::vector<int> keys_pressed_;          // since the last frame, for the panel's text fields
+    std::vector<SettingEdit> script_edits_;  // a script's `set` lines for this frame
     void apply_input(double seconds);
     void collect(FrameSlot& slot);
     bool while_waiting(const FrameSlot& slot);
@@ -373,15 +384,17 @@ std::shared_ptr<ViewEntry> Viewer::view_for(VkExtent2D extent) {
     return entry;
 }
 
-// A key that changes the scene or the method is undone when the result would not fit the memory
-// budget (as render refuses it before opening the device): the window stays, the message says why.
-void Viewer::handle_key(int key) {
+// A key or an edit that changes the scene or the method is undone when the result would not fit
+// the memory budget (as render refuses it before opening the device): the window stays, the
+// message says why.
+void Viewer::change_settings(const std::function<Change()>& apply) {
     const scene::Scene scene_before = scene_;
     const int lights_before = light_count_;
     const bool lights_changed_before = lights_changed_;
     const render::Method method_before = method_;
+    const int view_before = view_;
     text_.message.clear();
-    const Change change = apply_key(key);
+    const Change change = apply();
     if (change == Change::none) return;
     const std::string problem = budget_problem(budget_scene(), full_extent(), method_, o_.budget, "the window");
     if (!problem.empty()) {
@@ -389,11 +402,55 @@ void Viewer::handle_key(int key) {
         light_count_ = lights_before;
         lights_changed_ = lights_changed_before;
         method_ = method_before;
+        view_ = view_before;
         text_.message = "not changed: " + problem;
         std::fprintf(stderr, "shadelab view: %s\n", text_.message.c_str());
         return;
     }
     settings_changed(change == Change::scene);
+}
+
+// A setting by name, from the panel or a script (already within its bounds: setting_edit.h).
+Viewer::Change Viewer::apply_edit(const SettingEdit& e) {
+    switch (e.setting) {
+        case SettingEdit::Setting::method:
+            method_ = render::Method(e.choice);
+            if (!Presenter::shows(view_, method_)) view_ = VIEW_LIT;
+            return Change::views;
+        case SettingEdit::Setting::view:
+            if (Presenter::shows(e.choice, method_))
+                view_ = e.choice;
+            else
+                text_.message = "not changed: " + render::method_name(method_) + " has no " + flag_name(e.choice) + " view";
+            return Change::none;
+        case SettingEdit::Setting::error: scene_.attenuation.tree_error = e.value; return Change::none;
+        case SettingEdit::Setting::cutoff: scene_.attenuation.cutoff = e.value; return Change::scene;
+        case SettingEdit::Setting::exposure:
+            auto_exposure_ = e.value == 0;
+            if (!auto_exposure_) exposure_ = e.value;
+            return Change::none;
+        case SettingEdit::Setting::lights:
+            light_count_ = int(e.value);
+            lights_changed_ = true;
+            return Change::scene;
+    }
+    return Change::none;
+}
+
+// What the panel's widgets show.
+OverlayControls Viewer::controls() const {
+    OverlayControls c;
+    c.method = int(method_);
+    c.view = view_;
+    for (int v = 0; v < VIEW_COUNT; ++v)
+        if (Presenter::shows(v, method_)) c.views.push_back({v, flag_name(v)});
+    c.has_error = render::method_passes(method_).light_cut;
+    c.error = scene_.attenuation.tree_error;
+    c.cutoff = scene_.attenuation.cutoff;
+    c.exposure = exposure_;
+    c.auto_exposure = auto_exposure_;
+    c.lights = gpu_scene_ ? int(gpu_scene_->lights.count) : light_count_;
+    return c;
 }
 
 Viewer::Change Viewer::apply_key(int key) {
@@ -555,7 +612,8 @@ void Viewer::collect(FrameSlot& slot) {
     text_.lines.push_back(line);
     std::snprintf(line, sizeof line, "exposure %.4g%s", exposure_, auto_exposure_ ? " (auto)" : "");
     text_.lines.push_back(line);
-    text_.legend = heat_legend(slot.view, slot.lights, lighting ? stats : nullptr, size_t(tiles.width) * tiles.height);
+    text_.legend = heat_legend(slot.view, slot.lights, render::method_passes(slot.method).light_cut,
+                               lighting ? stats : nullptr, size_t(tiles.width) * tiles.height);
     if (lighting && covered > 0) {
         std::snprintf(line, sizeof line, "%.1f evaluations per pixel, %.0f%% in range", double(evaluated) / double(covered),
                       evaluated ? 100.0 * double(in_range) / double(evaluated) : 0.0);
@@ -684,7 +742,7 @@ void Viewer::draw_frame() {
         record_capture(slot.cmd, image, capture_->picture, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
                        VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
     }
-    overlay_->record(slot.cmd, index, window, text_, overlay_shown_);
+    overlay_->record(slot.cmd, index, window, text_, controls(), keys_pressed_, panel_edits_, overlay_shown_);
     // The presentation's time: the tone map, the copy to the window and the overlay.
     slot.timestamps->write(slot.cmd, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, uint32_t(slot.passes.size() + 1));
     if (capturing)
@@ -913,13 +971,25 @@ int Viewer::run() {
                 case ScriptEvent::Kind::memory:
                     std::fprintf(stderr, "shadelab view: frame %d: resident %.1f MiB\n", frame_, resident_mib());
                     break;
+                case ScriptEvent::Kind::set: script_edits_.push_back(e.edit); break;
             }
         }
         // --frames with --screenshot: the last frame's view is written.
         if (o_.frames > 0 && frame_ == o_.frames - 1 && !o_.screenshot_dir.empty()) pending_screenshot_ = o_.screenshot_dir;
         const std::vector<int> pressed = std::move(window_.pressed);
         window_.pressed.clear();
-        for (int key : pressed) handle_key(key);
+        keys_pressed_ = pressed;
+        // While a text field of the panel is typed into, the keys are its (Escape leaves the field).
+        for (int key : pressed)
+            if (scripted || !overlay_->wants_keyboard()) handle_key(key);
+        for (const auto& [name, value] : std::exchange(panel_edits_, {})) {
+            std::string why;
+            if (const std::optional<SettingEdit> edit = parse_setting_edit(name, value, why))
+                change_settings([&] { return apply_edit(*edit); });
+            else
+                text_.message = "not changed: " + why;
+        }
+        for (const SettingEdit& edit : std::exchange(script_edits_, {})) change_settings([&] { return apply_edit(edit); });
         const auto now = std::chrono::steady_clock::now();
         if (frame_ > 0) cpu_frame_ms_.push_back(std::chrono::duration<double, std::milli>(now - last).count());
         const double seconds = scripted ? 1.0 / 60.0 : std::min(std::chrono::duration<double>(now - last).count(), 0.25);
