@@ -35,7 +35,7 @@ void main() {
 
     uint coarse = id.y * coarse_tiles.x + id.x;
     uint listed = range.range.z != 0u ? 0u : coarse_count[coarse];
-    uint range_end = min(frame.modes.w, range.range.y);
+    uint range_end = min(light_count(frame), range.range.y);
     if (all(lessThanEqual(lo, hi)))  // some surface under this coarse tile
         for (uint i = range.range.x; i < range_end && listed <= TILE_LIGHT_CAPACITY; ++i) {
             if (!light_reaches_box(texelFetch(lights, int(2u * i)), lo, hi)) continue;

@@ -59,7 +59,7 @@ void main() {
     // An overflowed coarse list only costs this step time: its tiles test every light instead.
     // A tile without surface lists nothing (not even the lights that reach everywhere).
     bool every_light = coarse_count[coarse] > TILE_LIGHT_CAPACITY;
-    uint candidates = !has_surface ? 0u : every_light ? frame.modes.w : coarse_count[coarse];
+    uint candidates = !has_surface ? 0u : every_light ? light_count(frame) : coarse_count[coarse];
     int base = int(coarse * TILE_LIGHT_CAPACITY);
     uint first = step.candidates.range.x, end = min(candidates, step.candidates.range.y);
     bool first_range = step.candidates.range.z != 0u;
@@ -87,7 +87,7 @@ void main() {
         uint offset = 0u;
         bool fits = listed == 0u || allocate(listed, offset);
         list = fits ? uvec4(offset, listed, TILE_LIST_POOL, offset)
-                    : every_light ? uvec4(0u, frame.modes.w, TILE_LIST_ALL, 0u)
+                    : every_light ? uvec4(0u, light_count(frame), TILE_LIST_ALL, 0u)
                                   : uvec4(uint(base), candidates, TILE_LIST_COARSE, 0u);
     }
     if (list.z == TILE_LIST_POOL) {

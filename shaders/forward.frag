@@ -39,7 +39,7 @@ void main() {
     } else {
         radiance = draw.lights.range.z != 0u ? shade_ambient(s, frame) : vec3(0.0);
         uint reached = 0u;
-        uint end = min(frame.modes.w, draw.lights.range.y);
+        uint end = min(light_count(frame), draw.lights.range.y);
         for (uint i = draw.lights.range.x; i < end; ++i)
             radiance += shade_light(s, v, texelFetch(lights, int(2u * i)), texelFetch(lights, int(2u * i + 1u)), frame, reached);
     }

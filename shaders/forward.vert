@@ -42,7 +42,7 @@ void main() {
         vec3 v = view_direction(s, frame, d);
         if (draw.lights.range.z != 0u) radiance = shade_ambient(s, frame);
         uint reached = 0u;  // statistics are the deferred passes' concern
-        uint end = min(frame.modes.w, draw.lights.range.y);
+        uint end = min(light_count(frame), draw.lights.range.y);
         for (uint i = draw.lights.range.x; i < end; ++i)
             radiance += shade_light(s, v, texelFetch(lights, int(2u * i)), texelFetch(lights, int(2u * i + 1u)), frame, reached);
     }

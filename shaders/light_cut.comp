@@ -61,8 +61,8 @@ uint tile_walk_budget(uint point_lights) {
 // with the margin; false where none does. `threshold`, `share`: the walk that gave it, to copy.
 // The walks together visit at most tile_walk_budget nodes.
 bool choose_cut(uint capacity, vec3 exact_part, out vec3 threshold, out float share, out uint taken, out vec3 bound) {
-    float error = frame.far_field.x;
-    uint budget = tile_walk_budget(cut.tree.y), visits = 0u;
+    float error = tree_error(frame);
+    uint budget = tile_walk_budget(cut.point_lights), visits = 0u;
     threshold = vec3(0.0);
     share = CUT_GUESS_SHARE * error;
     vec3 estimate;
@@ -97,16 +97,16 @@ void main() {
     v = view_direction(centre, frame, d);
     // Without surface nothing is shaded; without a usable normal, no light reaches the surface.
     bool lit = all(lessThanEqual(t.lo.xyz, t.hi.xyz)) && all(lessThanEqual(t.normal_lo.xyz, t.normal_hi.xyz));
-    uint parallel = cut.tree.z - cut.tree.y;
+    uint parallel = cut.lights - cut.point_lights;
     uint taken = 0u;
     vec3 bound = vec3(0.0), threshold = vec3(0.0);
     float share = 0.0;
-    bool chosen = !lit || cut.tree.y == 0u;  // nothing to walk: the parallel lights alone
+    bool chosen = !lit || cut.point_lights == 0u;  // nothing to walk: the parallel lights alone
     if (lit && parallel <= CUT_CAPACITY) {
         // What the middle pixel receives exactly: its ambient term and the parallel lights.
         vec3 exact_part = shade_ambient(centre, frame);
         uint reached = 0u;
-        for (uint i = cut.tree.y; i < cut.tree.z; ++i)
+        for (uint i = cut.point_lights; i < cut.lights; ++i)
             exact_part += shade_light(centre, v, texelFetch(lights, int(2u * i)), texelFetch(lights, int(2u * i + 1u)),
                                       frame, reached);
         if (!chosen) chosen = choose_cut(CUT_CAPACITY - parallel, exact_part, threshold, share, taken, bound);
@@ -118,8 +118,8 @@ void main() {
         // position bounds far tighter than the tile's boxes; where that costs more than every
         // light (OWN_CUT_MIN_LIGHTS), or at E = 0, where it is every light one by one in more
         // steps than the plain loop over them, the tile takes every light.
-        uint kind = frame.far_field.x > 0.0 && cut.tree.y >= OWN_CUT_MIN_LIGHTS ? TILE_LIST_TREE : TILE_LIST_ALL;
-        tile_list[tile].list = uvec4(0u, cut.tree.z, kind, 0u);
+        uint kind = tree_error(frame) > 0.0 && cut.point_lights >= OWN_CUT_MIN_LIGHTS ? TILE_LIST_TREE : TILE_LIST_ALL;
+        tile_list[tile].list = uvec4(0u, cut.lights, kind, 0u);
         tile_list[tile].bound = vec4(0.0);
         return;
     }
@@ -128,7 +128,7 @@ void main() {
         vec3 estimate;
         walk_cut(t, centre, v, threshold, share, true, offset, points, visits, TILE_WALK_VISITS, estimate, bound);
         for (uint i = 0u; i < parallel; ++i) {
-            uint light = cut.tree.y + i;
+            uint light = cut.point_lights + i;
             pool[2u * (offset + points + i)] = texelFetch(lights, int(2u * light));
             pool[2u * (offset + points + i) + 1u] = texelFetch(lights, int(2u * light + 1u));
         }

@@ -21,7 +21,7 @@
 // Texel `i` of node k, and texel `i` of its spread (after the 2 x leaf_base nodes).
 vec4 node_texel(uint k, uint i) { return texelFetch(nodes, int(TREE_NODE_TEXELS * k + i)); }
 vec4 node_spread(uint k, uint i) {
-    return texelFetch(nodes, int(2u * TREE_NODE_TEXELS * cut.tree.x + TREE_SPREAD_TEXELS * k + i));
+    return texelFetch(nodes, int(2u * TREE_NODE_TEXELS * cut.leaf_base + TREE_SPREAD_TEXELS * k + i));
 }
 
 // The least and greatest dot(u, d) over u in [u_lo, u_hi] and d in [d_lo, d_hi] (per axis, the
@@ -308,7 +308,7 @@ uint next_after_subtree(uint k) {
 uint walk_cut(TileSurface t, Surface s, vec3 v, vec3 threshold, float share, bool copy, uint slot, uint capacity,
               inout uint visits, uint max_visits, out vec3 estimate, out vec3 bound) {
     estimate = bound = vec3(0.0);
-    if (cut.tree.y == 0u) return 0u;
+    if (cut.point_lights == 0u) return 0u;
     uint taken = 0u;
     for (uint k = 1u; k != 0u;) {
         if (++visits > max_visits) return capacity + 1u;
@@ -335,7 +335,7 @@ uint walk_cut(TileSurface t, Surface s, vec3 v, vec3 threshold, float share, boo
 // (the ambient term and the parallel lights included, which are exact): the exact radiance is at
 // least radiance - bound, so the relative error is at most bound / (radiance - bound).
 bool bound_holds(vec3 radiance, vec3 bound, FrameParams frame) {
-    return all(lessThanEqual(bound, frame.far_field.x * (radiance - bound)));
+    return all(lessThanEqual(bound, tree_error(frame) * (radiance - bound)));
 }
 
 // That relative bound, the greatest over the channels (0 for an exact sum).

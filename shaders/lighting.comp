@@ -66,14 +66,14 @@ uint own_cut_budget(uint point_lights) { return min(OWN_CUT_VISITS, point_lights
 bool shade_own_cut(Surface s, vec3 v, vec3 guess, inout vec3 radiance, out vec3 bound, inout uint evaluated,
                    inout uint reached, inout uint visits) {
     bound = vec3(0.0);
-    if (cut.tree.z - cut.tree.y > CUT_CAPACITY) return false;
+    if (cut.lights - cut.point_lights > CUT_CAPACITY) return false;
     TileSurface p = pixel_surface(s, v);
     vec3 exact_part = radiance;
     uint in_range = 0u;
-    for (uint i = cut.tree.y; i < cut.tree.z; ++i)
+    for (uint i = cut.point_lights; i < cut.lights; ++i)
         exact_part += shade_light(s, v, texelFetch(lights, int(2u * i)), texelFetch(lights, int(2u * i + 1u)), frame, in_range);
-    float error = frame.far_field.x;
-    uint budget = own_cut_budget(cut.tree.y);
+    float error = tree_error(frame);
+    uint budget = own_cut_budget(cut.point_lights);
     vec3 estimate;
     uint taken;
     if (all(equal(guess, vec3(0.0)))) {
@@ -167,7 +167,7 @@ bool shade_tree(Surface s, vec3 v, uvec4 list, uint tile, inout vec3 radiance, o
         }
         guess = sum;
     }
-    if (cut.tree.y < OWN_CUT_MIN_LIGHTS) {
+    if (cut.point_lights < OWN_CUT_MIN_LIGHTS) {
         n.all_lights += 1u;
         return false;
     }
@@ -190,7 +190,7 @@ bool shade_pixel(ivec2 pixel, uint tile, inout PixelCounts n, out vec4 color, ou
     if (!first && previous.a != ALPHA_CONTINUES) return false;
     vec4 position = imageLoad(g_position, pixel);
     if (position.w == 0.0) {
-        color = vec4(frame.modes.z != 0u ? frame.fog_color.rgb : frame.background.rgb, 0.0);
+        color = vec4(fog_enabled(frame) ? frame.fog_color.rgb : frame.background.rgb, 0.0);
         return true;
     }
     Surface s = gbuffer_surface(position, pixel);
@@ -199,11 +199,11 @@ bool shade_pixel(ivec2 pixel, uint tile, inout PixelCounts n, out vec4 color, ou
     vec3 v = view_direction(s, frame, d);
     // The sum runs on from the previous range's, in the same order as one loop over the list would.
     vec3 radiance = first ? shade_ambient(s, frame) : previous.rgb;
-    uvec4 list = spec_tiled ? tile_list[tile].list : uvec4(0u, frame.modes.w, TILE_LIST_ALL, 0u);
-    bool tree = cut.tree.x > 0u && list.z != TILE_LIST_ALL;
+    uvec4 list = spec_tiled ? tile_list[tile].list : uvec4(0u, light_count(frame), TILE_LIST_ALL, 0u);
+    bool tree = cut.leaf_base > 0u && list.z != TILE_LIST_ALL;
     // A pixel that goes on past the first range is one whose cut did not hold.
     bool tree_done = tree && first && shade_tree(s, v, list, tile, radiance, bound, n);
-    if (tree && !tree_done) list = uvec4(0u, cut.tree.z, TILE_LIST_ALL, 0u);  // every light, exactly
+    if (tree && !tree_done) list = uvec4(0u, cut.lights, TILE_LIST_ALL, 0u);  // every light, exactly
     if (!tree_done) shade_range(s, v, list, radiance, n.evaluated, n.reached);
     continues = !tree_done && !last && list.y > range.range.y;
     color = continues ? vec4(radiance, ALPHA_CONTINUES) : vec4(apply_fog(radiance, d, frame), position.w);
@@ -223,12 +223,12 @@ void main() {
         float bound;
         if (shade_pixel(pixel, tile, n, color, bound, continues)) imageStore(out_color, pixel, color);
         // Written once, on the first range, by the method that bounds its error.
-        if (cut.tree.x > 0u && first) imageStore(out_error_bound, pixel, vec4(bound));
+        if (cut.leaf_base > 0u && first) imageStore(out_error_bound, pixel, vec4(bound));
         covered = first && color.a != 0.0 ? 1u : 0u;  // once, on the first range
     }
     // The first range lists its tile, once (whichever subgroup comes first), where a pixel goes on.
     if (spec_tiled && first && subgroupOr(continues ? 1u : 0u) != 0u && subgroupElect() &&
-        atomicCompSwap(tile_stats[tile].tree.z, 0u, 1u) == 0u)
+        atomicCompSwap(tile_stats[tile].continued, 0u, 1u) == 0u)
         continuing_tile[atomicAdd(continuing.dispatch.x, 1u)] = tile;
     // Counts per tile: summed in the subgroup, then one atomic per subgroup (no barrier, which
     // lavapipe would pay for at every invocation).
@@ -239,7 +239,7 @@ void main() {
         atomicAdd(tile_stats[tile].counts.y, r);
         atomicAdd(tile_stats[tile].counts.z, c);
         atomicAdd(tile_stats[tile].counts.w, a);
-        atomicAdd(tile_stats[tile].tree.x, o);
-        atomicAdd(tile_stats[tile].tree.y, w);
+        atomicAdd(tile_stats[tile].own_cut_pixels, o);
+        atomicAdd(tile_stats[tile].own_cut_visits, w);
     }
 }

@@ -125,13 +125,13 @@ vec3 view_direction(Surface s, FrameParams frame, out float d) {
 // Linear fog's weight of the surface, f; d_end == d_start is a hard step (f = 1 before d_start,
 // 0 from it on). 1 without fog.
 float fog_factor(float d, FrameParams frame) {
-    if (!spec_fog || frame.modes.z == 0u) return 1.0;
+    if (!spec_fog || !fog_enabled(frame)) return 1.0;
     float d_start = frame.fog_range.x, d_end = frame.fog_range.y;
     return d_end == d_start ? (d < d_start ? 1.0 : 0.0) : clamp((d_end - d) / (d_end - d_start), 0.0, 1.0);
 }
 
 vec3 apply_fog(vec3 radiance, float d, FrameParams frame) {
-    if (!spec_fog || frame.modes.z == 0u) return radiance;
+    if (!spec_fog || !fog_enabled(frame)) return radiance;
     float f = fog_factor(d, frame);
     return f * radiance + (1.0 - f) * frame.fog_color.rgb;
 }

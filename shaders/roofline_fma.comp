@@ -16,7 +16,7 @@ void main() {
     float a = frame.weights.x, b = frame.weights.y;  // run-time values: nothing folds
     float x[FMA_CHAINS];
     for (int c = 0; c < FMA_CHAINS; ++c) x[c] = float(id.x + c) * 1e-3;
-    for (uint k = 0u; k < frame.modes.w; ++k)
+    for (uint k = 0u; k < light_count(frame); ++k)
         for (int step = 0; step < FMA_STEPS; ++step)
             for (int c = 0; c < FMA_CHAINS; ++c) x[c] = fma(x[c], a, b);
     float sum = 0.0;

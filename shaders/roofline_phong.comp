@@ -23,7 +23,7 @@ void main() {
     vec3 v = view_direction(s, frame, d);
     vec3 radiance = vec3(0.0);
     uint reached = 0u;
-    for (uint i = 0u; i < frame.modes.w; ++i) {
+    for (uint i = 0u; i < light_count(frame); ++i) {
         // A light near the pixel, different for every index: arithmetic only. Its range (4) holds
         // the pixel, so the evaluation is the one a listed light in range gets, window included.
         float fi = float(i);

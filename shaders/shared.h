@@ -10,6 +10,7 @@ namespace shared {
 using vec4 = glm::vec4;
 using uvec4 = glm::uvec4;
 using mat4 = glm::mat4;
+using uint = std::uint32_t;
 #endif
 
 #define SPECULAR_PHONG 0
@@ -142,6 +143,13 @@ struct FrameParams {
     vec4 far_field;         // x = E, the light tree's per-pixel relative error bound (deferred-tree)
 };
 
+#ifndef __cplusplus
+// FrameParams' lanes by name, for the shaders (its block keeps vec4-sized members).
+uint light_count(FrameParams f) { return f.modes.w; }
+bool fog_enabled(FrameParams f) { return f.modes.z != 0u; }
+float tree_error(FrameParams f) { return f.far_field.x; }
+#endif
+
 // One light as two RGBA32F texels of a uniform texel buffer (lavapipe reads texel buffers faster
 // than indexed SSBO loads, which it scalarises).
 // The first texel is all that the culling tests read.
@@ -169,9 +177,12 @@ struct ForwardDraw {
 struct TileStats {
     uvec4 counts;  // x = evaluated, y = in range, z = covered pixels, w = deferred-tree's pixels
                    // shaded with every light (their tile's cut or their own did not fit or hold)
-    uvec4 tree;    // deferred-tree: x = pixels that took a cut of their own (their tile's cut did not
-                   // fit, or its bound did not hold there), y = their nodes visited; z = 1 where the
-                   // tile went on past the first light range (TileContinuation), for any method
+    // deferred-tree: the pixels that took a cut of their own (their tile's cut did not fit, or its
+    // bound did not hold there), and the nodes they visited
+    uint own_cut_pixels;
+    uint own_cut_visits;
+    uint continued;  // 1 where the tile went on past the first light range (TileContinuation), any method
+    uint unused;
 };
 
 // The tiles whose pixels go on past the lighting pass's first light range (deferred,
@@ -285,8 +296,10 @@ struct TileSurface {
 
 // Push constant of both steps of the cut pass, and part of the lighting pass's.
 struct TreeCut {
-    uvec4 tree;  // x = leaf_base, y = point lights (in the tree), z = lights in all (the parallel
-                 // ones follow the point lights in the light buffer)
+    uint leaf_base;     // the node index of the first leaf
+    uint point_lights;  // the lights in the tree
+    uint lights;        // lights in all: the parallel ones follow the point lights in the light buffer
+    uint unused;
 };
 
 // Push constant of one dispatch of the lighting pass.

@@ -96,7 +96,7 @@ std::vector<glm::vec4> probe(const std::vector<Case>& cases, const scene::Scene&
     gpu::CommandRunner runner(ctx);
     VkCommandBuffer cmd = runner.begin();
     render::bind_compute_step(ctx, cmd, pipeline, {frame.buffer, nodes_view.view, in.buffer, out.buffer});
-    const shared::TreeCut push{glm::uvec4(1u, 0u, 0u, 0u)};
+    const shared::TreeCut push{1u, 0u, 0u, 0u};
     vkCmdPushConstants(cmd, pipeline.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
     vkCmdDispatch(cmd, uint32_t(cases.size()), 1, 1);
     gpu::buffer_barrier(cmd, out.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,

@@ -52,7 +52,7 @@ TEST_F(LoopLimit, APixelsLongestLoopsRunToTheirEnd) {
     gpu::CommandRunner runner(ctx);
     VkCommandBuffer cmd = runner.begin();
     render::bind_compute_step(ctx, cmd, pipeline, {frame.buffer, tree.view.view, out.buffer});
-    const shared::TreeCut push{glm::uvec4(tree.leaf_base, tree.lights, tree.lights, 0u)};
+    const shared::TreeCut push{tree.leaf_base, tree.lights, tree.lights, 0u};
     vkCmdPushConstants(cmd, pipeline.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
     vkCmdDispatch(cmd, 2, 1, 1);
     gpu::buffer_barrier(cmd, out.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,

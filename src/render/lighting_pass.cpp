@@ -132,7 +132,7 @@ void LightingPass::record(VkCommandBuffer cmd, const Specialisation& spec, const
         }
         const shared::LightingStep step{
             ranges[r],
-            {tree ? glm::uvec4(tree->leaf_base, tree->lights, lights.count, 0u) : glm::uvec4(0u)},
+            tree ? shared::TreeCut{tree->leaf_base, tree->lights, lights.count, 0u} : shared::TreeCut{},
             glm::uvec4(listed ? 1u : 0u, 0u, 0u, 0u)};
         vkCmdPushConstants(cmd, p.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof step, &step);
         if (listed)

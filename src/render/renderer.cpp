@@ -67,9 +67,9 @@ LightingStats read_stats(const gpu::Buffer& stats, const std::vector<uint32_t>& 
         out.evaluated += per_tile[t].counts.x;
         out.in_range += per_tile[t].counts.y;
         out.all_lights_pixels += per_tile[t].counts.w;
-        out.own_cut_pixels += per_tile[t].tree.x;
-        out.own_cut_visits += per_tile[t].tree.y;
-        out.continued_tiles += int(per_tile[t].tree.z);
+        out.own_cut_pixels += per_tile[t].own_cut_pixels;
+        out.own_cut_visits += per_tile[t].own_cut_visits;
+        out.continued_tiles += int(per_tile[t].continued);
         if (covered[t] == 0) continue;
         out.covered_pixels += covered[t];
         ++out.covered_tiles;
