@@ -617,7 +617,9 @@ panel_widgets() {
         sleep 0.1
     done
     [ -n "$window" ] || { kill $pid; echo "no window"; return 1; }
-    sleep 3  # the first frames (pipelines compiled) and the panel at its size
+    # The title gains the frame time once a frame has finished: by then the panel has its size.
+    for i in $(seq 1 600); do [[ $(xdotool getwindowname "$window") == *" ms" ]] && break; sleep 0.1; done
+    sleep 1
     xdotool windowfocus --sync "$window"
     xdotool mousemove --window "$window" 60 50 click 1
     sleep 1.5
