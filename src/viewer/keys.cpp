@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "render/method.h"
+#include "viewer/viewer.h"
 
 namespace viewer {
 
@@ -37,8 +38,11 @@ std::string key_help() {
            methods +
            "\n"
            "     (reference: the CPU model, slow; deferred-tree: its bound with --error)\n"
-           "  V: next view (lit, position, normal, albedo, specular, shininess, evaluations, efficiency,\n"
-           "     difference against deferred-naive, deferred-tree's proven error bound)\n"
+           "  V: the next of the method's views (difference: against deferred-naive; error-bound:\n"
+           "     deferred-tree's proven bound):\n"
+           "     " +
+           view_names() +
+           "\n"
            "  E: auto exposure on/off   PLUS/MINUS: exposure x2, /2\n"
            "  L/K: lights x2, /2 (from the scene's generators, same seed)   C/X: cutoff x10, /10\n"
            "  G: fog on/off   B: Phong / Blinn-Phong   T/Y: tessellation x2, /2   H: fp32 / fp16 G-buffer\n"

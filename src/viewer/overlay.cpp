@@ -223,7 +223,7 @@ void Overlay::record(VkCommandBuffer cmd, uint32_t index, VkExtent2D extent, con
         if (text.legend) draw_legend(*text.legend, 240 * scale);
         ImGui::Separator();
         // Until the first frame has finished, there are no times to show (not 0.00 ms).
-        if (text.passes_ms.empty()) ImGui::TextUnformatted("waiting for the first frame's GPU times");
+        if (text.passes_ms.empty()) ImGui::Text("waiting for frame %d's GPU times", text.waiting_for);
         for (const auto& [name, ms] : text.passes_ms) ImGui::Text("%-12s %9.2f ms", name.c_str(), ms);
         if (!text.passes_ms.empty()) ImGui::Text("%-12s %9.2f ms", "frame (GPU)", text.frame_ms);
         ImGui::PlotLines("##frame", graph.data(), int(graph.size()), 0, "frame ms", 0.0f, FLT_MAX,

@@ -26,6 +26,7 @@ struct OverlayText {
     std::vector<std::string> lines;                         // settings and statistics
     std::vector<std::pair<std::string, double>> passes_ms;  // per pass, the last finished frame
     double frame_ms = 0;                                    // GPU time of that frame, every pass
+    int waiting_for = 0;                                    // the frame whose times come next
     std::string message;                                    // the last action's note (e.g. a screenshot's folder)
     std::string slow;                                       // a warning: this frame is expected to take seconds
     std::optional<HeatLegend> legend;                       // for a heat map view

@@ -742,6 +742,7 @@ void Viewer::draw_frame() {
         record_capture(slot.cmd, image, capture_->picture, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
                        VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
     }
+    text_.waiting_for = ring_->slot(frame_ + 1).pending ? ring_->slot(frame_ + 1).number : frame_;
     overlay_->record(slot.cmd, index, window, text_, controls(), keys_pressed_, panel_edits_, overlay_shown_);
     // The presentation's time: the tone map, the copy to the window and the overlay.
     slot.timestamps->write(slot.cmd, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, uint32_t(slot.passes.size() + 1));
