@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -100,6 +101,45 @@ TEST(Methods, ReadmeAndViewerHelpListEachMethod) {
         EXPECT_NE(help.find(std::string(1, m->viewer_key) + " " + std::string(m->name)), std::string::npos)
             << "view --help: " << m->name;
     }
+}
+
+// The viewer's keys are one table (viewer/keys.h): each code and name once, each action once, each
+// reached by its code and its script name, --help saying what the table says, no method's key
+// taken, and README's viewer paragraph naming every key.
+TEST(Methods, ViewerKeysAreOneTable) {
+    std::set<int> codes, actions;
+    std::set<std::string> names;
+    const std::string help = viewer::key_help();
+    const std::string readme = read_text("README.md");
+    const size_t section = readme.find("## shadelab view");
+    ASSERT_NE(section, std::string::npos);
+    const std::string paragraph = readme.substr(section, readme.find("\n## ", section + 1) - section);
+    for (const viewer::KeyBinding& b : viewer::key_bindings()) {
+        EXPECT_TRUE(codes.insert(b.key).second) << b.name;
+        if (b.also >= 0) {
+            EXPECT_TRUE(codes.insert(b.also).second) << b.name;
+        }
+        EXPECT_TRUE(names.insert(b.name).second) << b.name;
+        EXPECT_TRUE(actions.insert(int(b.action)).second) << b.name;
+        EXPECT_EQ(viewer::key_binding(b.key), &b) << b.name;
+        if (b.also >= 0) {
+            EXPECT_EQ(viewer::key_binding(b.also), &b) << b.name;
+        }
+        EXPECT_EQ(viewer::key_code(b.name), b.key) << b.name;
+        EXPECT_NE(help.find("  " + b.name + ": " + b.help + "\n"), std::string::npos) << "view --help: " << b.name;
+        // As a word: the name (HOME, F1), or as prose writes it (Escape).
+        std::string prose = b.name;
+        std::transform(prose.begin() + 1, prose.end(), prose.begin() + 1, [](unsigned char c) { return std::tolower(c); });
+        bool named = false;
+        for (const std::string& word : {b.name, prose})
+            for (size_t at = paragraph.find(word); at != std::string::npos && !named; at = paragraph.find(word, at + 1))
+                named = (at == 0 || !std::isalnum((unsigned char)paragraph[at - 1])) &&
+                        (at + word.size() == paragraph.size() || !std::isalnum((unsigned char)paragraph[at + word.size()]));
+        EXPECT_TRUE(named) << "README's viewer paragraph does not name the key " << b.name;
+    }
+    EXPECT_EQ(actions.size(), size_t(viewer::KeyAction::quit) + 1) << "an action without a key";
+    for (const render::MethodInfo& m : render::methods())
+        EXPECT_EQ(viewer::key_binding(m.viewer_key), nullptr) << m.name << "'s key is taken";
 }
 
 }  // namespace

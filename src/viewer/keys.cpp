@@ -3,25 +3,58 @@
 #include <GLFW/glfw3.h>
 
 #include <algorithm>
-#include <vector>
 
 #include "render/method.h"
 #include "viewer/viewer.h"
 
 namespace viewer {
 
+const std::vector<KeyBinding>& key_bindings() {
+    static const std::vector<KeyBinding> table = {
+        {KeyAction::fly, "F", GLFW_KEY_F, -1, "fly mode (WASD, Q/E down/up, mouse look with the left button)"},
+        {KeyAction::reset_camera, "R", GLFW_KEY_R, -1, "the scene's camera"},
+        {KeyAction::frame_scene, "HOME", GLFW_KEY_HOME, -1, "frame the scene"},
+        {KeyAction::next_view, "V", GLFW_KEY_V, -1,
+         "the next of the method's views (difference: against deferred-naive; error-bound:\n"
+         "     deferred-tree's proven bound):\n"
+         "     " +
+             view_names()},
+        {KeyAction::auto_exposure, "E", GLFW_KEY_E, -1, "auto exposure on/off (in fly mode E moves up)"},
+        {KeyAction::brighter, "PLUS", GLFW_KEY_EQUAL, GLFW_KEY_KP_ADD, "exposure x2"},
+        {KeyAction::darker, "MINUS", GLFW_KEY_MINUS, GLFW_KEY_KP_SUBTRACT, "exposure /2"},
+        {KeyAction::more_lights, "L", GLFW_KEY_L, -1, "lights x2 (from the scene's generators, same seed)"},
+        {KeyAction::fewer_lights, "K", GLFW_KEY_K, -1, "lights /2"},
+        {KeyAction::longer_cutoff, "C", GLFW_KEY_C, -1, "cutoff x10 (from 0: 1e-4)"},
+        {KeyAction::shorter_cutoff, "X", GLFW_KEY_X, -1, "cutoff /10 (below 1e-6: 0)"},
+        {KeyAction::fog, "G", GLFW_KEY_G, -1, "fog on/off"},
+        {KeyAction::specular_model, "B", GLFW_KEY_B, -1, "Phong / Blinn-Phong"},
+        {KeyAction::finer, "T", GLFW_KEY_T, -1, "tessellation x2"},
+        {KeyAction::coarser, "Y", GLFW_KEY_Y, -1, "tessellation /2"},
+        {KeyAction::gbuffer_precision, "H", GLFW_KEY_H, -1, "fp32 / fp16 G-buffer"},
+        {KeyAction::screenshot, "P", GLFW_KEY_P, -1,
+         "screenshot (the render output folder, in --screenshot DIR or shadelab-screenshot-N)"},
+        {KeyAction::overlay, "F1", GLFW_KEY_F1, -1,
+         "the overlay on/off (its settings header: method, view, E, cutoff, lights, exposure)"},
+        {KeyAction::quit, "ESCAPE", GLFW_KEY_ESCAPE, -1, "quit, at once even during a slow frame"},
+    };
+    return table;
+}
+
+const KeyBinding* key_binding(int key) {
+    for (const KeyBinding& b : key_bindings())
+        if (key == b.key || key == b.also) return &b;
+    return nullptr;
+}
+
 std::optional<int> key_code(const std::string& name) {
     if (name.size() == 1 && ((name[0] >= 'A' && name[0] <= 'Z') || (name[0] >= '0' && name[0] <= '9')))
         return int(name[0]);  // GLFW's codes for letters and digits are their ASCII capitals
-    struct Named {
-        const char* name;
-        int code;
-    };
-    static constexpr Named named[] = {{"HOME", GLFW_KEY_HOME},     {"PLUS", GLFW_KEY_EQUAL},  {"MINUS", GLFW_KEY_MINUS},
-                                      {"ESCAPE", GLFW_KEY_ESCAPE}, {"SPACE", GLFW_KEY_SPACE}, {"UP", GLFW_KEY_UP},
-                                      {"DOWN", GLFW_KEY_DOWN},     {"F1", GLFW_KEY_F1}};
-    for (const Named& n : named)
-        if (name == n.name) return n.code;
+    for (const KeyBinding& b : key_bindings())
+        if (name == b.name) return b.key;
+    // Keys a script may hold that do nothing of their own here.
+    if (name == "SPACE") return GLFW_KEY_SPACE;
+    if (name == "UP") return GLFW_KEY_UP;
+    if (name == "DOWN") return GLFW_KEY_DOWN;
     return std::nullopt;
 }
 
@@ -31,24 +64,14 @@ std::string key_help() {
     std::string methods;
     for (const render::MethodInfo& m : by_key)
         methods += std::string(methods.empty() ? "" : ", ") + m.viewer_key + " " + std::string(m.name);
-    return "  left drag: orbit; middle or shift + left drag: pan; wheel: dolly (fly: speed)\n"
-           "  F: fly mode (WASD, Q/E down/up, mouse look with the left button)\n"
-           "  R: the scene's camera   HOME: frame the scene\n"
-           "  methods: " +
-           methods +
-           "\n"
-           "     (reference: the CPU model, slow; deferred-tree: its bound with --error)\n"
-           "  V: the next of the method's views (difference: against deferred-naive; error-bound:\n"
-           "     deferred-tree's proven bound):\n"
-           "     " +
-           view_names() +
-           "\n"
-           "  E: auto exposure on/off   PLUS/MINUS: exposure x2, /2\n"
-           "  L/K: lights x2, /2 (from the scene's generators, same seed)   C/X: cutoff x10, /10\n"
-           "  G: fog on/off   B: Phong / Blinn-Phong   T/Y: tessellation x2, /2   H: fp32 / fp16 G-buffer\n"
-           "  P: screenshot (the render output folder, in --screenshot DIR or shadelab-screenshot-N)\n"
-           "  F1: the overlay on/off (its settings header: method, view, E, cutoff, lights, exposure)\n"
-           "  ESCAPE: quit, at once even during a slow frame\n";
+    std::string help =
+        "  left drag: orbit; middle or shift + left drag: pan; wheel: dolly (fly: speed)\n"
+        "  methods: " +
+        methods +
+        "\n"
+        "     (reference: the CPU model, slow; deferred-tree: its bound with --error)\n";
+    for (const KeyBinding& b : key_bindings()) help += "  " + b.name + ": " + b.help + "\n";
+    return help;
 }
 
 }  // namespace viewer

@@ -38,6 +38,7 @@
 #include "viewer/camera_controller.h"
 #include "viewer/frame_ring.h"
 #include "viewer/heat_legend.h"
+#include "viewer/keys.h"
 #include "viewer/overlay.h"
 #include "viewer/presenter.h"
 #include "viewer/setting_edit.h"
@@ -461,52 +462,61 @@ Viewer::Change Viewer::apply_key(int key) {
         if (!Presenter::shows(view_, method_)) view_ = VIEW_LIT;
         if (method_ == render::Method::reference) text_.message = "reference: the CPU model shades every frame (slow)";
         return Change::views;
-    } else if (key == GLFW_KEY_V) {
-        do view_ = (view_ + 1) % VIEW_COUNT;
-        while (!Presenter::shows(view_, method_));
-    } else if (key == GLFW_KEY_F) {
-        controller_.set_flying(!controller_.flying());
-    } else if (key == GLFW_KEY_R) {
-        controller_.reset(scene_.camera);
-    } else if (key == GLFW_KEY_HOME) {
-        controller_.frame(bounds_lo_, bounds_hi_);
-    } else if (key == GLFW_KEY_E && !controller_.flying()) {  // flying, E moves up
-        auto_exposure_ = !auto_exposure_;
-    } else if (key == GLFW_KEY_EQUAL || key == GLFW_KEY_KP_ADD) {
-        auto_exposure_ = false;
-        exposure_ = std::min(exposure_ * 2.0, 1e6);
-    } else if (key == GLFW_KEY_MINUS || key == GLFW_KEY_KP_SUBTRACT) {
-        auto_exposure_ = false;
-        exposure_ = std::max(exposure_ / 2.0, 1e-6);
-    } else if (key == GLFW_KEY_L || key == GLFW_KEY_K) {
-        light_count_ = key == GLFW_KEY_L ? std::min(std::max(light_count_ * 2, 1), int(scene::max_generated_lights))
-                                         : light_count_ / 2;
-        lights_changed_ = true;
-        return Change::scene;
-    } else if (key == GLFW_KEY_C || key == GLFW_KEY_X) {
-        double& cutoff = scene_.attenuation.cutoff;
-        cutoff = key == GLFW_KEY_C ? (cutoff == 0 ? 1e-4 : std::min(cutoff * 10, 1.0)) : (cutoff < 1e-6 ? 0 : cutoff / 10);
-        return Change::scene;
-    } else if (key == GLFW_KEY_G) {
-        scene_.fog.enabled = !scene_.fog.enabled;  // a frame parameter and a specialisation: nothing to remake
-    } else if (key == GLFW_KEY_B) {
-        scene_.shading.specular = scene_.shading.specular == scene::SpecularModel::phong ? scene::SpecularModel::blinn_phong
-                                                                                         : scene::SpecularModel::phong;
-    } else if (key == GLFW_KEY_T || key == GLFW_KEY_Y) {
-        for (scene::Object& object : scene_.objects)
-            object.tessellation =
-                std::clamp(key == GLFW_KEY_T ? object.tessellation * 2 : object.tessellation / 2, 1, 1024);
-        return Change::scene;
-    } else if (key == GLFW_KEY_H) {
-        fp16_ = !fp16_;
-        return Change::views;
-    } else if (key == GLFW_KEY_P) {
-        pending_screenshot_ =
-            o_.screenshot_dir.empty() ? "shadelab-screenshot-" + std::to_string(++screenshots_) : o_.screenshot_dir;
-    } else if (key == GLFW_KEY_F1) {
-        overlay_shown_ = !overlay_shown_;
-    } else if (key == GLFW_KEY_ESCAPE) {
-        glfwSetWindowShouldClose(window_.handle, GLFW_TRUE);
+    }
+    const KeyBinding* binding = key_binding(key);
+    if (!binding) return Change::none;
+    switch (binding->action) {
+        case KeyAction::next_view:
+            do view_ = (view_ + 1) % VIEW_COUNT;
+            while (!Presenter::shows(view_, method_));
+            return Change::none;
+        case KeyAction::fly: controller_.set_flying(!controller_.flying()); return Change::none;
+        case KeyAction::reset_camera: controller_.reset(scene_.camera); return Change::none;
+        case KeyAction::frame_scene: controller_.frame(bounds_lo_, bounds_hi_); return Change::none;
+        case KeyAction::auto_exposure:
+            if (!controller_.flying()) auto_exposure_ = !auto_exposure_;  // flying, E moves up
+            return Change::none;
+        case KeyAction::brighter:
+        case KeyAction::darker:
+            auto_exposure_ = false;
+            exposure_ =
+                binding->action == KeyAction::brighter ? std::min(exposure_ * 2.0, 1e6) : std::max(exposure_ / 2.0, 1e-6);
+            return Change::none;
+        case KeyAction::more_lights:
+        case KeyAction::fewer_lights:
+            light_count_ = binding->action == KeyAction::more_lights
+                               ? std::min(std::max(light_count_ * 2, 1), int(scene::max_generated_lights))
+                               : light_count_ / 2;
+            lights_changed_ = true;
+            return Change::scene;
+        case KeyAction::longer_cutoff:
+        case KeyAction::shorter_cutoff: {
+            double& cutoff = scene_.attenuation.cutoff;
+            cutoff = binding->action == KeyAction::longer_cutoff ? (cutoff == 0 ? 1e-4 : std::min(cutoff * 10, 1.0))
+                                                                 : (cutoff < 1e-6 ? 0 : cutoff / 10);
+            return Change::scene;
+        }
+        case KeyAction::fog:
+            scene_.fog.enabled = !scene_.fog.enabled;  // a frame parameter and a specialisation: nothing to remake
+            return Change::none;
+        case KeyAction::specular_model:
+            scene_.shading.specular = scene_.shading.specular == scene::SpecularModel::phong
+                                          ? scene::SpecularModel::blinn_phong
+                                          : scene::SpecularModel::phong;
+            return Change::none;
+        case KeyAction::finer:
+        case KeyAction::coarser:
+            for (scene::Object& object : scene_.objects)
+                object.tessellation = std::clamp(
+                    binding->action == KeyAction::finer ? object.tessellation * 2 : object.tessellation / 2, 1, 1024);
+            return Change::scene;
+        case KeyAction::gbuffer_precision: fp16_ = !fp16_; return Change::views;
+        case KeyAction::screenshot:
+            pending_screenshot_ =
+                o_.screenshot_dir.empty() ? "shadelab-screenshot-" + std::to_string(++screenshots_) : o_.screenshot_dir;
+            return Change::none;
+        case KeyAction::overlay: overlay_shown_ = !overlay_shown_; return Change::none;
+        case KeyAction::quit: glfwSetWindowShouldClose(window_.handle, GLFW_TRUE); return Change::none;
     }
     return Change::none;
 }
