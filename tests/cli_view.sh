@@ -601,15 +601,15 @@ PY
 check "set lines: the settings reach the frame and its screenshot; past the budget undone; out of bounds refused" set_lines
 
 # The widgets themselves, by the mouse and keyboard (xdotool): the settings header opened, the
-# cutoff field clicked, 0.01 typed and Enter, then P. The positions are the panel's at 640x360
-# (text scale 0.75): a change of the panel's layout moves them. Then a left drag at the window's
+# cutoff field clicked, 0.01 typed and Enter, then P. The positions are the panel's at text scale
+# 0.75 (windows up to 540 rows high): a change of the panel's layout moves them. Then a left drag at the window's
 # centre, which must orbit. Catches: widgets that show but do not apply, a panel that takes the
 # mouse away from the picture, keys typed into a field taken as viewer keys ('0', '1': methods), Enter lost in a
 # frame longer than the key press (ImGui 1.86 sees only what is down when a frame starts).
 panel_widgets() {
     command -v xdotool >/dev/null || { echo "xdotool is not installed (tools/setup.sh installs it)"; return 1; }
     local log=$work/widgets.log
-    "$shadelab" view --validate --size 640x360 --screenshot "$work/widgets" >"$log" 2>&1 </dev/null &
+    "$shadelab" view --validate --size 960x540 --screenshot "$work/widgets" >"$log" 2>&1 </dev/null &
     local pid=$! window i
     for i in $(seq 1 300); do
         window=$(xdotool search --pid $pid 2>/dev/null | head -n 1)
@@ -629,11 +629,11 @@ panel_widgets() {
     xdotool key Return
     sleep 1.5
     # A left drag at the window's centre orbits the camera (the panel takes the mouse only over itself).
-    xdotool mousemove --window "$window" 320 180 mousedown 1
+    xdotool mousemove --window "$window" 480 270 mousedown 1
     for i in 1 2 3 4 5; do xdotool mousemove_relative 20 0; sleep 0.05; done
     xdotool mouseup 1
     sleep 1.5
-    xdotool mousemove --window "$window" 600 300 key P
+    xdotool mousemove --window "$window" 900 500 key P
     for i in $(seq 1 100); do [ -f "$work/widgets/scene.json" ] && break; sleep 0.1; done
     xdotool key Escape
     wait $pid || { echo "exit status $?: $(tail -n 1 "$log")"; return 1; }
@@ -643,8 +643,8 @@ import json, sys
 s, t = json.load(open(sys.argv[1] + "/scene.json")), json.load(open(sys.argv[1] + "/timings.json"))
 if (s["attenuation"]["cutoff"], t["method"]) != (0.01, "deferred"):
     sys.exit(f"cutoff {s['attenuation']['cutoff']}, method {t['method']}: not the 0.01 typed, or a typed key taken")
-# The default scene's camera sits at x = 0, as its target does; a drag of 100 px turns it by
-# 50 degrees about the target, so its position moves by most of its distance to the target.
+# The default scene's camera sits at x = 0, as its target does; a drag of 100 px of 540 turns it
+# by 33 degrees about the target, so its x moves by more than half its distance to the target.
 eye, target = s["camera"]["position"], s["camera"]["target"]
 if abs(eye[0] - target[0]) < 1.0:
     sys.exit(f"the drag at the centre did not orbit: eye {eye}, target {target}")

@@ -51,7 +51,9 @@ void draw_controls(const OverlayControls& c, std::vector<PanelEdit>& edits, floa
     if (!ImGui::CollapsingHeader("settings")) return;  // closed at first: the panel stays small
     ImGui::PushItemWidth(width);
     const std::string method = render::method_name(render::Method(c.method));
-    if (ImGui::BeginCombo("method (1-7)", method.c_str())) {
+    char last_key = '1';
+    for (const render::MethodInfo& m : render::methods()) last_key = std::max(last_key, m.viewer_key);
+    if (ImGui::BeginCombo((std::string("method (1-") + last_key + ")").c_str(), method.c_str())) {
         for (const render::MethodInfo& m : render::methods())
             if (ImGui::Selectable(std::string(m.name).c_str(), int(m.method) == c.method))
                 edits.push_back({"method", std::string(m.name)});
@@ -189,7 +191,9 @@ void Overlay::swapchain_recreated(const gpu::Swapchain& swapchain) {
     ImGui_ImplVulkan_SetMinImageCount(swapchain.min_image_count());
 }
 
-bool Overlay::wants_mouse() const { return ImGui::GetIO().WantCaptureMouse; }
+bool Overlay::over_panel(double x, double y) const {
+    return x >= panel_[0] && x < panel_[2] && y >= panel_[1] && y < panel_[3];
+}
 bool Overlay::wants_keyboard() const { return ImGui::GetIO().WantTextInput; }
 
 void Overlay::record(VkCommandBuffer cmd, uint32_t index, VkExtent2D extent, const OverlayText& text,
@@ -212,13 +216,14 @@ void Overlay::record(VkCommandBuffer cmd, uint32_t index, VkExtent2D extent, con
     const float scale = std::clamp(float(extent.height) / 720.0f, 0.75f, 2.0f);
     ImGui::GetIO().FontGlobalScale = scale;
     ImGui::NewFrame();
+    std::fill(std::begin(panel_), std::end(panel_), 0.0f);
     if (shown) {
         ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
         ImGui::SetNextWindowBgAlpha(0.75f);
         ImGui::Begin("shadelab", nullptr, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoFocusOnAppearing);
         ImGui::TextUnformatted(text.title.c_str());
+        draw_controls(controls, edits, 150 * scale);  // where the warning below cannot move it
         if (!text.slow.empty()) ImGui::TextColored(ImVec4(1.0f, 0.65f, 0.2f, 1.0f), "%s", text.slow.c_str());
-        draw_controls(controls, edits, 150 * scale);
         for (const std::string& line : text.lines) ImGui::TextUnformatted(line.c_str());
         if (text.legend) draw_legend(*text.legend, 240 * scale);
         ImGui::Separator();
@@ -236,6 +241,7 @@ void Overlay::record(VkCommandBuffer cmd, uint32_t index, VkExtent2D extent, con
         const ImVec2 inside(std::max(0.0f, std::min(at.x, float(extent.width) - size.x)),
                             std::max(0.0f, std::min(at.y, float(extent.height) - size.y)));
         if (inside.x != at.x || inside.y != at.y) ImGui::SetWindowPos(inside);
+        panel_[0] = inside.x, panel_[1] = inside.y, panel_[2] = inside.x + size.x, panel_[3] = inside.y + size.y;
         ImGui::End();
     }
     ImGui::Render();

@@ -56,7 +56,8 @@ public:
     Overlay& operator=(const Overlay&) = delete;
 
     void swapchain_recreated(const gpu::Swapchain& swapchain);  // after Swapchain::recreate
-    bool wants_mouse() const;     // the cursor is over the overlay: camera drags are not for us
+    // Whether window pixel (x, y) lies on the panel where it was last drawn (false while hidden).
+    bool over_panel(double x, double y) const;
     bool wants_keyboard() const;  // a text field of the panel is being typed into: keys are its
     // Records the overlay over swapchain image `index` (in TRANSFER_DST_OPTIMAL), leaving it in
     // PRESENT_SRC_KHR: the panel (nothing where `shown` is false, F1), its text scaled with the
@@ -74,7 +75,8 @@ private:
     VkDescriptorPool pool_ = VK_NULL_HANDLE;
     VkRenderPass render_pass_ = VK_NULL_HANDLE;
     std::vector<VkFramebuffer> framebuffers_;
-    std::deque<float> history_;  // frame ms, the last 240 frames
+    std::deque<float> history_;      // frame ms, the last 240 frames
+    float panel_[4] = {0, 0, 0, 0};  // the panel's last rectangle: x0, y0, x1, y1 (empty when hidden)
 };
 
 }  // namespace viewer

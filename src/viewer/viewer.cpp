@@ -92,6 +92,7 @@ struct Window {
     std::set<int> held;
     double wheel = 0;
     glm::dvec2 cursor{0.0}, drag{0.0};  // drag: cursor motion with a button down since the last frame
+    glm::dvec2 press_at{-1.0};          // where the last button press began
     int drag_button = -1;
     bool drag_shift = false;
 
@@ -123,6 +124,9 @@ struct Window {
             }
         });
         glfwSetScrollCallback(handle, [](GLFWwindow* w, double, double dy) { self(w).wheel += dy; });
+        glfwSetMouseButtonCallback(handle, [](GLFWwindow* w, int, int action, int) {
+            if (action == GLFW_PRESS) glfwGetCursorPos(w, &self(w).press_at.x, &self(w).press_at.y);
+        });
         glfwSetCursorPosCallback(handle, [](GLFWwindow* w, double x, double y) {
             Window& s = self(w);
             const glm::dvec2 now(x, y);
@@ -177,9 +181,6 @@ private:
     Change apply_edit(const SettingEdit& edit);
     void change_settings(const std::function<Change()>& apply);
     OverlayControls controls() const;
-    std::vector<PanelEdit> panel_edits_;     // made in the panel last frame, applied before the next
-    std::vector<int> keys_pressed_;          // since the last frame, for the panel's text fields
-    std::vector<SettingEdit> script_edits_;  // a script's `set` lines for this frame
     void apply_input(double seconds);
     void collect(FrameSlot& slot);
     bool while_waiting(const FrameSlot& slot);
@@ -244,6 +245,9 @@ private:
     void record_capture(VkCommandBuffer cmd, VkImage image, const gpu::Buffer& into, VkImageLayout layout,
                         VkPipelineStageFlags2 stage, VkAccessFlags2 access);
     OverlayText text_;
+    std::vector<PanelEdit> panel_edits_;                       // made in the panel last frame, applied before the next
+    std::vector<int> keys_pressed_;                            // since the last frame, for the panel's text fields
+    std::vector<SettingEdit> script_edits_;                    // a script's `set` lines for this frame
     std::map<std::string, std::vector<double>> pass_history_;  // ms per pass, every finished frame
     std::vector<double> cpu_frame_ms_;  // wall time from one frame's start to the next's, every frame
     std::vector<double> gpu_frame_ms_;  // text_.frame_ms of every finished frame
@@ -525,20 +529,23 @@ Viewer::Change Viewer::apply_key(int key) {
 void Viewer::apply_input(double seconds) {
     const int height = int(std::max(swapchain_->extent().height, 1u));
     moving_ = false;
-    if (!overlay_->wants_mouse() || !o_.script.empty()) {
-        if (window_.drag != glm::dvec2(0.0)) {
-            moving_ = true;
-            if (window_.drag_button == GLFW_MOUSE_BUTTON_MIDDLE || window_.drag_shift)
-                controller_.pan(window_.drag.x, window_.drag.y, height);
-            else if (controller_.flying())
-                controller_.look(window_.drag.x, window_.drag.y, height);
-            else
-                controller_.orbit(window_.drag.x, window_.drag.y, height);
-        }
-        if (window_.wheel != 0) {
-            moving_ = true;
-            controller_.dolly(window_.wheel);
-        }
+    // A drag is the panel's when it began over the panel, the wheel when the cursor is there: where
+    // the panel was last drawn, not ImGui's hover state of the last frame (a slow frame's is stale).
+    const bool scripted = !o_.script.empty();
+    const bool drag_for_camera = scripted || !overlay_->over_panel(window_.press_at.x, window_.press_at.y);
+    const bool wheel_for_camera = scripted || !overlay_->over_panel(window_.cursor.x, window_.cursor.y);
+    if (drag_for_camera && window_.drag != glm::dvec2(0.0)) {
+        moving_ = true;
+        if (window_.drag_button == GLFW_MOUSE_BUTTON_MIDDLE || window_.drag_shift)
+            controller_.pan(window_.drag.x, window_.drag.y, height);
+        else if (controller_.flying())
+            controller_.look(window_.drag.x, window_.drag.y, height);
+        else
+            controller_.orbit(window_.drag.x, window_.drag.y, height);
+    }
+    if (wheel_for_camera && window_.wheel != 0) {
+        moving_ = true;
+        controller_.dolly(window_.wheel);
     }
     window_.drag = glm::dvec2(0.0);
     window_.wheel = 0;
