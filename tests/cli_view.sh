@@ -600,12 +600,27 @@ PY
 }
 check "set lines: the settings reach the frame and its screenshot; past the budget undone; out of bounds refused" set_lines
 
+# frames_later WINDOW N: waits until the frame number in the window's title ("... - frame K: T ms",
+# the last finished frame) has grown by N, so that what was sent before has been through a frame.
+frames_later() {
+    local start="" now i
+    for i in $(seq 1 900); do
+        now=$(xdotool getwindowname "$1" 2>/dev/null | sed -n 's/.* - frame \([0-9]*\): .*/\1/p')
+        [ -z "$start" ] && start=$now
+        [ -n "$now" ] && [ "$now" -ge $((start + $2)) ] && return 0
+        sleep 0.1
+    done
+    echo "the title's frame number did not grow by $2 in 90 s: $(xdotool getwindowname "$1" 2>/dev/null)"
+    return 1
+}
+
 # The widgets themselves, by the mouse and keyboard (xdotool): the settings header opened, the
-# cutoff field clicked, 0.01 typed and Enter, then P. The positions are the panel's at text scale
-# 0.75 (windows up to 540 rows high): a change of the panel's layout moves them. Then a left drag at the window's
-# centre, which must orbit. Catches: widgets that show but do not apply, a panel that takes the
-# mouse away from the picture, keys typed into a field taken as viewer keys ('0', '1': methods), Enter lost in a
-# frame longer than the key press (ImGui 1.86 sees only what is down when a frame starts).
+# cutoff field clicked, 0.01 typed and Enter, then a left drag at the window's centre, which must
+# orbit, then P; each step waits for frames to pass. The positions are the panel's at text scale
+# 0.75 (windows up to 540 rows high): a change of the panel's layout moves them. Catches: widgets
+# that show but do not apply, a panel that takes the mouse away from the picture, keys typed into
+# a field taken as viewer keys ('0', '1': methods), Enter lost in a frame longer than the key
+# press (ImGui 1.86 sees only what is down when a frame starts).
 panel_widgets() {
     command -v xdotool >/dev/null || { echo "xdotool is not installed (tools/setup.sh installs it)"; return 1; }
     local log=$work/widgets.log
@@ -617,24 +632,23 @@ panel_widgets() {
         sleep 0.1
     done
     [ -n "$window" ] || { kill $pid; echo "no window"; return 1; }
-    # The title gains the frame time once a frame has finished: by then the panel has its size.
-    for i in $(seq 1 600); do [[ $(xdotool getwindowname "$window") == *" ms" ]] && break; sleep 0.1; done
-    sleep 1
+    # The first frames (pipelines compiled, the panel at its size), then each step through frames.
+    frames_later "$window" 3 || { kill $pid; return 1; }
     xdotool windowfocus --sync "$window"
     xdotool mousemove --window "$window" 60 50 click 1
-    sleep 1.5
+    frames_later "$window" 4 || { kill $pid; return 1; }
     xdotool mousemove --window "$window" 60 108 click 1
-    sleep 1
+    frames_later "$window" 4 || { kill $pid; return 1; }
     xdotool type --delay 150 "0.01"
     xdotool key Return
-    sleep 1.5
+    frames_later "$window" 4 || { kill $pid; return 1; }
     # A left drag at the window's centre orbits the camera (the panel takes the mouse only over itself).
     xdotool mousemove --window "$window" 480 270 mousedown 1
     for i in 1 2 3 4 5; do xdotool mousemove_relative 20 0; sleep 0.05; done
     xdotool mouseup 1
-    sleep 1.5
+    frames_later "$window" 4 || { kill $pid; return 1; }
     xdotool mousemove --window "$window" 900 500 key P
-    for i in $(seq 1 100); do [ -f "$work/widgets/scene.json" ] && break; sleep 0.1; done
+    for i in $(seq 1 300); do [ -f "$work/widgets/scene.json" ] && break; sleep 0.1; done
     xdotool key Escape
     wait $pid || { echo "exit status $?: $(tail -n 1 "$log")"; return 1; }
     ! grep -q "^vulkan \(error\|warning\)" "$log" || { echo "validation: $(grep -m1 "^vulkan" "$log")"; return 1; }

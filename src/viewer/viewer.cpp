@@ -638,7 +638,7 @@ void Viewer::collect(FrameSlot& slot) {
     }
     text_.title = title();
     char name[256];
-    std::snprintf(name, sizeof name, "%s - %.1f ms", title().c_str(), text_.frame_ms);
+    std::snprintf(name, sizeof name, "%s - frame %d: %.1f ms", title().c_str(), slot.number, text_.frame_ms);
     glfwSetWindowTitle(window_.handle, name);
 }
 
