@@ -140,6 +140,16 @@ TEST(ViewerScript, ParsesEveryEventInFrameOrder) {
     EXPECT_EQ(events[5].path, "out/dir");
 }
 
+// What parse_script says of `text` as the file s.txt ("no error" where it takes it).
+std::string script_error(const std::string& text) {
+    try {
+        viewer::parse_script(text, "s.txt");
+    } catch (const viewer::ScriptError& e) {
+        return e.what();
+    }
+    return "no error";
+}
+
 // `set NAME VALUE`, the panel's edits as a script writes them: each setting by its name, within its
 // bounds; what is outside them refused in one line naming the file, the line and the bounds.
 TEST(ViewerScript, SetLinesAreThePanelsEditsWithinTheirBounds) {
@@ -159,52 +169,37 @@ TEST(ViewerScript, SetLinesAreThePanelsEditsWithinTheirBounds) {
     EXPECT_EQ(events[4].edit.value, 0.0);  // automatic
     EXPECT_EQ(events[5].edit.value, 3.5);
     EXPECT_EQ(events[6].edit.value, 1e6);
-    const auto message = [](const std::string& text) {
-        try {
-            viewer::parse_script(text, "s.txt");
-        } catch (const viewer::ScriptError& e) {
-            return std::string(e.what());
-        }
-        return std::string("no error");
-    };
-    EXPECT_EQ(message("0 set cutoff 1.5\n"), "s.txt:1: set cutoff: '1.5' is not a number in 0..1");
-    EXPECT_EQ(message("0 set error nan\n"), "s.txt:1: set error: 'nan' is not a number in 0..1");
-    EXPECT_EQ(message("0 set lights 2.5\n"), "s.txt:1: set lights: '2.5' is not a number in 0..1000000, whole");
-    EXPECT_EQ(message("0 set lights 1000001\n"), "s.txt:1: set lights: '1000001' is not a number in 0..1000000, whole");
-    EXPECT_EQ(message("0 set exposure 0\n"), "s.txt:1: set exposure: '0' is not a number in 1e-6..1e6 (or auto)");
-    EXPECT_EQ(message("0 set exposure 2x\n"), "s.txt:1: set exposure: '2x' is not a number in 1e-6..1e6 (or auto)");
-    EXPECT_EQ(message("0 set method phong\n").rfind("s.txt:1: set method: 'phong' is not one of deferred, ", 0), 0u);
-    EXPECT_EQ(message("0 set view lit-up\n").rfind("s.txt:1: set view: 'lit-up' is not one of lit, ", 0), 0u);
-    EXPECT_EQ(message("0 set speed 2\n"),
+    EXPECT_EQ(script_error("0 set cutoff 1.5\n"), "s.txt:1: set cutoff: '1.5' is not a number in 0..1");
+    EXPECT_EQ(script_error("0 set error nan\n"), "s.txt:1: set error: 'nan' is not a number in 0..1");
+    EXPECT_EQ(script_error("0 set lights 2.5\n"), "s.txt:1: set lights: '2.5' is not a number in 0..1000000, whole");
+    EXPECT_EQ(script_error("0 set lights 1000001\n"),
+              "s.txt:1: set lights: '1000001' is not a number in 0..1000000, whole");
+    EXPECT_EQ(script_error("0 set exposure 0\n"), "s.txt:1: set exposure: '0' is not a number in 1e-6..1e6 (or auto)");
+    EXPECT_EQ(script_error("0 set exposure 2x\n"), "s.txt:1: set exposure: '2x' is not a number in 1e-6..1e6 (or auto)");
+    EXPECT_EQ(script_error("0 set method phong\n").rfind("s.txt:1: set method: 'phong' is not one of deferred, ", 0), 0u);
+    EXPECT_EQ(script_error("0 set view lit-up\n").rfind("s.txt:1: set view: 'lit-up' is not one of lit, ", 0), 0u);
+    EXPECT_EQ(script_error("0 set speed 2\n"),
               "s.txt:1: set unknown setting 'speed' (method, view, error, cutoff, exposure, lights)");
-    EXPECT_EQ(message("0 set cutoff\n"),
+    EXPECT_EQ(script_error("0 set cutoff\n"),
               "s.txt:1: set: expected NAME VALUE (method, view, error, cutoff, exposure, lights)");
 }
 
 // Catches: a script error that does not name the file and the line, or that is skipped silently.
 TEST(ViewerScript, ErrorsNameFileAndLine) {
-    const auto message = [](const std::string& text) {
-        try {
-            viewer::parse_script(text, "s.txt");
-        } catch (const viewer::ScriptError& e) {
-            return std::string(e.what());
-        }
-        return std::string("no error");
-    };
-    EXPECT_EQ(message("0 key V\n1 key NOPE\n"), "s.txt:2: unknown key 'NOPE'");
-    EXPECT_EQ(message("x key V\n"), "s.txt:1: expected a frame number first");
-    EXPECT_EQ(message("0 drag right 1 1\n"), "s.txt:1: drag: the button is left or middle, not 'right'");
-    EXPECT_EQ(message("0 resize 5\n"), "s.txt:1: resize: expected WIDTH HEIGHT, each 0..16384");
-    EXPECT_EQ(message("0 key V extra\n"), "s.txt:1: unexpected 'extra' at the end of the line");
+    EXPECT_EQ(script_error("0 key V\n1 key NOPE\n"), "s.txt:2: unknown key 'NOPE'");
+    EXPECT_EQ(script_error("x key V\n"), "s.txt:1: expected a frame number first");
+    EXPECT_EQ(script_error("0 drag right 1 1\n"), "s.txt:1: drag: the button is left or middle, not 'right'");
+    EXPECT_EQ(script_error("0 resize 5\n"), "s.txt:1: resize: expected WIDTH HEIGHT, each 0..16384");
+    EXPECT_EQ(script_error("0 key V extra\n"), "s.txt:1: unexpected 'extra' at the end of the line");
     // Every number bounded (a hold of 0 frames, the wheel 1e308, NaN drags, a frame past the limit).
-    EXPECT_EQ(message("0 hold W 0\n"), "s.txt:1: hold: expected a number of frames in 1..10000000");
-    EXPECT_EQ(message("0 wheel 1e308\n"), "s.txt:1: wheel: expected a number of steps in -1000..1000");
-    EXPECT_EQ(message("0 drag left nan 0\n"),
+    EXPECT_EQ(script_error("0 hold W 0\n"), "s.txt:1: hold: expected a number of frames in 1..10000000");
+    EXPECT_EQ(script_error("0 wheel 1e308\n"), "s.txt:1: wheel: expected a number of steps in -1000..1000");
+    EXPECT_EQ(script_error("0 drag left nan 0\n"),
               "s.txt:1: drag: expected left|middle DX DY, each of DX and DY in -1e5..1e5 pixels");
-    EXPECT_EQ(message("0 drag left 100001 0\n"),
+    EXPECT_EQ(script_error("0 drag left 100001 0\n"),
               "s.txt:1: drag: expected left|middle DX DY, each of DX and DY in -1e5..1e5 pixels");
-    EXPECT_EQ(message("10000001 key V\n"), "s.txt:1: frame 10000001 is not in 0..10000000");
-    EXPECT_EQ(message("0 wheel 1000\n0 hold W 10000000\n0 drag middle -100000 100000\n"), "no error");
+    EXPECT_EQ(script_error("10000001 key V\n"), "s.txt:1: frame 10000001 is not in 0..10000000");
+    EXPECT_EQ(script_error("0 wheel 1000\n0 hold W 10000000\n0 drag middle -100000 100000\n"), "no error");
 }
 
 std::uint64_t estimated_bytes(scene::Scene s, int width, int height, bool light_lists) {
