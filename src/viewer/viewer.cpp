@@ -454,7 +454,7 @@ OverlayControls Viewer::controls() const {
     c.cutoff = scene_.attenuation.cutoff;
     c.exposure = exposure_;
     c.auto_exposure = auto_exposure_;
-    c.lights = gpu_scene_ ? int(gpu_scene_->lights.count) : light_count_;
+    c.lights = light_count_;  // the generated lights, as `set lights` and render --lights count them
     return c;
 }
 
