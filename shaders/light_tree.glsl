@@ -18,10 +18,14 @@
 // The first shrinks with the node's size over its distance, s/d; the second like (s/d)^3, its
 // specular part like m (s/d)^2.
 
-// Texel `i` of node k, and texel `i` of its spread (after the 2 x leaf_base nodes).
+// Texel `i` of node k, texel `i` of its spread (after the 2 x leaf_base nodes), and its cone
+// (after the leaf_base spreads; only where cut.oriented).
 vec4 node_texel(uint k, uint i) { return texelFetch(nodes, int(TREE_NODE_TEXELS * k + i)); }
 vec4 node_spread(uint k, uint i) {
     return texelFetch(nodes, int(2u * TREE_NODE_TEXELS * cut.leaf_base + TREE_SPREAD_TEXELS * k + i));
+}
+vec4 node_cone(uint k) {
+    return texelFetch(nodes, int((2u * TREE_NODE_TEXELS + TREE_SPREAD_TEXELS) * cut.leaf_base + k));
 }
 
 // The least and greatest dot(u, d) over u in [u_lo, u_hi] and d in [d_lo, d_hi] (per axis, the
@@ -68,6 +72,24 @@ vec2 half_vector_bounds(TileSurface t, vec3 lo, vec3 hi) {
     float alpha = acos(clamp(dot(n, normalize(a + v)), -1.0, 1.0));
     float least = alpha + beta >= 1.5707963 ? 0.0 : cos(alpha + beta);
     return vec2(least, cos(max(alpha - beta, 0.0)));
+}
+
+// The least and greatest emitter cosine max(n.w, 0) (emitter_cosine) of lights in the box [lo, hi]
+// whose normals n lie in `cone` (GpuNodeCone), over the directions w from them to the surface t:
+// w lies within asin(radius / distance) of the direction between the boxes' centres (their
+// bounding spheres), n within acos(cone.w) of the axis. Margins of 2e-3 rad hold asin's and acos's
+// float error. [0, 1] for CONE_ANY, and where the boxes are near.
+vec2 emitter_bounds(TileSurface t, vec3 lo, vec3 hi, vec4 cone) {
+    if (cone.w < -1.5) return vec2(0.0, 1.0);
+    vec3 d = 0.5 * (t.lo.xyz + t.hi.xyz) - 0.5 * (lo + hi);
+    float dist = length(d), radius = 0.5 * (distance(lo, hi) + distance(t.lo.xyz, t.hi.xyz));
+    if (dist <= 1.01 * radius || dist == 0.0) return vec2(0.0, 1.0);
+    float spread = asin(radius / dist) + acos(clamp(cone.w, -1.0, 1.0)) + 2e-3;
+    float phi = acos(clamp(dot(cone.xyz, d) / dist, -1.0, 1.0));
+    const float quarter = 1.5707963;
+    float most = phi - spread >= quarter ? 0.0 : cos(max(phi - spread, 0.0));
+    float least = phi + spread >= quarter ? 0.0 : cos(phi + spread);
+    return vec2(least, most);
 }
 
 // Per unit of colour, the least and greatest radiance that one light (without a range) anywhere
@@ -265,6 +287,20 @@ uint judge_node(TileSurface t, Surface s, vec3 v, uint k, vec3 threshold, float 
         estimate = shade_light(s, v, position_range, color_type, frame, reached);
         return NODE_TAKE;
     }
+    // Oriented lights give between the least and the greatest emitter cosine times that, and so
+    // does the representative: of the cone's axis where every light is oriented, else isotropic
+    // (cosine 1). Only isotropic lights have the Taylor estimate.
+    bool isotropic = true;
+    if (cut.oriented != 0u) {
+        vec4 cone = node_cone(k);
+        isotropic = cone.w > 1.5;
+        vec2 cosine = isotropic ? vec2(1.0) : emitter_bounds(t, lo_reach.xyz, hi_count.xyz, cone);
+        if (cosine.y <= 0.0) return NODE_SKIP;  // every light faces away from every point of t
+        b.most *= cosine.y;
+        b.specular_most *= cosine.y;
+        b.least *= cosine.x;
+        b.specular_least *= cosine.x;
+    }
     if (lo_reach.w != TREE_REACH_UNLIMITED) {
         // Lights with a range: the window falls with the distance and rises with the range, so one
         // of these lights anywhere in the box gives between least x w(d_max, shortest range) and
@@ -279,8 +315,9 @@ uint judge_node(TileSurface t, Surface s, vec3 v, uint k, vec3 threshold, float 
     }
     vec3 d;
     estimate = point_light(s, v, position_range.xyz, color_type.rgb, frame, d);
+    if (!isotropic) estimate *= emitter_cosine(color_type, length(d) > 0.0 ? normalize(d) : s.normal);
     error = color_type.rgb * (b.most - b.least);
-    vec3 taylor = cluster_error(t, k, color_type.rgb, b, frame);
+    vec3 taylor = isotropic ? cluster_error(t, k, color_type.rgb, b, frame) : vec3(-1.0);
     if (taylor.x >= 0.0 && taylor.x + taylor.y + taylor.z < error.x + error.y + error.z) {
         estimate += cluster_correction(s, k, d, frame);
         error = taylor;

@@ -109,7 +109,7 @@ vec3 shade_tile_cut(Surface s, vec3 v, uvec4 list, inout uint reached) {
     for (uint k = 0u; k < list.y; ++k) {
         int entry = 2 * int(list.x + k);
         vec4 position_range = texelFetch(pool, entry), color_type = texelFetch(pool, entry + 1);
-        if (uint(color_type.w) == LIGHT_CLUSTER) {
+        if (color_type.w == float(LIGHT_CLUSTER)) {
             sum += shade_cluster(s, v, position_range, color_type, frame);
             reached += 1u;
         } else {

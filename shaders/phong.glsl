@@ -10,6 +10,7 @@ layout(constant_id = SPEC_SPECULAR_TERM) const bool spec_specular_term = true;
 layout(constant_id = SPEC_AMBIENT) const bool spec_ambient = true;
 layout(constant_id = SPEC_DIRECTIONAL) const bool spec_directional = true;
 layout(constant_id = SPEC_ALBEDO_TEXTURE) const bool spec_albedo_texture = true;
+layout(constant_id = SPEC_ORIENTED) const bool spec_oriented = true;
 
 uint specular_model(FrameParams frame) {
     return spec_specular_model == SPECULAR_RUNTIME ? frame.modes.x : spec_specular_model;
@@ -91,10 +92,30 @@ vec3 shade_direct(Surface s, vec3 v, vec3 l, vec3 radiance, FrameParams frame) {
     return radiance * n_dot_l * brdf;
 }
 
+// The unit normal of an oriented light from its color_type.w (the bits of LIGHT_ORIENTED plus its
+// code): the octahedral map's inverse, as scene::decode_normal computes it in double.
+vec3 emitter_normal(float type) {
+    uint code = floatBitsToUint(type) - floatBitsToUint(float(LIGHT_ORIENTED));
+    const float top = float(NORMAL_CODE_STEPS - 1);
+    vec2 e = vec2(code / uint(NORMAL_CODE_STEPS), code % uint(NORMAL_CODE_STEPS)) / top * 2.0 - 1.0;
+    vec3 p = vec3(e, 1.0 - abs(e.x) - abs(e.y));
+    if (p.z < 0.0) p.xy = (1.0 - abs(p.yx)) * mix(vec2(-1.0), vec2(1.0), greaterThanEqual(p.xy, vec2(0.0)));
+    return normalize(p);
+}
+
+// Whether a light of the texel-buffer layout emits along its normal only (LIGHT_ORIENTED).
+bool is_oriented(vec4 color_type) { return spec_oriented && color_type.w >= float(LIGHT_ORIENTED); }
+
+// What an oriented light emits towards a point in the direction -l (l towards the light), per
+// unit of its colour: Lambert's cosine (docs/model.md). 1 for an isotropic light.
+float emitter_cosine(vec4 color_type, vec3 l) {
+    return is_oriented(color_type) ? max(-dot(emitter_normal(color_type.w), l), 0.0) : 1.0;
+}
+
 // One light of the texel-buffer layout (GpuLight). `reached` counts the lights whose range
 // covers the point (for the culling-efficiency statistics).
 vec3 shade_light(Surface s, vec3 v, vec4 position_range, vec4 color_type, FrameParams frame, inout uint reached) {
-    if (spec_directional && uint(color_type.w) == LIGHT_DIRECTIONAL) {
+    if (spec_directional && color_type.w == float(LIGHT_DIRECTIONAL)) {
         reached += 1u;
         return shade_direct(s, v, position_range.xyz, color_type.rgb, frame);
     }
@@ -108,6 +129,8 @@ vec3 shade_light(Surface s, vec3 v, vec4 position_range, vec4 color_type, FrameP
     // A light exactly on the point lights it head-on (l = n), at distance MIN_LIGHT_DISTANCE.
     vec3 l = r > 0.0 ? to_light / r : s.normal;
     float att = distance_attenuation(r, frame) * range_window(r, position_range.w);
+    // An oriented light lights what its normal faces, with Lambert's cosine (docs/model.md).
+    if (is_oriented(color_type)) att *= emitter_cosine(color_type, l);
     return shade_direct(s, v, l, att * color_type.rgb, frame);
 }
 

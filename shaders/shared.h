@@ -25,6 +25,12 @@ using uint = std::uint32_t;
 // An entry of a deferred-tree cut that stands for a node's lights (light_tree.glsl, shade_cluster):
 // its centroid's light plus the second-order term of their spread. position_range.w = the node.
 #define LIGHT_CLUSTER 2
+// A point light with an emitter normal (scene::PointLight::normal): color_type.w is the float whose
+// bits are those of LIGHT_ORIENTED plus its octahedral code a x NORMAL_CODE_STEPS + b
+// (scene/area_lights.h): at least LIGHT_ORIENTED, finite (below 1e38), and never converted to an
+// integer, only compared as a float and read as bits.
+#define LIGHT_ORIENTED 16
+#define NORMAL_CODE_STEPS 32000
 
 // A point light closer than this to the shaded point is treated as this far away, so that
 // 1/r^2 stays finite (<= 1e8) when a light sits on a surface. The CPU model uses the same value.
@@ -84,7 +90,8 @@ using uint = std::uint32_t;
                                 // (the culling's, or the light tree's cut)
 #define SPEC_FORWARD_MODE 7     // forward pass: FORWARD_FLAT | FORWARD_GOURAUD | FORWARD_PHONG
 #define SPEC_ALBEDO_TEXTURE 8   // 0 = no object has a texture: rho is the material's, no sampling
-#define SPEC_COUNT 9
+#define SPEC_ORIENTED 9         // 0 = every point light is isotropic: the emitter cosine is compiled out
+#define SPEC_COUNT 10
 #define FORWARD_FLAT 0          // per vertex, the provoking (first) vertex's colour over the triangle
 #define FORWARD_GOURAUD 1       // per vertex, colours interpolated
 #define FORWARD_PHONG 2         // positions and normals interpolated, per fragment
@@ -239,6 +246,15 @@ struct GpuNodeSpread {
     vec4 third;       // (T_r, T_g, T_b, rounding of S)
 };
 #define TREE_SPREAD_TEXELS 8
+// The emitter normals of node k's lights (k < leaf_base; after the spreads, only where some light
+// is oriented, TreeCut.oriented): every light's normal is within the angle acos(w) of the unit
+// axis xyz, or w is CONE_ISOTROPIC (no light is oriented: each emits alike every way) or CONE_ANY
+// (isotropic and oriented lights both, or normals every way).
+struct GpuNodeCone {
+    vec4 cone;
+};
+#define CONE_ISOTROPIC 2.0
+#define CONE_ANY -2.0
 #define TREE_REACH_UNLIMITED 0.0  // every light reaches everywhere: the node may stand for them
 #define TREE_REACH_MIXED -1.0     // some lights have a range, some not: only ever refined
 // Lights a tile's cut may take (nodes, lights, and the parallel lights). A cut that needs more is
@@ -299,7 +315,7 @@ struct TreeCut {
     uint leaf_base;     // the node index of the first leaf
     uint point_lights;  // the lights in the tree
     uint lights;        // lights in all: the parallel ones follow the point lights in the light buffer
-    uint unused;
+    uint oriented;      // 1: some light is oriented, and the tree holds its nodes' cones (GpuNodeCone)
 };
 
 // Push constant of one dispatch of the lighting pass.

@@ -244,6 +244,62 @@ TEST_F(LightTree, ErrorStaysWithinTheBoundOnStressScenes) {
         }
 }
 
+// Oriented lights (area lights' samples, and single ones facing every way), alone and among
+// isotropic ones: each node's emitter cosine is bounded by its cone, so the bound holds; a quad
+// facing away from most of the scene leaves those tiles nothing to walk.
+TEST_F(LightTree, OrientedLightsAreBoundedByTheirCones) {
+    // 160 x 90: tiles small enough that the quad's nodes are taken (their bound is the interval's,
+    // which shrinks only like the tile's size over its distance).
+    scene::Scene s = test_support::small_scene(160, 90);
+    s.point_lights.clear();
+    s.shading.ambient = glm::dvec3(0.0);
+    scene::AreaLight quad;
+    quad.center = {0.3, 2.6, -0.2};
+    quad.u = {1.2, 0.0, 0.0};
+    quad.v = {0.0, -0.2, 0.8};
+    quad.normal = glm::normalize(glm::cross(quad.u, quad.v));
+    quad.radiance = {2.0, 1.5, 1.0};
+    quad.samples = 3000;
+    scene::AreaLight ball;
+    ball.shape = scene::AreaShape::sphere;
+    ball.center = {1.6, 0.7, 1.4};
+    ball.radius = 0.25;
+    ball.radiance = {3.0, 3.0, 2.0};
+    ball.samples = 2000;
+    s.area_lights = {quad};
+    for (int i = 0; i < 40; ++i) {  // single lights facing every way, behind the sphere
+        const double a = std::sin(i * 12.9898) * 43758.5453, b = std::sin(i * 78.233) * 12345.678;
+        const double u = a - std::floor(a), v = b - std::floor(b);
+        const glm::dvec3 n(std::cos(6.283 * u) * std::sqrt(1 - (2 * v - 1) * (2 * v - 1)),
+                           std::sin(6.283 * u) * std::sqrt(1 - (2 * v - 1) * (2 * v - 1)), 2 * v - 1);
+        s.point_lights.push_back({{-3.0 + 6.0 * u, 1.2 + 0.6 * v, -3.0 + 0.8 * std::fmod(u + v, 1.0)},
+                                  glm::dvec3(0.01),
+                                  std::nullopt,
+                                  false,
+                                  n});
+    }
+    for (bool with_more : {false, true}) {
+        // Then a sphere's samples, facing every way, and an isotropic light.
+        if (with_more) s.point_lights.push_back({{-2.0, 2.5, 2.0}, {1.0, 1.0, 1.0}, std::nullopt});
+        if (with_more) s.area_lights.push_back(ball);
+        for (double error : {0.0, 0.05, 0.3}) {
+            const render::Frame f = render_tree(s, error);
+            const BoundCheck c = check_bound(f, s);
+            std::printf(
+                "oriented%s, E %.2f: cut %.1f (max %d), overflow %d of %d, every-light pixels %llu, max rel %.2e (bound "
+                "%.2e)\n",
+                with_more ? ", a sphere and isotropic" : "", error, f.stats.mean_lights_per_tile,
+                f.stats.max_lights_per_tile, f.stats.overflow_tiles, f.stats.covered_tiles,
+                static_cast<unsigned long long>(f.stats.all_lights_pixels), c.max_relative, c.max_reported);
+            expect_bound_holds(c, error, std::string("oriented lights, E ") + std::to_string(error));
+            if (error == 0.3 && !with_more) {
+                EXPECT_LT(f.stats.overflow_tiles, f.stats.covered_tiles) << "the cones let nodes be taken";
+                EXPECT_GT(c.max_reported, 0.0) << "some node stood for its lights";
+            }
+        }
+    }
+}
+
 TEST_F(LightTree, AFewLightsAndParallelOnes) {
     // A cut of a few single lights, then the parallel lights: each entry counts (a cut one entry
     // short, or without the parallel lights, is far outside the bound).

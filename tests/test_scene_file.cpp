@@ -390,6 +390,63 @@ TEST(SceneFileError, GeneratedLightsAreCappedInTotal) {
     EXPECT_TRUE(reports(text, "light_generators[1].count", "add up to 2000000, more than the 1000000"));
 }
 
+TEST(SceneFile, AreaLightsAndOrientedPointLights) {
+    const scene::Scene s = scene::parse_scene_json(R"({"area_lights": [
+        {"type": "quad", "center": [0, 3, 0], "u": [2, 0, 0], "v": [0, 0, 1], "color": [1, 0.5, 0.25], "intensity": 4,
+         "samples": 100, "seed": 7},
+        {"type": "disc", "center": [1, 2, 0], "normal": [0, -2, 0], "radius": 0.5, "power": 10},
+        {"type": "sphere", "center": [0, 1, 0], "radius": 0.2}],
+        "lights": [{"type": "point", "position": [0, 1, 0], "normal": [0, 0, 3]}]})",
+                                                   file);
+    ASSERT_EQ(s.area_lights.size(), 3u);
+    const scene::AreaLight& quad = s.area_lights[0];
+    EXPECT_EQ(quad.shape, scene::AreaShape::quad);
+    EXPECT_EQ(quad.samples, 100);
+    EXPECT_EQ(quad.seed, 7u);
+    EXPECT_EQ(quad.radiance, glm::dvec3(4.0, 2.0, 1.0));
+    EXPECT_EQ(quad.normal, glm::dvec3(0.0, -1.0, 0.0)) << "unit(u x v)";
+    const scene::AreaLight& disc = s.area_lights[1];
+    EXPECT_EQ(disc.normal, glm::dvec3(0.0, -1.0, 0.0));
+    // Power: a one-sided Lambertian emitter sends pi L_e A.
+    EXPECT_NEAR(disc.radiance.x, 10.0 / (3.141592653589793 * 3.141592653589793 * 0.25), 1e-12);
+    EXPECT_EQ(s.area_lights[2].samples, 64) << "the default";
+    ASSERT_EQ(s.point_lights.size(), 1u);
+    ASSERT_TRUE(s.point_lights[0].normal.has_value());
+    EXPECT_NEAR(glm::length(*s.point_lights[0].normal - glm::dvec3(0, 0, 1)), 0.0, 2e-4) << "quantised";
+}
+
+TEST(SceneFileError, BadAreaLights) {
+    const auto one = [](const std::string& light) { return R"({"area_lights": [)" + light + "]}"; };
+    EXPECT_TRUE(reports(one(R"({"type": "quad", "center": [0, 0, 0], "u": [1, 0, 0], "v": [2, 0, 0]})"), "area_lights[0].v",
+                        "is parallel to u or zero"));
+    EXPECT_TRUE(reports(one(R"({"type": "quad", "center": [0, 0, 0], "u": [0, 0, 0], "v": [0, 0, 1]})"), "area_lights[0].v",
+                        "the quad has no area"));
+    EXPECT_TRUE(reports(one(R"({"type": "disc", "center": [0, 0, 0], "radius": 1, "normal": [0, 0, 0]})"),
+                        "area_lights[0].normal", "must be non-zero"));
+    EXPECT_TRUE(
+        reports(one(R"({"type": "sphere", "center": [0, 0, 0], "radius": 0})"), "area_lights[0].radius", "(0, 1e+09]"));
+    EXPECT_TRUE(reports(one(R"({"type": "sphere", "center": [0, 0, 0], "radius": 1, "samples": 0})"),
+                        "area_lights[0].samples", "[1, 1000000]"));
+    EXPECT_TRUE(reports(one(R"({"type": "sphere", "center": [0, 0, 0], "radius": 1, "intensity": 1, "power": 2})"),
+                        "area_lights[0].power", "not both"));
+    EXPECT_TRUE(reports(one(R"({"type": "sphere", "center": [0, 0, 0], "radius": 1, "u": [1, 0, 0]})"), "area_lights[0].u",
+                        "only quads"));
+    EXPECT_TRUE(reports(one(R"({"type": "quad", "center": [0, 0, 0], "radius": 1})"), "area_lights[0].radius",
+                        "only discs and spheres"));
+    EXPECT_TRUE(reports(one(R"({"type": "sphere", "center": [0, 0, 0], "radius": 1, "intensity": 1e999})"),
+                        "area_lights[0].intensity", "finite"));
+    EXPECT_TRUE(reports(one(R"({"type": "sphere", "center": [0, 0, 0], "radius": 1000, "intensity": 1e9})"),
+                        "area_lights[0].intensity", "L_e x area must be <= 1e+12"));
+    EXPECT_TRUE(reports(one(R"({"type": "triangle", "center": [0, 0, 0]})"), "area_lights[0].type", "must be one of"));
+    EXPECT_TRUE(reports(R"({"light_generators": [{"count": 999999}], "area_lights": [
+        {"type": "sphere", "center": [0, 0, 0], "radius": 1, "samples": 2}]})",
+                        "area_lights[0].samples", "more than the 1000000 generated lights"));
+    EXPECT_TRUE(reports(R"({"lights": [{"type": "point", "position": [0, 0, 0], "normal": [0, 0, 0]}]})",
+                        "lights[0].normal", "must be non-zero"));
+    EXPECT_TRUE(reports(R"({"lights": [{"type": "directional", "direction": [0, -1, 0], "normal": [0, 0, 1]}]})",
+                        "lights[0].normal", "only point lights"));
+}
+
 TEST(SceneFileError, EndlessFileFailsFast) {
     try {
         scene::load_scene_file("/dev/zero");

@@ -35,6 +35,8 @@ double range_window(double r, std::optional<double> range) {
     return t * t;
 }
 
+double emitter_cosine(dvec3 normal, dvec3 w) { return std::max(glm::dot(normal, w), 0.0); }
+
 dvec3 reflection(dvec3 l, dvec3 n) { return 2.0 * glm::dot(l, n) * n - l; }
 
 std::optional<dvec3> half_vector(dvec3 l, dvec3 v) {
@@ -76,7 +78,8 @@ dvec3 radiance_before_fog(const Surface& s, const scene::Scene& scene) {
         const dvec3 to_light = light.position - s.position;
         const double r = glm::length(to_light);
         const dvec3 l = r > 0.0 ? to_light / r : n;  // light on the point: head-on
-        const double att = attenuation(scene.attenuation, r) * range_window(r, light.range);
+        double att = attenuation(scene.attenuation, r) * range_window(r, light.range);
+        if (light.normal) att *= emitter_cosine(*light.normal, -l);
         sum += direct(s, n, v, l, att * light.color, scene.shading);
     }
     for (const scene::DirectionalLight& light : scene.directional_lights)

@@ -33,6 +33,9 @@ double attenuation(const scene::Attenuation& att, double r);
 // KHR_lights_punctual window, 1 without a range.
 double range_window(double r, std::optional<double> range);
 
+// An oriented light's emission towards w (unit, from the light): max(normal.w, 0), Lambert's cosine.
+double emitter_cosine(dvec3 normal, dvec3 w);
+
 // r = 2 (l.n) n - l, for unit l and n.
 dvec3 reflection(dvec3 l, dvec3 n);
 

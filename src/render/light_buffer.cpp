@@ -1,11 +1,13 @@
 #include "render/light_buffer.h"
 
+#include <bit>
 #include <string>
 #include <vector>
 
 #include "gpu/context.h"
 #include "gpu/vk_check.h"
 #include "model/phong.h"
+#include "scene/area_lights.h"
 #include "scene/lights.h"
 #include "shared.h"
 
@@ -15,12 +17,21 @@ namespace render {
 // shaders on purpose) and the scene's range checks.
 static_assert(model::min_light_distance == MIN_LIGHT_DISTANCE, "the model's MIN_LIGHT_DISTANCE");
 static_assert(scene::min_light_range == MIN_LIGHT_DISTANCE, "the scene's shortest range");
+static_assert(scene::normal_code_steps == NORMAL_CODE_STEPS, "the emitter normals' encoding");
+// The largest code, added to the bits of LIGHT_ORIENTED, stays a finite float (exponent below 255).
+static_assert(0x41800000u + uint64_t(NORMAL_CODE_STEPS) * NORMAL_CODE_STEPS < 0x7F000000u, "finite");
+
+float point_light_type(const scene::PointLight& light) {
+    if (!light.normal) return float(LIGHT_POINT);
+    static_assert(std::bit_cast<uint32_t>(float(LIGHT_ORIENTED)) == 0x41800000u);
+    return std::bit_cast<float>(std::bit_cast<uint32_t>(float(LIGHT_ORIENTED)) + scene::normal_code(*light.normal));
+}
 
 LightBuffer upload_lights(const gpu::Context& ctx, const scene::Scene& scene, glm::dvec3 origin) {
     std::vector<shared::GpuLight> lights;
     for (const scene::PointLight& l : scene.point_lights)
         lights.push_back({glm::vec4(glm::vec3(l.position - origin), float(l.range.value_or(0.0))),
-                          glm::vec4(glm::vec3(l.color), float(LIGHT_POINT))});
+                          glm::vec4(glm::vec3(l.color), point_light_type(l))});
     for (const scene::DirectionalLight& l : scene.directional_lights)
         lights.push_back({glm::vec4(glm::vec3(-glm::normalize(l.direction)), 0.0f),
                           glm::vec4(glm::vec3(l.color), float(LIGHT_DIRECTIONAL))});

@@ -22,6 +22,9 @@ struct LightBuffer {
     uint32_t count = 0;
 };
 
+// GpuLight::color_type.w of a point light: LIGHT_POINT, or LIGHT_ORIENTED + its normal's code.
+float point_light_type(const scene::PointLight& light);
+
 // Point lights relative to `origin` (the camera), like the geometry.
 LightBuffer upload_lights(const gpu::Context& ctx, const scene::Scene& scene, glm::dvec3 origin);
 

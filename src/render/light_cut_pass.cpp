@@ -44,7 +44,8 @@ void LightCutPass::record(VkCommandBuffer cmd, const GBuffer& g, const LightTree
             create_compute_step(ctx_, "light_cut", gpu::shaders::light_cut_comp(), cut_bindings, sizeof(shared::TreeCut));
     zero_for_compute(cmd, l.pool_used);  // the pool is handed out from zero each frame
 
-    const shared::TreeCut push{tree.leaf_base, tree.lights, lights.count, 0u};  // as the lighting pass's
+    const shared::TreeCut push{tree.leaf_base, tree.lights, lights.count,
+                               tree.oriented ? 1u : 0u};  // as the lighting pass's
     const gpu::Pipeline& surface = surface_pipeline(g.precision);
     bind_compute_step(
         ctx_, cmd, surface,

@@ -9,6 +9,8 @@
 
 #include "gpu/context.h"
 #include "gpu/vk_check.h"
+#include "render/light_buffer.h"
+#include "scene/area_lights.h"
 
 namespace render {
 namespace {
@@ -19,6 +21,39 @@ float rounded_up(double x) {
     return double(out) < x ? std::nextafter(out, 3.4e38f) : out;
 }
 glm::vec3 rounded_up(glm::dvec3 x) { return {rounded_up(x.x), rounded_up(x.y), rounded_up(x.z)}; }
+// The nearest float at or below `x`.
+float rounded_down(double x) {
+    const float out = float(x);
+    return double(out) > x ? std::nextafter(out, -3.4e38f) : out;
+}
+
+// The cone of the emitter normals of node's lights (GpuNodeCone), and the type its representative
+// takes: an oriented light of the cone's axis where every light is oriented (the axis quantised as
+// a light's normal, so that the representative's normal lies in the cone), else a plain one. The
+// half-angle's cosine rounds down: the cone holds every normal.
+struct NodeCone {
+    shared::GpuNodeCone cone;
+    float type;
+};
+NodeCone normal_cone(const std::vector<scene::PointLight>& lights, const uint32_t* index, uint32_t count) {
+    glm::dvec3 sum(0.0);
+    bool isotropic = false, oriented = false;
+    for (uint32_t i = 0; i < count; ++i) {
+        const scene::PointLight& l = lights[index[i]];
+        if (l.normal)
+            sum += *l.normal, oriented = true;
+        else
+            isotropic = true;
+    }
+    if (!oriented) return {{glm::vec4(0.0f, 0.0f, 0.0f, float(CONE_ISOTROPIC))}, float(LIGHT_POINT)};
+    // Lights of both kinds, or normals that cancel: any direction.
+    if (isotropic || glm::length(sum) < 1e-9) return {{glm::vec4(0.0f, 0.0f, 0.0f, float(CONE_ANY))}, float(LIGHT_POINT)};
+    scene::PointLight axis;
+    axis.normal = scene::quantized_normal(glm::normalize(sum));
+    double least = 1.0;
+    for (uint32_t i = 0; i < count; ++i) least = std::min(least, glm::dot(*axis.normal, *lights[index[i]].normal));
+    return {{glm::vec4(glm::vec3(*axis.normal), rounded_down(std::max(least - 1e-6, -1.0)))}, point_light_type(axis)};
+}
 
 struct TreeBuilder {
     const std::vector<glm::vec3>& position;  // float, camera-relative: what the GPU holds
@@ -26,6 +61,7 @@ struct TreeBuilder {
     std::vector<uint32_t> order;     // light indices, permuted by the splits
     shared::GpuTreeNode* nodes;      // 2 x leaf_base, zeroed
     shared::GpuNodeSpread* spreads;  // leaf_base, zeroed
+    shared::GpuNodeCone* cones;      // leaf_base, where some light is oriented; else null
     uint32_t leaf_base;
 
     // Node k holds order[first, last); its subtree has `slots` leaves (a power of two).
@@ -120,8 +156,15 @@ struct TreeBuilder {
         const float reach_w = limited && unlimited ? float(TREE_REACH_MIXED)
                               : limited            ? float(reach)
                                                    : float(TREE_REACH_UNLIMITED);
-        nodes[k] = {glm::vec4(representative, range), glm::vec4(glm::vec3(color), float(LIGHT_POINT)),
-                    glm::vec4(lo, reach_w), glm::vec4(hi, float(count))};
+        // A leaf is its light; a node of oriented lights only is taken as one of its cone's axis.
+        float type = count == 1 ? point_light_type(lights[order[first_index]]) : float(LIGHT_POINT);
+        if (k < leaf_base && cones) {
+            const NodeCone c = normal_cone(lights, order.data() + first_index, count);
+            cones[k] = c.cone;
+            if (count > 1) type = c.type;
+        }
+        nodes[k] = {glm::vec4(representative, range), glm::vec4(glm::vec3(color), type), glm::vec4(lo, reach_w),
+                    glm::vec4(hi, float(count))};
         if (k < leaf_base) spreads[k] = spread;
     }
 };
@@ -132,14 +175,18 @@ uint32_t leaf_base_for(size_t lights) {
     return leaf_base;
 }
 
-// Builds the tree of `lights` into `nodes` (2 x leaf_base_for(lights)) and `spreads`
-// (leaf_base_for(lights)), both zeroed.
+bool any_oriented(const std::vector<scene::PointLight>& lights) {
+    return std::any_of(lights.begin(), lights.end(), [](const scene::PointLight& l) { return l.normal.has_value(); });
+}
+
+// Builds the tree of `lights` into `nodes` (2 x leaf_base_for(lights)), `spreads` and, where some
+// light is oriented, `cones` (leaf_base_for(lights) each), all zeroed.
 void build_tree_into(const std::vector<scene::PointLight>& lights, glm::dvec3 origin, shared::GpuTreeNode* nodes,
-                     shared::GpuNodeSpread* spreads) {
+                     shared::GpuNodeSpread* spreads, shared::GpuNodeCone* cones) {
     std::vector<glm::vec3> position(lights.size());
     for (size_t i = 0; i < lights.size(); ++i) position[i] = glm::vec3(lights[i].position - origin);
     const uint32_t leaf_base = leaf_base_for(lights.size());
-    TreeBuilder b{position, lights, std::vector<uint32_t>(lights.size()), nodes, spreads, leaf_base};
+    TreeBuilder b{position, lights, std::vector<uint32_t>(lights.size()), nodes, spreads, cones, leaf_base};
     std::iota(b.order.begin(), b.order.end(), 0u);
     b.build(1, 0, uint32_t(lights.size()), leaf_base);
 }
@@ -152,7 +199,8 @@ LightTreeNodes build_light_tree(const std::vector<scene::PointLight>& lights, gl
     out.leaf_base = leaf_base_for(lights.size());
     out.nodes.resize(2 * size_t(out.leaf_base));
     out.spreads.resize(out.leaf_base);
-    build_tree_into(lights, origin, out.nodes.data(), out.spreads.data());
+    if (any_oriented(lights)) out.cones.resize(out.leaf_base);
+    build_tree_into(lights, origin, out.nodes.data(), out.spreads.data(), out.cones.empty() ? nullptr : out.cones.data());
     return out;
 }
 
@@ -160,21 +208,28 @@ LightTree upload_light_tree(const gpu::Context& ctx, const scene::Scene& scene, 
     LightTree out;
     out.lights = uint32_t(scene.point_lights.size());
     out.leaf_base = leaf_base_for(scene.point_lights.size());
-    const uint64_t texels = TREE_NODE_TEXELS * 2 * uint64_t(out.leaf_base) + TREE_SPREAD_TEXELS * uint64_t(out.leaf_base);
+    out.oriented = any_oriented(scene.point_lights);
+    const uint64_t texels = TREE_NODE_TEXELS * 2 * uint64_t(out.leaf_base) +
+                            (TREE_SPREAD_TEXELS + (out.oriented ? 1 : 0)) * uint64_t(out.leaf_base);
     if (texels > ctx.properties.limits.maxTexelBufferElements)
         throw gpu::VulkanError("the light tree of " + std::to_string(out.lights) + " lights exceeds what " +
                                ctx.device_name() + " holds in one texel buffer; use fewer lights");
-    // One texel buffer: the nodes, then their spreads (node_spread in shaders/light_tree.glsl),
-    // built where the device reads them where it can (create_filled_buffer): one copy of the tree.
-    // Written once, walked by the cut pass for every tile: device-local.
+    // One texel buffer: the nodes, then their spreads (node_spread in shaders/light_tree.glsl) and
+    // cones (node_cone, only where some light is oriented), built where the device reads them
+    // where it can (create_filled_buffer): one copy of the tree. Written once, walked by the cut
+    // pass for every tile: device-local.
     const size_t node_bytes = 2 * size_t(out.leaf_base) * sizeof(shared::GpuTreeNode);
     const size_t spread_bytes = size_t(out.leaf_base) * sizeof(shared::GpuNodeSpread);
+    const size_t cone_bytes = out.oriented ? size_t(out.leaf_base) * sizeof(shared::GpuNodeCone) : 0;
     out.buffer = gpu::create_filled_buffer(
-        ctx, node_bytes + spread_bytes, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-        VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, [&](void* memory) {
+        ctx, node_bytes + spread_bytes + cone_bytes, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
+        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, [&](void* memory) {
             const auto start = std::chrono::steady_clock::now();
-            build_tree_into(scene.point_lights, origin, static_cast<shared::GpuTreeNode*>(memory),
-                            reinterpret_cast<shared::GpuNodeSpread*>(static_cast<char*>(memory) + node_bytes));
+            char* bytes = static_cast<char*>(memory);
+            build_tree_into(
+                scene.point_lights, origin, reinterpret_cast<shared::GpuTreeNode*>(bytes),
+                reinterpret_cast<shared::GpuNodeSpread*>(bytes + node_bytes),
+                out.oriented ? reinterpret_cast<shared::GpuNodeCone*>(bytes + node_bytes + spread_bytes) : nullptr);
             out.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
         });
     out.view = gpu::create_texel_view(ctx, out.buffer, VK_FORMAT_R32G32B32A32_SFLOAT);

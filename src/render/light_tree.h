@@ -22,8 +22,9 @@ namespace render {
 struct LightTreeNodes {
     std::vector<shared::GpuTreeNode> nodes;
     std::vector<shared::GpuNodeSpread> spreads;
-    uint32_t leaf_base = 1;  // a power of two, at least the point light count
-    uint32_t lights = 0;     // point lights in the tree
+    std::vector<shared::GpuNodeCone> cones;  // as spreads, where some light is oriented; else empty
+    uint32_t leaf_base = 1;                  // a power of two, at least the point light count
+    uint32_t lights = 0;                     // point lights in the tree
 };
 
 // Splits the lights at the median of their box's longest axis, recursively, into a complete
@@ -34,9 +35,10 @@ LightTreeNodes build_light_tree(const std::vector<scene::PointLight>& lights, gl
 
 struct LightTree {
     gpu::Buffer buffer;
-    gpu::BufferView view;  // RGBA32F texels: the nodes, then their spreads (shared.h)
+    gpu::BufferView view;  // RGBA32F texels: the nodes, their spreads, their cones (shared.h)
     uint32_t leaf_base = 1, lights = 0;
-    double build_ms = 0;  // host time of build_light_tree
+    bool oriented = false;  // some light is oriented: the buffer holds the nodes' cones
+    double build_ms = 0;    // host time of build_light_tree
 };
 LightTree upload_light_tree(const gpu::Context& ctx, const scene::Scene& scene, glm::dvec3 origin);
 

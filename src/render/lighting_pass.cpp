@@ -131,7 +131,9 @@ void LightingPass::record(VkCommandBuffer cmd, const Specialisation& spec, const
                                 VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
         }
         const shared::LightingStep step{
-            ranges[r], tree ? shared::TreeCut{tree->leaf_base, tree->lights, lights.count, 0u} : shared::TreeCut{},
+            ranges[r],
+            tree ? shared::TreeCut{tree->leaf_base, tree->lights, lights.count, tree->oriented ? 1u : 0u}
+                 : shared::TreeCut{},
             glm::uvec4(listed ? 1u : 0u, 0u, 0u, 0u)};
         vkCmdPushConstants(cmd, p.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof step, &step);
         if (listed)

@@ -79,11 +79,14 @@ nlohmann::json scene_report(const scene::PreparedScene& prepared, std::optional<
     j["objects"] = objects;
     nlohmann::json lights = nlohmann::json::array();
     for (const scene::PointLight& l : s.point_lights)
-        if (!l.generated)
-            lights.push_back({{"type", "point"},
-                              {"position", vec(l.position)},
-                              {"color", vec(l.color)},
-                              {"range", l.range ? nlohmann::json(*l.range) : nlohmann::json(nullptr)}});
+        if (!l.generated) {
+            nlohmann::json light = {{"type", "point"},
+                                    {"position", vec(l.position)},
+                                    {"color", vec(l.color)},
+                                    {"range", l.range ? nlohmann::json(*l.range) : nlohmann::json(nullptr)}};
+            if (l.normal) light["normal"] = vec(*l.normal);
+            lights.push_back(light);
+        }
     for (const scene::DirectionalLight& l : s.directional_lights)
         lights.push_back(
             {{"type", "directional"}, {"direction", vec(l.direction)}, {"color", vec(l.color)}, {"range", nullptr}});
@@ -98,6 +101,22 @@ nlohmann::json scene_report(const scene::PreparedScene& prepared, std::optional<
                               {"intensity_min", g.intensity_min},
                               {"intensity_max", g.intensity_max}});
     j["light_generators"] = generators;
+    nlohmann::json area_lights = nlohmann::json::array();
+    for (const scene::AreaLight& a : prepared.area_lights()) {
+        const char* shape = a.shape == scene::AreaShape::quad   ? "quad"
+                            : a.shape == scene::AreaShape::disc ? "disc"
+                                                                : "sphere";
+        nlohmann::json light = {{"type", shape},
+                                {"center", vec(a.center)},
+                                {"color", vec(a.radiance)},
+                                {"samples", a.samples},
+                                {"seed", a.seed}};
+        if (a.shape == scene::AreaShape::quad) light["u"] = vec(a.u), light["v"] = vec(a.v);
+        if (a.shape == scene::AreaShape::disc) light["normal"] = vec(a.normal);
+        if (a.shape != scene::AreaShape::quad) light["radius"] = a.radius;
+        area_lights.push_back(light);
+    }
+    j["area_lights"] = area_lights;
     nlohmann::json textures = nlohmann::json::array();
     for (const scene::Texture& t : s.textures)
         textures.push_back({{"name", t.name}, {"width", t.width}, {"height", t.height}});

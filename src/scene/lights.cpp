@@ -5,26 +5,9 @@
 #include <cstdint>
 
 #include "scene/meshes.h"
+#include "scene/split_mix.h"
 
 namespace scene {
-namespace {
-
-struct SplitMix64 {
-    std::uint64_t state;
-    std::uint64_t next() {
-        std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-        return z ^ (z >> 31);
-    }
-    double uniform(double lo, double hi) { return lo + (hi - lo) * double(next() >> 11) * 0x1.0p-53; }
-    glm::dvec3 uniform(glm::dvec3 lo, glm::dvec3 hi) {
-        const double x = uniform(lo.x, hi.x), y = uniform(lo.y, hi.y), z = uniform(lo.z, hi.z);
-        return {x, y, z};
-    }
-};
-
-}  // namespace
 
 std::vector<PointLight> generate_lights(const LightGenerator& g) {
     SplitMix64 rng{g.seed};

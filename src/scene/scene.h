@@ -87,7 +87,12 @@ struct PointLight {
     glm::dvec3 position{0.0};
     glm::dvec3 color{1.0};        // L_i, colour already multiplied by intensity
     std::optional<double> range;  // beyond it the light contributes nothing; none = infinite
-    bool generated = false;       // made by a LightGenerator: scene.json records the generator instead
+    bool generated = false;       // made by a LightGenerator or an AreaLight: scene.json records that instead
+    // An oriented emitter (a sample of an area light): it emits L_i max(normal . w, 0) in the
+    // direction w (unit, from the light), a Lambertian emitter's cosine; none = the same every way.
+    // Unit length and quantised as the GPU holds it (scene::quantized_normal, area_lights.h).
+    std::optional<glm::dvec3> normal;
+    int area_light = -1;  // the index of the AreaLight it is a sample of (Scene::area_lights), or -1
 };
 
 struct DirectionalLight {
@@ -106,6 +111,22 @@ struct LightGenerator {
     glm::dvec3 color_max{1.0};
     double intensity_min = 1.0;
     double intensity_max = 1.0;
+};
+
+enum class AreaShape { quad, disc, sphere };
+
+// An emitter of constant radiance L_e, lit into the scene as `samples` oriented point lights
+// (scene/area_lights.h), its exact light the integral over its surface (model/area_light.h).
+// Quads and discs emit from one side (that of `normal`), spheres outwards everywhere.
+struct AreaLight {
+    AreaShape shape = AreaShape::quad;
+    glm::dvec3 center{0.0};
+    glm::dvec3 u{1.0, 0.0, 0.0}, v{0.0, 0.0, 1.0};  // quad: its edges, corners at center +- u/2 +- v/2
+    glm::dvec3 normal{0.0, -1.0, 0.0};              // quad: unit(u x v); disc: as given (unit)
+    double radius = 0.5;                            // disc, sphere
+    glm::dvec3 radiance{1.0};                       // L_e: colour x intensity
+    int samples = 64;                               // point lights, each 1/samples of its area
+    std::uint64_t seed = 1;
 };
 
 struct Camera {
@@ -132,6 +153,7 @@ struct Scene {
     std::vector<PointLight> point_lights;  // explicit lights from the file
     std::vector<DirectionalLight> directional_lights;
     std::vector<LightGenerator> light_generators;  // expanded by scene::expand_light_generators
+    std::vector<AreaLight> area_lights;            // sampled by scene::expand_area_lights
     std::vector<Texture> textures;
     std::vector<std::string> warnings;  // repairs made while loading (one line each), for the user
     std::vector<std::string> files;     // every file it was read from: the scene file, a glTF, their buffers

@@ -90,6 +90,7 @@ std::vector<MemoryNeed> estimate_memory(const Scene& s, bool light_lists, const 
 
     std::uint64_t generated = 0;
     for (const LightGenerator& g : s.light_generators) generated += std::uint64_t(std::max(g.count, 0));
+    for (const AreaLight& a : s.area_lights) generated += std::uint64_t(std::max(a.samples, 0));
     const std::uint64_t lights = s.point_lights.size() + s.directional_lights.size() + generated;
     needs.push_back({file + (generated > s.point_lights.size() ? "light_generators" : "lights"),
                      std::to_string(lights) + " lights", mul_sat(lights, bytes_per_light)});

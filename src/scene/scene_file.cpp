@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <initializer_list>
 #include <limits>
+#include <numbers>
 #include <optional>
 #include <set>
 #include <utility>
@@ -17,6 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "scene/area_lights.h"
 #include "scene/bounded_read.h"
 #include "scene/camera.h"
 #include "scene/gltf_scene.h"
@@ -481,7 +483,7 @@ Object read_object(const Field& field) {
 
 void read_light(const Field& field, Scene& s) {
     enum class Type { point, directional };
-    const Members o(field, {"type", "position", "direction", "color", "intensity", "range"});
+    const Members o(field, {"type", "position", "direction", "normal", "color", "intensity", "range"});
     const Type type = o.require("type", "\"point\" or \"directional\"")
                           .choice<Type>({{"point", Type::point}, {"directional", Type::directional}});
 
@@ -501,10 +503,16 @@ void read_light(const Field& field, Scene& s) {
         light.position = o.require("position", "a point light needs a position").vec3(coordinate());
         light.color = radiance;
         if (auto f = o.find("range"); f && !f->json().is_null()) light.range = f->number(at_least(min_range));
+        if (auto f = o.find("normal"); f && !f->json().is_null()) {
+            const auto n = unit(f->vec3());
+            if (!n) f->fail("must be non-zero (the direction an oriented light faces)");
+            light.normal = quantized_normal(*n);
+        }
         s.point_lights.push_back(light);
     } else {
         if (auto f = o.find("position")) f->fail("only point lights have a position (a directional light has a direction)");
         if (auto f = o.find("range"); f && !f->json().is_null()) f->fail("only point lights have a range");
+        if (auto f = o.find("normal"); f && !f->json().is_null()) f->fail("only point lights have a normal");
         const Field f = o.require("direction", "a directional light needs a direction");
         const auto dir = unit(f.vec3());
         if (!dir) f.fail("must be non-zero");
@@ -540,10 +548,62 @@ LightGenerator read_light_generator(const Field& field) {
     return g;
 }
 
+AreaLight read_area_light(const Field& field) {
+    const Members o(field,
+                    {"type", "center", "u", "v", "normal", "radius", "color", "intensity", "power", "samples", "seed"});
+    AreaLight a;
+    a.shape = o.require("type", "\"quad\", \"disc\" or \"sphere\"")
+                  .choice<AreaShape>({{"quad", AreaShape::quad}, {"disc", AreaShape::disc}, {"sphere", AreaShape::sphere}});
+    const char* shape = a.shape == AreaShape::quad ? "a quad" : a.shape == AreaShape::disc ? "a disc" : "a sphere";
+    a.center = o.require("center", std::string(shape) + " needs a center").vec3(coordinate());
+    const auto only = [&](std::string_view key, bool allowed, const char* which) {
+        if (auto f = o.find(key); f && !allowed) f->fail(std::string("only ") + which + " (this is " + shape + ")");
+    };
+    only("u", a.shape == AreaShape::quad, "quads have edges u and v");
+    only("v", a.shape == AreaShape::quad, "quads have edges u and v");
+    only("normal", a.shape == AreaShape::disc, "discs have a normal (a quad faces u x v, a sphere outwards)");
+    only("radius", a.shape != AreaShape::quad, "discs and spheres have a radius");
+    if (a.shape == AreaShape::quad) {
+        a.u = o.require("u", "a quad's first edge").vec3(coordinate());
+        a.v = o.require("v", "a quad's second edge").vec3(coordinate());
+        const double lengths = glm::length(a.u) * glm::length(a.v);
+        const glm::dvec3 n = glm::cross(a.u, a.v);
+        // Edges within a millionth of a radian of parallel span no area worth sampling.
+        if (!(glm::length(n) > 1e-6 * lengths) || !std::isfinite(glm::length(n)))
+            field.fail_at("v", "is parallel to u or zero: the quad has no area");
+        a.normal = glm::normalize(n);
+    } else {
+        a.radius = o.require("radius", std::string(shape) + " needs a radius").number(extent());
+        if (a.shape == AreaShape::disc) {
+            const Field f = o.require("normal", "the side a disc emits to");
+            const auto n = unit(f.vec3());
+            if (!n) f.fail("must be non-zero");
+            a.normal = *n;
+        }
+    }
+    glm::dvec3 color(1.0);
+    if (auto f = o.find("color")) color = f->vec3(radiance_range());
+    const auto intensity = o.find("intensity"), power = o.find("power");
+    if (intensity && power) power->fail("give intensity (the radiance L_e) or power, not both");
+    // One-sided Lambertian emitters send pi L_e A; a sphere's every point does, over 4 pi r^2.
+    const double area = area_of(a);
+    if (!(area > 0.0) || !std::isfinite(area)) field.fail("has no area (or an area beyond a double)");
+    a.radiance = color * (intensity ? intensity->number(radiance_range())
+                          : power   ? power->number(radiance_range()) / (std::numbers::pi * area)
+                                    : 1.0);
+    if (auto f = o.find("samples")) a.samples = static_cast<int>(f->integer(1, max_generated_lights));
+    if (auto f = o.find("seed")) a.seed = f->integer(0, std::numeric_limits<std::uint64_t>::max());
+    const double peak = std::max({a.radiance.x, a.radiance.y, a.radiance.z});
+    if (!(peak * area <= max_radiance))
+        field.fail_at(power ? "power" : "intensity",
+                      "L_e x area must be <= 1e+12, as a point light's colour (got " + format_number(peak * area) + ")");
+    return a;
+}
+
 Scene read_scene(const Field& root, const MemoryBudget& budget) {
     // source, textures and warnings: what a render's scene.json adds for people, not read back.
     const Members o(root, {"image", "background", "camera", "shading", "attenuation", "fog", "objects", "lights",
-                           "light_generators", "gltf", "source", "textures", "warnings"});
+                           "light_generators", "area_lights", "gltf", "source", "textures", "warnings"});
     Scene s;
     if (auto f = o.find("gltf")) {
         // Relative to the scene file; the file's own camera is used unless "camera" overrides it.
@@ -576,8 +636,8 @@ Scene read_scene(const Field& root, const MemoryBudget& budget) {
     if (auto f = o.find("fog")) s.fog = read_fog(*f);
     if (auto f = o.find("objects"))
         for (const Field& e : f->elements()) s.objects.push_back(read_object(e));
-    if (o.find("gltf") && !o.find("lights") && !o.find("light_generators") && s.point_lights.empty() &&
-        s.directional_lights.empty())
+    if (o.find("gltf") && !o.find("lights") && !o.find("light_generators") && !o.find("area_lights") &&
+        s.point_lights.empty() && s.directional_lights.empty())
         s.warnings.push_back(root.source() + ": the scene has no lights (neither the glTF file nor \"lights\")");
     if (auto f = o.find("lights"))
         for (const Field& e : f->elements()) read_light(e, s);
@@ -589,6 +649,18 @@ Scene read_scene(const Field& root, const MemoryBudget& budget) {
             if (total > max_generated_lights)
                 e.fail_at("count", "the generators' counts add up to " + std::to_string(total) + ", more than the " +
                                        std::to_string(max_generated_lights) + " generated lights a scene may have");
+        }
+    }
+    if (auto f = o.find("area_lights")) {
+        std::uint64_t total = 0;
+        for (const LightGenerator& g : s.light_generators) total += std::uint64_t(g.count);
+        for (const Field& e : f->elements()) {
+            s.area_lights.push_back(read_area_light(e));
+            total += std::uint64_t(s.area_lights.back().samples);
+            if (total > max_generated_lights)
+                e.fail_at("samples", "the generators' counts and the area lights' samples add up to " +
+                                         std::to_string(total) + ", more than the " + std::to_string(max_generated_lights) +
+                                         " generated lights a scene may have");
         }
     }
     return s;
