@@ -38,7 +38,8 @@ void main() {
     uint range_end = min(light_count(frame), range.range.y);
     if (all(lessThanEqual(lo, hi)))  // some surface under this coarse tile
         for (uint i = range.range.x; i < range_end && listed <= TILE_LIGHT_CAPACITY; ++i) {
-            if (!light_reaches_box(texelFetch(lights, int(2u * i)), lo, hi)) continue;
+            vec4 color_type = spec_oriented && oriented_lights(frame) ? texelFetch(lights, int(2u * i + 1u)) : vec4(0.0);
+            if (!light_lights_box(texelFetch(lights, int(2u * i)), color_type, lo, hi)) continue;
             if (listed < TILE_LIGHT_CAPACITY) coarse_light[coarse * TILE_LIGHT_CAPACITY + listed] = i;
             ++listed;  // stops at capacity + 1: the mark of an overflowed list
         }

@@ -38,9 +38,13 @@ bool allocate(uint count, out uint offset) {
     }
 }
 
-bool reaches_tile(vec4 position_range) {
+// Light i: its texels, and whether it lights some point of the tile's slices.
+bool reaches_tile(uint i) {
+    vec4 position_range = texelFetch(lights, int(2u * i));
+    vec4 color_type = spec_oriented && oriented_lights(frame) ? texelFetch(lights, int(2u * i + 1u)) : vec4(0.0);
     bool reaches = false;
-    for (int k = 0; k < CULL_SLICES; ++k) reaches = reaches || light_reaches_box(position_range, lo[k], hi[k]);
+    for (int k = 0; k < CULL_SLICES; ++k)
+        reaches = reaches || light_lights_box(position_range, color_type, lo[k], hi[k]);
     return reaches;
 }
 
@@ -72,7 +76,7 @@ void main() {
         listed = first_range ? 0u : stored.w;
         for (uint k = first; k < end; ++k) {
             uint i = every_light ? k : texelFetch(coarse_light, base + int(k)).x;
-            listed += reaches_tile(texelFetch(lights, int(2u * i))) ? 1u : 0u;
+            listed += reaches_tile(i) ? 1u : 0u;
         }
         if ((step.phase.x & CULL_COPY) == 0u) {
             if (in_image) tile_list[tile].list.w = listed;
@@ -94,9 +98,8 @@ void main() {
         uint slot = list.w;
         for (uint k = first; k < end; ++k) {
             uint i = every_light ? k : texelFetch(coarse_light, base + int(k)).x;
-            vec4 position_range = texelFetch(lights, int(2u * i));
-            if (!reaches_tile(position_range)) continue;
-            pool[2u * slot] = position_range;
+            if (!reaches_tile(i)) continue;
+            pool[2u * slot] = texelFetch(lights, int(2u * i));
             pool[2u * slot + 1u] = texelFetch(lights, int(2u * i + 1u));
             ++slot;
         }

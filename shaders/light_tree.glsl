@@ -169,12 +169,54 @@ vec3 cluster_correction(Surface s, uint k, vec3 d, FrameParams frame) {
     return frame.weights.y * s.albedo * term;
 }
 
+// S x for the spread S of one channel, its texels a = (Sxx, Syy, Szz, .), b = (Sxy, Sxz, Syz, .).
+vec3 spread_times(vec4 a, vec4 b, vec3 x) {
+    return vec3(dot(vec3(a.x, b.x, b.y), x), dot(vec3(b.x, a.y, b.z), x), dot(vec3(b.y, b.z, a.z), x));
+}
+
+// The same for a node of oriented lights that all face one way, n_e (a planar emitter's samples,
+// GpuNodeCone's w = 1): one light of colour L at p gives L beta rho g(p) with the emitter's
+// cosine in the kernel, g(p) = -(n.d)(n_e.d) / r^4 (d = p - x, both cosines positive), and about
+// c, with A = n.d, B = n_e.d,
+//   grad g = -(B n + A n_e) / r^4 + 4 A B d / r^6,
+//   tr(H S) = -2 n.S.n_e / r^4 + 8 (B n + A n_e).S.d / r^6 + 4 A B tr(S) / r^6 - 24 A B d.S.d / r^8.
+vec3 planar_cluster_correction(Surface s, uint k, vec3 d, vec3 emitter, FrameParams frame) {
+    float r2 = dot(d, d), a_ = dot(s.normal, d), b_ = dot(emitter, d);
+    float inv4 = 1.0 / (r2 * r2), inv6 = inv4 / r2, inv8 = inv6 / r2;
+    vec3 mixed = b_ * s.normal + a_ * emitter;
+    vec3 grad = -mixed * inv4 + (4.0 * a_ * b_ * inv6) * d;
+    vec4 first_z = node_spread(k, 6u);
+    vec3 term;
+    for (uint ch = 0u; ch < 3u; ++ch) {
+        vec4 a = node_spread(k, 2u * ch), b = node_spread(k, 2u * ch + 1u);
+        vec3 spread_d = spread_times(a, b, d);
+        float trace_h_s = -2.0 * dot(s.normal, spread_times(a, b, emitter)) * inv4 + 8.0 * dot(mixed, spread_d) * inv6 +
+                          4.0 * a_ * b_ * (a.x + a.y + a.z) * inv6 - 24.0 * a_ * b_ * dot(d, spread_d) * inv8;
+        term[ch] = dot(grad, vec3(a.w, b.w, first_z[ch])) + 0.5 * trace_h_s;
+    }
+    return frame.weights.y * s.albedo * term;
+}
+
+// Node k's lights all face one way (GpuNodeCone's w = 1 exactly, which no wider cone rounds to):
+// that way, its cone's axis; else 0.
+vec3 planar_emitter(uint k) {
+    if (cut.oriented == 0u) return vec3(0.0);
+    vec4 cone = node_cone(k);
+    return cone.w == 1.0 ? cone.xyz : vec3(0.0);
+}
+
 // A cut's entry of type LIGHT_CLUSTER: node k's representative (position_range.xyz, k in .w) as a
-// light of the node's colour, plus cluster_correction.
+// light of the node's colour, plus cluster_correction (for a planar emitter's samples, the
+// representative with their cosine, plus planar_cluster_correction).
 vec3 shade_cluster(Surface s, vec3 v, vec4 position_range, vec4 color_type, FrameParams frame) {
     vec3 d;
+    uint k = uint(position_range.w);
     vec3 first = point_light(s, v, position_range.xyz, color_type.rgb, frame, d);
-    return first + cluster_correction(s, uint(position_range.w), d, frame);
+    vec3 emitter = planar_emitter(k);
+    if (emitter == vec3(0.0)) return first + cluster_correction(s, k, d, frame);
+    float r = length(d);
+    float cosine = max(-dot(emitter, r > 0.0 ? d / r : s.normal), 0.0);
+    return first * cosine + planar_cluster_correction(s, k, d, emitter, frame);
 }
 
 // c^e for 0 <= c <= 1, with 0^0 = 1.
@@ -242,16 +284,27 @@ vec3 specular_remainder(TileSurface t, uint k, vec3 color, NodeBounds b, FramePa
 // |grad g| <= 2 / r^3; the last two bound what the moments' rounding to float changes
 // (2 dF / r^3 + 3 sqrt(3) dS / r^4). Times beta rho; the specular part keeps the centroid's light,
 // with the smaller of its interval bound and specular_remainder.
-vec3 cluster_error(TileSurface t, uint k, vec3 color, NodeBounds b, FrameParams frame) {
+//
+// For a planar emitter's samples (`planar`, the node's lights facing one way, and `emitter_least`
+// the least of their cosine over the boxes, which must be > 0 for the kernel to be smooth), g has
+// the emitter's cosine in it: g = -(1/2) d.M.d / r^4, M = n n_e^T + n_e n^T, whose eigenvalues'
+// magnitudes sum to 2; for each term (e.d)^2 / r^4, the derivatives of 1 / r^2 along a line,
+// at most (k + 1)! / r^(k+2), give |D^3| <= 264 / r^5, |H| <= 38 / r^4, |grad| <= 6 / r^3, so
+// the remainder is 44 T / r^5 and the rounding 6 dF / r^3 + 33 dS / r^4. The specular part keeps
+// its interval bound.
+vec3 cluster_error(TileSurface t, uint k, vec3 color, NodeBounds b, bool planar, float emitter_least,
+                   FrameParams frame) {
     if (attenuation_model(frame) != ATTENUATION_INVERSE_SQUARE || b.cosine_dots.x <= 0.0 ||
-        b.d_min <= float(MIN_LIGHT_DISTANCE))
+        b.d_min <= float(MIN_LIGHT_DISTANCE) || (planar && emitter_least <= 0.0))
         return vec3(-1.0);
     float r = b.d_min;
     vec4 third = node_spread(k, 7u);
-    vec3 rounding = color * ((2.0 * node_spread(k, 6u).w + 5.2 * third.w / r) / (r * r * r));
-    vec3 diffuse = 4.0 * third.rgb / (r * r * r * r * r) + rounding;
+    vec2 gradient_hessian = planar ? vec2(6.0, 33.0) : vec2(2.0, 5.2);
+    vec3 rounding =
+        color * ((gradient_hessian.x * node_spread(k, 6u).w + gradient_hessian.y * third.w / r) / (r * r * r));
+    vec3 diffuse = (planar ? 44.0 : 4.0) * third.rgb / (r * r * r * r * r) + rounding;
     vec3 specular = color * (b.specular_most - b.specular_least);
-    vec3 lobe = specular_remainder(t, k, color, b, frame);
+    vec3 lobe = planar ? vec3(-1.0) : specular_remainder(t, k, color, b, frame);
     if (lobe.x >= 0.0) specular = min(specular, lobe);
     vec3 error = frame.weights.y * t.albedo_hi.rgb * diffuse + specular;
     return any(isinf(error)) || any(isnan(error)) ? vec3(-1.0) : error;
@@ -290,11 +343,13 @@ uint judge_node(TileSurface t, Surface s, vec3 v, uint k, vec3 threshold, float 
     // Oriented lights give between the least and the greatest emitter cosine times that, and so
     // does the representative: of the cone's axis where every light is oriented, else isotropic
     // (cosine 1). Only isotropic lights have the Taylor estimate.
-    bool isotropic = true;
+    bool isotropic = true, planar = false;
+    vec2 cosine = vec2(1.0);
     if (cut.oriented != 0u) {
         vec4 cone = node_cone(k);
         isotropic = cone.w > 1.5;
-        vec2 cosine = isotropic ? vec2(1.0) : emitter_bounds(t, lo_reach.xyz, hi_count.xyz, cone);
+        planar = cone.w == 1.0;
+        cosine = isotropic ? vec2(1.0) : emitter_bounds(t, lo_reach.xyz, hi_count.xyz, cone);
         if (cosine.y <= 0.0) return NODE_SKIP;  // every light faces away from every point of t
         b.most *= cosine.y;
         b.specular_most *= cosine.y;
@@ -317,9 +372,9 @@ uint judge_node(TileSurface t, Surface s, vec3 v, uint k, vec3 threshold, float 
     estimate = point_light(s, v, position_range.xyz, color_type.rgb, frame, d);
     if (!isotropic) estimate *= emitter_cosine(color_type, length(d) > 0.0 ? normalize(d) : s.normal);
     error = color_type.rgb * (b.most - b.least);
-    vec3 taylor = isotropic ? cluster_error(t, k, color_type.rgb, b, frame) : vec3(-1.0);
+    vec3 taylor = isotropic || planar ? cluster_error(t, k, color_type.rgb, b, planar, cosine.x, frame) : vec3(-1.0);
     if (taylor.x >= 0.0 && taylor.x + taylor.y + taylor.z < error.x + error.y + error.z) {
-        estimate += cluster_correction(s, k, d, frame);
+        estimate += planar ? planar_cluster_correction(s, k, d, node_cone(k).xyz, frame) : cluster_correction(s, k, d, frame);
         error = taylor;
         position_range.w = float(k);
         color_type.w = float(LIGHT_CLUSTER);

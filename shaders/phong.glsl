@@ -173,3 +173,15 @@ bool light_reaches_box(vec4 position_range, vec3 lo, vec3 hi) {
     vec3 outside = max(max(lo - position_range.xyz, position_range.xyz - hi), vec3(0.0));
     return dot(outside, outside) < position_range.w * position_range.w;
 }
+
+// Whether a light may light a point of the box [lo, hi]: in reach (light_reaches_box) and, for an
+// oriented light, with a point of the box on or in front of its plane (behind it, its cosine is 0;
+// on it, a point at the light itself is lit along its normal). Never rejects a light that lights a
+// point of the box.
+bool light_lights_box(vec4 position_range, vec4 color_type, vec3 lo, vec3 hi) {
+    if (!light_reaches_box(position_range, lo, hi)) return false;
+    if (!is_oriented(color_type)) return true;
+    vec3 n = emitter_normal(color_type.w);
+    vec3 farthest = max(n * lo, n * hi);  // per axis, the box's greatest n_i x_i
+    return farthest.x + farthest.y + farthest.z >= dot(n, position_range.xyz);
+}

@@ -146,7 +146,7 @@ struct FrameParams {
     vec4 fog_range;         // x = start, y = end
     vec4 background;        // rgb
     uvec4 modes;            // x = SPECULAR_*, y = ATTENUATION_*, z = fog enabled (0/1), w = light count
-    uvec4 extent;           // x = width, y = height
+    uvec4 extent;           // x = width, y = height, z = 1 where some point light is oriented
     vec4 far_field;         // x = E, the light tree's per-pixel relative error bound (deferred-tree)
 };
 
@@ -155,6 +155,7 @@ struct FrameParams {
 uint light_count(FrameParams f) { return f.modes.w; }
 bool fog_enabled(FrameParams f) { return f.modes.z != 0u; }
 float tree_error(FrameParams f) { return f.far_field.x; }
+bool oriented_lights(FrameParams f) { return f.extent.z != 0u; }
 #endif
 
 // One light as two RGBA32F texels of a uniform texel buffer (lavapipe reads texel buffers faster
@@ -248,8 +249,9 @@ struct GpuNodeSpread {
 #define TREE_SPREAD_TEXELS 8
 // The emitter normals of node k's lights (k < leaf_base; after the spreads, only where some light
 // is oriented, TreeCut.oriented): every light's normal is within the angle acos(w) of the unit
-// axis xyz, or w is CONE_ISOTROPIC (no light is oriented: each emits alike every way) or CONE_ANY
-// (isotropic and oriented lights both, or normals every way).
+// axis xyz (w = 1 exactly: every light faces the axis, a planar emitter's samples), or w is
+// CONE_ISOTROPIC (no light is oriented: each emits alike every way) or CONE_ANY (isotropic and
+// oriented lights both, or normals every way).
 struct GpuNodeCone {
     vec4 cone;
 };

@@ -257,6 +257,27 @@ TEST_F(AreaLightsGpu, OrientedLightsMatchTheModelInEveryMethod) {
     }
 }
 
+// A tile behind every oriented light's plane lists none of them: a quad facing the sky over the
+// scene leaves every tile the one isotropic light.
+TEST_F(AreaLightsGpu, LightsFacingAwayFromATileAreCulled) {
+    scene::Scene s = lit_by_area_lights(100);
+    scene::AreaLight up = quad_light(100);
+    up.v = -up.v;  // u x v now points up, away from everything drawn
+    up.normal = -up.normal;
+    s.area_lights = {up};
+    s.point_lights.push_back({{-2.0, 2.5, 2.0}, {1.0, 1.0, 1.0}, std::nullopt});
+    const scene::PreparedScene prepared = scene::prepare(s);
+    const render::Frame f = test_support::gpu().renderer->render(prepared, {render::Method::deferred});
+    EXPECT_GT(f.stats.covered_tiles, 0);
+    EXPECT_EQ(f.stats.max_lights_per_tile, 1) << "the quad's 100 samples face away from every tile";
+    const test_support::Comparison c = test_support::compare_with_model(f, prepared);
+    EXPECT_LE(c.max_relative_error, test_support::lighting_tolerance(s));
+    // Turned to face the scene, they are listed.
+    s.area_lights = {quad_light(100)};
+    const render::Frame lit = test_support::gpu().renderer->render(scene::prepare(s), {render::Method::deferred});
+    EXPECT_GT(lit.stats.max_lights_per_tile, 1);
+}
+
 // The model's oriented lights differ from isotropic ones where it matters: a sample's cosine
 // halves what it gives at 60 degrees, and nothing lights the emitter's back.
 TEST(AreaLights, AnOrientedLightEmitsLambertsCosine) {

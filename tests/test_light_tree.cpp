@@ -418,6 +418,33 @@ TEST_F(LightTree, TheRemainderBoundIsNearlyReachedAndHolds) {
     }
 }
 
+TEST_F(LightTree, ThePlanarEmittersRemainderBoundHolds) {
+    // The three lights in a line, oriented down, as a planar emitter's samples are: the node's
+    // estimate has the emitter's cosine in its kernel, and its remainder bound 44 T / r^5 (a bound
+    // of the kernel's third derivative from the product rule, looser than the isotropic one).
+    scene::Scene s = test_support::small_scene(48, 30);
+    s.camera.position = {0.0, 4.0, 0.5};
+    s.camera.target = {0.0, 0.0, 0.0};
+    s.shading.ambient = {0.0, 0.0, 0.0};
+    s.objects.resize(1);
+    s.objects[0].material.specular = {0.0, 0.0, 0.0};
+    const glm::dvec3 down(0.0, -1.0, 0.0);
+    s.point_lights = {{{0.0, 1.1, 0.0}, {1.0, 1.0, 1.0}, std::nullopt, false, down},
+                      {{0.001, 0.95, 0.0}, {1.0, 1.0, 1.0}, std::nullopt, false, down},
+                      {{-0.001, 0.95, 0.0}, {1.0, 1.0, 1.0}, std::nullopt, false, down}};
+    for (double error : {0.3, 1.0}) {
+        const render::Frame f = render_tree(s, error);
+        const BoundCheck c = check_bound(f, s);
+        std::printf("three oriented lights in a line, E %.1f: max rel %.3e, bound %.3e, measured / bound up to %.3f\n",
+                    error, c.max_relative, c.max_reported, c.tightest);
+        expect_bound_holds(c, error, "three oriented lights, E " + std::to_string(error));
+        EXPECT_GT(c.max_reported, 0.0) << "the node is taken as one estimate";
+        // On the lights' axis the kernel's third derivative is 24 / r^5, 11 x below the bound's
+        // 264 / r^5: measured 0.033 of the bound.
+        EXPECT_GT(c.tightest, 0.02) << "the bound is no looser than the product rule makes it";
+    }
+}
+
 TEST_F(LightTree, TheSpecularRemainderBoundIsNearlyReachedAndHolds) {
     // Two lights side by side, 0.02 apart, one unit from the floor along the mirrored view
     // direction of the image's middle pixel (a tile's middle), on a floor of Phong's specular

@@ -14,6 +14,7 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
+#include "bench/area_study.h"
 #include "bench/merge.h"
 #include "bench/result_columns.h"
 #include "bench/results_file.h"
@@ -45,7 +46,11 @@ std::string bench_help() {
            "\n"
            "  --scene FILE         a sweep of this one scene (at the default scene's settings)\n"
            "  --scenes LIST        of the default sweep's scenes, only these: default,many_lights,\n"
-           "                       narrow_highlights\n"
+           "                       narrow_highlights; or 'area' alone: how many point lights the area\n"
+           "                       lights of assets/area_lights.json need, each method's time and error\n"
+           "                       against their integrals (--lights: the samples per area light, default\n"
+           "                       16..16384; --cutoff, --error, --methods, --size, --frames apply) into\n"
+           "                       DIR/area_lights.json and area_lights.csv\n"
            "  --methods LIST       comma-separated, from:\n"
            "                       " +
            render::method_names(",") + "\n" +
@@ -373,8 +378,77 @@ void run_report(const Flags& flags, const std::string& out, const std::string& t
     }
 }
 
-const std::vector<std::string> output_names = {"results.json", "results.csv", "images/",
-                                               "charts/",      "report.html", "roofline.json"};
+const std::vector<std::string> output_names = {"results.json", "results.csv",   "images/",          "charts/",
+                                               "report.html",  "roofline.json", "area_lights.json", "area_lights.csv"};
+
+// --scenes area: how many point lights assets/area_lights.json's area lights need, for each
+// method (bench/area_study.h), into DIR/area_lights.json and .csv.
+int area_study(const Flags& flags) {
+    for (const char* flag : {"scene", "tessellation", "density", "shard", "roofline"})
+        if (flags.has(flag)) throw CliError(std::string("--") + flag + ": not with --scenes area");
+    bench::AreaStudyOptions o;
+    if (flags.has("quick")) o.samples = {4, 16}, o.width = 64, o.height = 36, o.frames = 1;
+    if (auto v = flags.text("lights")) o.samples = parse_list<int>("lights", *v, 1, 1000000);
+    if (auto v = flags.text("cutoff")) o.cutoffs = parse_list<double>("cutoff", *v, 0.0, 1e30);
+    if (auto v = flags.text("error")) o.tree_errors = parse_list<double>("error", *v, 0.0, 1.0);
+    if (auto m = flags.text("methods")) {
+        o.methods.clear();
+        std::stringstream items(*m);
+        for (std::string item; std::getline(items, item, ',');) {
+            auto method = render::parse_method(item);
+            if (!method || !render::is_deferred(*method) || *method == render::Method::reference)
+                throw CliError("--methods: '" + item + "' is not one of deferred-naive,deferred,deferred-tree");
+            o.methods.push_back(*method);
+        }
+    }
+    if (auto size = flags.size("size", scene::max_image_edge)) std::tie(o.width, o.height) = *size;
+    o.frames = int(flags.integer("frames", 1, 1000).value_or(o.frames));
+    const scene::MemoryBudget budget = memory_budget(flags);
+    const std::string file = SHADELAB_SOURCE_DIR "/assets/area_lights.json";
+    scene::Scene base = scene::load_scene_file(file, budget);
+    base.source = "assets/area_lights.json";
+    const int largest = *std::max_element(o.samples.begin(), o.samples.end());
+    if (uint64_t(largest) * base.area_lights.size() > scene::max_generated_lights)
+        throw CliError("--lights: " + std::to_string(largest) + " samples for each of " +
+                       std::to_string(base.area_lights.size()) + " area lights are more than the " +
+                       std::to_string(scene::max_generated_lights) + " generated lights a scene may have");
+    scene::Scene biggest = base;
+    biggest.width = o.width, biggest.height = o.height;
+    for (scene::AreaLight& a : biggest.area_lights) a.samples = largest;
+    scene::check_scene_budget(biggest, budget, true, flags.has("size") ? "--size" : "the study's size");
+    const std::string out = flags.text("out").value_or("out/bench");
+    io::OutputDir staging(out, output_names);
+    auto ctx = gpu::create_context({flags.text("device").value_or(""), flags.has("validate")});
+    std::fprintf(stderr, "shadelab bench: area lights, %zu sample counts, %dx%d, on %s\n", o.samples.size(), o.width,
+                 o.height, ctx->device_name().c_str());
+    const nlohmann::json study = bench::run_area_study(*ctx, base, o, [](size_t k, size_t n, const std::string& id) {
+        std::fprintf(stderr, "shadelab bench: [%zu/%zu] %s\n", k + 1, n, id.c_str());
+    });
+    if (ctx->validation->errors > 0)
+        throw std::runtime_error(std::to_string(ctx->validation->errors.load()) +
+                                 " Vulkan validation errors; nothing written");
+    nlohmann::json j = {{"shadelab_area_study", 1},
+                        {"machine",
+                         {{"device", ctx->device_name()},
+                          {"driver", ctx->driver_info},
+                          {"cpu", cpu_name()},
+                          {"commit", source_commit()},
+                          {"date", now_utc()}}},
+                        {"scene", base.source},
+                        {"width", o.width},
+                        {"height", o.height},
+                        {"frames", o.frames}};
+    j.update(study);
+    io::write_json(staging.file("area_lights.json"), j);
+    write_text(staging.file("area_lights.csv"), bench::area_study_csv(study["rows"]));
+    staging.commit();
+    for (const auto& [setting, n] : study["first_samples_within_1pct_rmse"].items())
+        std::fprintf(stderr, "shadelab bench: %s: %s\n", setting.c_str(),
+                     n.is_null() ? "never within 1% RMSE of the exact image here"
+                                 : ("within 1% RMSE from " + n.dump() + " samples per area light").c_str());
+    std::fprintf(stderr, "shadelab bench: wrote %s/area_lights.json and area_lights.csv\n", out.c_str());
+    return 0;
+}
 
 // --merge DIR... [--out DIR] [--no-report]: the shards' rows and images into one output folder.
 int merge(const std::vector<std::string>& args) {
@@ -426,6 +500,10 @@ int run_bench(const std::vector<std::string>& args) {
                       {"scene", "scenes", "methods", "lights", "tessellation", "cutoff", "error", "density", "size",
                        "frames", "device", "max-memory", "out", "shard"},
                       {"quick", "no-report", "validate", "roofline"});
+    if (auto names = flags.text("scenes");
+        names && (*names == "area" || names->find("area,") != std::string::npos || names->ends_with(",area")))
+        return *names == "area" ? area_study(flags)
+                                : throw CliError("--scenes: 'area' is a study of its own; give it alone");
     bench::SweepOptions o = bench::default_sweep(flags.has("quick"), SHADELAB_SOURCE_DIR "/assets");
     apply_scene_flags(flags, o);
     if (auto v = flags.text("shard")) std::tie(o.shard_index, o.shard_count) = parse_shard(*v);

@@ -33,6 +33,9 @@ std::string render_help() {
            "                   att(r) max(L_i) <= E (overrides the scene's attenuation.cutoff)\n"
            "  --error E        deferred-tree's bound, 0..1: each pixel proves |tree - exact| <= E x exact\n"
            "                   (overrides the scene's attenuation.tree_error; default 0.05)\n"
+           "  --area-lights A  samples | integrals: how the reference method shades area lights, as\n"
+           "                   their point-light samples (default) or as the integrals the samples\n"
+           "                   converge to (the exact image; timings.json: their error estimate)\n"
            "  --no-specialise  keep every lighting feature decided at run time (for measuring)\n"
            "  --gbuffer P      fp32 | fp16: precision of G-buffer positions and normals; default fp32;\n"
            "                   fp16 falls back to fp32 with a warning where the scene reaches more\n"
@@ -95,7 +98,7 @@ int run_render(const std::vector<std::string>& args) {
     }
     const Flags flags(args,
                       {"scene", "method", "size", "lights", "cutoff", "error", "frames", "exposure", "device", "gbuffer",
-                       "max-memory", "check-pixels", "out"},
+                       "max-memory", "check-pixels", "area-lights", "out"},
                       {"validate", "no-specialise"});
     const render::Method method = [&] {
         const std::string name = flags.text("method").value_or("deferred");
@@ -119,6 +122,12 @@ int run_render(const std::vector<std::string>& args) {
     if (check_pixels > 0 && (!render::is_deferred(method) || method == render::Method::reference))
         throw CliError("--check-pixels: " + render::method_name(method) +
                        " has no G-buffer to shade the model on; use a deferred method");
+    const std::string area_lights = flags.text("area-lights").value_or("samples");
+    if (area_lights != "samples" && area_lights != "integrals")
+        throw CliError("--area-lights: '" + area_lights + "' is not samples or integrals");
+    if (area_lights == "integrals" && method != render::Method::reference)
+        throw CliError("--area-lights integrals: only the reference method integrates area lights (got --method " +
+                       render::method_name(method) + ")");
     const scene::MemoryBudget budget = memory_budget(flags);
     const std::string out_path = flags.text("out").value_or("out");
     check_out_path(out_path);
@@ -160,8 +169,12 @@ int run_render(const std::vector<std::string>& args) {
                  render::method_name(method).c_str(), ctx->device_name().c_str());
 
     render::Renderer renderer(*ctx);
-    const render::Frame frame =
-        renderer.render(prepared, {method, frames, !flags.has("no-specialise"), frames > 1 ? 1 : 0, precision == "fp16"});
+    render::RenderOptions options{method, frames, !flags.has("no-specialise"), frames > 1 ? 1 : 0, precision == "fp16"};
+    options.area_integrals = area_lights == "integrals";
+    if (options.area_integrals && !prepared.area_lights().empty())
+        std::fprintf(stderr, "shadelab render: integrating %zu area lights at every pixel on the CPU...\n",
+                     prepared.area_lights().size());
+    const render::Frame frame = renderer.render(prepared, options);
     if (!frame.gbuffer_fallback.empty())
         std::fprintf(stderr, "shadelab render: warning: --gbuffer fp16: %s; rendering with fp32\n",
                      frame.gbuffer_fallback.c_str());

@@ -1,6 +1,7 @@
 #include "gpu/barriers.h"
 
 #include "gpu/barrier_log.h"
+#include "gpu/resources.h"
 
 namespace gpu {
 namespace {
@@ -49,15 +50,6 @@ bool next_use(ResourceState& s, const Access& next, VkImageLayout layout, bool d
     s.layout = layout;
     // Nothing before it and no layout to change: the first write of a buffer needs no barrier.
     return earlier != VK_PIPELINE_STAGE_2_NONE || d.old_layout != d.new_layout;
-}
-
-VkImageAspectFlags aspect_of(VkFormat format) {
-    switch (format) {
-        case VK_FORMAT_D16_UNORM:
-        case VK_FORMAT_D32_SFLOAT:
-        case VK_FORMAT_X8_D24_UNORM_PACK32: return VK_IMAGE_ASPECT_DEPTH_BIT;
-        default: return VK_IMAGE_ASPECT_COLOR_BIT;
-    }
 }
 
 }  // namespace

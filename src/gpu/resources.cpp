@@ -57,15 +57,16 @@ Handle<VkDeviceMemory, vkFreeMemory> allocate(const Context& ctx, const VkMemory
     return memory;
 }
 
+}  // namespace
+
 VkImageAspectFlags aspect_of(VkFormat format) {
     switch (format) {
+        case VK_FORMAT_D16_UNORM:
         case VK_FORMAT_D32_SFLOAT:
-        case VK_FORMAT_D16_UNORM: return VK_IMAGE_ASPECT_DEPTH_BIT;
+        case VK_FORMAT_X8_D24_UNORM_PACK32: return VK_IMAGE_ASPECT_DEPTH_BIT;
         default: return VK_IMAGE_ASPECT_COLOR_BIT;
     }
 }
-
-}  // namespace
 
 std::optional<uint32_t> choose_memory_type(const VkPhysicalDeviceMemoryProperties& properties, uint32_t type_bits,
                                            BufferMemory memory) {

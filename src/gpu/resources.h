@@ -63,6 +63,9 @@ enum class BufferMemory {
 
 Buffer create_buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, BufferMemory memory);
 
+// The aspect of an image of `format`: depth for the depth formats, colour otherwise.
+VkImageAspectFlags aspect_of(VkFormat format);
+
 // The memory type create_buffer gives a buffer of kind `memory` among the types `type_bits`
 // allows (a VkMemoryRequirements' memoryTypeBits); none where no allowed type is host-visible and
 // coherent for a kind the host maps.

@@ -146,10 +146,10 @@ Estimate area_light_radiance(const Surface& s, const scene::AreaLight& light, co
 }
 
 dvec3 shade_with_area_lights(const Surface& s, const scene::Scene& scene, const std::vector<scene::AreaLight>& area_lights,
-                             dvec3* error) {
+                             dvec3* error, double relative, long budget) {
     dvec3 sum = radiance_before_fog(s, scene), errors(0.0);
     for (const scene::AreaLight& light : area_lights) {
-        const Estimate e = area_light_radiance(s, light, scene);
+        const Estimate e = area_light_radiance(s, light, scene, relative, budget);
         sum += e.value;
         errors += e.error;
     }

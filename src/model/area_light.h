@@ -38,7 +38,9 @@ double lambert_quad_irradiance(dvec3 p, dvec3 n, const scene::AreaLight& quad);
 // The model with area lights as their integrals: shade(s, scene) where scene.point_lights holds no
 // area light's samples (PointLight::area_light), plus each of `area_lights`' area_light_radiance,
 // before the fog. `error` receives the sum of the integrals' error estimates.
+// The integrals' tolerance and budget default to what an image's reference needs: 1e-4 of the
+// light's part, 20 000 evaluations a light.
 dvec3 shade_with_area_lights(const Surface& s, const scene::Scene& scene, const std::vector<scene::AreaLight>& area_lights,
-                             dvec3* error = nullptr);
+                             dvec3* error = nullptr, double relative = 1e-4, long budget = 20000);
 
 }  // namespace model

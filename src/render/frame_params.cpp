@@ -1,5 +1,7 @@
 #include "render/frame_params.h"
 
+#include <algorithm>
+
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "scene/camera.h"
@@ -23,7 +25,9 @@ shared::FrameParams make_frame_params(const scene::Scene& s, uint32_t light_coun
     if (s.attenuation.model == scene::AttenuationModel::inverse_square) attenuation = ATTENUATION_INVERSE_SQUARE;
     if (s.attenuation.model == scene::AttenuationModel::polynomial) attenuation = ATTENUATION_POLYNOMIAL;
     f.modes = glm::uvec4(specular, attenuation, s.fog.enabled ? 1u : 0u, light_count);
-    f.extent = glm::uvec4(uint32_t(s.width), uint32_t(s.height), 0u, 0u);
+    const bool oriented = std::any_of(s.point_lights.begin(), s.point_lights.end(),
+                                      [](const scene::PointLight& l) { return l.normal.has_value(); });
+    f.extent = glm::uvec4(uint32_t(s.width), uint32_t(s.height), oriented ? 1u : 0u, 0u);
     f.far_field = glm::vec4(float(s.attenuation.tree_error), 0.0f, 0.0f, 0.0f);
     return f;
 }

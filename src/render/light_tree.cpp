@@ -49,6 +49,13 @@ NodeCone normal_cone(const std::vector<scene::PointLight>& lights, const uint32_
     // Lights of both kinds, or normals that cancel: any direction.
     if (isotropic || glm::length(sum) < 1e-9) return {{glm::vec4(0.0f, 0.0f, 0.0f, float(CONE_ANY))}, float(LIGHT_POINT)};
     scene::PointLight axis;
+    // Lights that all face one way (a planar emitter's samples): a cone of exactly 1, which the
+    // cut may take with its Taylor estimate; no wider cone rounds to 1.
+    const glm::dvec3 first = *lights[index[0]].normal;
+    if (std::all_of(index, index + count, [&](uint32_t i) { return *lights[i].normal == first; })) {
+        axis.normal = first;
+        return {{glm::vec4(glm::vec3(first), 1.0f)}, point_light_type(axis)};
+    }
     axis.normal = scene::quantized_normal(glm::normalize(sum));
     double least = 1.0;
     for (uint32_t i = 0; i < count; ++i) least = std::min(least, glm::dot(*axis.normal, *lights[index[i]].normal));

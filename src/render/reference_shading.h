@@ -7,6 +7,7 @@
 
 #include "model/phong.h"
 #include "render/gbuffer_contents.h"
+#include "scene/prepared_scene.h"
 #include "scene/scene.h"
 
 namespace render {
@@ -19,5 +20,11 @@ model::Surface gbuffer_surface(const GBufferContents& gbuffer, size_t pixel);
 // (A = coverage). Lights are taken as they are (generators must be expanded; ranges are honoured
 // where set). Uses every hardware thread.
 std::vector<glm::dvec4> shade_reference(const GBufferContents& gbuffer, const scene::Scene& scene);
+
+// The same with `prepared`'s area lights as their integrals (model::shade_with_area_lights): their
+// samples left out, the rest of its lights as they are. `error` receives the greatest of the
+// integrals' error estimates relative to the pixel's value.
+std::vector<glm::dvec4> shade_reference_integrals(const GBufferContents& gbuffer, const scene::PreparedScene& prepared,
+                                                  double& error);
 
 }  // namespace render

@@ -259,7 +259,10 @@ Frame Renderer::render(const scene::PreparedScene& prepared, const RenderOptions
     } else {
         // The CPU model runs once: its wall time is reported as the "reference" pass.
         const auto start = std::chrono::steady_clock::now();
-        const std::vector<glm::dvec4> shaded = shade_reference(frame.gbuffer, s);
+        frame.area_integrals = options.area_integrals;
+        const std::vector<glm::dvec4> shaded = options.area_integrals
+                                                   ? shade_reference_integrals(frame.gbuffer, prepared, frame.area_error)
+                                                   : shade_reference(frame.gbuffer, s);
         const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
         for (size_t i = 0; i < pixels; ++i)
             for (int c = 0; c < 4; ++c) frame.color[4 * i + c] = float(shaded[i][c]);

@@ -81,6 +81,9 @@ struct RenderOptions {
     // Lights the tiles' list pool holds (0: POOL_LIGHTS_PER_TILE per tile); tests set it to
     // exercise the tiles that find the pool full, and lists longer than the default allows.
     std::uint32_t pool_entries = 0;
+    // The reference method only: area lights as their integrals (model/area_light.h), the limit
+    // their samples converge to, instead of as their samples.
+    bool area_integrals = false;
 };
 
 struct Frame {
@@ -95,8 +98,12 @@ struct Frame {
     std::string gbuffer_fallback;         // why fp16 was requested but fp32 used; "" otherwise
     int gbuffer_bytes_per_pixel = 0;      // 0 for the forward methods
     LightingStats stats;                  // GPU lighting methods only
-    double light_tree_build_ms = 0;       // host time of building the light tree (at upload)
-    std::vector<float> color;             // RGBA linear radiance after fog; A = coverage
+    // The reference with RenderOptions::area_integrals: the greatest of the integrals' own error
+    // estimates over the pixels, relative to the pixel (0 without area lights).
+    bool area_integrals = false;
+    double area_error = 0;
+    double light_tree_build_ms = 0;  // host time of building the light tree (at upload)
+    std::vector<float> color;        // RGBA linear radiance after fog; A = coverage
     // deferred-tree: per pixel, the proven bound of |tree - exact| / exact in every channel (0
     // where the pixel's sum is exact); empty for the other methods.
     std::vector<float> error_bound;

@@ -195,6 +195,7 @@ nlohmann::json timings_report(const Frame& frame, const RunInfo& run, double png
                 {"own_cut_visits_mean", st.own_cut_pixels ? double(st.own_cut_visits) / double(st.own_cut_pixels) : 0.0},
                 {"all_lights_pixels", st.all_lights_pixels}};
     }
+    if (frame.area_integrals) j["area_lights"] = {{"as", "integrals"}, {"integral_error_max", frame.area_error}};
     if (run.validated) j["validation"] = {{"errors", run.validation_errors}, {"warnings", run.validation_warnings}};
     return j;
 }
