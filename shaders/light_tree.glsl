@@ -145,6 +145,11 @@ vec3 point_light(Surface s, vec3 v, vec3 c, vec3 color, FrameParams frame, out v
     return shade_direct(s, v, l, distance_attenuation(r, frame) * color, frame);
 }
 
+// S x for the spread S of one channel, its texels a = (Sxx, Syy, Szz, .), b = (Sxy, Sxz, Syz, .).
+vec3 spread_times(vec4 a, vec4 b, vec3 x) {
+    return vec3(dot(vec3(a.x, b.x, b.y), x), dot(vec3(b.x, a.y, b.z), x), dot(vec3(b.y, b.z, a.z), x));
+}
+
 // The diffuse light of node k's lights beyond their representative c's, to second order, per
 // channel (docs/methods.md, "deferred-tree"). One light of colour L at p gives the point x with normal
 // n the diffuse radiance L beta rho g(p), g(p) = n.(p - x) / |p - x|^3 (inverse-square, p in front
@@ -152,46 +157,32 @@ vec3 point_light(Surface s, vec3 v, vec3 c, vec3 color, FrameParams frame, out v
 //   sum L_i g(p_i) ~ L g(c) + grad g . F + tr(H S) / 2,
 //   grad g = n / r^3 - 3 (n.d) d / r^5,
 //   tr(H S) = -6 n.S.d / r^5 - 3 (n.d) tr(S) / r^5 + 15 (n.d) d.S.d / r^7.
-// The first term is the centroid's light; this returns beta rho (grad g . F + tr(H S) / 2).
-vec3 cluster_correction(Surface s, uint k, vec3 d, FrameParams frame) {
-    float r2 = dot(d, d), n_dot_d = dot(s.normal, d);
-    float inv3 = 1.0 / (r2 * sqrt(r2)), inv5 = inv3 / r2, inv7 = inv5 / r2;
-    vec3 grad = s.normal * inv3 - (3.0 * n_dot_d * inv5) * d;
-    vec4 first_z = node_spread(k, 6u);
-    vec3 term;
-    for (uint ch = 0u; ch < 3u; ++ch) {
-        vec4 a = node_spread(k, 2u * ch), b = node_spread(k, 2u * ch + 1u);
-        vec3 spread_d = vec3(dot(vec3(a.x, b.x, b.y), d), dot(vec3(b.x, a.y, b.z), d), dot(vec3(b.y, b.z, a.z), d));
-        float trace_h_s = -6.0 * dot(s.normal, spread_d) * inv5 - 3.0 * n_dot_d * (a.x + a.y + a.z) * inv5 +
-                          15.0 * n_dot_d * dot(d, spread_d) * inv7;
-        term[ch] = dot(grad, vec3(a.w, b.w, first_z[ch])) + 0.5 * trace_h_s;
-    }
-    return frame.weights.y * s.albedo * term;
-}
-
-// S x for the spread S of one channel, its texels a = (Sxx, Syy, Szz, .), b = (Sxy, Sxz, Syz, .).
-vec3 spread_times(vec4 a, vec4 b, vec3 x) {
-    return vec3(dot(vec3(a.x, b.x, b.y), x), dot(vec3(b.x, a.y, b.z), x), dot(vec3(b.y, b.z, a.z), x));
-}
-
-// The same for a node of oriented lights that all face one way, n_e (a planar emitter's samples,
-// GpuNodeCone's w = 1): one light of colour L at p gives L beta rho g(p) with the emitter's
-// cosine in the kernel, g(p) = -(n.d)(n_e.d) / r^4 (d = p - x, both cosines positive), and about
-// c, with A = n.d, B = n_e.d,
+// For lights that all face one way, `emitter` = n_e (a planar emitter's samples, GpuNodeCone's
+// w = 1; else 0), the kernel holds the emitter's cosine too: g(p) = -(n.d)(n_e.d) / r^4 (both
+// cosines positive), and with A = n.d, B = n_e.d,
 //   grad g = -(B n + A n_e) / r^4 + 4 A B d / r^6,
 //   tr(H S) = -2 n.S.n_e / r^4 + 8 (B n + A n_e).S.d / r^6 + 4 A B tr(S) / r^6 - 24 A B d.S.d / r^8.
-vec3 planar_cluster_correction(Surface s, uint k, vec3 d, vec3 emitter, FrameParams frame) {
-    float r2 = dot(d, d), a_ = dot(s.normal, d), b_ = dot(emitter, d);
+// The first term is the centroid's light; this returns beta rho (grad g . F + tr(H S) / 2).
+vec3 cluster_correction(Surface s, uint k, vec3 d, vec3 emitter, FrameParams frame) {
+    bool planar = emitter != vec3(0.0);
+    float r2 = dot(d, d), n_dot_d = dot(s.normal, d), e_dot_d = dot(emitter, d);
+    float inv3 = 1.0 / (r2 * sqrt(r2)), inv5 = inv3 / r2, inv7 = inv5 / r2;
     float inv4 = 1.0 / (r2 * r2), inv6 = inv4 / r2, inv8 = inv6 / r2;
-    vec3 mixed = b_ * s.normal + a_ * emitter;
-    vec3 grad = -mixed * inv4 + (4.0 * a_ * b_ * inv6) * d;
+    vec3 mixed = e_dot_d * s.normal + n_dot_d * emitter;
+    vec3 grad = planar ? -mixed * inv4 + (4.0 * n_dot_d * e_dot_d * inv6) * d : s.normal * inv3 - (3.0 * n_dot_d * inv5) * d;
     vec4 first_z = node_spread(k, 6u);
     vec3 term;
     for (uint ch = 0u; ch < 3u; ++ch) {
         vec4 a = node_spread(k, 2u * ch), b = node_spread(k, 2u * ch + 1u);
         vec3 spread_d = spread_times(a, b, d);
-        float trace_h_s = -2.0 * dot(s.normal, spread_times(a, b, emitter)) * inv4 + 8.0 * dot(mixed, spread_d) * inv6 +
-                          4.0 * a_ * b_ * (a.x + a.y + a.z) * inv6 - 24.0 * a_ * b_ * dot(d, spread_d) * inv8;
+        float trace_h_s;
+        if (planar)
+            trace_h_s = -2.0 * dot(s.normal, spread_times(a, b, emitter)) * inv4 + 8.0 * dot(mixed, spread_d) * inv6 +
+                        4.0 * n_dot_d * e_dot_d * (a.x + a.y + a.z) * inv6 -
+                        24.0 * n_dot_d * e_dot_d * dot(d, spread_d) * inv8;
+        else
+            trace_h_s = -6.0 * dot(s.normal, spread_d) * inv5 - 3.0 * n_dot_d * (a.x + a.y + a.z) * inv5 +
+                        15.0 * n_dot_d * dot(d, spread_d) * inv7;
         term[ch] = dot(grad, vec3(a.w, b.w, first_z[ch])) + 0.5 * trace_h_s;
     }
     return frame.weights.y * s.albedo * term;
@@ -206,17 +197,17 @@ vec3 planar_emitter(uint k) {
 }
 
 // A cut's entry of type LIGHT_CLUSTER: node k's representative (position_range.xyz, k in .w) as a
-// light of the node's colour, plus cluster_correction (for a planar emitter's samples, the
-// representative with their cosine, plus planar_cluster_correction).
+// light of the node's colour (for a planar emitter's samples, with their cosine), plus
+// cluster_correction.
 vec3 shade_cluster(Surface s, vec3 v, vec4 position_range, vec4 color_type, FrameParams frame) {
     vec3 d;
     uint k = uint(position_range.w);
     vec3 first = point_light(s, v, position_range.xyz, color_type.rgb, frame, d);
     vec3 emitter = planar_emitter(k);
-    if (emitter == vec3(0.0)) return first + cluster_correction(s, k, d, frame);
+    if (emitter == vec3(0.0)) return first + cluster_correction(s, k, d, emitter, frame);
     float r = length(d);
     float cosine = max(-dot(emitter, r > 0.0 ? d / r : s.normal), 0.0);
-    return first * cosine + planar_cluster_correction(s, k, d, emitter, frame);
+    return first * cosine + cluster_correction(s, k, d, emitter, frame);
 }
 
 // c^e for 0 <= c <= 1, with 0^0 = 1.
@@ -374,7 +365,7 @@ uint judge_node(TileSurface t, Surface s, vec3 v, uint k, vec3 threshold, float 
     error = color_type.rgb * (b.most - b.least);
     vec3 taylor = isotropic || planar ? cluster_error(t, k, color_type.rgb, b, planar, cosine.x, frame) : vec3(-1.0);
     if (taylor.x >= 0.0 && taylor.x + taylor.y + taylor.z < error.x + error.y + error.z) {
-        estimate += planar ? planar_cluster_correction(s, k, d, node_cone(k).xyz, frame) : cluster_correction(s, k, d, frame);
+        estimate += cluster_correction(s, k, d, planar ? node_cone(k).xyz : vec3(0.0), frame);
         error = taylor;
         position_range.w = float(k);
         color_type.w = float(LIGHT_CLUSTER);

@@ -36,7 +36,7 @@ def check(name, ok, why=""):
 study = json.load(open(os.path.join(out, "area_lights.json")))
 rows = study["rows"]
 csv_rows = list(csv.DictReader(open(os.path.join(out, "area_lights.csv"))))
-check("json and csv have the same rows", len(rows) == len(csv_rows) == 6, f"{len(rows)} vs {len(csv_rows)}")
+check("json and csv have the same rows", len(rows) == len(csv_rows) == 8, f"{len(rows)} vs {len(csv_rows)}")
 for key in ("device", "driver", "cpu", "commit", "date"):
     check(f"machine.{key} recorded", bool(study["machine"].get(key)))
 check("the exact image's integrals state their error",
@@ -49,12 +49,18 @@ for r in rows:
     if r["method"] == "deferred-naive":
         check(f"{name}: the method error's reference is itself", r["method_rmse"] == 0, repr(r["method_rmse"]))
     else:
-        # The tree within E of deferred-naive; the tiled method's cutoff 1e-4 leaves 1e-4 of the peak.
-        check(f"{name}: the method's own error is small", r["method_rmse"] < 1e-3, repr(r["method_rmse"]))
+        # The tree within E of deferred-naive; the tiled method exact at cutoff 0 (its culling drops
+        # only lights facing away), within 1e-3 of the peak at 1e-4 here.
+        limit = 1e-6 if r["method"] == "deferred" and r["cutoff"] == 0 else 1e-3
+        check(f"{name}: the method's own error is small", r["method_rmse"] < limit, repr(r["method_rmse"]))
 naive = sorted((r["samples"], r["rmse"]) for r in rows if r["method"] == "deferred-naive")
 check(f"the sampling error falls with the samples {naive}", all(b[1] < a[1] for a, b in zip(naive, naive[1:])))
+check("16 samples an area light are within 1% RMSE of the integrals here", naive[-1][1] < 0.01, repr(naive))
+tiled = [r for r in rows if r["method"] == "deferred" and r["cutoff"] > 0]
+check("the tiled method's cutoff shows as a method error of its own",
+      all(r["method_rmse"] > 0 for r in tiled), repr([r["method_rmse"] for r in tiled]))
 first = study["first_samples_within_1pct_rmse"]
-check("the fewest samples within 1% RMSE, for each setting", len(first) == 3, repr(first))
+check("the fewest samples within 1% RMSE, for each setting", len(first) == 4, repr(first))
 print(f"{passed} passed, {failed} failed")
 sys.exit(1 if failed else 0)
 PY

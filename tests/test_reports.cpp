@@ -133,4 +133,30 @@ TEST(SceneReport, GeneratedLightsAsTheirGeneratorRemadeBitForBit) {
     }
 }
 
+TEST(SceneReport, AreaLightsAndOrientedLightsAsGivenRemadeBitForBit) {
+    scene::Scene s = scene::parse_scene_json(R"({"area_lights": [
+        {"type": "quad", "center": [0.1, 3, -0.2], "u": [1.3, 0, 0.1], "v": [0, 0.05, 0.7], "power": 12, "samples": 300,
+         "seed": 9},
+        {"type": "disc", "center": [1, 2, 0], "normal": [0.3, -1, 0.2], "radius": 0.4, "intensity": 2, "samples": 50},
+        {"type": "sphere", "center": [-1, 1, 0], "radius": 0.2, "color": [1, 0.5, 0.2], "samples": 77}],
+        "lights": [{"type": "point", "position": [0, 1, 0], "normal": [0.2, 0.1, 1]}]})",
+                                             "<scene>");
+    const scene::PreparedScene prepared = scene::prepare(s);
+    const nlohmann::json report = render::scene_report(prepared);
+    EXPECT_EQ(report["lights"].size(), 1u) << "the samples are their area lights'";
+    ASSERT_EQ(report["area_lights"].size(), 3u);
+    EXPECT_LT(report.dump().size(), 8000u);
+    const scene::PreparedScene again = scene::prepare(scene::parse_scene_json(report.dump(), "<scene.json>"));
+    const std::vector<scene::PointLight>& a = prepared.scene().point_lights;
+    const std::vector<scene::PointLight>& b = again.scene().point_lights;
+    ASSERT_EQ(a.size(), 1u + 300u + 50u + 77u);
+    ASSERT_EQ(a.size(), b.size());
+    for (size_t i = 0; i < a.size(); ++i) {
+        EXPECT_EQ(a[i].position, b[i].position) << i;
+        EXPECT_EQ(a[i].color, b[i].color) << i;
+        EXPECT_EQ(a[i].normal, b[i].normal) << i;
+        EXPECT_EQ(a[i].area_light, b[i].area_light) << i;
+    }
+}
+
 }  // namespace

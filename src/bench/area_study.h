@@ -23,8 +23,8 @@ struct AreaStudyOptions {
     std::vector<int> samples = {16, 64, 256, 1024, 4096, 16384};  // per area light
     std::vector<render::Method> methods = {render::Method::deferred_naive, render::Method::deferred,
                                            render::Method::deferred_tree};
-    std::vector<double> cutoffs = {1e-4};      // the tiled method's (deferred)
-    std::vector<double> tree_errors = {0.05};  // deferred-tree's E
+    std::vector<double> cutoffs = {0.0, 1e-4};  // the tiled method's (deferred)
+    std::vector<double> tree_errors = {0.05};   // deferred-tree's E
     int width = 320, height = 180;
     int frames = 3;
 };
