@@ -170,7 +170,7 @@ TEST(AreaLights, TheIntegralMatchesClosedForms) {
     for (const model::Surface& q :
          {floor_point({0.0, 0.0, 0.0}), floor_point({2.5, 0.0, 1.0}),
           floor_point({0.3, 2.5, -0.2}, glm::normalize(dvec3(1.0, 0.3, 0.2))), floor_point({0.3, 3.1, 0.5})}) {
-        const double lambert = model::lambert_quad_irradiance(q.position, q.normal, quad);
+        const double lambert = model::lambert_irradiance(q.position, q.normal, quad);
         const model::Estimate e = model::area_light_radiance(q, quad, cubed, 1e-10, 4000000);
         const double cubature = e.value.x / (beta * q.albedo.x * quad.radiance.x);
         std::printf("Lambert %.12f, cubature %.12f (estimated error %.2e)\n", lambert, cubature,

@@ -19,6 +19,8 @@
 #include <glm/glm.hpp>
 #include <nlohmann/json.hpp>
 
+#include "model/area_light.h"
+#include "scene/area_lights.h"
 #include "scene/camera.h"
 #include "scene/gltf_import.h"
 #include "scene/scene_error.h"
@@ -829,6 +831,56 @@ TEST_F(GltfImportTest, AccessorsAreDecodedWithinTheMemoryBudget) {
                                              "the memory budget of 16 MiB (--max-memory 16M)");
     }
     EXPECT_NO_THROW(scene::import_gltf(path));  // within the default budget (zeros: no triangles, a warning)
+}
+
+}  // namespace
+
+namespace {
+
+// An emissive material's triangles become area lights where the scene file asks: samples shared
+// by area, one-sided along the winding's normal, radiance emissiveFactor x emissiveStrength.
+TEST_F(GltfImportTest, EmissiveTrianglesBecomeAreaLightsWhenAsked) {
+    GltfBuilder b;
+    // A floor (no emission) and, above it, a 2 x 1 panel facing down (emissive).
+    const std::vector<float> panel = {0, 2, 0, 2, 2, 0, 2, 2, 1, 0, 2, 1};
+    Json emissive_primitive = b.primitive(panel, quad_indices);
+    emissive_primitive["material"] =
+        b.push("materials", {{"emissiveFactor", {1.0, 0.5, 0.25}},
+                             {"extensions", {{"KHR_materials_emissive_strength", {{"emissiveStrength", 8.0}}}}}});
+    b.doc["extensionsUsed"] = {"KHR_materials_emissive_strength"};
+    b.doc["extensionsRequired"] = {"KHR_materials_emissive_strength"};
+    b.single_mesh({b.primitive(quad, quad_indices), emissive_primitive});
+    const std::string gltf = write(b);
+    const std::string scene_path = (dir / "lit.json").string();
+    const std::string text = R"({"gltf": "model.gltf", "gltf_area_lights": 1000})";
+    write_bytes(scene_path, text.data(), text.size());
+    const scene::Scene s = scene::load_scene_file(scene_path);
+    ASSERT_EQ(s.area_lights.size(), 2u) << "the panel's two triangles";
+    int samples = 0;
+    for (const scene::AreaLight& a : s.area_lights) {
+        EXPECT_EQ(a.shape, scene::AreaShape::triangle);
+        EXPECT_EQ(a.radiance, glm::dvec3(8.0, 4.0, 2.0));
+        expect_near(a.normal, {0.0, -1.0, 0.0});  // (0,2,0) -> (2,2,0) -> (2,2,1): (2,0,0) x (2,0,1) down
+        EXPECT_NEAR(scene::area_of(a), 1.0, 1e-9);
+        samples += a.samples;
+    }
+    EXPECT_EQ(samples, 1000) << "shared by area: 500 each";
+    // Their samples light the floor below as the integral says (Lambert for triangles).
+    const scene::PreparedScene prepared = scene::prepare(s);
+    const model::Surface floor{{1.0, 0.0, 0.5}, {0.0, 1.0, 0.0}, {0.5, 0.5, 0.5}, {0.0, 0.0, 0.0}, 1.0};
+    scene::Scene rest = prepared.scene();
+    rest.point_lights.clear();
+    const glm::dvec3 exact = model::shade_with_area_lights(floor, rest, prepared.area_lights());
+    const glm::dvec3 sampled = model::radiance_before_fog(floor, prepared.scene());
+    EXPECT_NEAR(sampled.x, exact.x, 2e-3 * exact.x);
+    EXPECT_GT(exact.x, 0.0);
+    // Without the key, emission only: no lights.
+    const std::string plain = R"({"gltf": "model.gltf"})";
+    write_bytes(scene_path, plain.data(), plain.size());
+    EXPECT_TRUE(scene::load_scene_file(scene_path).area_lights.empty());
+    const std::string bad = R"({"gltf_area_lights": 10})";
+    write_bytes(scene_path, bad.data(), bad.size());
+    EXPECT_THROW(scene::load_scene_file(scene_path), scene::SceneError);
 }
 
 }  // namespace

@@ -437,7 +437,14 @@ TEST(SceneFileError, BadAreaLights) {
                         "area_lights[0].intensity", "finite"));
     EXPECT_TRUE(reports(one(R"({"type": "sphere", "center": [0, 0, 0], "radius": 1000, "intensity": 1e9})"),
                         "area_lights[0].intensity", "L_e x area must be <= 1e+12"));
-    EXPECT_TRUE(reports(one(R"({"type": "triangle", "center": [0, 0, 0]})"), "area_lights[0].type", "must be one of"));
+    EXPECT_TRUE(reports(one(R"({"type": "hexagon", "center": [0, 0, 0]})"), "area_lights[0].type", "must be one of"));
+    EXPECT_TRUE(reports(one(R"({"type": "triangle", "center": [0, 0, 0]})"), "area_lights[0].center",
+                        "a triangle has vertices, not a center"));
+    EXPECT_TRUE(reports(one(R"({"type": "triangle", "vertices": [[0, 0, 0], [1, 1, 1], [2, 2, 2]]})"),
+                        "area_lights[0].vertices", "in a line"));
+    EXPECT_TRUE(reports(one(R"({"type": "triangle", "vertices": [[0, 0, 0], [1, 1, 1]]})"), "area_lights[0].vertices",
+                        "must be 3 corners"));
+    EXPECT_TRUE(reports(R"({"gltf_area_lights": 10})", "gltf_area_lights", "needs a gltf file"));
     EXPECT_TRUE(reports(R"({"light_generators": [{"count": 999999}], "area_lights": [
         {"type": "sphere", "center": [0, 0, 0], "radius": 1, "samples": 2}]})",
                         "area_lights[0].samples", "more than the 1000000 generated lights"));

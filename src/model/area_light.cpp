@@ -101,16 +101,26 @@ Estimate cubature(const Integrand& f, double relative, long budget) {
 
 }  // namespace
 
-double lambert_quad_irradiance(dvec3 p, dvec3 n, const scene::AreaLight& quad) {
-    const dvec3 corner = quad.center - 0.5 * quad.u - 0.5 * quad.v;
+double lambert_irradiance(dvec3 p, dvec3 n, const scene::AreaLight& light) {
+    std::array<dvec3, 4> polygon;
+    size_t corners = 0;
+    if (light.shape == scene::AreaShape::quad) {
+        const dvec3 corner = light.center - 0.5 * light.u - 0.5 * light.v;
+        polygon = {corner, corner + light.u, corner + light.u + light.v, corner + light.v};
+        corners = 4;
+    } else if (light.shape == scene::AreaShape::triangle) {
+        polygon = {light.center, light.center + light.u, light.center + light.v, dvec3(0.0)};
+        corners = 3;
+    } else {
+        return 0.0;
+    }
     // p must lie in front of the emitting side.
-    if (!(glm::dot(quad.normal, p - corner) > 0.0)) return 0.0;
-    std::array<dvec3, 4> polygon = {corner, corner + quad.u, corner + quad.u + quad.v, corner + quad.v};
+    if (!(glm::dot(light.normal, p - polygon[0]) > 0.0)) return 0.0;
     // Clip to p's upper half-space n . (y - p) >= 0 (Sutherland-Hodgman against one plane).
     std::array<dvec3, 8> clipped;
     size_t count = 0;
-    for (size_t i = 0; i < polygon.size(); ++i) {
-        const dvec3 a = polygon[i] - p, b = polygon[(i + 1) % polygon.size()] - p;
+    for (size_t i = 0; i < corners; ++i) {
+        const dvec3 a = polygon[i] - p, b = polygon[(i + 1) % corners] - p;
         const double da = glm::dot(n, a), db = glm::dot(n, b);
         if (da >= 0.0) clipped[count++] = a;
         if ((da >= 0.0) != (db >= 0.0)) clipped[count++] = a + (b - a) * (da / (da - db));
@@ -135,13 +145,12 @@ Estimate area_light_radiance(const Surface& s, const scene::AreaLight& light, co
     const double d = glm::length(to_camera);
     const dvec3 v = d > 0.0 ? to_camera / d : n;
     if (len == 0.0) return {};
-    const bool closed_form =
-        light.shape == scene::AreaShape::quad && scene.attenuation.model == scene::AttenuationModel::inverse_square;
+    const bool closed_form = (light.shape == scene::AreaShape::quad || light.shape == scene::AreaShape::triangle) &&
+                             scene.attenuation.model == scene::AttenuationModel::inverse_square;
     const Integrand f{s, light, scene, n, v, !closed_form, scene::area_of(light)};
     const bool specular = scene.shading.gamma > 0.0 && largest(s.specular) > 0.0;
     Estimate out = closed_form && !specular ? Estimate{} : cubature(f, relative, budget);
-    if (closed_form)
-        out.value += scene.shading.beta * s.albedo * light.radiance * lambert_quad_irradiance(s.position, n, light);
+    if (closed_form) out.value += scene.shading.beta * s.albedo * light.radiance * lambert_irradiance(s.position, n, light);
     return out;
 }
 

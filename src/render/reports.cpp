@@ -103,17 +103,18 @@ nlohmann::json scene_report(const scene::PreparedScene& prepared, std::optional<
     j["light_generators"] = generators;
     nlohmann::json area_lights = nlohmann::json::array();
     for (const scene::AreaLight& a : prepared.area_lights()) {
-        const char* shape = a.shape == scene::AreaShape::quad   ? "quad"
-                            : a.shape == scene::AreaShape::disc ? "disc"
-                                                                : "sphere";
-        nlohmann::json light = {{"type", shape},
-                                {"center", vec(a.center)},
-                                {"color", vec(a.radiance)},
-                                {"samples", a.samples},
-                                {"seed", a.seed}};
+        const char* shape = a.shape == scene::AreaShape::quad     ? "quad"
+                            : a.shape == scene::AreaShape::disc   ? "disc"
+                            : a.shape == scene::AreaShape::sphere ? "sphere"
+                                                                  : "triangle";
+        nlohmann::json light = {{"type", shape}, {"color", vec(a.radiance)}, {"samples", a.samples}, {"seed", a.seed}};
+        if (a.shape == scene::AreaShape::triangle)
+            light["vertices"] = {vec(a.center), vec(a.center + a.u), vec(a.center + a.v)};
+        else
+            light["center"] = vec(a.center);
         if (a.shape == scene::AreaShape::quad) light["u"] = vec(a.u), light["v"] = vec(a.v);
         if (a.shape == scene::AreaShape::disc) light["normal"] = vec(a.normal);
-        if (a.shape != scene::AreaShape::quad) light["radius"] = a.radius;
+        if (a.shape == scene::AreaShape::disc || a.shape == scene::AreaShape::sphere) light["radius"] = a.radius;
         area_lights.push_back(light);
     }
     j["area_lights"] = area_lights;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "scene/meshes.h"
 #include "scene/split_mix.h"
 
 namespace scene {
@@ -41,6 +42,12 @@ void emitter_point(const AreaLight& light, double s, double t, glm::dvec3& posit
             position = light.center + light.radius * normal;
             return;
         }
+        case AreaShape::triangle: {  // (1 - sqrt s) a + sqrt s ((1 - t) b + t c): uniform
+            const double root = std::sqrt(s);
+            position = light.center + root * ((1.0 - t) * light.u + t * light.v);
+            normal = light.normal;
+            return;
+        }
     }
 }
 
@@ -49,6 +56,7 @@ double area_of(const AreaLight& light) {
         case AreaShape::quad: return glm::length(glm::cross(light.u, light.v));
         case AreaShape::disc: return pi * light.radius * light.radius;
         case AreaShape::sphere: return 4.0 * pi * light.radius * light.radius;
+        case AreaShape::triangle: return 0.5 * glm::length(glm::cross(light.u, light.v));
     }
     return 0.0;
 }
@@ -87,6 +95,41 @@ void expand_area_lights(Scene& scene) {
         scene.point_lights.insert(scene.point_lights.end(), lights.begin(), lights.end());
     }
     scene.area_lights.clear();
+}
+
+std::vector<AreaLight> emissive_area_lights(const std::vector<Object>& objects, int samples) {
+    struct Emitter {
+        AreaLight light;
+        double area;
+    };
+    std::vector<Emitter> emitters;
+    double total = 0;
+    for (const Object& o : objects) {
+        if (!(std::max({o.material.emission.x, o.material.emission.y, o.material.emission.z}) > 0.0)) continue;
+        const Mesh mesh = world_mesh(o);
+        for (size_t i = 0; i + 2 < mesh.indices.size(); i += 3) {
+            AreaLight a;
+            a.shape = AreaShape::triangle;
+            a.center = mesh.positions[mesh.indices[i]];
+            a.u = mesh.positions[mesh.indices[i + 1]] - a.center;
+            a.v = mesh.positions[mesh.indices[i + 2]] - a.center;
+            const glm::dvec3 n = glm::cross(a.u, a.v);
+            if (!(glm::length(n) > 0.0)) continue;  // no area in world space (a zero scale)
+            a.normal = glm::normalize(n);
+            a.radiance = o.material.emission;
+            emitters.push_back({a, area_of(a)});
+            total += emitters.back().area;
+        }
+    }
+    // Samples by area, at least one a triangle; seeds from the triangle's place in the list.
+    std::vector<AreaLight> out;
+    for (size_t i = 0; i < emitters.size(); ++i) {
+        AreaLight a = emitters[i].light;
+        a.samples = std::max(1, int(std::lround(double(samples) * emitters[i].area / total)));
+        a.seed = i + 1;
+        out.push_back(a);
+    }
+    return out;
 }
 
 void quantize_normals(Scene& scene) {

@@ -10,7 +10,7 @@
 
 namespace scene {
 
-// The emitter's area: |u x v|, pi r^2, 4 pi r^2.
+// The emitter's area: |u x v|, pi r^2, 4 pi r^2, |u x v| / 2.
 double area_of(const AreaLight& light);
 
 // The emitter's point and its unit normal (a sphere's outwards) at (s, t) of the unit square,
@@ -19,10 +19,15 @@ void emitter_point(const AreaLight& light, double s, double t, glm::dvec3& posit
 
 // Its lights, deterministic from its seed. The emitter's surface is the image of the unit square
 // under an area-preserving map (the quad's bilinear one, the disc's (sqrt(s) r, 2 pi t), the
-// sphere's Archimedes map z = 1 - 2 s), and the square is cut into `samples` cells of area
-// 1 / samples: round(sqrt(samples)) rows of near-square cells, each with one point, jittered
-// within it. The lights face the emitter's normal (a sphere's: outwards), quantised.
+// sphere's Archimedes map z = 1 - 2 s, the triangle's a + sqrt(s) ((1 - t) u + t v)), and the
+// square is cut into `samples` cells of area 1 / samples: round(sqrt(samples)) rows of
+// near-square cells, each with one point, jittered within it. The lights face the emitter's normal (a sphere's: outwards), quantised.
 std::vector<PointLight> sample_area_light(const AreaLight& light);
+
+// The triangles of `objects` whose material emits (Material::emission: a glTF's emissive parts)
+// as one-sided area lights of that radiance, facing their winding's normal, with `samples` point
+// lights shared among them by area (at least one each).
+std::vector<AreaLight> emissive_area_lights(const std::vector<Object>& objects, int samples);
 
 // Appends every area light's samples to scene.point_lights (PointLight::generated, with the
 // light's index in PointLight::area_light) and clears

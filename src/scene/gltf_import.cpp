@@ -246,7 +246,8 @@ void preflight(const std::string& path, std::string_view text, const fs::path& b
 
 GltfImport Importer::run() {
     for (const std::string& ext : model_.extensionsRequired)
-        if (ext != "KHR_lights_punctual") fail("extensionsRequired", ext + " is not supported");
+        if (ext != "KHR_lights_punctual" && ext != "KHR_materials_emissive_strength")
+            fail("extensionsRequired", ext + " is not supported");
     for (const std::string& ext : model_.extensionsUsed)  // optional, but it moves textures: say so
         if (ext == "KHR_texture_transform") warn("extensionsUsed", ext + " ignored (textures are mapped untransformed)");
     const Roots roots = root_nodes();

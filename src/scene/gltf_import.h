@@ -10,7 +10,9 @@
 //   metallicFactor, albedo rho = base (1 - metallic) and specular rho_s = mix(0.04, base, metallic):
 //   a dielectric reflects 4% specularly (the usual F0), a metal tints its highlight and has no
 //   diffuse term. baseColorTexture (sRGB) is decoded to linear RGBA and multiplies rho (not rho_s).
-//   The other PBR inputs (metallic-roughness texture, normal maps, emission) are ignored.
+//   emissiveFactor (clamped to [0, 1]) x KHR_materials_emissive_strength becomes
+//   Material::emission, which a scene file's gltf_area_lights turns into area lights.
+//   The other PBR inputs (metallic-roughness texture, normal maps, emissive textures) are ignored.
 // - shininess m = shininess_from_roughness(roughnessFactor); material extras {"shininess": m} win,
 //   and extras {"specular": [r, g, b]} (each in [0, 1]) replace rho_s.
 // - A primitive without a material gets glTF's default material: white, roughness 1 (so m = 0).

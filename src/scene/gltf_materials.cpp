@@ -55,6 +55,24 @@ const MaterialImport& Importer::material_import(int index, const std::string& us
     m.material = phong_material(glm::clamp(glm::dvec3(base[0], base[1], base[2]), 0.0, 1.0),
                                 std::clamp(pbr.metallicFactor, 0.0, 1.0), pbr.roughnessFactor);
 
+    // Emission: not drawn (the model has no emissive term), but a scene may light with it
+    // (gltf_area_lights).
+    if (!mat.emissiveFactor.empty()) {
+        if (mat.emissiveFactor.size() != 3 || !all_finite(mat.emissiveFactor))
+            fail(element, "emissiveFactor must be 3 finite numbers");
+        double strength = 1.0;
+        if (const auto ext = mat.extensions.find("KHR_materials_emissive_strength"); ext != mat.extensions.end()) {
+            const tinygltf::Value& v = ext->second.Get("emissiveStrength");
+            if (!v.IsNumber() || !std::isfinite(v.GetNumberAsDouble()) || v.GetNumberAsDouble() < 0.0)
+                fail(element, "KHR_materials_emissive_strength.emissiveStrength must be a finite number >= 0");
+            strength = v.GetNumberAsDouble();
+        }
+        const auto& e = mat.emissiveFactor;
+        m.material.emission = glm::clamp(glm::dvec3(e[0], e[1], e[2]), 0.0, 1.0) * strength;
+        if (std::max({m.material.emission.x, m.material.emission.y, m.material.emission.z}) > 1e12)
+            fail(element, "emissiveFactor x emissiveStrength must be <= 1e+12");
+    }
+
     // Extras carry Phong parameters that the PBR model cannot express; they win.
     if (mat.extras.IsObject()) {
         if (mat.extras.Has("shininess")) {

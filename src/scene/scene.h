@@ -46,6 +46,9 @@ struct Material {
     glm::dvec3 albedo{0.8};    // rho
     glm::dvec3 specular{1.0};  // rho_s (white reflector by default)
     double shininess = 32.0;   // m >= 0
+    // What a glTF material emits (emissiveFactor x KHR_materials_emissive_strength): not drawn,
+    // but its triangles become area lights where the scene asks (gltf_area_lights).
+    glm::dvec3 emission{0.0};
 };
 
 enum class MeshKind { sphere, plane, triangles };
@@ -113,19 +116,21 @@ struct LightGenerator {
     double intensity_max = 1.0;
 };
 
-enum class AreaShape { quad, disc, sphere };
+enum class AreaShape { quad, disc, sphere, triangle };
 
 // An emitter of constant radiance L_e, lit into the scene as `samples` oriented point lights
 // (scene/area_lights.h), its exact light the integral over its surface (model/area_light.h).
-// Quads and discs emit from one side (that of `normal`), spheres outwards everywhere.
+// Quads, triangles and discs emit from one side (that of `normal`), spheres outwards everywhere.
 struct AreaLight {
     AreaShape shape = AreaShape::quad;
     glm::dvec3 center{0.0};
-    glm::dvec3 u{1.0, 0.0, 0.0}, v{0.0, 0.0, 1.0};  // quad: its edges, corners at center +- u/2 +- v/2
-    glm::dvec3 normal{0.0, -1.0, 0.0};              // quad: unit(u x v); disc: as given (unit)
-    double radius = 0.5;                            // disc, sphere
-    glm::dvec3 radiance{1.0};                       // L_e: colour x intensity
-    int samples = 64;                               // point lights, each 1/samples of its area
+    // quad: its edges, corners at center +- u/2 +- v/2; triangle: corners center, center + u,
+    // center + v
+    glm::dvec3 u{1.0, 0.0, 0.0}, v{0.0, 0.0, 1.0};
+    glm::dvec3 normal{0.0, -1.0, 0.0};  // quad, triangle: unit(u x v); disc: as given (unit)
+    double radius = 0.5;                // disc, sphere
+    glm::dvec3 radiance{1.0};           // L_e: colour x intensity
+    int samples = 64;                   // point lights, each 1/samples of its area
     std::uint64_t seed = 1;
 };
 

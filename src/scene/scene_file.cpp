@@ -549,21 +549,45 @@ LightGenerator read_light_generator(const Field& field) {
 }
 
 AreaLight read_area_light(const Field& field) {
-    const Members o(field,
-                    {"type", "center", "u", "v", "normal", "radius", "color", "intensity", "power", "samples", "seed"});
+    const Members o(field, {"type", "center", "u", "v", "vertices", "normal", "radius", "color", "intensity", "power",
+                            "samples", "seed"});
     AreaLight a;
-    a.shape = o.require("type", "\"quad\", \"disc\" or \"sphere\"")
-                  .choice<AreaShape>({{"quad", AreaShape::quad}, {"disc", AreaShape::disc}, {"sphere", AreaShape::sphere}});
-    const char* shape = a.shape == AreaShape::quad ? "a quad" : a.shape == AreaShape::disc ? "a disc" : "a sphere";
-    a.center = o.require("center", std::string(shape) + " needs a center").vec3(coordinate());
+    a.shape = o.require("type", "\"quad\", \"disc\", \"sphere\" or \"triangle\"")
+                  .choice<AreaShape>({{"quad", AreaShape::quad},
+                                      {"disc", AreaShape::disc},
+                                      {"sphere", AreaShape::sphere},
+                                      {"triangle", AreaShape::triangle}});
+    const char* shape = a.shape == AreaShape::quad     ? "a quad"
+                        : a.shape == AreaShape::disc   ? "a disc"
+                        : a.shape == AreaShape::sphere ? "a sphere"
+                                                       : "a triangle";
+    const bool triangle = a.shape == AreaShape::triangle;
+    if (auto f = o.find("center"); f && triangle) f->fail("a triangle has vertices, not a center");
+    if (!triangle) a.center = o.require("center", std::string(shape) + " needs a center").vec3(coordinate());
+    if (auto f = o.find("vertices"); f && !triangle)
+        f->fail(std::string("only triangles have vertices (this is ") + shape + ")");
+    if (triangle) {
+        const Field f = o.require("vertices", "a triangle's three corners");
+        const auto corners = f.elements();
+        if (corners.size() != 3) f.fail("must be 3 corners (got " + std::to_string(corners.size()) + ")");
+        a.center = corners[0].vec3(coordinate());
+        a.u = corners[1].vec3(coordinate()) - a.center;
+        a.v = corners[2].vec3(coordinate()) - a.center;
+        const glm::dvec3 n = glm::cross(a.u, a.v);
+        if (!(glm::length(n) > 1e-6 * glm::length(a.u) * glm::length(a.v)) || !std::isfinite(glm::length(n)))
+            f.fail("the corners are in a line: the triangle has no area");
+        a.normal = glm::normalize(n);
+    }
     const auto only = [&](std::string_view key, bool allowed, const char* which) {
         if (auto f = o.find(key); f && !allowed) f->fail(std::string("only ") + which + " (this is " + shape + ")");
     };
     only("u", a.shape == AreaShape::quad, "quads have edges u and v");
     only("v", a.shape == AreaShape::quad, "quads have edges u and v");
     only("normal", a.shape == AreaShape::disc, "discs have a normal (a quad faces u x v, a sphere outwards)");
-    only("radius", a.shape != AreaShape::quad, "discs and spheres have a radius");
-    if (a.shape == AreaShape::quad) {
+    only("radius", a.shape == AreaShape::disc || a.shape == AreaShape::sphere, "discs and spheres have a radius");
+    if (triangle) {
+        // its corners, read above
+    } else if (a.shape == AreaShape::quad) {
         a.u = o.require("u", "a quad's first edge").vec3(coordinate());
         a.v = o.require("v", "a quad's second edge").vec3(coordinate());
         const double lengths = glm::length(a.u) * glm::length(a.v);
@@ -602,8 +626,9 @@ AreaLight read_area_light(const Field& field) {
 
 Scene read_scene(const Field& root, const MemoryBudget& budget) {
     // source, textures and warnings: what a render's scene.json adds for people, not read back.
-    const Members o(root, {"image", "background", "camera", "shading", "attenuation", "fog", "objects", "lights",
-                           "light_generators", "area_lights", "gltf", "source", "textures", "warnings"});
+    const Members o(
+        root, {"image", "background", "camera", "shading", "attenuation", "fog", "objects", "lights", "light_generators",
+               "area_lights", "gltf", "gltf_area_lights", "source", "textures", "warnings"});
     Scene s;
     if (auto f = o.find("gltf")) {
         // Relative to the scene file; the file's own camera is used unless "camera" overrides it.
@@ -651,9 +676,25 @@ Scene read_scene(const Field& root, const MemoryBudget& budget) {
                                        std::to_string(max_generated_lights) + " generated lights a scene may have");
         }
     }
+    if (auto f = o.find("gltf_area_lights")) {
+        if (!o.find("gltf")) f->fail("needs a gltf file, whose emissive triangles become the area lights");
+        const int samples = int(f->integer(1, max_generated_lights));
+        s.area_lights = emissive_area_lights(s.objects, samples);
+        if (s.area_lights.empty())
+            s.warnings.push_back(root.source() + ": gltf_area_lights: the glTF file has no emissive triangles");
+        std::uint64_t total = 0;
+        for (const LightGenerator& g : s.light_generators) total += std::uint64_t(g.count);
+        for (const AreaLight& a : s.area_lights) total += std::uint64_t(a.samples);
+        if (total > max_generated_lights)
+            f->fail("its " + std::to_string(s.area_lights.size()) +
+                    " emissive triangles (at least one sample each) and the generators make " + std::to_string(total) +
+                    " lights, more than the " + std::to_string(max_generated_lights) +
+                    " generated lights a scene may have");
+    }
     if (auto f = o.find("area_lights")) {
         std::uint64_t total = 0;
         for (const LightGenerator& g : s.light_generators) total += std::uint64_t(g.count);
+        for (const AreaLight& a : s.area_lights) total += std::uint64_t(a.samples);
         for (const Field& e : f->elements()) {
             s.area_lights.push_back(read_area_light(e));
             total += std::uint64_t(s.area_lights.back().samples);
