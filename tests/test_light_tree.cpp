@@ -393,21 +393,28 @@ TEST_F(LightTree, TheTerminatorAndAChannelWithoutLightAreBounded) {
     }
 }
 
-TEST_F(LightTree, TheRemainderBoundIsNearlyReachedAndHolds) {
-    // Three lights on a vertical line above the floor, one 0.1 above their centroid and two 0.05
-    // below it (a third moment that does not cancel): at the pixels below them the second-order
-    // estimate of the diffuse light errs by nearly the third-order term, -(24 / 6) sum (p_i - c)^3
-    // / r^5, about 0.4 of the remainder bound 4 T / r^5. A bound a few times too small shows as a
-    // measured error beyond the reported one.
+// Three lights on a vertical line above a diffuse floor, one 0.1 above their centroid and two
+// 0.05 below it (a third moment that does not cancel), facing `normal` where given.
+scene::Scene three_lights_in_a_line(std::optional<glm::dvec3> normal) {
     scene::Scene s = test_support::small_scene(48, 30);
     s.camera.position = {0.0, 4.0, 0.5};
     s.camera.target = {0.0, 0.0, 0.0};
     s.shading.ambient = {0.0, 0.0, 0.0};
     s.objects.resize(1);  // the floor alone, diffuse
     s.objects[0].material.specular = {0.0, 0.0, 0.0};
-    s.point_lights = {{{0.0, 1.1, 0.0}, {1.0, 1.0, 1.0}, std::nullopt},
-                      {{0.001, 0.95, 0.0}, {1.0, 1.0, 1.0}, std::nullopt},
-                      {{-0.001, 0.95, 0.0}, {1.0, 1.0, 1.0}, std::nullopt}};
+    s.point_lights = {{{0.0, 1.1, 0.0}, {1.0, 1.0, 1.0}, std::nullopt, false, normal},
+                      {{0.001, 0.95, 0.0}, {1.0, 1.0, 1.0}, std::nullopt, false, normal},
+                      {{-0.001, 0.95, 0.0}, {1.0, 1.0, 1.0}, std::nullopt, false, normal}};
+    return s;
+}
+
+TEST_F(LightTree, TheRemainderBoundIsNearlyReachedAndHolds) {
+    // Three lights on a vertical line above the floor, one 0.1 above their centroid and two 0.05
+    // below it (a third moment that does not cancel): at the pixels below them the second-order
+    // estimate of the diffuse light errs by nearly the third-order term, -(24 / 6) sum (p_i - c)^3
+    // / r^5, about 0.4 of the remainder bound 4 T / r^5. A bound a few times too small shows as a
+    // measured error beyond the reported one.
+    const scene::Scene s = three_lights_in_a_line(std::nullopt);
     for (double error : {0.3, 1.0}) {
         const render::Frame f = render_tree(s, error);
         const BoundCheck c = check_bound(f, s);
@@ -422,16 +429,7 @@ TEST_F(LightTree, ThePlanarEmittersRemainderBoundHolds) {
     // The three lights in a line, oriented down, as a planar emitter's samples are: the node's
     // estimate has the emitter's cosine in its kernel, and its remainder bound 44 T / r^5 (a bound
     // of the kernel's third derivative from the product rule, looser than the isotropic one).
-    scene::Scene s = test_support::small_scene(48, 30);
-    s.camera.position = {0.0, 4.0, 0.5};
-    s.camera.target = {0.0, 0.0, 0.0};
-    s.shading.ambient = {0.0, 0.0, 0.0};
-    s.objects.resize(1);
-    s.objects[0].material.specular = {0.0, 0.0, 0.0};
-    const glm::dvec3 down(0.0, -1.0, 0.0);
-    s.point_lights = {{{0.0, 1.1, 0.0}, {1.0, 1.0, 1.0}, std::nullopt, false, down},
-                      {{0.001, 0.95, 0.0}, {1.0, 1.0, 1.0}, std::nullopt, false, down},
-                      {{-0.001, 0.95, 0.0}, {1.0, 1.0, 1.0}, std::nullopt, false, down}};
+    const scene::Scene s = three_lights_in_a_line(glm::dvec3(0.0, -1.0, 0.0));
     for (double error : {0.3, 1.0}) {
         const render::Frame f = render_tree(s, error);
         const BoundCheck c = check_bound(f, s);

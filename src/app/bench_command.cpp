@@ -136,6 +136,15 @@ std::string source_commit() {
     return r.ok && !r.output.empty() ? r.output : "unknown";
 }
 
+// What ran a sweep or study: results.json's and area_lights.json's "machine".
+nlohmann::json machine_json(const gpu::Context& ctx) {
+    return {{"device", ctx.device_name()},
+            {"driver", ctx.driver_info},
+            {"cpu", cpu_name()},
+            {"commit", source_commit()},
+            {"date", now_utc()}};
+}
+
 std::string format_duration(double seconds) {
     const int s = int(std::lround(seconds));
     char text[32];
@@ -427,17 +436,9 @@ int area_study(const Flags& flags) {
     if (ctx->validation->errors > 0)
         throw std::runtime_error(std::to_string(ctx->validation->errors.load()) +
                                  " Vulkan validation errors; nothing written");
-    nlohmann::json j = {{"shadelab_area_study", 1},
-                        {"machine",
-                         {{"device", ctx->device_name()},
-                          {"driver", ctx->driver_info},
-                          {"cpu", cpu_name()},
-                          {"commit", source_commit()},
-                          {"date", now_utc()}}},
-                        {"scene", base.source},
-                        {"width", o.width},
-                        {"height", o.height},
-                        {"frames", o.frames}};
+    nlohmann::json j = {{"shadelab_area_study", 1}, {"machine", machine_json(*ctx)},
+                        {"scene", base.source},     {"width", o.width},
+                        {"height", o.height},       {"frames", o.frames}};
     j.update(study);
     io::write_json(staging.file("area_lights.json"), j);
     write_text(staging.file("area_lights.csv"), bench::area_study_csv(study["rows"]));
@@ -549,12 +550,7 @@ int run_bench(const std::vector<std::string>& args) {
                                  " Vulkan validation errors; nothing written");
 
     const nlohmann::json results = {{"shadelab_bench", 1},
-                                    {"machine",
-                                     {{"device", ctx->device_name()},
-                                      {"driver", ctx->driver_info},
-                                      {"cpu", cpu_name()},
-                                      {"commit", source_commit()},
-                                      {"date", now_utc()}}},
+                                    {"machine", machine_json(*ctx)},
                                     {"parameters", bench::sweep_parameters(o)},
                                     {"sources", sources},
                                     {"ceilings", ceiling ? roofline_json(*ceiling) : nlohmann::json(nullptr)},
