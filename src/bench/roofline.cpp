@@ -72,6 +72,7 @@ Roofline measure_roofline(const gpu::Context& ctx, const scene::Scene& input, in
     s.point_lights.clear();
     s.directional_lights.clear();
     s.light_generators.clear();
+    s.area_lights.clear();
     s.fog.enabled = false;
     shared::FrameParams params = render::make_frame_params(s, uint32_t(lights), glm::dvec3(0.0));
     params.camera_position = glm::vec4(0.0f, 5.0f, 5.0f, 1.0f);

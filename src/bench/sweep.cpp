@@ -15,6 +15,7 @@
 #include "io/image_files.h"
 #include "model/raycast.h"
 #include "render/reference_shading.h"
+#include "scene/area_lights.h"
 #include "scene/default_scene.h"
 #include "scene/lights.h"
 #include "scene/prepared_scene.h"
@@ -44,7 +45,7 @@ nlohmann::json evaluations_per_s(const render::Frame& frame) {
     return nullptr;
 }
 
-// Moves everything by `d`: objects, explicit lights and the camera (generated lights follow the
+// Moves everything by `d`: objects, explicit and area lights and the camera (generated lights follow the
 // objects' bounds in replace_lights).
 void translate(scene::Scene& s, glm::dvec3 d) {
     for (scene::Object& o : s.objects) {
@@ -54,6 +55,7 @@ void translate(scene::Scene& s, glm::dvec3 d) {
             o.translation += d;
     }
     for (scene::PointLight& l : s.point_lights) l.position += d;
+    for (scene::AreaLight& a : s.area_lights) a.center += d;
     s.camera.position += d;
     s.camera.target += d;
 }
@@ -394,6 +396,7 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
             if (!density_cutoffs.count({c.scene, c.lights})) {
                 scene::Scene lit = configured_scene(sized, {c.method, c.lights, c.tessellation, 0.0}, preset.light_range);
                 scene::expand_light_generators(lit);
+                scene::expand_area_lights(lit);
                 density_cutoffs[{c.scene, c.lights}] = cutoff_for_density(lit, *preset.density);
             }
             c.cutoff = density_cutoffs[{c.scene, c.lights}];
@@ -412,10 +415,12 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
         if (!truths.count(truth_key)) {
             // Exact geometry, every light, no cutoff: what every method approximates. Triangle meshes
             // (glTF) have no exact surface beyond their triangles: there the truth is the model on
-            // the G-buffer, which leaves the lighting's own error.
+            // the G-buffer, which leaves the lighting's own error. Area lights count as their samples
+            // here (bench --scenes area judges the samples against the integrals).
             scene::Scene exact = configured;  // its lights' ranges not yet assigned
             exact.attenuation.cutoff = 0.0;
             scene::expand_light_generators(exact);
+            scene::expand_area_lights(exact);
             truths[truth_key] = meshes
                                     ? render::shade_reference(
                                           renderer.render(scene::prepare(exact), {render::Method::deferred}).gbuffer, exact)

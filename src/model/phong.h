@@ -52,7 +52,7 @@ dvec3 ambient(const Surface& s, const scene::Shading& shading);
 double fog_visibility(const scene::Fog& fog, double d);
 
 // L_cam of docs/model.md before fog, for camera position `camera`, every light of `scene`
-// (generators must already be expanded: scene::expand_light_generators).
+// (generators and area lights must already be expanded: scene::prepare).
 dvec3 radiance_before_fog(const Surface& s, const scene::Scene& scene);
 
 // The full model: L' = f L_cam + (1 - f) c_fog.
