@@ -164,7 +164,7 @@ vec3 spread_times(vec4 a, vec4 b, vec3 x) {
 //   tr(H S) = -2 n.S.n_e / r^4 + 8 (B n + A n_e).S.d / r^6 + 4 A B tr(S) / r^6 - 24 A B d.S.d / r^8.
 // The first term is the centroid's light; this returns beta rho (grad g . F + tr(H S) / 2).
 vec3 cluster_correction(Surface s, uint k, vec3 d, vec3 emitter, FrameParams frame) {
-    bool planar = emitter != vec3(0.0);
+    bool planar = spec_oriented && emitter != vec3(0.0);
     float r2 = dot(d, d), n_dot_d = dot(s.normal, d), e_dot_d = dot(emitter, d);
     float inv3 = 1.0 / (r2 * sqrt(r2)), inv5 = inv3 / r2, inv7 = inv5 / r2;
     float inv4 = 1.0 / (r2 * r2), inv6 = inv4 / r2, inv8 = inv6 / r2;
@@ -191,7 +191,7 @@ vec3 cluster_correction(Surface s, uint k, vec3 d, vec3 emitter, FrameParams fra
 // Node k's lights all face one way (GpuNodeCone's w = 1 exactly, which no wider cone rounds to):
 // that way, its cone's axis; else 0.
 vec3 planar_emitter(uint k) {
-    if (cut.oriented == 0u) return vec3(0.0);
+    if (!spec_oriented || cut.oriented == 0u) return vec3(0.0);
     vec4 cone = node_cone(k);
     return cone.w == 1.0 ? cone.xyz : vec3(0.0);
 }
@@ -336,7 +336,7 @@ uint judge_node(TileSurface t, Surface s, vec3 v, uint k, vec3 threshold, float 
     // (cosine 1). Only isotropic lights have the Taylor estimate.
     bool isotropic = true, planar = false;
     vec2 cosine = vec2(1.0);
-    if (cut.oriented != 0u) {
+    if (spec_oriented && cut.oriented != 0u) {  // compiled out where no light is oriented
         vec4 cone = node_cone(k);
         isotropic = cone.w > 1.5;
         planar = cone.w == 1.0;
