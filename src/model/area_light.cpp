@@ -3,25 +3,22 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <numbers>
 
 #include "scene/area_lights.h"
 
 namespace model {
 namespace {
 
-constexpr double pi = std::numbers::pi;
-
 double largest(dvec3 x) { return std::max({std::abs(x.x), std::abs(x.y), std::abs(x.z)}); }
 
 // What the emitter's point at (s, t) gives s per unit of the square: L_e cos_e att(r) direct(...)
-// times the emitter's area; `diffuse` false leaves the diffuse part out.
+// times the emitter's area; `shading` is the scene's, its beta 0 where the diffuse part is left out.
 struct Integrand {
     const Surface& surface;
     const scene::AreaLight& light;
     const scene::Scene& scene;
+    scene::Shading shading;
     dvec3 n, v;
-    bool diffuse;
     double area;
 
     dvec3 operator()(double s, double t) const {
@@ -39,8 +36,6 @@ struct Integrand {
         if (scene.attenuation.model == scene::AttenuationModel::inverse_square) att = 1.0 / (r * r);
         if (scene.attenuation.model == scene::AttenuationModel::polynomial)
             att = 1.0 / (scene.attenuation.kc + scene.attenuation.kl * r + scene.attenuation.kq * r * r);
-        scene::Shading shading = scene.shading;
-        if (!diffuse) shading.beta = 0.0;
         return direct(surface, n, v, l, light.radiance * (cosine * att * area), shading);
     }
 };
@@ -147,7 +142,9 @@ Estimate area_light_radiance(const Surface& s, const scene::AreaLight& light, co
     if (len == 0.0) return {};
     const bool closed_form = (light.shape == scene::AreaShape::quad || light.shape == scene::AreaShape::triangle) &&
                              scene.attenuation.model == scene::AttenuationModel::inverse_square;
-    const Integrand f{s, light, scene, n, v, !closed_form, scene::area_of(light)};
+    scene::Shading shading = scene.shading;
+    if (closed_form) shading.beta = 0.0;  // Lambert's formula gives the diffuse part
+    const Integrand f{s, light, scene, shading, n, v, scene::area_of(light)};
     const bool specular = scene.shading.gamma > 0.0 && largest(s.specular) > 0.0;
     Estimate out = closed_form && !specular ? Estimate{} : cubature(f, relative, budget);
     if (closed_form) out.value += scene.shading.beta * s.albedo * light.radiance * lambert_irradiance(s.position, n, light);
