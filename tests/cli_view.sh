@@ -495,13 +495,21 @@ slow_frame_escape() {
     [ -n "$window" ] || { kill $pid; echo "no window of the viewer's found"; return 1; }
     title=$(xdotool getwindowname "$window")
     [[ $title == *"frame 0 on the GPU for"* ]] || { kill $pid; echo "title during the slow frame: $title"; return 1; }
-    local start=$(date +%s%N)
+    # Timed to the viewer's closing line, not to the process's end: the kernel frees the process's
+    # memory in its last thread to exit, which is Mesa's shader-cache writer, at SCHED_IDLE; on a busy
+    # machine that takes seconds after the viewer is done (measured: 2-8 s beside three busy loops).
+    local start=$(date +%s%N) ms=-1
     xdotool windowfocus --sync "$window" key Escape
+    for i in $(seq 1 500); do
+        grep -q "closed with 1 frame still on the GPU" "$log" && { ms=$((($(date +%s%N) - start) / 1000000)); break; }
+        kill -0 $pid 2>/dev/null || break
+        sleep 0.01
+    done
     wait $pid
-    local rc=$? ms=$((($(date +%s%N) - start) / 1000000))
+    local rc=$?
     [ $rc -eq 0 ] || { echo "exit status $rc: $(tail -n 1 "$log")"; return 1; }
+    [ $ms -ge 0 ] || { echo "the exit did not say it left a frame on the GPU: $(tail -n 1 "$log")"; return 1; }
     [ $ms -le 1000 ] || { echo "Escape took $ms ms to close the window"; return 1; }
-    grep -q "closed with 1 frame still on the GPU" "$log" || { echo "the exit did not say: $(tail -n 1 "$log")"; return 1; }
     ! grep -q "^vulkan \(error\|warning\)" "$log" || { echo "validation: $(grep -m1 "^vulkan" "$log")"; return 1; }
 }
 check "a slow frame: its progress in the title and on stderr; Escape during it closes within a second" slow_frame_escape
