@@ -57,7 +57,7 @@ add_test(NAME cli_bench_quick
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bench.sh $<TARGET_FILE:shadelab>)
 # How many point lights the area lights need: the study's files and refusals.
 add_test(NAME cli_bench_area
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bench_area.sh $<TARGET_FILE:shadelab>)
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bench_area.sh $<TARGET_FILE:shadelab> ${CMAKE_SOURCE_DIR})
 # A sweep in 3 shards merges to the table of the sweep in one; bad --shard and --merge input.
 add_test(NAME cli_bench_shards
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bench_shards.sh $<TARGET_FILE:shadelab>)

@@ -292,4 +292,92 @@ TEST(AreaLights, AnOrientedLightEmitsLambertsCosine) {
     EXPECT_EQ(model::radiance_before_fog(p, s).x, 0.0);
 }
 
+// Where point lights fail an area light (docs/failure-cases.md): a point whose distance d to the
+// emitter is small against the samples' spacing h = sqrt(A / N) sees single samples, not their
+// surface, and bands; the error falls as d / h grows. The floor alone (diffuse, no ambient), seen
+// from above, under a 1 x 1 quad facing down at height d, and beside a strip standing on the floor
+// (its lower edge on the surface it lights), each image on lavapipe against the CPU model of the
+// same point lights, and then against the area lights' integrals on the same G-buffer.
+struct AreaLightError {
+    double max_relative = 0;  // over pixels above 1e-3 of the exact image's peak
+    int non_finite = 0;
+};
+AreaLightError sampled_against_integral(const scene::Scene& s) {
+    const scene::PreparedScene prepared = scene::prepare(s);
+    const render::Frame f = test_support::gpu().renderer->render(prepared, {render::Method::deferred_naive});
+    const test_support::Comparison model = test_support::compare_with_model(f, prepared);
+    EXPECT_EQ(model.non_finite, 0);
+    EXPECT_LE(model.max_relative_error, test_support::lighting_tolerance(s));
+    double integral_error = 0;
+    const std::vector<glm::dvec4> exact = render::shade_reference_integrals(f.gbuffer, prepared, integral_error);
+    EXPECT_LT(integral_error, 0.02);
+    double peak = 0;
+    for (const glm::dvec4& e : exact) peak = std::max({peak, e.r, e.g, e.b});
+    AreaLightError out;
+    for (size_t i = 0; i < exact.size(); ++i) {
+        if (exact[i].a == 0) continue;
+        for (int c = 0; c < 3; ++c) {
+            const double v = f.color[4 * i + size_t(c)];
+            if (!std::isfinite(v)) ++out.non_finite;
+            if (exact[i][c] > 1e-3 * peak)
+                out.max_relative = std::max(out.max_relative, std::abs(v - exact[i][c]) / exact[i][c]);
+        }
+    }
+    return out;
+}
+
+scene::Scene floor_under_area_light(const scene::AreaLight& light) {
+    scene::Scene s = test_support::small_scene(64, 64);
+    s.objects.resize(1);  // the floor
+    s.objects[0].material = {{0.6, 0.6, 0.6}, {0.0, 0.0, 0.0}, 1.0};
+    s.objects[0].size = 3.0;
+    s.shading.ambient = {0, 0, 0};
+    s.point_lights.clear();
+    s.camera.position = {0.0, 4.0, 0.01};
+    s.camera.target = {0.0, 0.0, 0.0};
+    s.area_lights = {light};
+    return s;
+}
+
+TEST_F(AreaLightsGpu, PointLightsBandNearTheEmitterAndConvergeAwayFromIt) {
+    auto panel = [](double height, int samples) {
+        scene::AreaLight a;
+        a.shape = scene::AreaShape::quad;
+        a.center = {0.0, height, 0.0};
+        a.u = {0.5, 0.0, 0.0};
+        a.v = {0.0, 0.0, -0.5};  // u x v = (0, -0.25, 0): faces the floor
+        a.normal = {0.0, -1.0, 0.0};
+        a.radiance = {1.0, 1.0, 1.0};
+        a.samples = samples;
+        return floor_under_area_light(a);
+    };
+    const AreaLightError near16 = sampled_against_integral(panel(0.05, 16)),  // d / h = 0.2
+        near1024 = sampled_against_integral(panel(0.05, 1024)),               // d / h = 1.6
+        far16 = sampled_against_integral(panel(1.0, 16));                     // d / h = 4
+    std::printf("panel at d = 0.05: 16 samples %.3g, 1024 samples %.3g; at d = 1: 16 samples %.3g\n", near16.max_relative,
+                near1024.max_relative, far16.max_relative);
+    EXPECT_EQ(near16.non_finite + near1024.non_finite + far16.non_finite, 0);
+    EXPECT_GT(near16.max_relative, 1.0);  // single samples: hot spots and the dark between them
+    EXPECT_LT(near1024.max_relative, near16.max_relative / 4);
+    EXPECT_LT(far16.max_relative, 0.05);
+
+    // A strip standing on the floor, facing +z, its lower edge on the floor: no spike at its foot,
+    // where the floor's cosine and the emitter's vanish together (the nearest sample's kernel
+    // (h/2) z / r^4 goes to 0 with the distance z); the error stays that of a point about h from
+    // the emitter. (Without the emitter's cosine, the nearest sample alone would add about 4 L_e
+    // there, (h/2) / r^3 times its area h^2 at r = h/2, however many samples.)
+    scene::AreaLight strip;
+    strip.shape = scene::AreaShape::quad;
+    strip.center = {0.0, 0.25, 0.0};
+    strip.u = {0.6, 0.0, 0.0};
+    strip.v = {0.0, 0.25, 0.0};  // u x v = +z
+    strip.normal = {0.0, 0.0, 1.0};
+    strip.radiance = {1.0, 1.0, 1.0};
+    strip.samples = 64;
+    const AreaLightError foot = sampled_against_integral(floor_under_area_light(strip));
+    std::printf("strip on the floor, 64 samples: %.3g\n", foot.max_relative);
+    EXPECT_EQ(foot.non_finite, 0);
+    EXPECT_LT(foot.max_relative, 0.2);
+}
+
 }  // namespace

@@ -856,6 +856,7 @@ TEST_F(GltfImportTest, EmissiveTrianglesBecomeAreaLightsWhenAsked) {
     write_bytes(scene_path, text.data(), text.size());
     const scene::Scene s = scene::load_scene_file(scene_path);
     ASSERT_EQ(s.area_lights.size(), 2u) << "the panel's two triangles";
+    for (const std::string& w : s.warnings) ADD_FAILURE() << "lit by its area lights, yet warned: " << w;
     int samples = 0;
     for (const scene::AreaLight& a : s.area_lights) {
         EXPECT_EQ(a.shape, scene::AreaShape::triangle);

@@ -47,10 +47,12 @@ std::string bench_help() {
            "  --scene FILE         a sweep of this one scene (at the default scene's settings)\n"
            "  --scenes LIST        of the default sweep's scenes, only these: default,many_lights,\n"
            "                       narrow_highlights; or 'area' alone: how many point lights the area\n"
-           "                       lights of assets/area_lights.json need, each method's time and error\n"
-           "                       against their integrals (--lights: the samples per area light, default\n"
+           "                       lights of assets/area_lights.json and assets/emissive_panels.json (a\n"
+           "                       glTF's emissive triangles) need, each method's time and error against\n"
+           "                       their integrals (--lights: the samples per area light, default\n"
            "                       16..16384; --cutoff, --error, --methods, --size, --frames apply) into\n"
-           "                       DIR/area_lights.json and area_lights.csv\n"
+           "                       DIR/area_lights.json, area_lights.csv, images/ and, by\n"
+           "                       tools/area_report.py, report.html (FLIP, the chart)\n"
            "  --methods LIST       comma-separated, from:\n"
            "                       " +
            render::method_names(",") + "\n" +
@@ -364,24 +366,26 @@ void write_results(const io::OutputDir& staging, const nlohmann::json& results) 
     write_text(staging.file("results.csv"), bench::results_csv(results["configurations"]));
 }
 
-// tools/report.py on the finished folder, unless --no-report or the Python part is missing.
-void run_report(const Flags& flags, const std::string& out, const std::string& target) {
+// tools/`script` (report.py, or area_report.py for the area study) on the finished folder, unless
+// --no-report or the Python part is missing. `wrote`: the files already written, for the messages.
+void run_report(const Flags& flags, const std::string& out, const std::string& target,
+                const std::string& script = "report.py", const std::string& wrote = "results.csv and results.json") {
     // SHADELAB_REPORT_PYTHON: another interpreter with the report's packages (the tests' stand-in).
     const char* interpreter = std::getenv("SHADELAB_REPORT_PYTHON");
     const std::string python = interpreter && *interpreter ? interpreter : SHADELAB_SOURCE_DIR "/tools/.venv/bin/python";
-    const std::string report = SHADELAB_SOURCE_DIR "/tools/report.py";
+    const std::string report = SHADELAB_SOURCE_DIR "/tools/" + script;
     if (flags.has("no-report")) {
-        std::fprintf(stderr, "shadelab bench: wrote %s/results.csv and results.json\n", out.c_str());
+        std::fprintf(stderr, "shadelab bench: wrote %s/%s\n", out.c_str(), wrote.c_str());
     } else if (!std::filesystem::exists(python)) {
         std::fprintf(stderr,
-                     "shadelab bench: wrote %s/results.csv and results.json; charts, FLIP and report.html need the "
-                     "Python part: bash tools/setup_report.sh, then %s %s %s\n",
-                     out.c_str(), python.c_str(), report.c_str(), target.c_str());
+                     "shadelab bench: wrote %s/%s; charts, FLIP and report.html need the Python part: bash "
+                     "tools/setup_report.sh, then %s %s %s\n",
+                     out.c_str(), wrote.c_str(), python.c_str(), report.c_str(), target.c_str());
     } else {
         // An argument vector, no shell: --out may hold any character.
         const io::ProgramResult r = io::run_program({python, report, target});
         if (!r.ok)
-            throw std::runtime_error("wrote " + out + "/results.csv and results.json, but tools/report.py " + r.status +
+            throw std::runtime_error("wrote " + out + "/" + wrote + ", but tools/" + script + " " + r.status +
                                      " (no charts, FLIP or report.html)");
         std::fprintf(stderr, "shadelab bench: report at %s/report.html\n", out.c_str());
     }
@@ -390,8 +394,12 @@ void run_report(const Flags& flags, const std::string& out, const std::string& t
 const std::vector<std::string> output_names = {"results.json", "results.csv",   "images/",          "charts/",
                                                "report.html",  "roofline.json", "area_lights.json", "area_lights.csv"};
 
-// --scenes area: how many point lights assets/area_lights.json's area lights need, for each
-// method (bench/area_study.h), into DIR/area_lights.json and .csv.
+// The area study's scenes: ceiling panels and a disc over a glossy floor, and a glTF model whose
+// emissive triangles are its lights.
+const std::vector<std::string> area_study_scenes = {"assets/area_lights.json", "assets/emissive_panels.json"};
+
+// --scenes area: how many point lights the area lights of area_study_scenes need, for each method
+// (bench/area_study.h), into DIR/area_lights.json and .csv, the images, and report.html.
 int area_study(const Flags& flags) {
     for (const char* flag : {"scene", "tessellation", "density", "shard", "roofline"})
         if (flags.has(flag)) throw CliError(std::string("--") + flag + ": not with --scenes area");
@@ -413,41 +421,48 @@ int area_study(const Flags& flags) {
     if (auto size = flags.size("size", scene::max_image_edge)) std::tie(o.width, o.height) = *size;
     o.frames = int(flags.integer("frames", 1, 1000).value_or(o.frames));
     const scene::MemoryBudget budget = memory_budget(flags);
-    const std::string file = SHADELAB_SOURCE_DIR "/assets/area_lights.json";
-    scene::Scene base = scene::load_scene_file(file, budget);
-    base.source = "assets/area_lights.json";
     const int largest = *std::max_element(o.samples.begin(), o.samples.end());
-    if (uint64_t(largest) * base.area_lights.size() > scene::max_generated_lights)
-        throw CliError("--lights: " + std::to_string(largest) + " samples for each of " +
-                       std::to_string(base.area_lights.size()) + " area lights are more than the " +
-                       std::to_string(scene::max_generated_lights) + " generated lights a scene may have");
-    scene::Scene biggest = base;
-    biggest.width = o.width, biggest.height = o.height;
-    for (scene::AreaLight& a : biggest.area_lights) a.samples = largest;
-    scene::check_scene_budget(biggest, budget, true, flags.has("size") ? "--size" : "the study's size");
+    std::vector<scene::Scene> scenes;
+    for (const std::string& name : area_study_scenes) {
+        scene::Scene s = scene::load_scene_file(SHADELAB_SOURCE_DIR "/" + name, budget);
+        s.source = name;
+        if (uint64_t(largest) * s.area_lights.size() > scene::max_generated_lights)
+            throw CliError("--lights: " + std::to_string(largest) + " samples for each of " + name + "'s " +
+                           std::to_string(s.area_lights.size()) + " area lights are more than the " +
+                           std::to_string(scene::max_generated_lights) + " generated lights a scene may have");
+        scene::Scene biggest = s;
+        biggest.width = o.width, biggest.height = o.height;
+        for (scene::AreaLight& a : biggest.area_lights) a.samples = largest;
+        scene::check_scene_budget(biggest, budget, true, flags.has("size") ? "--size" : "the study's size");
+        scenes.push_back(std::move(s));
+    }
     const std::string out = flags.text("out").value_or("out/bench");
     io::OutputDir staging(out, output_names);
     auto ctx = gpu::create_context({flags.text("device").value_or(""), flags.has("validate")});
-    std::fprintf(stderr, "shadelab bench: area lights, %zu sample counts, %dx%d, on %s\n", o.samples.size(), o.width,
-                 o.height, ctx->device_name().c_str());
-    const nlohmann::json study = bench::run_area_study(*ctx, base, o, [](size_t k, size_t n, const std::string& id) {
-        std::fprintf(stderr, "shadelab bench: [%zu/%zu] %s\n", k + 1, n, id.c_str());
-    });
+    std::fprintf(stderr, "shadelab bench: area lights, %zu scenes, %zu sample counts, %dx%d, on %s\n", scenes.size(),
+                 o.samples.size(), o.width, o.height, ctx->device_name().c_str());
+    const nlohmann::json study =
+        bench::run_area_study(*ctx, scenes, o, staging.file(""), [](size_t k, size_t n, const std::string& id) {
+            std::fprintf(stderr, "shadelab bench: [%zu/%zu] %s\n", k + 1, n, id.c_str());
+        });
     if (ctx->validation->errors > 0)
         throw std::runtime_error(std::to_string(ctx->validation->errors.load()) +
                                  " Vulkan validation errors; nothing written");
-    nlohmann::json j = {{"shadelab_area_study", 1}, {"machine", machine_json(*ctx)},
-                        {"scene", base.source},     {"width", o.width},
-                        {"height", o.height},       {"frames", o.frames}};
+    nlohmann::json j = {{"shadelab_area_study", 2},
+                        {"machine", machine_json(*ctx)},
+                        {"width", o.width},
+                        {"height", o.height},
+                        {"frames", o.frames}};
     j.update(study);
     io::write_json(staging.file("area_lights.json"), j);
     write_text(staging.file("area_lights.csv"), bench::area_study_csv(study["rows"]));
     staging.commit();
-    for (const auto& [setting, n] : study["first_samples_within_1pct_rmse"].items())
-        std::fprintf(stderr, "shadelab bench: %s: %s\n", setting.c_str(),
-                     n.is_null() ? "never within 1% RMSE of the exact image here"
-                                 : ("within 1% RMSE from " + n.dump() + " samples per area light").c_str());
-    std::fprintf(stderr, "shadelab bench: wrote %s/area_lights.json and area_lights.csv\n", out.c_str());
+    for (const nlohmann::json& s : study["scenes"])
+        for (const auto& [setting, n] : s["first_samples_within_1pct_rmse"].items())
+            std::fprintf(stderr, "shadelab bench: %s, %s: %s\n", s["scene"].get<std::string>().c_str(), setting.c_str(),
+                         n.is_null() ? "never within 1% RMSE of the exact image here"
+                                     : ("within 1% RMSE from " + n.dump() + " samples per area light").c_str());
+    run_report(flags, out, staging.target(), "area_report.py", "area_lights.json, area_lights.csv and images/");
     return 0;
 }
 

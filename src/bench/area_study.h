@@ -29,10 +29,14 @@ struct AreaStudyOptions {
     int frames = 3;
 };
 
-// The study on `base` (its area lights' sample counts replaced by each of options.samples):
-// {"exact": {...}, "rows": [...], "first_samples": {...}}, one row a configuration, in order.
-// `progress(k, n, id)` before each configuration.
-nlohmann::json run_area_study(const gpu::Context& ctx, const scene::Scene& base, const AreaStudyOptions& options,
+// The study on each of `scenes` (its area lights' sample counts replaced by each of
+// options.samples): {"scenes": [{"scene", "exact", "exact_image", "exposure",
+// "first_samples_within_1pct_rmse"}], "rows": [...]}, one row a configuration, in order. Each
+// configuration's PNG, and each scene's exact image's, go to out_dir/images/ at that scene's
+// exposure (truth_exposure of the exact image), for the report's FLIP. `progress(k, n, id)`
+// before each configuration.
+nlohmann::json run_area_study(const gpu::Context& ctx, const std::vector<scene::Scene>& scenes,
+                              const AreaStudyOptions& options, const std::string& out_dir,
                               const std::function<void(size_t, size_t, const std::string&)>& progress);
 
 // The rows as CSV, a header line first.

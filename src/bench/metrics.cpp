@@ -114,6 +114,16 @@ Flicker flicker(std::span<const float> previous, const std::vector<glm::dvec4>& 
     return f;
 }
 
+double truth_exposure(const std::vector<glm::dvec4>& truth) {
+    std::vector<double> peaks;
+    for (const glm::dvec4& t : truth)
+        if (t.a > 0.0) peaks.push_back(std::max({t.r, t.g, t.b}));
+    if (peaks.empty()) return 1.0;
+    const size_t k = std::min(peaks.size() - 1, size_t(0.99 * double(peaks.size())));
+    std::nth_element(peaks.begin(), peaks.begin() + k, peaks.end());
+    return peaks[k] > 0.0 ? 0.8 / peaks[k] : 1.0;
+}
+
 std::vector<std::uint8_t> tone_mapped(const std::vector<glm::dvec4>& linear, double exposure) {
     std::vector<std::uint8_t> out(linear.size() * 3);
     for (size_t i = 0; i < linear.size(); ++i)

@@ -47,6 +47,11 @@ struct Flicker {
 Flicker flicker(std::span<const float> previous, const std::vector<glm::dvec4>& previous_truth, std::span<const float> rgba,
                 const std::vector<glm::dvec4>& truth, double exposure);
 
+// The exposure of a truth's PNG and of the frames compared with it: the 99th percentile of its
+// brightest channel over covered pixels maps to 0.8. With thousands of lights a fixed exposure
+// saturates the image, and every method then "matches" it.
+double truth_exposure(const std::vector<glm::dvec4>& truth);
+
 // Tone-mapped 8-bit RGB of linear values, as color.png does (io::write_png_preview).
 std::vector<std::uint8_t> tone_mapped(const std::vector<glm::dvec4>& linear, double exposure);
 

@@ -152,22 +152,6 @@ double cutoff_for_density(const scene::Scene& lit, double density) {
     return std::sqrt(lo * hi);
 }
 
-// Maps the 99th percentile of the truth's brightest channel (over surface pixels) to 0.8: with
-// thousands of lights a fixed exposure saturates the image, and every method then "matches" it.
-double auto_exposure(const std::vector<glm::dvec4>& truth) {
-    std::vector<double> peaks;
-    for (const glm::dvec4& t : truth)
-        if (t.a > 0.0) peaks.push_back(std::max({t.r, t.g, t.b}));
-    if (peaks.empty()) return 1.0;
-    const size_t k = std::min(peaks.size() - 1, size_t(0.99 * double(peaks.size())));
-    std::nth_element(peaks.begin(), peaks.begin() + k, peaks.end());
-    return peaks[k] > 0.0 ? 0.8 / peaks[k] : 1.0;
-}
-
-}  // namespace
-
-namespace {
-
 using render::Method;
 
 ScenePreset default_scene_preset(bool quick) {
@@ -425,7 +409,7 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
                                     ? render::shade_reference(
                                           renderer.render(scene::prepare(exact), {render::Method::deferred}).gbuffer, exact)
                                     : model::shade_exact(exact, model::raycast_scene(exact));
-            exposures[truth_key] = o.exposure > 0.0 ? o.exposure : auto_exposure(truths[truth_key]);
+            exposures[truth_key] = o.exposure > 0.0 ? o.exposure : truth_exposure(truths[truth_key]);
             io::write_png_rgb8(out_dir + "/" + truth_image, preset.width, preset.height,
                                tone_mapped(truths[truth_key], exposures[truth_key]));
         }

@@ -662,7 +662,7 @@ Scene read_scene(const Field& root, const MemoryBudget& budget) {
     if (auto f = o.find("objects"))
         for (const Field& e : f->elements()) s.objects.push_back(read_object(e));
     if (o.find("gltf") && !o.find("lights") && !o.find("light_generators") && !o.find("area_lights") &&
-        s.point_lights.empty() && s.directional_lights.empty())
+        !o.find("gltf_area_lights") && s.point_lights.empty() && s.directional_lights.empty())
         s.warnings.push_back(root.source() + ": the scene has no lights (neither the glTF file nor \"lights\")");
     if (auto f = o.find("lights"))
         for (const Field& e : f->elements()) read_light(e, s);
