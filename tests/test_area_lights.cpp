@@ -345,7 +345,7 @@ TEST_F(AreaLightsGpu, PointLightsBandNearTheEmitterAndConvergeAwayFromIt) {
         a.shape = scene::AreaShape::quad;
         a.center = {0.0, height, 0.0};
         a.u = {0.5, 0.0, 0.0};
-        a.v = {0.0, 0.0, -0.5};  // u x v = (0, -0.25, 0): faces the floor
+        a.v = {0.0, 0.0, 0.5};  // u x v = (0, -0.25, 0): faces the floor
         a.normal = {0.0, -1.0, 0.0};
         a.radiance = {1.0, 1.0, 1.0};
         a.samples = samples;

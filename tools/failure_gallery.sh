@@ -31,3 +31,8 @@ picture terminator-phong failure_terminator.json forward-phong 160x90 --exposure
 picture light-inside failure_light_inside.json deferred 144x96
 picture fog-step-gouraud failure_fog_step.json gouraud 144x96
 picture grazing-floor failure_grazing_floor.json deferred 160x90 --exposure 20
+# Area lights as point lights: the samples, and the integrals they converge to, at one exposure.
+picture area-near-emitter-samples failure_area_near_emitter.json deferred-naive 128x128 --exposure 0.4
+picture area-near-emitter-integral failure_area_near_emitter.json reference 128x128 --exposure 0.4 --area-lights integrals
+picture area-strip-samples failure_area_strip.json deferred-naive 128x128 --exposure 2.5
+picture area-strip-integral failure_area_strip.json reference 128x128 --exposure 2.5 --area-lights integrals
