@@ -21,7 +21,7 @@ refuse() {  # refuse NAME EXPECTED-TEXT ARGS...: exit 2, one line naming the pro
 }
 refuse "area with other scenes" "a study of its own" --scenes default,area
 refuse "area with --scene" "not with --scenes area" --scenes area --scene x.json
-refuse "a forward method" "is not one of deferred-naive,deferred,deferred-tree" --scenes area --methods flat
+refuse "the reference method" "is not one of the methods but reference" --scenes area --methods reference
 refuse "more samples than lights" "more than the 1000000" --scenes area --lights 400000
 
 if ! "$shadelab" bench --scenes area --quick --validate --no-report --out "$work/area" 2>"$work/stderr"; then
@@ -38,7 +38,7 @@ def check(name, ok, why=""):
 study = json.load(open(os.path.join(out, "area_lights.json")))
 rows = study["rows"]
 csv_rows = list(csv.DictReader(open(os.path.join(out, "area_lights.csv"))))
-check("json and csv have the same rows", len(rows) == len(csv_rows) == 16, f"{len(rows)} vs {len(csv_rows)}")
+check("json and csv have the same rows", len(rows) == len(csv_rows) == 28, f"{len(rows)} vs {len(csv_rows)}")
 scenes = {s["scene"]: s for s in study["scenes"]}
 check("the two scenes", sorted(scenes) == ["assets/area_lights.json", "assets/emissive_panels.json"], repr(sorted(scenes)))
 check("the glTF's emissive triangles are its area lights (a panel of two, a strip of one)",
@@ -62,7 +62,7 @@ for name, s in scenes.items():
         if own[r["setting"]] is None and r["rmse"] <= 0.01:
             own[r["setting"]] = r["samples"]
     check(f"{name}: the fewest samples within 1% RMSE, for each setting, from its own rows",
-          len(own) == 4 and s["first_samples_within_1pct_rmse"] == own, f"{s['first_samples_within_1pct_rmse']} vs {own}")
+          len(own) == 7 and s["first_samples_within_1pct_rmse"] == own, f"{s['first_samples_within_1pct_rmse']} vs {own}")
 for r in rows:
     name = f"{r['scene']}, {r['samples']} samples, {r['setting']}"
     check(f"{name}: finite", all(math.isfinite(r[k]) for k in ("lighting_ms", "rmse", "max_relative", "method_rmse"))
@@ -73,14 +73,19 @@ for r in rows:
         check(f"{name}: the method error's reference is itself", r["method_rmse"] == 0, repr(r["method_rmse"]))
     else:
         # The tree within E of deferred-naive; the tiled method exact at cutoff 0 (its culling drops
-        # only lights facing away), within 1e-3 of the peak at 1e-4 here.
-        limit = 1e-6 if r["method"] == "deferred" and r["cutoff"] == 0 else 1e-3
+        # only lights facing away), within 1e-3 of the peak at 1e-4 here; per-fragment Phong the
+        # same model on the same pixels. Flat and Gouraud shade per vertex: their error is their own.
+        limit = {"flat": 0.5, "gouraud": 0.5, "forward-phong": 1e-4}.get(r["method"], 1e-6 if r["cutoff"] == 0 and r["method"] == "deferred" else 1e-3)
         check(f"{name}: the method's own error is small", r["method_rmse"] < limit, repr(r["method_rmse"]))
 for name in scenes:
     naive = sorted((r["samples"], r["rmse"]) for r in rows if r["method"] == "deferred-naive" and r["scene"] == name)
     check(f"{name}: the sampling error falls with the samples {naive}",
           len(naive) == 2 and all(b[1] < a[1] for a, b in zip(naive, naive[1:])))
     check(f"{name}: 16 samples an area light are within 1% RMSE of the integrals here", naive[-1][1] < 0.01, repr(naive))
+for name in scenes:
+    per_vertex = {r["method"]: r["method_rmse"] for r in rows if r["scene"] == name and r["samples"] == 16}
+    check(f"{name}: flat and Gouraud's per-vertex error shows beside per-fragment Phong's",
+          min(per_vertex["flat"], per_vertex["gouraud"]) > 10 * per_vertex["forward-phong"], repr(per_vertex))
 tiled = [r for r in rows if r["method"] == "deferred" and r["cutoff"] > 0]
 check("the tiled method's cutoff shows as a method error of its own",
       all(r["method_rmse"] > 0 for r in tiled), repr([r["method_rmse"] for r in tiled]))

@@ -413,8 +413,9 @@ int area_study(const Flags& flags) {
         std::stringstream items(*m);
         for (std::string item; std::getline(items, item, ',');) {
             auto method = render::parse_method(item);
-            if (!method || !render::is_deferred(*method) || *method == render::Method::reference)
-                throw CliError("--methods: '" + item + "' is not one of deferred-naive,deferred,deferred-tree");
+            if (!method || *method == render::Method::reference)
+                throw CliError("--methods: '" + item + "' is not one of the methods but reference (" +
+                               render::method_names(",") + ")");
             o.methods.push_back(*method);
         }
     }

@@ -52,7 +52,8 @@ std::vector<glm::dvec4> as_truth(const std::vector<float>& rgba) {
     return out;
 }
 
-// Every pass but the G-buffer's (the same in every method): the cost of the lighting.
+// Every pass but the G-buffer's (the same in every deferred method; the forward methods have
+// none): the cost of the lighting.
 double lighting_ms(const render::Frame& f) {
     double ms = 0;
     for (const render::PassTime& p : f.passes)
@@ -96,8 +97,10 @@ nlohmann::json run_area_study(const gpu::Context& ctx, const std::vector<scene::
     for (render::Method m : o.methods) {
         if (m == render::Method::deferred)
             for (double c : o.cutoffs) settings.push_back({m, c, 0});
-        if (m == render::Method::deferred_tree)
+        else if (m == render::Method::deferred_tree)
             for (double e : o.tree_errors) settings.push_back({m, 0, e});
+        else if (m != render::Method::deferred_naive)  // the forward methods: one setting each
+            settings.push_back({m});
     }
     std::filesystem::create_directories(out_dir + "/images");
     render::Renderer renderer(ctx);

@@ -22,7 +22,8 @@ namespace bench {
 struct AreaStudyOptions {
     std::vector<int> samples = {16, 64, 256, 1024, 4096, 16384};  // per area light
     std::vector<render::Method> methods = {render::Method::deferred_naive, render::Method::deferred,
-                                           render::Method::deferred_tree};
+                                           render::Method::deferred_tree,  render::Method::flat,
+                                           render::Method::gouraud,        render::Method::forward_phong};
     std::vector<double> cutoffs = {0.0, 1e-4};  // the tiled method's (deferred)
     std::vector<double> tree_errors = {0.05};   // deferred-tree's E
     int width = 320, height = 180;
