@@ -19,6 +19,7 @@
 #include "bench/result_columns.h"
 #include "bench/results_file.h"
 #include "bench/roofline.h"
+#include "bench/scale_study.h"
 #include "bench/sweep.h"
 #include "gpu/context.h"
 #include "io/json_file.h"
@@ -52,7 +53,14 @@ std::string bench_help() {
            "                       their integrals (--lights: the samples per area light, default\n"
            "                       16..16384; --cutoff, --error, --methods, --size, --frames apply) into\n"
            "                       DIR/area_lights.json, area_lights.csv, images/ and, by\n"
-           "                       tools/area_report.py, report.html (FLIP, the chart)\n"
+           "                       tools/area_report.py, report.html (FLIP, the chart); or 'scale' alone:\n"
+           "                       each pass's time and the peak memory of assets/many_lights.json at full\n"
+           "                       reach as the light count grows (--lights, default 1024..1000000;\n"
+           "                       deferred-tree at --error, default 1.0, and deferred-naive up to 16384),\n"
+           "                       each image checked on --check-pixels K sampled pixels (default 256)\n"
+           "                       against the CPU double model, the log-log slope of each pass's time;\n"
+           "                       into DIR/scale.json, scale.csv and, by tools/scale_report.py, the\n"
+           "                       chart and report.html (about 15 min on 2 cores)\n"
            "  --methods LIST       comma-separated, from:\n"
            "                       " +
            render::method_names(",") + "\n" +
@@ -392,7 +400,8 @@ void run_report(const Flags& flags, const std::string& out, const std::string& t
 }
 
 const std::vector<std::string> output_names = {"results.json", "results.csv",   "images/",          "charts/",
-                                               "report.html",  "roofline.json", "area_lights.json", "area_lights.csv"};
+                                               "report.html",  "roofline.json", "area_lights.json", "area_lights.csv",
+                                               "scale.json",   "scale.csv"};
 
 // The area study's scenes: ceiling panels and a disc over a glossy floor, and a glTF model whose
 // emissive triangles are its lights.
@@ -467,6 +476,67 @@ int area_study(const Flags& flags) {
     return 0;
 }
 
+// --scenes scale: what a frame of assets/many_lights.json at full reach costs as its light count
+// grows (bench/scale_study.h), into DIR/scale.json and .csv, and report.html.
+int scale_study(const Flags& flags) {
+    for (const char* flag : {"scene", "tessellation", "density", "shard", "roofline", "methods", "cutoff"})
+        if (flags.has(flag)) throw CliError(std::string("--") + flag + ": not with --scenes scale");
+    bench::ScaleStudyOptions o;
+    if (flags.has("quick")) o.lights = {256, 2048}, o.naive_up_to = 2048, o.width = 64, o.height = 36, o.frames = 1;
+    if (auto v = flags.text("lights")) o.lights = parse_list<int>("lights", *v, 1, int(scene::max_generated_lights));
+    if (auto e = flags.text("error")) {
+        const std::vector<double> errors = parse_list<double>("error", *e, 0.0, 1.0);
+        if (errors.size() != 1) throw CliError("--error: one E with --scenes scale");
+        o.tree_error = errors[0];
+    }
+    if (auto size = flags.size("size", scene::max_image_edge)) std::tie(o.width, o.height) = *size;
+    o.frames = int(flags.integer("frames", 1, 1000).value_or(o.frames));
+    o.check_pixels = int(flags.integer("check-pixels", 1, 1 << 20).value_or(o.check_pixels));
+    const scene::MemoryBudget budget = memory_budget(flags);
+    const std::string name = "assets/many_lights.json";
+    scene::Scene base = scene::load_scene_file(SHADELAB_SOURCE_DIR "/" + name, budget);
+    base.source = name;
+    scene::Scene biggest = base;
+    biggest.width = o.width, biggest.height = o.height;
+    biggest.attenuation.cutoff = 0.0;
+    scene::replace_lights(biggest, *std::max_element(o.lights.begin(), o.lights.end()));
+    scene::check_scene_budget(biggest, budget, true, flags.has("size") ? "--size" : "the study's size");
+    const std::string out = flags.text("out").value_or("out/bench");
+    io::OutputDir staging(out, output_names);
+    auto ctx = gpu::create_context({flags.text("device").value_or(""), flags.has("validate")});
+    std::fprintf(stderr, "shadelab bench: the light count's cost, %zu counts, %dx%d, E %g, on %s\n", o.lights.size(),
+                 o.width, o.height, o.tree_error, ctx->device_name().c_str());
+    const nlohmann::json study = bench::run_scale_study(*ctx, base, o, [](size_t k, size_t n, const std::string& id) {
+        std::fprintf(stderr, "shadelab bench: [%zu/%zu] %s\n", k + 1, n, id.c_str());
+    });
+    if (ctx->validation->errors > 0)
+        throw std::runtime_error(std::to_string(ctx->validation->errors.load()) +
+                                 " Vulkan validation errors; nothing written");
+    nlohmann::json j = {{"shadelab_scale_study", 1},
+                        {"machine", machine_json(*ctx)},
+                        {"scene", name},
+                        {"width", o.width},
+                        {"height", o.height},
+                        {"frames", o.frames},
+                        {"check_pixels", o.check_pixels}};
+    j.update(study);
+    io::write_json(staging.file("scale.json"), j);
+    write_text(staging.file("scale.csv"), bench::scale_study_csv(study["rows"]));
+    staging.commit();
+    for (const auto& [method, passes] : study["slopes"].items()) {
+        std::string line;
+        for (const auto& [pass, slope] : passes.items()) {
+            char value[32] = "n/a";
+            if (!slope.is_null()) std::snprintf(value, sizeof value, "%.3f", slope.get<double>());
+            line += (line.empty() ? "" : ", ") + pass + " " + value;
+        }
+        std::fprintf(stderr, "shadelab bench: %s, log-log slope of time against the light count: %s\n", method.c_str(),
+                     line.c_str());
+    }
+    run_report(flags, out, staging.target(), "scale_report.py", "scale.json and scale.csv");
+    return 0;
+}
+
 // --merge DIR... [--out DIR] [--no-report]: the shards' rows and images into one output folder.
 int merge(const std::vector<std::string>& args) {
     std::vector<std::string> dirs, rest;
@@ -515,12 +585,17 @@ int run_bench(const std::vector<std::string>& args) {
     if (!args.empty() && args[0] == "--merge") return merge(args);
     const Flags flags(args,
                       {"scene", "scenes", "methods", "lights", "tessellation", "cutoff", "error", "density", "size",
-                       "frames", "device", "max-memory", "out", "shard"},
+                       "frames", "device", "max-memory", "out", "shard", "check-pixels"},
                       {"quick", "no-report", "validate", "roofline"});
     if (auto names = flags.text("scenes");
         names && (*names == "area" || names->find("area,") != std::string::npos || names->ends_with(",area")))
         return *names == "area" ? area_study(flags)
                                 : throw CliError("--scenes: 'area' is a study of its own; give it alone");
+    if (auto names = flags.text("scenes");
+        names && (*names == "scale" || names->find("scale,") != std::string::npos || names->ends_with(",scale")))
+        return *names == "scale" ? scale_study(flags)
+                                 : throw CliError("--scenes: 'scale' is a study of its own; give it alone");
+    if (flags.has("check-pixels")) throw CliError("--check-pixels: only with --scenes scale");
     bench::SweepOptions o = bench::default_sweep(flags.has("quick"), SHADELAB_SOURCE_DIR "/assets");
     apply_scene_flags(flags, o);
     if (auto v = flags.text("shard")) std::tie(o.shard_index, o.shard_count) = parse_shard(*v);
