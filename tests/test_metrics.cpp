@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "bench/metrics.h"
+#include "bench/scale_study.h"
 #include "io/image_files.h"
 
 namespace {
@@ -95,6 +96,21 @@ TEST(Metrics, FlickerCountsJumpsWhereTheTruthIsStable) {
     EXPECT_EQ(f.stable, 2);
     EXPECT_EQ(f.flickering, 1);
     EXPECT_NEAR(f.max_excess_255, 255.0 * (io::srgb_encode(double(0.32f)) - io::srgb_encode(double(0.3f))), 1e-9);
+}
+
+// The scale study's slope (bench/scale_study.h): a power law's exponent exactly; the pairs that
+// cannot be on log axes left out; no slope from fewer than two points or one x.
+TEST(Metrics, LogLogSlopeOfAPowerLaw) {
+    const std::vector<double> x = {1e3, 4e3, 1.6e4, 6.5e4, 1e6};
+    std::vector<double> y, flat(x.size(), 7.0);
+    for (double v : x) y.push_back(3.0 * std::pow(v, 0.25));
+    EXPECT_NEAR(bench::log_log_slope(x, y), 0.25, 1e-12);
+    EXPECT_NEAR(bench::log_log_slope(x, flat), 0.0, 1e-12);
+    EXPECT_NEAR(bench::log_log_slope({1, 2, 0, -1, 4}, {1, 4, 5, 6, 16}), 2.0, 1e-12);  // x <= 0 left out
+    EXPECT_NEAR(bench::log_log_slope({1, 2, 4}, {2, 0, 8}), 1.0, 1e-12);                // y <= 0 left out
+    EXPECT_TRUE(std::isnan(bench::log_log_slope({5}, {1})));
+    EXPECT_TRUE(std::isnan(bench::log_log_slope({3, 3, 3}, {1, 2, 3})));
+    EXPECT_TRUE(std::isnan(bench::log_log_slope({1, 2}, {1, std::nan("")})));
 }
 
 }  // namespace

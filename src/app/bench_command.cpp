@@ -5,26 +5,22 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <optional>
 #include <sstream>
-#include <type_traits>
 
+#include "app/bench_common.h"
 #include "app/cli.h"
 #include "app/commands.h"
-#include "bench/area_study.h"
 #include "bench/merge.h"
 #include "bench/result_columns.h"
 #include "bench/results_file.h"
 #include "bench/roofline.h"
-#include "bench/scale_study.h"
 #include "bench/sweep.h"
 #include "gpu/context.h"
 #include "io/json_file.h"
 #include "io/output_dir.h"
-#include "io/run_program.h"
 #include "scene/default_scene.h"
 #include "scene/lights.h"
 #include "scene/message_format.h"
@@ -95,65 +91,6 @@ namespace {
 
 // Lights per pixel of the ceilings measured with a sweep: the many-lights benchmark's density.
 constexpr int ceiling_lights = 32;
-
-// A list bound as people write it: 1000000 for counts, 1e+30 for numbers (not 1000000000000000019884...).
-template <typename T>
-std::string bound_text(T bound) {
-    if constexpr (std::is_integral_v<T>)
-        return std::to_string(bound);
-    else
-        return scene::format_number(bound);
-}
-
-template <typename T>
-std::vector<T> parse_list(const std::string& flag, const std::string& text, T lo, T hi) {
-    std::vector<T> out;
-    std::stringstream items(text);
-    for (std::string item; std::getline(items, item, ',');) {
-        std::istringstream in(item);
-        T v{};
-        if (item.empty() || std::isspace(static_cast<unsigned char>(item.front())) || !(in >> v) || !in.eof() ||
-            !(v >= lo && v <= hi))
-            throw CliError("--" + flag + ": '" + item + "' is not a number in [" + bound_text(lo) + ", " + bound_text(hi) +
-                           "]");
-        // A value given twice would make two rows of one id, sharing one image.
-        if (std::find(out.begin(), out.end(), v) != out.end())
-            throw CliError("--" + flag + ": '" + item + "' is given twice");
-        out.push_back(v);
-    }
-    if (out.empty() || text.back() == ',') throw CliError("--" + flag + ": '" + text + "' has an empty item");
-    return out;
-}
-
-std::string now_utc() {
-    const std::time_t t = std::time(nullptr);
-    char text[32];
-    std::strftime(text, sizeof(text), "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-    return text;
-}
-
-std::string cpu_name() {
-    std::ifstream in("/proc/cpuinfo");
-    for (std::string line; std::getline(in, line);)
-        if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-    return "unknown";
-}
-
-// The commit of the source tree this binary was built from, or "unknown" (no git, not a checkout).
-std::string source_commit() {
-    io::ProgramResult r = io::run_program({"git", "-C", SHADELAB_SOURCE_DIR, "rev-parse", "--short", "HEAD"}, {true, true});
-    while (!r.output.empty() && (r.output.back() == '\n' || r.output.back() == '\r')) r.output.pop_back();
-    return r.ok && !r.output.empty() ? r.output : "unknown";
-}
-
-// What ran a sweep or study: results.json's and area_lights.json's "machine".
-nlohmann::json machine_json(const gpu::Context& ctx) {
-    return {{"device", ctx.device_name()},
-            {"driver", ctx.driver_info},
-            {"cpu", cpu_name()},
-            {"commit", source_commit()},
-            {"date", now_utc()}};
-}
 
 std::string format_duration(double seconds) {
     const int s = int(std::lround(seconds));
@@ -227,13 +164,6 @@ int compare(const std::string& a_path, const std::string& b_path) {
         return 1;
     }
     return 0;
-}
-
-void write_text(const std::string& path, const std::string& text) {
-    std::ofstream out(path);
-    out << text;
-    out.close();
-    if (!out) throw std::runtime_error(path + ": cannot write");
 }
 
 nlohmann::json roofline_json(const bench::Roofline& r) {
@@ -372,169 +302,6 @@ void apply_scene_flags(const Flags& flags, bench::SweepOptions& o) {
 void write_results(const io::OutputDir& staging, const nlohmann::json& results) {
     io::write_json(staging.file("results.json"), results);
     write_text(staging.file("results.csv"), bench::results_csv(results["configurations"]));
-}
-
-// tools/`script` (report.py, or area_report.py for the area study) on the finished folder, unless
-// --no-report or the Python part is missing. `wrote`: the files already written, for the messages.
-void run_report(const Flags& flags, const std::string& out, const std::string& target,
-                const std::string& script = "report.py", const std::string& wrote = "results.csv and results.json") {
-    // SHADELAB_REPORT_PYTHON: another interpreter with the report's packages (the tests' stand-in).
-    const char* interpreter = std::getenv("SHADELAB_REPORT_PYTHON");
-    const std::string python = interpreter && *interpreter ? interpreter : SHADELAB_SOURCE_DIR "/tools/.venv/bin/python";
-    const std::string report = SHADELAB_SOURCE_DIR "/tools/" + script;
-    if (flags.has("no-report")) {
-        std::fprintf(stderr, "shadelab bench: wrote %s/%s\n", out.c_str(), wrote.c_str());
-    } else if (!std::filesystem::exists(python)) {
-        std::fprintf(stderr,
-                     "shadelab bench: wrote %s/%s; charts, FLIP and report.html need the Python part: bash "
-                     "tools/setup_report.sh, then %s %s %s\n",
-                     out.c_str(), wrote.c_str(), python.c_str(), report.c_str(), target.c_str());
-    } else {
-        // An argument vector, no shell: --out may hold any character.
-        const io::ProgramResult r = io::run_program({python, report, target});
-        if (!r.ok)
-            throw std::runtime_error("wrote " + out + "/" + wrote + ", but tools/" + script + " " + r.status +
-                                     " (no charts, FLIP or report.html)");
-        std::fprintf(stderr, "shadelab bench: report at %s/report.html\n", out.c_str());
-    }
-}
-
-const std::vector<std::string> output_names = {"results.json", "results.csv",   "images/",          "charts/",
-                                               "report.html",  "roofline.json", "area_lights.json", "area_lights.csv",
-                                               "scale.json",   "scale.csv"};
-
-// The area study's scenes: ceiling panels and a disc over a glossy floor, and a glTF model whose
-// emissive triangles are its lights.
-const std::vector<std::string> area_study_scenes = {"assets/area_lights.json", "assets/emissive_panels.json"};
-
-// --scenes area: how many point lights the area lights of area_study_scenes need, for each method
-// (bench/area_study.h), into DIR/area_lights.json and .csv, the images, and report.html.
-int area_study(const Flags& flags) {
-    for (const char* flag : {"scene", "tessellation", "density", "shard", "roofline"})
-        if (flags.has(flag)) throw CliError(std::string("--") + flag + ": not with --scenes area");
-    bench::AreaStudyOptions o;
-    if (flags.has("quick")) o.samples = {4, 16}, o.width = 64, o.height = 36, o.frames = 1;
-    if (auto v = flags.text("lights")) o.samples = parse_list<int>("lights", *v, 1, 1000000);
-    if (auto v = flags.text("cutoff")) o.cutoffs = parse_list<double>("cutoff", *v, 0.0, 1e30);
-    if (auto v = flags.text("error")) o.tree_errors = parse_list<double>("error", *v, 0.0, 1.0);
-    if (auto m = flags.text("methods")) {
-        o.methods.clear();
-        std::stringstream items(*m);
-        for (std::string item; std::getline(items, item, ',');) {
-            auto method = render::parse_method(item);
-            if (!method || *method == render::Method::reference)
-                throw CliError("--methods: '" + item + "' is not one of the methods but reference (" +
-                               render::method_names(",") + ")");
-            o.methods.push_back(*method);
-        }
-    }
-    if (auto size = flags.size("size", scene::max_image_edge)) std::tie(o.width, o.height) = *size;
-    o.frames = int(flags.integer("frames", 1, 1000).value_or(o.frames));
-    const scene::MemoryBudget budget = memory_budget(flags);
-    const int largest = *std::max_element(o.samples.begin(), o.samples.end());
-    std::vector<scene::Scene> scenes;
-    for (const std::string& name : area_study_scenes) {
-        scene::Scene s = scene::load_scene_file(SHADELAB_SOURCE_DIR "/" + name, budget);
-        s.source = name;
-        if (uint64_t(largest) * s.area_lights.size() > scene::max_generated_lights)
-            throw CliError("--lights: " + std::to_string(largest) + " samples for each of " + name + "'s " +
-                           std::to_string(s.area_lights.size()) + " area lights are more than the " +
-                           std::to_string(scene::max_generated_lights) + " generated lights a scene may have");
-        scene::Scene biggest = s;
-        biggest.width = o.width, biggest.height = o.height;
-        for (scene::AreaLight& a : biggest.area_lights) a.samples = largest;
-        scene::check_scene_budget(biggest, budget, true, flags.has("size") ? "--size" : "the study's size");
-        scenes.push_back(std::move(s));
-    }
-    const std::string out = flags.text("out").value_or("out/bench");
-    io::OutputDir staging(out, output_names);
-    auto ctx = gpu::create_context({flags.text("device").value_or(""), flags.has("validate")});
-    std::fprintf(stderr, "shadelab bench: area lights, %zu scenes, %zu sample counts, %dx%d, on %s\n", scenes.size(),
-                 o.samples.size(), o.width, o.height, ctx->device_name().c_str());
-    const nlohmann::json study =
-        bench::run_area_study(*ctx, scenes, o, staging.file(""), [](size_t k, size_t n, const std::string& id) {
-            std::fprintf(stderr, "shadelab bench: [%zu/%zu] %s\n", k + 1, n, id.c_str());
-        });
-    if (ctx->validation->errors > 0)
-        throw std::runtime_error(std::to_string(ctx->validation->errors.load()) +
-                                 " Vulkan validation errors; nothing written");
-    nlohmann::json j = {{"shadelab_area_study", 2},
-                        {"machine", machine_json(*ctx)},
-                        {"width", o.width},
-                        {"height", o.height},
-                        {"frames", o.frames}};
-    j.update(study);
-    io::write_json(staging.file("area_lights.json"), j);
-    write_text(staging.file("area_lights.csv"), bench::area_study_csv(study["rows"]));
-    staging.commit();
-    for (const nlohmann::json& s : study["scenes"])
-        for (const auto& [setting, n] : s["first_samples_within_1pct_rmse"].items())
-            std::fprintf(stderr, "shadelab bench: %s, %s: %s\n", s["scene"].get<std::string>().c_str(), setting.c_str(),
-                         n.is_null() ? "never within 1% RMSE of the exact image here"
-                                     : ("within 1% RMSE from " + n.dump() + " samples per area light").c_str());
-    run_report(flags, out, staging.target(), "area_report.py", "area_lights.json, area_lights.csv and images/");
-    return 0;
-}
-
-// --scenes scale: what a frame of assets/many_lights.json at full reach costs as its light count
-// grows (bench/scale_study.h), into DIR/scale.json and .csv, and report.html.
-int scale_study(const Flags& flags) {
-    for (const char* flag : {"scene", "tessellation", "density", "shard", "roofline", "methods", "cutoff"})
-        if (flags.has(flag)) throw CliError(std::string("--") + flag + ": not with --scenes scale");
-    bench::ScaleStudyOptions o;
-    if (flags.has("quick")) o.lights = {256, 2048}, o.naive_up_to = 2048, o.width = 64, o.height = 36, o.frames = 1;
-    if (auto v = flags.text("lights")) o.lights = parse_list<int>("lights", *v, 1, int(scene::max_generated_lights));
-    if (auto e = flags.text("error")) {
-        const std::vector<double> errors = parse_list<double>("error", *e, 0.0, 1.0);
-        if (errors.size() != 1) throw CliError("--error: one E with --scenes scale");
-        o.tree_error = errors[0];
-    }
-    if (auto size = flags.size("size", scene::max_image_edge)) std::tie(o.width, o.height) = *size;
-    o.frames = int(flags.integer("frames", 1, 1000).value_or(o.frames));
-    o.check_pixels = int(flags.integer("check-pixels", 1, 1 << 20).value_or(o.check_pixels));
-    const scene::MemoryBudget budget = memory_budget(flags);
-    const std::string name = "assets/many_lights.json";
-    scene::Scene base = scene::load_scene_file(SHADELAB_SOURCE_DIR "/" + name, budget);
-    base.source = name;
-    scene::Scene biggest = base;
-    biggest.width = o.width, biggest.height = o.height;
-    biggest.attenuation.cutoff = 0.0;
-    scene::replace_lights(biggest, *std::max_element(o.lights.begin(), o.lights.end()));
-    scene::check_scene_budget(biggest, budget, true, flags.has("size") ? "--size" : "the study's size");
-    const std::string out = flags.text("out").value_or("out/bench");
-    io::OutputDir staging(out, output_names);
-    auto ctx = gpu::create_context({flags.text("device").value_or(""), flags.has("validate")});
-    std::fprintf(stderr, "shadelab bench: the light count's cost, %zu counts, %dx%d, E %g, on %s\n", o.lights.size(),
-                 o.width, o.height, o.tree_error, ctx->device_name().c_str());
-    const nlohmann::json study = bench::run_scale_study(*ctx, base, o, [](size_t k, size_t n, const std::string& id) {
-        std::fprintf(stderr, "shadelab bench: [%zu/%zu] %s\n", k + 1, n, id.c_str());
-    });
-    if (ctx->validation->errors > 0)
-        throw std::runtime_error(std::to_string(ctx->validation->errors.load()) +
-                                 " Vulkan validation errors; nothing written");
-    nlohmann::json j = {{"shadelab_scale_study", 1},
-                        {"machine", machine_json(*ctx)},
-                        {"scene", name},
-                        {"width", o.width},
-                        {"height", o.height},
-                        {"frames", o.frames},
-                        {"check_pixels", o.check_pixels}};
-    j.update(study);
-    io::write_json(staging.file("scale.json"), j);
-    write_text(staging.file("scale.csv"), bench::scale_study_csv(study["rows"]));
-    staging.commit();
-    for (const auto& [method, passes] : study["slopes"].items()) {
-        std::string line;
-        for (const auto& [pass, slope] : passes.items()) {
-            char value[32] = "n/a";
-            if (!slope.is_null()) std::snprintf(value, sizeof value, "%.3f", slope.get<double>());
-            line += (line.empty() ? "" : ", ") + pass + " " + value;
-        }
-        std::fprintf(stderr, "shadelab bench: %s, log-log slope of time against the light count: %s\n", method.c_str(),
-                     line.c_str());
-    }
-    run_report(flags, out, staging.target(), "scale_report.py", "scale.json and scale.csv");
-    return 0;
 }
 
 // --merge DIR... [--out DIR] [--no-report]: the shards' rows and images into one output folder.
