@@ -9,16 +9,7 @@ shadelab=$1 source_dir=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 failed=0
-refuse() {  # refuse NAME EXPECTED-TEXT ARGS...: exit 2, one line naming the problem, no output
-  local name=$1 text=$2; shift 2
-  "$shadelab" bench "$@" --out "$work/refused" 2>"$work/err" >/dev/null
-  local rc=$?
-  if [ $rc -eq 2 ] && grep -q -- "$text" "$work/err" && [ "$(wc -l <"$work/err")" -eq 1 ] && [ ! -e "$work/refused" ]; then
-    echo "ok - $name"
-  else
-    echo "not ok - $name (exit $rc: $(cat "$work/err"))"; failed=1
-  fi
-}
+. "$(dirname "$0")/cli_bench_study.sh"
 refuse "area with other scenes" "a study of its own" --scenes default,area
 refuse "area with --scene" "not with --scenes area" --scenes area --scene x.json
 refuse "the reference method" "is not one of the methods but reference" --scenes area --methods reference
@@ -95,23 +86,10 @@ PY
 
 # tools/area_report.py reads area_lights.json as hostile input, before it needs its packages:
 # malformed files are one line and exit 1; an image path outside images/ is never read.
-report_refuses() {  # report_refuses NAME EXPECTED-TEXT PYTHON-EDIT
-  local name=$1 text=$2 edit=$3 dir=$work/hostile
-  rm -rf "$dir" && cp -r "$work/area" "$dir"
-  python3 -c "import json, sys; p = sys.argv[1]; d = json.load(open(p)); $edit; json.dump(d, open(p, 'w'))" \
-    "$dir/area_lights.json" 2>/dev/null || echo garbage >"$dir/area_lights.json"
-  python3 "$source_dir/tools/area_report.py" "$dir" >/dev/null 2>"$work/err"
-  local rc=$?
-  if [ $rc -eq 1 ] && grep -q -- "$text" "$work/err" && [ "$(grep -c "error:" "$work/err")" -eq 1 ]; then
-    echo "ok - area_report: $name"
-  else
-    echo "not ok - area_report: $name (exit $rc: $(cat "$work/err"))"; failed=1
-  fi
-}
-report_refuses "not JSON" "malformed JSON" "raise SystemExit(1)"
-report_refuses "another schema" "shadelab_area_study is 1" "d['shadelab_area_study'] = 1"
-report_refuses "a row without its time" "rows\[3\].lighting_ms is not a finite number" "d['rows'][3]['lighting_ms'] = 'x'"
-report_refuses "a row of no scene" "is not among the scenes" "d['rows'][0]['scene'] = 'elsewhere.json'"
+report_refuses area_report.py "$work/area" area_lights.json "not JSON" "malformed JSON" "raise SystemExit(1)"
+report_refuses area_report.py "$work/area" area_lights.json "another schema" "shadelab_area_study is 1" "d['shadelab_area_study'] = 1"
+report_refuses area_report.py "$work/area" area_lights.json "a row without its time" "rows\[3\].lighting_ms is not a finite number" "d['rows'][3]['lighting_ms'] = 'x'"
+report_refuses area_report.py "$work/area" area_lights.json "a row of no scene" "is not among the scenes" "d['rows'][0]['scene'] = 'elsewhere.json'"
 outside=$(cd "$source_dir/tools" && python3 -c "
 import sys; sys.argv = ['x']; import area_report
 print(all(area_report.image_in(None, p) is None for p in ('/etc/passwd', '../x.png', 'images/../../x.png', 'x.png', 'images/a/b.png'))

@@ -8,16 +8,7 @@ shadelab=$1 source_dir=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 failed=0
-refuse() {  # refuse NAME EXPECTED-TEXT ARGS...: exit 2, one line naming the problem, no output
-  local name=$1 text=$2; shift 2
-  "$shadelab" bench "$@" --out "$work/refused" 2>"$work/err" >/dev/null
-  local rc=$?
-  if [ $rc -eq 2 ] && grep -q -- "$text" "$work/err" && [ "$(wc -l <"$work/err")" -eq 1 ] && [ ! -e "$work/refused" ]; then
-    echo "ok - $name"
-  else
-    echo "not ok - $name (exit $rc: $(cat "$work/err"))"; failed=1
-  fi
-}
+. "$(dirname "$0")/cli_bench_study.sh"
 refuse "scale with other scenes" "a study of its own" --scenes default,scale
 refuse "scale with --methods" "not with --scenes scale" --scenes scale --methods deferred
 refuse "scale with two E" "one E with --scenes scale" --scenes scale --error 0.1,0.2
@@ -67,21 +58,8 @@ print(f"{passed} passed, {failed} failed")
 sys.exit(1 if failed else 0)
 PY
 
-report_refuses() {  # report_refuses NAME EXPECTED-TEXT PYTHON-EDIT
-  local name=$1 text=$2 edit=$3 dir=$work/hostile
-  rm -rf "$dir" && cp -r "$work/scale" "$dir"
-  python3 -c "import json, sys; p = sys.argv[1]; d = json.load(open(p)); $edit; json.dump(d, open(p, 'w'))" \
-    "$dir/scale.json" 2>/dev/null || echo garbage >"$dir/scale.json"
-  python3 "$source_dir/tools/scale_report.py" "$dir" >/dev/null 2>"$work/err"
-  local rc=$?
-  if [ $rc -eq 1 ] && grep -q -- "$text" "$work/err" && [ "$(grep -c "error:" "$work/err")" -eq 1 ]; then
-    echo "ok - scale_report: $name"
-  else
-    echo "not ok - scale_report: $name (exit $rc: $(cat "$work/err"))"; failed=1
-  fi
-}
-report_refuses "not JSON" "malformed JSON" "raise SystemExit(1)"
-report_refuses "another schema" "shadelab_scale_study is 2" "d['shadelab_scale_study'] = 2"
-report_refuses "a row of no count" "rows\[1\].lights is not a positive number" "d['rows'][1]['lights'] = -3"
-report_refuses "a row without its passes" "rows\[2\].passes_ms is not an object" "d['rows'][2]['passes_ms'] = [1]"
+report_refuses scale_report.py "$work/scale" scale.json "not JSON" "malformed JSON" "raise SystemExit(1)"
+report_refuses scale_report.py "$work/scale" scale.json "another schema" "shadelab_scale_study is 2" "d['shadelab_scale_study'] = 2"
+report_refuses scale_report.py "$work/scale" scale.json "a row of no count" "rows\[1\].lights is not a positive number" "d['rows'][1]['lights'] = -3"
+report_refuses scale_report.py "$work/scale" scale.json "a row without its passes" "rows\[2\].passes_ms is not an object" "d['rows'][2]['passes_ms'] = [1]"
 exit $failed

@@ -54,19 +54,7 @@ def image_in(out_dir: Path, rel) -> str | None:
 
 def load_study(out_dir: Path) -> dict:
     path = out_dir / "area_lights.json"
-    if not path.is_file():
-        raise ReportError(f"{path}: missing (run `shadelab bench --scenes area` first)")
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError) as e:
-        raise ReportError(f"{path}: cannot read ({e})") from None
-    except json.JSONDecodeError as e:
-        raise ReportError(f"{path}: malformed JSON ({e})") from None
-    if not isinstance(data, dict):
-        raise ReportError(f"{path}: malformed (the top level is not an object)")
-    if data.get("shadelab_area_study") != SCHEMA_VERSION:
-        raise ReportError(f"{path}: malformed (shadelab_area_study is {json.dumps(data.get('shadelab_area_study'))}, "
-                          f"this report reads {SCHEMA_VERSION})")
+    data = report.load_json_object(path, "shadelab bench --scenes area", "shadelab_area_study", SCHEMA_VERSION)
     rows, scenes = data.get("rows"), data.get("scenes")
     if not isinstance(rows, list) or not rows or not all(isinstance(r, dict) for r in rows):
         raise ReportError(f"{path}: malformed (no rows array of objects)")
@@ -244,23 +232,14 @@ def write_html(out_dir: Path, data: dict, charts: list[str]) -> Path:
         parts.append(first_table(data, scene))
         parts.append(report.img_or_missing(out_dir, image_in(out_dir, s.get("exact_image")), "the exact image"))
         parts.append(rows_table(data, scene))
-    page = out_dir / "report.html"
-    report.write_atomically(page, "<!doctype html><html><head><meta charset=\"utf-8\"><title>shadelab: area lights"
-                            f"</title><style>{report.CSS}</style></head><body>{''.join(parts)}</body></html>\n")
-    return page
+    return report.write_page(out_dir, "shadelab: area lights", "".join(parts))
 
 
 def run(out_dir: Path) -> int:
     if not out_dir.is_dir():
         raise ReportError(f"{out_dir}: not a directory")
     data = load_study(out_dir)
-    try:
-        import flip_evaluator  # noqa: F401
-        import matplotlib  # noqa: F401
-        import numpy  # noqa: F401
-    except ImportError as e:
-        raise ReportError(f"{e.name or e}: not installed (bash tools/setup_report.sh, then run "
-                          "tools/.venv/bin/python tools/area_report.py)") from None
+    report.require_packages("area_report.py", "flip_evaluator", "matplotlib", "numpy")
     plt = report.chart_style()
     compute_flip(out_dir, data["rows"])
     for s in data["scenes"]:
@@ -286,17 +265,7 @@ def run(out_dir: Path) -> int:
 
 
 def main(argv: list[str]) -> int:
-    if len(argv) != 2 or argv[1] in ("-h", "--help"):
-        print("usage: area_report.py DIR   (DIR: the output folder of shadelab bench --scenes area)",
-              file=sys.stderr if len(argv) != 2 else sys.stdout)
-        return 0 if len(argv) == 2 else 2
-    try:
-        return run(Path(argv[1]))
-    except ReportError as e:
-        print(f"area_report: error: {e}", file=sys.stderr)
-        return 1
-    except KeyboardInterrupt:
-        return 130
+    return report.main_of("area_report", "area_report.py DIR   (DIR: the output folder of shadelab bench --scenes area)", run, argv)
 
 
 if __name__ == "__main__":

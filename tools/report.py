@@ -121,10 +121,11 @@ def safe_name(identifier: str) -> str:
 # results.json
 
 
-def load_results(out_dir: Path) -> dict:
-    path = out_dir / "results.json"
+def load_json_object(path: Path, command: str, version_key: str, version: int) -> dict:
+    """A JSON file shadelab wrote, read as hostile input: missing, unreadable, malformed, not an
+    object or of another schema is a ReportError of one line naming the file."""
     if not path.is_file():
-        raise ReportError(f"{path}: missing (run `shadelab bench` first)")
+        raise ReportError(f"{path}: missing (run `{command}` first)")
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
     except (OSError, UnicodeDecodeError) as e:
@@ -133,9 +134,15 @@ def load_results(out_dir: Path) -> dict:
         raise ReportError(f"{path}: malformed JSON ({e})") from None
     if not isinstance(data, dict):
         raise ReportError(f"{path}: malformed (the top level is not an object)")
-    version = data.get("shadelab_bench")
-    if version != SCHEMA_VERSION:
-        raise ReportError(f"{path}: malformed (shadelab_bench is {json.dumps(version)}, this report reads {SCHEMA_VERSION})")
+    if data.get(version_key) != version:
+        raise ReportError(f"{path}: malformed ({version_key} is {json.dumps(data.get(version_key))}, "
+                          f"this report reads {version})")
+    return data
+
+
+def load_results(out_dir: Path) -> dict:
+    path = out_dir / "results.json"
+    data = load_json_object(path, "shadelab bench", "shadelab_bench", SCHEMA_VERSION)
     configs = data.get("configurations")
     if not isinstance(configs, list):
         raise ReportError(f"{path}: malformed (no configurations array)")
@@ -1499,18 +1506,43 @@ def run(out_dir: Path) -> int:
     return 0
 
 
-def main(argv: list[str]) -> int:
+def require_packages(script: str, *names: str) -> None:
+    """A ReportError naming the first of the packages that is not installed."""
+    import importlib
+
+    for name in names:
+        try:
+            importlib.import_module(name)
+        except ImportError as e:
+            raise ReportError(f"{e.name or name}: not installed (bash tools/setup_report.sh, then run "
+                              f"tools/.venv/bin/python tools/{script})") from None
+
+
+def write_page(out_dir: Path, title: str, body: str) -> Path:
+    """DIR/report.html of a study: its title, the bench report's style, `body`."""
+    page = out_dir / "report.html"
+    write_atomically(page, f'<!doctype html><html><head><meta charset="utf-8"><title>{html.escape(title)}</title>'
+                           f"<style>{CSS}</style></head><body>{body}</body></html>\n")
+    return page
+
+
+def main_of(prog: str, usage: str, run_dir, argv: list[str]) -> int:
+    """The command line of report.py and of the studies' reports: DIR, or --help; a ReportError is
+    one line on stderr and exit status 1."""
     if len(argv) != 2 or argv[1] in ("-h", "--help"):
-        print("usage: report.py DIR   (DIR: the output folder of shadelab bench, holding results.json)",
-              file=sys.stderr if len(argv) != 2 else sys.stdout)
+        print(f"usage: {usage}", file=sys.stderr if len(argv) != 2 else sys.stdout)
         return 0 if len(argv) == 2 else 2
     try:
-        return run(Path(argv[1]))
+        return run_dir(Path(argv[1]))
     except ReportError as e:
-        print(f"{PROG}: error: {e}", file=sys.stderr)
+        print(f"{prog}: error: {e}", file=sys.stderr)
         return 1
     except KeyboardInterrupt:
         return 130
+
+
+def main(argv: list[str]) -> int:
+    return main_of(PROG, "report.py DIR   (DIR: the output folder of shadelab bench, holding results.json)", run, argv)
 
 
 if __name__ == "__main__":

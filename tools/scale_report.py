@@ -34,19 +34,7 @@ def number(d: dict, key: str) -> float | None:
 
 def load_study(out_dir: Path) -> dict:
     path = out_dir / "scale.json"
-    if not path.is_file():
-        raise ReportError(f"{path}: missing (run `shadelab bench --scenes scale` first)")
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError) as e:
-        raise ReportError(f"{path}: cannot read ({e})") from None
-    except json.JSONDecodeError as e:
-        raise ReportError(f"{path}: malformed JSON ({e})") from None
-    if not isinstance(data, dict):
-        raise ReportError(f"{path}: malformed (the top level is not an object)")
-    if data.get("shadelab_scale_study") != SCHEMA_VERSION:
-        raise ReportError(f"{path}: malformed (shadelab_scale_study is {json.dumps(data.get('shadelab_scale_study'))}, "
-                          f"this report reads {SCHEMA_VERSION})")
+    data = report.load_json_object(path, "shadelab bench --scenes scale", "shadelab_scale_study", SCHEMA_VERSION)
     rows = data.get("rows")
     if not isinstance(rows, list) or not rows or not all(isinstance(r, dict) for r in rows):
         raise ReportError(f"{path}: malformed (no rows array of objects)")
@@ -169,21 +157,14 @@ def write_html(out_dir: Path, data: dict, charts: list[str]) -> Path:
         parts.append(f'<figure><img class="chart" src="{report.href(out_dir, chart_png)}" alt="time against the '
                      'light count"></figure>')
     parts += ["<h2>Rows</h2>", rows_table(data["rows"]), "<h2>Machine</h2>", report.kv_table(machine)]
-    page = out_dir / "report.html"
-    report.write_atomically(page, "<!doctype html><html><head><meta charset=\"utf-8\"><title>shadelab: the light "
-                            f"count's cost</title><style>{report.CSS}</style></head><body>{''.join(parts)}</body></html>\n")
-    return page
+    return report.write_page(out_dir, "shadelab: the light count's cost", "".join(parts))
 
 
 def run(out_dir: Path) -> int:
     if not out_dir.is_dir():
         raise ReportError(f"{out_dir}: not a directory")
     data = load_study(out_dir)
-    try:
-        import matplotlib  # noqa: F401
-    except ImportError as e:
-        raise ReportError(f"{e.name or e}: not installed (bash tools/setup_report.sh, then run "
-                          "tools/.venv/bin/python tools/scale_report.py)") from None
+    report.require_packages("scale_report.py", "matplotlib")
     plt = report.chart_style()
     try:
         charts = chart(plt, out_dir, data)
@@ -197,17 +178,7 @@ def run(out_dir: Path) -> int:
 
 
 def main(argv: list[str]) -> int:
-    if len(argv) != 2 or argv[1] in ("-h", "--help"):
-        print("usage: scale_report.py DIR   (DIR: the output folder of shadelab bench --scenes scale)",
-              file=sys.stderr if len(argv) != 2 else sys.stdout)
-        return 0 if len(argv) == 2 else 2
-    try:
-        return run(Path(argv[1]))
-    except ReportError as e:
-        print(f"scale_report: error: {e}", file=sys.stderr)
-        return 1
-    except KeyboardInterrupt:
-        return 130
+    return report.main_of("scale_report", "scale_report.py DIR   (DIR: the output folder of shadelab bench --scenes scale)", run, argv)
 
 
 if __name__ == "__main__":
