@@ -38,8 +38,8 @@ for r in rows:
     check(f"{r['id']}: image written", os.path.getsize(os.path.join(out, r["image"])) > 0)
 ceilings = results.get("ceilings") or {}
 check("ceilings measured", ceilings.get("phong_evaluations_per_s", 0) > 0 and ceilings.get("fma_per_s", 0) > 0, str(ceilings))
-check("the default quick sweep has its four scenes",
-      {c["scene"] for c in configs} == {"default", "many_lights", "many_lights_full_reach", "narrow_highlights"},
+check("the default quick sweep has its five scenes",
+      {c["scene"] for c in configs} == {"default", "many_lights", "many_lights_full_reach", "narrow_highlights", "area_lights"},
       str({c["scene"] for c in configs}))
 check("results.json lists the CSV's columns", results.get("csv_columns") == list(rows[0].keys()), str(results.get("csv_columns")))
 for c in configs:

@@ -37,17 +37,19 @@ std::string bench_help() {
            "Renders every configuration of a sweep, times each pass with GPU timestamps (median of\n"
            "--frames after a warm-up) and measures its error against the ground truth: the CPU double\n"
            "model on the exact analytic geometry, ray-cast at the pixel centres. The default sweep has\n"
-           "three scenes, each with its own size, lights and methods (README.md): the default scene,\n"
-           "assets/many_lights.json and assets/narrow_highlights.json (about 4 min on 2 cores); the\n"
-           "flags below replace that setting in every scene.\n"
+           "five scenes, each with its own size, lights and methods (README.md): the default scene,\n"
+           "assets/many_lights.json with ranges and at full reach, assets/narrow_highlights.json and\n"
+           "assets/area_lights.json (whose --lights are the samples of each area light); about 5 min\n"
+           "on 2 cores. The flags below replace that setting in every scene.\n"
            "\n"
            "  --scene FILE         a sweep of this one scene (at the default scene's settings)\n"
            "  --scenes LIST        of the default sweep's scenes, only these: default,many_lights,\n"
-           "                       narrow_highlights; or 'area' alone: how many point lights the area\n"
-           "                       lights of assets/area_lights.json and assets/emissive_panels.json (a\n"
-           "                       glTF's emissive triangles) need, each method's time and error against\n"
-           "                       their integrals (--lights: the samples per area light, default\n"
-           "                       16..16384; --cutoff, --error, --methods, --size, --frames apply) into\n"
+           "                       many_lights_full_reach,narrow_highlights,area_lights; or 'area'\n"
+           "                       alone: how many point lights the area lights of\n"
+           "                       assets/area_lights.json and assets/emissive_panels.json (a glTF's\n"
+           "                       emissive triangles) need, each method's time and error against their\n"
+           "                       integrals (--lights: the samples per area light, default 16..16384;\n"
+           "                       --cutoff, --error, --methods, --size, --frames apply) into\n"
            "                       DIR/area_lights.json, area_lights.csv, images/ and, by\n"
            "                       tools/area_report.py, report.html (FLIP, the chart); or 'scale' alone:\n"
            "                       each pass's time and the peak memory of assets/many_lights.json at full\n"
@@ -56,7 +58,7 @@ std::string bench_help() {
            "                       each image checked on --check-pixels K sampled pixels (default 256)\n"
            "                       against the CPU double model, the log-log slope of each pass's time;\n"
            "                       into DIR/scale.json, scale.csv and, by tools/scale_report.py, the\n"
-           "                       chart and report.html (about 15 min on 2 cores)\n"
+           "                       chart and report.html (about 6 min on 2 cores)\n"
            "  --methods LIST       comma-separated, from:\n"
            "                       " +
            render::method_names(",") + "\n" +
@@ -211,7 +213,16 @@ void check_sweep_budget(const bench::SweepOptions& o, const std::vector<scene::S
         scene::Scene s = loaded[k];
         s.width = p.width;
         s.height = p.height;
-        scene::replace_lights(s, *std::max_element(p.lights.begin(), p.lights.end()));
+        const int lights = *std::max_element(p.lights.begin(), p.lights.end());
+        if (p.area_samples) {
+            if (uint64_t(lights) * s.area_lights.size() > scene::max_generated_lights)
+                throw CliError("--lights: " + std::to_string(lights) + " samples for each of " + p.scene_label + "'s " +
+                               std::to_string(s.area_lights.size()) + " area lights are more than the " +
+                               std::to_string(scene::max_generated_lights) + " generated lights a scene may have");
+            for (scene::AreaLight& a : s.area_lights) a.samples = lights;
+        } else {
+            scene::replace_lights(s, lights);
+        }
         const int tessellation = *std::max_element(p.tessellation.begin(), p.tessellation.end());
         for (scene::Object& object : s.objects) object.tessellation = tessellation;
         const bool lists = std::any_of(p.methods.begin(), p.methods.end(), render::uses_tile_lists);

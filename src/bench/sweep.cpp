@@ -60,12 +60,16 @@ void translate(scene::Scene& s, glm::dvec3 d) {
     s.camera.target += d;
 }
 
-// The scene of one configuration: its lights (of the preset's reach), tessellation, cutoff and placement.
-scene::Scene configured_scene(const scene::Scene& base, const Configuration& c, std::optional<double> light_range) {
+// The scene of one configuration: its lights (of the preset's reach, or its area lights' samples),
+// tessellation, cutoff and placement.
+scene::Scene configured_scene(const scene::Scene& base, const Configuration& c, const ScenePreset& preset) {
     scene::Scene s = base;
     translate(s, glm::dvec3(c.offset, 0.0, c.offset));
-    scene::replace_lights(s, c.lights);
-    if (light_range) {
+    if (preset.area_samples)
+        for (scene::AreaLight& a : s.area_lights) a.samples = c.lights;
+    else
+        scene::replace_lights(s, c.lights);
+    if (const std::optional<double> light_range = preset.light_range) {
         // A range is part of the light (the window of docs/model.md): the truth has it too.
         const size_t explicit_lights = s.point_lights.size();
         scene::expand_light_generators(s);
@@ -226,6 +230,29 @@ ScenePreset many_lights_full_reach_preset(bool quick, const std::string& assets)
     return p;
 }
 
+// The area-light study's room (assets/area_lights.json): two ceiling panels and a disc as oriented
+// point lights, `lights` samples each, against the CPU model of the same samples. How many samples
+// the area lights need, against their integrals, is `bench --scenes area`'s question.
+ScenePreset area_lights_preset(bool quick, const std::string& assets) {
+    ScenePreset p;
+    p.name = "area_lights";
+    p.scene_file = assets + "/area_lights.json";
+    p.scene_label = "assets/area_lights.json";
+    p.methods = {Method::gouraud, Method::deferred_naive, Method::deferred, Method::deferred_tree};
+    p.area_samples = true;
+    p.cutoffs = {0.0};
+    p.tree_errors = {0.05};
+    if (quick) {
+        p.lights = {4};
+        p.tessellation = {8};
+        p.width = 96, p.height = 54;
+    } else {
+        p.lights = {64, 1024};
+        p.tessellation = {16};
+    }
+    return p;
+}
+
 // Highlights of m = 200 to 800 on large spheres, whose triangles span many pixels: where Gouraud
 // misses what no vertex samples.
 ScenePreset narrow_highlights_preset(bool quick, const std::string& assets) {
@@ -254,7 +281,8 @@ SweepOptions default_sweep(bool quick, const std::string& assets_dir) {
     o.quick = quick;
     o.frames = quick ? 1 : 3;
     o.scenes = {default_scene_preset(quick), many_lights_preset(quick, assets_dir),
-                many_lights_full_reach_preset(quick, assets_dir), narrow_highlights_preset(quick, assets_dir)};
+                many_lights_full_reach_preset(quick, assets_dir), narrow_highlights_preset(quick, assets_dir),
+                area_lights_preset(quick, assets_dir)};
     return o;
 }
 
@@ -330,6 +358,7 @@ nlohmann::json sweep_parameters(const SweepOptions& o) {
                           {"tree_error", p.tree_errors},
                           {"density", p.density ? nlohmann::json(*p.density) : nlohmann::json(nullptr)},
                           {"light_range", p.light_range ? nlohmann::json(*p.light_range) : nlohmann::json(nullptr)},
+                          {"lights_are_area_samples", p.area_samples},
                           {"precision_study", p.precision_study}});
     }
     return {{"scenes", scenes},
@@ -378,7 +407,7 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
         const std::string prefix = preset.name + "-";  // of its images: images/ holds files only
         if (preset.density) {
             if (!density_cutoffs.count({c.scene, c.lights})) {
-                scene::Scene lit = configured_scene(sized, {c.method, c.lights, c.tessellation, 0.0}, preset.light_range);
+                scene::Scene lit = configured_scene(sized, {c.method, c.lights, c.tessellation, 0.0}, preset);
                 scene::expand_light_generators(lit);
                 scene::expand_area_lights(lit);
                 density_cutoffs[{c.scene, c.lights}] = cutoff_for_density(lit, *preset.density);
@@ -386,7 +415,7 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
             c.cutoff = density_cutoffs[{c.scene, c.lights}];
         }
         progress(k, configs.size(), c);
-        scene::Scene configured = configured_scene(sized, c, preset.light_range);
+        scene::Scene configured = configured_scene(sized, c, preset);
 
         const bool meshes = std::any_of(configured.objects.begin(), configured.objects.end(),
                                         [](const scene::Object& ob) { return ob.kind == scene::MeshKind::triangles; });
@@ -438,11 +467,9 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
             naive.method = render::Method::deferred_naive;
             naive.cutoff = 0.0;
             naive.tree_error = 0.0;
-            exact_lighting[exact_key] =
-                as_pixels(renderer
-                              .render(scene::prepare(configured_scene(sized, naive, preset.light_range)),
-                                      {naive.method, 1, true, 0, false})
-                              .color);
+            exact_lighting[exact_key] = as_pixels(
+                renderer.render(scene::prepare(configured_scene(sized, naive, preset)), {naive.method, 1, true, 0, false})
+                    .color);
         }
         const auto exact = exact_lighting.find(exact_key);
         const ImageError lighting_error =

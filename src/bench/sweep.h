@@ -24,7 +24,9 @@ struct ScenePreset {
     std::optional<std::string> scene_file;  // none: the embedded default scene
     std::string scene_label;                // the scene as results.json names it
     std::vector<render::Method> methods;
-    std::vector<int> lights;                        // point lights generated over the scene's bounds
+    std::vector<int> lights;                        // point lights generated over the scene's bounds, or
+                                                    // with area_samples, the samples of each area light
+    bool area_samples = false;                      // `lights` sets the scene's area lights' samples
     std::vector<int> tessellation;                  // applied to every object
     std::vector<double> cutoffs;                    // swept for the tiled method only; the others run at cutoff 0
     std::vector<double> tree_errors = {0.05, 0.2};  // the light tree's bound E, swept for deferred-tree
