@@ -39,7 +39,7 @@ std::string bench_help() {
            "model on the exact analytic geometry, ray-cast at the pixel centres. The default sweep has\n"
            "five scenes, each with its own size, lights and methods (README.md): the default scene,\n"
            "assets/many_lights.json with ranges and at full reach, assets/narrow_highlights.json and\n"
-           "assets/area_lights.json (whose --lights are the samples of each area light); about 5 min\n"
+           "assets/area_lights.json (whose --lights are the samples of each area light); about 3 min\n"
            "on 2 cores. The flags below replace that setting in every scene.\n"
            "\n"
            "  --scene FILE         a sweep of this one scene (at the default scene's settings)\n"
