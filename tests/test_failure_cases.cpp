@@ -903,7 +903,7 @@ TEST_F(FailureCases, LightTreeLeavesNoSeamsOrFlickerAt8Bits) {
         return out;
     };
     for (const double error : {0.05, 1.0}) {
-        input.attenuation.tree_error = error;
+        input.tree_error = error;
         scene::PreparedScene prepared = scene::prepare(input);
         const scene::Scene& s = prepared.scene();
         double exposure = 0, seam_max = 0, flicker_max = 0;

@@ -201,7 +201,7 @@ void expect_bound_holds(const BoundCheck& c, double error, const std::string& wh
 }
 
 render::Frame render_tree(scene::Scene s, double error, uint32_t pool_entries = 0) {
-    s.attenuation.tree_error = error;
+    s.tree_error = error;
     render::RenderOptions o{render::Method::deferred_tree};
     o.pool_entries = pool_entries;
     return gpu().renderer->render(scene::prepare(std::move(s)), o);
@@ -522,7 +522,8 @@ TEST_F(LightTree, EveryTermAndSizeWithinTheBound) {
         scene::Scene glossy = s;
         for (scene::Object& o : glossy.objects) o.material.shininess = 10000.0;
         expect_bound_holds(check_bound(render_tree(glossy, 0.1), glossy), 0.1, size + " Blinn, m = 10000");
-        s.attenuation = {scene::AttenuationModel::polynomial, 1.0, 0.5, 0.25, 0.0, 0.1};
+        s.attenuation = {scene::AttenuationModel::polynomial, 1.0, 0.5, 0.25, 0.0};
+        s.tree_error = 0.1;
         expect_bound_holds(check_bound(render_tree(s, 0.1), s), 0.1, size + " polynomial");
         s.attenuation.model = scene::AttenuationModel::none;
         expect_bound_holds(check_bound(render_tree(s, 0.1), s), 0.1, size + " no attenuation");

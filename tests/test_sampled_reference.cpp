@@ -45,7 +45,7 @@ TEST_F(SampledCheck, FindsNoPixelBeyondTheBoundAndTheOneMadeSo) {
     scene::Scene s = test_support::small_scene(64, 40);
     s.attenuation.cutoff = 0.0;
     scene::replace_lights(s, 800);
-    s.attenuation.tree_error = 0.1;
+    s.tree_error = 0.1;
     scene::Scene unlimited = s;
     const scene::PreparedScene prepared = scene::prepare(std::move(s));
     const scene::PreparedScene exact = scene::prepare(std::move(unlimited));

@@ -139,7 +139,7 @@ int run_render(const std::vector<std::string>& args) {
     if (size) std::tie(loaded.width, loaded.height) = *size;
     if (light_count) scene::replace_lights(loaded, int(*light_count));
     if (cutoff) loaded.attenuation.cutoff = *cutoff;
-    if (tree_error) loaded.attenuation.tree_error = *tree_error;
+    if (tree_error) loaded.tree_error = *tree_error;
     const std::optional<double> exposure = auto_exposure ? std::nullopt : exposure_flag ? exposure_flag : loaded.exposure;
     const std::string size_field = size ? "--size" : loaded.source + ": image";
     scene::check_scene_budget(loaded, budget, render::uses_tile_lists(method), size_field);

@@ -106,7 +106,7 @@ int run_view(const std::vector<std::string>& args) {
     if (size) std::tie(o.scene.width, o.scene.height) = *size;
     if (lights) scene::replace_lights(o.scene, int(*lights));
     if (cutoff) o.scene.attenuation.cutoff = *cutoff;
-    if (tree_error) o.scene.attenuation.tree_error = *tree_error;
+    if (tree_error) o.scene.tree_error = *tree_error;
     // A screenshot's scene.json records its exposure: shown with it, where --exposure does not say.
     if (!flags.has("exposure") && o.scene.exposure) o.exposure = o.scene.exposure;
     scene::check_scene_budget(o.scene, budget, render::uses_tile_lists(o.method),

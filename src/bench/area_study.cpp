@@ -123,7 +123,7 @@ nlohmann::json run_area_study(const gpu::Context& ctx, const std::vector<scene::
                 progress(k++, total, stem + ", " + std::to_string(samples) + " samples, " + setting.label());
                 scene::Scene configured = s;
                 configured.attenuation.cutoff = setting.cutoff;
-                configured.attenuation.tree_error = setting.tree_error;
+                configured.tree_error = setting.tree_error;
                 const scene::PreparedScene prepared = scene::prepare(configured);
                 // One untimed frame first: pipelines compile at their first use.
                 const render::Frame f = renderer.render(prepared, {setting.method, o.frames, true, 1});

@@ -62,7 +62,7 @@ nlohmann::json run_scale_study(const gpu::Context& ctx, const scene::Scene& base
         s.width = o.width, s.height = o.height;
         scene::replace_lights(s, count);
         s.attenuation.cutoff = 0.0;  // every light at full reach: the image the sampled check holds it to
-        s.attenuation.tree_error = o.tree_error;
+        s.tree_error = o.tree_error;
         const auto prepare_start = std::chrono::steady_clock::now();
         const scene::PreparedScene prepared = scene::prepare(s);
         const double prepare_ms =

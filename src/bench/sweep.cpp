@@ -77,7 +77,7 @@ scene::Scene configured_scene(const scene::Scene& base, const Configuration& c, 
     }
     for (scene::Object& o : s.objects) o.tessellation = c.tessellation;
     s.attenuation.cutoff = c.cutoff;
-    s.attenuation.tree_error = c.tree_error;
+    s.tree_error = c.tree_error;
     return s;
 }
 

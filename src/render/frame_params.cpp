@@ -28,7 +28,7 @@ shared::FrameParams make_frame_params(const scene::Scene& s, uint32_t light_coun
     const bool oriented = std::any_of(s.point_lights.begin(), s.point_lights.end(),
                                       [](const scene::PointLight& l) { return l.normal.has_value(); });
     f.extent = glm::uvec4(uint32_t(s.width), uint32_t(s.height), oriented ? 1u : 0u, 0u);
-    f.far_field = glm::vec4(float(s.attenuation.tree_error), 0.0f, 0.0f, 0.0f);
+    f.far_field = glm::vec4(float(s.tree_error), 0.0f, 0.0f, 0.0f);
     return f;
 }
 

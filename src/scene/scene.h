@@ -31,9 +31,6 @@ struct Attenuation {
     // smallest range beyond which att(r) * max(L_i) <= cutoff (scene::assign_light_ranges).
     // 0 = exact: every light reaches everywhere.
     double cutoff = 0.0;
-    // The light tree's bound E (method deferred-tree): a node of the tree shaded as one light errs
-    // by at most E x a lower bound of the radiance where it is shaded (docs/methods.md).
-    double tree_error = 0.05;
 };
 
 struct Fog {
@@ -153,6 +150,10 @@ struct Scene {
     Camera camera;
     Shading shading;
     Attenuation attenuation;
+    // deferred-tree's per-pixel bound E, a setting of that method rather than of the lighting: each
+    // pixel proves its error at most E x its exact radiance, or takes every light (docs/methods.md).
+    // Read from and written to the file's "attenuation" object, where scene files have it.
+    double tree_error = 0.05;
     Fog fog;
     std::vector<Object> objects;
     std::vector<PointLight> point_lights;  // explicit lights from the file

@@ -428,7 +428,7 @@ Viewer::Change Viewer::apply_edit(const SettingEdit& e) {
             else
                 text_.message = "not changed: " + render::method_name(method_) + " has no " + flag_name(e.choice) + " view";
             return Change::none;
-        case SettingEdit::Setting::error: scene_.attenuation.tree_error = e.value; return Change::none;
+        case SettingEdit::Setting::error: scene_.tree_error = e.value; return Change::none;
         case SettingEdit::Setting::cutoff: scene_.attenuation.cutoff = e.value; return Change::scene;
         case SettingEdit::Setting::exposure:
             auto_exposure_ = e.value == 0;
@@ -450,7 +450,7 @@ OverlayControls Viewer::controls() const {
     for (int v = 0; v < VIEW_COUNT; ++v)
         if (Presenter::shows(v, method_)) c.views.push_back({v, flag_name(v)});
     c.has_error = render::method_passes(method_).light_cut;
-    c.error = scene_.attenuation.tree_error;
+    c.error = scene_.tree_error;
     c.cutoff = scene_.attenuation.cutoff;
     c.exposure = exposure_;
     c.auto_exposure = auto_exposure_;
