@@ -14,6 +14,7 @@ refuse "area with other scenes" "a study of its own" --scenes default,area
 refuse "area with --scene" "not with --scenes area" --scenes area --scene x.json
 refuse "the reference method" "is not one of the methods but reference" --scenes area --methods reference
 refuse "more samples than lights" "more than the 1000000" --scenes area --lights 400000
+refuse "--check-pixels (the scale study's)" "not with --scenes area" --scenes area --check-pixels 16
 
 if ! "$shadelab" bench --scenes area --quick --validate --no-report --out "$work/area" 2>"$work/stderr"; then
   echo "not ok - bench --scenes area --quick failed:"; cat "$work/stderr"; echo "0 passed, 1 failed"; exit 1

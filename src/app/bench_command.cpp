@@ -82,6 +82,7 @@ std::string bench_help() {
            "                       and the first --lights count; writes DIR/roofline.json (a sweep with\n"
            "                       deferred methods measures them too, at 32 lights, into results.json)\n"
            "  --validate           validation layers on (timings then mean little); errors fail the run\n"
+           "  --check-pixels K     --scenes scale only: the sampled reference's pixels (default 256)\n"
            "  --max-memory S       memory a configuration may take (e.g. 2G); default: half the memory\n"
            "                       available; checked for the largest configuration before the sweep\n"
            "\n"

@@ -28,7 +28,7 @@ const std::vector<std::string> area_study_scenes = {"assets/area_lights.json", "
 // --scenes area: how many point lights the area lights of area_study_scenes need, for each method
 // (bench/area_study.h), into DIR/area_lights.json and .csv, the images, and report.html.
 int area_study(const Flags& flags) {
-    for (const char* flag : {"scene", "tessellation", "density", "shard", "roofline"})
+    for (const char* flag : {"scene", "tessellation", "density", "shard", "roofline", "check-pixels"})
         if (flags.has(flag)) throw CliError(std::string("--") + flag + ": not with --scenes area");
     bench::AreaStudyOptions o;
     if (flags.has("quick")) o.samples = {4, 16}, o.width = 64, o.height = 36, o.frames = 1;
