@@ -44,6 +44,14 @@ check("the default quick sweep has its five scenes",
 check("results.json lists the CSV's columns", results.get("csv_columns") == list(rows[0].keys()), str(results.get("csv_columns")))
 for c in configs:
     if c["method"] == "deferred-tree":
+        # Flicker along the camera path: counted over the exact image's stable pixels; none at the
+        # default E (deterministic on one device: these are this sweep's own frames).
+        stable, flickering = c["flicker_stable_pixels"], c["flicker_pixels"]
+        check(f"{c['id']}: flicker measured along the camera path",
+              isinstance(stable, int) and stable > 1000 and isinstance(flickering, int) and 0 <= flickering <= stable
+              and 0 <= c["flicker_max"] < 255, f"{flickering} of {stable}, max {c['flicker_max']}")
+        if c["tree_error"] == 0.05:
+            check(f"{c['id']}: no pixel flickers at the default E", flickering == 0, f"{flickering}, max {c['flicker_max']}")
         # Against deferred-naive's float image, whose own rounding is relative to dim pixels (the
         # per-pixel check against the double model is tests/test_light_tree.cpp's): 1e-3 for it.
         check(f"{c['id']}: within its proven bound, within E, of the exact lighting",

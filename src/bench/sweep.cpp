@@ -81,6 +81,19 @@ scene::Scene configured_scene(const scene::Scene& base, const Configuration& c, 
     return s;
 }
 
+// The camera turned by `degrees` about the vertical through its target: a step of the camera path
+// along which the bench measures flicker.
+void orbit(scene::Scene& s, double degrees) {
+    const glm::dvec3 d = s.camera.position - s.camera.target;
+    const double a = glm::radians(degrees), c = std::cos(a), sn = std::sin(a);
+    s.camera.position = s.camera.target + glm::dvec3(c * d.x + sn * d.z, d.y, -sn * d.x + c * d.z);
+}
+
+// The camera path of the flicker measure: frames at most 160x90 (cheap beside the row itself),
+// each turned by a further half degree (about 1 pixel a frame at the floor's centre here).
+constexpr int flicker_frames = 8;
+constexpr double flicker_step_degrees = 0.5;
+
 // A frame's RGBA as one value per pixel, as the truth images are.
 std::vector<glm::dvec4> as_pixels(const std::vector<float>& rgba) {
     std::vector<glm::dvec4> out(rgba.size() / 4);
@@ -400,6 +413,9 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
     // deferred-naive at cutoff 0 (every light at full reach) by scene, light count, tessellation and
     // offset: the exact lighting on the same G-buffer, which the cutoff and the light tree approximate.
     std::map<std::tuple<size_t, int, int, double>, std::vector<glm::dvec4>> exact_lighting;
+    // deferred-naive along the flicker measure's camera path, by scene, light count, tessellation
+    // and step.
+    std::map<std::tuple<size_t, int, int, int>, std::vector<float>> path_exact;
     for (size_t k = 0; k < configs.size(); ++k) {
         Configuration c = configs[k];
         const ScenePreset& preset = o.scenes[c.scene];
@@ -478,6 +494,37 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
         const TileSeams seams =
             against_exact ? tile_seams(frame.color, exact->second, preset.width, preset.height, TILE_SIZE, exposure)
                           : TileSeams{};
+        // Flicker: along a short camera path, the pixels whose exact image is stable but whose frame
+        // changes by more than 1/255 beyond it (tone-mapped as the PNGs), summed over the frame pairs.
+        std::optional<Flicker> path_flicker;
+        if (against_exact && c.method == render::Method::deferred_tree) {
+            path_flicker = Flicker{};
+            std::vector<float> previous, previous_exact;
+            for (int f = 0; f < flicker_frames; ++f) {
+                Configuration naive = c;
+                naive.method = render::Method::deferred_naive;
+                naive.cutoff = 0.0, naive.tree_error = 0.0;
+                const auto key = std::tuple(c.scene, c.lights, c.tessellation, f);
+                auto at_step = [&](const Configuration& which) {
+                    scene::Scene s = configured_scene(sized, which, preset);
+                    s.width = std::min(s.width, 160), s.height = std::min(s.height, 90);
+                    orbit(s, f * flicker_step_degrees);
+                    return renderer.render(scene::prepare(std::move(s)), {which.method, 1, true, 0, false}).color;
+                };
+                if (!path_exact.count(key)) path_exact[key] = at_step(naive);
+                std::vector<float> current = at_step(c);
+                const std::vector<float>& current_exact = path_exact[key];
+                if (f > 0) {
+                    const Flicker step =
+                        flicker(previous, as_pixels(previous_exact), current, as_pixels(current_exact), exposure);
+                    path_flicker->stable += step.stable;
+                    path_flicker->flickering += step.flickering;
+                    path_flicker->max_excess_255 = std::max(path_flicker->max_excess_255, step.max_excess_255);
+                }
+                previous = std::move(current);
+                previous_exact = current_exact;
+            }
+        }
         const std::string image = "images/" + prefix + c.id() + ".png",
                           error_map = "images/" + prefix + c.id() + "_error.png";
         io::write_png_preview(out_dir + "/" + image, preset.width, preset.height, frame.color, exposure);
@@ -519,6 +566,9 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
              against_exact ? nlohmann::json(max_relative_error(frame.color, exact->second)) : nlohmann::json(nullptr)},
             {"tile_seams", against_exact ? nlohmann::json(seams.above) : nlohmann::json(nullptr)},
             {"tile_seam_max", against_exact ? nlohmann::json(seams.max_excess_255) : nlohmann::json(nullptr)},
+            {"flicker_pixels", path_flicker ? nlohmann::json(path_flicker->flickering) : nlohmann::json(nullptr)},
+            {"flicker_stable_pixels", path_flicker ? nlohmann::json(path_flicker->stable) : nlohmann::json(nullptr)},
+            {"flicker_max", path_flicker ? nlohmann::json(path_flicker->max_excess_255) : nlohmann::json(nullptr)},
             // deferred-tree's proven bound of the same quantity, per pixel (its greatest and mean).
             {"error_bound_max", frame.error_bound.empty() ? nlohmann::json(nullptr) : nlohmann::json(st.error_bound_max)},
             {"error_bound_mean", frame.error_bound.empty() ? nlohmann::json(nullptr) : nlohmann::json(st.error_bound_mean)},
