@@ -13,6 +13,7 @@
 #include "app/bench_common.h"
 #include "app/cli.h"
 #include "app/commands.h"
+#include "bench/compare.h"
 #include "bench/merge.h"
 #include "bench/result_columns.h"
 #include "bench/results_file.h"
@@ -135,35 +136,20 @@ private:
     std::vector<double> cost_;
 };
 
-double median_of(const nlohmann::json& row, const char* key) {
-    const auto& v = row.value(key, nlohmann::json(nullptr));
-    return v.is_object() ? v.value("median", NAN) : NAN;
-}
-
-// B relative to A, per configuration present in both.
+// B relative to A, per configuration present in both (bench/compare.h), as a table on stdout.
 int compare(const std::string& a_path, const std::string& b_path) {
-    const nlohmann::json a = bench::read_results_file(a_path), b = bench::read_results_file(b_path);
-    const auto machine = [](const nlohmann::json& r, const char* key) { return r["machine"][key].get<std::string>(); };
-    std::map<std::string, nlohmann::json> by_id;
-    for (const auto& row : a["configurations"]) by_id[row["id"]] = row;
+    const bench::Comparison c = bench::compare_results(bench::read_results_file(a_path), bench::read_results_file(b_path));
     std::printf("%-36s %12s %12s %9s %12s %12s\n", "configuration", "A total ms", "B total ms", "B/A", "A rmse", "B rmse");
-    int matched = 0;
-    for (const auto& row : b["configurations"]) {
-        auto it = by_id.find(row["id"]);
-        if (it == by_id.end()) continue;
-        ++matched;
-        const double ta = median_of(it->second, "total_ms"), tb = median_of(row, "total_ms");
-        const auto rmse = [](const nlohmann::json& r) { return r["rmse"].is_number() ? r["rmse"].get<double>() : NAN; };
-        std::printf("%-36s %12.3f %12.3f %8.3fx %12.3g %12.3g\n", row["id"].get<std::string>().c_str(), ta, tb, tb / ta,
-                    rmse(it->second), rmse(row));
-    }
-    std::printf("%d configurations in both (A: %s on %s; B: %s on %s)\n", matched, machine(a, "commit").c_str(),
-                machine(a, "device").c_str(), machine(b, "commit").c_str(), machine(b, "device").c_str());
-    if (matched == 0) {
+    for (const bench::ComparedRow& r : c.rows)
+        std::printf("%-36s %12.3f %12.3f %8.3fx %12.3g %12.3g\n", r.id.c_str(), r.a_total_ms, r.b_total_ms,
+                    r.b_total_ms / r.a_total_ms, r.a_rmse, r.b_rmse);
+    std::printf("%zu configurations in both (A: %s on %s; B: %s on %s)\n", c.rows.size(), c.a_commit.c_str(),
+                c.a_device.c_str(), c.b_commit.c_str(), c.b_device.c_str());
+    if (c.rows.empty()) {
         std::fprintf(stderr,
                      "shadelab bench: --compare: no configuration id of %s is in %s (%zu and %zu rows): nothing "
                      "to compare\n",
-                     b_path.c_str(), a_path.c_str(), b["configurations"].size(), a["configurations"].size());
+                     b_path.c_str(), a_path.c_str(), c.b_rows, c.a_rows);
         return 1;
     }
     return 0;
