@@ -31,18 +31,12 @@ std::string number_text(double v) {
     return s.str();
 }
 
-nlohmann::json pass_json(const render::Frame& frame, const std::string& name) {
-    for (const render::PassTime& p : frame.passes)
-        if (p.name == name) return {{"median", p.median_ms}, {"min", p.min_ms}, {"max", p.max_ms}};
-    return nullptr;
-}
-
-// Light–pixel evaluations per second of the compute lighting pass (median time); null without one.
-nlohmann::json evaluations_per_s(const render::Frame& frame) {
+// Light–pixel evaluations per second of the compute lighting pass (median time); none without one.
+std::optional<double> evaluations_per_s(const render::Frame& frame) {
     for (const render::PassTime& p : frame.passes)
         if (p.name == "lighting" && p.median_ms > 0.0 && frame.stats.evaluated > 0)
             return double(frame.stats.evaluated) / (p.median_ms * 1e-3);
-    return nullptr;
+    return std::nullopt;
 }
 
 // Moves everything by `d`: objects, explicit and area lights and the camera (generated lights follow the
@@ -169,135 +163,7 @@ double cutoff_for_density(const scene::Scene& lit, double density) {
     return std::sqrt(lo * hi);
 }
 
-using render::Method;
-
-ScenePreset default_scene_preset(bool quick) {
-    ScenePreset p;
-    p.name = "default";
-    p.scene_label = "<default scene>";
-    p.methods = {Method::flat,           Method::gouraud,  Method::forward_phong,
-                 Method::deferred_naive, Method::deferred, Method::deferred_tree};
-    p.precision_study = true;
-    if (quick) {
-        p.lights = {16, 64};
-        p.tessellation = {6, 24};
-        p.cutoffs = {0.0, 0.01};
-        p.width = 96, p.height = 54;
-    } else {
-        // At 320x180 a sphere spans 40 pixels: per-vertex shading loses little here.
-        p.lights = {16, 256, 1024};
-        p.tessellation = {8, 16, 32};
-        p.cutoffs = {0.0, 0.001, 0.01};
-    }
-    return p;
-}
-
-// Short ranges over a wide floor: the regime where tiled culling and the light tree pay.
-ScenePreset many_lights_preset(bool quick, const std::string& assets) {
-    ScenePreset p;
-    p.name = "many_lights";
-    p.scene_file = assets + "/many_lights.json";
-    p.scene_label = "assets/many_lights.json";
-    p.methods = {Method::gouraud, Method::deferred_naive, Method::deferred, Method::deferred_tree};
-    // Lights of a short reach: each tile lists tens of the thousands. Without one, the
-    // inverse-square tails of thousands of lights add up to most of the light, and no cutoff short
-    // enough to pay comes near the exact image (measured: FLIP 0.29 at cutoff 0.003).
-    p.light_range = 6.0;
-    p.cutoffs = {0.0};  // a light's own range wins over the cutoff's
-    if (quick) {
-        p.lights = {64};
-        p.tessellation = {6};
-        p.tree_errors = {0.05};
-        p.width = 96, p.height = 54;
-    } else {
-        p.lights = {1024, 4096};
-        p.tessellation = {16};
-        p.tree_errors = {0.01, 0.05, 0.2};
-        p.width = 480, p.height = 270;
-    }
-    return p;
-}
-
-// The same floor and lights at full reach, no range and no cutoff: what the light tree is for,
-// where every light contributes everywhere and deferred's culling has nothing to cull. The tree at
-// several E, each against the exact image (deferred-naive) for its measured error and its proven
-// bound.
-ScenePreset many_lights_full_reach_preset(bool quick, const std::string& assets) {
-    ScenePreset p;
-    p.name = "many_lights_full_reach";
-    p.scene_file = assets + "/many_lights.json";
-    p.scene_label = "assets/many_lights.json";
-    p.methods = {Method::deferred_naive, Method::deferred_tree};
-    p.cutoffs = {0.0};
-    if (quick) {
-        p.lights = {64};
-        p.tessellation = {6};
-        p.tree_errors = {0.05, 1.0};
-        p.width = 96, p.height = 54;
-    } else {
-        p.lights = {4096};
-        p.tessellation = {16};
-        p.tree_errors = {0.05, 0.3, 1.0};
-        p.width = 480, p.height = 270;
-    }
-    return p;
-}
-
-// The area-light study's room (assets/area_lights.json): two ceiling panels and a disc as oriented
-// point lights, `lights` samples each, against the CPU model of the same samples. How many samples
-// the area lights need, against their integrals, is `bench --scenes area`'s question.
-ScenePreset area_lights_preset(bool quick, const std::string& assets) {
-    ScenePreset p;
-    p.name = "area_lights";
-    p.scene_file = assets + "/area_lights.json";
-    p.scene_label = "assets/area_lights.json";
-    p.methods = {Method::gouraud, Method::deferred_naive, Method::deferred, Method::deferred_tree};
-    p.area_samples = true;
-    p.cutoffs = {0.0};
-    p.tree_errors = {0.05};
-    if (quick) {
-        p.lights = {4};
-        p.tessellation = {8};
-        p.width = 96, p.height = 54;
-    } else {
-        p.lights = {64, 1024};
-        p.tessellation = {16};
-    }
-    return p;
-}
-
-// Highlights of m = 200 to 800 on large spheres, whose triangles span many pixels: where Gouraud
-// misses what no vertex samples.
-ScenePreset narrow_highlights_preset(bool quick, const std::string& assets) {
-    ScenePreset p;
-    p.name = "narrow_highlights";
-    p.scene_file = assets + "/narrow_highlights.json";
-    p.scene_label = "assets/narrow_highlights.json";
-    p.methods = {Method::gouraud, Method::forward_phong, Method::deferred};
-    p.cutoffs = {0.0};
-    if (quick) {
-        p.lights = {4};
-        p.tessellation = {8};
-        p.width = 96, p.height = 54;
-    } else {
-        p.lights = {16, 64};
-        p.tessellation = {8, 16, 32, 64};
-        p.width = 480, p.height = 270;
-    }
-    return p;
-}
-
 }  // namespace
-
-SweepOptions default_sweep(bool quick, const std::string& assets_dir) {
-    SweepOptions o;
-    o.quick = quick;
-    o.frames = quick ? 1 : 3;
-    o.scenes = {default_scene_preset(quick), many_lights_preset(quick, assets_dir),
-                many_lights_full_reach_preset(quick, assets_dir), narrow_highlights_preset(quick, assets_dir),
-                area_lights_preset(quick, assets_dir)};
-    return o;
-}
 
 std::string Configuration::id() const {
     std::string id = render::method_name(method) + "-l" + std::to_string(lights) + "-t" + std::to_string(tessellation) +
@@ -386,6 +252,231 @@ nlohmann::json sweep_parameters(const SweepOptions& o) {
                                         : nlohmann::json(nullptr)}};
 }
 
+namespace {
+
+using Key = std::tuple<size_t, int, int, double>;  // scene, light count, tessellation, offset
+
+// What the rows are compared with, each made once and shared by every configuration that needs it.
+class Truths {
+public:
+    struct Truth {
+        std::vector<glm::dvec4> pixels;
+        double exposure = 0;  // of the PNGs, PSNR and FLIP
+        std::string image;    // its PNG, relative to the results folder
+    };
+
+    Truths(const SweepOptions& o, const std::vector<scene::Scene>& bases, render::Renderer& renderer, std::string out_dir)
+        : o_(o), bases_(bases), renderer_(renderer), out_dir_(std::move(out_dir)) {}
+
+    // A density preset's cutoff for the configuration's light count, calibrated once per count.
+    double density_cutoff(const Configuration& c) {
+        const auto key = std::pair(c.scene, c.lights);
+        if (!density_cutoffs_.count(key)) {
+            scene::Scene lit = configured_scene(bases_[c.scene], {c.method, c.lights, c.tessellation, 0.0}, preset(c));
+            scene::expand_light_generators(lit);
+            scene::expand_area_lights(lit);
+            density_cutoffs_[key] = cutoff_for_density(lit, *preset(c).density);
+        }
+        return density_cutoffs_[key];
+    }
+
+    // Exact geometry, every light, no cutoff: what every method approximates; its PNG is written
+    // when first made. Triangle meshes (glTF) have no exact surface beyond their triangles: there
+    // the truth is the model on the G-buffer, which leaves the lighting's own error, and since the
+    // G-buffer's procedural objects follow the tessellation, there is one truth per tessellation.
+    // Area lights count as their samples here (bench --scenes area judges the samples against the
+    // integrals). `configured`: the configuration's scene, its lights' ranges not yet assigned.
+    const Truth& truth(const Configuration& c, const scene::Scene& configured) {
+        const bool meshes = std::any_of(configured.objects.begin(), configured.objects.end(),
+                                        [](const scene::Object& ob) { return ob.kind == scene::MeshKind::triangles; });
+        const Key key(c.scene, c.lights, meshes ? c.tessellation : 0, c.offset);
+        if (const auto it = truths_.find(key); it != truths_.end()) return it->second;
+        scene::Scene exact = configured;
+        exact.attenuation.cutoff = 0.0;
+        scene::expand_light_generators(exact);
+        scene::expand_area_lights(exact);
+        Truth t;
+        t.pixels = meshes ? render::shade_reference(
+                                renderer_.render(scene::prepare(exact), {render::Method::deferred}).gbuffer, exact)
+                          : model::shade_exact(exact, model::raycast_scene(exact));
+        t.exposure = o_.exposure > 0.0 ? o_.exposure : truth_exposure(t.pixels);
+        t.image = "images/" + preset(c).name + "-truth-l" + std::to_string(c.lights) +
+                  (c.offset != 0.0 ? "-o" + number_text(c.offset) : "") +
+                  (meshes ? "-t" + std::to_string(c.tessellation) : "") + ".png";
+        io::write_png_rgb8(out_dir_ + "/" + t.image, preset(c).width, preset(c).height, tone_mapped(t.pixels, t.exposure));
+        return truths_.emplace(key, std::move(t)).first->second;
+    }
+
+    // deferred-naive at cutoff 0 (every light at full reach) on the configuration's G-buffer: the
+    // exact lighting, which the cutoff and the light tree approximate. A row of deferred-naive at
+    // cutoff 0 hands its frame in (keep_exact_lighting); another configuration that needs it first
+    // renders it, so a shard computes it where another shard renders it: the rows do not depend on
+    // how the sweep was split.
+    void keep_exact_lighting(const Configuration& c, const std::vector<float>& rgba) {
+        exact_lighting_[key_of(c)] = as_pixels(rgba);
+    }
+    const std::vector<glm::dvec4>& exact_lighting(const Configuration& c) {
+        const Key key = key_of(c);
+        if (!exact_lighting_.count(key)) exact_lighting_[key] = as_pixels(untimed_frame(naive(c), std::nullopt));
+        return exact_lighting_[key];
+    }
+
+    // deferred-naive at step `step` of the flicker measure's camera path.
+    const std::vector<float>& path_exact(const Configuration& c, int step) {
+        const auto key = std::tuple(c.scene, c.lights, c.tessellation, step);
+        if (!path_exact_.count(key)) path_exact_[key] = untimed_frame(naive(c), step);
+        return path_exact_[key];
+    }
+
+    // One frame of the configuration, untimed: as configured, or at `path_step` of the flicker
+    // measure's camera path (at its size).
+    std::vector<float> untimed_frame(const Configuration& c, std::optional<int> path_step) {
+        scene::Scene s = configured_scene(bases_[c.scene], c, preset(c));
+        if (path_step) {
+            s.width = std::min(s.width, 160), s.height = std::min(s.height, 90);
+            orbit(s, *path_step * flicker_step_degrees);
+        }
+        return renderer_.render(scene::prepare(std::move(s)), {c.method, 1, true, 0, false}).color;
+    }
+
+private:
+    const ScenePreset& preset(const Configuration& c) const { return o_.scenes[c.scene]; }
+    static Key key_of(const Configuration& c) { return Key(c.scene, c.lights, c.tessellation, c.offset); }
+    static Configuration naive(Configuration c) {
+        c.method = render::Method::deferred_naive;
+        c.cutoff = 0.0, c.tree_error = 0.0;
+        return c;
+    }
+
+    const SweepOptions& o_;
+    const std::vector<scene::Scene>& bases_;
+    render::Renderer& renderer_;
+    const std::string out_dir_;
+    std::map<Key, Truth> truths_;
+    std::map<std::pair<size_t, int>, double> density_cutoffs_;
+    std::map<Key, std::vector<glm::dvec4>> exact_lighting_;
+    std::map<std::tuple<size_t, int, int, int>, std::vector<float>> path_exact_;
+};
+
+// Flicker along the short camera path: the pixels whose exact image is stable but whose frame
+// changes by more than 1/255 beyond it (tone-mapped as the PNGs), summed over the frame pairs.
+Flicker path_flicker(const Configuration& c, Truths& truths, double exposure) {
+    Flicker sum;
+    std::vector<float> previous, previous_exact;
+    for (int f = 0; f < flicker_frames; ++f) {
+        std::vector<float> current = truths.untimed_frame(c, f);
+        const std::vector<float>& current_exact = truths.path_exact(c, f);
+        if (f > 0) {
+            const Flicker step = flicker(previous, as_pixels(previous_exact), current, as_pixels(current_exact), exposure);
+            sum.stable += step.stable;
+            sum.flickering += step.flickering;
+            sum.max_excess_255 = std::max(sum.max_excess_255, step.max_excess_255);
+        }
+        previous = std::move(current);
+        previous_exact = current_exact;
+    }
+    return sum;
+}
+
+std::optional<PassTimes> pass_times(const render::Frame& frame, const std::string& name) {
+    for (const render::PassTime& p : frame.passes)
+        if (p.name == name) return PassTimes{p.median_ms, p.min_ms, p.max_ms};
+    return std::nullopt;
+}
+
+template <class T>
+std::optional<T> only_if(bool condition, T value) {
+    return condition ? std::optional<T>(value) : std::nullopt;
+}
+
+// One configuration rendered, timed and compared: its row, and its images in out_dir/images.
+Row measure(const SweepOptions& o, Configuration c, const scene::Scene& sized, Truths& truths, render::Renderer& renderer,
+            const std::string& out_dir, const Progress& progress, size_t k, size_t total) {
+    const ScenePreset& preset = o.scenes[c.scene];
+    if (preset.density) c.cutoff = truths.density_cutoff(c);
+    progress(k, total, c);
+    scene::Scene configured = configured_scene(sized, c, preset);
+    const Truths::Truth& truth = truths.truth(c, configured);
+    // Moved, not copied: the lights are held once here and once by the renderer.
+    const scene::PreparedScene prepared = scene::prepare(std::move(configured));
+
+    const auto start = std::chrono::steady_clock::now();
+    const render::Frame frame = renderer.render(prepared, {c.method, o.frames, true, 1, c.gbuffer_fp16});
+    const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+
+    const bool tree = c.method == render::Method::deferred_tree;
+    const bool gpu_lighting = render::method_passes(c.method).lighting;
+    if (c.method == render::Method::deferred_naive && c.cutoff == 0.0 && !c.gbuffer_fp16)
+        truths.keep_exact_lighting(c, frame.color);
+    const bool naive_in_sweep =
+        std::find(preset.methods.begin(), preset.methods.end(), render::Method::deferred_naive) != preset.methods.end() &&
+        !preset.density;
+    const bool against_exact =
+        naive_in_sweep && gpu_lighting && c.method != render::Method::deferred_naive && !c.gbuffer_fp16 && c.offset == 0.0;
+
+    Row r;
+    r.id = row_id(o, c);
+    r.index = c.index;
+    r.scene = preset.name;
+    r.method = render::method_name(c.method);
+    r.lights = c.lights, r.tessellation = c.tessellation;
+    r.cutoff = c.cutoff;
+    r.tree_error = only_if(tree, c.tree_error);
+    r.gbuffer_precision = only_if(render::is_deferred(c.method), std::string(frame.gbuffer_fp16 ? "fp16" : "fp32"));
+    r.offset = c.offset;
+    r.gbuffer_bytes_per_pixel = frame.gbuffer_bytes_per_pixel;
+    r.width = preset.width, r.height = preset.height;
+    r.gbuffer_ms = pass_times(frame, "gbuffer");
+    r.culling_ms = pass_times(frame, "culling");
+    r.light_cut_ms = pass_times(frame, "light_cut");
+    r.light_tree_build_ms = only_if(tree, frame.light_tree_build_ms);
+    r.lighting_ms = pass_times(frame, "lighting");
+    r.forward_ms = pass_times(frame, "forward");
+    r.total_ms = {frame.total.median_ms, frame.total.min_ms, frame.total.max_ms};
+    r.wall_ms = wall_ms;
+    r.exposure = truth.exposure;
+
+    const ImageError e = compare_images(frame.color, truth.pixels, truth.exposure);
+    r.rmse = e.rmse, r.max_abs_error = e.max_abs, r.psnr_db = e.psnr_db, r.non_finite = e.non_finite;
+    if (against_exact) {
+        const std::vector<glm::dvec4>& exact = truths.exact_lighting(c);
+        const ImageError lighting_error = compare_images(frame.color, exact, truth.exposure);
+        r.rmse_vs_exact = lighting_error.rmse;
+        r.max_vs_exact = lighting_error.max_abs;
+        r.max_relative_vs_exact = max_relative_error(frame.color, exact);
+        // Seams: the steps at the tiles' borders beyond the exact image's, in the PNGs' tone map.
+        const TileSeams seams = tile_seams(frame.color, exact, preset.width, preset.height, TILE_SIZE, truth.exposure);
+        r.tile_seams = seams.above;
+        r.tile_seam_max = seams.max_excess_255;
+        if (tree) {
+            const Flicker f = path_flicker(c, truths, truth.exposure);
+            r.flicker_pixels = f.flickering, r.flicker_stable_pixels = f.stable, r.flicker_max = f.max_excess_255;
+        }
+    }
+    // deferred-tree's proven bound of the same quantity, per pixel (its greatest and mean).
+    const render::LightingStats& st = frame.stats;
+    r.error_bound_max = only_if(!frame.error_bound.empty(), st.error_bound_max);
+    r.error_bound_mean = only_if(!frame.error_bound.empty(), st.error_bound_mean);
+    if (gpu_lighting) r.gbuffer_max_error = gbuffer_error(frame, prepared.scene(), 4096);
+    r.evaluations = st.evaluated, r.in_range = st.in_range;
+    r.culling_efficiency =
+        only_if(st.evaluated > 0, double(st.in_range) / double(std::max<std::uint64_t>(st.evaluated, 1)));
+    r.evaluations_per_s = evaluations_per_s(frame);
+    r.mean_lights_per_tile = st.mean_lights_per_tile;
+    r.coarse_list_tiles = st.coarse_list_tiles, r.overflow_tiles = st.overflow_tiles;
+    r.own_cut_tiles = st.own_cut_tiles, r.all_lights_pixels = st.all_lights_pixels;
+    r.lights_below_cutoff = frame.lights_below_cutoff;
+
+    const std::string prefix = "images/" + preset.name + "-" + c.id();  // images/ holds files only
+    r.image = {prefix + ".png"}, r.error_map = {prefix + "_error.png"}, r.truth_image = {truth.image};
+    io::write_png_preview(out_dir + "/" + r.image.path, preset.width, preset.height, frame.color, truth.exposure);
+    io::write_png_rgb8(out_dir + "/" + r.error_map.path, preset.width, preset.height,
+                       error_heat_map(frame.color, truth.pixels, e.peak));
+    return r;
+}
+
+}  // namespace
+
 nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const std::string& out_dir,
                          const Progress& progress) {
     // Each scene once, at its preset's size.
@@ -400,203 +491,15 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
         base.height = p.height;
         bases.push_back(std::move(base));
     }
-    const std::filesystem::path images = std::filesystem::path(out_dir) / "images";
-    std::filesystem::create_directories(images);
+    std::filesystem::create_directories(std::filesystem::path(out_dir) / "images");
 
     render::Renderer renderer(ctx);
+    Truths truths(o, bases, renderer, out_dir);
     const std::vector<Configuration> configs = shard_configurations(o);
     nlohmann::json rows = nlohmann::json::array();
-    // By scene, light count, offset (tessellation, for meshes).
-    std::map<std::tuple<size_t, int, double, int>, std::vector<glm::dvec4>> truths;
-    std::map<std::tuple<size_t, int, double, int>, double> exposures;  // of the PNGs, PSNR and FLIP
-    std::map<std::pair<size_t, int>, double> density_cutoffs;          // by scene and light count
-    // deferred-naive at cutoff 0 (every light at full reach) by scene, light count, tessellation and
-    // offset: the exact lighting on the same G-buffer, which the cutoff and the light tree approximate.
-    std::map<std::tuple<size_t, int, int, double>, std::vector<glm::dvec4>> exact_lighting;
-    // deferred-naive along the flicker measure's camera path, by scene, light count, tessellation
-    // and step.
-    std::map<std::tuple<size_t, int, int, int>, std::vector<float>> path_exact;
-    for (size_t k = 0; k < configs.size(); ++k) {
-        Configuration c = configs[k];
-        const ScenePreset& preset = o.scenes[c.scene];
-        const scene::Scene& sized = bases[c.scene];
-        const std::string prefix = preset.name + "-";  // of its images: images/ holds files only
-        if (preset.density) {
-            if (!density_cutoffs.count({c.scene, c.lights})) {
-                scene::Scene lit = configured_scene(sized, {c.method, c.lights, c.tessellation, 0.0}, preset);
-                scene::expand_light_generators(lit);
-                scene::expand_area_lights(lit);
-                density_cutoffs[{c.scene, c.lights}] = cutoff_for_density(lit, *preset.density);
-            }
-            c.cutoff = density_cutoffs[{c.scene, c.lights}];
-        }
-        progress(k, configs.size(), c);
-        scene::Scene configured = configured_scene(sized, c, preset);
-
-        const bool meshes = std::any_of(configured.objects.begin(), configured.objects.end(),
-                                        [](const scene::Object& ob) { return ob.kind == scene::MeshKind::triangles; });
-        // With meshes the truth comes from a G-buffer, whose procedural objects follow the
-        // tessellation: one truth per tessellation then.
-        const auto truth_key = std::tuple(c.scene, c.lights, c.offset, meshes ? c.tessellation : 0);
-        const std::string truth_image = "images/" + prefix + "truth-l" + std::to_string(c.lights) +
-                                        (c.offset != 0.0 ? "-o" + number_text(c.offset) : "") +
-                                        (meshes ? "-t" + std::to_string(c.tessellation) : "") + ".png";
-        if (!truths.count(truth_key)) {
-            // Exact geometry, every light, no cutoff: what every method approximates. Triangle meshes
-            // (glTF) have no exact surface beyond their triangles: there the truth is the model on
-            // the G-buffer, which leaves the lighting's own error. Area lights count as their samples
-            // here (bench --scenes area judges the samples against the integrals).
-            scene::Scene exact = configured;  // its lights' ranges not yet assigned
-            exact.attenuation.cutoff = 0.0;
-            scene::expand_light_generators(exact);
-            scene::expand_area_lights(exact);
-            truths[truth_key] = meshes
-                                    ? render::shade_reference(
-                                          renderer.render(scene::prepare(exact), {render::Method::deferred}).gbuffer, exact)
-                                    : model::shade_exact(exact, model::raycast_scene(exact));
-            exposures[truth_key] = o.exposure > 0.0 ? o.exposure : truth_exposure(truths[truth_key]);
-            io::write_png_rgb8(out_dir + "/" + truth_image, preset.width, preset.height,
-                               tone_mapped(truths[truth_key], exposures[truth_key]));
-        }
-        const std::vector<glm::dvec4>& truth = truths[truth_key];
-        const double exposure = exposures[truth_key];
-        // Moved, not copied: the lights are held once here and once by the renderer, as before.
-        const scene::PreparedScene prepared = scene::prepare(std::move(configured));
-
-        const auto start = std::chrono::steady_clock::now();
-        const render::Frame frame = renderer.render(prepared, {c.method, o.frames, true, 1, c.gbuffer_fp16});
-        const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-
-        const ImageError e = compare_images(frame.color, truth, exposure);
-        const auto exact_key = std::tuple(c.scene, c.lights, c.tessellation, c.offset);
-        const bool naive_c0 = c.method == render::Method::deferred_naive && c.cutoff == 0.0 && !c.gbuffer_fp16;
-        if (naive_c0) exact_lighting[exact_key] = as_pixels(frame.color);
-        // Compared with the exact lighting where the sweep has it, so a shard computes it where
-        // another shard renders it: the rows do not depend on how the sweep was split.
-        const bool naive_in_sweep = std::find(preset.methods.begin(), preset.methods.end(),
-                                              render::Method::deferred_naive) != preset.methods.end() &&
-                                    !preset.density;
-        const bool against_exact = naive_in_sweep && render::method_passes(c.method).lighting &&
-                                   c.method != render::Method::deferred_naive && !c.gbuffer_fp16 && c.offset == 0.0;
-        if (against_exact && !exact_lighting.count(exact_key)) {
-            Configuration naive = c;
-            naive.method = render::Method::deferred_naive;
-            naive.cutoff = 0.0;
-            naive.tree_error = 0.0;
-            exact_lighting[exact_key] = as_pixels(
-                renderer.render(scene::prepare(configured_scene(sized, naive, preset)), {naive.method, 1, true, 0, false})
-                    .color);
-        }
-        const auto exact = exact_lighting.find(exact_key);
-        const ImageError lighting_error =
-            against_exact ? compare_images(frame.color, exact->second, exposure) : ImageError{};
-        // Seams: the steps at the tiles' borders beyond the exact image's, in the PNGs' tone map.
-        const TileSeams seams =
-            against_exact ? tile_seams(frame.color, exact->second, preset.width, preset.height, TILE_SIZE, exposure)
-                          : TileSeams{};
-        // Flicker: along a short camera path, the pixels whose exact image is stable but whose frame
-        // changes by more than 1/255 beyond it (tone-mapped as the PNGs), summed over the frame pairs.
-        std::optional<Flicker> path_flicker;
-        if (against_exact && c.method == render::Method::deferred_tree) {
-            path_flicker = Flicker{};
-            std::vector<float> previous, previous_exact;
-            for (int f = 0; f < flicker_frames; ++f) {
-                Configuration naive = c;
-                naive.method = render::Method::deferred_naive;
-                naive.cutoff = 0.0, naive.tree_error = 0.0;
-                const auto key = std::tuple(c.scene, c.lights, c.tessellation, f);
-                auto at_step = [&](const Configuration& which) {
-                    scene::Scene s = configured_scene(sized, which, preset);
-                    s.width = std::min(s.width, 160), s.height = std::min(s.height, 90);
-                    orbit(s, f * flicker_step_degrees);
-                    return renderer.render(scene::prepare(std::move(s)), {which.method, 1, true, 0, false}).color;
-                };
-                if (!path_exact.count(key)) path_exact[key] = at_step(naive);
-                std::vector<float> current = at_step(c);
-                const std::vector<float>& current_exact = path_exact[key];
-                if (f > 0) {
-                    const Flicker step =
-                        flicker(previous, as_pixels(previous_exact), current, as_pixels(current_exact), exposure);
-                    path_flicker->stable += step.stable;
-                    path_flicker->flickering += step.flickering;
-                    path_flicker->max_excess_255 = std::max(path_flicker->max_excess_255, step.max_excess_255);
-                }
-                previous = std::move(current);
-                previous_exact = current_exact;
-            }
-        }
-        const std::string image = "images/" + prefix + c.id() + ".png",
-                          error_map = "images/" + prefix + c.id() + "_error.png";
-        io::write_png_preview(out_dir + "/" + image, preset.width, preset.height, frame.color, exposure);
-        io::write_png_rgb8(out_dir + "/" + error_map, preset.width, preset.height,
-                           error_heat_map(frame.color, truth, e.peak));
-
-        const render::LightingStats& st = frame.stats;
-        const bool gpu_lighting = render::method_passes(c.method).lighting;
-        nlohmann::json row = {
-            {"id", row_id(o, c)},
-            {"index", c.index},
-            {"scene", preset.name},
-            {"method", render::method_name(c.method)},
-            {"lights", c.lights},
-            {"tessellation", c.tessellation},
-            {"cutoff", c.cutoff},
-            {"tree_error",
-             c.method == render::Method::deferred_tree ? nlohmann::json(c.tree_error) : nlohmann::json(nullptr)},
-            {"gbuffer_precision", render::is_deferred(c.method) ? nlohmann::json(frame.gbuffer_fp16 ? "fp16" : "fp32")
-                                                                : nlohmann::json(nullptr)},
-            {"offset", c.offset},
-            {"gbuffer_bytes_per_pixel", frame.gbuffer_bytes_per_pixel},
-            {"width", preset.width},
-            {"height", preset.height},
-            {"gbuffer_ms", pass_json(frame, "gbuffer")},
-            {"culling_ms", pass_json(frame, "culling")},
-            {"light_cut_ms", pass_json(frame, "light_cut")},
-            {"light_tree_build_ms", c.method == render::Method::deferred_tree ? nlohmann::json(frame.light_tree_build_ms)
-                                                                              : nlohmann::json(nullptr)},
-            {"lighting_ms", pass_json(frame, "lighting")},
-            {"forward_ms", pass_json(frame, "forward")},
-            {"total_ms", {{"median", frame.total.median_ms}, {"min", frame.total.min_ms}, {"max", frame.total.max_ms}}},
-            {"wall_ms", wall_ms},
-            {"exposure", exposure},
-            {"rmse", e.rmse},
-            {"rmse_vs_exact", against_exact ? nlohmann::json(lighting_error.rmse) : nlohmann::json(nullptr)},
-            {"max_vs_exact", against_exact ? nlohmann::json(lighting_error.max_abs) : nlohmann::json(nullptr)},
-            {"max_relative_vs_exact",
-             against_exact ? nlohmann::json(max_relative_error(frame.color, exact->second)) : nlohmann::json(nullptr)},
-            {"tile_seams", against_exact ? nlohmann::json(seams.above) : nlohmann::json(nullptr)},
-            {"tile_seam_max", against_exact ? nlohmann::json(seams.max_excess_255) : nlohmann::json(nullptr)},
-            {"flicker_pixels", path_flicker ? nlohmann::json(path_flicker->flickering) : nlohmann::json(nullptr)},
-            {"flicker_stable_pixels", path_flicker ? nlohmann::json(path_flicker->stable) : nlohmann::json(nullptr)},
-            {"flicker_max", path_flicker ? nlohmann::json(path_flicker->max_excess_255) : nlohmann::json(nullptr)},
-            // deferred-tree's proven bound of the same quantity, per pixel (its greatest and mean).
-            {"error_bound_max", frame.error_bound.empty() ? nlohmann::json(nullptr) : nlohmann::json(st.error_bound_max)},
-            {"error_bound_mean", frame.error_bound.empty() ? nlohmann::json(nullptr) : nlohmann::json(st.error_bound_mean)},
-            {"max_abs_error", e.max_abs},
-            {"psnr_db", std::isfinite(e.psnr_db) ? nlohmann::json(e.psnr_db) : nlohmann::json(nullptr)},
-            {"non_finite", e.non_finite},
-            {"gbuffer_max_error",
-             gpu_lighting ? nlohmann::json(gbuffer_error(frame, prepared.scene(), 4096)) : nlohmann::json(nullptr)},
-            {"evaluations", st.evaluated},
-            {"in_range", st.in_range},
-            {"culling_efficiency",
-             st.evaluated ? nlohmann::json(double(st.in_range) / double(st.evaluated)) : nlohmann::json(nullptr)},
-            {"evaluations_per_s", evaluations_per_s(frame)},
-            {"ceiling_fraction", nullptr},  // set_ceiling_fractions, once the ceiling is measured
-            {"mean_lights_per_tile", st.mean_lights_per_tile},
-            {"coarse_list_tiles", st.coarse_list_tiles},
-            {"overflow_tiles", st.overflow_tiles},
-            {"own_cut_tiles", st.own_cut_tiles},
-            {"all_lights_pixels", st.all_lights_pixels},
-            {"lights_below_cutoff", frame.lights_below_cutoff},
-            {"image", image},
-            {"error_map", error_map},
-            {"truth_image", truth_image},
-            {"flip_mean", nullptr},
-            {"flip_p99", nullptr}};
-        check_row(row);
-        rows.push_back(row);
-    }
+    for (size_t k = 0; k < configs.size(); ++k)
+        rows.push_back(row_json(
+            measure(o, configs[k], bases[configs[k].scene], truths, renderer, out_dir, progress, k, configs.size())));
     return rows;
 }
 
