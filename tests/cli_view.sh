@@ -240,13 +240,25 @@ every_key() {
 }
 check "every key (methods, views, fly, camera, exposure, lights, cutoff, fog, shading, tessellation, precision)" every_key
 
-# More lights than the memory budget allows: the key is undone with a message, the window stays.
+# More lights than the memory budget allows: the key is undone with a message, the window stays,
+# and the settings are as before it: K then halves the lights last taken.
 budget_refuses() {
-    { for i in $(seq 1 16); do echo "$i key L"; done; } >"$work/budget.txt"
-    view "$work/budget.log" --size $size --frames 20 --max-memory 256M --script "$work/budget.txt" || return 1
+    { for i in $(seq 1 16); do echo "$i key L"; done
+      echo "17 screenshot $work/budget_most"; echo "19 key K"; echo "21 screenshot $work/budget_half"; } >"$work/budget.txt"
+    view "$work/budget.log" --size $size --frames 23 --max-memory 256M --script "$work/budget.txt" || return 1
     grep -q "not changed: .*memory budget" "$work/budget.log" || { echo "no refusal: $(tail -n 1 "$work/budget.log")"; return 1; }
+    python3 - "$work" <<'PY'
+import json, re, sys
+work = sys.argv[1]
+# Generated lights, the default scene's parallel light apart; each refusal names the lights it
+# would have made, parallel light included: one doubling past those taken, every time.
+most, half = (json.load(open(f"{work}/budget_{n}/timings.json"))["lights"] - 1 for n in ("most", "half"))
+refused = {int(n) for n in re.findall(r"not changed: .*the largest part: (\d+) lights", open(f"{work}/budget.log").read())}
+if refused != {2 * most + 1} or half * 2 != most:
+    sys.exit(f"generated lights: {most} at the refusals, which asked for {sorted(refused)}; {half} after K")
+PY
 }
-check "a key that would pass the memory budget is undone, with a message" budget_refuses
+check "a key that would pass the memory budget is undone, with a message; the next key acts on the settings before it" budget_refuses
 
 # A resize whose targets would pass the memory budget is refused in one line and the window keeps
 # its size (1200x700 needs about 226 MiB, against 64 MiB); a resize within it (200x120) is taken.

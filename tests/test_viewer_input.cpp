@@ -1,6 +1,7 @@
 // The viewer's input without a window: the camera controller's motions checked from first
-// principles (hand-computed positions), the script parser's errors (file and line named), and
-// the limits a resize and a flight meet (viewer/view_limits.h).
+// principles (hand-computed positions), keys and edits as the settings they change
+// (viewer/view_settings.h), the script parser's errors (file and line named), and the limits a
+// resize and a flight meet (viewer/view_limits.h).
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -12,8 +13,10 @@
 #include "scene/scene_budget.h"
 #include "shared.h"
 #include "viewer/camera_controller.h"
+#include "viewer/keys.h"
 #include "viewer/script.h"
 #include "viewer/view_limits.h"
+#include "viewer/view_settings.h"
 
 namespace {
 
@@ -118,6 +121,85 @@ TEST(CameraController, DollyAndFly) {
 }
 
 // Catches: events applied out of frame order, or a field read into the wrong place.
+int code_of(const char* name) { return *viewer::key_code(name); }
+
+int binding_key(viewer::KeyAction action) {
+    for (const viewer::KeyBinding& b : viewer::key_bindings())
+        if (b.action == action) return b.key;
+    ADD_FAILURE() << "no key for an action";
+    return -1;
+}
+
+viewer::ViewSettings default_settings(render::Method method, int view) {
+    viewer::ViewerOptions o;
+    o.scene = scene::default_scene();
+    o.method = method;
+    o.view = view;
+    return viewer::ViewSettings(o);
+}
+
+// Catches: a method key that keeps a view the new method lacks (deferred-tree's error bound
+// under deferred), a key that changes a setting but says nothing is stale (the views or the
+// scene not remade), the camera's keys taken as settings.
+TEST(ViewSettings, KeysChangeTheSettingAndSayWhatIsStale) {
+    using viewer::Change;
+    viewer::ViewSettings s = default_settings(render::Method::deferred_tree, VIEW_ERROR_BOUND);
+    std::string message;
+    const render::MethodInfo& deferred = *std::find_if(render::methods().begin(), render::methods().end(),
+                                                       [](const auto& m) { return m.method == render::Method::deferred; });
+    EXPECT_EQ(s.apply_key(deferred.viewer_key, false, message), Change::views);
+    EXPECT_EQ(s.method, render::Method::deferred);
+    EXPECT_EQ(s.view, VIEW_LIT);
+
+    const int lights = s.light_count;  // the default scene's generated lights
+    ASSERT_GT(lights, 0);
+    EXPECT_EQ(s.apply_key(binding_key(viewer::KeyAction::more_lights), false, message), Change::scene);
+    EXPECT_EQ(s.light_count, 2 * lights);
+    EXPECT_TRUE(s.lights_changed);
+    size_t generated = 0;
+    for (const scene::LightGenerator& g : s.budget_scene().light_generators) generated += size_t(g.count);
+    EXPECT_EQ(generated, size_t(2 * lights));
+    EXPECT_EQ(s.apply_key(binding_key(viewer::KeyAction::fewer_lights), false, message), Change::scene);
+    EXPECT_EQ(s.light_count, lights);
+
+    EXPECT_EQ(s.apply_key(binding_key(viewer::KeyAction::longer_cutoff), false, message), Change::scene);
+    EXPECT_EQ(s.scene.attenuation.cutoff, 1e-4);
+    EXPECT_EQ(s.apply_key(binding_key(viewer::KeyAction::gbuffer_precision), false, message), Change::views);
+    EXPECT_TRUE(s.fp16);
+
+    const bool automatic = s.auto_exposure;
+    EXPECT_EQ(s.apply_key(binding_key(viewer::KeyAction::auto_exposure), true, message), Change::none);
+    EXPECT_EQ(s.auto_exposure, automatic);  // flying, the key moves the camera up instead
+    EXPECT_EQ(s.apply_key(binding_key(viewer::KeyAction::auto_exposure), false, message), Change::none);
+    EXPECT_EQ(s.auto_exposure, !automatic);
+
+    for (viewer::KeyAction a : {viewer::KeyAction::fly, viewer::KeyAction::reset_camera, viewer::KeyAction::frame_scene,
+                                viewer::KeyAction::screenshot, viewer::KeyAction::quit})
+        EXPECT_EQ(s.apply_key(binding_key(a), false, message), std::nullopt);
+    EXPECT_EQ(s.apply_key(code_of("F1"), false, message), Change::none);
+    EXPECT_FALSE(s.overlay_shown);
+}
+
+// Catches: an edit of a view the method lacks taken silently, the panel's lights not marked
+// changed (the scene would keep its old generators).
+TEST(ViewSettings, EditsAreCheckedAgainstTheMethod) {
+    using viewer::Change;
+    using Setting = viewer::SettingEdit::Setting;
+    viewer::ViewSettings s = default_settings(render::Method::deferred, VIEW_LIT);
+    std::string message;
+    EXPECT_EQ(s.apply({Setting::view, VIEW_ERROR_BOUND, 0}, message), Change::none);
+    EXPECT_EQ(s.view, VIEW_LIT);
+    EXPECT_NE(message.find("has no error-bound view"), std::string::npos) << message;
+    EXPECT_EQ(s.apply({Setting::lights, 0, 100}, message), Change::scene);
+    EXPECT_EQ(s.light_count, 100);
+    EXPECT_TRUE(s.lights_changed);
+    EXPECT_EQ(s.apply({Setting::exposure, 0, 0.5}, message), Change::none);
+    EXPECT_FALSE(s.auto_exposure);
+    EXPECT_EQ(s.exposure, 0.5);
+    EXPECT_EQ(s.controls().lights, 100);
+    EXPECT_FALSE(s.controls().has_error);
+}
+
 TEST(ViewerScript, ParsesEveryEventInFrameOrder) {
     const auto events = viewer::parse_script(
         "# comment\n3 key V\n1 drag middle 4 -2 shift\n2 resize 0 0\n"

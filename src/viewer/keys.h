@@ -1,5 +1,6 @@
-// The viewer's keys: one table of what each does and what --help says of it (Viewer::apply_key
-// carries the actions out), and the names a script gives keys by.
+// The viewer's keys: one table of what each does and what --help says of it, and the names a
+// script gives keys by. ViewSettings::apply_key carries out the settings' actions; the viewer the
+// camera's, a screenshot's and quit's.
 #pragma once
 
 #include <optional>

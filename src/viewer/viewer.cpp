@@ -44,6 +44,8 @@
 #include "viewer/setting_edit.h"
 #include "viewer/swapchain_target.h"
 #include "viewer/view_limits.h"
+#include "viewer/view_settings.h"
+#include "viewer/window.h"
 
 namespace viewer {
 namespace {
@@ -60,101 +62,10 @@ double resident_mib() {
     return double(resident) * double(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
 }
 
-const char* view_name(int view) {
-    static const char* names[VIEW_COUNT] = {"lit",       "position",    "normal",     "albedo",     "specular",
-                                            "shininess", "evaluations", "efficiency", "difference", "error bound"};
-    return names[view];
-}
-
 // The q-quantile (0..1) of the last `count` values (nearest rank); 0 for none.
 double recent_quantile(const std::vector<double>& values, size_t count, double q) {
     return quantile({values.end() - std::ptrdiff_t(std::min(count, values.size())), values.end()}, q);
 }
-
-std::string flag_name(int view) {
-    std::string name = view_name(view);
-    std::replace(name.begin(), name.end(), ' ', '-');
-    return name;
-}
-
-// GLFW's own words for its last error (glfwSetErrorCallback), for the messages that give up.
-std::string& glfw_error() {
-    static std::string last;
-    return last;
-}
-std::string with_glfw_error(const std::string& what) { return glfw_error().empty() ? what : what + ": " + glfw_error(); }
-
-// The window and GLFW, and what its callbacks saw since the last frame.
-struct Window {
-    GLFWwindow* handle = nullptr;
-    bool resized = false;
-    std::vector<int> pressed;  // keys, in order
-    std::set<int> held;
-    double wheel = 0;
-    glm::dvec2 cursor{0.0}, drag{0.0};  // drag: cursor motion with a button down since the last frame
-    glm::dvec2 press_at{-1.0};          // where the last button press began
-    int drag_button = -1;
-    bool drag_shift = false;
-
-    Window(int width, int height, const std::string& title, bool fullscreen) {
-        glfwSetErrorCallback([](int, const char* description) { glfw_error() = description ? description : ""; });
-        if (!glfwInit()) throw std::runtime_error(with_glfw_error("cannot initialise GLFW"));
-        glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);  // Vulkan draws, not OpenGL
-        GLFWmonitor* monitor = fullscreen ? glfwGetPrimaryMonitor() : nullptr;
-        const GLFWvidmode* mode = monitor ? glfwGetVideoMode(monitor) : nullptr;
-        if (fullscreen && !mode) {
-            glfwTerminate();
-            throw std::runtime_error(with_glfw_error("--fullscreen: no monitor to fill"));
-        }
-        if (mode) width = mode->width, height = mode->height;
-        handle = glfwCreateWindow(width, height, title.c_str(), monitor, nullptr);
-        if (!handle) {
-            glfwTerminate();
-            throw std::runtime_error(with_glfw_error("cannot open a window"));
-        }
-        glfwSetWindowUserPointer(handle, this);
-        glfwSetFramebufferSizeCallback(handle, [](GLFWwindow* w, int, int) { self(w).resized = true; });
-        glfwSetKeyCallback(handle, [](GLFWwindow* w, int key, int, int action, int) {
-            Window& s = self(w);
-            if (action == GLFW_PRESS) {
-                s.pressed.push_back(key);
-                s.held.insert(key);
-            } else if (action == GLFW_RELEASE) {
-                s.held.erase(key);
-            }
-        });
-        glfwSetScrollCallback(handle, [](GLFWwindow* w, double, double dy) { self(w).wheel += dy; });
-        glfwSetMouseButtonCallback(handle, [](GLFWwindow* w, int, int action, int) {
-            if (action == GLFW_PRESS) glfwGetCursorPos(w, &self(w).press_at.x, &self(w).press_at.y);
-        });
-        glfwSetCursorPosCallback(handle, [](GLFWwindow* w, double x, double y) {
-            Window& s = self(w);
-            const glm::dvec2 now(x, y);
-            const bool left = glfwGetMouseButton(w, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
-            const bool middle = glfwGetMouseButton(w, GLFW_MOUSE_BUTTON_MIDDLE) == GLFW_PRESS;
-            if (left || middle) {
-                s.drag += now - s.cursor;
-                s.drag_button = middle ? GLFW_MOUSE_BUTTON_MIDDLE : GLFW_MOUSE_BUTTON_LEFT;
-                s.drag_shift =
-                    glfwGetKey(w, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS || glfwGetKey(w, GLFW_KEY_RIGHT_SHIFT) == GLFW_PRESS;
-            }
-            s.cursor = now;
-        });
-    }
-    ~Window() {
-        glfwDestroyWindow(handle);
-        glfwTerminate();
-    }
-    Window(const Window&) = delete;
-    Window& operator=(const Window&) = delete;
-
-    static Window& self(GLFWwindow* w) { return *static_cast<Window*>(glfwGetWindowUserPointer(w)); }
-    VkExtent2D framebuffer() const {
-        int w = 0, h = 0;
-        glfwGetFramebufferSize(handle, &w, &h);
-        return {uint32_t(std::max(w, 0)), uint32_t(std::max(h, 0))};
-    }
-};
 
 // The targets and picture of one method at one size and precision.
 struct ViewEntry {
@@ -176,11 +87,8 @@ private:
     void handle_key(int key) {
         change_settings([&] { return apply_key(key); });
     }
-    enum class Change { none, views, scene };  // what a key changed: nothing, the views, the scene too
     Change apply_key(int key);
-    Change apply_edit(const SettingEdit& edit);
     void change_settings(const std::function<Change()>& apply);
-    OverlayControls controls() const;
     void apply_input(double seconds);
     void collect(FrameSlot& slot);
     bool while_waiting(const FrameSlot& slot);
@@ -193,20 +101,17 @@ private:
     void screenshot(const std::string& dir);
     void write_screenshot(const std::string& dir);
     void recreate_swapchain();
-    scene::Camera camera() const { return controller_.apply(scene_.camera); }
+    scene::Camera camera() const { return controller_.apply(settings_.scene.camera); }
     // The size the view renders at, full: the window's, or, where the window system kept a size
     // the budget refused, the last one accepted (blitted up to the window).
     VkExtent2D full_extent() const {
         const VkExtent2D w = swapchain_->extent();
         return w.width <= accepted_.width && w.height <= accepted_.height ? w : accepted_;
     }
-    scene::Scene budget_scene() const;  // the current settings as render would get them
     std::string title() const;
 
     ViewerOptions o_;
-    scene::Scene scene_;           // the current settings: camera base, shading, lights, tessellation
-    int light_count_ = 0;          // generated lights, as the scene's generators make them
-    bool lights_changed_ = false;  // by L/K: then scene::replace_lights(light_count_), as render --lights N
+    ViewSettings settings_;  // what input set: the frames are made from these
     Window window_;
     std::unique_ptr<gpu::Context> ctx_;
     std::unique_ptr<gpu::Swapchain> swapchain_;
@@ -217,11 +122,6 @@ private:
     std::shared_ptr<render::GpuScene> gpu_scene_;
     std::map<std::pair<uint32_t, uint32_t>, std::shared_ptr<ViewEntry>> views_;  // by extent, this method and precision
     std::unique_ptr<FrameRing> ring_;
-    render::Method method_;
-    bool fp16_;
-    int view_ = VIEW_LIT;
-    bool auto_exposure_;
-    double exposure_;
     // Whether the auto exposure has measured a lit frame yet: until then the picture is held black
     // (exposure 0), not shown at exposure 1, where a scene of many lights is white.
     bool exposure_measured_ = false;
@@ -231,9 +131,8 @@ private:
     double reference_ms_ = 0;   // the reference method's CPU shading, the last frame
     bool moving_ = false;
     bool minimised_ = false;
-    bool overlay_shown_ = true;  // F1
-    VkExtent2D accepted_{};      // the last window size within the memory budget
-    int rebases_ = 0;            // times the GPU origin was moved to the camera (view_limits.h)
+    VkExtent2D accepted_{};  // the last window size within the memory budget
+    int rebases_ = 0;        // times the GPU origin was moved to the camera (view_limits.h)
     int screenshots_ = 0;
     int failed_screenshots_ = 0;      // said when each failed; the exit status says it again
     std::string pending_screenshot_;  // written after the next frame, with what that frame presented
@@ -268,14 +167,9 @@ private:
 
 Viewer::Viewer(const ViewerOptions& o)
     : o_(o),
-      scene_(o.scene),
+      settings_(o),
       window_(o.scene.width, o.scene.height, "shadelab view", o.fullscreen),
-      controller_(o.scene.camera),
-      method_(o.method),
-      fp16_(o.gbuffer_fp16),
-      auto_exposure_(!o.exposure),
-      exposure_(o.exposure.value_or(1.0)) {
-    view_ = o.view;  // the command checked that the method has it
+      controller_(o.scene.camera) {
     uint32_t count = 0;
     const char** required = glfwGetRequiredInstanceExtensions(&count);
     if (!required) throw std::runtime_error("GLFW finds no Vulkan window-system support (install a Vulkan loader)");
@@ -298,9 +192,8 @@ Viewer::Viewer(const ViewerOptions& o)
     presenter_ = std::make_unique<Presenter>(*ctx_);
     overlay_ = std::make_unique<Overlay>(*ctx_, window_.handle, *swapchain_);
     ring_ = std::make_unique<FrameRing>(*ctx_, timestamp_slots);
-    for (const scene::LightGenerator& g : scene_.light_generators) light_count_ += g.count;
     bool first = true;
-    for (const scene::Object& object : scene_.objects)
+    for (const scene::Object& object : settings_.scene.objects)
         for (const glm::dvec3& p : scene::world_mesh(object).positions) {
             bounds_lo_ = first ? p : glm::min(bounds_lo_, p);
             bounds_hi_ = first ? p : glm::max(bounds_hi_, p);
@@ -322,14 +215,8 @@ Viewer::~Viewer() {
 }
 
 std::string Viewer::title() const {
-    return scene_.source + " - " + render::method_name(method_) + " - " +
+    return settings_.scene.source + " - " + render::method_name(settings_.method) + " - " +
            std::to_string(gpu_scene_ ? gpu_scene_->lights.count : 0) + " lights";
-}
-
-scene::Scene Viewer::budget_scene() const {
-    scene::Scene s = scene_;
-    if (lights_changed_) scene::replace_lights(s, light_count_);
-    return s;
 }
 
 // A setting changed: the scene's copy on the GPU is remade where lights or geometry changed (or
@@ -340,9 +227,9 @@ void Viewer::settings_changed(bool rebuild_scene, bool remake_views) {
     if (rebuild_scene) {
         if (gpu_scene_) slot.retired.push_back(gpu_scene_);
         gpu_scene_ = std::make_shared<render::GpuScene>(
-            render::upload_scene(*ctx_, scene::prepare(budget_scene()), camera().position));
+            render::upload_scene(*ctx_, scene::prepare(settings_.budget_scene()), camera().position));
     }
-    if (render::method_passes(method_).light_cut) render::add_light_tree(*ctx_, *gpu_scene_);
+    if (render::method_passes(settings_.method).light_cut) render::add_light_tree(*ctx_, *gpu_scene_);
     if (!remake_views) return;
     for (auto& [extent, entry] : views_) slot.retired.push_back(entry);
     views_.clear();
@@ -352,15 +239,15 @@ std::shared_ptr<ViewEntry> Viewer::view_for(VkExtent2D extent) {
     auto& entry = views_[{extent.width, extent.height}];
     if (!entry) {
         // As render does: fp16 only where the scene's positions fit it, else fp32, said on screen.
-        const std::string fp16_problem = fp16_ ? render::fp16_gbuffer_problem(gpu_scene_->geometry) : "";
+        const std::string fp16_problem = settings_.fp16 ? render::fp16_gbuffer_problem(gpu_scene_->geometry) : "";
         if (!fp16_problem.empty()) text_.message = "fp16 G-buffer: " + fp16_problem;
-        const bool fp16 = fp16_ && fp16_problem.empty();
+        const bool fp16 = settings_.fp16 && fp16_problem.empty();
         const auto precision = fp16 ? render::GBufferPrecision::fp16 : render::GBufferPrecision::fp32;
-        if (method_ == render::Method::reference) {
+        if (settings_.method == render::Method::reference) {
             // The CPU shades (Renderer::render, as `render --method reference`); its image is uploaded
             // into an image the presentation reads like the lighting pass's output.
             render::ViewTargets t;
-            t.method = method_;
+            t.method = settings_.method;
             t.extent = extent;
             t.precision = precision;
             t.lit = gpu::create_image(*ctx_, extent, render::lighting_output_format,
@@ -371,7 +258,7 @@ std::shared_ptr<ViewEntry> Viewer::view_for(VkExtent2D extent) {
                                              VK_BUFFER_USAGE_TRANSFER_SRC_BIT, gpu::BufferMemory::staging)});
         } else {
             entry = std::make_shared<ViewEntry>(
-                ViewEntry{render::create_view_targets(*ctx_, method_, extent, precision, gpu_scene_->lights.count),
+                ViewEntry{render::create_view_targets(*ctx_, settings_.method, extent, precision, gpu_scene_->lights.count),
                           presenter_->create_picture(extent),
                           std::nullopt,
                           {}});
@@ -393,21 +280,14 @@ std::shared_ptr<ViewEntry> Viewer::view_for(VkExtent2D extent) {
 // the memory budget (as render refuses it before opening the device): the window stays, the
 // message says why.
 void Viewer::change_settings(const std::function<Change()>& apply) {
-    const scene::Scene scene_before = scene_;
-    const int lights_before = light_count_;
-    const bool lights_changed_before = lights_changed_;
-    const render::Method method_before = method_;
-    const int view_before = view_;
+    const ViewSettings before = settings_;
     text_.message.clear();
     const Change change = apply();
     if (change == Change::none) return;
-    const std::string problem = budget_problem(budget_scene(), full_extent(), method_, o_.budget, "the window");
+    const std::string problem =
+        budget_problem(settings_.budget_scene(), full_extent(), settings_.method, o_.budget, "the window");
     if (!problem.empty()) {
-        scene_ = scene_before;
-        light_count_ = lights_before;
-        lights_changed_ = lights_changed_before;
-        method_ = method_before;
-        view_ = view_before;
+        settings_ = before;
         text_.message = "not changed: " + problem;
         std::fprintf(stderr, "shadelab view: %s\n", text_.message.c_str());
         return;
@@ -415,112 +295,19 @@ void Viewer::change_settings(const std::function<Change()>& apply) {
     settings_changed(change == Change::scene);
 }
 
-// A setting by name, from the panel or a script (already within its bounds: setting_edit.h).
-Viewer::Change Viewer::apply_edit(const SettingEdit& e) {
-    switch (e.setting) {
-        case SettingEdit::Setting::method:
-            method_ = render::Method(e.choice);
-            if (!Presenter::shows(view_, method_)) view_ = VIEW_LIT;
-            return Change::views;
-        case SettingEdit::Setting::view:
-            if (Presenter::shows(e.choice, method_))
-                view_ = e.choice;
-            else
-                text_.message = "not changed: " + render::method_name(method_) + " has no " + flag_name(e.choice) + " view";
-            return Change::none;
-        case SettingEdit::Setting::error: scene_.tree_error = e.value; return Change::none;
-        case SettingEdit::Setting::cutoff: scene_.attenuation.cutoff = e.value; return Change::scene;
-        case SettingEdit::Setting::exposure:
-            auto_exposure_ = e.value == 0;
-            if (!auto_exposure_) exposure_ = e.value;
-            return Change::none;
-        case SettingEdit::Setting::lights:
-            light_count_ = int(e.value);
-            lights_changed_ = true;
-            return Change::scene;
-    }
-    return Change::none;
-}
-
-// What the panel's widgets show.
-OverlayControls Viewer::controls() const {
-    OverlayControls c;
-    c.method = int(method_);
-    c.view = view_;
-    for (int v = 0; v < VIEW_COUNT; ++v)
-        if (Presenter::shows(v, method_)) c.views.push_back({v, flag_name(v)});
-    c.has_error = render::method_passes(method_).light_cut;
-    c.error = scene_.tree_error;
-    c.cutoff = scene_.attenuation.cutoff;
-    c.exposure = exposure_;
-    c.auto_exposure = auto_exposure_;
-    c.lights = light_count_;  // the generated lights, as `set lights` and render --lights count them
-    return c;
-}
-
-Viewer::Change Viewer::apply_key(int key) {
-    const auto chosen = std::find_if(render::methods().begin(), render::methods().end(),
-                                     [&](const render::MethodInfo& m) { return key == m.viewer_key; });
-    if (chosen != render::methods().end()) {  // GLFW's codes for digits are their ASCII characters
-        method_ = chosen->method;
-        if (!Presenter::shows(view_, method_)) view_ = VIEW_LIT;
-        if (method_ == render::Method::reference) text_.message = "reference: the CPU model shades every frame (slow)";
-        return Change::views;
-    }
-    const KeyBinding* binding = key_binding(key);
-    if (!binding) return Change::none;
-    switch (binding->action) {
-        case KeyAction::next_view:
-            do view_ = (view_ + 1) % VIEW_COUNT;
-            while (!Presenter::shows(view_, method_));
-            return Change::none;
-        case KeyAction::fly: controller_.set_flying(!controller_.flying()); return Change::none;
-        case KeyAction::reset_camera: controller_.reset(scene_.camera); return Change::none;
-        case KeyAction::frame_scene: controller_.frame(bounds_lo_, bounds_hi_); return Change::none;
-        case KeyAction::auto_exposure:
-            if (!controller_.flying()) auto_exposure_ = !auto_exposure_;  // flying, E moves up
-            return Change::none;
-        case KeyAction::brighter:
-        case KeyAction::darker:
-            auto_exposure_ = false;
-            exposure_ =
-                binding->action == KeyAction::brighter ? std::min(exposure_ * 2.0, 1e6) : std::max(exposure_ / 2.0, 1e-6);
-            return Change::none;
-        case KeyAction::more_lights:
-        case KeyAction::fewer_lights:
-            light_count_ = binding->action == KeyAction::more_lights
-                               ? std::min(std::max(light_count_ * 2, 1), int(scene::max_generated_lights))
-                               : light_count_ / 2;
-            lights_changed_ = true;
-            return Change::scene;
-        case KeyAction::longer_cutoff:
-        case KeyAction::shorter_cutoff: {
-            double& cutoff = scene_.attenuation.cutoff;
-            cutoff = binding->action == KeyAction::longer_cutoff ? (cutoff == 0 ? 1e-4 : std::min(cutoff * 10, 1.0))
-                                                                 : (cutoff < 1e-6 ? 0 : cutoff / 10);
-            return Change::scene;
-        }
-        case KeyAction::fog:
-            scene_.fog.enabled = !scene_.fog.enabled;  // a frame parameter and a specialisation: nothing to remake
-            return Change::none;
-        case KeyAction::specular_model:
-            scene_.shading.specular = scene_.shading.specular == scene::SpecularModel::phong
-                                          ? scene::SpecularModel::blinn_phong
-                                          : scene::SpecularModel::phong;
-            return Change::none;
-        case KeyAction::finer:
-        case KeyAction::coarser:
-            for (scene::Object& object : scene_.objects)
-                object.tessellation = std::clamp(
-                    binding->action == KeyAction::finer ? object.tessellation * 2 : object.tessellation / 2, 1, 1024);
-            return Change::scene;
-        case KeyAction::gbuffer_precision: fp16_ = !fp16_; return Change::views;
+// A key: a setting's (ViewSettings), or the camera's, a screenshot's or quit's.
+Change Viewer::apply_key(int key) {
+    if (const std::optional<Change> change = settings_.apply_key(key, controller_.flying(), text_.message)) return *change;
+    switch (key_binding(key)->action) {
+        case KeyAction::fly: controller_.set_flying(!controller_.flying()); break;
+        case KeyAction::reset_camera: controller_.reset(settings_.scene.camera); break;
+        case KeyAction::frame_scene: controller_.frame(bounds_lo_, bounds_hi_); break;
         case KeyAction::screenshot:
             pending_screenshot_ =
                 o_.screenshot_dir.empty() ? "shadelab-screenshot-" + std::to_string(++screenshots_) : o_.screenshot_dir;
-            return Change::none;
-        case KeyAction::overlay: overlay_shown_ = !overlay_shown_; return Change::none;
-        case KeyAction::quit: glfwSetWindowShouldClose(window_.handle, GLFW_TRUE); return Change::none;
+            break;
+        case KeyAction::quit: glfwSetWindowShouldClose(window_.handle, GLFW_TRUE); break;
+        default: break;  // the settings' keys, above
     }
     return Change::none;
 }
@@ -583,7 +370,7 @@ void Viewer::collect(FrameSlot& slot) {
         full_frame_ms_ = text_.frame_ms;
 
     const bool lit_view = slot.view == VIEW_LIT || slot.view >= VIEW_EVALUATIONS;  // present.comp wrote the samples
-    if (auto_exposure_ && lit_view) {
+    if (settings_.auto_exposure && lit_view) {
         const auto* log_luminance = static_cast<const float*>(slot.log_luminance->mapped);
         double sum = 0;
         size_t samples = 0;
@@ -592,7 +379,7 @@ void Viewer::collect(FrameSlot& slot) {
                 sum += log_luminance[i];
                 ++samples;
             }
-        if (samples > 0) exposure_ = io::auto_exposure_from_log_mean(sum / double(samples), samples);
+        if (samples > 0) settings_.exposure = io::auto_exposure_from_log_mean(sum / double(samples), samples);
         exposure_measured_ = true;  // a picture without surface keeps the exposure it has
     }
 
@@ -613,9 +400,9 @@ void Viewer::collect(FrameSlot& slot) {
     // The G-buffer's precision only where the method has one.
     const std::string gbuffer = render::is_deferred(slot.method) ? slot.fp16 ? ", G-buffer fp16" : ", G-buffer fp32" : "";
     std::snprintf(line, sizeof line, "%u lights, cutoff %g, %s, fog %s%s", gpu_scene_->lights.count,
-                  scene_.attenuation.cutoff,
-                  scene_.shading.specular == scene::SpecularModel::phong ? "Phong" : "Blinn-Phong",
-                  scene_.fog.enabled ? "on" : "off", gbuffer.c_str());
+                  settings_.scene.attenuation.cutoff,
+                  settings_.scene.shading.specular == scene::SpecularModel::phong ? "Phong" : "Blinn-Phong",
+                  settings_.scene.fog.enabled ? "on" : "off", gbuffer.c_str());
     text_.lines.push_back(line);
     text_.lines.push_back(ctx_->device_name());
     text_.lines.push_back(ctx_->driver_info);
@@ -627,7 +414,7 @@ void Viewer::collect(FrameSlot& slot) {
     std::snprintf(line, sizeof line, "GPU frame p50 %.1f, p95 %.1f, p99 %.1f ms", recent_quantile(gpu, 120, 0.5),
                   recent_quantile(gpu, 120, 0.95), recent_quantile(gpu, 120, 0.99));
     text_.lines.push_back(line);
-    std::snprintf(line, sizeof line, "exposure %.4g%s", exposure_, auto_exposure_ ? " (auto)" : "");
+    std::snprintf(line, sizeof line, "exposure %.4g%s", settings_.exposure, settings_.auto_exposure ? " (auto)" : "");
     text_.lines.push_back(line);
     text_.legend = heat_legend(slot.view, slot.lights, render::method_passes(slot.method).light_cut,
                                lighting ? stats : nullptr, size_t(tiles.width) * tiles.height);
@@ -652,7 +439,7 @@ void Viewer::recreate_swapchain() {
     // it is undone: the window goes back to the size it had. A window system that keeps the new
     // size anyway gets the view at the old size, scaled up (full_extent).
     if (fb.width != accepted_.width || fb.height != accepted_.height) {
-        const std::string refused = resize_refusal(budget_scene(), accepted_, fb, method_, o_.budget);
+        const std::string refused = resize_refusal(settings_.budget_scene(), accepted_, fb, settings_.method, o_.budget);
         if (refused.empty()) {
             accepted_ = fb;
         } else {
@@ -684,7 +471,7 @@ void Viewer::draw_frame() {
     // Flown far from the origin the GPU's coordinates are relative to: made again about the camera.
     if (needs_rebase(camera(), gpu_scene_->origin)) {
         ++rebases_;
-        settings_changed(true, fp16_);  // the fp16 G-buffer's check (its positions' reach) is the origin's
+        settings_changed(true, settings_.fp16);  // the fp16 G-buffer's check (its positions' reach) is the origin's
     }
 
     // While the camera moves on a slow device, a smaller view keeps input within a frame.
@@ -702,14 +489,14 @@ void Viewer::draw_frame() {
         slot.log_luminance = std::make_unique<gpu::Buffer>(presenter_->create_log_luminance(extent));
         slot.inputs_extent = extent;
     }
-    const bool difference = view_ == VIEW_DIFFERENCE;
+    const bool difference = settings_.view == VIEW_DIFFERENCE;
     if (difference && !view->truth)
         view->truth = render::create_view_targets(*ctx_, render::Method::deferred_naive, extent, view->targets.precision,
                                                   gpu_scene_->lights.count);
     slot.retired.push_back(view);  // kept alive until this frame is done
     slot.retired.push_back(gpu_scene_);
 
-    scene::Scene frame_scene = scene_;
+    scene::Scene frame_scene = settings_.scene;
     frame_scene.camera = camera();
     frame_scene.width = int(extent.width);
     frame_scene.height = int(extent.height);
@@ -724,7 +511,8 @@ void Viewer::draw_frame() {
     // The difference view's truth first: the frame's own passes then go straight to the window.
     if (difference)
         renderer_->record(slot.cmd, *gpu_scene_, *view->truth, shading, *slot.truth_inputs, *slot.truth_timestamps);
-    slot.passes = method_ == render::Method::reference ? std::vector<std::string>{"upload"} : render::pass_names(method_);
+    slot.passes = settings_.method == render::Method::reference ? std::vector<std::string>{"upload"}
+                                                                : render::pass_names(settings_.method);
     slot.expected_ms = expected_frame_ms(extent);
     text_.slow.clear();
     if (slot.expected_ms > 1000) {
@@ -734,16 +522,16 @@ void Viewer::draw_frame() {
         text_.slow = line;
     }
     PresentSettings present;
-    present.view = view_;
-    present.exposure = auto_exposure_ && !exposure_measured_ ? 0.0 : exposure_;
+    present.view = settings_.view;
+    present.exposure = settings_.auto_exposure && !exposure_measured_ ? 0.0 : settings_.exposure;
     present.heat_top = std::max(1u, gpu_scene_->lights.count);
     present.position_scale = 1.0 / std::max(glm::length(bounds_hi_ - bounds_lo_), 1e-6);
-    for (const scene::Object& object : scene_.objects)
+    for (const scene::Object& object : settings_.scene.objects)
         present.max_shininess = std::max(present.max_shininess, object.material.shininess);
     const VkImage image = swapchain_->images()[index];
     SwapchainTarget window_target(*presenter_, present, view->picture, *slot.log_luminance,
                                   difference ? &*view->truth : nullptr, image, window);
-    if (method_ == render::Method::reference) {
+    if (settings_.method == render::Method::reference) {
         record_reference(slot, *view, frame_scene);
         window_target.record(slot.cmd, {view->targets, *slot.inputs});
     } else {
@@ -760,7 +548,8 @@ void Viewer::draw_frame() {
                        VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
     }
     text_.waiting_for = ring_->slot(frame_ + 1).pending ? ring_->slot(frame_ + 1).number : frame_;
-    overlay_->record(slot.cmd, index, window, text_, controls(), keys_pressed_, panel_edits_, overlay_shown_);
+    overlay_->record(slot.cmd, index, window, text_, settings_.controls(), keys_pressed_, panel_edits_,
+                     settings_.overlay_shown);
     // The presentation's time: the tone map, the copy to the window and the overlay.
     slot.timestamps->write(slot.cmd, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, uint32_t(slot.passes.size() + 1));
     if (capturing)
@@ -790,9 +579,9 @@ void Viewer::draw_frame() {
     slot.number = frame_;
     slot.submitted = std::chrono::steady_clock::now();
     slot.lights = gpu_scene_->lights.count;
-    slot.method = method_;
+    slot.method = settings_.method;
     slot.extent = extent;
-    slot.view = view_;
+    slot.view = settings_.view;
     slot.fp16 = view->targets.precision == render::GBufferPrecision::fp16;
     // Presentation may block until the frame is done (lavapipe's does): a frame expected to be slow,
     // or not yet estimated, is waited for here first, the window answering meanwhile.
@@ -827,7 +616,7 @@ void Viewer::record_capture(VkCommandBuffer cmd, VkImage image, const gpu::Buffe
 void Viewer::record_reference(FrameSlot& slot, ViewEntry& view, const scene::Scene& frame_scene) {
     scene::PreparedScene s = gpu_scene_->prepared;  // the lights the other methods shade
     s.set_view(frame_scene.camera, frame_scene.width, frame_scene.height);
-    const render::Frame frame = renderer_->render(s, {render::Method::reference, 1, true, 0, fp16_});
+    const render::Frame frame = renderer_->render(s, {render::Method::reference, 1, true, 0, settings_.fp16});
     std::memcpy(view.reference_upload.mapped, frame.color.data(), frame.color.size() * sizeof(float));
     reference_ms_ = frame.passes.back().median_ms;
 
@@ -859,7 +648,7 @@ void Viewer::screenshot(const std::string& dir) {
 
 void Viewer::write_screenshot(const std::string& dir) {
     VK_CHECK(vkDeviceWaitIdle(ctx_->device));
-    scene::Scene s = budget_scene();
+    scene::Scene s = settings_.budget_scene();
     s.camera = camera();
     const VkExtent2D full = full_extent();
     s.width = int(full.width);
@@ -881,9 +670,9 @@ void Viewer::write_screenshot(const std::string& dir) {
         capture_.reset();
     }
     const scene::PreparedScene prepared = scene::prepare(s);
-    const render::Frame frame = renderer_->render(prepared, {method_, 1, true, 0, fp16_});
+    const render::Frame frame = renderer_->render(prepared, {settings_.method, 1, true, 0, settings_.fp16});
     io::write_render_output(out, prepared, frame, io::run_info(*ctx_, o_.validate),
-                            auto_exposure_ ? io::auto_exposure(frame.color) : exposure_);
+                            settings_.auto_exposure ? io::auto_exposure(frame.color) : settings_.exposure);
     text_.message = "wrote " + dir;
     std::fprintf(stderr, "shadelab view: wrote %s\n", dir.c_str());
 }
@@ -917,7 +706,7 @@ bool Viewer::while_waiting(const FrameSlot& slot) {
 // count and the pixels now (the light evaluations grow with both); 0 before the method has finished
 // a frame. An estimate to warn with: a tiled method's lists change with the view.
 double Viewer::expected_frame_ms(VkExtent2D extent) const {
-    const auto it = finished_.find(method_);
+    const auto it = finished_.find(settings_.method);
     if (it == finished_.end() || it->second.lights == 0 || it->second.pixels == 0) return 0;
     const FinishedFrame& last = it->second;
     return last.ms * (double(gpu_scene_->lights.count) / double(last.lights)) *
@@ -1003,11 +792,12 @@ int Viewer::run() {
         for (const auto& [name, value] : std::exchange(panel_edits_, {})) {
             std::string why;
             if (const std::optional<SettingEdit> edit = parse_setting_edit(name, value, why))
-                change_settings([&] { return apply_edit(*edit); });
+                change_settings([&] { return settings_.apply(*edit, text_.message); });
             else
                 text_.message = "not changed: " + why;
         }
-        for (const SettingEdit& edit : std::exchange(script_edits_, {})) change_settings([&] { return apply_edit(edit); });
+        for (const SettingEdit& edit : std::exchange(script_edits_, {}))
+            change_settings([&] { return settings_.apply(edit, text_.message); });
         const auto now = std::chrono::steady_clock::now();
         if (frame_ > 0) cpu_frame_ms_.push_back(std::chrono::duration<double, std::milli>(now - last).count());
         const double seconds = scripted ? 1.0 / 60.0 : std::min(std::chrono::duration<double>(now - last).count(), 0.25);
@@ -1021,7 +811,7 @@ int Viewer::run() {
                 break;
             }
             constexpr int height = 720;  // any: the orbit's pixels are in units of it
-            controller_.reset(scene_.camera);
+            controller_.reset(settings_.scene.camera);
             controller_.orbit(benchmark_orbit_pixels(t / o_.benchmark_s, height), 0, height);
         } else {
             apply_input(seconds);
@@ -1089,15 +879,15 @@ int Viewer::finish() {
         BenchmarkRun b;
         b.seconds = o_.benchmark_s;
         b.wall_s = benchmark_wall_s_;
-        b.scene = scene_.source;
-        b.method = render::method_name(method_);
+        b.scene = settings_.scene.source;
+        b.method = render::method_name(settings_.method);
         b.device = ctx_->device_name();
         b.driver = ctx_->driver_info;
         b.lights = gpu_scene_->lights.count;
         b.width = full_extent().width;
         b.height = full_extent().height;
         b.vsync = o_.vsync;
-        b.overlay = overlay_shown_;
+        b.overlay = settings_.overlay_shown;
         b.gpu_frame_ms = gpu_frame_ms_;
         b.cpu_frame_ms = cpu_frame_ms_;
         b.pass_ms = pass_history_;
@@ -1117,20 +907,6 @@ bool has_display() {
     const char* wayland = std::getenv("WAYLAND_DISPLAY");
     return (x && *x) || (wayland && *wayland);
 }
-
-std::string view_names() {
-    std::string names;
-    for (int v = 0; v < VIEW_COUNT; ++v) names += (v ? ", " : "") + flag_name(v);
-    return names;
-}
-
-std::optional<int> parse_view(const std::string& name) {
-    for (int v = 0; v < VIEW_COUNT; ++v)
-        if (name == flag_name(v)) return v;
-    return std::nullopt;
-}
-
-bool has_view(int view, render::Method method) { return Presenter::shows(view, method); }
 
 int run_viewer(const ViewerOptions& options) {
     Viewer viewer(options);
