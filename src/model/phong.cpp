@@ -77,6 +77,9 @@ dvec3 radiance_before_fog(const Surface& s, const scene::Scene& scene) {
     for (const scene::PointLight& light : scene.point_lights) {
         const dvec3 to_light = light.position - s.position;
         const double r = glm::length(to_light);
+        // Beyond its range a light's window is 0 and so is its term: skipped, the sum unchanged
+        // (the scene's lights are finite, so no 0 * inf would have made it NaN).
+        if (light.range && r >= *light.range) continue;
         const dvec3 l = r > 0.0 ? to_light / r : n;  // light on the point: head-on
         double att = attenuation(scene.attenuation, r) * range_window(r, light.range);
         if (light.normal) att *= emitter_cosine(*light.normal, -l);
