@@ -106,6 +106,12 @@ if(SHADELAB_WERROR)
   list(APPEND SHADELAB_WARNINGS -Werror)
 endif()
 target_compile_options(shadelab_core PRIVATE ${SHADELAB_WARNINGS})
+# The sanitizers' suite spends most of its time in the CPU model (every GPU path is checked
+# against it per pixel): at -O2 it keeps every check and inlines GLM's small functions.
+if(SHADELAB_SANITIZE)
+  file(GLOB MODEL_SOURCES CONFIGURE_DEPENDS src/model/*.cpp)
+  set_source_files_properties(${MODEL_SOURCES} PROPERTIES COMPILE_OPTIONS -O2)
+endif()
 
 # --- The viewer: GLFW for the window, Dear ImGui (Debian's libimgui-dev, with its GLFW and Vulkan
 # backends compiled in) for the overlay ---

@@ -1,5 +1,4 @@
 find_package(GTest REQUIRED)
-include(GoogleTest)
 
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 set(TEST_SHADER_OUT ${CMAKE_CURRENT_BINARY_DIR}/shaders)
@@ -40,10 +39,18 @@ endif()
 set(LAVAPIPE_ENV
     VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.x86_64.json
     VK_INSTANCE_LAYERS=VK_LAYER_KHRONOS_validation)
-# gtest_discover_tests flattens PROPERTIES, so only the first entry of a list reaches ENVIRONMENT:
-# lavapipe is selected here, and the GPU tests turn the validation layer on themselves
-# (test_support::gpu() creates the context with validation and synchronization validation).
-gtest_discover_tests(shadelab_tests PROPERTIES ENVIRONMENT "${LAVAPIPE_ENV}" DISCOVERY_TIMEOUT 60)
+# One ctest test per GoogleTest suite (tests/discover_suites.cmake says why), listed from the
+# binary each time it links; until then a placeholder test fails saying so.
+set(SUITES_FILE ${CMAKE_CURRENT_BINARY_DIR}/shadelab_tests_suites.cmake)
+string(REPLACE ";" "|" LAVAPIPE_ENV_TEXT "${LAVAPIPE_ENV}")
+add_custom_command(TARGET shadelab_tests POST_BUILD
+                   COMMAND ${CMAKE_COMMAND} -D TEST_EXECUTABLE=$<TARGET_FILE:shadelab_tests> -D CTEST_FILE=${SUITES_FILE}
+                           -D WORKING_DIRECTORY=${CMAKE_CURRENT_BINARY_DIR} -D ENVIRONMENT=${LAVAPIPE_ENV_TEXT}
+                           -P ${CMAKE_CURRENT_SOURCE_DIR}/discover_suites.cmake
+                   VERBATIM)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/shadelab_tests_include.cmake
+     "if(EXISTS [==[${SUITES_FILE}]==])\n  include([==[${SUITES_FILE}]==])\nelse()\n  add_test(shadelab_tests_NOT_BUILT shadelab_tests_NOT_BUILT)\nendif()\n")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/shadelab_tests_include.cmake)
 
 # The command line, as a user runs it: bad input fails with one line and leaves no output folder.
 add_test(NAME cli_bad_input

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <numbers>
 #include <string>
 
@@ -41,7 +42,7 @@ constexpr Method every_method[] = {Method::flat, Method::gouraud, Method::forwar
                                    Method::deferred};
 
 scene::Scene load_file(const std::string& name) {
-    return scene::load_scene_file(std::string(SHADELAB_TEST_SCENES) + "/" + name);
+    return scene::load_scene_file((std::filesystem::path(SHADELAB_TEST_SCENES) / name).string());
 }
 
 // Prepared as the renderer takes it: the model then sees the same lights.

@@ -17,10 +17,12 @@ phase_done "set-up and build/"
 # One style for the C++ (.clang-format, clang-format 14 of Debian 12): a file it would change fails
 # the run, naming the lines.
 find src tests -name '*.cpp' -o -name '*.h' | sort | xargs clang-format --dry-run --Werror
-# -O1, as ASan's documentation recommends (usable speed); -g1, line tables only: the reports'
-# stack traces keep their files and lines at a fraction of -g's compile time. Asserts stay on.
+# -O0: the sanitizers check no less unoptimised, and the tree compiles in half the time (176 CPU-s
+# against about 380 at -O1, measured on 2 cores) for about 11% more suite time; the CPU model,
+# where that suite spends most of it, is compiled at -O2 all the same (CMakeLists.txt). -g1, line
+# tables only: the reports' stack traces keep their files and lines. Asserts stay on.
 [ -f build-asan/build.ninja ] || cmake -S . -B build-asan -G Ninja -DSHADELAB_SANITIZE=ON \
-  -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" >/dev/null
+  -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O0 -g1" >/dev/null
 
 # The sanitizer tree builds while build/'s suite runs: the suite leaves a core idle for much of its
 # time (one long viewer test at the end, processes waiting on each other), which the compiler takes.
