@@ -97,6 +97,9 @@ private:
     [[noreturn]] void close_during_frame();
     std::shared_ptr<ViewEntry> view_for(VkExtent2D extent);
     void draw_frame();
+    std::shared_ptr<ViewEntry> frame_view(FrameSlot& slot, VkExtent2D& extent);
+    void record_frame(FrameSlot& slot, ViewEntry& view, VkExtent2D extent, uint32_t index);
+    void submit_frame(FrameSlot& slot, VkSemaphore rendered, const ViewEntry& view, VkExtent2D extent);
     void record_reference(FrameSlot& slot, ViewEntry& view, const scene::Scene& frame_scene);
     void screenshot(const std::string& dir);
     void write_screenshot(const std::string& dir);
@@ -454,31 +457,13 @@ void Viewer::recreate_swapchain() {
     window_.resized = false;
 }
 
-void Viewer::draw_frame() {
-    FrameSlot& slot = ring_->slot(frame_);
-    progress_said_s_ = 0;
-    if (!ring_->wait(slot, [&] { return while_waiting(slot); })) return;  // closed meanwhile
-    collect(slot);
-    slot.retired.clear();
-
-    uint32_t index = 0;
-    if (!swapchain_->acquire(slot.acquired, index)) {
-        recreate_swapchain();
-        return;
-    }
-    const VkSemaphore rendered = ring_->rendered(index, swapchain_->images().size());
-
-    // Flown far from the origin the GPU's coordinates are relative to: made again about the camera.
-    if (needs_rebase(camera(), gpu_scene_->origin)) {
-        ++rebases_;
-        settings_changed(true, settings_.fp16);  // the fp16 G-buffer's check (its positions' reach) is the origin's
-    }
-
+// The view this frame renders into, at the window's size or, while the camera moves on a slow
+// device, a reduced one (`extent`), and the slot's frame inputs for that size.
+std::shared_ptr<ViewEntry> Viewer::frame_view(FrameSlot& slot, VkExtent2D& extent) {
     // While the camera moves on a slow device, a smaller view keeps input within a frame.
     scale_ = moving_ && full_frame_ms_ > 160 ? 4 : moving_ && full_frame_ms_ > 40 ? 2 : 1;
-    const VkExtent2D window = swapchain_->extent();
     const VkExtent2D full = full_extent();
-    const VkExtent2D extent{std::max(full.width / scale_, 1u), std::max(full.height / scale_, 1u)};
+    extent = {std::max(full.width / scale_, 1u), std::max(full.height / scale_, 1u)};
     const std::shared_ptr<ViewEntry> view = view_for(extent);
     if (!slot.inputs || slot.inputs_extent.width != extent.width || slot.inputs_extent.height != extent.height) {
         if (slot.inputs) slot.retired.push_back(std::shared_ptr<render::FrameInputs>(std::move(slot.inputs)));
@@ -489,13 +474,18 @@ void Viewer::draw_frame() {
         slot.log_luminance = std::make_unique<gpu::Buffer>(presenter_->create_log_luminance(extent));
         slot.inputs_extent = extent;
     }
-    const bool difference = settings_.view == VIEW_DIFFERENCE;
-    if (difference && !view->truth)
+    if (settings_.view == VIEW_DIFFERENCE && !view->truth)
         view->truth = render::create_view_targets(*ctx_, render::Method::deferred_naive, extent, view->targets.precision,
                                                   gpu_scene_->lights.count);
     slot.retired.push_back(view);  // kept alive until this frame is done
     slot.retired.push_back(gpu_scene_);
+    return view;
+}
 
+// The frame's commands, from the settings and the camera: the passes (the difference view's truth
+// first), the presentation into swapchain image `index`, the overlay, and a screenshot's captures.
+void Viewer::record_frame(FrameSlot& slot, ViewEntry& view, VkExtent2D extent, uint32_t index) {
+    const bool difference = settings_.view == VIEW_DIFFERENCE;
     scene::Scene frame_scene = settings_.scene;
     frame_scene.camera = camera();
     frame_scene.width = int(extent.width);
@@ -510,7 +500,7 @@ void Viewer::draw_frame() {
     const render::Specialisation shading = render::shading_specialisation(frame_scene, true);
     // The difference view's truth first: the frame's own passes then go straight to the window.
     if (difference)
-        renderer_->record(slot.cmd, *gpu_scene_, *view->truth, shading, *slot.truth_inputs, *slot.truth_timestamps);
+        renderer_->record(slot.cmd, *gpu_scene_, *view.truth, shading, *slot.truth_inputs, *slot.truth_timestamps);
     slot.passes = settings_.method == render::Method::reference ? std::vector<std::string>{"upload"}
                                                                 : render::pass_names(settings_.method);
     slot.expected_ms = expected_frame_ms(extent);
@@ -529,13 +519,14 @@ void Viewer::draw_frame() {
     for (const scene::Object& object : settings_.scene.objects)
         present.max_shininess = std::max(present.max_shininess, object.material.shininess);
     const VkImage image = swapchain_->images()[index];
-    SwapchainTarget window_target(*presenter_, present, view->picture, *slot.log_luminance,
-                                  difference ? &*view->truth : nullptr, image, window);
+    const VkExtent2D window = swapchain_->extent();
+    SwapchainTarget window_target(*presenter_, present, view.picture, *slot.log_luminance,
+                                  difference ? &*view.truth : nullptr, image, window);
     if (settings_.method == render::Method::reference) {
-        record_reference(slot, *view, frame_scene);
-        window_target.record(slot.cmd, {view->targets, *slot.inputs});
+        record_reference(slot, view, frame_scene);
+        window_target.record(slot.cmd, {view.targets, *slot.inputs});
     } else {
-        renderer_->record(slot.cmd, *gpu_scene_, view->targets, shading, *slot.inputs, *slot.timestamps, window_target);
+        renderer_->record(slot.cmd, *gpu_scene_, view.targets, shading, *slot.inputs, *slot.timestamps, window_target);
     }
     // A screenshot also keeps what the window shows: the picture, then the picture with the overlay.
     const bool capturing = !pending_screenshot_.empty() && swapchain_->readable();
@@ -556,7 +547,11 @@ void Viewer::draw_frame() {
         record_capture(slot.cmd, image, capture_->window, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR,
                        VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
     VK_CHECK(vkEndCommandBuffer(slot.cmd));
+}
 
+// Submits the slot's commands, after the image is acquired and signalling `rendered` for its
+// presentation, and records what the frame was for collect().
+void Viewer::submit_frame(FrameSlot& slot, VkSemaphore rendered, const ViewEntry& view, VkExtent2D extent) {
     VkSemaphoreSubmitInfo wait{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
     wait.semaphore = slot.acquired;
     wait.stageMask = VK_PIPELINE_STAGE_2_BLIT_BIT;  // the passes run before the image is needed
@@ -582,7 +577,33 @@ void Viewer::draw_frame() {
     slot.method = settings_.method;
     slot.extent = extent;
     slot.view = settings_.view;
-    slot.fp16 = view->targets.precision == render::GBufferPrecision::fp16;
+    slot.fp16 = view.targets.precision == render::GBufferPrecision::fp16;
+}
+
+void Viewer::draw_frame() {
+    FrameSlot& slot = ring_->slot(frame_);
+    progress_said_s_ = 0;
+    if (!ring_->wait(slot, [&] { return while_waiting(slot); })) return;  // closed meanwhile
+    collect(slot);
+    slot.retired.clear();
+
+    uint32_t index = 0;
+    if (!swapchain_->acquire(slot.acquired, index)) {
+        recreate_swapchain();
+        return;
+    }
+    const VkSemaphore rendered = ring_->rendered(index, swapchain_->images().size());
+
+    // Flown far from the origin the GPU's coordinates are relative to: made again about the camera.
+    if (needs_rebase(camera(), gpu_scene_->origin)) {
+        ++rebases_;
+        settings_changed(true, settings_.fp16);  // the fp16 G-buffer's check (its positions' reach) is the origin's
+    }
+
+    VkExtent2D extent{};
+    const std::shared_ptr<ViewEntry> view = frame_view(slot, extent);
+    record_frame(slot, *view, extent, index);
+    submit_frame(slot, rendered, *view, extent);
     // Presentation may block until the frame is done (lavapipe's does): a frame expected to be slow,
     // or not yet estimated, is waited for here first, the window answering meanwhile.
     progress_said_s_ = 0;
