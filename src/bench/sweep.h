@@ -55,7 +55,8 @@ struct SweepOptions {
 };
 
 // The default sweep (`shadelab bench` with no arguments), or the seconds-long one (--quick):
-// the default scene, and `assets_dir`'s many_lights.json and narrow_highlights.json.
+// the default scene, and `assets_dir`'s many_lights.json (with a range and at full reach),
+// narrow_highlights.json and area_lights.json (bench/sweep_presets.cpp).
 SweepOptions default_sweep(bool quick, const std::string& assets_dir);
 
 struct Configuration {
