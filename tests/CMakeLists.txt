@@ -81,17 +81,20 @@ set_tests_properties(cli_bad_input cli_render_default cli_output_faults cli_benc
 # The viewer in a real window: Xvfb at depth 24 (a surface needs it to have formats).
 find_program(XVFB_RUN xvfb-run)
 if(XVFB_RUN)
-  add_test(NAME cli_view
-           COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24"
-                   bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_view.sh $<TARGET_FILE:shadelab> ${CMAKE_SOURCE_DIR})
+  # The longest script by far, in two halves that run side by side (each every other check), each
+  # under its own Xvfb.
+  foreach(part 1 2)
+    add_test(NAME cli_view_${part}
+             COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24"
+                     bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_view.sh $<TARGET_FILE:shadelab> ${CMAKE_SOURCE_DIR} ${part}/2)
+  endforeach()
   # Under AddressSanitizer, freed memory waits in its quarantine (up to 256 MiB): the resident-memory
   # check of the resize loop is the normal build's.
   set(VIEW_ENV ${LAVAPIPE_ENV})
   if(SHADELAB_SANITIZE)
     list(APPEND VIEW_ENV SHADELAB_SANITIZED=1)
   endif()
-  # The longest test by far: started first (ctest runs the costliest first), so that the rest of
-  # the suite runs beside it on the other core instead of after it.
-  set_tests_properties(cli_view PROPERTIES ENVIRONMENT "${VIEW_ENV}" COST 1000)
+  # Started first (ctest runs the costliest first), so that the rest of the suite runs beside them.
+  set_tests_properties(cli_view_1 cli_view_2 PROPERTIES ENVIRONMENT "${VIEW_ENV}" COST 1000)
 endif()
 set_tests_properties(cli_bench_shards PROPERTIES COST 100)

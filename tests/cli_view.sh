@@ -15,11 +15,12 @@
 # - --benchmark: its line and its file; a heat map's colour bar; the panel's settings, by script
 #   and by the mouse and keyboard.
 #
-# usage: cli_view.sh SHADELAB SOURCE_DIR
+# usage: cli_view.sh SHADELAB SOURCE_DIR [K/N]   (K/N: every N-th check from the K-th; ctest runs
+# the script in two halves side by side, cli_view_1 and cli_view_2)
 set -u
 
-if [ $# -ne 2 ]; then
-    echo "usage: $0 SHADELAB SOURCE_DIR" >&2
+if [ $# -ne 2 ] && [ $# -ne 3 ]; then
+    echo "usage: $0 SHADELAB SOURCE_DIR [K/N]" >&2
     exit 2
 fi
 shadelab=$1
@@ -28,7 +29,8 @@ compare="python3 $source_dir/tests/png_compare.py"
 
 work=$(mktemp -d "${TMPDIR:-/tmp}/shadelab_cli_view.XXXXXX") || exit 2
 trap 'rm -rf "$work"' EXIT
-. "$(dirname "$0")/cli_common.sh"  # check, finish
+. "$(dirname "$0")/cli_common.sh"  # check, check_part, finish
+[ $# -eq 3 ] && check_part "$3"
 
 # view LOG ARGS...: shadelab view ARGS with validation on; fails on a non-zero exit or any
 # validation message (leaks at shutdown included: the layer reports them when the device goes).
