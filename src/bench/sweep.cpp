@@ -75,6 +75,12 @@ scene::Scene configured_scene(const scene::Scene& base, const Configuration& c, 
     return s;
 }
 
+// Whether the scene has glTF triangle meshes, which have no exact surface beyond their triangles.
+bool has_triangle_meshes(const scene::Scene& s) {
+    return std::any_of(s.objects.begin(), s.objects.end(),
+                       [](const scene::Object& ob) { return ob.kind == scene::MeshKind::triangles; });
+}
+
 // The camera turned by `degrees` about the vertical through its target: a step of the camera path
 // along which the bench measures flicker.
 void orbit(scene::Scene& s, double degrees) {
@@ -287,8 +293,7 @@ public:
     // Area lights count as their samples here (bench --scenes area judges the samples against the
     // integrals). `configured`: the configuration's scene, its lights' ranges not yet assigned.
     const Truth& truth(const Configuration& c, const scene::Scene& configured) {
-        const bool meshes = std::any_of(configured.objects.begin(), configured.objects.end(),
-                                        [](const scene::Object& ob) { return ob.kind == scene::MeshKind::triangles; });
+        const bool meshes = has_triangle_meshes(configured);
         const Key key(c.scene, c.lights, meshes ? c.tessellation : 0, c.offset);
         if (const auto it = truths_.find(key); it != truths_.end()) return it->second;
         scene::Scene exact = configured;
@@ -362,18 +367,19 @@ private:
 // changes by more than 1/255 beyond it (tone-mapped as the PNGs), summed over the frame pairs.
 Flicker path_flicker(const Configuration& c, Truths& truths, double exposure) {
     Flicker sum;
-    std::vector<float> previous, previous_exact;
+    std::vector<float> previous;
+    std::vector<glm::dvec4> previous_exact;
     for (int f = 0; f < flicker_frames; ++f) {
         std::vector<float> current = truths.untimed_frame(c, f);
-        const std::vector<float>& current_exact = truths.path_exact(c, f);
+        std::vector<glm::dvec4> current_exact = as_pixels(truths.path_exact(c, f));
         if (f > 0) {
-            const Flicker step = flicker(previous, as_pixels(previous_exact), current, as_pixels(current_exact), exposure);
+            const Flicker step = flicker(previous, previous_exact, current, current_exact, exposure);
             sum.stable += step.stable;
             sum.flickering += step.flickering;
             sum.max_excess_255 = std::max(sum.max_excess_255, step.max_excess_255);
         }
         previous = std::move(current);
-        previous_exact = current_exact;
+        previous_exact = std::move(current_exact);
     }
     return sum;
 }
@@ -459,8 +465,7 @@ Row measure(const SweepOptions& o, Configuration c, const scene::Scene& sized, T
     r.error_bound_mean = only_if(!frame.error_bound.empty(), st.error_bound_mean);
     if (gpu_lighting) r.gbuffer_max_error = gbuffer_error(frame, prepared.scene(), 4096);
     r.evaluations = st.evaluated, r.in_range = st.in_range;
-    r.culling_efficiency =
-        only_if(st.evaluated > 0, double(st.in_range) / double(std::max<std::uint64_t>(st.evaluated, 1)));
+    if (st.evaluated > 0) r.culling_efficiency = double(st.in_range) / double(st.evaluated);
     r.evaluations_per_s = evaluations_per_s(frame);
     r.mean_lights_per_tile = st.mean_lights_per_tile;
     r.coarse_list_tiles = st.coarse_list_tiles, r.overflow_tiles = st.overflow_tiles;
@@ -483,8 +488,7 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
     std::vector<scene::Scene> bases;
     for (const ScenePreset& p : o.scenes) {
         scene::Scene base = p.scene_file ? scene::load_scene_file(*p.scene_file) : scene::default_scene();
-        if (p.density && std::any_of(base.objects.begin(), base.objects.end(),
-                                     [](const scene::Object& ob) { return ob.kind == scene::MeshKind::triangles; }))
+        if (p.density && has_triangle_meshes(base))
             throw std::invalid_argument("--density calibrates on the exact surfaces of procedural objects; " + base.source +
                                         " has triangle meshes: give --cutoff instead");
         base.width = p.width;
