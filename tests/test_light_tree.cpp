@@ -544,7 +544,7 @@ TEST_F(LightTree, AtTheLoopLimit) {
             "%d lights: cut %.1f, overflow %d, own cuts %d (every light: %llu pixels), max rel %.2e, "
             "tree built in %.1f ms\n",
             count, f.stats.mean_lights_per_tile, f.stats.overflow_tiles, f.stats.own_cut_tiles,
-            static_cast<unsigned long long>(f.stats.all_lights_pixels), c.max_relative, f.light_tree_build_ms);
+            static_cast<unsigned long long>(f.stats.all_lights_pixels), c.max_relative, f.light_tree_build.median_ms);
         expect_bound_holds(c, 0.2, std::to_string(count) + " lights");
         static_assert(OWN_CUT_MIN_LIGHTS <= 65536);
         EXPECT_GT(f.stats.own_cut_pixels, 0u) << "pixels' own cuts over several light ranges";

@@ -33,6 +33,9 @@ std::string render_help() {
            "                   att(r) max(L_i) <= E (overrides the scene's attenuation.cutoff)\n"
            "  --error E        deferred-tree's bound, 0..1: each pixel proves |tree - exact| <= E x exact\n"
            "                   (overrides the scene's attenuation.tree_error; default 0.05)\n"
+           "  --time T         the instant rendered, in seconds: where the generators' moving lights are\n"
+           "                   (their motion, docs/scene-format.md); overrides the scene's time\n"
+           "                   (default 0)\n"
            "  --area-lights A  samples | integrals: how the reference method shades area lights, as\n"
            "                   their point-light samples (default) or as the integrals the samples\n"
            "                   converge to (the exact image; timings.json: their error estimate)\n"
@@ -98,7 +101,7 @@ int run_render(const std::vector<std::string>& args) {
     }
     const Flags flags(args,
                       {"scene", "method", "size", "lights", "cutoff", "error", "frames", "exposure", "device", "gbuffer",
-                       "max-memory", "check-pixels", "area-lights", "out"},
+                       "max-memory", "check-pixels", "area-lights", "time", "out"},
                       {"validate", "no-specialise"});
     const render::Method method = [&] {
         const std::string name = flags.text("method").value_or("deferred");
@@ -118,6 +121,7 @@ int run_render(const std::vector<std::string>& args) {
     const auto light_count = flags.integer("lights", 0, 1000000);
     const auto cutoff = flags.number("cutoff", 0.0, 1e30);
     const auto tree_error = flags.number("error", 0.0, 1.0);
+    const auto time = flags.number("time", -1e9, 1e9);
     const int check_pixels = int(flags.integer("check-pixels", 0, 1 << 20).value_or(0));
     if (check_pixels > 0 && (!render::is_deferred(method) || method == render::Method::reference))
         throw CliError("--check-pixels: " + render::method_name(method) +
@@ -140,6 +144,11 @@ int run_render(const std::vector<std::string>& args) {
     if (light_count) scene::replace_lights(loaded, int(*light_count));
     if (cutoff) loaded.attenuation.cutoff = *cutoff;
     if (tree_error) loaded.tree_error = *tree_error;
+    if (time) {
+        loaded.time = *time;
+        if (!scene::has_moving_lights(loaded))
+            std::fprintf(stderr, "shadelab render: warning: --time: no light of the scene moves\n");
+    }
     const std::optional<double> exposure = auto_exposure ? std::nullopt : exposure_flag ? exposure_flag : loaded.exposure;
     const std::string size_field = size ? "--size" : loaded.source + ": image";
     scene::check_scene_budget(loaded, budget, render::uses_tile_lists(method), size_field);

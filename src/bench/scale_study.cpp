@@ -92,7 +92,7 @@ nlohmann::json run_scale_study(const gpu::Context& ctx, const scene::Scene& base
                                   {"tree_error", method == render::Method::deferred_tree ? o.tree_error : 0.0},
                                   {"passes_ms", passes},
                                   {"lighting_ms", lighting},
-                                  {"light_tree_build_ms", f.light_tree_build_ms},
+                                  {"light_tree_build_ms", f.light_tree_build.median_ms},
                                   {"prepare_ms", prepare_ms},
                                   {"render_wall_ms", render_ms},
                                   {"evaluations", f.stats.evaluated},

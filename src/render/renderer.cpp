@@ -145,7 +145,7 @@ void Renderer::record(VkCommandBuffer cmd, const GpuScene& g, const ViewTargets&
     if (m.gbuffer)
         timed(VK_PIPELINE_STAGE_2_ALL_GRAPHICS_BIT, [&] {
             gpu::hand_over(cmd, GBufferPass::uses(*t.gbuffer));
-            passes_->gbuffer.record(cmd, *t.gbuffer, g.geometry, inputs.params);
+            passes_->gbuffer.record(cmd, *t.gbuffer, *g.geometry, inputs.params);
         });
     if (m.culling)
         timed(VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, [&] {
@@ -169,7 +169,7 @@ void Renderer::record(VkCommandBuffer cmd, const GpuScene& g, const ViewTargets&
     if (m.forward_mode >= 0)
         timed(VK_PIPELINE_STAGE_2_ALL_GRAPHICS_BIT, [&] {
             gpu::hand_over(cmd, ForwardPass::uses(*t.forward));
-            passes_->forward.record(cmd, spec, *t.forward, g.geometry, g.lights, inputs.params, empty);
+            passes_->forward.record(cmd, spec, *t.forward, *g.geometry, g.lights, inputs.params, empty);
         });
 }
 
@@ -193,7 +193,7 @@ Frame Renderer::render(const scene::PreparedScene& prepared, const RenderOptions
     if (m.light_cut) add_light_tree(ctx_, g);
     const scene::Scene& s = g.scene();
     // fp16 saturates silently beyond its range: decided here, before anything is rendered.
-    const std::string fp16_problem = m.gbuffer && options.gbuffer_fp16 ? fp16_gbuffer_problem(g.geometry) : "";
+    const std::string fp16_problem = m.gbuffer && options.gbuffer_fp16 ? fp16_gbuffer_problem(*g.geometry) : "";
     const GBufferPrecision precision =
         options.gbuffer_fp16 && fp16_problem.empty() ? GBufferPrecision::fp16 : GBufferPrecision::fp32;
     const ViewTargets targets =
@@ -210,7 +210,14 @@ Frame Renderer::render(const scene::PreparedScene& prepared, const RenderOptions
     std::vector<std::vector<double>> pass_ms(names.size());
     std::vector<double> total_ms;
     const int warmup = std::max(options.warmup, 0);
+    std::vector<double> build_ms;
+    if (g.tree && !options.frame_scene) build_ms.push_back(g.tree->build_ms);
     for (int f = 0; f < warmup + options.frames; ++f) {
+        if (f >= warmup && options.frame_scene) {
+            // The previous frame is done (submit_and_wait): its buffers can go.
+            g = with_lights(ctx_, g, options.frame_scene(f - warmup));
+            if (g.tree) build_ms.push_back(g.tree->build_ms);
+        }
         VkCommandBuffer cmd = runner.begin();
         if (f == warmup + options.frames - 1)
             record(cmd, g, targets, shading, inputs, timestamps, readback);
@@ -230,7 +237,7 @@ Frame Renderer::render(const scene::PreparedScene& prepared, const RenderOptions
     frame.height = s.height;
     frame.light_count = int(g.lights.count);
     frame.lights_below_cutoff = prepared.lights_below_cutoff();
-    frame.light_tree_build_ms = g.tree ? g.tree->build_ms : 0.0;
+    frame.light_tree_build = summarise("light_tree_build", build_ms);
     frame.frames = options.frames;
     frame.specialised = options.specialise;
     frame.gbuffer_fp16 = precision == GBufferPrecision::fp16;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -84,6 +85,11 @@ struct RenderOptions {
     // The reference method only: area lights as their integrals (model/area_light.h), the limit
     // their samples converge to, instead of as their samples.
     bool area_integrals = false;
+    // Lights that move: the scene at timed frame k's instant (k = 0 .. frames - 1), with as many
+    // lights as the scene render() is given, which the warm-up frames show. Each timed frame
+    // uploads its lights and rebuilds the light tree (Frame::light_tree_build); the frame read back
+    // is the last. Empty: the scene is still, uploaded once.
+    std::function<scene::PreparedScene(int frame)> frame_scene;
 };
 
 struct Frame {
@@ -102,8 +108,10 @@ struct Frame {
     // estimates over the pixels, relative to the pixel (0 without area lights).
     bool area_integrals = false;
     double area_error = 0;
-    double light_tree_build_ms = 0;  // host time of building the light tree (at upload)
-    std::vector<float> color;        // RGBA linear radiance after fog; A = coverage
+    // Host time of building the light tree: the one at upload, or each timed frame's where the
+    // lights move (RenderOptions::frame_scene); all 0 without a tree.
+    PassTime light_tree_build;
+    std::vector<float> color;  // RGBA linear radiance after fog; A = coverage
     // deferred-tree: per pixel, the proven bound of |tree - exact| / exact in every channel (0
     // where the pixel's sum is exact); empty for the other methods.
     std::vector<float> error_bound;

@@ -25,6 +25,15 @@ const char* attenuation_name(scene::AttenuationModel m) {
     return "none";
 }
 
+const char* motion_name(scene::MotionKind m) {
+    switch (m) {
+        case scene::MotionKind::none: return "none";
+        case scene::MotionKind::drift: return "drift";
+        case scene::MotionKind::orbit: return "orbit";
+    }
+    return "none";
+}
+
 }  // namespace
 
 nlohmann::json scene_report(const scene::PreparedScene& prepared, std::optional<double> exposure) {
@@ -33,6 +42,7 @@ nlohmann::json scene_report(const scene::PreparedScene& prepared, std::optional<
     j["source"] = s.source;
     j["image"] = {{"width", s.width}, {"height", s.height}};
     if (const std::optional<double> e = exposure ? exposure : s.exposure) j["image"]["exposure"] = *e;
+    j["time"] = s.time;
     j["camera"] = {{"position", vec(s.camera.position)},
                    {"target", vec(s.camera.target)},
                    {"up", vec(s.camera.up)},
@@ -99,7 +109,8 @@ nlohmann::json scene_report(const scene::PreparedScene& prepared, std::optional<
                               {"color_min", vec(g.color_min)},
                               {"color_max", vec(g.color_max)},
                               {"intensity_min", g.intensity_min},
-                              {"intensity_max", g.intensity_max}});
+                              {"intensity_max", g.intensity_max},
+                              {"motion", {{"type", motion_name(g.motion.kind)}, {"speed", g.motion.speed}}}});
     j["light_generators"] = generators;
     nlohmann::json area_lights = nlohmann::json::array();
     for (const scene::AreaLight& a : prepared.area_lights()) {
@@ -149,6 +160,11 @@ nlohmann::json timings_report(const Frame& frame, const RunInfo& run, double png
                         {"gbuffer_fallback", frame.gbuffer_fallback.empty() ? nlohmann::json(nullptr)
                                                                             : nlohmann::json(frame.gbuffer_fallback)}};
     j["lights_below_cutoff"] = frame.lights_below_cutoff;
+    if (frame.method == Method::deferred_tree)  // built on the host, not a GPU pass: not in passes_ms
+        j["light_tree_build"] = {{"on", "host"},
+                                 {"median_ms", frame.light_tree_build.median_ms},
+                                 {"min_ms", frame.light_tree_build.min_ms},
+                                 {"max_ms", frame.light_tree_build.max_ms}};
     if (sampled) {
         nlohmann::json c = {{"pixels_requested", sampled->requested},
                             {"pixels_compared", sampled->compared},

@@ -1,6 +1,7 @@
 #include "render/view.h"
 
 #include <cstring>
+#include <stdexcept>
 
 #include "render/frame_params.h"
 #include "render/lighting_pass.h"
@@ -9,13 +10,24 @@
 namespace render {
 
 GpuScene upload_scene(const gpu::Context& ctx, scene::PreparedScene scene, glm::dvec3 origin) {
-    SceneGeometry geometry = upload_geometry(ctx, scene.scene(), origin);
+    auto geometry = std::make_shared<const SceneGeometry>(upload_geometry(ctx, scene.scene(), origin));
     LightBuffer lights = upload_lights(ctx, scene.scene(), origin);
     return {std::move(scene), origin, std::move(geometry), std::move(lights), std::nullopt};
 }
 
 void add_light_tree(const gpu::Context& ctx, GpuScene& g) {
     if (!g.tree) g.tree = upload_light_tree(ctx, g.scene(), g.origin);
+}
+
+GpuScene with_lights(const gpu::Context& ctx, const GpuScene& g, scene::PreparedScene moved) {
+    const scene::Scene& s = moved.scene();
+    if (s.point_lights.size() != g.scene().point_lights.size() ||
+        s.directional_lights.size() != g.scene().directional_lights.size())
+        throw std::logic_error("with_lights: the moved scene has other lights than the uploaded one");
+    LightBuffer lights = upload_lights(ctx, s, g.origin);
+    GpuScene out{std::move(moved), g.origin, g.geometry, std::move(lights), std::nullopt};
+    if (g.tree) add_light_tree(ctx, out);
+    return out;
 }
 
 ViewTargets create_view_targets(const gpu::Context& ctx, Method method, VkExtent2D extent, GBufferPrecision precision,

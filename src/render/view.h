@@ -5,6 +5,7 @@
 //   FrameInputs  what the host writes before a frame and reads after it: one per frame in flight
 #pragma once
 
+#include <memory>
 #include <optional>
 
 #include <vulkan/vulkan.h>
@@ -27,7 +28,8 @@ namespace render {
 struct GpuScene {
     scene::PreparedScene prepared;  // what was uploaded
     glm::dvec3 origin{0.0};         // world position of the GPU's (0, 0, 0): the camera at upload
-    SceneGeometry geometry;
+    // Shared by the copies with_lights makes: lights that move leave the triangles where they are.
+    std::shared_ptr<const SceneGeometry> geometry;
     LightBuffer lights;
     // Of the point lights, for deferred-tree: built by add_light_tree when a method first needs it
     // (other methods do not pay for it: 37 ms at 65536 lights).
@@ -39,6 +41,10 @@ struct GpuScene {
 GpuScene upload_scene(const gpu::Context& ctx, scene::PreparedScene scene, glm::dvec3 origin);
 // Builds and uploads g.tree unless it is there already.
 void add_light_tree(const gpu::Context& ctx, GpuScene& g);
+// `g` with the lights of `moved` (the same scene at another time: as many lights, the same
+// geometry), its light tree rebuilt where it had one. `g`'s own buffers are left for the frames
+// that still read them.
+GpuScene with_lights(const gpu::Context& ctx, const GpuScene& g, scene::PreparedScene moved);
 
 struct ViewTargets {
     Method method = Method::deferred;

@@ -4,26 +4,74 @@
 #include <cmath>
 #include <cstdint>
 
+#include <glm/gtc/constants.hpp>
+
 #include "scene/meshes.h"
 #include "scene/split_mix.h"
 
 namespace scene {
 
-std::vector<PointLight> generate_lights(const LightGenerator& g) {
+namespace {
+
+// x moved on by `travel` inside [lo, hi], reflected at each end (a triangle wave of period 2 (hi - lo)).
+double reflected(double x, double travel, double lo, double hi) {
+    const double width = hi - lo;
+    if (!(width > 0)) return x;
+    double u = std::fmod(x - lo + travel, 2.0 * width);
+    if (u < 0) u += 2.0 * width;
+    return std::clamp(u <= width ? lo + u : hi - (u - width), lo, hi);
+}
+
+// Where a light that is at `start` at time 0 is at `time`, with its own velocity drawn from `rng`.
+glm::dvec3 moved(const LightGenerator& g, glm::dvec3 start, double time, SplitMix64& rng) {
+    const double speed = rng.uniform(0.0, g.motion.speed);
+    if (g.motion.kind == MotionKind::drift) {
+        // A direction uniform on the sphere: z uniform in [-1, 1), the azimuth uniform.
+        const double z = rng.uniform(-1.0, 1.0), azimuth = rng.uniform(0.0, 2.0 * glm::pi<double>());
+        const double s = std::sqrt(std::max(0.0, 1.0 - z * z));
+        const glm::dvec3 travel = speed * time * glm::dvec3(s * std::cos(azimuth), s * std::sin(azimuth), z);
+        return {reflected(start.x, travel.x, g.bounds_min.x, g.bounds_max.x),
+                reflected(start.y, travel.y, g.bounds_min.y, g.bounds_max.y),
+                reflected(start.z, travel.z, g.bounds_min.z, g.bounds_max.z)};
+    }
+    // Orbit: about the vertical axis through the bounds' centre, either way round.
+    const double sense = rng.uniform(0.0, 1.0) < 0.5 ? -1.0 : 1.0;
+    const glm::dvec2 centre =
+        0.5 * (glm::dvec2(g.bounds_min.x, g.bounds_min.z) + glm::dvec2(g.bounds_max.x, g.bounds_max.z));
+    const glm::dvec2 arm = glm::dvec2(start.x, start.z) - centre;
+    const double radius = glm::length(arm);
+    if (!(radius > 0)) return start;
+    const double angle = sense * speed * time / radius, c = std::cos(angle), s = std::sin(angle);
+    return {centre.x + c * arm.x - s * arm.y, start.y, centre.y + s * arm.x + c * arm.y};
+}
+
+}  // namespace
+
+std::vector<PointLight> generate_lights(const LightGenerator& g, double time) {
     SplitMix64 rng{g.seed};
+    // The velocities' own stream, so that a generator's lights at time 0 are the same with any motion.
+    SplitMix64 velocity{g.seed ^ 0x6D6F74696F6E0000ull};
     std::vector<PointLight> lights(std::size_t(std::max(g.count, 0)));
     for (PointLight& light : lights) {
         light.position = rng.uniform(g.bounds_min, g.bounds_max);
         const glm::dvec3 color = rng.uniform(g.color_min, g.color_max);
         light.color = color * rng.uniform(g.intensity_min, g.intensity_max);
         light.generated = true;
+        // At time 0 exactly where the still generator puts it (moving it by 0 would round).
+        if (g.motion.kind != MotionKind::none && time != 0) light.position = moved(g, light.position, time, velocity);
     }
     return lights;
 }
 
+bool has_moving_lights(const Scene& scene) {
+    return std::any_of(scene.light_generators.begin(), scene.light_generators.end(), [](const LightGenerator& g) {
+        return g.motion.kind != MotionKind::none && g.motion.speed > 0 && g.count > 0;
+    });
+}
+
 void expand_light_generators(Scene& scene) {
     for (const LightGenerator& g : scene.light_generators) {
-        auto lights = generate_lights(g);
+        auto lights = generate_lights(g, scene.time);
         scene.point_lights.insert(scene.point_lights.end(), lights.begin(), lights.end());
     }
     scene.light_generators.clear();

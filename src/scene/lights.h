@@ -8,11 +8,15 @@
 
 namespace scene {
 
-// The lights of one generator (deterministic: splitmix64, no std distribution, whose output
-// differs between standard libraries).
-std::vector<PointLight> generate_lights(const LightGenerator& generator);
+// The lights of one generator at `time` (deterministic: splitmix64, no std distribution, whose
+// output differs between standard libraries). Their colours, and their positions at time 0, do not
+// depend on the motion: its velocities come from a stream of their own.
+std::vector<PointLight> generate_lights(const LightGenerator& generator, double time = 0);
 
-// Appends every generator's lights to scene.point_lights and clears the generators.
+// Whether some generator's lights move: whether the scene's time changes its lights.
+bool has_moving_lights(const Scene& scene);
+
+// Appends every generator's lights at scene.time to scene.point_lights and clears the generators.
 void expand_light_generators(Scene& scene);
 
 // The range a point light of peak colour `max_color` gets from the accuracy target `epsilon`: the

@@ -100,8 +100,22 @@ struct DirectionalLight {
     glm::dvec3 color{1.0};
 };
 
+// How a generator's lights move with the scene's time t (seconds; scene/lights.h): each light has
+// its own velocity from the generator's seed, a speed uniform in [0, speed).
+enum class MotionKind {
+    none,
+    drift,  // a straight line at speed_i in a direction uniform on the sphere, reflected at the bounds
+    orbit   // a circle about the bounds' vertical axis through their centre, at speed_i along it
+            // (either way round): the height and the distance from the axis stay
+};
+struct LightMotion {
+    MotionKind kind = MotionKind::none;
+    double speed = 0;  // scene units per second
+};
+
 // Generates `count` point lights uniformly in the box [bounds_min, bounds_max], colours uniform in
-// [color_min, color_max] (per channel), intensities uniform in [intensity_min, intensity_max].
+// [color_min, color_max] (per channel), intensities uniform in [intensity_min, intensity_max]: where
+// they are at time 0; `motion` says where they are later.
 struct LightGenerator {
     int count = 0;
     std::uint64_t seed = 1;
@@ -111,6 +125,7 @@ struct LightGenerator {
     glm::dvec3 color_max{1.0};
     double intensity_min = 1.0;
     double intensity_max = 1.0;
+    LightMotion motion;
 };
 
 enum class AreaShape { quad, disc, sphere, triangle };
@@ -146,6 +161,8 @@ struct Scene {
     // color.png's exposure (image.exposure), which a render output's scene.json records so that
     // `render --scene DIR/scene.json` makes the same preview; none: the command's own default.
     std::optional<double> exposure;
+    // The instant rendered, in seconds: where the moving generators' lights are (LightMotion).
+    double time = 0;
     glm::dvec3 background{0.0};
     Camera camera;
     Shading shading;

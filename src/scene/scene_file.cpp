@@ -525,7 +525,8 @@ void read_light(const Field& field, Scene& s) {
 }
 
 LightGenerator read_light_generator(const Field& field) {
-    const Members o(field, {"count", "seed", "bounds", "color_min", "color_max", "intensity_min", "intensity_max"});
+    const Members o(field,
+                    {"count", "seed", "bounds", "color_min", "color_max", "intensity_min", "intensity_max", "motion"});
     LightGenerator g;
     if (auto f = o.find("count")) g.count = static_cast<int>(f->integer(0, 1000000));
     if (auto f = o.find("seed")) g.seed = f->integer(0, std::numeric_limits<std::uint64_t>::max());
@@ -546,6 +547,13 @@ LightGenerator read_light_generator(const Field& field) {
     const double peak = std::max({g.color_max.x, g.color_max.y, g.color_max.z}) * g.intensity_max;
     if (peak > max_radiance)
         field.fail_at("intensity_max", "color_max * intensity_max must be <= 1e+12 (got " + format_number(peak) + ")");
+    if (auto f = o.find("motion")) {
+        const Members m(*f, {"type", "speed"});
+        g.motion.kind = m.require("type", "\"none\", \"drift\" or \"orbit\"")
+                            .choice<MotionKind>(
+                                {{"none", MotionKind::none}, {"drift", MotionKind::drift}, {"orbit", MotionKind::orbit}});
+        if (auto v = m.find("speed")) g.motion.speed = v->number({0.0, 1e6});
+    }
     return g;
 }
 
@@ -627,9 +635,9 @@ AreaLight read_area_light(const Field& field) {
 
 Scene read_scene(const Field& root, const MemoryBudget& budget) {
     // source, textures and warnings: what a render's scene.json adds for people, not read back.
-    const Members o(
-        root, {"image", "background", "camera", "shading", "attenuation", "fog", "objects", "lights", "light_generators",
-               "area_lights", "gltf", "gltf_area_lights", "source", "textures", "warnings"});
+    const Members o(root,
+                    {"image", "time", "background", "camera", "shading", "attenuation", "fog", "objects", "lights",
+                     "light_generators", "area_lights", "gltf", "gltf_area_lights", "source", "textures", "warnings"});
     Scene s;
     if (auto f = o.find("gltf")) {
         // Relative to the scene file; the file's own camera is used unless "camera" overrides it.
@@ -651,6 +659,7 @@ Scene read_scene(const Field& root, const MemoryBudget& budget) {
             s.width = static_cast<int>(elements[0].integer(1, 16384));
             s.height = static_cast<int>(elements[1].integer(1, 16384));
         }
+    if (auto f = o.find("time")) s.time = f->number(coordinate());
     if (auto f = o.find("background")) s.background = f->vec3(radiance_range());
     if (auto f = o.find("camera")) {
         s.camera = read_camera(*f);

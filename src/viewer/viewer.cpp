@@ -242,7 +242,7 @@ std::shared_ptr<ViewEntry> Viewer::view_for(VkExtent2D extent) {
     auto& entry = views_[{extent.width, extent.height}];
     if (!entry) {
         // As render does: fp16 only where the scene's positions fit it, else fp32, said on screen.
-        const std::string fp16_problem = settings_.fp16 ? render::fp16_gbuffer_problem(gpu_scene_->geometry) : "";
+        const std::string fp16_problem = settings_.fp16 ? render::fp16_gbuffer_problem(*gpu_scene_->geometry) : "";
         if (!fp16_problem.empty()) text_.message = "fp16 G-buffer: " + fp16_problem;
         const bool fp16 = settings_.fp16 && fp16_problem.empty();
         const auto precision = fp16 ? render::GBufferPrecision::fp16 : render::GBufferPrecision::fp32;
