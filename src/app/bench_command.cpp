@@ -71,6 +71,11 @@ std::string bench_help() {
            "                       lights in range of a surface point, for every method\n"
            "  --size WxH           image size\n"
            "  --frames N           timed frames per configuration; default 3\n"
+           "  --animate N          instead of --frames: N frames of the lights' motion (the generators'\n"
+           "                       motion, docs/scene-format.md), 1/30 s apart and ending at the scene's\n"
+           "                       time, which the ground truth shows; each frame uploads its lights and\n"
+           "                       rebuilds the light tree (light_tree_build_ms: their median). Lights\n"
+           "                       that stand still are rebuilt all the same (a warning says so)\n"
            "  --device NAME        Vulkan device whose name contains NAME\n"
            "  --out DIR            default: out/bench\n"
            "  --quick              a seconds-long sweep (tests)\n"
@@ -350,8 +355,10 @@ int run_bench(const std::vector<std::string>& args) {
     if (!args.empty() && args[0] == "--merge") return merge(args);
     const Flags flags(args,
                       {"scene", "scenes", "methods", "lights", "tessellation", "cutoff", "error", "density", "size",
-                       "frames", "device", "max-memory", "out", "shard", "check-pixels"},
+                       "frames", "animate", "device", "max-memory", "out", "shard", "check-pixels"},
                       {"quick", "no-report", "validate", "roofline"});
+    if (auto names = flags.text("scenes"); flags.has("animate") && names && (*names == "area" || *names == "scale"))
+        throw CliError("--animate: not with --scenes " + *names + ", whose lights stand still");
     if (auto names = flags.text("scenes");
         names && (*names == "area" || names->find("area,") != std::string::npos || names->ends_with(",area")))
         return *names == "area" ? area_study(flags)
@@ -365,6 +372,9 @@ int run_bench(const std::vector<std::string>& args) {
     apply_scene_flags(flags, o);
     if (auto v = flags.text("shard")) std::tie(o.shard_index, o.shard_count) = parse_shard(*v);
     o.frames = int(flags.integer("frames", 1, 1000).value_or(o.frames));
+    o.animate = int(flags.integer("animate", 1, 1000).value_or(0));
+    if (o.animate > 0 && flags.has("frames"))
+        throw CliError("--animate N times the N frames of the lights' motion; give it without --frames");
     const std::string out = flags.text("out").value_or("out/bench");
     // Each scene file read once here, for the budget and for the hashes of what the sweep reads.
     const scene::MemoryBudget budget = memory_budget(flags);
@@ -372,6 +382,11 @@ int run_bench(const std::vector<std::string>& args) {
     for (const bench::ScenePreset& p : o.scenes) loaded.push_back(preset_scene(p, budget));
     check_sweep_budget(o, loaded, budget, flags.has("size"));
     const nlohmann::json sources = scene_sources(o, loaded);
+    if (o.animate > 0)
+        for (size_t k = 0; k < loaded.size(); ++k)
+            if (!scene::has_moving_lights(loaded[k]))
+                std::fprintf(stderr, "shadelab bench: warning: --animate: the lights of %s do not move\n",
+                             o.scenes[k].name.c_str());
 
     if (flags.has("roofline")) {
         auto ctx = gpu::create_context({flags.text("device").value_or(""), flags.has("validate")});

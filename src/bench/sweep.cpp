@@ -248,7 +248,9 @@ nlohmann::json sweep_parameters(const SweepOptions& o) {
     }
     return {{"scenes", scenes},
             {"methods", methods},
-            {"frames", o.frames},
+            {"frames", o.animate > 0 ? o.animate : o.frames},
+            {"animate", o.animate > 0 ? nlohmann::json({{"frames", o.animate}, {"step_s", o.animation_step}})
+                                      : nlohmann::json(nullptr)},
             {"precision_offsets", o.precision_offsets},
             {"quick", o.quick},
             {"exposure", o.exposure > 0 ? nlohmann::json(o.exposure) : nlohmann::json("auto")},
@@ -403,11 +405,20 @@ Row measure(const SweepOptions& o, Configuration c, const scene::Scene& sized, T
     progress(k, total, c);
     scene::Scene configured = configured_scene(sized, c, preset);
     const Truths::Truth& truth = truths.truth(c, configured);
+    render::RenderOptions options{c.method, o.frames, true, 1, c.gbuffer_fp16};
+    if (o.animate > 0) {
+        options.frames = o.animate;
+        options.frame_scene = [&o, still = configured](int frame) {
+            scene::Scene moved = still;
+            moved.time -= double(o.animate - 1 - frame) * o.animation_step;
+            return scene::prepare(std::move(moved));
+        };
+    }
     // Moved, not copied: the lights are held once here and once by the renderer.
     const scene::PreparedScene prepared = scene::prepare(std::move(configured));
 
     const auto start = std::chrono::steady_clock::now();
-    const render::Frame frame = renderer.render(prepared, {c.method, o.frames, true, 1, c.gbuffer_fp16});
+    const render::Frame frame = renderer.render(prepared, options);
     const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
     const bool tree = c.method == render::Method::deferred_tree;

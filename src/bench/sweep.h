@@ -47,6 +47,11 @@ struct SweepOptions {
     std::vector<ScenePreset> scenes;
     std::vector<double> precision_offsets = {0.0, 1e4};
     int frames = 3;
+    // Frames of the lights' motion per configuration (bench --animate N), animation_step seconds
+    // apart and ending at the scene's time (which the ground truth shows), in place of `frames`
+    // still ones: each uploads its lights and rebuilds the light tree. 0: still frames.
+    int animate = 0;
+    static constexpr double animation_step = 1.0 / 30.0;
     bool quick = false;
     double exposure = 0.0;            // tone mapping of PNGs, PSNR and FLIP; 0 = per light count, from the truth
     double error_target_flip = 0.05;  // for the report's recommendation

@@ -123,6 +123,12 @@ void replace_lights(Scene& scene, int count) {
         g.bounds_min = glm::dvec3(lo.x, lo.y + margin, lo.z);
         g.bounds_max = glm::dvec3(hi.x, hi.y + margin, hi.z);
     }
+    // The lights move as the scene's did: a moving scene stays one at another light count.
+    for (const LightGenerator& old : scene.light_generators)
+        if (old.motion.kind != MotionKind::none) {
+            g.motion = old.motion;
+            break;
+        }
     scene.light_generators = {g};
 }
 

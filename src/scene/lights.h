@@ -34,7 +34,8 @@ inline constexpr double min_light_range = 1e-4;
 int assign_light_ranges(Scene& scene);
 
 // Replaces the scene's light generators by one generator of `count` lights over the bounds of its
-// objects (the --lights flag). Explicit point lights and directional lights stay.
+// objects (the --lights flag), moving as the first of the old ones that moves did. Explicit point
+// lights and directional lights stay.
 void replace_lights(Scene& scene, int count);
 
 }  // namespace scene
