@@ -163,6 +163,32 @@ tree_method() {
 }
 check "deferred-tree (key 7): the window shows render --method deferred-tree's image" tree_method
 
+# Lights that move (assets/moving_lights.json): the scene's time runs 1/60 s a scripted frame, the
+# window shows the lights where that time puts them (render --scene of the screenshot's scene.json),
+# and SPACE pauses them: a later screenshot the same instant, the same image.
+moving_lights() {
+    printf '2 screenshot %s
+6 screenshot %s
+7 key SPACE
+10 screenshot %s
+' \
+        "$work/moving_2" "$work/moving_6" "$work/moving_10" >"$work/moving.txt"
+    view "$work/moving.log" --scene "$source_dir/assets/moving_lights.json" --lights 256 --method deferred-tree \
+        --size 96x54 --frames 12 --exposure 1 --script "$work/moving.txt" || return 1
+    python3 - "$work" <<'PY' || return 1
+import json, sys
+t = [json.load(open(f"{sys.argv[1]}/moving_{k}/scene.json"))["time"] for k in (2, 6, 10)]
+want = [3 / 60, 7 / 60, 7 / 60]
+if any(abs(a - b) > 1e-12 for a, b in zip(t, want)): sys.exit(f"times {t}, not {want}")
+PY
+    ! cmp -s "$work/moving_2/color.exr" "$work/moving_6/color.exr" || { echo "the lights did not move"; return 1; }
+    cmp -s "$work/moving_6/color.exr" "$work/moving_10/color.exr" || { echo "paused lights moved"; return 1; }
+    render --scene "$work/moving_6/scene.json" --method deferred-tree --exposure 1 --out "$work/moving_render" || return 1
+    cmp -s "$work/moving_6/color.exr" "$work/moving_render/color.exr" || { echo "render --scene scene.json differs"; return 1; }
+    $compare "$work/moving_6/presented.png" "$work/moving_render/color.png" 1
+}
+check "moving lights: the window shows them at the scene's time; SPACE pauses them" moving_lights
+
 # heat_map_check PNG CONDITION: CONDITION (Python) over `colours`, the set of the picture's RGB
 # byte triples, with `black`, `bottom` (heat(0) = (0.05, 0.05, 0.45) as bytes) and `magenta` (a
 # NaN) at hand; it exits with a message where the picture is wrong.

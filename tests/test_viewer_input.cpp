@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 
+#include <GLFW/glfw3.h>
 #include <gtest/gtest.h>
 
 #include "render/method.h"
@@ -198,6 +199,33 @@ TEST(ViewSettings, EditsAreCheckedAgainstTheMethod) {
     EXPECT_EQ(s.exposure, 0.5);
     EXPECT_EQ(s.controls().lights, 100);
     EXPECT_FALSE(s.controls().has_error);
+}
+
+// SPACE pauses and plays the lights' motion, which a change of the light count keeps.
+// Catches: the key not bound, a toggle that changes the scene (a needless rebuild), --lights or the
+// L key dropping the generators' motion (the lights would stand still at another count).
+TEST(ViewSettings, SpacePausesMovingLightsAndTheLightCountKeepsTheirMotion) {
+    using viewer::Change;
+    viewer::ViewSettings s = default_settings(render::Method::deferred_tree, VIEW_LIT);
+    std::string message;
+    EXPECT_EQ(s.apply_key(GLFW_KEY_SPACE, false, message), Change::none);
+    EXPECT_NE(message.find("do not move"), std::string::npos) << message;
+    EXPECT_FALSE(s.controls().lights_time);
+    s.lights_playing = true;
+    s.scene.light_generators[0].motion = {scene::MotionKind::orbit, 1.0};
+    s.scene.time = 2.5;
+    EXPECT_EQ(s.controls().lights_time, 2.5);
+    EXPECT_EQ(s.apply_key(GLFW_KEY_SPACE, false, message), Change::none);
+    EXPECT_FALSE(s.lights_playing);
+    EXPECT_EQ(message, "lights paused");
+    EXPECT_FALSE(s.controls().lights_playing);
+    EXPECT_EQ(s.apply_key(GLFW_KEY_SPACE, true, message), Change::none);
+    EXPECT_TRUE(s.lights_playing);
+    EXPECT_EQ(s.apply_key(binding_key(viewer::KeyAction::more_lights), false, message), Change::scene);
+    const scene::Scene more = s.budget_scene();
+    ASSERT_EQ(more.light_generators.size(), 1u);
+    EXPECT_EQ(more.light_generators[0].motion.kind, scene::MotionKind::orbit);
+    EXPECT_EQ(more.time, 2.5);
 }
 
 TEST(ViewerScript, ParsesEveryEventInFrameOrder) {

@@ -35,6 +35,8 @@ const std::vector<KeyBinding>& key_bindings() {
          "screenshot (the render output folder, in --screenshot DIR or shadelab-screenshot-N)"},
         {KeyAction::overlay, "F1", GLFW_KEY_F1, -1,
          "the overlay on/off (its settings header: method, view, E, cutoff, lights, exposure)"},
+        {KeyAction::play_pause, "SPACE", GLFW_KEY_SPACE, -1,
+         "pause / play the lights' motion (where the scene's generators move them)"},
         {KeyAction::quit, "ESCAPE", GLFW_KEY_ESCAPE, -1, "quit, at once even during a slow frame"},
     };
     return table;
@@ -52,7 +54,6 @@ std::optional<int> key_code(const std::string& name) {
     for (const KeyBinding& b : key_bindings())
         if (name == b.name) return b.key;
     // Keys a script may hold that do nothing of their own here.
-    if (name == "SPACE") return GLFW_KEY_SPACE;
     if (name == "UP") return GLFW_KEY_UP;
     if (name == "DOWN") return GLFW_KEY_DOWN;
     return std::nullopt;

@@ -28,6 +28,7 @@ enum class KeyAction {
     gbuffer_precision,
     screenshot,
     overlay,
+    play_pause,
     quit
 };
 

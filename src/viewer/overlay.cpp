@@ -78,6 +78,7 @@ void draw_controls(const OverlayControls& c, std::vector<PanelEdit>& edits, floa
     int lights = c.lights;
     if (ImGui::InputInt("lights (L/K)", &lights, 0, 0, ImGuiInputTextFlags_EnterReturnsTrue))
         edits.push_back({"lights", std::to_string(lights)});
+    if (c.lights_time) ImGui::Text("lights at t = %.2f s%s (SPACE)", *c.lights_time, c.lights_playing ? "" : ", paused");
     bool automatic = c.auto_exposure;
     if (ImGui::Checkbox("auto exposure (E)", &automatic)) {
         char text[64];

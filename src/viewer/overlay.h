@@ -41,6 +41,8 @@ struct OverlayControls {
     double error = 0, cutoff = 0, exposure = 1;
     bool auto_exposure = true;
     int lights = 0;  // made by the scene's generators (render --lights N); its own lights apart
+    std::optional<double> lights_time;  // the scene's time, where its lights move
+    bool lights_playing = true;
 };
 
 // An edit made in the panel, as a script's `set NAME VALUE` says it (viewer/setting_edit.h): the

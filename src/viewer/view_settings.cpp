@@ -37,6 +37,8 @@ OverlayControls ViewSettings::controls() const {
     c.exposure = exposure;
     c.auto_exposure = auto_exposure;
     c.lights = light_count;  // the generated lights, as `set lights` and render --lights count them
+    if (scene::has_moving_lights(scene)) c.lights_time = scene.time;
+    c.lights_playing = lights_playing;
     return c;
 }
 
@@ -122,6 +124,12 @@ std::optional<Change> ViewSettings::apply_key(int key, bool flying, std::string&
             return Change::scene;
         case KeyAction::gbuffer_precision: fp16 = !fp16; return Change::views;
         case KeyAction::overlay: overlay_shown = !overlay_shown; return Change::none;
+        case KeyAction::play_pause:
+            lights_playing = !lights_playing;
+            message = !scene::has_moving_lights(scene) ? "the scene's lights do not move"
+                      : lights_playing                 ? "lights moving"
+                                                       : "lights paused";
+            return Change::none;
         case KeyAction::fly:
         case KeyAction::reset_camera:
         case KeyAction::frame_scene:

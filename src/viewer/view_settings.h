@@ -27,6 +27,7 @@ struct ViewSettings {
     bool auto_exposure;
     double exposure;
     bool overlay_shown = true;  // F1
+    bool lights_playing = true;  // SPACE: the scene's time runs, moving the generators' lights
 
     explicit ViewSettings(const ViewerOptions& o);
 

@@ -84,6 +84,7 @@ public:
 
 private:
     void settings_changed(bool rebuild_scene, bool remake_views = true);
+    void move_lights(FrameSlot& slot);
     void handle_key(int key) {
         change_settings([&] { return apply_key(key); });
     }
@@ -136,6 +137,7 @@ private:
     bool minimised_ = false;
     VkExtent2D accepted_{};  // the last window size within the memory budget
     int rebases_ = 0;        // times the GPU origin was moved to the camera (view_limits.h)
+    double lights_due_s_ = 0;  // the time the lights' motion has run since they were last moved
     int screenshots_ = 0;
     int failed_screenshots_ = 0;      // said when each failed; the exit status says it again
     std::string pending_screenshot_;  // written after the next frame, with what that frame presented
@@ -220,6 +222,15 @@ Viewer::~Viewer() {
 std::string Viewer::title() const {
     return settings_.scene.source + " - " + render::method_name(settings_.method) + " - " +
            std::to_string(gpu_scene_ ? gpu_scene_->lights.count : 0) + " lights";
+}
+
+// The scene's time ran on: its lights, and their tree, made again where they are now (the
+// geometry stays); the copy that frames in flight still read is retired.
+void Viewer::move_lights(FrameSlot& slot) {
+    settings_.scene.time += std::exchange(lights_due_s_, 0.0);
+    slot.retired.push_back(gpu_scene_);
+    gpu_scene_ = std::make_shared<render::GpuScene>(
+        render::with_lights(*ctx_, *gpu_scene_, scene::prepare(settings_.budget_scene())));
 }
 
 // A setting changed: the scene's copy on the GPU is remade where lights or geometry changed (or
@@ -599,6 +610,7 @@ void Viewer::draw_frame() {
         ++rebases_;
         settings_changed(true, settings_.fp16);  // the fp16 G-buffer's check (its positions' reach) is the origin's
     }
+    if (lights_due_s_ > 0) move_lights(slot);
 
     VkExtent2D extent{};
     const std::shared_ptr<ViewEntry> view = frame_view(slot, extent);
@@ -837,6 +849,8 @@ int Viewer::run() {
         } else {
             apply_input(seconds);
         }
+        // The lights' motion runs with the frames' time (a script's: 1/60 s a frame), unless paused.
+        if (settings_.lights_playing && scene::has_moving_lights(settings_.scene)) lights_due_s_ += seconds;
         for (auto it = held_until.begin(); it != held_until.end();)
             if (it->second <= frame_) {
                 window_.held.erase(it->first);
