@@ -16,6 +16,7 @@
 #include "render/light_tree.h"
 #include "render/reference_shading.h"
 #include "render/renderer.h"
+#include "render/reports.h"
 #include "scene/lights.h"
 #include "scene/scene_file.h"
 #include "shared.h"
@@ -471,14 +472,22 @@ TEST_F(LightTree, TheSpecularRemainderBoundIsNearlyReachedAndHolds) {
     }
 }
 
+// One dim light without a range, far off: the tree cuts (where every light has one it falls back
+// to the culled lists, LightTree.EveryLightWithARangeFallsBackToTheCulledListsExactly).
+void add_unlimited_light(scene::Scene& s) {
+    s.point_lights.push_back({{40.0, 30.0, -40.0}, {1e-3, 1e-3, 1e-3}, std::nullopt});
+}
+
 TEST_F(LightTree, LightsWithARangeKeepTheirWindow) {
     // Lights with a range: a node whose lights all end before the tile is skipped, one that
     // reaches it is bounded with its lights' windows (judge_node). At E = 0 the cut is the lights
     // that reach the tile, exact up to the order of the sum.
     scene::Scene s = stress_scene(500, 10.0, 37, 23);
     for (size_t i = 0; i < s.point_lights.size(); ++i) s.point_lights[i].range = 1.0 + double(i % 5);
+    add_unlimited_light(s);
     const render::Frame naive = gpu().renderer->render(scene::prepare(s), {render::Method::deferred_naive});
     const render::Frame exact = render_tree(s, 0.0);
+    ASSERT_EQ(exact.tree_fallback, "") << "one light without a range: the tree cuts";
     EXPECT_LE(max_order_difference(exact, naive, 500), 1.0);
     EXPECT_LT(exact.stats.mean_lights_per_tile, 500.0) << "lights out of reach of a tile are skipped";
     expect_bound_holds(check_bound(render_tree(s, 0.5), s), 0.5, "every light with a range");
@@ -497,12 +506,43 @@ TEST_F(LightTree, LightsWithARangeKeepTheirWindow) {
         s.point_lights.push_back(s.point_lights[i]);
         s.point_lights.back().range = 30.0;
     }
+    add_unlimited_light(s);
     for (double error : {0.2, 1.0}) {
         const render::Frame f = render_tree(s, error);
+        ASSERT_EQ(f.tree_fallback, "");
         std::printf("twins of ranges 0.5 and 30, E %.1f: cut %.1f of %zu lights\n", error, f.stats.mean_lights_per_tile,
                     s.point_lights.size());
         expect_bound_holds(check_bound(f, s), error, "ranges of 0.5 and 30, E " + std::to_string(error));
     }
+}
+
+// Where every point light has a range, deferred-tree shades with deferred's passes: its image is
+// deferred's bit for bit (the exact image of the ranged lights, up to the order of the sum), its
+// proven bound 0 everywhere, its passes deferred's, and timings.json says so.
+// Catches: the fall-back taken with a light of unlimited reach (its light would be culled by a
+// range it does not have), the bound layer left empty or the tree's, the reason not reported.
+TEST_F(LightTree, EveryLightWithARangeFallsBackToTheCulledListsExactly) {
+    scene::Scene s = stress_scene(800, 10.0, 40, 24);
+    for (size_t i = 0; i < s.point_lights.size(); ++i) s.point_lights[i].range = 0.8 + double(i % 7);
+    const scene::PreparedScene prepared = scene::prepare(s);
+    const render::Frame tree = render_tree(s, 0.3);
+    const render::Frame deferred = gpu().renderer->render(prepared, {render::Method::deferred});
+    const render::Frame naive = gpu().renderer->render(prepared, {render::Method::deferred_naive});
+    EXPECT_NE(tree.tree_fallback, "");
+    EXPECT_EQ(tree.method, render::Method::deferred_tree);
+    EXPECT_TRUE(tree.color == deferred.color);
+    EXPECT_LE(max_order_difference(tree, naive, 800), 1.0);
+    ASSERT_EQ(tree.error_bound.size(), size_t(40 * 24));
+    EXPECT_TRUE(std::all_of(tree.error_bound.begin(), tree.error_bound.end(), [](float b) { return b == 0.0f; }));
+    std::vector<std::string> passes;
+    for (const render::PassTime& p : tree.passes) passes.push_back(p.name);
+    EXPECT_EQ(passes, render::pass_names(render::Method::deferred));
+    const nlohmann::json timings = render::timings_report(tree, {}, 1.0, nullptr);
+    EXPECT_EQ(timings["light_tree"]["fallback"], tree.tree_fallback);
+    EXPECT_TRUE(timings["light_tree"]["tile_cut_mean"].is_null());
+    // One light without a range: the cut again.
+    add_unlimited_light(s);
+    EXPECT_EQ(render_tree(s, 0.3).tree_fallback, "");
 }
 
 TEST_F(LightTree, EveryTermAndSizeWithinTheBound) {

@@ -184,6 +184,9 @@ int run_render(const std::vector<std::string>& args) {
         std::fprintf(stderr, "shadelab render: integrating %zu area lights at every pixel on the CPU...\n",
                      prepared.area_lights().size());
     const render::Frame frame = renderer.render(prepared, options);
+    if (!frame.tree_fallback.empty())
+        std::fprintf(stderr, "shadelab render: deferred-tree shades with deferred's passes: %s\n",
+                     frame.tree_fallback.c_str());
     if (!frame.gbuffer_fallback.empty())
         std::fprintf(stderr, "shadelab render: warning: --gbuffer fp16: %s; rendering with fp32\n",
                      frame.gbuffer_fallback.c_str());

@@ -78,6 +78,7 @@ const std::vector<Column>& result_columns() {
                                               field("tessellation", &Row::tessellation),
                                               field("cutoff", &Row::cutoff),
                                               field("tree_error", &Row::tree_error),
+                                              field("tree_shading", &Row::tree_shading),
                                               field("gbuffer_precision", &Row::gbuffer_precision),
                                               field("offset", &Row::offset),
                                               field("gbuffer_bytes_per_pixel", &Row::gbuffer_bytes_per_pixel),

@@ -35,6 +35,8 @@ struct Row {
     double cutoff = 0;
     std::optional<double> tree_error;
     std::optional<std::string> gbuffer_precision;
+    // deferred-tree: "cut", or "culled-lists" where it fell back to deferred's (render/tree_fallback.h)
+    std::optional<std::string> tree_shading;
     double offset = 0;
     int gbuffer_bytes_per_pixel = 0;
     int width = 0, height = 0;

@@ -439,6 +439,7 @@ Row measure(const SweepOptions& o, Configuration c, const scene::Scene& sized, T
     r.lights = c.lights, r.tessellation = c.tessellation;
     r.cutoff = c.cutoff;
     r.tree_error = only_if(tree, c.tree_error);
+    r.tree_shading = only_if(tree, std::string(frame.tree_fallback.empty() ? "cut" : "culled-lists"));
     r.gbuffer_precision = only_if(render::is_deferred(c.method), std::string(frame.gbuffer_fp16 ? "fp16" : "fp32"));
     r.offset = c.offset;
     r.gbuffer_bytes_per_pixel = frame.gbuffer_bytes_per_pixel;

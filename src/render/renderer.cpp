@@ -17,6 +17,7 @@
 #include "render/lighting_pass.h"
 #include "render/readback_target.h"
 #include "render/reference_shading.h"
+#include "render/tree_fallback.h"
 #include "render/view.h"
 #include "scene/camera.h"
 #include "scene/scene_budget.h"
@@ -187,7 +188,10 @@ Frame Renderer::render(const scene::PreparedScene& prepared, const RenderOptions
     // The commands check the size with the other input, before the device opens; this keeps
     // library callers within the same documented limit.
     scene::check_image_size(input.width, input.height, input.source + ": image");
-    const MethodPasses m = method_passes(options.method);
+    // The passes that shade it: deferred's, where deferred-tree falls back to the culled lists.
+    const std::string fallback = tree_fallback(options.method, input);
+    const Method method = fallback.empty() ? options.method : Method::deferred;
+    const MethodPasses m = method_passes(method);
 
     GpuScene g = upload_scene(ctx_, prepared, input.camera.position);
     if (m.light_cut) add_light_tree(ctx_, g);
@@ -196,15 +200,14 @@ Frame Renderer::render(const scene::PreparedScene& prepared, const RenderOptions
     const std::string fp16_problem = m.gbuffer && options.gbuffer_fp16 ? fp16_gbuffer_problem(*g.geometry) : "";
     const GBufferPrecision precision =
         options.gbuffer_fp16 && fp16_problem.empty() ? GBufferPrecision::fp16 : GBufferPrecision::fp32;
-    const ViewTargets targets =
-        create_view_targets(ctx_, options.method, extent, precision, g.lights.count, options.pool_entries);
+    const ViewTargets targets = create_view_targets(ctx_, method, extent, precision, g.lights.count, options.pool_entries);
     FrameInputs inputs = create_frame_inputs(ctx_, extent);
     write_frame_params(inputs, s, g.lights.count, g.origin);
     const Specialisation shading = shading_specialisation(s, options.specialise);
 
     ReadbackTarget readback(ctx_, targets);  // the last frame's images go to the host
 
-    const std::vector<std::string> names = pass_names(options.method);
+    const std::vector<std::string> names = pass_names(method);
     gpu::CommandRunner runner(ctx_);
     gpu::TimestampQueries timestamps(ctx_, uint32_t(names.size() + 1));
     std::vector<std::vector<double>> pass_ms(names.size());
@@ -233,6 +236,7 @@ Frame Renderer::render(const scene::PreparedScene& prepared, const RenderOptions
 
     Frame frame;
     frame.method = options.method;
+    frame.tree_fallback = fallback;
     frame.width = s.width;
     frame.height = s.height;
     frame.light_count = int(g.lights.count);
@@ -260,8 +264,10 @@ Frame Renderer::render(const scene::PreparedScene& prepared, const RenderOptions
         frame.color = readback.color();
         if (m.lighting)
             frame.stats = read_stats(inputs.stats, covered_pixels_per_tile(frame.gbuffer, targets.lists->tiles),
-                                     uses_tile_lists(options.method) ? &*targets.lists : nullptr, m.culling, readback);
+                                     uses_tile_lists(method) ? &*targets.lists : nullptr, m.culling, readback);
         frame.error_bound = readback.error_bound();
+        // The culled lists' sums are exact: a proven bound of 0 at every pixel.
+        if (!fallback.empty()) frame.error_bound.assign(pixels, 0.0f);
         summarise_error_bound(frame.error_bound, frame.gbuffer, frame.stats);
     } else {
         // The CPU model runs once: its wall time is reported as the "reference" pass.

@@ -104,6 +104,8 @@ struct Frame {
     std::string gbuffer_fallback;         // why fp16 was requested but fp32 used; "" otherwise
     int gbuffer_bytes_per_pixel = 0;      // 0 for the forward methods
     LightingStats stats;                  // GPU lighting methods only
+    // deferred-tree shaded with deferred's passes, and why (render/tree_fallback.h); "" otherwise.
+    std::string tree_fallback;
     // The reference with RenderOptions::area_integrals: the greatest of the integrals' own error
     // estimates over the pixels, relative to the pixel (0 without area lights).
     bool area_integrals = false;

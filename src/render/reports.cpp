@@ -165,6 +165,7 @@ nlohmann::json timings_report(const Frame& frame, const RunInfo& run, double png
                                  {"median_ms", frame.light_tree_build.median_ms},
                                  {"min_ms", frame.light_tree_build.min_ms},
                                  {"max_ms", frame.light_tree_build.max_ms}};
+
     if (sampled) {
         nlohmann::json c = {{"pixels_requested", sampled->requested},
                             {"pixels_compared", sampled->compared},
@@ -202,15 +203,20 @@ nlohmann::json timings_report(const Frame& frame, const RunInfo& run, double png
                       {"own_cut", st.own_cut_tiles},
                       {"continued", st.continued_tiles}};
         j["all_lights_pixels"] = st.all_lights_pixels;
-        if (!frame.error_bound.empty())
+        if (frame.method == Method::deferred_tree) {
+            // Fallen back to the culled lists (render/tree_fallback.h), it cut nothing: no cut to report.
+            const bool cut = frame.tree_fallback.empty();
+            const auto if_cut = [&](auto value) { return cut ? nlohmann::json(value) : nlohmann::json(nullptr); };
             j["light_tree"] = {
+                {"fallback", cut ? nlohmann::json(nullptr) : nlohmann::json(frame.tree_fallback)},
                 {"error_bound_max", st.error_bound_max},
                 {"error_bound_mean", st.error_bound_mean},
-                {"tile_cut_mean", st.mean_lights_per_tile},
-                {"tile_cut_max", st.max_lights_per_tile},
+                {"tile_cut_mean", if_cut(st.mean_lights_per_tile)},
+                {"tile_cut_max", if_cut(st.max_lights_per_tile)},
                 {"own_cut_pixels", st.own_cut_pixels},
                 {"own_cut_visits_mean", st.own_cut_pixels ? double(st.own_cut_visits) / double(st.own_cut_pixels) : 0.0},
                 {"all_lights_pixels", st.all_lights_pixels}};
+        }
     }
     if (frame.area_integrals) j["area_lights"] = {{"as", "integrals"}, {"integral_error_max", frame.area_error}};
     if (run.validated) j["validation"] = {{"errors", run.validation_errors}, {"warnings", run.validation_warnings}};

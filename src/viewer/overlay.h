@@ -40,7 +40,7 @@ struct OverlayControls {
     bool has_error = false;                          // deferred-tree: E
     double error = 0, cutoff = 0, exposure = 1;
     bool auto_exposure = true;
-    int lights = 0;  // made by the scene's generators (render --lights N); its own lights apart
+    int lights = 0;                     // made by the scene's generators (render --lights N); its own lights apart
     std::optional<double> lights_time;  // the scene's time, where its lights move
     bool lights_playing = true;
 };

@@ -26,7 +26,7 @@ struct ViewSettings {
     int view;  // VIEW_*, one the method has (has_view)
     bool auto_exposure;
     double exposure;
-    bool overlay_shown = true;  // F1
+    bool overlay_shown = true;   // F1
     bool lights_playing = true;  // SPACE: the scene's time runs, moving the generators' lights
 
     explicit ViewSettings(const ViewerOptions& o);

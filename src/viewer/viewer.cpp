@@ -28,6 +28,7 @@
 #include "io/output_dir.h"
 #include "io/render_output.h"
 #include "render/lighting_pass.h"
+#include "render/tree_fallback.h"
 #include "render/view.h"
 #include "scene/lights.h"
 #include "scene/meshes.h"
@@ -106,6 +107,8 @@ private:
     void write_screenshot(const std::string& dir);
     void recreate_swapchain();
     scene::Camera camera() const { return controller_.apply(settings_.scene.camera); }
+    // The method whose passes run: deferred's where deferred-tree falls back (render/tree_fallback.h).
+    render::Method shading_method() const { return render::shading_method(settings_.method, gpu_scene_->scene()); }
     // The size the view renders at, full: the window's, or, where the window system kept a size
     // the budget refused, the last one accepted (blitted up to the window).
     VkExtent2D full_extent() const {
@@ -135,8 +138,8 @@ private:
     double reference_ms_ = 0;   // the reference method's CPU shading, the last frame
     bool moving_ = false;
     bool minimised_ = false;
-    VkExtent2D accepted_{};  // the last window size within the memory budget
-    int rebases_ = 0;        // times the GPU origin was moved to the camera (view_limits.h)
+    VkExtent2D accepted_{};    // the last window size within the memory budget
+    int rebases_ = 0;          // times the GPU origin was moved to the camera (view_limits.h)
     double lights_due_s_ = 0;  // the time the lights' motion has run since they were last moved
     int screenshots_ = 0;
     int failed_screenshots_ = 0;      // said when each failed; the exit status says it again
@@ -243,7 +246,7 @@ void Viewer::settings_changed(bool rebuild_scene, bool remake_views) {
         gpu_scene_ = std::make_shared<render::GpuScene>(
             render::upload_scene(*ctx_, scene::prepare(settings_.budget_scene()), camera().position));
     }
-    if (render::method_passes(settings_.method).light_cut) render::add_light_tree(*ctx_, *gpu_scene_);
+    if (render::method_passes(shading_method()).light_cut) render::add_light_tree(*ctx_, *gpu_scene_);
     if (!remake_views) return;
     for (auto& [extent, entry] : views_) slot.retired.push_back(entry);
     views_.clear();
@@ -272,7 +275,7 @@ std::shared_ptr<ViewEntry> Viewer::view_for(VkExtent2D extent) {
                                              VK_BUFFER_USAGE_TRANSFER_SRC_BIT, gpu::BufferMemory::staging)});
         } else {
             entry = std::make_shared<ViewEntry>(
-                ViewEntry{render::create_view_targets(*ctx_, settings_.method, extent, precision, gpu_scene_->lights.count),
+                ViewEntry{render::create_view_targets(*ctx_, shading_method(), extent, precision, gpu_scene_->lights.count),
                           presenter_->create_picture(extent),
                           std::nullopt,
                           {}});
@@ -513,7 +516,7 @@ void Viewer::record_frame(FrameSlot& slot, ViewEntry& view, VkExtent2D extent, u
     if (difference)
         renderer_->record(slot.cmd, *gpu_scene_, *view.truth, shading, *slot.truth_inputs, *slot.truth_timestamps);
     slot.passes = settings_.method == render::Method::reference ? std::vector<std::string>{"upload"}
-                                                                : render::pass_names(settings_.method);
+                                                                : render::pass_names(view.targets.method);
     slot.expected_ms = expected_frame_ms(extent);
     text_.slow.clear();
     if (slot.expected_ms > 1000) {
@@ -524,6 +527,10 @@ void Viewer::record_frame(FrameSlot& slot, ViewEntry& view, VkExtent2D extent, u
     }
     PresentSettings present;
     present.view = settings_.view;
+    if (settings_.view == VIEW_ERROR_BOUND && !render::method_passes(view.targets.method).light_cut) {
+        present.view = VIEW_LIT;  // fallen back to the culled lists: exact, no bound to show
+        text_.message = "error bound: 0 (exact) here: " + render::tree_fallback(settings_.method, gpu_scene_->scene());
+    }
     present.exposure = settings_.auto_exposure && !exposure_measured_ ? 0.0 : settings_.exposure;
     present.heat_top = std::max(1u, gpu_scene_->lights.count);
     present.position_scale = 1.0 / std::max(glm::length(bounds_hi_ - bounds_lo_), 1e-6);
@@ -585,7 +592,7 @@ void Viewer::submit_frame(FrameSlot& slot, VkSemaphore rendered, const ViewEntry
     slot.number = frame_;
     slot.submitted = std::chrono::steady_clock::now();
     slot.lights = gpu_scene_->lights.count;
-    slot.method = settings_.method;
+    slot.method = view.targets.method;
     slot.extent = extent;
     slot.view = settings_.view;
     slot.fp16 = view.targets.precision == render::GBufferPrecision::fp16;
@@ -739,7 +746,7 @@ bool Viewer::while_waiting(const FrameSlot& slot) {
 // count and the pixels now (the light evaluations grow with both); 0 before the method has finished
 // a frame. An estimate to warn with: a tiled method's lists change with the view.
 double Viewer::expected_frame_ms(VkExtent2D extent) const {
-    const auto it = finished_.find(settings_.method);
+    const auto it = finished_.find(shading_method());
     if (it == finished_.end() || it->second.lights == 0 || it->second.pixels == 0) return 0;
     const FinishedFrame& last = it->second;
     return last.ms * (double(gpu_scene_->lights.count) / double(last.lights)) *
