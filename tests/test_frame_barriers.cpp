@@ -111,7 +111,8 @@ TEST_F(FrameBarriers, TwoPresentationTargetsTakingTurns) {
     const scene::Scene& s = prepared.scene();
     const render::Frame expected = gpu().renderer->render(prepared, {render::Method::deferred});
     const VkExtent2D extent{uint32_t(s.width), uint32_t(s.height)};
-    const render::GpuScene g = render::upload_scene(ctx, prepared, s.camera.position);
+    const render::GpuScene g =
+        render::upload_scene(ctx, std::make_shared<const scene::PreparedScene>(prepared), s.camera.position);
     const render::ViewTargets targets =
         render::create_view_targets(ctx, render::Method::deferred, extent, render::GBufferPrecision::fp32, g.lights.count);
     render::FrameInputs inputs = render::create_frame_inputs(ctx, extent);

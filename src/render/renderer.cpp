@@ -193,9 +193,12 @@ Frame Renderer::render(const scene::PreparedScene& prepared, const RenderOptions
     const Method method = fallback.empty() ? options.method : Method::deferred;
     const MethodPasses m = method_passes(method);
 
-    GpuScene g = upload_scene(ctx_, prepared, input.camera.position);
+    // `prepared` outlives this call: the scene on the GPU points at it instead of copying it (an
+    // aliasing pointer that owns nothing).
+    GpuScene g = upload_scene(ctx_, std::shared_ptr<const scene::PreparedScene>(std::shared_ptr<void>(), &prepared),
+                              input.camera.position);
     if (m.light_cut) add_light_tree(ctx_, g);
-    const scene::Scene& s = g.scene();
+    const scene::Scene& s = g.scene();  // size, camera, shading: what moving lights leave as they are
     // fp16 saturates silently beyond its range: decided here, before anything is rendered.
     const std::string fp16_problem = m.gbuffer && options.gbuffer_fp16 ? fp16_gbuffer_problem(*g.geometry) : "";
     const GBufferPrecision precision =
@@ -275,7 +278,7 @@ Frame Renderer::render(const scene::PreparedScene& prepared, const RenderOptions
         frame.area_integrals = options.area_integrals;
         const std::vector<glm::dvec4> shaded = options.area_integrals
                                                    ? shade_reference_integrals(frame.gbuffer, prepared, frame.area_error)
-                                                   : shade_reference(frame.gbuffer, s);
+                                                   : shade_reference(frame.gbuffer, g.scene());  // the last frame's lights
         const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
         for (size_t i = 0; i < pixels; ++i)
             for (int c = 0; c < 4; ++c) frame.color[4 * i + c] = float(shaded[i][c]);

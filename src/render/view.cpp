@@ -9,9 +9,9 @@
 
 namespace render {
 
-GpuScene upload_scene(const gpu::Context& ctx, scene::PreparedScene scene, glm::dvec3 origin) {
-    auto geometry = std::make_shared<const SceneGeometry>(upload_geometry(ctx, scene.scene(), origin));
-    LightBuffer lights = upload_lights(ctx, scene.scene(), origin);
+GpuScene upload_scene(const gpu::Context& ctx, std::shared_ptr<const scene::PreparedScene> scene, glm::dvec3 origin) {
+    auto geometry = std::make_shared<const SceneGeometry>(upload_geometry(ctx, scene->scene(), origin));
+    LightBuffer lights = upload_lights(ctx, scene->scene(), origin);
     return {std::move(scene), origin, std::move(geometry), std::move(lights), std::nullopt};
 }
 
@@ -25,7 +25,8 @@ GpuScene with_lights(const gpu::Context& ctx, const GpuScene& g, scene::Prepared
         s.directional_lights.size() != g.scene().directional_lights.size())
         throw std::logic_error("with_lights: the moved scene has other lights than the uploaded one");
     LightBuffer lights = upload_lights(ctx, s, g.origin);
-    GpuScene out{std::move(moved), g.origin, g.geometry, std::move(lights), std::nullopt};
+    GpuScene out{std::make_shared<const scene::PreparedScene>(std::move(moved)), g.origin, g.geometry, std::move(lights),
+                 std::nullopt};
     if (g.tree) add_light_tree(ctx, out);
     return out;
 }

@@ -26,8 +26,9 @@
 namespace render {
 
 struct GpuScene {
-    scene::PreparedScene prepared;  // what was uploaded
-    glm::dvec3 origin{0.0};         // world position of the GPU's (0, 0, 0): the camera at upload
+    // What was uploaded; shared, not copied (a million lights are 112 MB on the host).
+    std::shared_ptr<const scene::PreparedScene> prepared;
+    glm::dvec3 origin{0.0};  // world position of the GPU's (0, 0, 0): the camera at upload
     // Shared by the copies with_lights makes: lights that move leave the triangles where they are.
     std::shared_ptr<const SceneGeometry> geometry;
     LightBuffer lights;
@@ -35,10 +36,10 @@ struct GpuScene {
     // (other methods do not pay for it: 37 ms at 65536 lights).
     std::optional<LightTree> tree;
 
-    const scene::Scene& scene() const { return prepared.scene(); }
+    const scene::Scene& scene() const { return prepared->scene(); }
 };
 // Uploads `scene` relative to `origin`.
-GpuScene upload_scene(const gpu::Context& ctx, scene::PreparedScene scene, glm::dvec3 origin);
+GpuScene upload_scene(const gpu::Context& ctx, std::shared_ptr<const scene::PreparedScene> scene, glm::dvec3 origin);
 // Builds and uploads g.tree unless it is there already.
 void add_light_tree(const gpu::Context& ctx, GpuScene& g);
 // `g` with the lights of `moved` (the same scene at another time: as many lights, the same

@@ -243,8 +243,9 @@ void Viewer::settings_changed(bool rebuild_scene, bool remake_views) {
     FrameSlot& slot = ring_->slot(frame_);
     if (rebuild_scene) {
         if (gpu_scene_) slot.retired.push_back(gpu_scene_);
-        gpu_scene_ = std::make_shared<render::GpuScene>(
-            render::upload_scene(*ctx_, scene::prepare(settings_.budget_scene()), camera().position));
+        gpu_scene_ = std::make_shared<render::GpuScene>(render::upload_scene(
+            *ctx_, std::make_shared<const scene::PreparedScene>(scene::prepare(settings_.budget_scene())),
+            camera().position));
     }
     if (render::method_passes(shading_method()).light_cut) render::add_light_tree(*ctx_, *gpu_scene_);
     if (!remake_views) return;
@@ -654,7 +655,7 @@ void Viewer::record_capture(VkCommandBuffer cmd, VkImage image, const gpu::Buffe
 // The reference method: the CPU model shades the frame now (seconds at full size; while the camera
 // moves the view is smaller), and `slot.cmd` uploads the image where the presentation reads it.
 void Viewer::record_reference(FrameSlot& slot, ViewEntry& view, const scene::Scene& frame_scene) {
-    scene::PreparedScene s = gpu_scene_->prepared;  // the lights the other methods shade
+    scene::PreparedScene s = *gpu_scene_->prepared;  // the lights the other methods shade
     s.set_view(frame_scene.camera, frame_scene.width, frame_scene.height);
     const render::Frame frame = renderer_->render(s, {render::Method::reference, 1, true, 0, settings_.fp16});
     std::memcpy(view.reference_upload.mapped, frame.color.data(), frame.color.size() * sizeof(float));
