@@ -312,6 +312,23 @@ struct TileSurface {
     vec4 middle_specular;  // rgb = rho_s
 };
 
+// Push constant of one level of the light tree's refit (light_tree_refit.comp): the `count` nodes
+// from `first` on, `height` levels above the leaves, of a tree of `leaf_base` leaves.
+struct TreeRefitLevel {
+    uint leaf_base;
+    uint first;
+    uint count;
+    uint height;
+};
+// The refit sums a node of up to 2^TREE_REFIT_DIRECT_HEIGHT leaves over its leaves, as the host's
+// build does (two passes of at most 1024 lights: far below llvmpipe's loop limit); a higher node
+// from its children's moments in double (TREE_REFIT_RECORD doubles a node: the colour, the weight,
+// the weighted and the plain sums of positions, then F, the diagonal and the off-diagonal of S
+// per channel, and T).
+#define TREE_REFIT_DIRECT_HEIGHT 10u
+#define TREE_REFIT_RECORD 40u
+#define TREE_REFIT_GROUP 64u
+
 // Push constant of both steps of the cut pass, and part of the lighting pass's.
 struct TreeCut {
     uint leaf_base;     // the node index of the first leaf

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # shadelab bench --animate N, as a user runs it: on assets/moving_lights.json the last of N moving
-# frames is the still render of the scene's time (the same error against the same truth, bit for
-# bit), the tree rebuilt each frame is within its proven bound of the exact image, and the flag's
-# refusals and its warning for lights that stand still.
+# frames of deferred-naive is the still render of the scene's time (the same error against the
+# same truth, bit for bit), deferred-tree's, its tree refitted on the GPU each frame (a timed
+# light_tree_build pass), is within its proven bound of the exact image; the flag's refusals and
+# its warning for lights that stand still.
 set -u
 shadelab=$1 source_dir=$2
 work=$(mktemp -d)
@@ -39,11 +40,13 @@ check("parameters record the animation", moving["parameters"]["animate"] == {"fr
 rows = {r["id"]: r for r in still["configurations"]}
 for r in moving["configurations"]:
     s = rows[r["id"]]
-    check(f"{r['id']}: the last moving frame is the still render of the scene's time",
-          (r["rmse"], r["max_abs_error"], r["non_finite"]) == (s["rmse"], s["max_abs_error"], s["non_finite"]) == (r["rmse"], r["max_abs_error"], 0),
-          repr((r["rmse"], s["rmse"])))
+    check(f"{r['id']}: no NaN or Inf", r["non_finite"] == 0, repr(r["non_finite"]))
+    if r["method"] == "deferred-naive":
+        check(f"{r['id']}: the last moving frame is the still render of the scene's time",
+              (r["rmse"], r["max_abs_error"]) == (s["rmse"], s["max_abs_error"]), repr((r["rmse"], s["rmse"])))
     if r["method"] == "deferred-tree":
-        check(f"{r['id']}: the tree rebuilt each frame is timed", r["light_tree_build_ms"] > 0, repr(r["light_tree_build_ms"]))
+        check(f"{r['id']}: the tree refitted each frame is a timed pass, the still one's not",
+              r["light_tree_build_ms"]["median"] > 0 and s["light_tree_build_ms"] is None, repr(r["light_tree_build_ms"]))
         check(f"{r['id']}: within its proven bound of the exact image",
               r["max_relative_vs_exact"] <= min(r["error_bound_max"] + 1e-3, r["tree_error"]),
               repr((r["max_relative_vs_exact"], r["error_bound_max"])))

@@ -44,7 +44,7 @@ for r in rows:
     if r["method"] == "deferred-tree":
         check(f"{name}: the tree's sampled pixels within its proven bound", r["sampled_over_bound"] == 0
               and r["sampled_max_relative"] <= r["error_bound_max"] + 1e-4 and r["error_bound_max"] <= 1.0, repr(r))
-        check(f"{name}: the tree built on the host, timed", r["light_tree_build_ms"] > 0, repr(r["light_tree_build_ms"]))
+        check(f"{name}: the tree built on the host, timed", r["light_tree_host_ms"] > 0, repr(r["light_tree_host_ms"]))
     else:
         check(f"{name}: every light at every pixel is the model's image", r["sampled_max_relative"] < 1e-4, repr(r["sampled_max_relative"]))
         check(f"{name}: every light at every pixel", r["evaluations"] >= r["lights"] * r["sampled_pixels"], repr(r["evaluations"]))

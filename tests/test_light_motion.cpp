@@ -152,10 +152,12 @@ scene::Scene moving_scene(scene::MotionKind kind) {
 
 class LightMotionGpu : public test_support::GpuTest {};
 
-// Catches: a frame shaded with the previous frame's lights or tree (the tree not rebuilt, or
-// rebuilt from the still scene), the tree's build time reported once for every frame.
+// For deferred-naive, and for deferred-tree where the device cannot refit its tree on the GPU (the
+// host then rebuilds it each frame). Catches: a frame shaded with the previous frame's lights or
+// tree.
 TEST_F(LightMotionGpu, EachFrameOfAnAnimationIsTheStillRenderOfItsInstant) {
     const std::vector<double> times = {0.0, 0.4, 1.1};
+    const bool gpu_refits = test_support::gpu().ctx->float64;
     for (scene::MotionKind kind : {scene::MotionKind::drift, scene::MotionKind::orbit})
         for (render::Method method : {render::Method::deferred_tree, render::Method::deferred_naive}) {
             SCOPED_TRACE(render::method_name(method) + (kind == scene::MotionKind::drift ? ", drift" : ", orbit"));
@@ -176,14 +178,15 @@ TEST_F(LightMotionGpu, EachFrameOfAnAnimationIsTheStillRenderOfItsInstant) {
             const render::Frame last = test_support::render_with(at(times.back()), method);
             const render::Frame first = test_support::render_with(at(times[0]), method);
             ASSERT_EQ(animated.color.size(), last.color.size());
-            EXPECT_TRUE(animated.color == last.color);
-            EXPECT_TRUE(animated.error_bound == last.error_bound);
             EXPECT_FALSE(animated.color == first.color);  // the lights did move
-            if (method == render::Method::deferred_tree) {
-                EXPECT_GT(animated.light_tree_build.min_ms, 0.0);
-                EXPECT_LE(animated.light_tree_build.min_ms, animated.light_tree_build.max_ms);
+            if (method == render::Method::deferred_tree && gpu_refits) {
+                // The tree refitted over the first instant's topology, not the still render's: within
+                // its bound of the exact image (LightTree.FramesOfMovingLightsWithTheRefittedTreeHoldTheirBound).
+                EXPECT_EQ(animated.light_tree_host_build.min_ms, animated.light_tree_host_build.max_ms);
+                EXPECT_GT(animated.light_tree_host_build.min_ms, 0.0);
             } else {
-                EXPECT_EQ(animated.light_tree_build.max_ms, 0.0);
+                EXPECT_TRUE(animated.color == last.color);
+                EXPECT_TRUE(animated.error_bound == last.error_bound);
             }
             // The still render is the model's, within the GPU's tolerance.
             const test_support::Comparison c = test_support::compare_with_model(last, at(times.back()));

@@ -8,15 +8,20 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <map>
 
 #include <gtest/gtest.h>
 
+#include "gpu/barriers.h"
+#include "gpu/commands.h"
 #include "gpu_test_support.h"
 #include "render/light_tree.h"
+#include "render/light_tree_refit_pass.h"
 #include "render/reference_shading.h"
 #include "render/renderer.h"
 #include "render/reports.h"
+#include "render/view.h"
 #include "scene/lights.h"
 #include "scene/scene_file.h"
 #include "shared.h"
@@ -39,8 +44,10 @@ void leaves_below(const render::LightTreeNodes& t, uint32_t k, std::vector<uint3
 
 // Node k's moments (GpuNodeSpread) against their definition, in double over its leaves: the
 // first and second per channel to float's rounding (within what the rounding terms say), the
-// third and the rounding terms never below what they bound.
-void check_moments(const render::LightTreeNodes& t, uint32_t k) {
+// third and the rounding terms never below what they bound. `third_tight`: the third moment also
+// no more than its definition (the host's build and the GPU's refit up to
+// TREE_REFIT_DIRECT_HEIGHT; above, the refit's is a bound from its children's).
+void check_moments(const render::LightTreeNodes& t, uint32_t k, bool third_tight = true) {
     std::vector<uint32_t> leaves;
     leaves_below(t, k, leaves);
     const shared::GpuNodeSpread& m = t.spreads[k];
@@ -73,12 +80,15 @@ void check_moments(const render::LightTreeNodes& t, uint32_t k) {
         EXPECT_LE(std::sqrt(glm::dot(e, e) + 2.0 * glm::dot(o, o)), m.third.w * summed * (1.0 + 1e-6) + slack.y)
             << "node " << k << ", channel " << ch << ": spread";
         EXPECT_GE(double(m.third[ch]), third[ch] - slack.z) << "node " << k << ", channel " << ch << ": third moment";
-        EXPECT_LE(double(m.third[ch]), third[ch] * (1.0 + 1e-6) + slack.z) << "node " << k << ": third moment, tight";
+        if (third_tight) {
+            EXPECT_LE(double(m.third[ch]), third[ch] * (1.0 + 1e-6) + slack.z) << "node " << k << ": third moment, tight";
+        }
     }
 }
 
-// Checks the tree's invariants below node k and returns the lights it holds.
-int check_subtree(const render::LightTreeNodes& t, uint32_t k, int depth, int& max_depth) {
+// Checks the tree's invariants below node k and returns the lights it holds; the third moments
+// tight below node index `loose_below` (check_moments).
+int check_subtree(const render::LightTreeNodes& t, uint32_t k, int depth, int& max_depth, uint32_t loose_below = 0) {
     const shared::GpuTreeNode& n = t.nodes[k];
     const int count = int(n.hi_count.w);
     max_depth = std::max(max_depth, depth);
@@ -87,7 +97,8 @@ int check_subtree(const render::LightTreeNodes& t, uint32_t k, int depth, int& m
         return count;
     }
     const shared::GpuTreeNode &a = t.nodes[2 * k], &b = t.nodes[2 * k + 1];
-    const int below = check_subtree(t, 2 * k, depth + 1, max_depth) + check_subtree(t, 2 * k + 1, depth + 1, max_depth);
+    const int below = check_subtree(t, 2 * k, depth + 1, max_depth, loose_below) +
+                      check_subtree(t, 2 * k + 1, depth + 1, max_depth, loose_below);
     EXPECT_EQ(count, below) << "node " << k;
     if (count == 0) return 0;
     for (const shared::GpuTreeNode* child : {&a, &b}) {
@@ -103,7 +114,7 @@ int check_subtree(const render::LightTreeNodes& t, uint32_t k, int depth, int& m
     EXPECT_TRUE(glm::all(glm::lessThanEqual(glm::vec3(n.lo_reach), rep)) &&
                 glm::all(glm::lessThanEqual(rep, glm::vec3(n.hi_count))))
         << "node " << k << "'s representative lies in its box";
-    if (count > 1) check_moments(t, k);
+    if (count > 1) check_moments(t, k, k >= loose_below);
     return count;
 }
 
@@ -545,6 +556,147 @@ TEST_F(LightTree, EveryLightWithARangeFallsBackToTheCulledListsExactly) {
     EXPECT_EQ(render_tree(s, 0.3).tree_fallback, "");
 }
 
+// `count` lights in a slab, of three colours, every seventh with a range, moved by `shift` times a
+// deterministic displacement of up to a unit.
+std::vector<scene::PointLight> slab_lights(int count, double shift) {
+    std::vector<scene::PointLight> lights;
+    for (int i = 0; i < count; ++i) {
+        const double u = std::sin(i * 12.9898) * 43758.5453, v = std::sin(i * 78.233) * 12345.6789;
+        const glm::dvec3 p(20.0 * (u - std::floor(u)) - 10.0, 0.5 + 2.0 * (v - std::floor(v)), std::cos(i * 0.37) * 10.0);
+        const glm::dvec3 move(std::sin(i * 1.3), std::cos(i * 2.1), std::sin(i * 0.7 + 1.0));
+        lights.push_back({p + shift * move,
+                          {1.0 + i % 3, 0.5 + 0.1 * (i % 5), 0.25},
+                          i % 7 == 0 ? std::optional<double>(3.0 + i % 4) : std::nullopt});
+    }
+    return lights;
+}
+
+// The light tree as the GPU holds it after `g`'s light_tree_build pass (the refit) has run.
+render::LightTreeNodes refitted_tree(const render::GpuScene& g) {
+    const gpu::Context& ctx = *gpu().ctx;
+    render::LightTreeRefitPass refit(ctx);
+    gpu::CommandRunner runner(ctx);
+    VkCommandBuffer cmd = runner.begin();
+    gpu::hand_over(cmd, render::LightTreeRefitPass::uses(*g.tree));
+    refit.record(cmd, *g.tree, g.lights);
+    gpu::hand_over(cmd, {{}, {{&g.tree->buffer, gpu::use::host_read}}});
+    runner.submit_and_wait();
+    render::LightTreeNodes t;
+    t.leaf_base = g.tree->leaf_base;
+    t.lights = g.tree->lights;
+    t.nodes.resize(2 * size_t(t.leaf_base));
+    t.spreads.resize(t.leaf_base);
+    void* mapped = nullptr;  // lavapipe's device memory is host-visible
+    EXPECT_EQ(vkMapMemory(ctx.device, g.tree->buffer.memory, 0, VK_WHOLE_SIZE, 0, &mapped), VK_SUCCESS);
+    if (!mapped) return t;
+    const char* bytes = static_cast<const char*>(mapped);
+    std::memcpy(t.nodes.data(), bytes, t.nodes.size() * sizeof(shared::GpuTreeNode));
+    std::memcpy(t.spreads.data(), bytes + t.nodes.size() * sizeof(shared::GpuTreeNode),
+                t.spreads.size() * sizeof(shared::GpuNodeSpread));
+    vkUnmapMemory(ctx.device, g.tree->buffer.memory);
+    return t;
+}
+
+// The tree refitted on the GPU to lights that moved holds, node by node, what its definition asks
+// of the lights its leaves hold now (check_subtree: counts, boxes, summed colours, the
+// representative in its box, the moments to float's rounding, ranges), over the topology the host
+// built for where they were. Its third moments, moved up from nodes of 2^TREE_REFIT_DIRECT_HEIGHT
+// leaves, bound the exact ones from above. Unmoved, the refit is the host's tree: the same boxes,
+// counts and ranges, colours and representatives to float's rounding.
+// Catches: a moment moved with the wrong sign or factor, a third moment that loses its bound, a
+// leaf given another light, a range or a count lost on the way up, a level refitted before the one
+// below it is written.
+TEST_F(LightTree, RefitOnTheGpuHoldsTheMovedLightsNodeByNode) {
+    if (!gpu().ctx->float64) GTEST_SKIP() << gpu().ctx->device_name() << " has no shaderFloat64";
+    const int count = 5000;  // leaf_base 8192: three levels above TREE_REFIT_DIRECT_HEIGHT
+    scene::Scene s = test_support::small_scene(16, 16);
+    s.point_lights = slab_lights(count, 0.0);
+    const glm::dvec3 origin = s.camera.position;
+    render::GpuScene g =
+        render::upload_scene(*gpu().ctx, std::make_shared<const scene::PreparedScene>(scene::prepare(s)), origin);
+    render::add_light_tree(*gpu().ctx, g);
+    ASSERT_TRUE(g.tree->refittable);
+    const render::LightTreeNodes host = render::build_light_tree(g.scene().point_lights, origin);
+    const uint32_t direct_top = host.leaf_base >> TREE_REFIT_DIRECT_HEIGHT;  // nodes below: summed over leaves
+
+    // Unmoved: the host's tree.
+    const render::GpuScene same = render::with_lights(*gpu().ctx, g, scene::prepare(s));
+    ASSERT_TRUE(same.tree_refit);
+    const render::LightTreeNodes unmoved = refitted_tree(same);
+    for (uint32_t k = 1; k < 2 * host.leaf_base; ++k) {
+        const shared::GpuTreeNode &a = host.nodes[k], &b = unmoved.nodes[k];
+        ASSERT_EQ(a.hi_count.w, b.hi_count.w) << "node " << k;
+        EXPECT_EQ(glm::vec3(a.lo_reach), glm::vec3(b.lo_reach)) << "node " << k;
+        EXPECT_EQ(glm::vec3(a.hi_count), glm::vec3(b.hi_count)) << "node " << k;
+        EXPECT_EQ(a.lo_reach.w, b.lo_reach.w) << "node " << k << ": reach";
+        EXPECT_EQ(a.position_range.w, b.position_range.w) << "node " << k << ": range";
+        for (int c = 0; c < 3; ++c) {
+            EXPECT_NEAR(a.color_type[c], b.color_type[c], 1e-6 * a.color_type[c]) << "node " << k;
+            EXPECT_NEAR(a.position_range[c], b.position_range[c], 1e-5 * (a.hi_count[c] - a.lo_reach[c]) + 1e-6)
+                << "node " << k << ": representative";
+        }
+    }
+    int depth = 0;
+    EXPECT_EQ(check_subtree(unmoved, 1, 0, depth, direct_top), count);
+
+    // Moved by up to a unit: every light in the leaf the host put it in, every node of the new places.
+    s.point_lights = slab_lights(count, 1.0);
+    const render::GpuScene moved = render::with_lights(*gpu().ctx, g, scene::prepare(s));
+    const render::LightTreeNodes refit = refitted_tree(moved);
+    EXPECT_EQ(check_subtree(refit, 1, 0, depth, direct_top), count);
+    int leaves = 0;
+    for (uint32_t j = 0; j < host.leaf_base; ++j) {
+        const shared::GpuTreeNode& leaf = refit.nodes[host.leaf_base + j];
+        EXPECT_EQ(leaf.hi_count.w, host.nodes[host.leaf_base + j].hi_count.w) << "leaf " << j;
+        if (leaf.hi_count.w == 0) continue;
+        ++leaves;
+        const uint32_t light = host.leaf_lights[j];
+        ASSERT_LT(light, uint32_t(count));
+        EXPECT_EQ(glm::vec3(leaf.position_range), glm::vec3(s.point_lights[light].position - origin)) << "leaf " << j;
+    }
+    EXPECT_EQ(leaves, count);
+    // How far above the exact third moment the moved-up bound lies, at the root (channel r).
+    double exact_third = 0;
+    const glm::dvec3 root(glm::vec3(refit.nodes[1].position_range));
+    for (const scene::PointLight& l : s.point_lights)
+        exact_third += glm::vec3(l.color).r * std::pow(glm::length(glm::dvec3(glm::vec3(l.position - origin)) - root), 3.0);
+    std::printf("refit of %d moved lights: the root's third moment %.3f times its exact value\n", count,
+                double(refit.spreads[1].third.r) / exact_third);
+    EXPECT_GE(double(refit.spreads[1].third.r), exact_third * (1 - 1e-6));
+}
+
+// A moving scene's frames with the refitted tree: each within its proven bound of the exact image
+// of its instant, and the light_tree_build pass timed in each.
+TEST_F(LightTree, FramesOfMovingLightsWithTheRefittedTreeHoldTheirBound) {
+    if (!gpu().ctx->float64) GTEST_SKIP() << gpu().ctx->device_name() << " has no shaderFloat64";
+    scene::Scene s = stress_scene(3000, 20.0, 64, 40);  // leaf_base 4096: two levels moved up
+    s.point_lights.clear();
+    scene::LightGenerator g;
+    g.count = 3000;
+    g.bounds_min = {-8.0, 0.4, -8.0};
+    g.bounds_max = {8.0, 2.5, 8.0};
+    g.intensity_max = 0.05;
+    g.motion = {scene::MotionKind::drift, 3.0};
+    s.light_generators = {g};
+    const std::vector<double> times = {0.0, 0.5, 1.5};
+    const auto at = [&](double t) {
+        scene::Scene moved = s;
+        moved.time = t;
+        moved.tree_error = 0.3;
+        return scene::prepare(moved);
+    };
+    render::RenderOptions options{render::Method::deferred_tree, int(times.size()), true, 1};
+    options.frame_scene = [&](int k) { return at(times[size_t(k)]); };
+    const render::Frame f = gpu().renderer->render(at(times[0]), options);
+    const bool timed = std::any_of(f.passes.begin(), f.passes.end(),
+                                   [](const render::PassTime& p) { return p.name == "light_tree_build"; });
+    EXPECT_TRUE(timed) << "the refit is a pass of the frame";
+    EXPECT_EQ(f.light_tree_host_build.min_ms, f.light_tree_host_build.max_ms) << "the host built once, at upload";
+    scene::Scene last = s;
+    last.time = times.back();
+    expect_bound_holds(check_bound(f, last), 0.3, "moving lights, the refitted tree");
+}
+
 TEST_F(LightTree, EveryTermAndSizeWithinTheBound) {
     // Fog, parallel lights, Blinn-Phong (also at m = 10000), polynomial attenuation and none;
     // odd sizes and one pixel.
@@ -584,7 +736,7 @@ TEST_F(LightTree, AtTheLoopLimit) {
             "%d lights: cut %.1f, overflow %d, own cuts %d (every light: %llu pixels), max rel %.2e, "
             "tree built in %.1f ms\n",
             count, f.stats.mean_lights_per_tile, f.stats.overflow_tiles, f.stats.own_cut_tiles,
-            static_cast<unsigned long long>(f.stats.all_lights_pixels), c.max_relative, f.light_tree_build.median_ms);
+            static_cast<unsigned long long>(f.stats.all_lights_pixels), c.max_relative, f.light_tree_host_build.median_ms);
         expect_bound_holds(c, 0.2, std::to_string(count) + " lights");
         static_assert(OWN_CUT_MIN_LIGHTS <= 65536);
         EXPECT_GT(f.stats.own_cut_pixels, 0u) << "pixels' own cuts over several light ranges";

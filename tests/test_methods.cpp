@@ -49,6 +49,7 @@ TEST(Methods, PassesFollowTheTable) {
         std::vector<std::string> expected;
         for (auto [on, name] : {std::pair{p.gbuffer, "gbuffer"},
                                 {p.culling, "culling"},
+                                {p.tree_build, "light_tree_build"},
                                 {p.light_cut, "light_cut"},
                                 {p.lighting, "lighting"},
                                 {p.forward_mode >= 0, "forward"}})

@@ -41,7 +41,8 @@ struct Row {
     int gbuffer_bytes_per_pixel = 0;
     int width = 0, height = 0;
     std::optional<PassTimes> gbuffer_ms, culling_ms, light_cut_ms;
-    std::optional<double> light_tree_build_ms;
+    std::optional<PassTimes> light_tree_build_ms;  // the GPU's refit of the tree (a pass)
+    std::optional<double> light_tree_host_ms;      // the host's build
     std::optional<PassTimes> lighting_ms, forward_ms;
     PassTimes total_ms;
     double wall_ms = 0, exposure = 0, rmse = 0;

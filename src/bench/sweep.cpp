@@ -447,7 +447,8 @@ Row measure(const SweepOptions& o, Configuration c, const scene::Scene& sized, T
     r.gbuffer_ms = pass_times(frame, "gbuffer");
     r.culling_ms = pass_times(frame, "culling");
     r.light_cut_ms = pass_times(frame, "light_cut");
-    r.light_tree_build_ms = only_if(tree, frame.light_tree_build.median_ms);
+    r.light_tree_build_ms = pass_times(frame, "light_tree_build");
+    r.light_tree_host_ms = only_if(tree, frame.light_tree_host_build.median_ms);
     r.lighting_ms = pass_times(frame, "lighting");
     r.forward_ms = pass_times(frame, "forward");
     r.total_ms = {frame.total.median_ms, frame.total.min_ms, frame.total.max_ms};

@@ -209,6 +209,10 @@ std::unique_ptr<Context> create_context(const ContextOptions& options) {
     features13.synchronization2 = VK_TRUE;
     features13.maintenance4 = VK_TRUE;  // required by 1.3; glslang's SPIR-V 1.6 uses LocalSizeId
     VkPhysicalDeviceFeatures2 features2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &features13};
+    VkPhysicalDeviceFeatures supported{};
+    vkGetPhysicalDeviceFeatures(ctx->physical_device, &supported);
+    ctx->float64 = supported.shaderFloat64 == VK_TRUE;
+    features2.features.shaderFloat64 = supported.shaderFloat64;
 
     std::vector<const char*> device_extensions = {VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME};
     if (ctx->surface) device_extensions.push_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);

@@ -41,6 +41,9 @@ struct Context {
     VkPhysicalDeviceMemoryProperties memory_properties{};
     PFN_vkCmdPushDescriptorSetKHR cmd_push_descriptor_set = nullptr;
     std::string driver_info;  // driver name and version string, for reports
+    // shaderFloat64, enabled where the device has it: the light tree's refit on the GPU sums in
+    // double as the host's build does (render/light_tree_refit_pass.h); without it the host rebuilds.
+    bool float64 = false;
     std::unique_ptr<ValidationCounts> validation = std::make_unique<ValidationCounts>();
 
     Context() = default;

@@ -8,6 +8,7 @@
 #include "gbuffer_frag.h"
 #include "gbuffer_vert.h"
 #include "light_cut_comp.h"
+#include "light_tree_refit_comp.h"
 #include "lighting_comp.h"
 #include "lighting_fp16_comp.h"
 #include "present_comp.h"
@@ -31,6 +32,7 @@ std::span<const uint32_t> cull_fine_comp() { return shader_cull_fine_comp; }
 std::span<const uint32_t> tile_surface_comp() { return shader_tile_surface_comp; }
 std::span<const uint32_t> tile_surface_fp16_comp() { return shader_tile_surface_fp16_comp; }
 std::span<const uint32_t> light_cut_comp() { return shader_light_cut_comp; }
+std::span<const uint32_t> light_tree_refit_comp() { return shader_light_tree_refit_comp; }
 std::span<const uint32_t> forward_vert() { return shader_forward_vert; }
 std::span<const uint32_t> forward_frag() { return shader_forward_frag; }
 std::span<const uint32_t> lighting_comp() { return shader_lighting_comp; }

@@ -16,6 +16,7 @@ std::span<const uint32_t> cull_fine_comp();
 std::span<const uint32_t> tile_surface_comp();
 std::span<const uint32_t> tile_surface_fp16_comp();
 std::span<const uint32_t> light_cut_comp();
+std::span<const uint32_t> light_tree_refit_comp();
 std::span<const uint32_t> forward_vert();
 std::span<const uint32_t> forward_frag();
 std::span<const uint32_t> lighting_comp();

@@ -69,11 +69,13 @@ struct TreeBuilder {
     shared::GpuTreeNode* nodes;      // 2 x leaf_base, zeroed
     shared::GpuNodeSpread* spreads;  // leaf_base, zeroed
     shared::GpuNodeCone* cones;      // leaf_base, where some light is oriented; else null
+    uint32_t* leaf_lights;           // leaf_base, no_light where empty; or null
     uint32_t leaf_base;
 
     // Node k holds order[first, last); its subtree has `slots` leaves (a power of two).
     void build(uint32_t k, uint32_t first, uint32_t last, uint32_t slots) {
         if (first == last) return;  // empty: the zero node (count 0)
+        if (slots == 1 && leaf_lights) leaf_lights[k - leaf_base] = order[first];
         if (slots > 1) {
             glm::vec3 lo(3e38f), hi(-3e38f);
             for (uint32_t i = first; i < last; ++i) {
@@ -187,13 +189,14 @@ bool any_oriented(const std::vector<scene::PointLight>& lights) {
 }
 
 // Builds the tree of `lights` into `nodes` (2 x leaf_base_for(lights)), `spreads` and, where some
-// light is oriented, `cones` (leaf_base_for(lights) each), all zeroed.
+// light is oriented, `cones` (leaf_base_for(lights) each), all zeroed; where `leaf_lights` is not
+// null, which light each leaf holds into it (leaf_base_for(lights), filled with no_light).
 void build_tree_into(const std::vector<scene::PointLight>& lights, glm::dvec3 origin, shared::GpuTreeNode* nodes,
-                     shared::GpuNodeSpread* spreads, shared::GpuNodeCone* cones) {
+                     shared::GpuNodeSpread* spreads, shared::GpuNodeCone* cones, uint32_t* leaf_lights) {
     std::vector<glm::vec3> position(lights.size());
     for (size_t i = 0; i < lights.size(); ++i) position[i] = glm::vec3(lights[i].position - origin);
     const uint32_t leaf_base = leaf_base_for(lights.size());
-    TreeBuilder b{position, lights, std::vector<uint32_t>(lights.size()), nodes, spreads, cones, leaf_base};
+    TreeBuilder b{position, lights, std::vector<uint32_t>(lights.size()), nodes, spreads, cones, leaf_lights, leaf_base};
     std::iota(b.order.begin(), b.order.end(), 0u);
     b.build(1, 0, uint32_t(lights.size()), leaf_base);
 }
@@ -207,7 +210,9 @@ LightTreeNodes build_light_tree(const std::vector<scene::PointLight>& lights, gl
     out.nodes.resize(2 * size_t(out.leaf_base));
     out.spreads.resize(out.leaf_base);
     if (any_oriented(lights)) out.cones.resize(out.leaf_base);
-    build_tree_into(lights, origin, out.nodes.data(), out.spreads.data(), out.cones.empty() ? nullptr : out.cones.data());
+    out.leaf_lights.assign(out.leaf_base, no_light);
+    build_tree_into(lights, origin, out.nodes.data(), out.spreads.data(), out.cones.empty() ? nullptr : out.cones.data(),
+                    out.leaf_lights.data());
     return out;
 }
 
@@ -228,18 +233,32 @@ LightTree upload_light_tree(const gpu::Context& ctx, const scene::Scene& scene, 
     const size_t node_bytes = 2 * size_t(out.leaf_base) * sizeof(shared::GpuTreeNode);
     const size_t spread_bytes = size_t(out.leaf_base) * sizeof(shared::GpuNodeSpread);
     const size_t cone_bytes = out.oriented ? size_t(out.leaf_base) * sizeof(shared::GpuNodeCone) : 0;
+    out.refittable =
+        ctx.float64 && !out.oriented && node_bytes + spread_bytes <= ctx.properties.limits.maxStorageBufferRange;
+    std::vector<uint32_t> leaf_lights(out.refittable ? out.leaf_base : 0, no_light);
+    // The refit writes it as a storage buffer (light_tree_refit.comp), the walks read its texels.
+    const VkBufferUsageFlags usage =
+        VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT | (out.refittable ? VK_BUFFER_USAGE_STORAGE_BUFFER_BIT : 0);
     out.buffer = gpu::create_filled_buffer(
-        ctx, node_bytes + spread_bytes + cone_bytes, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
-        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, [&](void* memory) {
+        ctx, node_bytes + spread_bytes + cone_bytes, usage, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+        VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, [&](void* memory) {
             const auto start = std::chrono::steady_clock::now();
             char* bytes = static_cast<char*>(memory);
             build_tree_into(
                 scene.point_lights, origin, reinterpret_cast<shared::GpuTreeNode*>(bytes),
                 reinterpret_cast<shared::GpuNodeSpread*>(bytes + node_bytes),
-                out.oriented ? reinterpret_cast<shared::GpuNodeCone*>(bytes + node_bytes + spread_bytes) : nullptr);
+                out.oriented ? reinterpret_cast<shared::GpuNodeCone*>(bytes + node_bytes + spread_bytes) : nullptr,
+                leaf_lights.empty() ? nullptr : leaf_lights.data());
             out.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
         });
     out.view = gpu::create_texel_view(ctx, out.buffer, VK_FORMAT_R32G32B32A32_SFLOAT);
+    if (out.refittable) {
+        out.leaf_lights = gpu::upload_buffer(ctx, std::move(leaf_lights), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                                             VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+        const size_t records = std::max<size_t>(1, 2 * size_t(out.leaf_base >> TREE_REFIT_DIRECT_HEIGHT));
+        out.moments = gpu::create_buffer(ctx, records * TREE_REFIT_RECORD * sizeof(double),
+                                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, gpu::BufferMemory::gpu_only);
+    }
     return out;
 }
 

@@ -1,5 +1,6 @@
 // The light tree of the deferred-tree method (docs/methods.md): a bounding-volume hierarchy over
-// the point lights, built on the host whenever the scene is uploaded, that the cut pass walks.
+// the point lights, built on the host whenever the scene is uploaded, that the cut pass walks; for
+// lights that move, refitted on the GPU over the same topology (render/light_tree_refit_pass.h).
 #pragma once
 
 #include <cstdint>
@@ -21,11 +22,14 @@ namespace render {
 // GpuNodeSpread k for the nodes above the leaves (k < leaf_base), which alone have a spread.
 struct LightTreeNodes {
     std::vector<shared::GpuTreeNode> nodes;
+    std::vector<uint32_t> leaf_lights;  // leaf slot -> the light it holds, or no_light (the topology)
     std::vector<shared::GpuNodeSpread> spreads;
     std::vector<shared::GpuNodeCone> cones;  // as spreads, where some light is oriented; else empty
     uint32_t leaf_base = 1;                  // a power of two, at least the point light count
     uint32_t lights = 0;                     // point lights in the tree
 };
+
+inline constexpr uint32_t no_light = 0xFFFFFFFFu;  // an empty leaf (LightTreeNodes::leaf_lights)
 
 // Splits the lights at the median of their box's longest axis, recursively, into a complete
 // binary tree (each half padded with empty leaves): balanced, so the depth is log2 of the light
@@ -39,6 +43,11 @@ struct LightTree {
     uint32_t leaf_base = 1, lights = 0;
     bool oriented = false;  // some light is oriented: the buffer holds the nodes' cones
     double build_ms = 0;    // host time of build_light_tree
+    // For the refit on the GPU (render/light_tree_refit_pass.h), where the device can (shaderFloat64,
+    // the tree within one storage buffer) and no light is oriented (the refit makes no cones):
+    // which light each leaf holds, and the double moments of the nodes the refit moves up.
+    bool refittable = false;
+    gpu::Buffer leaf_lights, moments;
 };
 LightTree upload_light_tree(const gpu::Context& ctx, const scene::Scene& scene, glm::dvec3 origin);
 

@@ -9,36 +9,40 @@ namespace render {
 namespace {
 
 constexpr MethodInfo method_table[] = {
-    {Method::deferred, "deferred", "G-buffer, tiled light culling, compute lighting", {true, true, false, true, -1}, '5'},
+    {Method::deferred,
+     "deferred",
+     "G-buffer, tiled light culling, compute lighting",
+     {true, true, false, false, true, -1},
+     '5'},
     {Method::deferred_naive,
      "deferred-naive",
      "G-buffer, compute lighting, every light at every pixel",
-     {true, false, false, true, -1},
+     {true, false, false, false, true, -1},
      '4'},
     {Method::deferred_tree,
      "deferred-tree",
      "G-buffer, per tile a light tree cut each pixel proves within --error",
-     {true, false, true, true, -1},
+     {true, false, true, true, true, -1},
      '7'},
     {Method::reference,
      "reference",
      "G-buffer, lit by the CPU double-precision model (slow)",
-     {true, false, false, false, -1},
+     {true, false, false, false, false, -1},
      '6'},
     {Method::flat,
      "flat",
      "forward: the model per vertex, one colour per triangle",
-     {false, false, false, false, FORWARD_FLAT},
+     {false, false, false, false, false, FORWARD_FLAT},
      '1'},
     {Method::gouraud,
      "gouraud",
      "forward: the model per vertex, colours interpolated",
-     {false, false, false, false, FORWARD_GOURAUD},
+     {false, false, false, false, false, FORWARD_GOURAUD},
      '2'},
     {Method::forward_phong,
      "forward-phong",
      "forward: normals interpolated, the model per fragment",
-     {false, false, false, false, FORWARD_PHONG},
+     {false, false, false, false, false, FORWARD_PHONG},
      '3'},
 };
 
@@ -90,6 +94,7 @@ std::vector<std::string> pass_names(Method method) {
     std::vector<std::string> names;
     if (m.gbuffer) names.push_back("gbuffer");
     if (m.culling) names.push_back("culling");
+    if (m.tree_build) names.push_back("light_tree_build");
     if (m.light_cut) names.push_back("light_cut");
     if (m.lighting) names.push_back("lighting");
     if (m.forward_mode >= 0) names.push_back("forward");

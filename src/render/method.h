@@ -24,8 +24,10 @@ enum class Method {
 
 // The passes a method runs, in this order.
 struct MethodPasses {
-    bool gbuffer, culling, light_cut, lighting;  // deferred passes (culling and light_cut fill the tile lists)
-    int forward_mode;                            // FORWARD_*, or -1: no forward pass
+    // Deferred passes: culling and light_cut fill the tile lists; tree_build refits the light tree
+    // on the GPU where the lights moved (render/light_tree_refit_pass.h).
+    bool gbuffer, culling, tree_build, light_cut, lighting;
+    int forward_mode;  // FORWARD_*, or -1: no forward pass
 };
 
 struct MethodInfo {
@@ -48,6 +50,7 @@ std::string method_help(std::string_view indent);
 bool is_deferred(Method method);      // has a G-buffer (and so a GBufferContents in its Frame)
 bool uses_tile_lists(Method method);  // culling or a light cut fills per-tile lists
 MethodPasses method_passes(Method method);
-std::vector<std::string> pass_names(Method method);  // "gbuffer", "culling", "light_cut", "lighting", "forward"
+// "gbuffer", "culling", "light_tree_build", "light_cut", "lighting", "forward"
+std::vector<std::string> pass_names(Method method);
 
 }  // namespace render

@@ -14,6 +14,7 @@
 #include "render/frame_params.h"
 #include "render/gbuffer_pass.h"
 #include "render/light_cut_pass.h"
+#include "render/light_tree_refit_pass.h"
 #include "render/lighting_pass.h"
 #include "render/readback_target.h"
 #include "render/reference_shading.h"
@@ -111,6 +112,7 @@ void summarise_error_bound(const std::vector<float>& bound, const GBufferContent
 struct Renderer::Passes {
     GBufferPass gbuffer;
     CullingPass culling;
+    LightTreeRefitPass tree_refit;
     LightCutPass light_cut;
     LightingPass lighting;
     ForwardPass forward;
@@ -118,8 +120,8 @@ struct Renderer::Passes {
 
 Renderer::Renderer(const gpu::Context& ctx)
     : ctx_(ctx),
-      passes_(std::make_unique<Passes>(
-          Passes{GBufferPass(ctx), CullingPass(ctx), LightCutPass(ctx), LightingPass(ctx), ForwardPass(ctx)})) {}
+      passes_(std::make_unique<Passes>(Passes{GBufferPass(ctx), CullingPass(ctx), LightTreeRefitPass(ctx),
+                                              LightCutPass(ctx), LightingPass(ctx), ForwardPass(ctx)})) {}
 
 Renderer::~Renderer() = default;
 
@@ -153,16 +155,28 @@ void Renderer::record(VkCommandBuffer cmd, const GpuScene& g, const ViewTargets&
             gpu::hand_over(cmd, CullingPass::uses(*t.gbuffer, *t.lists));
             passes_->culling.record(cmd, *t.gbuffer, g.lights, inputs.params, *t.lists);
         });
+    if (m.light_cut && !g.tree)
+        throw std::logic_error("deferred-tree recorded without the scene's light tree (add_light_tree)");
+    // The walks read the tree, which the light_tree_build pass may have written this frame.
+    const auto reading_tree = [&](gpu::PassUses uses) {
+        if (m.light_cut) uses.buffers.push_back({&g.tree->buffer, gpu::use::compute_read});
+        return uses;
+    };
+    if (m.tree_build)
+        timed(VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, [&] {
+            if (!g.tree_refit) return;  // the tree holds these lights already: nothing to build
+            gpu::hand_over(cmd, LightTreeRefitPass::uses(*g.tree));
+            passes_->tree_refit.record(cmd, *g.tree, g.lights);
+        });
     if (m.light_cut)
         timed(VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, [&] {
-            gpu::hand_over(cmd, LightCutPass::uses(*t.gbuffer, *t.lists));
-            if (!g.tree) throw std::logic_error("deferred-tree recorded without the scene's light tree (add_light_tree)");
+            gpu::hand_over(cmd, reading_tree(LightCutPass::uses(*t.gbuffer, *t.lists)));
             passes_->light_cut.record(cmd, *t.gbuffer, *g.tree, g.lights, inputs.params, *t.lists);
         });
     if (m.lighting)
         timed(VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, [&] {
-            gpu::hand_over(
-                cmd, LightingPass::uses(*t.gbuffer, *t.lists, inputs.stats, inputs.continued, *t.lit, *t.error_bound));
+            gpu::hand_over(cmd, reading_tree(LightingPass::uses(*t.gbuffer, *t.lists, inputs.stats, inputs.continued,
+                                                                *t.lit, *t.error_bound)));
             passes_->lighting.record(cmd, spec, *t.gbuffer, g.lights, inputs.params, *t.lists,
                                      m.light_cut ? &*g.tree : nullptr, inputs.stats, inputs.continued, *t.lit,
                                      *t.error_bound);
@@ -216,13 +230,14 @@ Frame Renderer::render(const scene::PreparedScene& prepared, const RenderOptions
     std::vector<std::vector<double>> pass_ms(names.size());
     std::vector<double> total_ms;
     const int warmup = std::max(options.warmup, 0);
-    std::vector<double> build_ms;
-    if (g.tree && !options.frame_scene) build_ms.push_back(g.tree->build_ms);
+    std::vector<double> build_ms;  // the host's builds: at upload, and where moved lights could not be refitted
+    if (g.tree) build_ms.push_back(g.tree->build_ms);
     for (int f = 0; f < warmup + options.frames; ++f) {
         if (f >= warmup && options.frame_scene) {
             // The previous frame is done (submit_and_wait): its buffers can go.
+            const std::shared_ptr<LightTree> before = g.tree;
             g = with_lights(ctx_, g, options.frame_scene(f - warmup));
-            if (g.tree) build_ms.push_back(g.tree->build_ms);
+            if (g.tree && g.tree != before) build_ms.push_back(g.tree->build_ms);
         }
         VkCommandBuffer cmd = runner.begin();
         if (f == warmup + options.frames - 1)
@@ -244,7 +259,7 @@ Frame Renderer::render(const scene::PreparedScene& prepared, const RenderOptions
     frame.height = s.height;
     frame.light_count = int(g.lights.count);
     frame.lights_below_cutoff = prepared.lights_below_cutoff();
-    frame.light_tree_build = summarise("light_tree_build", build_ms);
+    frame.light_tree_host_build = summarise("light_tree_host_build", build_ms);
     frame.frames = options.frames;
     frame.specialised = options.specialise;
     frame.gbuffer_fp16 = precision == GBufferPrecision::fp16;
@@ -260,7 +275,11 @@ Frame Renderer::render(const scene::PreparedScene& prepared, const RenderOptions
         frame.gbuffer.albedo = readback.albedo();
         frame.gbuffer.specular = readback.specular();
     }
-    for (size_t p = 0; p < names.size(); ++p) frame.passes.push_back(summarise(names[p], pass_ms[p]));
+    // A still scene's tree was built at upload: its light_tree_build pass did nothing, and is no pass
+    // of the frame (a refit ran only where the lights moved and the GPU could refit the tree).
+    const bool refitted = options.frame_scene && g.tree && g.tree->refittable;
+    for (size_t p = 0; p < names.size(); ++p)
+        if (names[p] != "light_tree_build" || refitted) frame.passes.push_back(summarise(names[p], pass_ms[p]));
     frame.total = summarise("total", total_ms);
     frame.color.resize(pixels * 4);
     if (targets.color()) {

@@ -87,7 +87,8 @@ struct RenderOptions {
     bool area_integrals = false;
     // Lights that move: the scene at timed frame k's instant (k = 0 .. frames - 1), with as many
     // lights as the scene render() is given, which the warm-up frames show. Each timed frame
-    // uploads its lights and rebuilds the light tree (Frame::light_tree_build); the frame read back
+    // uploads its lights, and the light tree is refitted to them (the light_tree_build pass) or
+    // rebuilt on the host (Frame::light_tree_host_build); the frame read back
     // is the last. Empty: the scene is still, uploaded once.
     std::function<scene::PreparedScene(int frame)> frame_scene;
 };
@@ -110,9 +111,10 @@ struct Frame {
     // estimates over the pixels, relative to the pixel (0 without area lights).
     bool area_integrals = false;
     double area_error = 0;
-    // Host time of building the light tree: the one at upload, or each timed frame's where the
-    // lights move (RenderOptions::frame_scene); all 0 without a tree.
-    PassTime light_tree_build;
+    // Host time of building the light tree: at upload, and in each timed frame where the lights
+    // move (RenderOptions::frame_scene) and the GPU cannot refit it (LightTree::refittable); all 0
+    // without a tree. The GPU's refit is the light_tree_build pass.
+    PassTime light_tree_host_build;
     std::vector<float> color;  // RGBA linear radiance after fog; A = coverage
     // deferred-tree: per pixel, the proven bound of |tree - exact| / exact in every channel (0
     // where the pixel's sum is exact); empty for the other methods.

@@ -160,11 +160,12 @@ nlohmann::json timings_report(const Frame& frame, const RunInfo& run, double png
                         {"gbuffer_fallback", frame.gbuffer_fallback.empty() ? nlohmann::json(nullptr)
                                                                             : nlohmann::json(frame.gbuffer_fallback)}};
     j["lights_below_cutoff"] = frame.lights_below_cutoff;
-    if (frame.method == Method::deferred_tree)  // built on the host, not a GPU pass: not in passes_ms
-        j["light_tree_build"] = {{"on", "host"},
-                                 {"median_ms", frame.light_tree_build.median_ms},
-                                 {"min_ms", frame.light_tree_build.min_ms},
-                                 {"max_ms", frame.light_tree_build.max_ms}};
+    // The host's build at upload (and where moved lights could not be refitted on the GPU): not a GPU
+    // pass, so not in passes_ms, where light_tree_build is the GPU's refit.
+    if (frame.method == Method::deferred_tree)
+        j["light_tree_host_build"] = {{"median_ms", frame.light_tree_host_build.median_ms},
+                                      {"min_ms", frame.light_tree_host_build.min_ms},
+                                      {"max_ms", frame.light_tree_host_build.max_ms}};
 
     if (sampled) {
         nlohmann::json c = {{"pixels_requested", sampled->requested},

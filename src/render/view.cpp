@@ -12,11 +12,11 @@ namespace render {
 GpuScene upload_scene(const gpu::Context& ctx, std::shared_ptr<const scene::PreparedScene> scene, glm::dvec3 origin) {
     auto geometry = std::make_shared<const SceneGeometry>(upload_geometry(ctx, scene->scene(), origin));
     LightBuffer lights = upload_lights(ctx, scene->scene(), origin);
-    return {std::move(scene), origin, std::move(geometry), std::move(lights), std::nullopt};
+    return {std::move(scene), origin, std::move(geometry), std::move(lights), nullptr};
 }
 
 void add_light_tree(const gpu::Context& ctx, GpuScene& g) {
-    if (!g.tree) g.tree = upload_light_tree(ctx, g.scene(), g.origin);
+    if (!g.tree) g.tree = std::make_shared<LightTree>(upload_light_tree(ctx, g.scene(), g.origin));
 }
 
 GpuScene with_lights(const gpu::Context& ctx, const GpuScene& g, scene::PreparedScene moved) {
@@ -26,8 +26,13 @@ GpuScene with_lights(const gpu::Context& ctx, const GpuScene& g, scene::Prepared
         throw std::logic_error("with_lights: the moved scene has other lights than the uploaded one");
     LightBuffer lights = upload_lights(ctx, s, g.origin);
     GpuScene out{std::make_shared<const scene::PreparedScene>(std::move(moved)), g.origin, g.geometry, std::move(lights),
-                 std::nullopt};
-    if (g.tree) add_light_tree(ctx, out);
+                 nullptr};
+    if (g.tree && g.tree->refittable) {
+        out.tree = g.tree;
+        out.tree_refit = true;
+    } else if (g.tree) {
+        add_light_tree(ctx, out);
+    }
     return out;
 }
 

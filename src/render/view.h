@@ -34,7 +34,11 @@ struct GpuScene {
     LightBuffer lights;
     // Of the point lights, for deferred-tree: built by add_light_tree when a method first needs it
     // (other methods do not pay for it: 37 ms at 65536 lights).
-    std::optional<LightTree> tree;
+    // Shared by the copies with_lights makes where the GPU refits it to their lights (tree_refit).
+    std::shared_ptr<LightTree> tree;
+    // The tree holds the lights of an earlier copy: the light_tree_build pass refits it to these
+    // (render/light_tree_refit_pass.h) in every frame recorded with this copy.
+    bool tree_refit = false;
 
     const scene::Scene& scene() const { return prepared->scene(); }
 };
@@ -43,8 +47,9 @@ GpuScene upload_scene(const gpu::Context& ctx, std::shared_ptr<const scene::Prep
 // Builds and uploads g.tree unless it is there already.
 void add_light_tree(const gpu::Context& ctx, GpuScene& g);
 // `g` with the lights of `moved` (the same scene at another time: as many lights, the same
-// geometry), its light tree rebuilt where it had one. `g`'s own buffers are left for the frames
-// that still read them.
+// geometry). Where `g` has a light tree, the copy shares it to be refitted on the GPU (tree_refit)
+// where the tree allows (LightTree::refittable), else has one rebuilt on the host. `g`'s own
+// light buffer is left for the frames that still read it.
 GpuScene with_lights(const gpu::Context& ctx, const GpuScene& g, scene::PreparedScene moved);
 
 struct ViewTargets {

@@ -546,6 +546,8 @@ void Viewer::record_frame(FrameSlot& slot, ViewEntry& view, VkExtent2D extent, u
         window_target.record(slot.cmd, {view.targets, *slot.inputs});
     } else {
         renderer_->record(slot.cmd, *gpu_scene_, view.targets, shading, *slot.inputs, *slot.timestamps, window_target);
+        // Refitted to these lights in this frame, which the later frames follow on the queue.
+        if (render::method_passes(view.targets.method).tree_build) gpu_scene_->tree_refit = false;
     }
     // A screenshot also keeps what the window shows: the picture, then the picture with the overlay.
     const bool capturing = !pending_screenshot_.empty() && swapchain_->readable();
