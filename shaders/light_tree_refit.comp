@@ -16,10 +16,15 @@ layout(set = 0, binding = 0) uniform samplerBuffer lights;  // GpuLight: two tex
 layout(set = 0, binding = 1, std430) readonly buffer LeafLights {
     uint leaf_light[];  // leaf slot -> light index; NO_LIGHT for an empty leaf
 };
-layout(set = 0, binding = 2, std430) buffer Tree {
-    vec4 texel[];  // the nodes, then their spreads (GpuTreeNode, GpuNodeSpread)
+// The tree's texel buffer as two storage buffers, each within maxStorageBufferRange (128 MiB on
+// lavapipe: the nodes of a million lights fill it).
+layout(set = 0, binding = 2, std430) buffer TreeNodes {
+    vec4 node[];  // GpuTreeNode
 };
-layout(set = 0, binding = 3, std430) buffer Moments {
+layout(set = 0, binding = 3, std430) buffer TreeSpreads {
+    vec4 spread[];  // GpuNodeSpread, after the nodes
+};
+layout(set = 0, binding = 4, std430) buffer Moments {
     double moment[];  // TREE_REFIT_RECORD a node, for the nodes at TREE_REFIT_DIRECT_HEIGHT and above
 };
 layout(push_constant) uniform Push {
@@ -29,7 +34,7 @@ layout(push_constant) uniform Push {
 const uint NO_LIGHT = 0xFFFFFFFFu;
 
 uint node_texel(uint k, uint i) { return TREE_NODE_TEXELS * k + i; }
-uint spread_texel(uint k, uint i) { return 2u * TREE_NODE_TEXELS * level.leaf_base + TREE_SPREAD_TEXELS * k + i; }
+uint spread_texel(uint k, uint i) { return TREE_SPREAD_TEXELS * k + i; }
 
 // The nearest float at or above x >= 0, as render/light_tree.cpp's rounded_up.
 float rounded_up(double x) {
@@ -105,39 +110,39 @@ Moments3 no_moments() {
 
 void write_node(uint k, Sums s, vec3 rep) {
     if (s.count == 0u) {
-        for (uint i = 0u; i < TREE_NODE_TEXELS; ++i) texel[node_texel(k, i)] = vec4(0.0);
+        for (uint i = 0u; i < TREE_NODE_TEXELS; ++i) node[node_texel(k, i)] = vec4(0.0);
         return;
     }
     float reach_w = s.limited && s.unlimited ? TREE_REACH_MIXED : s.limited ? s.reach : TREE_REACH_UNLIMITED;
     float type = s.count == 1u ? s.single_color.w : float(LIGHT_POINT);
     vec3 color = s.count == 1u ? s.single_color.rgb : vec3(s.color);
-    texel[node_texel(k, 0u)] = vec4(rep, s.limited ? s.shortest : 0.0);
-    texel[node_texel(k, 1u)] = vec4(color, type);
-    texel[node_texel(k, 2u)] = vec4(s.lo, reach_w);
-    texel[node_texel(k, 3u)] = vec4(s.hi, float(s.count));
+    node[node_texel(k, 0u)] = vec4(rep, s.limited ? s.shortest : 0.0);
+    node[node_texel(k, 1u)] = vec4(color, type);
+    node[node_texel(k, 2u)] = vec4(s.lo, reach_w);
+    node[node_texel(k, 3u)] = vec4(s.hi, float(s.count));
 }
 
 // GpuNodeSpread of node k (k < leaf_base): the moments in float and the rounding's bounds per unit
 // of each channel's colour; zero for fewer than two lights.
 void write_spread(uint k, Sums s, Moments3 m) {
     if (s.count < 2u) {
-        for (uint i = 0u; i < TREE_SPREAD_TEXELS; ++i) texel[spread_texel(k, i)] = vec4(0.0);
+        for (uint i = 0u; i < TREE_SPREAD_TEXELS; ++i) spread[spread_texel(k, i)] = vec4(0.0);
         return;
     }
     double first_rounding = 0.0, spread_rounding = 0.0;
     vec3 first_z;
     for (uint ch = 0u; ch < 3u; ++ch) {
         vec3 f = vec3(m.first[ch]), dg = vec3(m.diagonal[ch]), of = vec3(m.off[ch]);
-        texel[spread_texel(k, 2u * ch)] = vec4(dg, f.x);
-        texel[spread_texel(k, 2u * ch + 1u)] = vec4(of, f.y);
+        spread[spread_texel(k, 2u * ch)] = vec4(dg, f.x);
+        spread[spread_texel(k, 2u * ch + 1u)] = vec4(of, f.y);
         first_z[ch] = f.z;
         if (s.color[ch] <= 0.0) continue;
         first_rounding = max(first_rounding, length(dvec3(f) - m.first[ch]) / s.color[ch]);
         dvec3 e = dvec3(dg) - m.diagonal[ch], o = dvec3(of) - m.off[ch];
         spread_rounding = max(spread_rounding, sqrt(dot(e, e) + 2.0 * dot(o, o)) / s.color[ch]);
     }
-    texel[spread_texel(k, 6u)] = vec4(first_z, rounded_up(first_rounding));
-    texel[spread_texel(k, 7u)] =
+    spread[spread_texel(k, 6u)] = vec4(first_z, rounded_up(first_rounding));
+    spread[spread_texel(k, 7u)] =
         vec4(rounded_up(m.third.x), rounded_up(m.third.y), rounded_up(m.third.z), rounded_up(spread_rounding));
 }
 
@@ -203,8 +208,8 @@ void refit_from_children(uint k) {
     vec3 child_rep[2];
     for (uint i = 0u; i < 2u; ++i) {
         uint c = 2u * k + i;
-        vec4 position_range = texel[node_texel(c, 0u)], lo_reach = texel[node_texel(c, 2u)];
-        vec4 hi_count = texel[node_texel(c, 3u)];
+        vec4 position_range = node[node_texel(c, 0u)], lo_reach = node[node_texel(c, 2u)];
+        vec4 hi_count = node[node_texel(c, 3u)];
         child_count[i] = uint(hi_count.w);
         child_rep[i] = position_range.xyz;
         if (child_count[i] == 0u) continue;
@@ -222,7 +227,7 @@ void refit_from_children(uint k) {
         }
         s.count += child_count[i];
         s.single_position = position_range;
-        s.single_color = texel[node_texel(c, 1u)];
+        s.single_color = node[node_texel(c, 1u)];
         uint at = TREE_REFIT_RECORD * c;
         for (uint j = 0u; j < 3u; ++j) {
             s.color[j] += moment[at + j];

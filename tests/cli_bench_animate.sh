@@ -12,7 +12,7 @@ failed=0
 . "$(dirname "$0")/cli_bench_study.sh"
 refuse "--animate with --frames" "without --frames" --quick --animate 3 --frames 2
 refuse "--animate 0" "--animate" --quick --animate 0
-refuse "--animate with the scale study" "stand still" --scenes scale --animate 3
+refuse "--animate with the area study" "stand still" --scenes area --animate 3
 
 sweep=(--scene "$source_dir/assets/moving_lights.json" --methods deferred-tree,deferred-naive --lights 512
        --tessellation 8 --error 0.3 --size 64x36 --no-report --validate)

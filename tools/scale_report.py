@@ -22,7 +22,7 @@ import report  # noqa: E402  (the bench report's chart style and HTML helpers)
 from report import ReportError, esc, fmt, warn  # noqa: E402
 
 SCHEMA_VERSION = 1
-PASSES = ["gbuffer", "culling", "light_cut", "lighting"]
+PASSES = ["gbuffer", "culling", "light_tree_build", "light_cut", "lighting"]
 
 
 def number(d: dict, key: str) -> float | None:
@@ -110,7 +110,7 @@ def chart(plt, out_dir: Path, data: dict) -> list[str]:
 
 
 ROW_COLUMNS = [("lights", "lights"), ("method", "method"), ("gbuffer", "gbuffer ms"), ("light_cut", "light_cut ms"),
-               ("culling", "culling ms"), ("lighting", "lighting ms"), ("light_tree_host_ms", "tree build on the host ms"),
+               ("culling", "culling ms"), ("light_tree_build", "tree refit ms"), ("lighting", "lighting ms"), ("light_tree_host_ms", "tree build on the host ms"),
                ("evaluations", "light evaluations"), ("peak_rss_mb", "peak RSS MB"),
                ("sampled_max_relative", "sampled max relative"), ("sampled_mean_relative", "sampled mean relative"),
                ("error_bound_max", "proven bound max"), ("sampled_over_bound", "sampled pixels over the bound")]

@@ -74,8 +74,10 @@ std::string bench_help() {
            "  --animate N          instead of --frames: N frames of the lights' motion (the generators'\n"
            "                       motion, docs/scene-format.md), 1/30 s apart and ending at the scene's\n"
            "                       time, which the ground truth shows; each frame uploads its lights and\n"
-           "                       rebuilds the light tree (light_tree_build_ms: their median). Lights\n"
-           "                       that stand still are rebuilt all the same (a warning says so)\n"
+           "                       deferred-tree refits its light tree to them on the GPU (the\n"
+           "                       light_tree_build pass). Lights that stand still are refitted all the\n"
+           "                       same (a warning says so). With --scenes scale: the study's lights\n"
+           "                       drift (at up to 2 units/s), the sampled check of the last frame\n"
            "  --device NAME        Vulkan device whose name contains NAME\n"
            "  --out DIR            default: out/bench\n"
            "  --quick              a seconds-long sweep (tests)\n"
@@ -357,8 +359,8 @@ int run_bench(const std::vector<std::string>& args) {
                       {"scene", "scenes", "methods", "lights", "tessellation", "cutoff", "error", "density", "size",
                        "frames", "animate", "device", "max-memory", "out", "shard", "check-pixels"},
                       {"quick", "no-report", "validate", "roofline"});
-    if (auto names = flags.text("scenes"); flags.has("animate") && names && (*names == "area" || *names == "scale"))
-        throw CliError("--animate: not with --scenes " + *names + ", whose lights stand still");
+    if (auto names = flags.text("scenes"); flags.has("animate") && names && *names == "area")
+        throw CliError("--animate: not with --scenes area, whose lights stand still");
     if (auto names = flags.text("scenes");
         names && (*names == "area" || names->find("area,") != std::string::npos || names->ends_with(",area")))
         return *names == "area" ? area_study(flags)

@@ -109,6 +109,9 @@ int scale_study(const Flags& flags) {
     }
     if (auto size = flags.size("size", scene::max_image_edge)) std::tie(o.width, o.height) = *size;
     o.frames = int(flags.integer("frames", 1, 1000).value_or(o.frames));
+    o.animate = int(flags.integer("animate", 1, 1000).value_or(0));
+    if (o.animate > 0 && flags.has("frames"))
+        throw CliError("--animate N times the N frames of the lights' motion; give it without --frames");
     o.check_pixels = int(flags.integer("check-pixels", 1, 1 << 20).value_or(o.check_pixels));
     const scene::MemoryBudget budget = memory_budget(flags);
     const std::string name = "assets/many_lights.json";
@@ -135,7 +138,8 @@ int scale_study(const Flags& flags) {
                         {"scene", name},
                         {"width", o.width},
                         {"height", o.height},
-                        {"frames", o.frames},
+                        {"frames", o.animate > 0 ? o.animate : o.frames},
+                        {"animate", o.animate > 0 ? nlohmann::json(o.animate) : nlohmann::json(nullptr)},
                         {"check_pixels", o.check_pixels}};
     j.update(study);
     io::write_json(staging.file("scale.json"), j);

@@ -61,6 +61,7 @@ nlohmann::json run_scale_study(const gpu::Context& ctx, const scene::Scene& base
         scene::Scene s = base;
         s.width = o.width, s.height = o.height;
         scene::replace_lights(s, count);
+        if (o.animate > 0) s.light_generators[0].motion = {scene::MotionKind::drift, 2.0};
         s.attenuation.cutoff = 0.0;  // every light at full reach: the image the sampled check holds it to
         s.tree_error = o.tree_error;
         const auto prepare_start = std::chrono::steady_clock::now();
@@ -74,7 +75,16 @@ nlohmann::json run_scale_study(const gpu::Context& ctx, const scene::Scene& base
             progress(k++, total, std::to_string(count) + " lights, " + name);
             const auto start = std::chrono::steady_clock::now();
             // One untimed frame first: pipelines compile at their first use.
-            const render::Frame f = renderer.render(prepared, {method, o.frames, true, 1});
+            render::RenderOptions options{method, o.frames, true, 1};
+            if (o.animate > 0) {
+                options.frames = o.animate;
+                options.frame_scene = [&](int frame) {
+                    scene::Scene moved = s;
+                    moved.time = -double(o.animate - 1 - frame) / 30.0;
+                    return scene::prepare(std::move(moved));
+                };
+            }
+            const render::Frame f = renderer.render(prepared, options);
             const double render_ms =
                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
             const render::SampledCheck check = render::check_sampled_pixels(f, prepared.scene(), o.check_pixels);

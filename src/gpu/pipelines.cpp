@@ -221,9 +221,10 @@ DescriptorWrites& DescriptorWrites::uniform_buffer(uint32_t binding, VkBuffer bu
     return *this;
 }
 
-DescriptorWrites& DescriptorWrites::storage_buffer(uint32_t binding, VkBuffer buffer) {
+DescriptorWrites& DescriptorWrites::storage_buffer(uint32_t binding, VkBuffer buffer, VkDeviceSize offset,
+                                                   VkDeviceSize range) {
     add(binding, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER).pBufferInfo =
-        &buffers_.emplace_back(VkDescriptorBufferInfo{buffer, 0, VK_WHOLE_SIZE});
+        &buffers_.emplace_back(VkDescriptorBufferInfo{buffer, offset, range});
     return *this;
 }
 
@@ -260,7 +261,7 @@ DescriptorWrites descriptors_in_order(const Pipeline& pipeline, std::initializer
                                  "; the descriptor written to it is not");
         switch (it->descriptorType) {
             case VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER: writes.uniform_buffer(binding, d.buffer); break;
-            case VK_DESCRIPTOR_TYPE_STORAGE_BUFFER: writes.storage_buffer(binding, d.buffer); break;
+            case VK_DESCRIPTOR_TYPE_STORAGE_BUFFER: writes.storage_buffer(binding, d.buffer, d.offset, d.range); break;
             case VK_DESCRIPTOR_TYPE_STORAGE_IMAGE: writes.storage_image(binding, d.view); break;
             case VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER: writes.texel_buffer(binding, d.texel_view); break;
             default: writes.sampled_image(binding, d.sampler, d.view); break;

@@ -88,7 +88,9 @@ public:
     DescriptorWrites& operator=(const DescriptorWrites&) = delete;
 
     DescriptorWrites& uniform_buffer(uint32_t binding, VkBuffer buffer);
-    DescriptorWrites& storage_buffer(uint32_t binding, VkBuffer buffer);
+    // `range` bytes from `offset` (VK_WHOLE_SIZE: the rest).
+    DescriptorWrites& storage_buffer(uint32_t binding, VkBuffer buffer, VkDeviceSize offset = 0,
+                                     VkDeviceSize range = VK_WHOLE_SIZE);
     DescriptorWrites& storage_image(uint32_t binding, VkImageView view);  // in GENERAL layout
     DescriptorWrites& texel_buffer(uint32_t binding, VkBufferView view);
     DescriptorWrites& sampled_image(uint32_t binding, VkSampler sampler, VkImageView view);  // SHADER_READ_ONLY_OPTIMAL
@@ -106,10 +108,12 @@ private:
 struct Descriptor {
     enum class Kind { buffer, image, texel_buffer, sampled_image } kind;
     VkBuffer buffer = VK_NULL_HANDLE;
+    VkDeviceSize offset = 0, range = VK_WHOLE_SIZE;  // of `buffer` (a storage buffer's part)
     VkImageView view = VK_NULL_HANDLE;
     VkBufferView texel_view = VK_NULL_HANDLE;
     VkSampler sampler = VK_NULL_HANDLE;
     Descriptor(VkBuffer b) : kind(Kind::buffer), buffer(b) {}
+    Descriptor(VkBuffer b, VkDeviceSize o, VkDeviceSize r) : kind(Kind::buffer), buffer(b), offset(o), range(r) {}
     Descriptor(VkImageView v) : kind(Kind::image), view(v) {}
     Descriptor(VkBufferView t) : kind(Kind::texel_buffer), texel_view(t) {}
     Descriptor(VkSampler s, VkImageView v) : kind(Kind::sampled_image), view(v), sampler(s) {}

@@ -233,8 +233,10 @@ LightTree upload_light_tree(const gpu::Context& ctx, const scene::Scene& scene, 
     const size_t node_bytes = 2 * size_t(out.leaf_base) * sizeof(shared::GpuTreeNode);
     const size_t spread_bytes = size_t(out.leaf_base) * sizeof(shared::GpuNodeSpread);
     const size_t cone_bytes = out.oriented ? size_t(out.leaf_base) * sizeof(shared::GpuNodeCone) : 0;
-    out.refittable =
-        ctx.float64 && !out.oriented && node_bytes + spread_bytes <= ctx.properties.limits.maxStorageBufferRange;
+    // The refit binds the nodes and the spreads as a storage buffer each (light_tree_refit.comp).
+    const uint64_t storage_range = ctx.properties.limits.maxStorageBufferRange;
+    out.refittable = ctx.float64 && !out.oriented && node_bytes <= storage_range && spread_bytes <= storage_range &&
+                     node_bytes % ctx.properties.limits.minStorageBufferOffsetAlignment == 0;
     std::vector<uint32_t> leaf_lights(out.refittable ? out.leaf_base : 0, no_light);
     // The refit writes it as a storage buffer (light_tree_refit.comp), the walks read its texels.
     const VkBufferUsageFlags usage =

@@ -43,8 +43,9 @@ struct LightTree {
     uint32_t leaf_base = 1, lights = 0;
     bool oriented = false;  // some light is oriented: the buffer holds the nodes' cones
     double build_ms = 0;    // host time of build_light_tree
-    // For the refit on the GPU (render/light_tree_refit_pass.h), where the device can (shaderFloat64,
-    // the tree within one storage buffer) and no light is oriented (the refit makes no cones):
+    // For the refit on the GPU (render/light_tree_refit_pass.h), where the device can (shaderFloat64;
+    // the nodes, and the spreads, within a storage buffer each) and no light is oriented (the
+    // refit makes no cones):
     // which light each leaf holds, and the double moments of the nodes the refit moves up.
     bool refittable = false;
     gpu::Buffer leaf_lights, moments;

@@ -11,7 +11,7 @@ namespace {
 
 using namespace gpu::binding;
 constexpr gpu::Binding refit_bindings[] = {
-    {texels, "lights"}, {storage, "LeafLights"}, {storage, "Tree"}, {storage, "Moments"}};
+    {texels, "lights"}, {storage, "LeafLights"}, {storage, "TreeNodes"}, {storage, "TreeSpreads"}, {storage, "Moments"}};
 
 }  // namespace
 
@@ -26,8 +26,14 @@ void LightTreeRefitPass::record(VkCommandBuffer cmd, const LightTree& tree, cons
     if (!pipeline_)
         pipeline_ = create_compute_step(ctx_, "light_tree_refit", gpu::shaders::light_tree_refit_comp(), refit_bindings,
                                         sizeof(shared::TreeRefitLevel));
+    const VkDeviceSize node_bytes = 2 * VkDeviceSize(tree.leaf_base) * sizeof(shared::GpuTreeNode);
+    const VkDeviceSize spread_bytes = VkDeviceSize(tree.leaf_base) * sizeof(shared::GpuNodeSpread);
     bind_compute_step(ctx_, cmd, *pipeline_,
-                      {lights.view.view, tree.leaf_lights.buffer, tree.buffer.buffer, tree.moments.buffer});
+                      {lights.view.view,
+                       tree.leaf_lights.buffer,
+                       {tree.buffer.buffer, 0, node_bytes},
+                       {tree.buffer.buffer, node_bytes, spread_bytes},
+                       tree.moments.buffer});
     for (uint32_t height = 0; (tree.leaf_base >> height) >= 1; ++height) {
         const uint32_t nodes = tree.leaf_base >> height;
         if (height > 0) written_for_compute(cmd, {&tree.buffer, &tree.moments});  // the level below

@@ -236,7 +236,9 @@ Frame Renderer::render(const scene::PreparedScene& prepared, const RenderOptions
         if (f >= warmup && options.frame_scene) {
             // The previous frame is done (submit_and_wait): its buffers can go.
             const std::shared_ptr<LightTree> before = g.tree;
-            g = with_lights(ctx_, g, options.frame_scene(f - warmup));
+            scene::PreparedScene next = options.frame_scene(f - warmup);
+            g.prepared.reset();  // the last frame's lights go before the next ones are uploaded
+            g = with_lights(ctx_, g, std::move(next));
             if (g.tree && g.tree != before) build_ms.push_back(g.tree->build_ms);
         }
         VkCommandBuffer cmd = runner.begin();

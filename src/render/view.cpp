@@ -21,8 +21,8 @@ void add_light_tree(const gpu::Context& ctx, GpuScene& g) {
 
 GpuScene with_lights(const gpu::Context& ctx, const GpuScene& g, scene::PreparedScene moved) {
     const scene::Scene& s = moved.scene();
-    if (s.point_lights.size() != g.scene().point_lights.size() ||
-        s.directional_lights.size() != g.scene().directional_lights.size())
+    if (s.point_lights.size() + s.directional_lights.size() != g.lights.count ||
+        (g.tree && s.point_lights.size() != g.tree->lights))
         throw std::logic_error("with_lights: the moved scene has other lights than the uploaded one");
     LightBuffer lights = upload_lights(ctx, s, g.origin);
     GpuScene out{std::make_shared<const scene::PreparedScene>(std::move(moved)), g.origin, g.geometry, std::move(lights),

@@ -49,7 +49,7 @@ void add_light_tree(const gpu::Context& ctx, GpuScene& g);
 // `g` with the lights of `moved` (the same scene at another time: as many lights, the same
 // geometry). Where `g` has a light tree, the copy shares it to be refitted on the GPU (tree_refit)
 // where the tree allows (LightTree::refittable), else has one rebuilt on the host. `g`'s own
-// light buffer is left for the frames that still read it.
+// light buffer is left for the frames that still read it; its prepared scene is not read.
 GpuScene with_lights(const gpu::Context& ctx, const GpuScene& g, scene::PreparedScene moved);
 
 struct ViewTargets {
