@@ -665,6 +665,27 @@ TEST_F(LightTree, RefitOnTheGpuHoldsTheMovedLightsNodeByNode) {
     EXPECT_GE(double(refit.spreads[1].third.r), exact_third * (1 - 1e-6));
 }
 
+// Where moving the third moment up is nearly tight: two halves of 1024 lights (each summed over its
+// leaves), each 1023 dim lights at x = -+1 and one 3000 times as bright at x = -+0.001, so that each
+// half's representative lies near the root's and its lights on one side of it. The root's bound
+// must still hold (its first-order term, 3|e| tr S, is what keeps it above the exact value here).
+TEST_F(LightTree, RefitThirdMomentHoldsWhereItsBoundIsNearlyTight) {
+    if (!gpu().ctx->float64) GTEST_SKIP() << gpu().ctx->device_name() << " has no shaderFloat64";
+    scene::Scene s = test_support::small_scene(8, 8);
+    s.point_lights.clear();
+    for (double side : {-1.0, 1.0})
+        for (int i = 0; i < 1024; ++i)
+            s.point_lights.push_back({glm::dvec3(i == 1023 ? side * 0.001 : side, 1.0, 0.0),
+                                      glm::dvec3(i == 1023 ? 3000.0 : 1.0), std::nullopt});
+    render::GpuScene g = render::upload_scene(
+        *gpu().ctx, std::make_shared<const scene::PreparedScene>(scene::prepare(s)), s.camera.position);
+    render::add_light_tree(*gpu().ctx, g);
+    ASSERT_EQ(g.tree->leaf_base, 2048u);
+    const render::LightTreeNodes refit = refitted_tree(render::with_lights(*gpu().ctx, g, scene::prepare(s)));
+    int depth = 0;
+    EXPECT_EQ(check_subtree(refit, 1, 0, depth, 2), 2048);  // the root's third moment: moved up, checked from below
+}
+
 // A moving scene's frames with the refitted tree: each within its proven bound of the exact image
 // of its instant, and the light_tree_build pass timed in each.
 TEST_F(LightTree, FramesOfMovingLightsWithTheRefittedTreeHoldTheirBound) {
