@@ -677,8 +677,8 @@ TEST_F(LightTree, RefitThirdMomentHoldsWhereItsBoundIsNearlyTight) {
         for (int i = 0; i < 1024; ++i)
             s.point_lights.push_back({glm::dvec3(i == 1023 ? side * 0.001 : side, 1.0, 0.0),
                                       glm::dvec3(i == 1023 ? 3000.0 : 1.0), std::nullopt});
-    render::GpuScene g = render::upload_scene(
-        *gpu().ctx, std::make_shared<const scene::PreparedScene>(scene::prepare(s)), s.camera.position);
+    render::GpuScene g = render::upload_scene(*gpu().ctx, std::make_shared<const scene::PreparedScene>(scene::prepare(s)),
+                                              s.camera.position);
     render::add_light_tree(*gpu().ctx, g);
     ASSERT_EQ(g.tree->leaf_base, 2048u);
     const render::LightTreeNodes refit = refitted_tree(render::with_lights(*gpu().ctx, g, scene::prepare(s)));
