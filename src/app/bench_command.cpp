@@ -77,7 +77,7 @@ std::string bench_help() {
            "                       deferred-tree refits its light tree to them on the GPU (the\n"
            "                       light_tree_build pass). Lights that stand still are refitted all the\n"
            "                       same (a warning says so). With --scenes scale: the study's lights\n"
-           "                       drift (at up to 2 units/s), the sampled check of the last frame\n"
+           "                       drift (at up to 2 units/s), its pixels checked on the last frame\n"
            "  --device NAME        Vulkan device whose name contains NAME\n"
            "  --out DIR            default: out/bench\n"
            "  --quick              a seconds-long sweep (tests)\n"
