@@ -51,14 +51,47 @@ float box_distance(TileSurface t, vec3 lo, vec3 hi) {
     return length(max(max(lo - t.hi.xyz, t.lo.xyz - hi), vec3(0.0)));
 }
 
+// Blinn-Phong's n.h over a tile's boxes (`camera`: where the view directions point): the
+// directions l from its points to the box [lo, hi] lie within theta_l = asin((r_t + r_b) / dist)
+// of the direction a between the boxes' centres (their bounding spheres, radii r_t and r_b), the
+// view directions v within theta_v = asin(r_t / dist_c) of the direction b to the camera, the
+// normals within theta_n = acos(min c.n) of their box's middle direction c (c.n is linear, so its
+// least over the box, at a corner, bounds it over the unit normals in it). h = (l + v) / |l + v|
+// turns by (|dl| + |dv|) / |l + v| at most, and |l + v| = 2 cos(phi / 2), phi the angle between l
+// and v: h stays within beta = (theta_l + theta_v) / (2 cos((phi_ab + theta_l + theta_v) / 2)) of
+// h(a, b), so n.h lies within cos(alpha +- (beta + theta_n)), alpha the angle between c and h(a, b).
+// Margins of 1e-3 rad hold acos's and asin's float error. [0, 1] where the boxes are near each
+// other or the camera, l near -v, or the normals spread past a right angle.
+vec2 tile_half_vector_bounds(TileSurface t, vec3 lo, vec3 hi, vec3 camera) {
+    vec3 tile_centre = 0.5 * (t.lo.xyz + t.hi.xyz), box_centre = 0.5 * (lo + hi);
+    float tile_radius = 0.5 * distance(t.lo.xyz, t.hi.xyz), box_radius = 0.5 * distance(lo, hi);
+    float dist = distance(box_centre, tile_centre), dist_camera = distance(camera, tile_centre);
+    if (dist <= 1.01 * (tile_radius + box_radius) || dist_camera <= 1.01 * tile_radius) return vec2(0.0, 1.0);
+    vec3 a = (box_centre - tile_centre) / dist, b = (camera - tile_centre) / dist_camera;
+    float theta_l = asin((tile_radius + box_radius) / dist) + 1e-3, theta_v = asin(tile_radius / dist_camera) + 1e-3;
+    float phi = acos(clamp(dot(a, b), -1.0, 1.0));
+    if (phi + theta_l + theta_v >= 3.0) return vec2(0.0, 1.0);
+    float beta = (theta_l + theta_v) / (2.0 * cos(0.5 * (phi + theta_l + theta_v))) + 1e-3;
+    vec3 middle = 0.5 * (t.normal_lo.xyz + t.normal_hi.xyz);
+    if (dot(middle, middle) == 0.0) return vec2(0.0, 1.0);
+    vec3 c = normalize(middle);
+    float least_cosine = dot_bounds(c, c, t.normal_lo.xyz, t.normal_hi.xyz).x;
+    if (least_cosine <= 0.0) return vec2(0.0, 1.0);
+    float spread = beta + acos(min(least_cosine, 1.0)) + 1e-3;
+    float alpha = acos(clamp(dot(c, normalize(a + b)), -1.0, 1.0));
+    float least = alpha + spread >= 1.5707963 ? 0.0 : cos(alpha + spread);
+    return vec2(least, cos(max(alpha - spread, 0.0)));
+}
+
 // Blinn-Phong's n.h over the directions l from a point surface to the box [lo, hi]: they lie in
 // the cone of half-angle theta about the direction a to the box's centre (its bounding sphere),
 // and h = (l + v) / |l + v| turns by |dl| / |l + v| = |dl| / (2 cos(phi / 2)) at most, phi the
 // angle between l and v: within beta = theta / (2 cos((phi_a + theta) / 2)) of h(a). Margins of
-// 1e-3 rad hold acos's and asin's float error. [0, 1] for a tile's boxes, and where the box is
-// near the point or l near -v.
-vec2 half_vector_bounds(TileSurface t, vec3 lo, vec3 hi) {
-    if (any(notEqual(t.lo, t.hi)) || any(notEqual(t.normal_lo, t.normal_hi))) return vec2(0.0, 1.0);
+// 1e-3 rad hold acos's and asin's float error. A tile's boxes: tile_half_vector_bounds; [0, 1]
+// where the box is near the point or l near -v.
+vec2 half_vector_bounds(TileSurface t, vec3 lo, vec3 hi, vec3 camera) {
+    if (any(notEqual(t.lo, t.hi)) || any(notEqual(t.normal_lo, t.normal_hi)))
+        return tile_half_vector_bounds(t, lo, hi, camera);
     vec3 n = t.normal_lo.xyz, m = t.mirror_lo.xyz;
     vec3 v = 2.0 * dot(n, m) * n - m;  // mirror = 2 (n.v) n - v
     vec3 centre = 0.5 * (lo + hi) - t.lo.xyz;
@@ -113,7 +146,7 @@ NodeBounds radiance_bounds(TileSurface t, vec3 lo, vec3 hi, FrameParams frame) {
     // Phong: s = r.v = l.(2 (n.v) n - v), a cosine against the mirrored view direction.
     vec2 s = specular_model(frame) == SPECULAR_PHONG
                  ? cosine_bounds(dot_bounds(t.mirror_lo.xyz, t.mirror_hi.xyz, d_lo, d_hi), b.d_min, b.d_max)
-                 : half_vector_bounds(t, lo, hi);
+                 : half_vector_bounds(t, lo, hi, frame.camera_position.xyz);
     b.lobe = s;
     float beta = frame.weights.y, gamma = frame.weights.z;
     float most = distance_attenuation(b.d_min, frame) * cosine.y, least = distance_attenuation(b.d_max, frame) * cosine.x;

@@ -176,8 +176,9 @@ std::vector<dvec3> box_samples(glm::vec3 lo, glm::vec3 hi) {
 
 // Cases: one pixel or a tile of 3x3 points, at varied distances and sizes of the box, materials
 // from matte to m = 10000; a light box in front, across the horizon, behind, and around the point;
-// and on the flanks of glossy lobes.
-std::vector<Case> make_cases() {
+// and on the flanks of glossy lobes. A pixel's view direction is any; a tile's points look at
+// `camera`, as a tile's pixels do (Blinn-Phong's tile bound takes the view from there).
+std::vector<Case> make_cases(glm::vec3 camera) {
     std::vector<Case> cases;
     uint64_t state = 12345;
     const auto next = [&] {
@@ -201,7 +202,9 @@ std::vector<Case> make_cases() {
                 SurfacePoint p;
                 p.position = glm::vec3(base + dvec3(i, 0.02 * j, j) * 0.05);
                 p.normal = tile ? unit(normal, 0.4) : glm::vec3(normal);
-                p.view = glm::dot(to_camera, p.normal) > 0.05f ? to_camera : p.normal;
+                p.view = tile                                    ? glm::normalize(camera - p.position)
+                         : glm::dot(to_camera, p.normal) > 0.05f ? to_camera
+                                                                 : p.normal;
                 p.albedo = glm::vec3(0.6f, 0.3f, 0.0f);
                 p.specular = glm::vec3(0.5f, 1.0f, 0.0f);
                 p.shininess = m;
@@ -267,7 +270,7 @@ DerivativeCheck check_derivative_bounds(const std::vector<Case>& cases, const st
 }
 
 void check_bounds(const scene::Scene& s, const std::string& what) {
-    const std::vector<Case> cases = make_cases();
+    const std::vector<Case> cases = make_cases(glm::vec3(s.camera.position));
     const std::vector<glm::vec4> got = probe(cases, s);
     if (s.shading.specular == scene::SpecularModel::phong &&
         s.attenuation.model == scene::AttenuationModel::inverse_square) {
@@ -281,8 +284,19 @@ void check_bounds(const scene::Scene& s, const std::string& what) {
         EXPECT_GT(d.tightest_gradient, 0.5) << what;
         EXPECT_GT(d.tightest_hessian, 0.5) << what;
     } else if (s.shading.specular == scene::SpecularModel::blinn_phong) {
-        for (size_t n = 0; n < cases.size(); ++n)
+        // A tile's n.h is bounded from its boxes' cones, not by [0, 1]: away from a glossy lobe its
+        // specular bound falls far below its diffuse one.
+        int narrow = 0;
+        for (size_t n = 0; n < cases.size(); ++n) {
             EXPECT_LT(got[probe_results * n + 4].x, 0.0f) << what << ", case " << n << ": Phong's bounds for Blinn-Phong";
+            const double specular_most = got[probe_results * n + 3].g,
+                         diffuse_most = got[probe_results * n + 1].g - specular_most;
+            narrow += cases[n].points.size() > 1 && cases[n].points[0].shininess >= 128 && diffuse_most > 0 &&
+                      specular_most < 1e-3 * diffuse_most;
+        }
+        std::printf("%s: %d tile cases whose n.h bound keeps the lobe's specular far below the diffuse\n", what.c_str(),
+                    narrow);
+        EXPECT_GT(narrow, 3) << what;
     }
     int checked = 0;
     for (size_t n = 0; n < cases.size(); ++n) {
