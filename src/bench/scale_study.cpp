@@ -9,6 +9,7 @@
 #include <map>
 #include <sstream>
 
+#include "bench/sweep.h"
 #include "render/renderer.h"
 #include "render/sampled_reference.h"
 #include "scene/lights.h"
@@ -76,14 +77,7 @@ nlohmann::json run_scale_study(const gpu::Context& ctx, const scene::Scene& base
             const auto start = std::chrono::steady_clock::now();
             // One untimed frame first: pipelines compile at their first use.
             render::RenderOptions options{method, o.frames, true, 1};
-            if (o.animate > 0) {
-                options.frames = o.animate;
-                options.frame_scene = [&](int frame) {
-                    scene::Scene moved = s;
-                    moved.time = -double(o.animate - 1 - frame) / 30.0;
-                    return scene::prepare(std::move(moved));
-                };
-            }
+            if (o.animate > 0) animate_frames(options, s, o.animate);
             const render::Frame f = renderer.render(prepared, options);
             const double render_ms =
                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

@@ -28,8 +28,7 @@ struct ScaleStudyOptions {
     int frames = 3;
     int check_pixels = 256;  // the sampled reference's pixels
     // Instead of `frames` still ones: frames of the lights drifting (as assets/moving_lights.json),
-    // 1/30 s apart and ending at time 0, which the sampled check is of; deferred-tree refits its
-    // tree each frame (the light_tree_build pass). 0: still.
+    // as bench/sweep.h's animate_frames makes them, the sampled check of the last. 0: still.
     int animate = 0;
 };
 

@@ -249,8 +249,8 @@ nlohmann::json sweep_parameters(const SweepOptions& o) {
     return {{"scenes", scenes},
             {"methods", methods},
             {"frames", o.animate > 0 ? o.animate : o.frames},
-            {"animate", o.animate > 0 ? nlohmann::json({{"frames", o.animate}, {"step_s", o.animation_step}})
-                                      : nlohmann::json(nullptr)},
+            {"animate",
+             o.animate > 0 ? nlohmann::json({{"frames", o.animate}, {"step_s", animation_step}}) : nlohmann::json(nullptr)},
             {"precision_offsets", o.precision_offsets},
             {"quick", o.quick},
             {"exposure", o.exposure > 0 ? nlohmann::json(o.exposure) : nlohmann::json("auto")},
@@ -258,6 +258,15 @@ nlohmann::json sweep_parameters(const SweepOptions& o) {
             {"sweep_size", configurations(o).size()},
             {"shard", o.shard_count > 1 ? nlohmann::json({{"index", o.shard_index}, {"count", o.shard_count}})
                                         : nlohmann::json(nullptr)}};
+}
+
+void animate_frames(render::RenderOptions& options, const scene::Scene& still, int frames) {
+    options.frames = frames;
+    options.frame_scene = [still, frames](int frame) {
+        scene::Scene moved = still;
+        moved.time -= double(frames - 1 - frame) * animation_step;
+        return scene::prepare(std::move(moved));
+    };
 }
 
 namespace {
@@ -406,14 +415,7 @@ Row measure(const SweepOptions& o, Configuration c, const scene::Scene& sized, T
     scene::Scene configured = configured_scene(sized, c, preset);
     const Truths::Truth& truth = truths.truth(c, configured);
     render::RenderOptions options{c.method, o.frames, true, 1, c.gbuffer_fp16};
-    if (o.animate > 0) {
-        options.frames = o.animate;
-        options.frame_scene = [&o, still = configured](int frame) {
-            scene::Scene moved = still;
-            moved.time -= double(o.animate - 1 - frame) * o.animation_step;
-            return scene::prepare(std::move(moved));
-        };
-    }
+    if (o.animate > 0) animate_frames(options, configured, o.animate);
     // Moved, not copied: the lights are held once here and once by the renderer.
     const scene::PreparedScene prepared = scene::prepare(std::move(configured));
 

@@ -43,15 +43,21 @@ struct ScenePreset {
     int width = 320, height = 180;
 };
 
+// The seconds between two frames of an animation (bench --animate N).
+inline constexpr double animation_step = 1.0 / 30.0;
+
+// `options` made to render `frames` timed frames of `still`'s moving lights, animation_step apart
+// and ending at its time: the frame read back is the instant its ground truth (or the scale
+// study's sampled check) shows. Each frame uploads its lights, and deferred-tree refits its tree.
+void animate_frames(render::RenderOptions& options, const scene::Scene& still, int frames);
+
 struct SweepOptions {
     std::vector<ScenePreset> scenes;
     std::vector<double> precision_offsets = {0.0, 1e4};
     int frames = 3;
-    // Frames of the lights' motion per configuration (bench --animate N), animation_step seconds
-    // apart and ending at the scene's time (which the ground truth shows), in place of `frames`
-    // still ones: each uploads its lights and rebuilds the light tree. 0: still frames.
+    // Frames of the lights' motion per configuration (bench --animate N, animate_frames), in place
+    // of `frames` still ones. 0: still frames.
     int animate = 0;
-    static constexpr double animation_step = 1.0 / 30.0;
     bool quick = false;
     double exposure = 0.0;            // tone mapping of PNGs, PSNR and FLIP; 0 = per light count, from the truth
     double error_target_flip = 0.05;  // for the report's recommendation
