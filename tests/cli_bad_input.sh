@@ -132,6 +132,8 @@ bad "--validate given twice" --validate twice -- --validate --validate --size 16
 bad "--frames 3x" --frames 3x -- --frames 3x --size 16x16
 bad "--frames ' 3' (leading space)" --frames -- --frames " 3" --size 16x16
 bad "--lights 7.5" --lights -- --lights 7.5 --size 16x16
+bad "--tree-min-lights -1" --tree-min-lights -- --tree-min-lights -1 --size 16x16
+bad "--tree-min-lights 1.5" --tree-min-lights -- --tree-min-lights 1.5 --size 16x16
 bad "--exposure 2x" --exposure 2x -- --exposure 2x --size 16x16
 bad "--cutoff 0.1.2" --cutoff -- --cutoff 0.1.2 --size 16x16
 bad "--check-pixels on a forward method" --check-pixels "no G-buffer" -- --check-pixels 16 --method flat --size 16x16

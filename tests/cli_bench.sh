@@ -44,6 +44,9 @@ check("the default quick sweep has its five scenes",
 check("results.json lists the CSV's columns", results.get("csv_columns") == list(rows[0].keys()), str(results.get("csv_columns")))
 for c in configs:
     if c["method"] == "deferred-tree":
+        # Below 2048 point lights every light by deferred-naive's passes; many_lights has ranges.
+        want = "culled-lists" if c["scene"] == "many_lights" else "every-light"
+        check(f"{c['id']}: shaded as the light count and the ranges say", c["tree_shading"] == want, repr(c["tree_shading"]))
         # Flicker along the camera path: counted over the exact image's stable pixels; none at the
         # default E (deterministic on one device: these are this sweep's own frames).
         stable, flickering = c["flicker_stable_pixels"], c["flicker_pixels"]

@@ -15,7 +15,7 @@ refuse "--animate 0" "--animate" --quick --animate 0
 refuse "--animate with the area study" "stand still" --scenes area --animate 3
 
 sweep=(--scene "$source_dir/assets/moving_lights.json" --methods deferred-tree,deferred-naive --lights 512
-       --tessellation 8 --error 0.3 --size 64x36 --no-report --validate)
+       --tessellation 8 --error 0.3 --tree-min-lights 0 --size 64x36 --no-report --validate)
 if ! "$shadelab" bench "${sweep[@]}" --animate 3 --out "$work/moving" 2>"$work/stderr" ||
    ! "$shadelab" bench "${sweep[@]}" --frames 1 --out "$work/still" 2>>"$work/stderr"; then
   echo "not ok - bench failed:"; cat "$work/stderr"; echo "0 passed, 1 failed"; exit 1
@@ -45,6 +45,8 @@ for r in moving["configurations"]:
         check(f"{r['id']}: the last moving frame is the still render of the scene's time",
               (r["rmse"], r["max_abs_error"]) == (s["rmse"], s["max_abs_error"]), repr((r["rmse"], s["rmse"])))
     if r["method"] == "deferred-tree":
+        check(f"{r['id']}: --tree-min-lights 0: the cut", r["tree_shading"] == "cut" and moving["parameters"]["scenes"][0]["tree_min_lights"] == 0,
+              repr(r["tree_shading"]))
         check(f"{r['id']}: the tree refitted each frame is a timed pass, the still one's not",
               r["light_tree_build_ms"]["median"] > 0 and s["light_tree_build_ms"] is None, repr(r["light_tree_build_ms"]))
         check(f"{r['id']}: within its proven bound of the exact image",

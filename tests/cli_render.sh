@@ -238,9 +238,24 @@ check "  png_exposure 1" json "$raw/timings.json" 'd["png_exposure"] == 1'
 # check's numbers not written.
 checked="$work/checked"
 check "render --method deferred-tree --check-pixels 64" \
-    render --size 64x36 --method deferred-tree --lights 300 --cutoff 0 --check-pixels 64 --out "$checked"
+    render --size 64x36 --method deferred-tree --lights 300 --cutoff 0 --tree-min-lights 0 --check-pixels 64 \
+    --out "$checked"
 check "  sampled_reference: 64 pixels, errors within E, none beyond the bound" json "$checked/timings.json" \
     'd["sampled_reference"]["pixels_requested"] == 64 and 0 < d["sampled_reference"]["pixels_compared"] <= 64 and 0 <= d["sampled_reference"]["max_relative"] <= 0.05 and d["sampled_reference"]["pixels_over_bound"] == 0'
+
+# deferred-tree below --tree-min-lights (default 2048) point lights: every light, exactly, by
+# deferred-naive's passes, said on stderr and in timings.json, scene.json recording the setting;
+# with the cut forced (0), the light_cut pass runs. Catches: the fall-back not taken or taken
+# silently, the flag parsed but not applied.
+few="$work/few"
+check "render --method deferred-tree, 300 lights: every light" \
+    render --size 64x36 --method deferred-tree --lights 300 --cutoff 0 --out "$few"
+check "  stderr says deferred-naive's passes shade it" grep -q "shades with deferred-naive's passes: fewer than 2048" "$log"
+check "  timings.json: the fall-back, deferred-naive's passes, a bound of 0" json "$few/timings.json" \
+    '"fewer than 2048 point lights" in d["light_tree"]["fallback"] and sorted(d["passes_ms"]) == ["gbuffer", "lighting"] and d["light_tree"]["error_bound_max"] == 0'
+check "  scene.json: tree_min_lights 2048" json "$few/scene.json" 'd["attenuation"]["tree_min_lights"] == 2048'
+check "  timings.json with --tree-min-lights 0: the cut" json "$checked/timings.json" \
+    'd["light_tree"]["fallback"] is None and "light_cut" in d["passes_ms"] and d["light_tree"]["error_bound_max"] > 0'
 
 # --exposure reaches color.png (catches: the flag parsed but not passed on). Exposure 1e-6 maps
 # every radiance below 150 to byte 0 (sRGB: 12.92 x 255 x 1.5e-4 < 0.5); exposure 1 does not.

@@ -156,8 +156,10 @@ check "the reference method (key 6): the window shows render --method reference'
 # render --method deferred-tree's, and its screenshot's scene.json reproduces it with the same E.
 tree_method() {
     printf '1 key 7\n4 screenshot %s\n' "$work/tree" >"$work/tree.txt"
-    view "$work/tree.log" --size $size --frames 6 --exposure 1 --error 0.1 --script "$work/tree.txt" || return 1
-    render --method deferred-tree --error 0.1 --size $size --exposure 1 --out "$work/tree_render" || return 1
+    view "$work/tree.log" --size $size --frames 6 --exposure 1 --error 0.1 --tree-min-lights 0 --script "$work/tree.txt" ||
+        return 1
+    render --method deferred-tree --error 0.1 --tree-min-lights 0 --size $size --exposure 1 --out "$work/tree_render" ||
+        return 1
     $compare "$work/tree/presented.png" "$work/tree_render/color.png" 1 || return 1
     grep -q '"tree_error": 0.1' "$work/tree/scene.json" || { echo "scene.json lacks tree_error 0.1"; return 1; }
 }
@@ -174,7 +176,7 @@ moving_lights() {
 ' \
         "$work/moving_2" "$work/moving_6" "$work/moving_10" >"$work/moving.txt"
     view "$work/moving.log" --scene "$source_dir/assets/moving_lights.json" --lights 256 --method deferred-tree \
-        --size 96x54 --frames 12 --exposure 1 --script "$work/moving.txt" || return 1
+        --tree-min-lights 0 --size 96x54 --frames 12 --exposure 1 --script "$work/moving.txt" || return 1
     python3 - "$work" <<'PY' || return 1
 import json, sys
 t = [json.load(open(f"{sys.argv[1]}/moving_{k}/scene.json"))["time"] for k in (2, 6, 10)]
@@ -225,7 +227,8 @@ check "the difference view: deferred against deferred-naive is zero everywhere" 
 tree_difference_view() {
     printf '%s\n' "1 set method deferred-tree" "2 set view difference" "6 screenshot $work/tree_difference" \
         >"$work/tree_difference.txt"
-    view "$work/tree_difference.log" --size $size --frames 8 --error 0.3 --script "$work/tree_difference.txt" || return 1
+    view "$work/tree_difference.log" --size $size --frames 8 --error 0.3 --tree-min-lights 0 \
+        --script "$work/tree_difference.txt" || return 1
     heat_map_check "$work/tree_difference/presented.png" '
 white = bytes([255, 255, 255])
 if magenta in colours or white in colours:
@@ -243,7 +246,7 @@ error_bound_view() {
         for v in 2 3 4 5 6 7 8 9 10; do echo "$v key V"; done
         echo "12 screenshot $work/bound"
     } >"$work/bound.txt"
-    view "$work/bound.log" --size $size --frames 14 --error 0.3 --script "$work/bound.txt" || return 1
+    view "$work/bound.log" --size $size --frames 14 --error 0.3 --tree-min-lights 0 --script "$work/bound.txt" || return 1
     heat_map_check "$work/bound/presented.png" '
 if magenta in colours:
     sys.exit("a NaN or negative bound (magenta)")

@@ -903,6 +903,7 @@ TEST_F(FailureCases, LightTreeLeavesNoSeamsOrFlickerAt8Bits) {
             out[i] = glm::dvec4(rgba[4 * i], rgba[4 * i + 1], rgba[4 * i + 2], rgba[4 * i + 3]);
         return out;
     };
+    input.tree_min_lights = 0;  // the cut, which every light would otherwise replace at 1500 lights
     for (const double error : {0.05, 1.0}) {
         input.tree_error = error;
         scene::PreparedScene prepared = scene::prepare(input);

@@ -152,6 +152,7 @@ std::vector<gpu::LoggedBarrier> frame_barriers(render::Method method, int lights
         s.point_lights.push_back({{std::sin(i * 0.37) * 3.0, 1.0 + (i % 7) * 0.2, std::cos(i * 0.37) * 3.0},
                                   glm::dvec3(1.0 / lights),
                                   std::nullopt});
+    s.tree_min_lights = 0;  // deferred-tree's own passes, not every light's
     const scene::PreparedScene prepared = scene::prepare(std::move(s));
     gpu::BarrierLog log;
     gpu().renderer->render(prepared, {method});

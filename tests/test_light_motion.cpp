@@ -147,6 +147,7 @@ scene::Scene moving_scene(scene::MotionKind kind) {
     g.count = 600;
     g.intensity_max = 0.5;
     s.light_generators = {g};
+    s.tree_min_lights = 0;  // deferred-tree cuts its 600 lights, not every light
     return s;
 }
 

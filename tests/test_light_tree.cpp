@@ -212,11 +212,16 @@ void expect_bound_holds(const BoundCheck& c, double error, const std::string& wh
     EXPECT_LE(c.max_reported, error * (1.0 + 1e-5)) << what << ": reported bound beyond E";
 }
 
+// The cut at any light count (Scene::tree_min_lights 0), where not every light has a range.
 render::Frame render_tree(scene::Scene s, double error, uint32_t pool_entries = 0) {
     s.tree_error = error;
+    s.tree_min_lights = 0;
     render::RenderOptions o{render::Method::deferred_tree};
     o.pool_entries = pool_entries;
-    return gpu().renderer->render(scene::prepare(std::move(s)), o);
+    render::Frame f = gpu().renderer->render(scene::prepare(std::move(s)), o);
+    EXPECT_TRUE(f.shaded_as == render::Method::deferred_tree || f.shaded_as == render::Method::deferred)
+        << "the tree fell back to every light: " << f.tree_fallback;
+    return f;
 }
 
 // Lights over the small scene: a dense cluster just above the floor, the rest spread over `spread`
@@ -556,6 +561,38 @@ TEST_F(LightTree, EveryLightWithARangeFallsBackToTheCulledListsExactly) {
     EXPECT_EQ(render_tree(s, 0.3).tree_fallback, "");
 }
 
+// Below Scene::tree_min_lights point lights deferred-tree shades with deferred-naive's passes: its
+// image is deferred-naive's bit for bit, its proven bound 0 everywhere, its passes naive's, and
+// timings.json says why; with exactly that many lights it cuts.
+// Catches: the fall-back taken at the threshold or not below it, an image other than every light's,
+// the bound layer left empty, the reason not reported.
+TEST_F(LightTree, FewerLightsThanTheThresholdShadeEveryLightExactly) {
+    scene::Scene s = stress_scene(300, 10.0, 40, 24);
+    s.tree_error = 0.3;
+    s.tree_min_lights = 301;
+    const scene::PreparedScene prepared = scene::prepare(s);
+    const render::Frame tree = gpu().renderer->render(prepared, {render::Method::deferred_tree});
+    const render::Frame naive = gpu().renderer->render(prepared, {render::Method::deferred_naive});
+    EXPECT_EQ(tree.method, render::Method::deferred_tree);
+    EXPECT_EQ(tree.shaded_as, render::Method::deferred_naive);
+    EXPECT_NE(tree.tree_fallback.find("fewer than 301 point lights"), std::string::npos) << tree.tree_fallback;
+    EXPECT_TRUE(tree.color == naive.color);
+    ASSERT_EQ(tree.error_bound.size(), size_t(40 * 24));
+    EXPECT_TRUE(std::all_of(tree.error_bound.begin(), tree.error_bound.end(), [](float b) { return b == 0.0f; }));
+    std::vector<std::string> passes;
+    for (const render::PassTime& p : tree.passes) passes.push_back(p.name);
+    EXPECT_EQ(passes, render::pass_names(render::Method::deferred_naive));
+    const nlohmann::json timings = render::timings_report(tree, {}, 1.0, nullptr);
+    EXPECT_EQ(timings["light_tree"]["fallback"], tree.tree_fallback);
+    EXPECT_TRUE(timings["light_tree"]["tile_cut_mean"].is_null());
+
+    s.tree_min_lights = 300;
+    const render::Frame cut = gpu().renderer->render(scene::prepare(s), {render::Method::deferred_tree});
+    EXPECT_EQ(cut.shaded_as, render::Method::deferred_tree);
+    EXPECT_EQ(cut.tree_fallback, "");
+    EXPECT_GT(cut.stats.error_bound_max, 0.0) << "the cut took nodes for their lights";
+}
+
 // `count` lights in a slab, of three colours, every seventh with a range, moved by `shift` times a
 // deterministic displacement of up to a unit.
 std::vector<scene::PointLight> slab_lights(int count, double shift) {
@@ -704,6 +741,7 @@ TEST_F(LightTree, FramesOfMovingLightsWithTheRefittedTreeHoldTheirBound) {
         scene::Scene moved = s;
         moved.time = t;
         moved.tree_error = 0.3;
+        moved.tree_min_lights = 0;
         return scene::prepare(moved);
     };
     render::RenderOptions options{render::Method::deferred_tree, int(times.size()), true, 1};

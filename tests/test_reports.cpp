@@ -113,6 +113,8 @@ TEST(SceneReport, GeneratedLightsAsTheirGeneratorRemadeBitForBit) {
                                   .intensity_min = 1e-12,
                                   .intensity_max = 2e-8});  // a few below the cutoff: out
     s.attenuation.cutoff = 0.01;
+    s.tree_error = 0.125;
+    s.tree_min_lights = 5;
     const scene::PreparedScene prepared = scene::prepare(s);
     ASSERT_GT(prepared.lights_below_cutoff(), 0);  // the removal is part of what must be remade
     const nlohmann::json report = render::scene_report(prepared);
@@ -122,6 +124,8 @@ TEST(SceneReport, GeneratedLightsAsTheirGeneratorRemadeBitForBit) {
     EXPECT_LT(report.dump().size(), 8000u);
 
     const scene::PreparedScene again = scene::prepare(scene::parse_scene_json(report.dump(), "<scene.json>"));
+    EXPECT_EQ(again.scene().tree_error, 0.125);  // deferred-tree's settings too: the same image
+    EXPECT_EQ(again.scene().tree_min_lights, 5);
     const std::vector<scene::PointLight>& a = prepared.scene().point_lights;
     const std::vector<scene::PointLight>& b = again.scene().point_lights;
     ASSERT_EQ(a.size(), b.size());

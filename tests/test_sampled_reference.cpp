@@ -46,6 +46,7 @@ TEST_F(SampledCheck, FindsNoPixelBeyondTheBoundAndTheOneMadeSo) {
     s.attenuation.cutoff = 0.0;
     scene::replace_lights(s, 800);
     s.tree_error = 0.1;
+    s.tree_min_lights = 0;  // the cut, not every light
     scene::Scene unlimited = s;
     const scene::PreparedScene prepared = scene::prepare(std::move(s));
     const scene::PreparedScene exact = scene::prepare(std::move(unlimited));

@@ -106,7 +106,8 @@ TEST(SceneFile, FullSceneSetsEveryField) {
                  "fov_y": 60, "near": 0.5, "far": 50},
       "shading": {"specular": "blinn-phong", "alpha": 0.5, "beta": 0.25, "gamma": 2,
                   "ambient": [0.1, 0.2, 0.3]},
-      "attenuation": {"model": "polynomial", "kc": 0.5, "kl": 0.25, "kq": 0.125},
+      "attenuation": {"model": "polynomial", "kc": 0.5, "kl": 0.25, "kq": 0.125, "tree_error": 0.25,
+                      "tree_min_lights": 0},
       "fog": {"enabled": true, "start": 5, "end": 5, "color": [0.5, 0.25, 0]},
       "objects": [
         {"name": "ball", "type": "sphere", "radius": 2, "tessellation": 3,
@@ -149,6 +150,8 @@ TEST(SceneFile, FullSceneSetsEveryField) {
     EXPECT_EQ(s.attenuation.kc, 0.5);
     EXPECT_EQ(s.attenuation.kl, 0.25);
     EXPECT_EQ(s.attenuation.kq, 0.125);
+    EXPECT_EQ(s.tree_error, 0.25);
+    EXPECT_EQ(s.tree_min_lights, 0);
 
     EXPECT_TRUE(s.fog.enabled);
     EXPECT_EQ(s.fog.start, 5.0);
@@ -276,6 +279,12 @@ TEST(SceneFileError, ZeroSizeImage) {
 
 TEST(SceneFileError, NonIntegerWidth) {
     EXPECT_TRUE(reports(R"({"image": {"width": 3.5}})", "image.width", "must be an integer (got 3.5)"));
+}
+
+TEST(SceneFileError, TreeMinLightsIsACount) {
+    EXPECT_TRUE(reports(R"({"attenuation": {"tree_min_lights": -1}})", "attenuation.tree_min_lights", "-1"));
+    EXPECT_TRUE(reports(R"({"attenuation": {"tree_min_lights": 2.5}})", "attenuation.tree_min_lights",
+                        "must be an integer (got 2.5)"));
 }
 
 TEST(SceneFileError, InfiniteNumber) {

@@ -67,6 +67,11 @@ std::string bench_help() {
            "  --tessellation LIST  tessellation of every object\n"
            "  --cutoff LIST        accuracy targets for the tiled method (deferred)\n"
            "  --error LIST         deferred-tree's per-pixel bounds E (at cutoff 0)\n"
+           "  --tree-min-lights N  deferred-tree: below N point lights, every light exactly, by\n"
+           "                       deferred-naive's passes (a row's tree_shading says so); default the\n"
+           "                       scene's attenuation.tree_min_lights, else " +
+           std::to_string(scene::default_tree_min_lights) +
+           "; 0: always cut\n"
            "  --density D          instead of --cutoff: per light count, the cutoff that leaves about D\n"
            "                       lights in range of a surface point, for every method\n"
            "  --size WxH           image size\n"
@@ -299,6 +304,7 @@ void apply_scene_flags(const Flags& flags, bench::SweepOptions& o) {
         if (auto v = flags.text("tessellation")) p.tessellation = parse_list<int>("tessellation", *v, 3, 4096);
         if (auto v = flags.text("cutoff")) p.cutoffs = parse_list<double>("cutoff", *v, 0.0, 1e30);
         if (auto v = flags.text("error")) p.tree_errors = parse_list<double>("error", *v, 0.0, 1.0);
+        if (auto n = tree_min_lights(flags)) p.tree_min_lights = *n;
         if (auto size = flags.size("size", scene::max_image_edge)) std::tie(p.width, p.height) = *size;
         if (auto d = flags.number("density", 0.01, 1e6)) p.density = d;
     }
@@ -356,8 +362,8 @@ int run_bench(const std::vector<std::string>& args) {
     }
     if (!args.empty() && args[0] == "--merge") return merge(args);
     const Flags flags(args,
-                      {"scene", "scenes", "methods", "lights", "tessellation", "cutoff", "error", "density", "size",
-                       "frames", "animate", "device", "max-memory", "out", "shard", "check-pixels"},
+                      {"scene", "scenes", "methods", "lights", "tessellation", "cutoff", "error", "tree-min-lights",
+                       "density", "size", "frames", "animate", "device", "max-memory", "out", "shard", "check-pixels"},
                       {"quick", "no-report", "validate", "roofline"});
     if (auto names = flags.text("scenes"); flags.has("animate") && names && *names == "area")
         throw CliError("--animate: not with --scenes area, whose lights stand still");

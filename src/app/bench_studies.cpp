@@ -54,6 +54,7 @@ int area_study(const Flags& flags) {
     for (const std::string& name : area_study_scenes) {
         scene::Scene s = scene::load_scene_file(SHADELAB_SOURCE_DIR "/" + name, budget);
         s.source = name;
+        if (auto n = tree_min_lights(flags)) s.tree_min_lights = *n;
         if (uint64_t(largest) * s.area_lights.size() > scene::max_generated_lights)
             throw CliError("--lights: " + std::to_string(largest) + " samples for each of " + name + "'s " +
                            std::to_string(s.area_lights.size()) + " area lights are more than the " +
@@ -97,7 +98,9 @@ int area_study(const Flags& flags) {
 // --scenes scale: what a frame of assets/many_lights.json at full reach costs as its light count
 // grows (bench/scale_study.h), into DIR/scale.json and .csv, and report.html.
 int scale_study(const Flags& flags) {
-    for (const char* flag : {"scene", "tessellation", "density", "shard", "roofline", "methods", "cutoff"})
+    // The study measures the cut itself at every count (ScaleStudyOptions): no --tree-min-lights.
+    for (const char* flag :
+         {"scene", "tessellation", "density", "shard", "roofline", "methods", "cutoff", "tree-min-lights"})
         if (flags.has(flag)) throw CliError(std::string("--") + flag + ": not with --scenes scale");
     bench::ScaleStudyOptions o;
     if (flags.has("quick")) o.lights = {256, 2048}, o.naive_up_to = 2048, o.width = 64, o.height = 36, o.frames = 1;

@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 
 #include "scene/message_format.h"
 
@@ -111,6 +112,11 @@ std::optional<std::uint64_t> Flags::bytes(const std::string& name) const {
 scene::MemoryBudget memory_budget(const Flags& flags) {
     if (auto bytes = flags.bytes("max-memory")) return {*bytes, "--max-memory " + *flags.text("max-memory")};
     return scene::default_memory_budget();
+}
+
+std::optional<int> tree_min_lights(const Flags& flags) {
+    const auto n = flags.integer("tree-min-lights", 0, std::numeric_limits<int>::max());
+    return n ? std::optional<int>(int(*n)) : std::nullopt;
 }
 
 }  // namespace app

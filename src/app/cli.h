@@ -40,4 +40,7 @@ private:
 // --max-memory SIZE, else scene::default_memory_budget().
 scene::MemoryBudget memory_budget(const Flags& flags);
 
+// --tree-min-lights N (Scene::tree_min_lights), if given.
+std::optional<int> tree_min_lights(const Flags& flags);
+
 }  // namespace app

@@ -33,6 +33,11 @@ std::string render_help() {
            "                   att(r) max(L_i) <= E (overrides the scene's attenuation.cutoff)\n"
            "  --error E        deferred-tree's bound, 0..1: each pixel proves |tree - exact| <= E x exact\n"
            "                   (overrides the scene's attenuation.tree_error; default 0.05)\n"
+           "  --tree-min-lights N  deferred-tree: with fewer point lights, every light exactly, by\n"
+           "                   deferred-naive's passes, which cost less there than a cut (overrides the\n"
+           "                   scene's attenuation.tree_min_lights; default " +
+           std::to_string(scene::default_tree_min_lights) +
+           "; 0: always cut)\n"
            "  --time T         the instant rendered, in seconds: where the generators' moving lights are\n"
            "                   (their motion, docs/scene-format.md); overrides the scene's time\n"
            "                   (default 0)\n"
@@ -100,8 +105,8 @@ int run_render(const std::vector<std::string>& args) {
         return 0;
     }
     const Flags flags(args,
-                      {"scene", "method", "size", "lights", "cutoff", "error", "frames", "exposure", "device", "gbuffer",
-                       "max-memory", "check-pixels", "area-lights", "time", "out"},
+                      {"scene", "method", "size", "lights", "cutoff", "error", "tree-min-lights", "frames", "exposure",
+                       "device", "gbuffer", "max-memory", "check-pixels", "area-lights", "time", "out"},
                       {"validate", "no-specialise"});
     const render::Method method = [&] {
         const std::string name = flags.text("method").value_or("deferred");
@@ -121,6 +126,7 @@ int run_render(const std::vector<std::string>& args) {
     const auto light_count = flags.integer("lights", 0, 1000000);
     const auto cutoff = flags.number("cutoff", 0.0, 1e30);
     const auto tree_error = flags.number("error", 0.0, 1.0);
+    const std::optional<int> min_lights = tree_min_lights(flags);
     const auto time = flags.number("time", -1e9, 1e9);
     const int check_pixels = int(flags.integer("check-pixels", 0, 1 << 20).value_or(0));
     if (check_pixels > 0 && (!render::is_deferred(method) || method == render::Method::reference))
@@ -144,6 +150,7 @@ int run_render(const std::vector<std::string>& args) {
     if (light_count) scene::replace_lights(loaded, int(*light_count));
     if (cutoff) loaded.attenuation.cutoff = *cutoff;
     if (tree_error) loaded.tree_error = *tree_error;
+    if (min_lights) loaded.tree_min_lights = *min_lights;
     if (time) {
         loaded.time = *time;
         if (!scene::has_moving_lights(loaded))
@@ -185,8 +192,8 @@ int run_render(const std::vector<std::string>& args) {
                      prepared.area_lights().size());
     const render::Frame frame = renderer.render(prepared, options);
     if (!frame.tree_fallback.empty())
-        std::fprintf(stderr, "shadelab render: deferred-tree shades with deferred's passes: %s\n",
-                     frame.tree_fallback.c_str());
+        std::fprintf(stderr, "shadelab render: deferred-tree shades with %s's passes: %s\n",
+                     render::method_name(frame.shaded_as).c_str(), frame.tree_fallback.c_str());
     if (!frame.gbuffer_fallback.empty())
         std::fprintf(stderr, "shadelab render: warning: --gbuffer fp16: %s; rendering with fp32\n",
                      frame.gbuffer_fallback.c_str());

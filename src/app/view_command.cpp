@@ -17,8 +17,9 @@ namespace app {
 
 const char* const view_help =
     "usage: shadelab view [--scene FILE|.gltf|.glb] [--method M] [--size WxH] [--lights N] [--cutoff E]\n"
-    "                     [--error E] [--gbuffer fp32|fp16] [--vsync on|off] [--exposure E|auto] [--validate]\n"
-    "                     [--device NAME] [--frames N] [--screenshot DIR] [--script FILE] [--max-memory SIZE]\n"
+    "                     [--error E] [--tree-min-lights N] [--gbuffer fp32|fp16] [--vsync on|off]\n"
+    "                     [--exposure E|auto] [--validate] [--device NAME] [--frames N] [--screenshot DIR]\n"
+    "                     [--script FILE] [--max-memory SIZE]\n"
     "                     [--view NAME] [--fullscreen] [--benchmark SECONDS [--benchmark-out FILE]]\n"
     "\n"
     "A window onto the same passes as `shadelab render` (needs a display: DISPLAY or WAYLAND_DISPLAY;\n"
@@ -48,10 +49,11 @@ int run_view(const std::vector<std::string>& args) {
         std::fputs(viewer::key_help().c_str(), stdout);
         return 0;
     }
-    const Flags flags(args,
-                      {"scene", "method", "size", "lights", "cutoff", "error", "gbuffer", "vsync", "exposure", "device",
-                       "frames", "screenshot", "script", "max-memory", "view", "benchmark", "benchmark-out"},
-                      {"validate", "fullscreen"});
+    const Flags flags(
+        args,
+        {"scene", "method", "size", "lights", "cutoff", "error", "tree-min-lights", "gbuffer", "vsync", "exposure",
+         "device", "frames", "screenshot", "script", "max-memory", "view", "benchmark", "benchmark-out"},
+        {"validate", "fullscreen"});
     viewer::ViewerOptions o;
     const std::string method = flags.text("method").value_or("deferred");
     const auto m = render::parse_method(method);
@@ -93,6 +95,7 @@ int run_view(const std::vector<std::string>& args) {
     const auto lights = flags.integer("lights", 0, 1000000);
     const auto cutoff = flags.number("cutoff", 0.0, 1e30);
     const auto tree_error = flags.number("error", 0.0, 1.0);
+    const std::optional<int> min_lights = tree_min_lights(flags);
     const scene::MemoryBudget budget = memory_budget(flags);
     o.budget = budget;
     // Before anything opens: without a window system there is nothing to show.
@@ -107,6 +110,7 @@ int run_view(const std::vector<std::string>& args) {
     if (lights) scene::replace_lights(o.scene, int(*lights));
     if (cutoff) o.scene.attenuation.cutoff = *cutoff;
     if (tree_error) o.scene.tree_error = *tree_error;
+    if (min_lights) o.scene.tree_min_lights = *min_lights;
     // A screenshot's scene.json records its exposure: shown with it, where --exposure does not say.
     if (!flags.has("exposure") && o.scene.exposure) o.exposure = o.scene.exposure;
     scene::check_scene_budget(o.scene, budget, render::uses_tile_lists(o.method),

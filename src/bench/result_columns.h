@@ -35,7 +35,8 @@ struct Row {
     double cutoff = 0;
     std::optional<double> tree_error;
     std::optional<std::string> gbuffer_precision;
-    // deferred-tree: "cut", or "culled-lists" where it fell back to deferred's (render/tree_fallback.h)
+    // deferred-tree: "cut", or where it fell back (render/tree_fallback.h) "culled-lists" (deferred's
+    // passes) or "every-light" (deferred-naive's)
     std::optional<std::string> tree_shading;
     double offset = 0;
     int gbuffer_bytes_per_pixel = 0;

@@ -65,6 +65,7 @@ nlohmann::json run_scale_study(const gpu::Context& ctx, const scene::Scene& base
         if (o.animate > 0) s.light_generators[0].motion = {scene::MotionKind::drift, 2.0};
         s.attenuation.cutoff = 0.0;  // every light at full reach: the image the sampled check holds it to
         s.tree_error = o.tree_error;
+        s.tree_min_lights = 0;  // the cut at every count, also where every light would cost less
         const auto prepare_start = std::chrono::steady_clock::now();
         const scene::PreparedScene prepared = scene::prepare(s);
         const double prepare_ms =

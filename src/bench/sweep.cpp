@@ -232,19 +232,21 @@ nlohmann::json sweep_parameters(const SweepOptions& o) {
             if (std::find(methods.begin(), methods.end(), render::method_name(x)) == methods.end())
                 methods.push_back(render::method_name(x));
         }
-        scenes.push_back({{"name", p.name},
-                          {"scene", p.scene_label},
-                          {"width", p.width},
-                          {"height", p.height},
-                          {"methods", m},
-                          {"lights", p.lights},
-                          {"tessellation", p.tessellation},
-                          {"cutoff", p.cutoffs},
-                          {"tree_error", p.tree_errors},
-                          {"density", p.density ? nlohmann::json(*p.density) : nlohmann::json(nullptr)},
-                          {"light_range", p.light_range ? nlohmann::json(*p.light_range) : nlohmann::json(nullptr)},
-                          {"lights_are_area_samples", p.area_samples},
-                          {"precision_study", p.precision_study}});
+        scenes.push_back(
+            {{"name", p.name},
+             {"scene", p.scene_label},
+             {"width", p.width},
+             {"height", p.height},
+             {"methods", m},
+             {"lights", p.lights},
+             {"tessellation", p.tessellation},
+             {"cutoff", p.cutoffs},
+             {"tree_error", p.tree_errors},
+             {"tree_min_lights", p.tree_min_lights ? nlohmann::json(*p.tree_min_lights) : nlohmann::json(nullptr)},
+             {"density", p.density ? nlohmann::json(*p.density) : nlohmann::json(nullptr)},
+             {"light_range", p.light_range ? nlohmann::json(*p.light_range) : nlohmann::json(nullptr)},
+             {"lights_are_area_samples", p.area_samples},
+             {"precision_study", p.precision_study}});
     }
     return {{"scenes", scenes},
             {"methods", methods},
@@ -441,7 +443,9 @@ Row measure(const SweepOptions& o, Configuration c, const scene::Scene& sized, T
     r.lights = c.lights, r.tessellation = c.tessellation;
     r.cutoff = c.cutoff;
     r.tree_error = only_if(tree, c.tree_error);
-    r.tree_shading = only_if(tree, std::string(frame.tree_fallback.empty() ? "cut" : "culled-lists"));
+    r.tree_shading = only_if(tree, std::string(frame.shaded_as == render::Method::deferred_tree ? "cut"
+                                               : frame.shaded_as == render::Method::deferred    ? "culled-lists"
+                                                                                                : "every-light"));
     r.gbuffer_precision = only_if(render::is_deferred(c.method), std::string(frame.gbuffer_fp16 ? "fp16" : "fp32"));
     r.offset = c.offset;
     r.gbuffer_bytes_per_pixel = frame.gbuffer_bytes_per_pixel;
@@ -508,6 +512,7 @@ nlohmann::json run_sweep(const SweepOptions& o, const gpu::Context& ctx, const s
                                         " has triangle meshes: give --cutoff instead");
         base.width = p.width;
         base.height = p.height;
+        if (p.tree_min_lights) base.tree_min_lights = *p.tree_min_lights;
         bases.push_back(std::move(base));
     }
     std::filesystem::create_directories(std::filesystem::path(out_dir) / "images");

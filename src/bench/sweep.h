@@ -30,6 +30,7 @@ struct ScenePreset {
     std::vector<int> tessellation;                  // applied to every object
     std::vector<double> cutoffs;                    // swept for the tiled method only; the others run at cutoff 0
     std::vector<double> tree_errors = {0.05, 0.2};  // the light tree's bound E, swept for deferred-tree
+    std::optional<int> tree_min_lights;             // none: the scene's (Scene::tree_min_lights)
     // Instead of `cutoffs`: per light count, the cutoff that gives about this many lights in range
     // of a surface point on average (calibrated on ray-cast points), used by every method.
     std::optional<double> density;

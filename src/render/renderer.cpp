@@ -202,9 +202,10 @@ Frame Renderer::render(const scene::PreparedScene& prepared, const RenderOptions
     // The commands check the size with the other input, before the device opens; this keeps
     // library callers within the same documented limit.
     scene::check_image_size(input.width, input.height, input.source + ": image");
-    // The passes that shade it: deferred's, where deferred-tree falls back to the culled lists.
-    const std::string fallback = tree_fallback(options.method, input);
-    const Method method = fallback.empty() ? options.method : Method::deferred;
+    // The passes that shade it: another method's, where deferred-tree falls back.
+    const TreeShading shading_passes = tree_shading(options.method, input);
+    const std::string& fallback = shading_passes.fallback;
+    const Method method = shading_passes.passes;
     const MethodPasses m = method_passes(method);
 
     // `prepared` outlives this call: the scene on the GPU points at it instead of copying it (an
@@ -256,6 +257,7 @@ Frame Renderer::render(const scene::PreparedScene& prepared, const RenderOptions
 
     Frame frame;
     frame.method = options.method;
+    frame.shaded_as = method;
     frame.tree_fallback = fallback;
     frame.width = s.width;
     frame.height = s.height;
@@ -290,7 +292,7 @@ Frame Renderer::render(const scene::PreparedScene& prepared, const RenderOptions
             frame.stats = read_stats(inputs.stats, covered_pixels_per_tile(frame.gbuffer, targets.lists->tiles),
                                      uses_tile_lists(method) ? &*targets.lists : nullptr, m.culling, readback);
         frame.error_bound = readback.error_bound();
-        // The culled lists' sums are exact: a proven bound of 0 at every pixel.
+        // The culled lists' sums and every light's are exact: a proven bound of 0 at every pixel.
         if (!fallback.empty()) frame.error_bound.assign(pixels, 0.0f);
         summarise_error_bound(frame.error_bound, frame.gbuffer, frame.stats);
     } else {

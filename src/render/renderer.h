@@ -105,7 +105,9 @@ struct Frame {
     std::string gbuffer_fallback;         // why fp16 was requested but fp32 used; "" otherwise
     int gbuffer_bytes_per_pixel = 0;      // 0 for the forward methods
     LightingStats stats;                  // GPU lighting methods only
-    // deferred-tree shaded with deferred's passes, and why (render/tree_fallback.h); "" otherwise.
+    // The method whose passes shaded it: `method`, or where deferred-tree fell back, deferred's or
+    // deferred-naive's, and why (render/tree_fallback.h); "" otherwise.
+    Method shaded_as = Method::deferred;
     std::string tree_fallback;
     // The reference with RenderOptions::area_integrals: the greatest of the integrals' own error
     // estimates over the pixels, relative to the pixel (0 without area lights).

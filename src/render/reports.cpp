@@ -62,7 +62,8 @@ nlohmann::json scene_report(const scene::PreparedScene& prepared, std::optional<
                         {"kl", s.attenuation.kl},
                         {"kq", s.attenuation.kq},
                         {"cutoff", s.attenuation.cutoff},
-                        {"tree_error", s.tree_error}};
+                        {"tree_error", s.tree_error},
+                        {"tree_min_lights", s.tree_min_lights}};
     j["fog"] = {{"enabled", s.fog.enabled}, {"start", s.fog.start}, {"end", s.fog.end}, {"color", vec(s.fog.color)}};
     j["background"] = vec(s.background);
     nlohmann::json objects = nlohmann::json::array();

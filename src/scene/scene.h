@@ -155,6 +155,9 @@ struct Camera {
     double far_plane = 100.0;
 };
 
+// Scene::tree_min_lights unless a file or a flag says otherwise: measured in render/tree_fallback.h.
+inline constexpr int default_tree_min_lights = 2048;
+
 struct Scene {
     std::string source;  // file the scene came from ("<default>" for the embedded one)
     int width = 640, height = 360;
@@ -171,6 +174,10 @@ struct Scene {
     // pixel proves its error at most E x its exact radiance, or takes every light (docs/methods.md).
     // Read from and written to the file's "attenuation" object, where scene files have it.
     double tree_error = 0.05;
+    // Below this many point lights deferred-tree shades with deferred-naive's passes, every light
+    // exactly, where a cut costs more than it saves (render/tree_fallback.h); 0: it always cuts.
+    // Read from and written to "attenuation" with tree_error.
+    int tree_min_lights = default_tree_min_lights;
     Fog fog;
     std::vector<Object> objects;
     std::vector<PointLight> point_lights;  // explicit lights from the file

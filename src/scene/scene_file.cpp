@@ -416,9 +416,10 @@ Shading read_shading(const Field& field) {
     return s;
 }
 
-// "attenuation", and deferred-tree's E, which scene files keep there, into `tree_error`.
-Attenuation read_attenuation(const Field& field, double& tree_error) {
-    const Members o(field, {"model", "kc", "kl", "kq", "cutoff", "tree_error"});
+// "attenuation", and deferred-tree's settings, which scene files keep there, into `tree_error` and
+// `tree_min_lights`.
+Attenuation read_attenuation(const Field& field, double& tree_error, int& tree_min_lights) {
+    const Members o(field, {"model", "kc", "kl", "kq", "cutoff", "tree_error", "tree_min_lights"});
     Attenuation a;
     if (auto f = o.find("model"))
         a.model = f->choice<AttenuationModel>({{"none", AttenuationModel::none},
@@ -429,6 +430,8 @@ Attenuation read_attenuation(const Field& field, double& tree_error) {
     if (auto f = o.find("kq")) a.kq = f->number(between(0.0, max_weight));
     if (auto f = o.find("cutoff")) a.cutoff = f->number(at_least(0.0));
     if (auto f = o.find("tree_error")) tree_error = f->number(between(0.0, 1.0));
+    if (auto f = o.find("tree_min_lights"))
+        tree_min_lights = static_cast<int>(f->integer(0, std::numeric_limits<int>::max()));
     // kc > 0 keeps 1/(kc + kl r + kq r^2) finite at r = 0 (and implies kc + kl + kq > 0).
     if (a.model == AttenuationModel::polynomial && !(a.kc >= min_kc))
         field.fail_at("kc", "must be >= 1e-06 for the polynomial model, so attenuation stays finite at r = 0 (got " +
@@ -667,7 +670,7 @@ Scene read_scene(const Field& root, const MemoryBudget& budget) {
             s.warnings.push_back(root.source() + ": " + join_key(f->path(), "near") + ": " + w);
     }
     if (auto f = o.find("shading")) s.shading = read_shading(*f);
-    if (auto f = o.find("attenuation")) s.attenuation = read_attenuation(*f, s.tree_error);
+    if (auto f = o.find("attenuation")) s.attenuation = read_attenuation(*f, s.tree_error, s.tree_min_lights);
     if (auto f = o.find("fog")) s.fog = read_fog(*f);
     if (auto f = o.find("objects"))
         for (const Field& e : f->elements()) s.objects.push_back(read_object(e));

@@ -107,8 +107,9 @@ private:
     void write_screenshot(const std::string& dir);
     void recreate_swapchain();
     scene::Camera camera() const { return controller_.apply(settings_.scene.camera); }
-    // The method whose passes run: deferred's where deferred-tree falls back (render/tree_fallback.h).
-    render::Method shading_method() const { return render::shading_method(settings_.method, gpu_scene_->scene()); }
+    // The method whose passes run: another's where deferred-tree falls back (render/tree_fallback.h).
+    render::TreeShading tree_shading() const { return render::tree_shading(settings_.method, gpu_scene_->scene()); }
+    render::Method shading_method() const { return tree_shading().passes; }
     // The size the view renders at, full: the window's, or, where the window system kept a size
     // the budget refused, the last one accepted (blitted up to the window).
     VkExtent2D full_extent() const {
@@ -529,8 +530,8 @@ void Viewer::record_frame(FrameSlot& slot, ViewEntry& view, VkExtent2D extent, u
     PresentSettings present;
     present.view = settings_.view;
     if (settings_.view == VIEW_ERROR_BOUND && !render::method_passes(view.targets.method).light_cut) {
-        present.view = VIEW_LIT;  // fallen back to the culled lists: exact, no bound to show
-        text_.message = "error bound: 0 (exact) here: " + render::tree_fallback(settings_.method, gpu_scene_->scene());
+        present.view = VIEW_LIT;  // fallen back to exact lists or every light: no bound to show
+        text_.message = "error bound: 0 (exact) here: " + tree_shading().fallback;
     }
     present.exposure = settings_.auto_exposure && !exposure_measured_ ? 0.0 : settings_.exposure;
     present.heat_top = std::max(1u, gpu_scene_->lights.count);
