@@ -461,8 +461,9 @@ def pareto(points: list[tuple[float, float, dict]]) -> list[tuple[float, float, 
     return sorted(front, key=lambda p: (p[0], p[1]))
 
 
-def describe(cfg: dict, configs: list[dict], with_method: bool = True) -> str:
-    """'deferred at tessellation 32, cutoff 0.01': the parameters that vary within its method."""
+def describe(cfg: dict, configs: list[dict], with_method: bool = True, note: bool = True) -> str:
+    """'deferred at tessellation 32, cutoff 0.01': the parameters that vary within its method (and
+    with `note`, a deferred-tree row's fall-back, fallback_note)."""
     m = method_of(cfg)
     same = [c for c in configs if method_of(c) == m]
     parts = [f"tessellation {text(cfg.get('tessellation'))}"]
@@ -471,7 +472,16 @@ def describe(cfg: dict, configs: list[dict], with_method: bool = True) -> str:
         parts.append(f"cutoff {fmt_cutoff(cfg.get('cutoff'))}")
     if len({text(c.get("gbuffer_precision")) for c in same}) > 1:
         parts.append(text(cfg.get("gbuffer_precision")))
-    return (f"{m} at " if with_method else "") + ", ".join(parts)
+    return (f"{m} at " if with_method else "") + ", ".join(parts) + (fallback_note(cfg) if note else "")
+
+
+def fallback_note(cfg: dict) -> str:
+    """' (every light exactly, by deferred-naive's passes)' for a deferred-tree row that fell back
+    to another method's passes (docs/methods.md, "When deferred-tree falls back"), whose time is
+    theirs within the machine's noise; '' for a cut and the other methods."""
+    shading = {"every-light": "every light exactly, by deferred-naive's passes",
+               "culled-lists": "the culled lists, exact, by deferred's passes"}.get(cfg.get("tree_shading"))
+    return f" ({shading})" if shading else ""
 
 
 # The two approximations of the exact lighting, each a curve over its own parameter.
@@ -522,7 +532,7 @@ def approximation_recommendations(configs: list[dict]) -> list[str]:
             def say(c):
                 m = method_of(c)
                 field, name = CURVES[m]
-                return (f"{m} at {name} {fmt_cutoff(c.get(field))} ({fmt(approximation_time(c))} ms, "
+                return (f"{m} at {name} {fmt_cutoff(c.get(field))}{fallback_note(c)} ({fmt(approximation_time(c))} ms, "
                         f"measured {fmt(c.get('max_relative_vs_exact'))})")
 
             head = f"max relative error <= {target:g} against the exact lighting at {lights_label(key)}:"
@@ -1091,9 +1101,10 @@ def recommendation_tables(data: dict, configs: list[dict]) -> str:
                 rows.append(f"<tr><td>{esc(name)} ≤ {value:g}</td><td colspan=\"5\">nothing meets it</td></tr>")
                 continue
             win = min(ok, key=approximation_time)
-            setting = describe(win, configs, with_method=False)
+            setting = describe(win, configs, with_method=False, note=False)
             if method_of(win) == "deferred-tree":
                 setting += f", E {num(win.get('tree_error')):g}"
+                setting += fallback_note(win)
             t = approximation_time(win)
             speed = f"{naive_ms / t:.1f}x" if naive_ms and t and t > 0 else "n/a"
             relative = "exact" if win in naive else fmt(win.get("max_relative_vs_exact"))
@@ -1131,6 +1142,7 @@ TABLE_COLUMNS = [
     ("tessellation", lambda c: c.get("tessellation"), True),
     ("cutoff", lambda c: c.get("cutoff"), True),
     ("E", lambda c: c.get("tree_error"), True),
+    ("tree shading", lambda c: c.get("tree_shading"), False),
     ("G-buffer", lambda c: c.get("gbuffer_precision"), False),
     ("total ms", lambda c: median(c, "total_ms"), True),
     ("G-buffer ms", lambda c: median(c, "gbuffer_ms"), True),
