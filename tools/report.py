@@ -1088,7 +1088,11 @@ def recommendation_tables(data: dict, configs: list[dict]) -> str:
         if not group:
             continue
         naive = [c for c in group if method_of(c) == "deferred-naive" and (num(c.get("cutoff")) or 0) == 0]
-        naive_ms = approximation_time(naive[0]) if naive else None
+
+        def naive_ms(c):
+            """deferred-naive's time at c's tessellation (the same G-buffer), else its first row's."""
+            same = [n for n in naive if num(n.get("tessellation")) == num(c.get("tessellation"))] or naive
+            return approximation_time(same[0]) if same else None
         targets = [("FLIP", "flip_mean", target)]
         targets += [("max relative", "max_relative_vs_exact", e)
                     for e in sorted({num(c.get("tree_error")) for c in group} - {None}) if e > 0]
@@ -1106,13 +1110,14 @@ def recommendation_tables(data: dict, configs: list[dict]) -> str:
                 setting += f", E {num(win.get('tree_error')):g}"
                 setting += fallback_note(win)
             t = approximation_time(win)
-            speed = f"{naive_ms / t:.1f}x" if naive_ms and t and t > 0 else "n/a"
+            base = naive_ms(win)
+            speed = f"{base / t:.1f}x" if base and t and t > 0 else "n/a"
             relative = "exact" if win in naive else fmt(win.get("max_relative_vs_exact"))
             rows.append(f"<tr><td>{esc(name)} ≤ {value:g}</td><td>{esc(method_of(win))}</td><td>{esc(setting)}</td>"
                         f"<td>{esc(fmt(t))}</td><td>{esc(speed)}</td>"
                         f"<td>{esc(relative)} / {esc(fmt(win.get('flip_mean')))}</td></tr>")
         out.append(f"<h3>{esc(lights_label(key))}</h3><table class=\"rec\"><tr><th>target</th><th>method</th>"
-                   "<th>setting</th><th>time (ms)</th><th>speed-up over deferred-naive</th>"
+                   "<th>setting</th><th>time (ms)</th><th>speed-up over deferred-naive (same tessellation)</th>"
                    "<th>measured max relative / FLIP</th></tr>" + "".join(rows) + "</table>")
     return "".join(out) or "<p>No configuration has its lighting timed.</p>"
 
