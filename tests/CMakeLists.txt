@@ -71,6 +71,9 @@ add_test(NAME cli_bench_scale
 # Lights that move: the last of N frames is the still render of its instant; the flag's refusals.
 add_test(NAME cli_bench_animate
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bench_animate.sh $<TARGET_FILE:shadelab> ${CMAKE_SOURCE_DIR})
+# The stress scenes (assets/stress/) run at their own lights, the tree within its bound.
+add_test(NAME cli_bench_stress
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bench_stress.sh $<TARGET_FILE:shadelab> ${CMAKE_SOURCE_DIR})
 # A sweep in 3 shards merges to the table of the sweep in one; bad --shard and --merge input.
 add_test(NAME cli_bench_shards
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bench_shards.sh $<TARGET_FILE:shadelab>)
@@ -79,7 +82,7 @@ add_test(NAME cli_bench_shards
 add_test(NAME mutants_apply
          COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/mutate.py check ${CMAKE_SOURCE_DIR}/tools/mutants.txt ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli_bad_input cli_render_default cli_output_faults cli_bench_quick cli_bench_area cli_bench_scale
-                     cli_bench_animate cli_bench_shards
+                     cli_bench_animate cli_bench_stress cli_bench_shards
                      PROPERTIES ENVIRONMENT "${LAVAPIPE_ENV}")
 
 # The viewer in a real window: Xvfb at depth 24 (a surface needs it to have formats).

@@ -45,7 +45,12 @@ std::string bench_help() {
            "\n"
            "  --scene FILE         a sweep of this one scene (at the default scene's settings)\n"
            "  --scenes LIST        of the default sweep's scenes, only these: default,many_lights,\n"
-           "                       many_lights_full_reach,narrow_highlights,area_lights; or 'area'\n"
+           "                       many_lights_full_reach,narrow_highlights,area_lights; and of the\n"
+           "                       stress scenes of assets/stress/ (each at its own lights, 640x360,\n"
+           "                       deferred-naive, deferred and deferred-tree at E 0.05), 'stress' for\n"
+           "                       all or by name: stress_clusters,stress_near_light,\n"
+           "                       stress_intensities_line,stress_glossy_phong,stress_glossy_blinn,\n"
+           "                       stress_terminator_fog (about 7 min together); or 'area'\n"
            "                       alone: how many point lights the area lights of\n"
            "                       assets/area_lights.json and assets/emissive_panels.json (a glTF's\n"
            "                       emissive triangles) need, each method's time and error against their\n"
@@ -267,16 +272,26 @@ std::pair<int, int> parse_shard(const std::string& text) {
 void apply_scene_flags(const Flags& flags, bench::SweepOptions& o) {
     if (flags.has("scene") && flags.has("scenes")) throw CliError("--scene and --scenes: give one of them");
     if (auto names = flags.text("scenes")) {
-        std::vector<bench::ScenePreset> kept;
+        // The default sweep's scenes and the stress scenes, by name; "stress": every stress scene.
+        std::vector<bench::ScenePreset> all = o.scenes, kept;
+        const std::vector<bench::ScenePreset> stress = bench::stress_presets(o.quick, SHADELAB_SOURCE_DIR "/assets");
+        all.insert(all.end(), stress.begin(), stress.end());
         std::string known;
-        for (const bench::ScenePreset& p : o.scenes) known += (known.empty() ? "" : ",") + p.name;
+        for (const bench::ScenePreset& p : all) known += (known.empty() ? "" : ",") + p.name;
+        const auto keep = [&](const bench::ScenePreset& p) {
+            if (std::any_of(kept.begin(), kept.end(), [&](const auto& k) { return k.name == p.name; }))
+                throw CliError("--scenes: '" + p.name + "' is given twice");
+            kept.push_back(p);
+        };
         std::stringstream items(*names);
         for (std::string item; std::getline(items, item, ',');) {
-            const auto it = std::find_if(o.scenes.begin(), o.scenes.end(), [&](const auto& p) { return p.name == item; });
-            if (it == o.scenes.end()) throw CliError("--scenes: '" + item + "' is not one of " + known);
-            if (std::any_of(kept.begin(), kept.end(), [&](const auto& p) { return p.name == item; }))
-                throw CliError("--scenes: '" + item + "' is given twice");
-            kept.push_back(*it);
+            if (item == "stress") {
+                for (const bench::ScenePreset& p : stress) keep(p);
+                continue;
+            }
+            const auto it = std::find_if(all.begin(), all.end(), [&](const auto& p) { return p.name == item; });
+            if (it == all.end()) throw CliError("--scenes: '" + item + "' is not one of " + known + ",stress");
+            keep(*it);
         }
         o.scenes = kept;
     }
@@ -300,7 +315,10 @@ void apply_scene_flags(const Flags& flags, bench::SweepOptions& o) {
                 p.methods.push_back(*method);
             }
         }
-        if (auto v = flags.text("lights")) p.lights = parse_list<int>("lights", *v, 0, 1000000);
+        if (auto v = flags.text("lights")) {
+            if (p.own_lights) throw CliError("--lights: " + p.name + " keeps its own lights (their layout is its case)");
+            p.lights = parse_list<int>("lights", *v, 0, 1000000);
+        }
         if (auto v = flags.text("tessellation")) p.tessellation = parse_list<int>("tessellation", *v, 3, 4096);
         if (auto v = flags.text("cutoff")) p.cutoffs = parse_list<double>("cutoff", *v, 0.0, 1e30);
         if (auto v = flags.text("error")) p.tree_errors = parse_list<double>("error", *v, 0.0, 1.0);
@@ -387,7 +405,10 @@ int run_bench(const std::vector<std::string>& args) {
     // Each scene file read once here, for the budget and for the hashes of what the sweep reads.
     const scene::MemoryBudget budget = memory_budget(flags);
     std::vector<scene::Scene> loaded;
-    for (const bench::ScenePreset& p : o.scenes) loaded.push_back(preset_scene(p, budget));
+    for (bench::ScenePreset& p : o.scenes) {
+        loaded.push_back(preset_scene(p, budget));
+        bench::set_own_light_count(p, loaded.back());
+    }
     check_sweep_budget(o, loaded, budget, flags.has("size"));
     const nlohmann::json sources = scene_sources(o, loaded);
     if (o.animate > 0)

@@ -61,7 +61,7 @@ scene::Scene configured_scene(const scene::Scene& base, const Configuration& c, 
     translate(s, glm::dvec3(c.offset, 0.0, c.offset));
     if (preset.area_samples)
         for (scene::AreaLight& a : s.area_lights) a.samples = c.lights;
-    else
+    else if (!preset.own_lights)
         scene::replace_lights(s, c.lights);
     if (const std::optional<double> light_range = preset.light_range) {
         // A range is part of the light (the window of docs/model.md): the truth has it too.

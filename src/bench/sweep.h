@@ -24,9 +24,12 @@ struct ScenePreset {
     std::optional<std::string> scene_file;  // none: the embedded default scene
     std::string scene_label;                // the scene as results.json names it
     std::vector<render::Method> methods;
-    std::vector<int> lights;                        // point lights generated over the scene's bounds, or
-                                                    // with area_samples, the samples of each area light
-    bool area_samples = false;                      // `lights` sets the scene's area lights' samples
+    std::vector<int> lights;    // point lights generated over the scene's bounds, or
+                                // with area_samples, the samples of each area light
+    bool area_samples = false;  // `lights` sets the scene's area lights' samples
+    // The scene's own lights, not replaced (their layout is the case: clusters, a line); `lights`
+    // then holds their count, for the rows' `lights` column (set_own_light_count).
+    bool own_lights = false;
     std::vector<int> tessellation;                  // applied to every object
     std::vector<double> cutoffs;                    // swept for the tiled method only; the others run at cutoff 0
     std::vector<double> tree_errors = {0.05, 0.2};  // the light tree's bound E, swept for deferred-tree
@@ -43,6 +46,15 @@ struct ScenePreset {
     bool precision_study = false;
     int width = 320, height = 180;
 };
+
+// The stress scenes (assets/stress/): where the light tree is hard pressed, each at its own lights,
+// with deferred-naive, deferred and deferred-tree at the default E: `bench --scenes stress`, or
+// each by its name. Not in the default sweep.
+std::vector<ScenePreset> stress_presets(bool quick, const std::string& assets_dir);
+
+// An own_lights preset's `lights`: the point lights of `scene` (its explicit ones and its
+// generators'), unless `p` replaces them.
+void set_own_light_count(ScenePreset& p, const scene::Scene& scene);
 
 // The seconds between two frames of an animation (bench --animate N).
 inline constexpr double animation_step = 1.0 / 30.0;

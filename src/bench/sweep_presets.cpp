@@ -1,4 +1,7 @@
-// The default sweep's scenes: one preset per regime the bench is there to show.
+// The default sweep's scenes, one preset per regime the bench is there to show, and the stress
+// scenes.
+#include <cstdint>
+
 #include "bench/sweep.h"
 
 namespace bench {
@@ -122,7 +125,44 @@ ScenePreset narrow_highlights_preset(bool quick, const std::string& assets) {
     return p;
 }
 
+// One stress scene: its own lights, the exact image's methods and the tree at the default E.
+ScenePreset stress_preset(bool quick, const std::string& assets, const std::string& name) {
+    ScenePreset p;
+    p.name = "stress_" + name;
+    p.scene_file = assets + "/stress/" + name + ".json";
+    p.scene_label = "assets/stress/" + name + ".json";
+    p.methods = {Method::deferred_naive, Method::deferred, Method::deferred_tree};
+    p.own_lights = true;
+    p.lights = {0};  // set_own_light_count: the scene's
+    p.cutoffs = {0.0};
+    p.tree_errors = {0.05};
+    p.tessellation = {16};
+    if (quick)
+        p.width = 64, p.height = 36;
+    else
+        p.width = 640, p.height = 360;
+    return p;
+}
+
 }  // namespace
+
+std::vector<ScenePreset> stress_presets(bool quick, const std::string& assets_dir) {
+    std::vector<ScenePreset> out;
+    // Tight clusters of coloured lights among spread ones; a bright light just above a glossy
+    // floor among 10 000 dim ones; intensities from 1e-3 to 1e3 and a line of lights; m = 1000
+    // Phong and Blinn-Phong; spheres lit only from behind, without ambient light, in fog.
+    for (const char* name :
+         {"clusters", "near_light", "intensities_line", "glossy_phong", "glossy_blinn", "terminator_fog"})
+        out.push_back(stress_preset(quick, assets_dir, name));
+    return out;
+}
+
+void set_own_light_count(ScenePreset& p, const scene::Scene& scene) {
+    if (!p.own_lights) return;
+    std::uint64_t count = scene.point_lights.size();
+    for (const scene::LightGenerator& g : scene.light_generators) count += std::uint64_t(g.count);
+    p.lights = {int(count)};
+}
 
 SweepOptions default_sweep(bool quick, const std::string& assets_dir) {
     SweepOptions o;
