@@ -312,6 +312,7 @@ protected:
         const fs::path source = SHADELAB_SOURCE_DIR;
         for (const char* folder : {"tests/scenes", "tests/gltf", "assets"})
             for (const auto& entry : fs::directory_iterator(source / folder)) {
+                if (!entry.is_regular_file()) continue;  // a folder (assets/stress/): scenes of kinds seeded already
                 fs::copy_file(entry.path(), dir_ / entry.path().filename(), fs::copy_options::overwrite_existing);
                 seeds_.push_back({entry.path().filename().string(), read_bytes(entry.path())});
             }
