@@ -532,6 +532,23 @@ TEST_F(LightTree, LightsWithARangeKeepTheirWindow) {
     }
 }
 
+// A deferred-tree frame that fell back to `exact`'s method: its passes and image, bit for bit, a
+// proven bound of 0 at every pixel, and the reason in the frame and in timings.json, with no cut.
+void expect_exact_fallback(const render::Frame& tree, const render::Frame& exact) {
+    EXPECT_EQ(tree.method, render::Method::deferred_tree);
+    EXPECT_EQ(tree.shaded_as, exact.method);
+    EXPECT_NE(tree.tree_fallback, "");
+    EXPECT_TRUE(tree.color == exact.color);
+    ASSERT_EQ(tree.error_bound.size(), size_t(tree.width) * size_t(tree.height));
+    EXPECT_TRUE(std::all_of(tree.error_bound.begin(), tree.error_bound.end(), [](float b) { return b == 0.0f; }));
+    std::vector<std::string> passes;
+    for (const render::PassTime& p : tree.passes) passes.push_back(p.name);
+    EXPECT_EQ(passes, render::pass_names(exact.method));
+    const nlohmann::json timings = render::timings_report(tree, {}, 1.0, nullptr);
+    EXPECT_EQ(timings["light_tree"]["fallback"], tree.tree_fallback);
+    EXPECT_TRUE(timings["light_tree"]["tile_cut_mean"].is_null());
+}
+
 // Where every point light has a range, deferred-tree shades with deferred's passes: its image is
 // deferred's bit for bit (the exact image of the ranged lights, up to the order of the sum), its
 // proven bound 0 everywhere, its passes deferred's, and timings.json says so.
@@ -544,18 +561,8 @@ TEST_F(LightTree, EveryLightWithARangeFallsBackToTheCulledListsExactly) {
     const render::Frame tree = render_tree(s, 0.3);
     const render::Frame deferred = gpu().renderer->render(prepared, {render::Method::deferred});
     const render::Frame naive = gpu().renderer->render(prepared, {render::Method::deferred_naive});
-    EXPECT_NE(tree.tree_fallback, "");
-    EXPECT_EQ(tree.method, render::Method::deferred_tree);
-    EXPECT_TRUE(tree.color == deferred.color);
+    expect_exact_fallback(tree, deferred);
     EXPECT_LE(max_order_difference(tree, naive, 800), 1.0);
-    ASSERT_EQ(tree.error_bound.size(), size_t(40 * 24));
-    EXPECT_TRUE(std::all_of(tree.error_bound.begin(), tree.error_bound.end(), [](float b) { return b == 0.0f; }));
-    std::vector<std::string> passes;
-    for (const render::PassTime& p : tree.passes) passes.push_back(p.name);
-    EXPECT_EQ(passes, render::pass_names(render::Method::deferred));
-    const nlohmann::json timings = render::timings_report(tree, {}, 1.0, nullptr);
-    EXPECT_EQ(timings["light_tree"]["fallback"], tree.tree_fallback);
-    EXPECT_TRUE(timings["light_tree"]["tile_cut_mean"].is_null());
     // One light without a range: the cut again.
     add_unlimited_light(s);
     EXPECT_EQ(render_tree(s, 0.3).tree_fallback, "");
@@ -573,18 +580,8 @@ TEST_F(LightTree, FewerLightsThanTheThresholdShadeEveryLightExactly) {
     const scene::PreparedScene prepared = scene::prepare(s);
     const render::Frame tree = gpu().renderer->render(prepared, {render::Method::deferred_tree});
     const render::Frame naive = gpu().renderer->render(prepared, {render::Method::deferred_naive});
-    EXPECT_EQ(tree.method, render::Method::deferred_tree);
-    EXPECT_EQ(tree.shaded_as, render::Method::deferred_naive);
+    expect_exact_fallback(tree, naive);
     EXPECT_NE(tree.tree_fallback.find("fewer than 301 point lights"), std::string::npos) << tree.tree_fallback;
-    EXPECT_TRUE(tree.color == naive.color);
-    ASSERT_EQ(tree.error_bound.size(), size_t(40 * 24));
-    EXPECT_TRUE(std::all_of(tree.error_bound.begin(), tree.error_bound.end(), [](float b) { return b == 0.0f; }));
-    std::vector<std::string> passes;
-    for (const render::PassTime& p : tree.passes) passes.push_back(p.name);
-    EXPECT_EQ(passes, render::pass_names(render::Method::deferred_naive));
-    const nlohmann::json timings = render::timings_report(tree, {}, 1.0, nullptr);
-    EXPECT_EQ(timings["light_tree"]["fallback"], tree.tree_fallback);
-    EXPECT_TRUE(timings["light_tree"]["tile_cut_mean"].is_null());
 
     s.tree_min_lights = 300;
     const render::Frame cut = gpu().renderer->render(scene::prepare(s), {render::Method::deferred_tree});
