@@ -52,8 +52,8 @@ struct ScenePreset {
 // each by its name. Not in the default sweep.
 std::vector<ScenePreset> stress_presets(bool quick, const std::string& assets_dir);
 
-// An own_lights preset's `lights`: the point lights of `scene` (its explicit ones and its
-// generators'), unless `p` replaces them.
+// Where `p` keeps the scene's own lights (own_lights), sets its `lights` to their count in `scene`,
+// its explicit point lights and its generators'; does nothing otherwise.
 void set_own_light_count(ScenePreset& p, const scene::Scene& scene);
 
 // The seconds between two frames of an animation (bench --animate N).
