@@ -9,13 +9,10 @@ TreeShading tree_shading(Method method, const scene::Scene& scene) {
     if (method != Method::deferred_tree) return {method, ""};
     if (!lights.empty() &&
         std::all_of(lights.begin(), lights.end(), [](const scene::PointLight& l) { return l.range.has_value(); }))
-        return {Method::deferred,
-                "every point light has a range: the tiles' culled lists shade it exactly, within a few percent of a "
-                "cut's time or faster"};
+        return {Method::deferred, "every point light has a range: the culled lists are exact, and cost less than a cut"};
     if (lights.size() < size_t(std::max(scene.tree_min_lights, 0)))
         return {Method::deferred_naive, "fewer than " + std::to_string(scene.tree_min_lights) +
-                                            " point lights (attenuation.tree_min_lights): every light, exactly, costs "
-                                            "less than a cut"};
+                                            " point lights (tree_min_lights): every light costs less than a cut"};
     return {method, ""};
 }
 

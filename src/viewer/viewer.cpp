@@ -423,6 +423,11 @@ void Viewer::collect(FrameSlot& slot) {
                   settings_.scene.shading.specular == scene::SpecularModel::phong ? "Phong" : "Blinn-Phong",
                   settings_.scene.fog.enabled ? "on" : "off", gbuffer.c_str());
     text_.lines.push_back(line);
+    // Where deferred-tree fell back to another method's passes (render/tree_fallback.h): which, and why.
+    if (const render::TreeShading shading = tree_shading(); !shading.fallback.empty() && slot.method == shading.passes) {
+        text_.lines.push_back("shaded by " + render::method_name(shading.passes) + "'s passes, exactly:");
+        text_.lines.push_back("  " + shading.fallback);
+    }
     text_.lines.push_back(ctx_->device_name());
     text_.lines.push_back(ctx_->driver_info);
     // Over the last 120 frames (two seconds at 60 Hz): the CPU's frame rate and the GPU's spread.
