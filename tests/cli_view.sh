@@ -677,12 +677,14 @@ panel_widgets() {
     local log=$work/widgets.log
     "$shadelab" view --validate --size 960x540 --screenshot "$work/widgets" >"$log" 2>&1 </dev/null &
     local pid=$! window i
-    for i in $(seq 1 300); do
+    # Up to a minute: CI runs this beside the sanitizer build, on both cores.
+    for i in $(seq 1 600); do
         window=$(xdotool search --pid $pid 2>/dev/null | head -n 1)
         [ -n "$window" ] && break
+        kill -0 $pid 2>/dev/null || { echo "the viewer ended first: $(tail -n 1 "$log")"; return 1; }
         sleep 0.1
     done
-    [ -n "$window" ] || { kill $pid; echo "no window"; return 1; }
+    [ -n "$window" ] || { kill $pid; echo "no window within a minute: $(tail -n 1 "$log")"; return 1; }
     # The first frames (pipelines compiled, the panel at its size), then each step through frames.
     frames_later "$window" 3 || { kill $pid; return 1; }
     xdotool windowfocus --sync "$window"
